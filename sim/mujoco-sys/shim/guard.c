@@ -1,0 +1,105 @@
+/* Error guard for MuJoCo 2.2.2.
+ *
+ * MuJoCo's default error handler prints "Press Enter to exit", writes MUJOCO_LOG.TXT into the
+ * working directory and calls exit(). A user handler that simply returns lets MuJoCo carry on in a
+ * state it never planned for. So every call that can raise mju_error goes through a wrapper below
+ * that sets a jump point; the handler records the message and jumps back to it. The jump never
+ * crosses a Rust frame: the wrappers are called from Rust and only C (and MuJoCo) frames lie
+ * between the setjmp and the longjmp.
+ *
+ * All state is thread-local, so simulations on different threads do not see each other's errors.
+ */
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+#include <mujoco/mujoco.h>
+
+static _Thread_local jmp_buf *vf_jump = NULL;
+static _Thread_local char vf_error[1024];
+static _Thread_local char vf_warning[1024];
+static _Thread_local unsigned long vf_warning_count = 0;
+
+static void vf_error_handler(const char *msg) {
+  snprintf(vf_error, sizeof vf_error, "%s", msg ? msg : "(no message)");
+  if (vf_jump) {
+    longjmp(*vf_jump, 1);
+  }
+  /* Outside a guarded call: record only. Every MuJoCo call that can raise an error is guarded. */
+}
+
+static void vf_warning_handler(const char *msg) {
+  snprintf(vf_warning, sizeof vf_warning, "%s", msg ? msg : "(no message)");
+  vf_warning_count++;
+}
+
+void vf_install_handlers(void) {
+  mju_user_error = vf_error_handler;
+  mju_user_warning = vf_warning_handler;
+}
+
+const char *vf_last_error(void) { return vf_error; }
+const char *vf_last_warning(void) { return vf_warning; }
+unsigned long vf_warning_counter(void) { return vf_warning_count; }
+
+#define VF_GUARD_BEGIN                       \
+  jmp_buf here;                              \
+  jmp_buf *outer = vf_jump;                  \
+  vf_error[0] = '\0';                        \
+  if (setjmp(here) != 0) {                   \
+    vf_jump = outer;                         \
+    return 1;                                \
+  }                                          \
+  vf_jump = &here;
+
+#define VF_GUARD_END \
+  vf_jump = outer;   \
+  return 0;
+
+/* Returns 0 and sets *out on success; 1 when mju_error fired; 2 when the parser reported an error
+ * in err (then *out is NULL). */
+int vf_load_xml(const char *file, char *err, int err_size, mjModel **out) {
+  *out = NULL;
+  VF_GUARD_BEGIN
+  *out = mj_loadXML(file, NULL, err, err_size);
+  vf_jump = outer;
+  return *out ? 0 : 2;
+}
+
+int vf_make_data(const mjModel *m, mjData **out) {
+  *out = NULL;
+  VF_GUARD_BEGIN
+  *out = mj_makeData(m);
+  VF_GUARD_END
+}
+
+int vf_step(const mjModel *m, mjData *d) {
+  VF_GUARD_BEGIN
+  mj_step(m, d);
+  VF_GUARD_END
+}
+
+int vf_forward(const mjModel *m, mjData *d) {
+  VF_GUARD_BEGIN
+  mj_forward(m, d);
+  VF_GUARD_END
+}
+
+int vf_make_context(const mjModel *m, mjrContext *con, int font_scale) {
+  VF_GUARD_BEGIN
+  mjr_makeContext(m, con, font_scale);
+  mjr_setBuffer(mjFB_OFFSCREEN, con);
+  VF_GUARD_END
+}
+
+/* Updates the abstract scene from (m, d) for camera cam, renders it offscreen and reads back the
+ * viewport. rgb (3 bytes per pixel) or depth may be NULL. */
+int vf_render(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn,
+              mjrContext *con, int width, int height, unsigned char *rgb, float *depth) {
+  VF_GUARD_BEGIN
+  mjrRect viewport = {0, 0, width, height};
+  mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
+  mjr_setBuffer(mjFB_OFFSCREEN, con);
+  mjr_render(viewport, scn, con);
+  mjr_readPixels(rgb, depth, viewport, con);
+  VF_GUARD_END
+}

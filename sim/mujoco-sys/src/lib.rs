@@ -1,0 +1,59 @@
+//! Raw FFI to the system MuJoCo 2.2.2 (Debian's `libmujoco-dev`).
+//!
+//! `bindings.rs` is bindgen output generated from `/usr/include/mujoco/mujoco.h` with the allowlist
+//! `mj.*` and checked in; regenerate it with
+//! `cargo build -p mujoco-sys --features regenerate` (needs clang and libclang-dev).
+//! The layout tests bindgen writes run with `cargo test -p mujoco-sys`.
+//!
+//! [`guard`] declares the small C shim (`shim/guard.c`) that turns MuJoCo's fatal errors into
+//! return codes. Nothing here is safe to call; the `vfbench-sim` crate is the safe layer.
+#![allow(non_upper_case_globals, non_camel_case_types, non_snake_case, dead_code)]
+#![allow(clippy::all)]
+
+include!("bindings.rs");
+
+/// The C error guard (`shim/guard.c`). Every wrapper returns 0 on success and 1 when MuJoCo raised
+/// an error, whose text [`guard::vf_last_error`] then holds (thread-local).
+pub mod guard {
+    use super::*;
+    use std::os::raw::{c_char, c_int, c_uchar, c_ulong};
+
+    extern "C" {
+        pub fn vf_install_handlers();
+        pub fn vf_last_error() -> *const c_char;
+        pub fn vf_last_warning() -> *const c_char;
+        pub fn vf_warning_counter() -> c_ulong;
+        /// 0: loaded; 1: mju_error (see vf_last_error); 2: parser error written into `err`.
+        pub fn vf_load_xml(file: *const c_char, err: *mut c_char, err_size: c_int, out: *mut *mut mjModel) -> c_int;
+        pub fn vf_make_data(m: *const mjModel, out: *mut *mut mjData) -> c_int;
+        pub fn vf_step(m: *const mjModel, d: *mut mjData) -> c_int;
+        pub fn vf_forward(m: *const mjModel, d: *mut mjData) -> c_int;
+        pub fn vf_make_context(m: *const mjModel, con: *mut mjrContext, font_scale: c_int) -> c_int;
+        pub fn vf_render(
+            m: *const mjModel,
+            d: *mut mjData,
+            opt: *const mjvOption,
+            cam: *mut mjvCamera,
+            scn: *mut mjvScene,
+            con: *mut mjrContext,
+            width: c_int,
+            height: c_int,
+            rgb: *mut c_uchar,
+            depth: *mut f32,
+        ) -> c_int;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_version_matches_header() {
+        // mjVERSION_HEADER is 222 for MuJoCo 2.2.2; the shared library must agree with the header
+        // the bindings were generated from.
+        assert_eq!(mjVERSION_HEADER, 222);
+        let v = unsafe { mj_version() };
+        assert_eq!(v, mjVERSION_HEADER as i32);
+    }
+}
