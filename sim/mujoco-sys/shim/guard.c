@@ -78,6 +78,18 @@ int vf_step(const mjModel *m, mjData *d) {
   VF_GUARD_END
 }
 
+int vf_step1(const mjModel *m, mjData *d) {
+  VF_GUARD_BEGIN
+  mj_step1(m, d);
+  VF_GUARD_END
+}
+
+int vf_step2(const mjModel *m, mjData *d) {
+  VF_GUARD_BEGIN
+  mj_step2(m, d);
+  VF_GUARD_END
+}
+
 int vf_forward(const mjModel *m, mjData *d) {
   VF_GUARD_BEGIN
   mj_forward(m, d);

@@ -1,0 +1,31 @@
+//! vfbench-sim: the only crate that touches MuJoCo (2.2.2, system library) and OpenGL (OSMesa).
+//!
+//! - [`Sim`]: load an MJCF scene, resolve names once, step at the model's timestep, read arm
+//!   states (joint positions/velocities, end-effector pose, 6×7 Jacobian, bias torques), command
+//!   joint torques, read contact forces between watched bodies.
+//! - [`Renderer`]: off-screen RGB and linear depth of a named camera with its pinhole intrinsics
+//!   and pose.
+//! - [`models`]: the generator of the MJCF files in `models/` and the dimensions other crates
+//!   need (socket poses, plug size, tolerances).
+//!
+//! MuJoCo's own error handler never runs: errors come back as [`SimError`]/[`RenderError`].
+
+pub mod error;
+pub mod image;
+pub mod models;
+pub mod render;
+pub mod sim;
+
+pub use error::{ElementKind, ImageError, RenderError, SimError};
+pub use render::{Channels, Frame, PinholeIntrinsics, Renderer};
+pub use sim::{ActuatorId, ArmId, ArmState, ArmVector, BodyId, CameraId, ContactPairId, ContactReading, JointId, Sim, SimWarning, SiteId, ARM_DOF};
+
+/// Path of the repository root (where `models/` and `scenes/` are), from this crate's manifest.
+pub fn repo_root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The default scene, `scenes/cubesat_insertion.xml`.
+pub fn default_scene_path() -> std::path::PathBuf {
+    repo_root().join("scenes").join("cubesat_insertion.xml")
+}

@@ -1,0 +1,275 @@
+//! Off-screen rendering of a named camera through OSMesa (software GL, llvmpipe).
+//!
+//! Facts this follows (DESIGN.md): an OSMesa context is made current on a tiny buffer, MuJoCo then
+//! renders into its own offscreen framebuffer of `<visual><global offwidth offheight>`; rows come
+//! back bottom-up; depth is non-linear in [0, 1] and is linearised here as
+//! z = n·f / (f − d·(f − n)), n = znear·extent, f = zfar·extent (distance along the optical axis).
+//!
+//! MuJoCo's GL function loader is process-global, so every GL call of every renderer is
+//! serialised by one mutex. Rendering only reads the simulation state: the physics is unchanged
+//! (tested).
+
+use std::os::raw::{c_int, c_uint, c_void};
+use std::sync::Mutex;
+
+use mujoco_sys as sys;
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+
+use crate::error::RenderError;
+use crate::sim::{install_handlers, last_mujoco_error, CameraId, Sim};
+
+type OSMesaContext = *mut c_void;
+const OSMESA_RGBA: c_uint = 0x1908;
+const GL_UNSIGNED_BYTE: c_uint = 0x1401;
+
+#[link(name = "OSMesa")]
+extern "C" {
+    fn OSMesaCreateContextExt(format: c_uint, depth_bits: c_int, stencil_bits: c_int, accum_bits: c_int, sharelist: OSMesaContext) -> OSMesaContext;
+    fn OSMesaMakeCurrent(ctx: OSMesaContext, buffer: *mut c_void, gl_type: c_uint, width: c_int, height: c_int) -> u8;
+    fn OSMesaDestroyContext(ctx: OSMesaContext);
+}
+
+static GL_LOCK: Mutex<()> = Mutex::new(());
+
+/// Pinhole intrinsics in OpenCV's convention: pixel (u, v) with u to the right, v down, integer
+/// coordinates at pixel centres; `fx = fy = (height / 2) / tan(fovy / 2)`, `cx = (width − 1) / 2`,
+/// `cy = (height − 1) / 2` (MuJoCo's fovy is vertical and its pixels square).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PinholeIntrinsics {
+    pub width: u32,
+    pub height: u32,
+    pub fx_px: f64,
+    pub fy_px: f64,
+    pub cx_px: f64,
+    pub cy_px: f64,
+}
+
+impl PinholeIntrinsics {
+    pub fn from_fovy(fovy_deg: f64, width: u32, height: u32) -> Self {
+        let f = 0.5 * height as f64 / (0.5 * fovy_deg.to_radians()).tan();
+        PinholeIntrinsics {
+            width,
+            height,
+            fx_px: f,
+            fy_px: f,
+            cx_px: (width as f64 - 1.0) / 2.0,
+            cy_px: (height as f64 - 1.0) / 2.0,
+        }
+    }
+    /// Projects a point given in the optical (OpenCV) camera frame; None behind the camera.
+    pub fn project(&self, cam_from_point: &Vector3<f64>) -> Option<(f64, f64)> {
+        if cam_from_point.z <= 0.0 {
+            return None;
+        }
+        Some((
+            self.fx_px * cam_from_point.x / cam_from_point.z + self.cx_px,
+            self.fy_px * cam_from_point.y / cam_from_point.z + self.cy_px,
+        ))
+    }
+}
+
+/// One rendered frame, rows top-down.
+#[derive(Debug, Clone, Default)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    /// 3 bytes per pixel, row-major, top row first.
+    pub rgb: Vec<u8>,
+    /// Linear depth along the optical axis (m), row-major, top row first. Empty if not requested.
+    pub depth_m: Vec<f32>,
+    pub intrinsics: Option<PinholeIntrinsics>,
+    /// Pose of the optical camera frame (OpenCV: x right, y down, z forward) in the world.
+    pub world_from_camera: Isometry3<f64>,
+    /// Simulated time at which the frame was taken.
+    pub time_secs: f64,
+}
+
+impl Frame {
+    /// Grayscale (ITU-R BT.601 luma, rounded) of the RGB image, row-major, top row first.
+    pub fn gray(&self) -> Vec<u8> {
+        self.rgb
+            .chunks_exact(3)
+            .map(|p| ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8)
+            .collect()
+    }
+    /// Depth (m) at pixel (u, v), None outside the image or without depth.
+    pub fn depth_at(&self, u: u32, v: u32) -> Option<f32> {
+        if u >= self.width || v >= self.height {
+            return None;
+        }
+        self.depth_m.get((v * self.width + u) as usize).copied()
+    }
+}
+
+/// What to read back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Channels {
+    Rgb,
+    RgbDepth,
+}
+
+/// An offscreen renderer with its own GL context, for one simulation's model.
+pub struct Renderer {
+    ctx: OSMesaContext,
+    _tiny: Vec<u8>,
+    scene: Box<sys::mjvScene>,
+    context: Box<sys::mjrContext>,
+    option: Box<sys::mjvOption>,
+    camera: Box<sys::mjvCamera>,
+    width: u32,
+    height: u32,
+    raw_rgb: Vec<u8>,
+    raw_depth: Vec<f32>,
+}
+
+// SAFETY: the GL context is only used under GL_LOCK and made current before each use.
+unsafe impl Send for Renderer {}
+
+impl Renderer {
+    /// Creates a renderer of `width × height` for the model of `sim`. The size must fit the
+    /// model's offscreen buffer.
+    pub fn new(sim: &Sim, width: u32, height: u32) -> Result<Renderer, RenderError> {
+        install_handlers();
+        if width == 0 || height == 0 {
+            return Err(RenderError::ZeroSize { width, height });
+        }
+        let (max_width, max_height) = sim.offscreen_size();
+        if width > max_width || height > max_height {
+            return Err(RenderError::TooLarge { width, height, max_width, max_height });
+        }
+        let _lock = GL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: plain OSMesa calls; the tiny buffer outlives the context.
+        let ctx = unsafe { OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, std::ptr::null_mut()) };
+        if ctx.is_null() {
+            return Err(RenderError::NoContext);
+        }
+        let mut tiny = vec![0u8; 4 * 4 * 4];
+        if unsafe { OSMesaMakeCurrent(ctx, tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4) } == 0 {
+            unsafe { OSMesaDestroyContext(ctx) };
+            return Err(RenderError::NoContext);
+        }
+        // SAFETY: zeroed structs are then initialised by MuJoCo's default functions.
+        let mut scene: Box<sys::mjvScene> = Box::new(unsafe { std::mem::zeroed() });
+        let mut context: Box<sys::mjrContext> = Box::new(unsafe { std::mem::zeroed() });
+        let mut option: Box<sys::mjvOption> = Box::new(unsafe { std::mem::zeroed() });
+        let mut camera: Box<sys::mjvCamera> = Box::new(unsafe { std::mem::zeroed() });
+        unsafe {
+            sys::mjv_defaultScene(scene.as_mut());
+            sys::mjv_defaultOption(option.as_mut());
+            sys::mjv_defaultCamera(camera.as_mut());
+            sys::mjr_defaultContext(context.as_mut());
+            sys::mjv_makeScene(sim.raw_model(), scene.as_mut(), 2000);
+        }
+        let rc = unsafe { sys::guard::vf_make_context(sim.raw_model(), context.as_mut(), sys::mjFONTSCALE_100 as i32) };
+        if rc != 0 {
+            let msg = last_mujoco_error();
+            unsafe {
+                sys::mjv_freeScene(scene.as_mut());
+                OSMesaDestroyContext(ctx);
+            }
+            return Err(RenderError::MuJoCo(msg));
+        }
+        let n = (width * height) as usize;
+        Ok(Renderer {
+            ctx,
+            _tiny: tiny,
+            scene,
+            context,
+            option,
+            camera,
+            width,
+            height,
+            raw_rgb: vec![0; 3 * n],
+            raw_depth: vec![0.0; n],
+        })
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Renders a fixed camera into `frame` (buffers reused across calls).
+    pub fn render_into(&mut self, sim: &mut Sim, cam: CameraId, channels: Channels, frame: &mut Frame) -> Result<(), RenderError> {
+        let (w, h) = (self.width, self.height);
+        self.camera.type_ = sys::mjCAMERA_FIXED as i32;
+        self.camera.fixedcamid = cam.0 as i32;
+        let want_depth = channels == Channels::RgbDepth;
+        {
+            let _lock = GL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+            // SAFETY: the context and buffers belong to self; sizes match the viewport.
+            unsafe {
+                if OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4) == 0 {
+                    return Err(RenderError::NoContext);
+                }
+                let depth_ptr = if want_depth { self.raw_depth.as_mut_ptr() } else { std::ptr::null_mut() };
+                let rc = sys::guard::vf_render(
+                    sim.raw_model(),
+                    sim.raw_data(),
+                    self.option.as_ref(),
+                    self.camera.as_mut(),
+                    self.scene.as_mut(),
+                    self.context.as_mut(),
+                    w as i32,
+                    h as i32,
+                    self.raw_rgb.as_mut_ptr(),
+                    depth_ptr,
+                );
+                if rc != 0 {
+                    return Err(RenderError::MuJoCo(last_mujoco_error()));
+                }
+            }
+        }
+        let row = 3 * w as usize;
+        frame.width = w;
+        frame.height = h;
+        frame.rgb.resize(row * h as usize, 0);
+        for y in 0..h as usize {
+            let src = &self.raw_rgb[(h as usize - 1 - y) * row..(h as usize - y) * row];
+            frame.rgb[y * row..(y + 1) * row].copy_from_slice(src);
+        }
+        if want_depth {
+            let (extent, znear, zfar) = sim.depth_params();
+            let (n, f) = (znear * extent, zfar * extent);
+            frame.depth_m.resize((w * h) as usize, 0.0);
+            for y in 0..h as usize {
+                for x in 0..w as usize {
+                    let d = self.raw_depth[(h as usize - 1 - y) * w as usize + x] as f64;
+                    frame.depth_m[y * w as usize + x] = (n * f / (f - d * (f - n))) as f32;
+                }
+            }
+        } else {
+            frame.depth_m.clear();
+        }
+        frame.intrinsics = Some(PinholeIntrinsics::from_fovy(sim.camera_fovy_deg(cam), w, h));
+        frame.world_from_camera = optical_from_mujoco(sim.camera_pose_mujoco(cam));
+        frame.time_secs = sim.time_secs();
+        Ok(())
+    }
+
+    /// Renders a fixed camera into a new frame.
+    pub fn render(&mut self, sim: &mut Sim, cam: CameraId, channels: Channels) -> Result<Frame, RenderError> {
+        let mut frame = Frame::default();
+        self.render_into(sim, cam, channels, &mut frame)?;
+        Ok(frame)
+    }
+}
+
+/// MuJoCo cameras look along −z with y up; the optical frame looks along +z with y down: a
+/// rotation by π about the camera's x axis.
+pub fn optical_from_mujoco(world_from_mj_cam: Isometry3<f64>) -> Isometry3<f64> {
+    let flip = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+    Isometry3::from_parts(world_from_mj_cam.translation, world_from_mj_cam.rotation * flip)
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        let _lock = GL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        // SAFETY: freeing what new() made, with our context current.
+        unsafe {
+            OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4);
+            sys::mjr_freeContext(self.context.as_mut());
+            sys::mjv_freeScene(self.scene.as_mut());
+            OSMesaDestroyContext(self.ctx);
+        }
+    }
+}

@@ -1,0 +1,659 @@
+//! The physics: a loaded MuJoCo model and its state, behind a safe API.
+//!
+//! Invariant: between calls, every derived quantity (kinematics, Jacobians, bias forces, contact
+//! list) is consistent with the current `qpos`/`qvel`. A step is `mj_step2` (actuation,
+//! constraint solve, integration) followed by `mj_step1` (position and velocity stages of the next
+//! state); contact forces are read in between, while the solver's forces are current.
+//! Names are resolved to ids once ([`Sim::arm`], [`Sim::site`], ...); the per-step methods take ids
+//! and do not allocate.
+
+use std::ffi::{CStr, CString};
+use std::path::Path;
+use std::ptr::NonNull;
+use std::sync::Once;
+
+use mujoco_sys as sys;
+use nalgebra::{Isometry3, Matrix3, Rotation3, SVector, Translation3, UnitQuaternion, Vector3};
+
+use crate::error::{ElementKind, SimError};
+
+/// Degrees of freedom of one LWR arm.
+pub const ARM_DOF: usize = 7;
+/// Joint torques or positions of one arm.
+pub type ArmVector = SVector<f64, ARM_DOF>;
+/// A 6×7 Jacobian (rows: linear then angular velocity).
+pub type Matrix6x7<T> = nalgebra::SMatrix<T, 6, ARM_DOF>;
+
+static INSTALL_HANDLERS: Once = Once::new();
+
+/// Replaces MuJoCo's default error and warning handlers (which print, write MUJOCO_LOG.TXT and
+/// exit) by the guard's. Called before any MuJoCo use.
+pub(crate) fn install_handlers() {
+    INSTALL_HANDLERS.call_once(|| unsafe { sys::guard::vf_install_handlers() });
+}
+
+pub(crate) fn last_mujoco_error() -> String {
+    // SAFETY: the guard returns a pointer to a NUL-terminated thread-local buffer.
+    let msg = unsafe { CStr::from_ptr(sys::guard::vf_last_error()) };
+    let text = msg.to_string_lossy().trim().to_string();
+    if text.is_empty() {
+        "unknown MuJoCo error".to_string()
+    } else {
+        text
+    }
+}
+
+fn last_mujoco_warning() -> String {
+    // SAFETY: as above.
+    unsafe { CStr::from_ptr(sys::guard::vf_last_warning()) }.to_string_lossy().trim().to_string()
+}
+
+/// A MuJoCo warning raised during a call, with the simulated time it was raised at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimWarning {
+    pub time_secs: f64,
+    pub message: String,
+}
+
+/// Ids of one 7-DoF arm, resolved once from its name prefix. Naming convention of the models
+/// (`models/lwr/README.md`): joints `{p}a1`…`{p}a7`, motors `{p}a1_motor`…, sites `{p}ee`
+/// (the tool point that the controller drives) and `{p}flange`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ArmId {
+    qpos_adr: [usize; ARM_DOF],
+    dof_adr: [usize; ARM_DOF],
+    actuator: [usize; ARM_DOF],
+    ee_site: SiteId,
+    flange_site: SiteId,
+}
+
+impl ArmId {
+    pub fn ee_site(&self) -> SiteId {
+        self.ee_site
+    }
+    pub fn flange_site(&self) -> SiteId {
+        self.flange_site
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct SiteId(pub(crate) usize);
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct BodyId(pub(crate) usize);
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct CameraId(pub(crate) usize);
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct JointId {
+    qpos_adr: usize,
+    dof_adr: usize,
+}
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ActuatorId(pub(crate) usize);
+/// A watched pair of bodies (each with its subtree) whose contact forces every step records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ContactPairId(usize);
+
+/// One arm's state, all in the world frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmState {
+    /// Joint positions (rad).
+    pub q: ArmVector,
+    /// Joint velocities (rad/s).
+    pub qd: ArmVector,
+    /// Pose of the `{p}ee` site.
+    pub world_from_ee: Isometry3<f64>,
+    /// Geometric Jacobian of the `{p}ee` site: rows 0–2 map q̇ to the site's linear velocity, rows
+    /// 3–5 to its angular velocity, both in world coordinates (`mj_jacSite`).
+    pub jacobian_ee: Matrix6x7<f64>,
+    /// Gravity, Coriolis and centrifugal torques (`qfrc_bias`); commanding them compensates gravity.
+    pub bias_torque: ArmVector,
+}
+
+/// Contact between a watched pair during the last step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactReading {
+    /// Number of active contacts between the two subtrees.
+    pub count: usize,
+    /// Sum of the contact normal forces (N).
+    pub normal_force_n: f64,
+    /// Magnitude of the vector sum of the full contact forces, world frame (N).
+    pub net_force_n: f64,
+}
+
+struct WatchedPair {
+    in_a: Vec<bool>,
+    in_b: Vec<bool>,
+    last: ContactReading,
+    net_world_n: Vector3<f64>,
+}
+
+/// A MuJoCo model with its data.
+pub struct Sim {
+    model: NonNull<sys::mjModel>,
+    data: NonNull<sys::mjData>,
+    poisoned: bool,
+    warnings_seen: [i32; sys::mjNWARNING as usize],
+    warnings: Vec<SimWarning>,
+    jac_pos: Vec<f64>,
+    jac_rot: Vec<f64>,
+    pairs: Vec<WatchedPair>,
+}
+
+// SAFETY: mjModel and mjData are plain heap memory owned by this value; MuJoCo keeps no
+// thread-affine state in them. `Sim` is not Sync: all access goes through &mut or &self on one
+// thread at a time.
+unsafe impl Send for Sim {}
+
+impl Drop for Sim {
+    fn drop(&mut self) {
+        // SAFETY: both pointers come from mj_makeData/mj_loadXML and are freed once.
+        unsafe {
+            sys::mj_deleteData(self.data.as_ptr());
+            sys::mj_deleteModel(self.model.as_ptr());
+        }
+    }
+}
+
+impl Sim {
+    /// Loads an MJCF scene. Errors carry MuJoCo's own message; MuJoCo never exits the process.
+    pub fn load(path: impl AsRef<Path>) -> Result<Sim, SimError> {
+        install_handlers();
+        let path = path.as_ref();
+        if !path.is_file() {
+            return Err(SimError::FileNotFound(path.to_path_buf()));
+        }
+        let c_path = path
+            .to_str()
+            .and_then(|s| CString::new(s).ok())
+            .ok_or_else(|| SimError::BadPath(path.to_path_buf()))?;
+        let mut err = vec![0 as std::os::raw::c_char; 1024];
+        let mut model: *mut sys::mjModel = std::ptr::null_mut();
+        let warnings_before = unsafe { sys::guard::vf_warning_counter() };
+        // SAFETY: c_path and err outlive the call; err's length is passed.
+        let rc = unsafe { sys::guard::vf_load_xml(c_path.as_ptr(), err.as_mut_ptr(), err.len() as i32, &mut model) };
+        let message = match rc {
+            0 => None,
+            1 => Some(last_mujoco_error()),
+            _ => Some(unsafe { CStr::from_ptr(err.as_ptr()) }.to_string_lossy().trim().to_string()),
+        };
+        let model = match (message, NonNull::new(model)) {
+            (None, Some(m)) => m,
+            (msg, m) => {
+                if let Some(m) = m {
+                    unsafe { sys::mj_deleteModel(m.as_ptr()) };
+                }
+                return Err(SimError::Load {
+                    path: path.to_path_buf(),
+                    message: msg.unwrap_or_else(|| "mj_loadXML returned no model".into()),
+                });
+            }
+        };
+        let mut data: *mut sys::mjData = std::ptr::null_mut();
+        // SAFETY: model is valid.
+        let rc = unsafe { sys::guard::vf_make_data(model.as_ptr(), &mut data) };
+        let data = match (rc, NonNull::new(data)) {
+            (0, Some(d)) => d,
+            _ => {
+                let message = last_mujoco_error();
+                unsafe { sys::mj_deleteModel(model.as_ptr()) };
+                return Err(SimError::Load { path: path.to_path_buf(), message });
+            }
+        };
+        let nv = unsafe { model.as_ref().nv } as usize;
+        let mut sim = Sim {
+            model,
+            data,
+            poisoned: false,
+            warnings_seen: [0; sys::mjNWARNING as usize],
+            warnings: Vec::new(),
+            jac_pos: vec![0.0; 3 * nv.max(1)],
+            jac_rot: vec![0.0; 3 * nv.max(1)],
+            pairs: Vec::new(),
+        };
+        let warnings_after = unsafe { sys::guard::vf_warning_counter() };
+        if warnings_after != warnings_before {
+            sim.warnings.push(SimWarning { time_secs: 0.0, message: last_mujoco_warning() });
+        }
+        sim.refresh()?;
+        Ok(sim)
+    }
+
+    fn m(&self) -> &sys::mjModel {
+        // SAFETY: valid for the lifetime of self.
+        unsafe { self.model.as_ref() }
+    }
+    fn d(&self) -> &sys::mjData {
+        // SAFETY: valid for the lifetime of self.
+        unsafe { self.data.as_ref() }
+    }
+    pub(crate) fn raw_model(&self) -> *const sys::mjModel {
+        self.model.as_ptr()
+    }
+    pub(crate) fn raw_data(&mut self) -> *mut sys::mjData {
+        self.data.as_ptr()
+    }
+
+    fn id_of(&self, kind: ElementKind, name: &str) -> Result<usize, SimError> {
+        let obj = match kind {
+            ElementKind::Body => sys::mjOBJ_BODY,
+            ElementKind::Joint => sys::mjOBJ_JOINT,
+            ElementKind::Site => sys::mjOBJ_SITE,
+            ElementKind::Camera => sys::mjOBJ_CAMERA,
+            ElementKind::Actuator => sys::mjOBJ_ACTUATOR,
+            ElementKind::Keyframe => sys::mjOBJ_KEY,
+        };
+        let unknown = || SimError::UnknownName { kind, name: name.to_string() };
+        let c_name = CString::new(name).map_err(|_| unknown())?;
+        // SAFETY: valid model and NUL-terminated name.
+        let id = unsafe { sys::mj_name2id(self.raw_model(), obj as i32, c_name.as_ptr()) };
+        usize::try_from(id).map_err(|_| unknown())
+    }
+
+    pub fn body(&self, name: &str) -> Result<BodyId, SimError> {
+        self.id_of(ElementKind::Body, name).map(BodyId)
+    }
+    pub fn site(&self, name: &str) -> Result<SiteId, SimError> {
+        self.id_of(ElementKind::Site, name).map(SiteId)
+    }
+    pub fn camera(&self, name: &str) -> Result<CameraId, SimError> {
+        self.id_of(ElementKind::Camera, name).map(CameraId)
+    }
+    pub fn actuator(&self, name: &str) -> Result<ActuatorId, SimError> {
+        self.id_of(ElementKind::Actuator, name).map(ActuatorId)
+    }
+    /// A hinge or slide joint.
+    pub fn joint(&self, name: &str) -> Result<JointId, SimError> {
+        let id = self.id_of(ElementKind::Joint, name)?;
+        let m = self.m();
+        // SAFETY: id < njnt.
+        let jtype = unsafe { *m.jnt_type.add(id) } as u32;
+        if jtype != sys::mjJNT_HINGE && jtype != sys::mjJNT_SLIDE {
+            return Err(SimError::NotAOneDofJoint { name: name.to_string() });
+        }
+        let (qpos_adr, dof_adr) = unsafe { (*m.jnt_qposadr.add(id) as usize, *m.jnt_dofadr.add(id) as usize) };
+        Ok(JointId { qpos_adr, dof_adr })
+    }
+
+    /// Resolves the arm whose elements carry `prefix` (see [`ArmId`]).
+    pub fn arm(&self, prefix: &str) -> Result<ArmId, SimError> {
+        let mut qpos_adr = [0; ARM_DOF];
+        let mut dof_adr = [0; ARM_DOF];
+        let mut actuator = [0; ARM_DOF];
+        for i in 0..ARM_DOF {
+            let jname = format!("{prefix}a{}", i + 1);
+            let joint = self.joint(&jname)?;
+            qpos_adr[i] = joint.qpos_adr;
+            dof_adr[i] = joint.dof_adr;
+            let aname = format!("{prefix}a{}_motor", i + 1);
+            let act = self.actuator(&aname)?;
+            let m = self.m();
+            // SAFETY: act.0 < nu; actuator_trnid has 2 ints per actuator.
+            let (trntype, trnid) = unsafe { (*m.actuator_trntype.add(act.0), *m.actuator_trnid.add(2 * act.0)) };
+            let jid = self.id_of(ElementKind::Joint, &jname)?;
+            if trntype as u32 != sys::mjTRN_JOINT || trnid as usize != jid {
+                return Err(SimError::ActuatorMismatch { name: aname, joint: jname });
+            }
+            actuator[i] = act.0;
+        }
+        Ok(ArmId {
+            qpos_adr,
+            dof_adr,
+            actuator,
+            ee_site: self.site(&format!("{prefix}ee"))?,
+            flange_site: self.site(&format!("{prefix}flange"))?,
+        })
+    }
+
+    /// Watches contacts between the subtrees of two bodies; readings are updated every step.
+    pub fn watch_contacts(&mut self, a: BodyId, b: BodyId) -> ContactPairId {
+        let m = self.m();
+        let nbody = m.nbody as usize;
+        let ngeom = m.ngeom as usize;
+        let in_subtree = |root: usize| {
+            let mut inside = vec![false; nbody];
+            for body in 0..nbody {
+                let mut cur = body;
+                loop {
+                    if cur == root {
+                        inside[body] = true;
+                        break;
+                    }
+                    if cur == 0 {
+                        break;
+                    }
+                    // SAFETY: cur < nbody.
+                    cur = unsafe { *m.body_parentid.add(cur) } as usize;
+                }
+            }
+            (0..ngeom).map(|g| inside[unsafe { *m.geom_bodyid.add(g) } as usize]).collect::<Vec<bool>>()
+        };
+        let pair = WatchedPair { in_a: in_subtree(a.0), in_b: in_subtree(b.0), last: ContactReading::default(), net_world_n: Vector3::zeros() };
+        self.pairs.push(pair);
+        ContactPairId(self.pairs.len() - 1)
+    }
+
+    /// Contacts of a watched pair during the last step.
+    pub fn contact(&self, pair: ContactPairId) -> ContactReading {
+        self.pairs.get(pair.0).map(|p| p.last).unwrap_or_default()
+    }
+
+    fn check_guard(&mut self, rc: i32) -> Result<(), SimError> {
+        if rc != 0 {
+            self.poisoned = true;
+            return Err(SimError::MuJoCo(last_mujoco_error()));
+        }
+        Ok(())
+    }
+
+    /// Recomputes positions- and velocity-dependent quantities after a change of state.
+    pub fn refresh(&mut self) -> Result<(), SimError> {
+        if self.poisoned {
+            return Err(SimError::Poisoned);
+        }
+        let rc = unsafe { sys::guard::vf_step1(self.raw_model(), self.raw_data()) };
+        self.check_guard(rc)?;
+        self.collect_warnings()
+    }
+
+    /// Advances the simulation by one timestep with the controls currently set.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        if self.poisoned {
+            return Err(SimError::Poisoned);
+        }
+        let rc = unsafe { sys::guard::vf_step2(self.raw_model(), self.raw_data()) };
+        self.check_guard(rc)?;
+        self.collect_warnings()?;
+        self.read_contacts();
+        let rc = unsafe { sys::guard::vf_step1(self.raw_model(), self.raw_data()) };
+        self.check_guard(rc)?;
+        self.collect_warnings()
+    }
+
+    fn read_contacts(&mut self) {
+        if self.pairs.is_empty() {
+            return;
+        }
+        let m = self.model.as_ptr();
+        let d = self.data.as_ptr();
+        for pair in &mut self.pairs {
+            pair.last = ContactReading::default();
+            pair.net_world_n = Vector3::zeros();
+        }
+        // SAFETY: d is valid; contact has ncon entries.
+        let ncon = unsafe { (*d).ncon } as usize;
+        for i in 0..ncon {
+            let con = unsafe { &*(*d).contact.add(i) };
+            let (g1, g2) = (con.geom1 as usize, con.geom2 as usize);
+            for pair in self.pairs.iter_mut() {
+                let hit = (pair.in_a[g1] && pair.in_b[g2]) || (pair.in_a[g2] && pair.in_b[g1]);
+                if !hit {
+                    continue;
+                }
+                let mut local = [0.0f64; 6];
+                unsafe { sys::mj_contactForce(m, d, i as i32, local.as_mut_ptr()) };
+                // con.frame rows are the contact axes in world coordinates (normal first).
+                let f = &con.frame;
+                let world = Vector3::new(
+                    f[0] * local[0] + f[3] * local[1] + f[6] * local[2],
+                    f[1] * local[0] + f[4] * local[1] + f[7] * local[2],
+                    f[2] * local[0] + f[5] * local[1] + f[8] * local[2],
+                );
+                pair.last.count += 1;
+                pair.last.normal_force_n += local[0].abs();
+                pair.net_world_n += world;
+            }
+        }
+        for pair in &mut self.pairs {
+            pair.last.net_force_n = pair.net_world_n.norm();
+        }
+    }
+
+    fn collect_warnings(&mut self) -> Result<(), SimError> {
+        let time_secs = self.time_secs();
+        let mut unstable = None;
+        for i in 0..sys::mjNWARNING as usize {
+            let number = self.d().warning[i].number;
+            if number != self.warnings_seen[i] {
+                self.warnings_seen[i] = number;
+                let message = format!("{} (info {})", warning_name(i as u32), self.d().warning[i].lastinfo);
+                if matches!(i as u32, sys::mjWARN_BADQACC | sys::mjWARN_BADQPOS | sys::mjWARN_BADQVEL) {
+                    unstable = Some(message.clone());
+                }
+                self.warnings.push(SimWarning { time_secs, message });
+            }
+        }
+        match unstable {
+            Some(warning) => Err(SimError::Unstable { time_secs, warning }),
+            None => Ok(()),
+        }
+    }
+
+    /// Warnings MuJoCo raised since the last call; empties the list.
+    pub fn take_warnings(&mut self) -> Vec<SimWarning> {
+        std::mem::take(&mut self.warnings)
+    }
+
+    /// Resets to the model's initial state (clears a poisoned state).
+    pub fn reset(&mut self) -> Result<(), SimError> {
+        unsafe { sys::mj_resetData(self.raw_model(), self.raw_data()) };
+        self.poisoned = false;
+        self.warnings_seen = [0; sys::mjNWARNING as usize];
+        self.refresh()
+    }
+
+    /// Resets to a named keyframe.
+    pub fn reset_to_keyframe(&mut self, name: &str) -> Result<(), SimError> {
+        let key = self.id_of(ElementKind::Keyframe, name)?;
+        unsafe { sys::mj_resetDataKeyframe(self.raw_model(), self.raw_data(), key as i32) };
+        self.poisoned = false;
+        self.warnings_seen = [0; sys::mjNWARNING as usize];
+        self.refresh()
+    }
+
+    pub fn time_secs(&self) -> f64 {
+        self.d().time
+    }
+    pub fn timestep_secs(&self) -> f64 {
+        self.m().opt.timestep
+    }
+    pub fn nq(&self) -> usize {
+        self.m().nq as usize
+    }
+    pub fn nv(&self) -> usize {
+        self.m().nv as usize
+    }
+    pub fn nu(&self) -> usize {
+        self.m().nu as usize
+    }
+    /// Number of active contacts.
+    pub fn ncon(&self) -> usize {
+        self.d().ncon as usize
+    }
+
+    /// The state of one arm (reads only; no allocation).
+    pub fn arm_state(&mut self, arm: &ArmId) -> ArmState {
+        let mut q = ArmVector::zeros();
+        let mut qd = ArmVector::zeros();
+        let mut bias = ArmVector::zeros();
+        {
+            let d = self.d();
+            for i in 0..ARM_DOF {
+                // SAFETY: addresses were resolved from this model.
+                unsafe {
+                    q[i] = *d.qpos.add(arm.qpos_adr[i]);
+                    qd[i] = *d.qvel.add(arm.dof_adr[i]);
+                    bias[i] = *d.qfrc_bias.add(arm.dof_adr[i]);
+                }
+            }
+        }
+        let world_from_ee = self.site_pose(arm.ee_site);
+        let jacobian_ee = self.arm_jacobian(arm, arm.ee_site);
+        ArmState { q, qd, world_from_ee, jacobian_ee, bias_torque: bias }
+    }
+
+    /// Geometric Jacobian (linear; angular, world frame) of a site with respect to one arm's joints.
+    pub fn arm_jacobian(&mut self, arm: &ArmId, site: SiteId) -> Matrix6x7<f64> {
+        let nv = self.nv();
+        let (m, d) = (self.model.as_ptr(), self.data.as_ptr());
+        // SAFETY: the scratch buffers hold 3*nv values; site is a valid id.
+        unsafe { sys::mj_jacSite(m, d, self.jac_pos.as_mut_ptr(), self.jac_rot.as_mut_ptr(), site.0 as i32) };
+        let mut jac = Matrix6x7::zeros();
+        for (col, &dof) in arm.dof_adr.iter().enumerate() {
+            for row in 0..3 {
+                jac[(row, col)] = self.jac_pos[row * nv + dof];
+                jac[(row + 3, col)] = self.jac_rot[row * nv + dof];
+            }
+        }
+        jac
+    }
+
+    /// Commands joint torques (Nm) through the arm's motors; MuJoCo clamps them to the motors'
+    /// ctrlrange (the published torque limits).
+    pub fn set_arm_torque(&mut self, arm: &ArmId, torque_nm: &ArmVector) -> Result<(), SimError> {
+        if torque_nm.iter().any(|t| !t.is_finite()) {
+            return Err(SimError::NonFinite { what: "arm torque" });
+        }
+        let d = self.data.as_ptr();
+        for i in 0..ARM_DOF {
+            unsafe { *(*d).ctrl.add(arm.actuator[i]) = torque_nm[i] };
+        }
+        Ok(())
+    }
+
+    /// Sets an arm's joint positions and velocities (then call [`Sim::refresh`]).
+    pub fn set_arm_state(&mut self, arm: &ArmId, q: &ArmVector, qd: &ArmVector) -> Result<(), SimError> {
+        if q.iter().chain(qd.iter()).any(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite { what: "arm state" });
+        }
+        let d = self.data.as_ptr();
+        for i in 0..ARM_DOF {
+            unsafe {
+                *(*d).qpos.add(arm.qpos_adr[i]) = q[i];
+                *(*d).qvel.add(arm.dof_adr[i]) = qd[i];
+            }
+        }
+        Ok(())
+    }
+
+    /// Control range (min, max) of one arm's motors.
+    pub fn arm_torque_limits(&self, arm: &ArmId) -> [(f64, f64); ARM_DOF] {
+        let m = self.m();
+        let mut out = [(0.0, 0.0); ARM_DOF];
+        for (i, &a) in arm.actuator.iter().enumerate() {
+            unsafe { out[i] = (*m.actuator_ctrlrange.add(2 * a), *m.actuator_ctrlrange.add(2 * a + 1)) };
+        }
+        out
+    }
+
+    pub fn joint_position(&self, joint: JointId) -> f64 {
+        unsafe { *self.d().qpos.add(joint.qpos_adr) }
+    }
+    pub fn joint_velocity(&self, joint: JointId) -> f64 {
+        unsafe { *self.d().qvel.add(joint.dof_adr) }
+    }
+    pub fn set_joint_position(&mut self, joint: JointId, value: f64) -> Result<(), SimError> {
+        if !value.is_finite() {
+            return Err(SimError::NonFinite { what: "joint position" });
+        }
+        let d = self.data.as_ptr();
+        unsafe { *(*d).qpos.add(joint.qpos_adr) = value };
+        Ok(())
+    }
+    pub fn set_ctrl(&mut self, actuator: ActuatorId, value: f64) -> Result<(), SimError> {
+        if !value.is_finite() {
+            return Err(SimError::NonFinite { what: "actuator control" });
+        }
+        let d = self.data.as_ptr();
+        unsafe { *(*d).ctrl.add(actuator.0) = value };
+        Ok(())
+    }
+    /// Sets every control to zero.
+    pub fn clear_ctrl(&mut self) {
+        let nu = self.nu();
+        let d = self.data.as_ptr();
+        for i in 0..nu {
+            unsafe { *(*d).ctrl.add(i) = 0.0 };
+        }
+    }
+    /// Control range (min, max) of every actuator, in actuator order.
+    pub fn ctrl_ranges(&self) -> Vec<(f64, f64)> {
+        let m = self.m();
+        (0..self.nu()).map(|a| unsafe { (*m.actuator_ctrlrange.add(2 * a), *m.actuator_ctrlrange.add(2 * a + 1)) }).collect()
+    }
+    /// Sets every control at once (length nu).
+    pub fn set_all_ctrl(&mut self, values: &[f64]) -> Result<(), SimError> {
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite { what: "actuator control" });
+        }
+        let d = self.data.as_ptr();
+        for (i, &v) in values.iter().take(self.nu()).enumerate() {
+            unsafe { *(*d).ctrl.add(i) = v };
+        }
+        Ok(())
+    }
+
+    /// Applies an external force (N) and torque (Nm), world frame, at a body's centre of mass
+    /// (`xfrc_applied`); it stays until changed.
+    pub fn apply_body_wrench(&mut self, body: BodyId, force_n: Vector3<f64>, torque_nm: Vector3<f64>) -> Result<(), SimError> {
+        if force_n.iter().chain(torque_nm.iter()).any(|v| !v.is_finite()) {
+            return Err(SimError::NonFinite { what: "body wrench" });
+        }
+        let d = self.data.as_ptr();
+        for i in 0..3 {
+            unsafe {
+                *(*d).xfrc_applied.add(6 * body.0 + i) = force_n[i];
+                *(*d).xfrc_applied.add(6 * body.0 + 3 + i) = torque_nm[i];
+            }
+        }
+        Ok(())
+    }
+
+    pub fn site_pose(&self, site: SiteId) -> Isometry3<f64> {
+        let d = self.d();
+        unsafe { pose_from(d.site_xpos.add(3 * site.0), d.site_xmat.add(9 * site.0)) }
+    }
+    pub fn body_pose(&self, body: BodyId) -> Isometry3<f64> {
+        let d = self.d();
+        unsafe { pose_from(d.xpos.add(3 * body.0), d.xmat.add(9 * body.0)) }
+    }
+    /// Pose of a camera in MuJoCo's convention (looks along −z, y up in the image).
+    pub fn camera_pose_mujoco(&self, cam: CameraId) -> Isometry3<f64> {
+        let d = self.d();
+        unsafe { pose_from(d.cam_xpos.add(3 * cam.0), d.cam_xmat.add(9 * cam.0)) }
+    }
+    /// Vertical field of view of a camera (degrees).
+    pub fn camera_fovy_deg(&self, cam: CameraId) -> f64 {
+        unsafe { *self.m().cam_fovy.add(cam.0) }
+    }
+    /// Model extent and clip planes used for depth linearisation: (extent, znear, zfar).
+    pub(crate) fn depth_params(&self) -> (f64, f64, f64) {
+        let m = self.m();
+        (m.stat.extent, m.vis.map.znear as f64, m.vis.map.zfar as f64)
+    }
+    pub(crate) fn offscreen_size(&self) -> (u32, u32) {
+        let g = &self.m().vis.global;
+        (g.offwidth.max(0) as u32, g.offheight.max(0) as u32)
+    }
+}
+
+/// SAFETY: pos points to 3 and mat to 9 (row-major) valid values.
+unsafe fn pose_from(pos: *const f64, mat: *const f64) -> Isometry3<f64> {
+    let p = Vector3::new(*pos, *pos.add(1), *pos.add(2));
+    let r = Matrix3::from_row_slice(std::slice::from_raw_parts(mat, 9));
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    Isometry3::from_parts(Translation3::from(p), rot)
+}
+
+fn warning_name(i: u32) -> &'static str {
+    match i {
+        sys::mjWARN_INERTIA => "mass or inertia too small",
+        sys::mjWARN_CONTACTFULL => "too many contacts (raise nconmax)",
+        sys::mjWARN_CNSTRFULL => "too many constraints (raise njmax)",
+        sys::mjWARN_VGEOMFULL => "too many visual geoms",
+        sys::mjWARN_BADQPOS => "bad qpos (NaN or huge)",
+        sys::mjWARN_BADQVEL => "bad qvel (NaN or huge)",
+        sys::mjWARN_BADQACC => "bad qacc (NaN or huge)",
+        sys::mjWARN_BADCTRL => "bad ctrl (NaN or huge)",
+        _ => "unknown warning",
+    }
+}
