@@ -10,9 +10,9 @@
   <include file="../models/lwr/lwr_input.xml"/>
   <include file="../models/cubesat/backplane.xml"/>
   <worldbody>
-    <light name="key" directional="true" pos="0.4 -0.5 2" dir="-0.2 0.25 -1" diffuse="0.55 0.55 0.55"
+    <light name="key" directional="true" pos="0.4 -0.5 2" dir="-0.2 0.25 -1" diffuse="0.45 0.45 0.45"
            specular="0.15 0.15 0.15" castshadow="false"/>
-    <light name="fill" directional="true" pos="0 0 2" dir="0.3 0.1 -1" diffuse="0.2 0.2 0.2"
+    <light name="fill" directional="true" pos="0 0 2" dir="0.3 0.1 -1" diffuse="0.15 0.15 0.15"
            specular="0 0 0" castshadow="false"/>
     <geom name="table" class="table" type="plane" size="1.5 2.5 0.01" pos="0 0.75 0"/>
     <camera name="cam2" mode="targetbody" target="backplane" pos="0.95 -0.45 0.45" fovy="45"/>

@@ -11,7 +11,7 @@
         <inertial pos="0 0 0.0035" mass="0.05" diaginertia="2e-5 2e-5 2e-5"/>
         <joint name="probe_x" type="slide" axis="1 0 0" damping="20" armature="0.05"/>
         <joint name="probe_y" type="slide" axis="0 1 0" damping="20" armature="0.05"/>
-        <joint name="probe_z" type="slide" axis="0 0 1" damping="20" armature="0.05"/>
+        <joint name="probe_z" type="slide" axis="0 0 1" damping="100" armature="0.05"/>
         <joint name="probe_yaw" type="hinge" axis="0 0 1" damping="0.02" armature="1e-4"/>
         <geom name="probe_plug" class="plug" type="box" size="0.0127 0.0025 0.0035" pos="0 0 0.0035"/>
         <site name="probe_tip" pos="0 0 0" euler="180 0 0"/>
@@ -21,7 +21,7 @@
   <actuator>
     <position name="probe_x_servo" joint="probe_x" kp="2000"/>
     <position name="probe_y_servo" joint="probe_y" kp="2000"/>
-    <position name="probe_yaw_servo" joint="probe_yaw" kp="2"/>
+    <position name="probe_yaw_servo" joint="probe_yaw" kp="0.5"/>
     <motor name="probe_push" joint="probe_z" ctrlrange="-20 20"/>
   </actuator>
 </mujoco>

@@ -10,6 +10,6 @@
     <global offwidth="640" offheight="480"/>
     <quality shadowsize="0" offsamples="0"/>
     <map znear="0.005" zfar="20"/>
-    <headlight ambient="0.3 0.3 0.3" diffuse="0.4 0.4 0.4" specular="0.05 0.05 0.05"/>
+    <headlight ambient="0.15 0.15 0.15" diffuse="0.25 0.25 0.25" specular="0.02 0.02 0.02"/>
   </visual>
 </mujoco>

@@ -317,14 +317,16 @@ pub fn plug_probe_scene_mjcf() -> String {
     let _ = writeln!(x, "    <body name=\"probe_mount\" pos=\"{}\" euler=\"0 0 {}\">", v3(pos), fmt_num(f.yaw_deg));
     let _ = writeln!(x, "      <body name=\"probe_plug\">");
     let _ = writeln!(x, "        <inertial pos=\"0 0 {}\" mass=\"0.05\" diaginertia=\"2e-5 2e-5 2e-5\"/>", fmt_num(PLUG_HALF_M[2]));
-    for (j, axis) in [("probe_x", "1 0 0"), ("probe_y", "0 1 0"), ("probe_z", "0 0 1")] {
-        let _ = writeln!(x, "        <joint name=\"{j}\" type=\"slide\" axis=\"{axis}\" damping=\"20\" armature=\"0.05\"/>");
+    // Lateral damping near critical for 2000 N/m; vertical damping limits the approach to
+    // 50 mm/s under the 5 N push (DESIGN.md: approach at most 100 mm/s).
+    for (j, axis, damping) in [("probe_x", "1 0 0", 20), ("probe_y", "0 1 0", 20), ("probe_z", "0 0 1", 100)] {
+        let _ = writeln!(x, "        <joint name=\"{j}\" type=\"slide\" axis=\"{axis}\" damping=\"{damping}\" armature=\"0.05\"/>");
     }
     let _ = writeln!(x, "        <joint name=\"probe_yaw\" type=\"hinge\" axis=\"0 0 1\" damping=\"0.02\" armature=\"1e-4\"/>");
     let _ = writeln!(x, "        <geom name=\"probe_plug\" class=\"plug\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>", v3(PLUG_HALF_M), fmt_num(PLUG_HALF_M[2]));
     let _ = writeln!(x, "        <site name=\"probe_tip\" pos=\"0 0 0\" euler=\"180 0 0\"/>");
     let _ = writeln!(x, "      </body>\n    </body>\n  </worldbody>\n  <actuator>");
-    let _ = writeln!(x, "    <position name=\"probe_x_servo\" joint=\"probe_x\" kp=\"2000\"/>\n    <position name=\"probe_y_servo\" joint=\"probe_y\" kp=\"2000\"/>\n    <position name=\"probe_yaw_servo\" joint=\"probe_yaw\" kp=\"2\"/>");
+    let _ = writeln!(x, "    <position name=\"probe_x_servo\" joint=\"probe_x\" kp=\"2000\"/>\n    <position name=\"probe_y_servo\" joint=\"probe_y\" kp=\"2000\"/>\n    <position name=\"probe_yaw_servo\" joint=\"probe_yaw\" kp=\"0.5\"/>");
     let _ = writeln!(x, "    <motor name=\"probe_push\" joint=\"probe_z\" ctrlrange=\"-20 20\"/>\n  </actuator>\n</mujoco>");
     x
 }

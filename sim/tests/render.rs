@@ -1,0 +1,192 @@
+//! Off-screen rendering against ground truth from the simulator: projected socket positions,
+//! ray–plane distances, and an unchanged physics state.
+
+use nalgebra::{Point3, Vector3};
+use vfbench_sim::models::cubesat;
+use vfbench_sim::{ArmVector, Channels, Frame, Renderer, Sim};
+
+struct Component {
+    area: usize,
+    min: (usize, usize),
+    max: (usize, usize),
+}
+
+/// 4-connected components of `gray > threshold`.
+fn light_components(gray: &[u8], w: usize, h: usize, threshold: u8) -> Vec<Component> {
+    let mut seen = vec![false; w * h];
+    let mut out = Vec::new();
+    let mut stack = Vec::new();
+    for start in 0..w * h {
+        if seen[start] || gray[start] <= threshold {
+            continue;
+        }
+        seen[start] = true;
+        stack.push(start);
+        let mut c = Component { area: 0, min: (usize::MAX, usize::MAX), max: (0, 0) };
+        while let Some(i) = stack.pop() {
+            let (x, y) = (i % w, i / w);
+            c.area += 1;
+            c.min = (c.min.0.min(x), c.min.1.min(y));
+            c.max = (c.max.0.max(x), c.max.1.max(y));
+            let mut push = |j: usize| {
+                if !seen[j] && gray[j] > threshold {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            };
+            if x > 0 {
+                push(i - 1);
+            }
+            if x + 1 < w {
+                push(i + 1);
+            }
+            if y > 0 {
+                push(i - w);
+            }
+            if y + 1 < h {
+                push(i + w);
+            }
+        }
+        out.push(c);
+    }
+    out
+}
+
+fn project(frame: &Frame, world: Vector3<f64>) -> (f64, f64) {
+    let cam = frame.world_from_camera.inverse() * Point3::from(world);
+    frame.intrinsics.expect("intrinsics").project(&cam.coords).expect("in front of the camera")
+}
+
+fn home() -> Sim {
+    let mut sim = Sim::load(vfbench_sim::default_scene_path()).expect("scene");
+    sim.reset_to_keyframe("home").expect("home");
+    sim
+}
+
+/// Pixel bounding box of the plug (from its known geometry at the `remote_ee` site).
+fn plug_box_px(sim: &Sim, frame: &Frame) -> ((f64, f64), (f64, f64)) {
+    let ee = sim.site_pose(sim.site("remote_ee").unwrap());
+    let [hx, hy, hz] = cubesat::PLUG_HALF_M;
+    let mut lo = (f64::INFINITY, f64::INFINITY);
+    let mut hi = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for sx in [-1.0, 1.0] {
+        for sy in [-1.0, 1.0] {
+            for z in [0.0, -2.0 * hz] {
+                let p = ee * Point3::new(sx * hx, sy * hy, z);
+                let (u, v) = project(frame, p.coords);
+                lo = (lo.0.min(u), lo.1.min(v));
+                hi = (hi.0.max(u), hi.1.max(v));
+            }
+        }
+    }
+    (lo, hi)
+}
+
+#[test]
+fn cam1_above_the_board_shows_every_connector_as_a_light_rectangle() {
+    let mut sim = home();
+    let mut renderer = Renderer::new(&sim, 640, 480).unwrap();
+    let cam = sim.camera("cam1").unwrap();
+    let frame = renderer.render(&mut sim, cam, Channels::Rgb).unwrap();
+    let gray = frame.gray();
+    let (w, h) = (frame.width as usize, frame.height as usize);
+    let (plug_lo, plug_hi) = plug_box_px(&sim, &frame);
+    let off_plug = |c: &Component| {
+        let (cx, cy) = (0.5 * (c.min.0 + c.max.0) as f64, 0.5 * (c.min.1 + c.max.1) as f64);
+        !(cx >= plug_lo.0 - 5.0 && cx <= plug_hi.0 + 5.0 && cy >= plug_lo.1 - 5.0 && cy <= plug_hi.1 + 5.0)
+    };
+    // A plain threshold finds the five intact housings; the scorched E is darker. A lower one
+    // finds all six. Nothing else in view (board, table, subsystem board) is that light.
+    for (threshold, expected) in [(150u8, 5usize), (75, 6)] {
+        let comps: Vec<Component> = light_components(&gray, w, h, threshold).into_iter().filter(|c| c.area >= 30).filter(off_plug).collect();
+        assert_eq!(comps.len(), expected, "threshold {threshold}: {} components", comps.len());
+        let mut used = vec![false; comps.len()];
+        for s in cubesat::SOCKETS.iter().filter(|s| threshold < 100 || !s.damaged) {
+            let site = sim.site(&format!("socket_{}", s.label)).unwrap();
+            let (u, v) = project(&frame, sim.site_pose(site).translation.vector);
+            let hit = comps.iter().position(|c| u >= c.min.0 as f64 && u <= c.max.0 as f64 && v >= c.min.1 as f64 && v <= c.max.1 as f64);
+            let k = hit.unwrap_or_else(|| panic!("socket {} at ({u:.0}, {v:.0}) not inside a light component", s.label));
+            assert!(!used[k], "two sockets in one component");
+            used[k] = true;
+            let c = &comps[k];
+            let (bw, bh) = ((c.max.0 - c.min.0 + 1) as f64, (c.max.1 - c.min.1 + 1) as f64);
+            assert!(bw.max(bh) / bw.min(bh) > 2.5, "socket {} not elongated: {bw}x{bh}", s.label);
+        }
+    }
+}
+
+#[test]
+fn depth_at_the_image_centre_is_the_true_distance_to_the_board() {
+    let mut sim = home();
+    let arm = sim.arm("remote_").unwrap();
+    let home_q = sim.arm_state(&arm).q;
+    let mut renderer = Renderer::new(&sim, 640, 480).unwrap();
+    let cam = sim.camera("cam1").unwrap();
+    let mut checked = 0;
+    // Several camera poses: swing about A1 and lift/lower with A2/A4.
+    for (dq1, dq2) in [(0.0, 0.0), (0.03, 0.0), (-0.03, 0.0), (0.0, 0.05), (0.0, -0.05), (0.05, 0.03), (-0.05, -0.03)] {
+        let mut q = home_q;
+        q[0] += dq1;
+        q[1] += dq2;
+        sim.set_arm_state(&arm, &q, &ArmVector::zeros()).unwrap();
+        sim.refresh().unwrap();
+        let frame = renderer.render(&mut sim, cam, Channels::RgbDepth).unwrap();
+        let k = frame.intrinsics.unwrap();
+        let (u, v) = (320u32, 240u32);
+        // Ray through the pixel centre, intersected with the board's top plane.
+        let dir_cam = Vector3::new((u as f64 - k.cx_px) / k.fx_px, (v as f64 - k.cy_px) / k.fy_px, 1.0);
+        let origin = frame.world_from_camera.translation.vector;
+        let dir = frame.world_from_camera.rotation * dir_cam;
+        let t = (cubesat::BOARD_TOP_Z_M - origin.z) / dir.z;
+        let hit = origin + t * dir;
+        let board = Vector3::from(cubesat::BACKPLANE_POS_M);
+        let local = hit - board;
+        let on_board = local.x.abs() < cubesat::BOARD_HALF_M[0] - 0.002 && local.y.abs() < cubesat::BOARD_HALF_M[1] - 0.002;
+        let clear_of_housings = cubesat::SOCKETS.iter().all(|s| (local.x - s.x_m).abs() > 0.007 || (local.y - s.y_m).abs() > 0.02);
+        if !(on_board && clear_of_housings) {
+            continue;
+        }
+        // t is the depth along the optical axis because dir_cam has unit z.
+        let depth = frame.depth_at(u, v).unwrap() as f64;
+        assert!((depth - t).abs() < 1e-3, "depth {depth:.4} m vs true {t:.4} m");
+        checked += 1;
+    }
+    assert!(checked >= 3, "only {checked} poses hit bare board");
+}
+
+#[test]
+fn rendering_does_not_disturb_the_physics() {
+    let run = |render: bool| {
+        let mut sim = home();
+        let arm = sim.arm("remote_").unwrap();
+        let cam = sim.camera("cam1").unwrap();
+        let mut renderer = Renderer::new(&sim, 320, 240).unwrap();
+        let mut frame = Frame::default();
+        for k in 0..300 {
+            let s = sim.arm_state(&arm);
+            let mut tau = s.bias_torque;
+            tau[0] += 2.0;
+            sim.set_arm_torque(&arm, &tau).unwrap();
+            if render && k % 33 == 0 {
+                renderer.render_into(&mut sim, cam, Channels::RgbDepth, &mut frame).unwrap();
+            }
+            sim.step().unwrap();
+        }
+        let s = sim.arm_state(&arm);
+        (s.q, s.qd)
+    };
+    assert_eq!(run(false), run(true), "rendering changed the trajectory");
+}
+
+#[test]
+fn intrinsics_scale_with_resolution() {
+    let mut sim = home();
+    let cam = sim.camera("cam1").unwrap();
+    let small = Renderer::new(&sim, 320, 240).unwrap().render(&mut sim, cam, Channels::Rgb).unwrap();
+    let large = Renderer::new(&sim, 640, 480).unwrap().render(&mut sim, cam, Channels::Rgb).unwrap();
+    let (ks, kl) = (small.intrinsics.unwrap(), large.intrinsics.unwrap());
+    assert!((kl.fy_px - 2.0 * ks.fy_px).abs() < 1e-9);
+    // fovy 58 deg at 480 rows: fy = 240 / tan(29 deg).
+    assert!((kl.fy_px - 240.0 / 29f64.to_radians().tan()).abs() < 1e-9);
+    assert_eq!(small.rgb.len(), 320 * 240 * 3);
+}

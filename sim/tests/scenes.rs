@@ -1,0 +1,127 @@
+//! Every scene in `scenes/` loads and survives 2 s of random controls without a MuJoCo warning
+//! (the Menagerie test). Plus the gravity-compensation and Jacobian checks on the study scene.
+
+use approx::assert_relative_eq;
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use vfbench_sim::{ArmVector, Sim};
+
+fn scene_files() -> Vec<std::path::PathBuf> {
+    let dir = vfbench_sim::repo_root().join("scenes");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("scenes/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().map(|x| x == "xml").unwrap_or(false))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn there_are_scenes() {
+    let names: Vec<String> = scene_files().iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    assert!(names.contains(&"cubesat_insertion.xml".to_string()), "{names:?}");
+    assert!(names.contains(&"plug_socket_probe.xml".to_string()), "{names:?}");
+}
+
+#[test]
+fn every_scene_steps_two_seconds_under_random_controls_without_warnings() {
+    for path in scene_files() {
+        let mut sim = Sim::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let _ = sim.reset_to_keyframe("home");
+        let ranges = sim.ctrl_ranges();
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut ctrl = vec![0.0; ranges.len()];
+        let steps = (2.0 / sim.timestep_secs()).round() as usize;
+        for k in 0..steps {
+            if k % 10 == 0 {
+                for (c, &(lo, hi)) in ctrl.iter_mut().zip(&ranges) {
+                    // Unlimited actuators (position servos) get a small random target.
+                    *c = if hi > lo { rng.random_range(lo..hi) } else { rng.random_range(-0.01..0.01) };
+                }
+                sim.set_all_ctrl(&ctrl).unwrap();
+            }
+            sim.step().unwrap_or_else(|e| panic!("{} at step {k}: {e}", path.display()));
+        }
+        let warnings = sim.take_warnings();
+        assert!(warnings.is_empty(), "{}: {warnings:?}", path.display());
+    }
+}
+
+fn study_scene() -> Sim {
+    let mut sim = Sim::load(vfbench_sim::default_scene_path()).expect("default scene");
+    sim.reset_to_keyframe("home").expect("home keyframe");
+    sim
+}
+
+#[test]
+fn gravity_compensation_holds_each_flange_within_a_millimetre_for_two_seconds() {
+    for prefix in ["remote_", "input_"] {
+        let mut sim = study_scene();
+        let arm = sim.arm(prefix).unwrap();
+        let start = sim.site_pose(arm.flange_site()).translation.vector;
+        let steps = (2.0 / sim.timestep_secs()).round() as usize;
+        let mut worst = 0.0f64;
+        for _ in 0..steps {
+            let s = sim.arm_state(&arm);
+            sim.set_arm_torque(&arm, &s.bias_torque).unwrap();
+            sim.step().unwrap();
+            worst = worst.max((sim.site_pose(arm.flange_site()).translation.vector - start).norm());
+        }
+        assert!(worst < 1e-3, "{prefix} flange drifted {:.3} mm", worst * 1e3);
+    }
+}
+
+#[test]
+fn without_compensation_the_arm_falls() {
+    // The drift test above can fail: with zero torque the remote flange sags by centimetres.
+    let mut sim = study_scene();
+    let arm = sim.arm("remote_").unwrap();
+    let start = sim.site_pose(arm.flange_site()).translation.vector;
+    for _ in 0..500 {
+        sim.set_arm_torque(&arm, &ArmVector::zeros()).unwrap();
+        sim.step().unwrap();
+    }
+    let drop = (sim.site_pose(arm.flange_site()).translation.vector - start).norm();
+    assert!(drop > 0.01, "fell only {:.3} mm", drop * 1e3);
+}
+
+/// Pose difference as [dp; rotation vector], world frame.
+fn pose_delta(a: &nalgebra::Isometry3<f64>, b: &nalgebra::Isometry3<f64>) -> Vector6<f64> {
+    let dp: Vector3<f64> = b.translation.vector - a.translation.vector;
+    let dr: UnitQuaternion<f64> = b.rotation * a.rotation.inverse();
+    let w = dr.scaled_axis();
+    Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z)
+}
+
+#[test]
+fn jacobian_matches_finite_differences_of_the_ee_pose() {
+    let mut sim = study_scene();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for prefix in ["remote_", "input_"] {
+        let arm = sim.arm(prefix).unwrap();
+        for _trial in 0..5 {
+            let q0 = ArmVector::from_fn(|i, _| rng.random_range(-1.0..1.0) * [1.5, 1.0, 1.5, 1.0, 1.5, 1.0, 1.5][i]);
+            sim.set_arm_state(&arm, &q0, &ArmVector::zeros()).unwrap();
+            sim.refresh().unwrap();
+            let s0 = sim.arm_state(&arm);
+            let h = 1e-6;
+            for j in 0..7 {
+                let mut qp = q0;
+                qp[j] += h;
+                let mut qm = q0;
+                qm[j] -= h;
+                sim.set_arm_state(&arm, &qp, &ArmVector::zeros()).unwrap();
+                sim.refresh().unwrap();
+                let pp = sim.site_pose(arm.ee_site());
+                sim.set_arm_state(&arm, &qm, &ArmVector::zeros()).unwrap();
+                sim.refresh().unwrap();
+                let pm = sim.site_pose(arm.ee_site());
+                let fd = pose_delta(&pm, &pp) / (2.0 * h);
+                let col = s0.jacobian_ee.column(j).into_owned();
+                assert_relative_eq!(col, fd, epsilon = 1e-6);
+            }
+        }
+    }
+}
