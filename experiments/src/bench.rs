@@ -1,0 +1,153 @@
+//! `vfbench bench`: physics steps per second and render frames per second on this machine.
+//! Each figure is the median of several repetitions, with the spread, written to
+//! `results/bench/sim.json` and `results/bench/sim.md` with the provenance.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use nalgebra::{Isometry3, Vector6};
+use serde::Serialize;
+use vfbench_sim::{Channels, Frame, Renderer, Sim};
+
+use crate::provenance::Provenance;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Figure {
+    pub name: String,
+    pub unit: String,
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+    pub repetitions: usize,
+    pub note: String,
+}
+
+fn figure(name: &str, unit: &str, mut samples: Vec<f64>, note: String) -> Figure {
+    samples.sort_by(|a, b| a.total_cmp(b));
+    let median = samples[samples.len() / 2];
+    Figure { name: name.into(), unit: unit.into(), median, min: samples[0], max: samples[samples.len() - 1], repetitions: samples.len(), note }
+}
+
+/// Steps/s of the study scene with both arms gravity compensated through the per-step API
+/// (arm_state + set_arm_torque + step), i.e. the physics part of the 1 kHz loop.
+fn physics_free(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
+    let mut sim = Sim::load(scene)?;
+    let arms = [sim.arm("remote_")?, sim.arm("input_")?];
+    let mut samples = Vec::new();
+    for _ in 0..reps {
+        sim.reset_to_keyframe("home")?;
+        let t = Instant::now();
+        for _ in 0..steps {
+            for arm in &arms {
+                let s = sim.arm_state(arm);
+                sim.set_arm_torque(arm, &s.bias_torque)?;
+            }
+            sim.step()?;
+        }
+        samples.push(steps as f64 / t.elapsed().as_secs_f64());
+    }
+    Ok(figure("physics, study scene, no contact", "steps/s", samples, format!("{steps} steps per repetition, ncon = {}", sim.ncon())))
+}
+
+/// Steps/s with the remote plug pushed into socket F (5 N along the insertion axis).
+fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
+    let mut sim = Sim::load(scene)?;
+    sim.reset_to_keyframe("home")?;
+    let remote = sim.arm("remote_")?;
+    let input = sim.arm("input_")?;
+    let socket = sim.site("socket_F")?;
+    let target: Isometry3<f64> = sim.site_pose(socket);
+    let q = crate::ik::solve(&mut sim, &remote, &target).context("placing the plug in socket F")?;
+    let push = Vector6::new(0.0, 0.0, -5.0, 0.0, 0.0, 0.0);
+    let mut samples = Vec::new();
+    let mut contacts = 0usize;
+    for _ in 0..reps {
+        sim.reset_to_keyframe("home")?;
+        sim.set_arm_state(&remote, &q, &vfbench_sim::ArmVector::zeros())?;
+        sim.refresh()?;
+        contacts = 0;
+        let t = Instant::now();
+        for _ in 0..steps {
+            let s = sim.arm_state(&remote);
+            let tau = s.bias_torque + s.jacobian_ee.transpose() * push;
+            sim.set_arm_torque(&remote, &tau)?;
+            let si = sim.arm_state(&input);
+            sim.set_arm_torque(&input, &si.bias_torque)?;
+            sim.step()?;
+            contacts += sim.ncon();
+        }
+        samples.push(steps as f64 / t.elapsed().as_secs_f64());
+    }
+    Ok(figure(
+        "physics, study scene, plug pushed into socket F",
+        "steps/s",
+        samples,
+        format!("{steps} steps per repetition, mean ncon = {:.1}", contacts as f64 / steps as f64),
+    ))
+}
+
+fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames: usize, reps: usize) -> Result<Figure> {
+    let mut sim = Sim::load(scene)?;
+    sim.reset_to_keyframe("home")?;
+    let cam = sim.camera("cam1")?;
+    let mut renderer = Renderer::new(&sim, width, height)?;
+    let mut frame = Frame::default();
+    renderer.render_into(&mut sim, cam, channels, &mut frame)?; // warm-up
+    let mut samples = Vec::new();
+    for _ in 0..reps {
+        let t = Instant::now();
+        for _ in 0..frames {
+            renderer.render_into(&mut sim, cam, channels, &mut frame)?;
+        }
+        samples.push(frames as f64 / t.elapsed().as_secs_f64());
+    }
+    let what = match channels {
+        Channels::Rgb => "RGB",
+        Channels::RgbDepth => "RGB + linear depth",
+    };
+    Ok(figure(
+        &format!("render + readback, CAM1 {width}x{height}, {what}"),
+        "frames/s",
+        samples,
+        format!("{frames} frames per repetition; OSMesa llvmpipe, no MSAA, no shadows"),
+    ))
+}
+
+#[derive(Debug, Serialize)]
+pub struct Report {
+    pub provenance: Provenance,
+    pub scene: String,
+    pub figures: Vec<Figure>,
+}
+
+pub fn run(scene: &Path, quick: bool) -> Result<Report> {
+    let (steps, reps, frames) = if quick { (2_000, 3, 20) } else { (20_000, 7, 200) };
+    let figures = vec![
+        physics_free(scene, steps, reps)?,
+        physics_contact(scene, steps, reps)?,
+        render_fps(scene, 640, 480, Channels::Rgb, frames, reps)?,
+        render_fps(scene, 640, 480, Channels::RgbDepth, frames, reps)?,
+        render_fps(scene, 320, 240, Channels::Rgb, frames, reps)?,
+        render_fps(scene, 320, 240, Channels::RgbDepth, frames, reps)?,
+    ];
+    Ok(Report { provenance: Provenance::collect(), scene: scene.display().to_string(), figures })
+}
+
+pub fn markdown(report: &Report) -> String {
+    let mut s = String::from("# Simulation benchmarks\n\n");
+    s.push_str(&format!(
+        "Command: `{}` — revision `{}`{} — {} — {} ({} cores).\n\n",
+        report.provenance.command,
+        report.provenance.git_revision,
+        if report.provenance.git_dirty { " (uncommitted changes)" } else { "" },
+        report.provenance.date_utc,
+        report.provenance.cpu,
+        report.provenance.cores
+    ));
+    s.push_str("| what | median | min | max | unit | reps | note |\n|---|---:|---:|---:|---|---:|---|\n");
+    for f in &report.figures {
+        s.push_str(&format!("| {} | {:.0} | {:.0} | {:.0} | {} | {} | {} |\n", f.name, f.median, f.min, f.max, f.unit, f.repetitions, f.note));
+    }
+    s
+}

@@ -1,0 +1,6 @@
+//! vfbench experiments: the glue between `vfbench-sim`, the controller and the detector.
+//! At this stage: inverse kinematics for placing the arms, and the simulation benchmarks.
+
+pub mod bench;
+pub mod ik;
+pub mod provenance;

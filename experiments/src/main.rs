@@ -1,0 +1,115 @@
+//! The `vfbench` command.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use vfbench_sim::{image, Channels, Renderer, Sim};
+
+#[derive(Parser)]
+#[command(name = "vfbench", version, about = "Simulated reproduction of probabilistic multi-modal virtual fixtures (Mühlbauer et al., RA-L 2024)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a camera of the scene in its home pose to PNG.
+    Render {
+        /// Camera name in the scene (cam1: in-hand, cam2: overview).
+        #[arg(long, default_value = "cam1")]
+        camera: String,
+        #[arg(long, default_value_t = 640)]
+        width: u32,
+        #[arg(long, default_value_t = 480)]
+        height: u32,
+        /// Output RGB PNG.
+        #[arg(long)]
+        out: PathBuf,
+        /// Optional depth PNG (16 bit, 0.1 mm per unit).
+        #[arg(long)]
+        depth_out: Option<PathBuf>,
+        /// Scene file (default: scenes/cubesat_insertion.xml).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
+    /// Measure physics steps/s and render frames/s; write results/bench/sim.{json,md}.
+    Bench {
+        /// Output folder.
+        #[arg(long, default_value = "results/bench")]
+        out: PathBuf,
+        /// Fewer repetitions (smoke run; figures are noisier).
+        #[arg(long)]
+        quick: bool,
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
+    /// Regenerate the MJCF files that sim/src/models.rs describes.
+    GenModels {
+        /// Only check that the committed files are up to date (exit 1 if not).
+        #[arg(long)]
+        check: bool,
+    },
+}
+
+fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
+    scene.unwrap_or_else(vfbench_sim::default_scene_path)
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Render { camera, width, height, out, depth_out, scene } => {
+            let scene = scene_or_default(scene);
+            let mut sim = Sim::load(&scene)?;
+            sim.reset_to_keyframe("home").context("the scene needs a keyframe named 'home'")?;
+            let cam = sim.camera(&camera)?;
+            let mut renderer = Renderer::new(&sim, width, height)?;
+            let channels = if depth_out.is_some() { Channels::RgbDepth } else { Channels::Rgb };
+            let frame = renderer.render(&mut sim, cam, channels)?;
+            image::save_png_rgb(&out, frame.width, frame.height, &frame.rgb)?;
+            println!("wrote {}", out.display());
+            if let Some(path) = depth_out {
+                image::save_png_depth(&path, frame.width, frame.height, &frame.depth_m)?;
+                println!("wrote {} (depth, 16-bit, 0.1 mm units)", path.display());
+            }
+            if let Some(k) = frame.intrinsics {
+                println!("intrinsics: fx = fy = {:.2} px, cx = {:.1}, cy = {:.1}", k.fx_px, k.cx_px, k.cy_px);
+            }
+        }
+        Command::Bench { out, quick, scene } => {
+            let scene = scene_or_default(scene);
+            let report = vfbench::bench::run(&scene, quick)?;
+            let md = vfbench::bench::markdown(&report);
+            print!("{md}");
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            std::fs::write(out.join("sim.json"), serde_json::to_string_pretty(&report)?)?;
+            std::fs::write(out.join("sim.md"), md)?;
+            println!("\nwrote {}/sim.{{json,md}}", out.display());
+        }
+        Command::GenModels { check } => {
+            let root = vfbench_sim::repo_root();
+            let mut stale = Vec::new();
+            for (rel, text) in vfbench_sim::models::generated_files() {
+                let path = root.join(rel);
+                let current = std::fs::read_to_string(&path).unwrap_or_default();
+                if current == text {
+                    continue;
+                }
+                stale.push(rel);
+                if !check {
+                    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+                    println!("wrote {rel}");
+                }
+            }
+            if check && !stale.is_empty() {
+                bail!("stale generated files: {stale:?} (run `vfbench gen-models`)");
+            }
+            if stale.is_empty() {
+                println!("all generated models are up to date");
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,40 @@
+//! What is written next to every result: the git revision, the command line, the machine.
+
+use serde::Serialize;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Provenance {
+    pub git_revision: String,
+    pub git_dirty: bool,
+    pub command: String,
+    pub date_utc: String,
+    pub cpu: String,
+    pub cores: usize,
+    pub vfbench_version: &'static str,
+}
+
+fn run(cmd: &str, args: &[&str]) -> Option<String> {
+    let out = std::process::Command::new(cmd).args(args).output().ok()?;
+    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+impl Provenance {
+    pub fn collect() -> Provenance {
+        let git_revision = run("git", &["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
+        let git_dirty = run("git", &["status", "--porcelain", "--untracked-files=no"]).map(|s| !s.is_empty()).unwrap_or(false);
+        let args: Vec<String> = std::env::args().skip(1).collect();
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+            .unwrap_or_else(|| "unknown".into());
+        Provenance {
+            git_revision,
+            git_dirty,
+            command: format!("vfbench {}", args.join(" ")),
+            date_utc: run("date", &["-u", "+%Y-%m-%dT%H:%M:%SZ"]).unwrap_or_default(),
+            cpu,
+            cores: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+            vfbench_version: env!("CARGO_PKG_VERSION"),
+        }
+    }
+}
