@@ -1,0 +1,20 @@
+//! Errors of the controller. Library code never panics on bad input; it returns one of these
+//! or a documented safe value.
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControllerError {
+    #[error("no samples to estimate from")]
+    NoSamples,
+    #[error("non-finite input: {0}")]
+    NonFinite(&'static str),
+    #[error("covariance is not positive definite ({0})")]
+    NotPositiveDefinite(&'static str),
+    #[error("Fréchet mean did not converge in {iterations} iterations (last step {last_step:.3e})")]
+    NotConverged { iterations: usize, last_step: f64 },
+    #[error("too many experts: {got} > capacity {capacity}")]
+    TooManyExperts { got: usize, capacity: usize },
+    #[error("invalid parameter {name}: {reason}")]
+    InvalidParameter { name: &'static str, reason: String },
+    #[error("GMM fit failed: {0}")]
+    GmmFit(String),
+}

@@ -1,0 +1,163 @@
+//! One controller tick: visual-servoing MoE → variable stiffness → trajectory fixture → PoE →
+//! the fixture wrench w_VF of (1), bounded.
+//!
+//! Every fixture j gives (3) w_VF,j = K_VF,j Log_{x_ee}(μ_j) with the rotation part of the
+//! logarithm doubled (full angle, so stiffness is in N·m/rad); its covariance Σ_j is moved to the
+//! tangent space at x_ee by parallel transport, so that all experts of the product (16) live in
+//! one space (near the attractor this is the paper's formulation; far from it, it is the
+//! consistent one). The variable stiffness (11) is computed from Σ_VS in that space. The fused
+//! wrench's rotation part, ee-local, is rotated into the world frame at the very end: this is the
+//! single place where tangent coordinates become a world-frame torque.
+
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+use crate::error::ControllerError;
+use crate::gaussian::Gaussian;
+use crate::manifold::{transport_cov, Cov6, Pose, Tangent};
+use crate::moe::{MoeOutput, MoeParams, VisualServoingMoe};
+use crate::poe::{product_of_experts, WrenchExpert};
+use crate::stiffness::{variable_stiffness, StiffnessParams};
+use crate::trajectory::TrajectoryFixture;
+
+/// Parameters of the whole fixture controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerParams {
+    pub moe: MoeParams,
+    pub stiffness: StiffnessParams,
+    /// Constant stiffness K_PB of the trajectory fixture. The paper does not give it. Default
+    /// diag(300 N/m, 300, 300, 5 N·m/rad, 5, 5): guidance an operator can override with a few
+    /// newtons at centimetre offsets; the check of Section VI-D is reported in the README.
+    pub k_trajectory: Matrix6<f64>,
+    /// Bound on the fused force (N) and torque (N·m). Defaults 40 N and 4 N·m: beyond what the
+    /// task needs, within what the LWR and a hand on the input device tolerate.
+    pub max_force_n: f64,
+    pub max_torque_nm: f64,
+}
+
+impl Default for ControllerParams {
+    fn default() -> Self {
+        ControllerParams {
+            moe: MoeParams::default(),
+            stiffness: StiffnessParams::default(),
+            k_trajectory: Matrix6::from_diagonal(&Vector6::new(300.0, 300.0, 300.0, 5.0, 5.0, 5.0)),
+            max_force_n: 40.0,
+            max_torque_nm: 4.0,
+        }
+    }
+}
+
+/// Everything a tick computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixtureOutput {
+    /// ŵ_VF in the world frame: [force (N); torque about the end effector (N·m)], bounded.
+    pub wrench_world: Vector6<f64>,
+    /// Σ̂_VF of (16), tangent space at x_ee (None if no fixture was active).
+    pub fused_cov: Option<Cov6>,
+    /// The MoE's unimodal result and gating (None: no visual expert active).
+    pub moe: Option<MoeOutput>,
+    /// K_VS of (11).
+    pub stiffness_vs: Matrix6<f64>,
+    /// Each fixture's own wrench (world frame), before fusion.
+    pub wrench_vs_world: Vector6<f64>,
+    pub wrench_pb_world: Vector6<f64>,
+    /// The trajectory fixture's expert at x_ee.
+    pub trajectory_expert: Option<Gaussian>,
+    /// True if the bound cut the wrench.
+    pub saturated: bool,
+}
+
+/// The fixture wrench of (3) in tangent coordinates at x_ee: K (Log with doubled rotation).
+pub fn fixture_wrench_tangent(x_ee: &Pose, attractor: &Pose, k: &Matrix6<f64>) -> Vector6<f64> {
+    let mut d: Tangent = x_ee.log(attractor);
+    for i in 3..6 {
+        d[i] *= 2.0;
+    }
+    k * d
+}
+
+/// Tangent-space wrench at x_ee → world frame (rotate the torque by R(q_ee)).
+pub fn tangent_wrench_to_world(x_ee: &Pose, w: &Vector6<f64>) -> Vector6<f64> {
+    let t = x_ee.rotation.rotate(&Vector3::new(w[3], w[4], w[5]));
+    Vector6::new(w[0], w[1], w[2], t.x, t.y, t.z)
+}
+
+/// Scales force and torque parts down to their bounds; returns whether it did.
+pub fn bound_wrench(w: &mut Vector6<f64>, max_force_n: f64, max_torque_nm: f64) -> bool {
+    let mut cut = false;
+    for (start, max) in [(0usize, max_force_n), (3, max_torque_nm)] {
+        let n = (w[start] * w[start] + w[start + 1] * w[start + 1] + w[start + 2] * w[start + 2]).sqrt();
+        if n > max {
+            let s = max / n;
+            for i in start..start + 3 {
+                w[i] *= s;
+            }
+            cut = true;
+        }
+    }
+    cut
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VirtualFixtureController {
+    pub params: ControllerParams,
+    moe: VisualServoingMoe,
+}
+
+impl VirtualFixtureController {
+    pub fn new(params: ControllerParams) -> Result<Self, ControllerError> {
+        if !(params.max_force_n.is_finite() && params.max_force_n >= 0.0 && params.max_torque_nm.is_finite() && params.max_torque_nm >= 0.0) {
+            return Err(ControllerError::InvalidParameter { name: "max_force_n/max_torque_nm", reason: "must be non-negative and finite".into() });
+        }
+        Ok(VirtualFixtureController { params, moe: VisualServoingMoe::new(params.moe)? })
+    }
+
+    /// One tick. `experts`: the tracked connectors as attractor Gaussians (world frame; P ≥ 0 of
+    /// them). `x_target`: expected target for the initialization expert. `trajectory`: the
+    /// position-based fixture, if used (P = 2). Allocation-free.
+    pub fn tick(&self, x_ee: &Pose, experts: &[Gaussian], x_target: Option<&Pose>, trajectory: Option<&TrajectoryFixture>) -> Result<FixtureOutput, ControllerError> {
+        if !x_ee.is_finite() {
+            return Err(ControllerError::NonFinite("end-effector pose"));
+        }
+        let mut wrench_experts = [WrenchExpert { wrench: Vector6::zeros(), cov: Cov6::identity() }; 2];
+        let mut n = 0;
+        let mut out = FixtureOutput {
+            wrench_world: Vector6::zeros(),
+            fused_cov: None,
+            moe: None,
+            stiffness_vs: Matrix6::zeros(),
+            wrench_vs_world: Vector6::zeros(),
+            wrench_pb_world: Vector6::zeros(),
+            trajectory_expert: None,
+            saturated: false,
+        };
+        if let Some(moe) = self.moe.evaluate(x_ee, experts, x_target)? {
+            let cov_at_ee = transport_cov(&moe.gaussian.mean, x_ee, &moe.gaussian.cov);
+            let k_vs = variable_stiffness(&cov_at_ee, &self.params.stiffness)?;
+            let w = fixture_wrench_tangent(x_ee, &moe.gaussian.mean, &k_vs);
+            out.stiffness_vs = k_vs;
+            out.wrench_vs_world = tangent_wrench_to_world(x_ee, &w);
+            out.moe = Some(moe);
+            wrench_experts[n] = WrenchExpert { wrench: w, cov: cov_at_ee };
+            n += 1;
+        }
+        if let Some(traj) = trajectory {
+            let g = traj.expert(x_ee)?;
+            let cov_at_ee = transport_cov(&g.mean, x_ee, &g.cov);
+            let w = fixture_wrench_tangent(x_ee, &g.mean, &self.params.k_trajectory);
+            out.wrench_pb_world = tangent_wrench_to_world(x_ee, &w);
+            out.trajectory_expert = Some(g);
+            wrench_experts[n] = WrenchExpert { wrench: w, cov: cov_at_ee };
+            n += 1;
+        }
+        if let Some(fused) = product_of_experts(&wrench_experts[..n])? {
+            let mut w = tangent_wrench_to_world(x_ee, &fused.wrench);
+            if w.iter().any(|v| !v.is_finite()) {
+                return Err(ControllerError::NonFinite("fused wrench"));
+            }
+            out.saturated = bound_wrench(&mut w, self.params.max_force_n, self.params.max_torque_nm);
+            out.wrench_world = w;
+            out.fused_cov = Some(fused.cov);
+        }
+        Ok(out)
+    }
+}

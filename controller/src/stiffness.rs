@@ -1,0 +1,66 @@
+//! Variable stiffness from the precision of a fixture (paper Section IV-D and VI-A(a)):
+//!
+//! K_VS,ij = K_ij · min(max(η (P_ij − κ), 0), 1),  P = Σ_VS⁻¹                 (11)
+//!
+//! and zero stiffness along the insertion axis: K_VS,3j = 0 ∀j.
+
+use nalgebra::Matrix6;
+
+use crate::error::ControllerError;
+use crate::manifold::Cov6;
+
+/// Parameters of (11).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffnessParams {
+    /// K: the full stiffness the fixture reaches at high precision. Rows/columns: x, y, z
+    /// (N/m, world) and rotation (N·m/rad, full angle). The paper does not give K. Default
+    /// diag(1500, 1500, 1500, 20, 20, 20): stiff enough to hold the plug within 0.1 mm against
+    /// the ~0.1 N of an operator's tremor, and stable on the remote LWR at 1 ms (the effective
+    /// mass at the tool is several kg, so K·dt²/m ≪ 0.2).
+    pub k_full: Matrix6<f64>,
+    /// κ of (11): precisions below it give no stiffness. Paper: 3e3.
+    pub kappa: f64,
+    /// η of (11): the ramp; full stiffness at P ≥ κ + 1/η. Paper: 1e-6.
+    pub eta: f64,
+    /// Row set to zero (VI-A(a)): 2 = the z axis, the insertion direction. None keeps all rows.
+    pub zero_row: Option<usize>,
+}
+
+impl Default for StiffnessParams {
+    fn default() -> Self {
+        StiffnessParams {
+            k_full: Matrix6::from_diagonal(&nalgebra::Vector6::new(1500.0, 1500.0, 1500.0, 20.0, 20.0, 20.0)),
+            kappa: 3e3,
+            eta: 1e-6,
+            zero_row: Some(2),
+        }
+    }
+}
+
+/// The elementwise ramp of (11): min(max(η (P − κ), 0), 1).
+pub fn stiffness_scale(precision: f64, kappa: f64, eta: f64) -> f64 {
+    (eta * (precision - kappa)).clamp(0.0, 1.0)
+}
+
+/// K_VS from a covariance: P = (Σ + εI)⁻¹ with ε = 1e-12 so a singular Σ gives full stiffness in
+/// its certain directions rather than a failure; then (11) and the zero row.
+pub fn variable_stiffness(cov: &Cov6, params: &StiffnessParams) -> Result<Matrix6<f64>, ControllerError> {
+    let reg = cov + Cov6::identity() * 1e-12;
+    let precision = reg.cholesky().ok_or(ControllerError::NotPositiveDefinite("stiffness covariance"))?.inverse();
+    let mut k = Matrix6::zeros();
+    for i in 0..6 {
+        for j in 0..6 {
+            if params.k_full[(i, j)] != 0.0 {
+                k[(i, j)] = params.k_full[(i, j)] * stiffness_scale(precision[(i, j)], params.kappa, params.eta);
+            }
+        }
+    }
+    if let Some(r) = params.zero_row {
+        if r < 6 {
+            for j in 0..6 {
+                k[(r, j)] = 0.0;
+            }
+        }
+    }
+    Ok(k)
+}
