@@ -68,7 +68,7 @@ pub struct EmSettings {
 
 impl Default for EmSettings {
     fn default() -> Self {
-        EmSettings { max_iterations: 200, tolerance: 1e-9, regularization: [1e-6, 1e-8, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6], mean_iterations: 10 }
+        EmSettings { max_iterations: 300, tolerance: 1e-7, regularization: [1e-6, 1e-8, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6], mean_iterations: 10 }
     }
 }
 

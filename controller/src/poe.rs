@@ -25,9 +25,9 @@ pub struct FusedWrench {
 }
 
 /// Regularisation added to each Σ_j before inversion (see [`product_of_experts`]).
-pub const POE_EPSILON: f64 = 1e-12;
+pub const POE_EPSILON: f64 = 1e-14;
 
-/// (16) for any number of experts. Each Σ_j gets εI (ε = [`POE_EPSILON`]) so that a singular
+/// (16) for any number of experts. Each Σ_j gets εI (ε = [`POE_EPSILON`] = 1e-14, far below the 1e-8 variance floor of the MLE) so that a singular
 /// covariance acts as a very confident expert instead of failing. Experts with non-finite values
 /// are skipped. No experts: `Ok(None)`.
 pub fn product_of_experts(experts: &[WrenchExpert]) -> Result<Option<FusedWrench>, ControllerError> {

@@ -1,0 +1,51 @@
+//! The controller tick does not touch the heap (counting global allocator, this test binary only).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::Vector3;
+use vfbench_controller::fixture::{ControllerParams, VirtualFixtureController};
+use vfbench_controller::gaussian::Gaussian;
+use vfbench_controller::manifold::{Cov6, Pose, Quat};
+use vfbench_controller::trajectory::TrajectoryFixture;
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn tick_allocates_nothing() {
+    let down = Quat::from_axis_angle(&Vector3::x(), std::f64::consts::PI);
+    let experts: Vec<Gaussian> = (0..6)
+        .map(|i| Gaussian::new(Pose::new(Vector3::new(0.03 * (i % 3) as f64, 0.024 * (i / 3) as f64, 0.0), down), Cov6::identity() * 1e-7))
+        .collect();
+    let traj = TrajectoryFixture::from_samples(
+        (0..100).map(|i| Gaussian::new(Pose::new(Vector3::new(0.0, 0.0, 0.3 - 0.003 * i as f64), down), Cov6::identity() * 1e-4)).collect(),
+    )
+    .unwrap();
+    let target = Pose::new(Vector3::zeros(), down);
+    let ctl = VirtualFixtureController::new(ControllerParams::default()).unwrap();
+    let x_ee = Pose::new(Vector3::new(0.01, 0.01, 0.05), down);
+    let _ = ctl.tick(&x_ee, &experts, Some(&target), Some(&traj)).unwrap();
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let mut sum = 0.0;
+    for k in 0..1000 {
+        let x = Pose::new(x_ee.position + Vector3::new(0.0, 0.0, 1e-4 * k as f64), down);
+        sum += ctl.tick(&x, &experts, Some(&target), Some(&traj)).unwrap().wrench_world[0];
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(sum.is_finite());
+    assert_eq!(after - before, 0, "the tick allocated {} times in 1000 calls", after - before);
+}
