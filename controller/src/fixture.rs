@@ -15,8 +15,8 @@ use crate::error::ControllerError;
 use crate::gaussian::Gaussian;
 use crate::manifold::{transport_cov, Cov6, Pose, Tangent};
 use crate::moe::{MoeOutput, MoeParams, VisualServoingMoe};
-use crate::poe::{product_of_experts, WrenchExpert};
-use crate::stiffness::{variable_stiffness, StiffnessParams};
+use crate::poe::{regularized_precision, InformationSum};
+use crate::stiffness::{stiffness_from_precision, StiffnessParams};
 use crate::trajectory::TrajectoryFixture;
 
 /// Parameters of the whole fixture controller.
@@ -118,8 +118,7 @@ impl VirtualFixtureController {
         if !x_ee.is_finite() {
             return Err(ControllerError::NonFinite("end-effector pose"));
         }
-        let mut wrench_experts = [WrenchExpert { wrench: Vector6::zeros(), cov: Cov6::identity() }; 2];
-        let mut n = 0;
+        let mut product = InformationSum::default();
         let mut out = FixtureOutput {
             wrench_world: Vector6::zeros(),
             fused_cov: None,
@@ -132,13 +131,14 @@ impl VirtualFixtureController {
         };
         if let Some(moe) = self.moe.evaluate(x_ee, experts, x_target)? {
             let cov_at_ee = transport_cov(&moe.gaussian.mean, x_ee, &moe.gaussian.cov);
-            let k_vs = variable_stiffness(&cov_at_ee, &self.params.stiffness)?;
+            // One precision serves both the stiffness (11) and the product (16).
+            let precision = regularized_precision(&cov_at_ee).ok_or(ControllerError::NotPositiveDefinite("Σ_VS"))?;
+            let k_vs = stiffness_from_precision(&precision, &self.params.stiffness);
             let w = fixture_wrench_tangent(x_ee, &moe.gaussian.mean, &k_vs);
             out.stiffness_vs = k_vs;
             out.wrench_vs_world = tangent_wrench_to_world(x_ee, &w);
             out.moe = Some(moe);
-            wrench_experts[n] = WrenchExpert { wrench: w, cov: cov_at_ee };
-            n += 1;
+            product.add(&w, &precision);
         }
         if let Some(traj) = trajectory {
             let g = traj.expert(x_ee)?;
@@ -146,10 +146,11 @@ impl VirtualFixtureController {
             let w = fixture_wrench_tangent(x_ee, &g.mean, &self.params.k_trajectory);
             out.wrench_pb_world = tangent_wrench_to_world(x_ee, &w);
             out.trajectory_expert = Some(g);
-            wrench_experts[n] = WrenchExpert { wrench: w, cov: cov_at_ee };
-            n += 1;
+            if let Some(precision) = regularized_precision(&cov_at_ee) {
+                product.add(&w, &precision);
+            }
         }
-        if let Some(fused) = product_of_experts(&wrench_experts[..n])? {
+        if let Some(fused) = product.fuse()? {
             let mut w = tangent_wrench_to_world(x_ee, &fused.wrench);
             if w.iter().any(|v| !v.is_finite()) {
                 return Err(ControllerError::NonFinite("fused wrench"));

@@ -14,6 +14,11 @@ use crate::gaussian::Gaussian;
 use crate::manifold::{transport_cov, Cov6, Pose, Tangent};
 use crate::mixture::{moment_match, MeanSettings};
 
+/// Default number of components M_PB (the paper does not give it): 6 Gaussians follow a
+/// 30 cm approach with one bend and the final descent closely (checked in tests/poe_gmm.rs with
+/// 8 on a curved path); more mainly add EM time.
+pub const DEFAULT_COMPONENTS: usize = 6;
+
 pub type Cov7 = SMatrix<f64, 7, 7>;
 pub type Tangent7 = SVector<f64, 7>;
 

@@ -31,23 +31,54 @@ pub const POE_EPSILON: f64 = 1e-14;
 /// covariance acts as a very confident expert instead of failing. Experts with non-finite values
 /// are skipped. No experts: `Ok(None)`.
 pub fn product_of_experts(experts: &[WrenchExpert]) -> Result<Option<FusedWrench>, ControllerError> {
-    let mut info = Cov6::zeros();
-    let mut info_w = Vector6::zeros();
-    let mut used = 0;
+    let mut acc = InformationSum::default();
     for e in experts {
-        if !(e.wrench.iter().all(|v| v.is_finite()) && e.cov.iter().all(|v| v.is_finite())) {
-            continue;
+        if let Some(precision) = regularized_precision(&e.cov) {
+            acc.add(&e.wrench, &precision);
         }
-        let sym = 0.5 * (e.cov + e.cov.transpose()) + Cov6::identity() * POE_EPSILON;
-        let Some(chol) = sym.cholesky() else { continue };
-        let inv = chol.inverse();
-        info += inv;
-        info_w += inv * e.wrench;
-        used += 1;
     }
-    if used == 0 {
-        return Ok(None);
+    acc.fuse()
+}
+
+/// (Σ + εI)⁻¹ of a symmetric part, None if not finite or not positive definite.
+pub fn regularized_precision(cov: &Cov6) -> Option<Cov6> {
+    if !cov.iter().all(|v| v.is_finite()) {
+        return None;
     }
-    let cov = info.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?.inverse();
-    Ok(Some(FusedWrench { wrench: cov * info_w, cov }))
+    let sym = 0.5 * (cov + cov.transpose()) + Cov6::identity() * POE_EPSILON;
+    sym.cholesky().map(|c| c.inverse())
+}
+
+/// Running sums Σ_j Σ_j⁻¹ and Σ_j Σ_j⁻¹ w_j of (16), for callers that already hold precisions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InformationSum {
+    info: Cov6,
+    info_w: Vector6<f64>,
+    used: usize,
+}
+
+impl Default for InformationSum {
+    fn default() -> Self {
+        InformationSum { info: Cov6::zeros(), info_w: Vector6::zeros(), used: 0 }
+    }
+}
+
+impl InformationSum {
+    /// Adds one expert given its precision Σ_j⁻¹; non-finite experts are skipped.
+    pub fn add(&mut self, wrench: &Vector6<f64>, precision: &Cov6) {
+        if wrench.iter().chain(precision.iter()).all(|v| v.is_finite()) {
+            self.info += precision;
+            self.info_w += precision * wrench;
+            self.used += 1;
+        }
+    }
+    /// ŵ = Σ̂ Σ_j Σ_j⁻¹ w_j, Σ̂ = (Σ_j Σ_j⁻¹)⁻¹; None without experts.
+    pub fn fuse(&self) -> Result<Option<FusedWrench>, ControllerError> {
+        if self.used == 0 {
+            return Ok(None);
+        }
+        let chol = self.info.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?;
+        let wrench = chol.solve(&self.info_w);
+        Ok(Some(FusedWrench { wrench, cov: chol.inverse() }))
+    }
 }

@@ -47,6 +47,11 @@ pub fn stiffness_scale(precision: f64, kappa: f64, eta: f64) -> f64 {
 pub fn variable_stiffness(cov: &Cov6, params: &StiffnessParams) -> Result<Matrix6<f64>, ControllerError> {
     let reg = cov + Cov6::identity() * 1e-14;
     let precision = reg.cholesky().ok_or(ControllerError::NotPositiveDefinite("stiffness covariance"))?.inverse();
+    Ok(stiffness_from_precision(&precision, params))
+}
+
+/// (11) from a precision matrix P directly.
+pub fn stiffness_from_precision(precision: &Cov6, params: &StiffnessParams) -> Matrix6<f64> {
     let mut k = Matrix6::zeros();
     for i in 0..6 {
         for j in 0..6 {
@@ -62,5 +67,5 @@ pub fn variable_stiffness(cov: &Cov6, params: &StiffnessParams) -> Result<Matrix
             }
         }
     }
-    Ok(k)
+    k
 }
