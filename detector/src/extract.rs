@@ -1,0 +1,238 @@
+//! Per-threshold rectangle extraction: B = I > T, external contours, filters, and the four
+//! corners of each surviving blob with its polarity.
+//!
+//! Corners: the contour is approximated by a quadrilateral (approxPolyDP; minAreaRect's box if
+//! that does not give four vertices), then each side is refitted to the contour points along it
+//! (total least squares, corners' 15% excluded) and adjacent sides are intersected. This keeps
+//! the perspective of the real quadrilateral, which minAreaRect's perfect rectangle loses.
+//!
+//! Polarity: the housing's dark slot is shifted away from the polarity end; the centroid of the
+//! dark pixels inside the outline, relative to its centre along the long axis, tells which end
+//! that is.
+
+use opencv::core::{Mat, Point, Vector};
+use opencv::imgproc;
+
+use crate::{DetectorError, DetectorParams, GrayImage, Rect};
+
+type P2 = (f64, f64);
+
+/// Checks the image buffer.
+pub fn validate(image: &GrayImage) -> Result<(), DetectorError> {
+    if image.width == 0 || image.height == 0 {
+        return Err(DetectorError::EmptyImage { width: image.width, height: image.height });
+    }
+    let expected = image.width as usize * image.height as usize;
+    if image.data.len() != expected {
+        return Err(DetectorError::WrongSize { got: image.data.len(), expected, width: image.width, height: image.height });
+    }
+    Ok(())
+}
+
+/// The rectangles of one threshold.
+pub fn rectangles(image: &GrayImage, threshold: u8, params: &DetectorParams) -> Result<Vec<Rect>, DetectorError> {
+    validate(image)?;
+    let (w, h) = (image.width as i32, image.height as i32);
+    let src = Mat::new_rows_cols_with_data(h, w, image.data)?;
+    let mut binary = Mat::default();
+    imgproc::threshold(&src, &mut binary, threshold as f64, 255.0, imgproc::THRESH_BINARY)?;
+    let mut contours: Vector<Vector<Point>> = Vector::new();
+    imgproc::find_contours(&binary, &mut contours, imgproc::RETR_EXTERNAL, imgproc::CHAIN_APPROX_NONE, Point::new(0, 0))?;
+    let max_area = params.max_area_fraction * (w as f64) * (h as f64);
+    let mut out = Vec::new();
+    for contour in contours.iter() {
+        let area = imgproc::contour_area(&contour, false)?;
+        if area < params.min_area_px || area > max_area {
+            continue;
+        }
+        let bb = imgproc::bounding_rect(&contour)?;
+        let m = params.border_margin_px;
+        if bb.x < m || bb.y < m || bb.x + bb.width > w - m || bb.y + bb.height > h - m {
+            continue;
+        }
+        let rr = imgproc::min_area_rect(&contour)?;
+        let (a, b) = (rr.size.width as f64, rr.size.height as f64);
+        let (long, short) = (a.max(b), a.min(b));
+        if short <= 0.0 {
+            continue;
+        }
+        let aspect = long / short;
+        if aspect < params.min_aspect || aspect > params.max_aspect || area / (long * short) < params.min_fill {
+            continue;
+        }
+        let points: Vec<P2> = contour.iter().map(|p| (p.x as f64, p.y as f64)).collect();
+        let mut approx: Vector<Point> = Vector::new();
+        let perimeter = imgproc::arc_length(&contour, true)?;
+        imgproc::approx_poly_dp(&contour, &mut approx, 0.02 * perimeter, true)?;
+        let quad: [P2; 4] = if approx.len() == 4 {
+            let v: Vec<Point> = approx.iter().collect();
+            [(v[0].x as f64, v[0].y as f64), (v[1].x as f64, v[1].y as f64), (v[2].x as f64, v[2].y as f64), (v[3].x as f64, v[3].y as f64)]
+        } else {
+            let mut pts = [opencv::core::Point2f::default(); 4];
+            rr.points(&mut pts)?;
+            [(pts[0].x as f64, pts[0].y as f64), (pts[1].x as f64, pts[1].y as f64), (pts[2].x as f64, pts[2].y as f64), (pts[3].x as f64, pts[3].y as f64)]
+        };
+        let quad = refine_corners(&quad, &points).unwrap_or(quad);
+        if let Some(rect) = orient(&quad, image, threshold, params) {
+            out.push(rect);
+        }
+    }
+    Ok(out)
+}
+
+fn sub(a: P2, b: P2) -> P2 {
+    (a.0 - b.0, a.1 - b.1)
+}
+fn dot(a: P2, b: P2) -> f64 {
+    a.0 * b.0 + a.1 * b.1
+}
+fn norm(a: P2) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// Distance from p to the segment a–b and the position along it (0…1).
+fn segment_param(p: P2, a: P2, b: P2) -> (f64, f64) {
+    let ab = sub(b, a);
+    let l2 = dot(ab, ab).max(1e-12);
+    let t = (dot(sub(p, a), ab) / l2).clamp(0.0, 1.0);
+    let q = (a.0 + t * ab.0, a.1 + t * ab.1);
+    (norm(sub(p, q)), t)
+}
+
+/// Total-least-squares line through points: (point on line, unit direction).
+fn fit_line(pts: &[P2]) -> Option<(P2, P2)> {
+    if pts.len() < 3 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let c = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for p in pts {
+        let d = sub(*p, c);
+        sxx += d.0 * d.0;
+        sxy += d.0 * d.1;
+        syy += d.1 * d.1;
+    }
+    let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    Some((c, (angle.cos(), angle.sin())))
+}
+
+fn intersect(l1: (P2, P2), l2: (P2, P2)) -> Option<P2> {
+    let ((p, r), (q, s)) = (l1, l2);
+    let cross = r.0 * s.1 - r.1 * s.0;
+    if cross.abs() < 1e-9 {
+        return None;
+    }
+    let qp = sub(q, p);
+    let t = (qp.0 * s.1 - qp.1 * s.0) / cross;
+    Some((p.0 + t * r.0, p.1 + t * r.1))
+}
+
+/// Refits each side of the quadrilateral to the contour points near it.
+fn refine_corners(quad: &[P2; 4], contour: &[P2]) -> Option<[P2; 4]> {
+    let mut sides: [Vec<P2>; 4] = Default::default();
+    for &p in contour {
+        let mut best = (f64::INFINITY, 0usize, 0.0);
+        for k in 0..4 {
+            let (d, t) = segment_param(p, quad[k], quad[(k + 1) % 4]);
+            if d < best.0 {
+                best = (d, k, t);
+            }
+        }
+        if best.0 < 3.0 && best.2 > 0.15 && best.2 < 0.85 {
+            sides[best.1].push(p);
+        }
+    }
+    let centre = ((quad[0].0 + quad[1].0 + quad[2].0 + quad[3].0) / 4.0, (quad[0].1 + quad[1].1 + quad[2].1 + quad[3].1) / 4.0);
+    let mut lines: Vec<(P2, P2)> = sides.iter().map(|s| fit_line(s)).collect::<Option<Vec<_>>>()?;
+    // The contour runs through the centres of the outermost foreground pixels; the threshold
+    // crossing lies half a pixel further out. Shift every side outwards by 0.5 px (this matters
+    // for the apparent size, hence for PnP's depth).
+    for (p, d) in lines.iter_mut() {
+        let normal = (-d.1, d.0);
+        let out = if dot(sub(*p, centre), normal) >= 0.0 { normal } else { (-normal.0, -normal.1) };
+        *p = (p.0 + 0.5 * out.0, p.1 + 0.5 * out.1);
+    }
+    let mut out = [(0.0, 0.0); 4];
+    for k in 0..4 {
+        // Corner k lies between side k−1 and side k.
+        out[k] = intersect(lines[(k + 3) % 4], lines[k])?;
+        if norm(sub(out[k], quad[k])) > 5.0 {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// Orders the corners as (−x,−y), (+x,−y), (+x,+y), (−x,+y) with +x the polarity end; y is
+/// chosen so that z = x × y points towards the camera (image: y_img = x_img turned by −90°).
+fn orient(quad: &[P2; 4], image: &GrayImage, threshold: u8, params: &DetectorParams) -> Option<Rect> {
+    let c = ((quad[0].0 + quad[1].0 + quad[2].0 + quad[3].0) / 4.0, (quad[0].1 + quad[1].1 + quad[2].1 + quad[3].1) / 4.0);
+    let s01 = norm(sub(quad[1], quad[0])) + norm(sub(quad[3], quad[2]));
+    let s12 = norm(sub(quad[2], quad[1])) + norm(sub(quad[0], quad[3]));
+    let axis = if s01 >= s12 { sub(sub(quad[1], quad[0]), sub(quad[3], quad[2])) } else { sub(sub(quad[2], quad[1]), sub(quad[0], quad[3])) };
+    let l = norm(axis);
+    if l <= 0.0 {
+        return None;
+    }
+    let mut ex = (axis.0 / l, axis.1 / l);
+    let long = s01.max(s12) / 2.0;
+    let short = s01.min(s12) / 2.0;
+    // Dark pixels inside the outline (the slot), polygon test on the bounding box.
+    let (mut n, mut sum) = (0usize, 0.0);
+    let (u0, u1) = (quad.iter().map(|p| p.0).fold(f64::INFINITY, f64::min).floor().max(0.0) as u32, quad.iter().map(|p| p.0).fold(0.0, f64::max).ceil() as u32);
+    let (v0, v1) = (quad.iter().map(|p| p.1).fold(f64::INFINITY, f64::min).floor().max(0.0) as u32, quad.iter().map(|p| p.1).fold(0.0, f64::max).ceil() as u32);
+    for v in v0..=v1.min(image.height - 1) {
+        for u in u0..=u1.min(image.width - 1) {
+            let p = (u as f64, v as f64);
+            if image.data[(v * image.width + u) as usize] <= threshold && inside(quad, p) {
+                n += 1;
+                sum += dot(sub(p, c), ex);
+            }
+        }
+    }
+    if n == 0 {
+        return None;
+    }
+    let offset = sum / n as f64 / long;
+    if offset.abs() < params.min_polarity_offset {
+        return None;
+    }
+    if offset > 0.0 {
+        ex = (-ex.0, -ex.1);
+    }
+    let ey = (ex.1, -ex.0);
+    let mut corners = [(0.0, 0.0); 4];
+    let mut filled = [false; 4];
+    for p in quad {
+        let d = sub(*p, c);
+        let (a, b) = (dot(d, ex), dot(d, ey));
+        let k = match (a >= 0.0, b >= 0.0) {
+            (false, false) => 0,
+            (true, false) => 1,
+            (true, true) => 2,
+            (false, true) => 3,
+        };
+        if filled[k] {
+            return None;
+        }
+        filled[k] = true;
+        corners[k] = *p;
+    }
+    Some(Rect { threshold, corners_px: corners, center_px: c, long_px: long, short_px: short, slot_offset: -offset.abs() })
+}
+
+/// Point in a convex or simple quadrilateral (crossing number).
+fn inside(q: &[P2; 4], p: P2) -> bool {
+    let mut c = false;
+    for k in 0..4 {
+        let (a, b) = (q[k], q[(k + 1) % 4]);
+        if (a.1 > p.1) != (b.1 > p.1) {
+            let x = a.0 + (p.1 - a.1) * (b.0 - a.0) / (b.1 - a.1);
+            if p.0 < x {
+                c = !c;
+            }
+        }
+    }
+    c
+}
