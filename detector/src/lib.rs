@@ -83,15 +83,16 @@ pub struct DetectorParams {
 }
 
 impl Default for DetectorParams {
-    /// T_nom = 120 with steps 15, 30, 45 (seven thresholds, 75…165): the housings render at gray
-    /// 200–220 and the board at 30–45 under the study's lighting, so every threshold separates
-    /// them and the spread comes from the soft borders. Area from 150 px² (a connector 30 cm away
+    /// T_nom = 100 with steps 10, 20, 30 (seven thresholds, 70…130): the housings render at gray
+    /// 200–220 and the board at 30–45 under the study's lighting and at ≈ 105 and ≈ 18 at half
+    /// the light, so at least four thresholds separate them in both, and the spread comes from the
+    /// soft borders. Area from 150 px² (a connector 30 cm away
     /// at 640×480 covers ≈ 1200 px²). Aspect 2–6 around the housing's 3.85. Fill ≥ 0.8. Groups
     /// within 0.3 short sides. At least 3 samples. Polarity offset ≥ 3%.
     fn default() -> Self {
         DetectorParams {
-            nominal_threshold: 120,
-            threshold_steps: vec![15, 30, 45],
+            nominal_threshold: 100,
+            threshold_steps: vec![10, 20, 30],
             min_area_px: 150.0,
             max_area_fraction: 0.5,
             min_aspect: 2.0,

@@ -176,9 +176,9 @@ fn the_single_threshold_baseline_uses_the_same_code() {
     let placed = layout();
     let img = render(&placed, &clutter());
     let image = GrayImage { width: W, height: H, data: &img };
-    let dets = detect(&image, &intrinsics(), &model(), plane(), &DetectorParams::single_threshold(120)).unwrap();
+    let dets = detect(&image, &intrinsics(), &model(), plane(), &DetectorParams::single_threshold(100)).unwrap();
     assert_eq!(dets.len(), placed.len());
-    assert!(dets.iter().all(|d| d.samples.len() == 1 && d.rects[0].threshold == 120));
+    assert!(dets.iter().all(|d| d.samples.len() == 1 && d.rects[0].threshold == 100));
 }
 
 #[test]

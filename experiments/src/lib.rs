@@ -2,5 +2,8 @@
 //! At this stage: inverse kinematics for placing the arms, and the simulation benchmarks.
 
 pub mod bench;
+pub mod camera;
 pub mod ik;
+pub mod perception;
+pub mod detector_eval;
 pub mod provenance;

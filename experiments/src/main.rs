@@ -45,6 +45,16 @@ enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
     },
+    /// Evaluate the detector on CAM1 renders against ground truth; write results/detector/eval.{json,md}.
+    EvalDetector {
+        #[arg(long, default_value = "results/detector")]
+        out: PathBuf,
+        /// A smaller grid (smoke run).
+        #[arg(long)]
+        quick: bool,
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
         /// Only check that the committed files are up to date (exit 1 if not).
@@ -87,6 +97,16 @@ fn main() -> Result<()> {
             std::fs::write(out.join("sim.json"), serde_json::to_string_pretty(&report)?)?;
             std::fs::write(out.join("sim.md"), md)?;
             println!("\nwrote {}/sim.{{json,md}}", out.display());
+        }
+        Command::EvalDetector { out, quick, scene } => {
+            let scene = scene_or_default(scene);
+            let report = vfbench::detector_eval::run(&scene, quick)?;
+            let md = vfbench::detector_eval::markdown(&report);
+            print!("{md}");
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            std::fs::write(out.join("eval.json"), serde_json::to_string_pretty(&report)?)?;
+            std::fs::write(out.join("eval.md"), md)?;
+            println!("\nwrote {}/eval.{{json,md}}", out.display());
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

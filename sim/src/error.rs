@@ -11,6 +11,7 @@ pub enum ElementKind {
     Camera,
     Actuator,
     Keyframe,
+    Light,
 }
 
 impl std::fmt::Display for ElementKind {
@@ -22,6 +23,7 @@ impl std::fmt::Display for ElementKind {
             ElementKind::Camera => "camera",
             ElementKind::Actuator => "actuator",
             ElementKind::Keyframe => "keyframe",
+            ElementKind::Light => "light",
         };
         f.write_str(s)
     }

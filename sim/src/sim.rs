@@ -89,6 +89,16 @@ pub struct JointId {
 }
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ActuatorId(pub(crate) usize);
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct LightId(pub(crate) usize);
+
+/// Colour terms of a light (linear RGB, 0…1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightColor {
+    pub ambient: [f32; 3],
+    pub diffuse: [f32; 3],
+    pub specular: [f32; 3],
+}
 /// A watched pair of bodies (each with its subtree) whose contact forces every step records.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ContactPairId(usize);
@@ -241,6 +251,7 @@ impl Sim {
             ElementKind::Camera => sys::mjOBJ_CAMERA,
             ElementKind::Actuator => sys::mjOBJ_ACTUATOR,
             ElementKind::Keyframe => sys::mjOBJ_KEY,
+            ElementKind::Light => sys::mjOBJ_LIGHT,
         };
         let unknown = || SimError::UnknownName { kind, name: name.to_string() };
         let c_name = CString::new(name).map_err(|_| unknown())?;
@@ -261,6 +272,40 @@ impl Sim {
     pub fn actuator(&self, name: &str) -> Result<ActuatorId, SimError> {
         self.id_of(ElementKind::Actuator, name).map(ActuatorId)
     }
+    pub fn light(&self, name: &str) -> Result<LightId, SimError> {
+        self.id_of(ElementKind::Light, name).map(LightId)
+    }
+
+    /// A light's colours (the renderer reads them at every frame).
+    pub fn light_color(&self, light: LightId) -> LightColor {
+        let m = self.m();
+        let get = |p: *mut f32| unsafe { [*p.add(3 * light.0), *p.add(3 * light.0 + 1), *p.add(3 * light.0 + 2)] };
+        LightColor { ambient: get(m.light_ambient), diffuse: get(m.light_diffuse), specular: get(m.light_specular) }
+    }
+    pub fn set_light_color(&mut self, light: LightId, color: &LightColor) {
+        let m = self.model.as_ptr();
+        unsafe {
+            for i in 0..3 {
+                *(*m).light_ambient.add(3 * light.0 + i) = color.ambient[i];
+                *(*m).light_diffuse.add(3 * light.0 + i) = color.diffuse[i];
+                *(*m).light_specular.add(3 * light.0 + i) = color.specular[i];
+            }
+        }
+    }
+    /// The headlight (a light at the camera) of the model's `<visual>`.
+    pub fn headlight_color(&self) -> LightColor {
+        let h = &self.m().vis.headlight;
+        LightColor { ambient: h.ambient, diffuse: h.diffuse, specular: h.specular }
+    }
+    pub fn set_headlight_color(&mut self, color: &LightColor) {
+        let m = self.model.as_ptr();
+        unsafe {
+            (*m).vis.headlight.ambient = color.ambient;
+            (*m).vis.headlight.diffuse = color.diffuse;
+            (*m).vis.headlight.specular = color.specular;
+        }
+    }
+
     /// A hinge or slide joint.
     pub fn joint(&self, name: &str) -> Result<JointId, SimError> {
         let id = self.id_of(ElementKind::Joint, name)?;

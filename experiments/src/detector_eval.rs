@@ -1,0 +1,273 @@
+//! Accuracy of the detector on CAM1 renders against the simulator's ground truth, over camera
+//! heights, yaw, tilt and lighting (`vfbench eval-detector`, tests in
+//! experiments/tests/detector_on_renders.rs).
+
+use anyhow::{Context, Result};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use serde::Serialize;
+use vfbench_controller::gaussian::{Gaussian, MleSettings};
+use vfbench_controller::manifold::{Pose, Quat};
+use vfbench_detector::DetectorParams;
+use vfbench_sim::models::cubesat;
+use vfbench_sim::{ArmId, Channels, LightColor, Renderer, Sim};
+
+use rand::SeedableRng;
+
+use crate::camera::CameraModel;
+use crate::perception::{detect_in_world, housing_top_z_m};
+
+/// Lighting conditions: scale factors on the scene's key, fill and head lights.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Lighting {
+    /// The scene as written.
+    Nominal,
+    /// Every light at half intensity (a dim room): the housings fall to gray ≈ 105.
+    Dim,
+    /// Key light × 1.6, no fill, little ambient: hard contrast, bright tops near saturation.
+    Harsh,
+}
+
+impl Lighting {
+    pub const ALL: [Lighting; 3] = [Lighting::Nominal, Lighting::Dim, Lighting::Harsh];
+    fn factors(&self) -> (f32, f32, f32) {
+        match self {
+            Lighting::Nominal => (1.0, 1.0, 1.0),
+            Lighting::Dim => (0.5, 0.5, 0.5),
+            Lighting::Harsh => (1.6, 0.0, 0.3),
+        }
+    }
+}
+
+fn scaled(c: &LightColor, f: f32) -> LightColor {
+    let s = |v: [f32; 3]| [v[0] * f, v[1] * f, v[2] * f];
+    LightColor { ambient: s(c.ambient), diffuse: s(c.diffuse), specular: s(c.specular) }
+}
+
+/// The scene's lights with their original colours, to apply a condition and restore.
+pub struct Lights {
+    key: (vfbench_sim::LightId, LightColor),
+    fill: (vfbench_sim::LightId, LightColor),
+    head: LightColor,
+}
+
+impl Lights {
+    pub fn of(sim: &Sim) -> Result<Lights> {
+        let key = sim.light("key")?;
+        let fill = sim.light("fill")?;
+        Ok(Lights { key: (key, sim.light_color(key)), fill: (fill, sim.light_color(fill)), head: sim.headlight_color() })
+    }
+    pub fn apply(&self, sim: &mut Sim, lighting: Lighting) {
+        let (k, f, h) = lighting.factors();
+        sim.set_light_color(self.key.0, &scaled(&self.key.1, k));
+        sim.set_light_color(self.fill.0, &scaled(&self.fill.1, f));
+        sim.set_headlight_color(&scaled(&self.head, h));
+    }
+}
+
+/// Where the tool is put for a view: the end effector (plug tip) `ee_height_m` above the board
+/// point (x, y) (board frame), turned by `yaw_deg` about the vertical from the home orientation
+/// (0: polarity end along +y, the sockets' 0°) and tilted by `tilt_deg` about the tool's x axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct View {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub ee_height_m: f64,
+    pub yaw_deg: f64,
+    pub tilt_deg: f64,
+}
+
+pub fn tool_pose(view: &View) -> Isometry3<f64> {
+    let b = cubesat::BACKPLANE_POS_M;
+    let p = Vector3::new(b[0] + view.x_m, b[1] + view.y_m, cubesat::BOARD_TOP_Z_M + view.ee_height_m);
+    let down = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), (90.0 + view.yaw_deg).to_radians()) * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+    let rot = down * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), view.tilt_deg.to_radians());
+    Isometry3::from_parts(Translation3::from(p), rot)
+}
+
+/// Moves the remote arm so that its end effector is at the view's pose (IK from home).
+pub fn place(sim: &mut Sim, arm: &ArmId, view: &View) -> Result<()> {
+    sim.reset_to_keyframe("home")?;
+    crate::ik::solve(sim, arm, &tool_pose(view)).with_context(|| format!("placing the tool for {view:?}"))?;
+    Ok(())
+}
+
+/// One detected connector compared with the truth.
+#[derive(Debug, Clone, Serialize)]
+pub struct ConnectorResult {
+    pub label: char,
+    pub samples: usize,
+    /// Distance from the camera to the connector (m).
+    pub camera_distance_m: f64,
+    /// Error of the samples' mean (Fréchet mean, (5)): position (m) and full angle (deg).
+    pub position_error_m: f64,
+    pub angle_error_deg: f64,
+    /// RMS distance of the samples from their mean: position (m) and angle (deg).
+    pub spread_m: f64,
+    pub spread_deg: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ViewResult {
+    pub view: View,
+    pub lighting: Lighting,
+    pub camera_height_m: f64,
+    pub connectors: Vec<ConnectorResult>,
+    /// Detections farther than 5 mm from every socket.
+    pub false_detections: usize,
+    pub detect_ms: f64,
+}
+
+fn to_pose(iso: &Isometry3<f64>) -> Pose {
+    Pose::new(iso.translation.vector, Quat::from_nalgebra(&iso.rotation))
+}
+
+/// Renders CAM1 for a view under a lighting and compares every detection with the sockets.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_view(sim: &mut Sim, renderer: &mut Renderer, arm: &ArmId, lights: &Lights, params: &DetectorParams, camera: &CameraModel, seed: u64, view: &View, lighting: Lighting) -> Result<ViewResult> {
+    place(sim, arm, view)?;
+    lights.apply(sim, lighting);
+    let cam = sim.camera("cam1")?;
+    let frame = renderer.render(sim, cam, Channels::Rgb)?;
+    lights.apply(sim, Lighting::Nominal);
+    let t = std::time::Instant::now();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let dets = detect_in_world(&frame, camera, &mut rng, params, housing_top_z_m())?;
+    let detect_ms = t.elapsed().as_secs_f64() * 1e3;
+    let truths: Vec<(char, Isometry3<f64>)> = cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)))).collect::<Result<_>>()?;
+    let cam_pos = frame.world_from_camera.translation.vector;
+    let mut connectors = Vec::new();
+    let mut false_detections = 0;
+    for d in &dets {
+        let poses: Vec<Pose> = d.samples.iter().map(to_pose).collect();
+        let settings = MleSettings { min_variance: [0.0; 6], ..Default::default() };
+        let mean = Gaussian::mle(&poses, &settings).map(|e| e.gaussian.mean).unwrap_or(poses[0]);
+        let nearest = truths.iter().map(|(l, t)| (*l, *t, (t.translation.vector - mean.position).norm())).min_by(|a, b| a.2.total_cmp(&b.2));
+        let Some((label, truth, dist)) = nearest else { continue };
+        if dist > 0.005 {
+            false_detections += 1;
+            continue;
+        }
+        let truth_pose = to_pose(&truth);
+        let n = poses.len() as f64;
+        let spread_m = (poses.iter().map(|p| (p.position - mean.position).norm_squared()).sum::<f64>() / n).sqrt();
+        let spread_deg = (poses.iter().map(|p| (mean.rotation.inv() * p.rotation).angle().powi(2)).sum::<f64>() / n).sqrt().to_degrees();
+        connectors.push(ConnectorResult {
+            label,
+            samples: poses.len(),
+            camera_distance_m: (truth.translation.vector - cam_pos).norm(),
+            position_error_m: dist,
+            angle_error_deg: (truth_pose.rotation.inv() * mean.rotation).angle().to_degrees(),
+            spread_m,
+            spread_deg,
+        });
+    }
+    connectors.sort_by_key(|c| c.label);
+    Ok(ViewResult { view: *view, lighting, camera_height_m: cam_pos.z - cubesat::BOARD_TOP_Z_M, connectors, false_detections, detect_ms })
+}
+
+/// The evaluation grid: heights × yaw × tilt × lighting, plus a tilt sweep.
+pub fn grid(quick: bool) -> Vec<(View, Lighting)> {
+    let heights: &[f64] = if quick { &[0.05, 0.25] } else { &[0.01, 0.05, 0.10, 0.15, 0.25] };
+    let yaws: &[f64] = if quick { &[0.0, 180.0] } else { &[0.0, 30.0, -45.0, 180.0] };
+    let tilts: &[f64] = if quick { &[0.0, 15.0] } else { &[0.0, 8.0, 15.0] };
+    let lights: &[Lighting] = if quick { &[Lighting::Nominal, Lighting::Dim] } else { &Lighting::ALL };
+    let mut out = Vec::new();
+    for &h in heights {
+        for &yaw in yaws {
+            for &tilt in tilts {
+                for &l in lights {
+                    out.push((View { x_m: 0.0, y_m: 0.0, ee_height_m: h, yaw_deg: yaw, tilt_deg: tilt }, l));
+                }
+            }
+        }
+    }
+    out
+}
+
+#[derive(Debug, Serialize)]
+pub struct EvalReport {
+    pub provenance: crate::provenance::Provenance,
+    pub views: Vec<ViewResult>,
+    pub tilt_sweep: Vec<ViewResult>,
+}
+
+pub fn run(scene: &std::path::Path, quick: bool) -> Result<EvalReport> {
+    let mut sim = Sim::load(scene)?;
+    let arm = sim.arm("remote_")?;
+    let lights = Lights::of(&sim)?;
+    let mut renderer = Renderer::new(&sim, 640, 480)?;
+    let params = DetectorParams::default();
+    let camera = CameraModel::default();
+    let mut views = Vec::new();
+    for (i, (view, lighting)) in grid(quick).into_iter().enumerate() {
+        views.push(evaluate_view(&mut sim, &mut renderer, &arm, &lights, &params, &camera, i as u64, &view, lighting)?);
+    }
+    let mut tilt_sweep = Vec::new();
+    let step = if quick { 20 } else { 5 };
+    for tilt in (0..=60).step_by(step) {
+        let view = View { x_m: 0.0, y_m: 0.0, ee_height_m: 0.10, yaw_deg: 0.0, tilt_deg: tilt as f64 };
+        tilt_sweep.push(evaluate_view(&mut sim, &mut renderer, &arm, &lights, &params, &camera, 1000 + tilt as u64, &view, Lighting::Nominal)?);
+    }
+    Ok(EvalReport { provenance: crate::provenance::Provenance::collect(), views, tilt_sweep })
+}
+
+/// Median (NaN for an empty list).
+pub fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(|a, b| a.total_cmp(b));
+    s[s.len() / 2]
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+pub fn markdown(r: &EvalReport) -> String {
+    let mut s = String::from("# Detector accuracy on CAM1 renders\n\n");
+    s.push_str(&format!("Command: `{}`, revision `{}`, {}.\n\n", r.provenance.command, r.provenance.git_revision, r.provenance.date_utc));
+    s.push_str("Per end-effector height (camera ≈ 5 cm higher), over yaw, tilt and lighting; errors of each connector's sample mean against the socket pose in MuJoCo.\n\n");
+    s.push_str("| ee height (cm) | camera height (cm) | lighting | views | connectors found | median pos. error (mm) | max pos. error (mm) | median angle error (°) | max angle error (°) | median spread (mm) | median spread (°) | false det. | camera model + detection (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    let mut keys: Vec<(i64, String)> = r.views.iter().map(|v| ((v.view.ee_height_m * 1000.0).round() as i64, format!("{:?}", v.lighting))).collect();
+    keys.sort();
+    keys.dedup();
+    for (h, l) in keys {
+        let vs: Vec<&ViewResult> = r.views.iter().filter(|v| (v.view.ee_height_m * 1000.0).round() as i64 == h && format!("{:?}", v.lighting) == l).collect();
+        let cs: Vec<&ConnectorResult> = vs.iter().flat_map(|v| v.connectors.iter()).collect();
+        let pe: Vec<f64> = cs.iter().map(|c| c.position_error_m * 1e3).collect();
+        let ae: Vec<f64> = cs.iter().map(|c| c.angle_error_deg).collect();
+        s.push_str(&format!(
+            "| {:.0} | {:.1} | {} | {} | {} | {:.3} | {:.3} | {:.2} | {:.2} | {:.3} | {:.2} | {} | {:.1} |\n",
+            h as f64 / 10.0,
+            mean(&vs.iter().map(|v| v.camera_height_m * 100.0).collect::<Vec<_>>()),
+            l,
+            vs.len(),
+            cs.len(),
+            median(&pe),
+            pe.iter().copied().fold(0.0, f64::max),
+            median(&ae),
+            ae.iter().copied().fold(0.0, f64::max),
+            median(&cs.iter().map(|c| c.spread_m * 1e3).collect::<Vec<_>>()),
+            median(&cs.iter().map(|c| c.spread_deg).collect::<Vec<_>>()),
+            vs.iter().map(|v| v.false_detections).sum::<usize>(),
+            mean(&vs.iter().map(|v| v.detect_ms).collect::<Vec<_>>()),
+        ));
+    }
+    s.push_str("\nTilt sweep (ee 10 cm above the board centre, nominal lighting): connectors found and worst errors.\n\n| tilt (°) | found | max pos. error (mm) | max angle error (°) |\n|---|---|---|---|\n");
+    for v in &r.tilt_sweep {
+        s.push_str(&format!(
+            "| {:.0} | {} | {:.3} | {:.2} |\n",
+            v.view.tilt_deg,
+            v.connectors.len(),
+            v.connectors.iter().map(|c| c.position_error_m * 1e3).fold(0.0, f64::max),
+            v.connectors.iter().map(|c| c.angle_error_deg).fold(0.0, f64::max)
+        ));
+    }
+    s
+}
