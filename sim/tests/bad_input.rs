@@ -100,3 +100,22 @@ fn renderer_sizes_are_checked() {
     assert!(matches!(Renderer::new(&sim, 4096, 480), Err(RenderError::TooLarge { .. })));
     assert!(matches!(Renderer::new(&sim, 0, 10), Err(RenderError::ZeroSize { .. })));
 }
+
+#[test]
+fn mujoco_warnings_are_surfaced() {
+    // Room for one contact only, with boxes resting on a plane: MuJoCo warns "too many contacts"
+    // and the warning comes back through take_warnings instead of only being printed.
+    let xml = r#"<mujoco><size nconmax="1"/><worldbody>
+        <geom type="plane" size="1 1 .1"/>
+        <body pos="0 0 .1"><freejoint/><geom type="box" size=".1 .1 .1"/></body>
+        <body pos=".3 0 .1"><freejoint/><geom type="box" size=".1 .1 .1"/></body>
+        </worldbody></mujoco>"#;
+    let path = temp_scene("contact_full.xml", xml);
+    let mut sim = Sim::load(&path).unwrap();
+    for _ in 0..20 {
+        sim.step().unwrap();
+    }
+    let warnings = sim.take_warnings();
+    assert!(warnings.iter().any(|w| w.message.contains("contacts")), "{warnings:?}");
+    assert!(sim.take_warnings().is_empty(), "taken once");
+}
