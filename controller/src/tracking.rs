@@ -20,8 +20,12 @@ pub struct TrackerParams {
     /// Association also requires the rotation distance 2‖Log‖ (rad) below this. Default 0.8 rad
     /// (≈ 46°): a connector seen turned by 180° is a different target.
     pub gate_rad: f64,
-    /// A track missed in this many consecutive updates is removed. Default 10 (⅓ s at 30 Hz).
+    /// A track missed in this many consecutive updates while it should have been visible is
+    /// removed. Default 10 (⅓ s at 30 Hz).
     pub max_missed: u32,
+    /// A track out of view is kept this many updates (default 300, 10 s at 30 Hz): a connector
+    /// that leaves the field of view, or hides under the plug, during a slow alignment is still there.
+    pub max_unseen: u32,
     /// Process noise Q added per update. The connectors do not move, but the detector's error
     /// changes with distance and view angle; Q lets the track follow better measurements.
     /// Default (0.2 mm)² and (2 mrad)².
@@ -35,7 +39,7 @@ impl Default for TrackerParams {
             q[(i, i)] = 4e-8;
             q[(i + 3, i + 3)] = 4e-6;
         }
-        TrackerParams { gate_m: 0.01, gate_rad: 0.8, max_missed: 10, process_noise: q }
+        TrackerParams { gate_m: 0.01, gate_rad: 0.8, max_missed: 10, max_unseen: 300, process_noise: q }
     }
 }
 
@@ -46,8 +50,10 @@ pub struct Track {
     pub gaussian: Gaussian,
     /// Updates with a measurement.
     pub hits: u32,
-    /// Consecutive updates without one.
+    /// Consecutive updates without one while it was in view.
     pub missed: u32,
+    /// Consecutive updates without one, in view or not.
+    pub unseen: u32,
 }
 
 /// What one update did.
@@ -95,8 +101,15 @@ impl Tracker {
         self.tracks.clear();
     }
 
-    /// One update with this frame's measurements (possibly none).
+    /// One update with this frame's measurements (possibly none); every track counts as in view.
     pub fn update(&mut self, measurements: &[Gaussian]) -> UpdateSummary {
+        self.update_with_visibility(measurements, |_| true)
+    }
+
+    /// One update; `in_view(track)` says whether a track could have been detected in this frame
+    /// (inside the image, not too close). Misses count only for tracks in view; a track out of
+    /// view goes after `max_unseen` updates.
+    pub fn update_with_visibility(&mut self, measurements: &[Gaussian], in_view: impl Fn(&Gaussian) -> bool) -> UpdateSummary {
         let mut summary = UpdateSummary::default();
         let valid: Vec<&Gaussian> = measurements
             .iter()
@@ -131,6 +144,7 @@ impl Tracker {
                     self.tracks[ti].gaussian = g;
                     self.tracks[ti].hits += 1;
                     self.tracks[ti].missed = 0;
+                    self.tracks[ti].unseen = 0;
                     track_used[ti] = true;
                     meas_used[mi] = true;
                     summary.associated += 1;
@@ -140,16 +154,19 @@ impl Tracker {
         }
         for (ti, used) in track_used.iter().enumerate() {
             if !used {
-                self.tracks[ti].missed += 1;
+                self.tracks[ti].unseen += 1;
+                if in_view(&self.tracks[ti].gaussian) {
+                    self.tracks[ti].missed += 1;
+                }
             }
         }
         let before = self.tracks.len();
-        let max_missed = self.params.max_missed;
-        self.tracks.retain(|t| t.missed < max_missed);
+        let (max_missed, max_unseen) = (self.params.max_missed, self.params.max_unseen);
+        self.tracks.retain(|t| t.missed < max_missed && t.unseen < max_unseen);
         summary.removed = before - self.tracks.len();
         for (mi, m) in valid.iter().enumerate() {
             if !meas_used[mi] {
-                self.tracks.push(Track { id: self.next_id, gaussian: **m, hits: 1, missed: 0 });
+                self.tracks.push(Track { id: self.next_id, gaussian: **m, hits: 1, missed: 0, unseen: 0 });
                 self.next_id += 1;
                 summary.created += 1;
             }

@@ -115,6 +115,15 @@ fn tracks_fuse_repeated_measurements_and_appear_and_disappear() {
     let s = tr.update(&[meas(0.0, 0.0, std::f64::consts::PI, 1e-3)]);
     assert_eq!(s.created, 1);
     assert_eq!(tr.tracks().iter().map(|t| t.id).collect::<Vec<_>>(), vec![0, 2]);
+    // Out of view, a track survives misses until max_unseen.
+    let mut tr2 = Tracker::new(TrackerParams { max_missed: 2, max_unseen: 5, ..Default::default() });
+    tr2.update(&[meas(0.0, 0.0, 0.0, 1e-3)]);
+    for _ in 0..4 {
+        tr2.update_with_visibility(&[], |_| false);
+        assert_eq!(tr2.tracks().len(), 1);
+    }
+    tr2.update_with_visibility(&[], |_| false);
+    assert!(tr2.tracks().is_empty());
     // Garbage is rejected, not tracked.
     let mut bad = meas(0.0, 0.0, 0.0, 1e-3);
     bad.cov[(0, 0)] = f64::NAN;

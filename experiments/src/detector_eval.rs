@@ -14,7 +14,7 @@ use vfbench_sim::{ArmId, Channels, LightColor, Renderer, Sim};
 use rand::SeedableRng;
 
 use crate::camera::CameraModel;
-use crate::perception::{detect_in_world, housing_top_z_m};
+use crate::perception::{detect_in_world, housing_top_z_m, ToolMask};
 
 /// Lighting conditions: scale factors on the scene's key, fill and head lights.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -131,7 +131,9 @@ pub fn evaluate_view(sim: &mut Sim, renderer: &mut Renderer, arm: &ArmId, lights
     lights.apply(sim, Lighting::Nominal);
     let t = std::time::Instant::now();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let dets = detect_in_world(&frame, camera, &mut rng, params, housing_top_z_m())?;
+    let ee = sim.site_pose(arm.ee_site());
+    let mask = ToolMask::new(&frame, &ee, 2.0);
+    let dets = detect_in_world(&frame, camera, &mut rng, params, housing_top_z_m(), Some(&mask))?;
     let detect_ms = t.elapsed().as_secs_f64() * 1e3;
     let truths: Vec<(char, Isometry3<f64>)> = cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)))).collect::<Result<_>>()?;
     let cam_pos = frame.world_from_camera.translation.vector;

@@ -45,6 +45,27 @@ enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
     },
+    /// Run one trial headlessly and print its metrics as one JSON line.
+    Trial {
+        #[arg(long, value_enum)]
+        condition: vfbench::episode::Condition,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Cover the lens (every frame black).
+        #[arg(long)]
+        lens_covered: bool,
+        /// Switch the operator's target to this connector at --switch-at seconds.
+        #[arg(long)]
+        switch_to: Option<char>,
+        #[arg(long, default_value_t = 8.0)]
+        switch_at: f64,
+        /// Print the state every 0.25 s to stderr.
+        #[arg(long)]
+        trace: bool,
+        /// End the trial after this many simulated seconds.
+        #[arg(long, default_value_t = 90.0)]
+        time_limit: f64,
+    },
     /// Evaluate the detector on CAM1 renders against ground truth; write results/detector/eval.{json,md}.
     EvalDetector {
         #[arg(long, default_value = "results/detector")]
@@ -97,6 +118,16 @@ fn main() -> Result<()> {
             std::fs::write(out.join("sim.json"), serde_json::to_string_pretty(&report)?)?;
             std::fs::write(out.join("sim.md"), md)?;
             println!("\nwrote {}/sim.{{json,md}}", out.display());
+        }
+        Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit } => {
+            let mut config = vfbench::episode::TrialConfig::new(condition, seed);
+            config.lens_covered = lens_covered;
+            config.trace = trace;
+            config.time_limit_s = time_limit;
+            config.switch_to = switch_to.map(|c| (switch_at, c.to_ascii_uppercase()));
+            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+            let result = vfbench::episode::run_trial(&config, &fixtures)?;
+            println!("{}", serde_json::to_string(&result)?);
         }
         Command::EvalDetector { out, quick, scene } => {
             let scene = scene_or_default(scene);

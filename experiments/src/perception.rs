@@ -42,8 +42,119 @@ pub fn horizontal_plane_in_camera(world_from_camera: &Isometry3<f64>, z_world: f
     Plane { normal, offset_m: z_world - world_from_camera.translation.vector.z }
 }
 
+/// Pixels of CAM1's image covered by the robot's own tool (plug, subsystem board, gripper),
+/// dilated by `margin_px`: the in-hand camera is rigidly attached to the tool, so this is known
+/// from the tool's geometry (models::tool) and the end-effector pose, without looking.
+pub struct ToolMask {
+    pub width: u32,
+    pub height: u32,
+    mask: Vec<bool>,
+}
+
+impl ToolMask {
+    pub fn new(frame: &Frame, world_from_ee: &Isometry3<f64>, margin_px: f64) -> ToolMask {
+        use vfbench_sim::models::tool;
+        let (w, h) = (frame.width, frame.height);
+        let mut mask = vec![false; (w * h) as usize];
+        let Some(k) = frame.intrinsics else { return ToolMask { width: w, height: h, mask } };
+        let cam_from_world = frame.world_from_camera.inverse();
+        // Boxes in the tool frame relative to the ee site (tip at tool z = EE_Z_M): (centre, half).
+        let ee_z = tool::EE_Z_M;
+        let plug = cubesat::PLUG_HALF_M;
+        let boxes = [
+            ([0.0, 0.0, -plug[2]], plug),
+            ([0.0, 0.0, 2.0 * tool::GRIPPER_HALF_M[2] + tool::SUBSYSTEM_HALF_M[2] - ee_z], tool::SUBSYSTEM_HALF_M),
+            ([0.0, 0.0, tool::GRIPPER_HALF_M[2] - ee_z], tool::GRIPPER_HALF_M),
+        ];
+        for (c, half) in boxes {
+            let mut pts: Vec<(f64, f64)> = Vec::new();
+            for i in 0..8 {
+                let s = |b: usize| if i & (1 << b) != 0 { 1.0 } else { -1.0 };
+                let local = nalgebra::Point3::new(c[0] + s(0) * half[0], c[1] + s(1) * half[1], c[2] + s(2) * half[2]);
+                let p = cam_from_world * (world_from_ee * local);
+                // Points behind or at the camera: project them onto a near plane.
+                let z = p.z.max(1e-3);
+                pts.push((k.fx_px * p.x / z + k.cx_px, k.fy_px * p.y / z + k.cy_px));
+            }
+            fill_hull(&mut mask, w, h, &convex_hull(pts), margin_px);
+        }
+        ToolMask { width: w, height: h, mask }
+    }
+
+    pub fn covers(&self, u: f64, v: f64) -> bool {
+        if u < 0.0 || v < 0.0 || u >= self.width as f64 || v >= self.height as f64 {
+            return false;
+        }
+        self.mask[(v as u32 * self.width + u as u32) as usize]
+    }
+
+    /// True if any corner, edge midpoint or the centre of the detection lies on the tool.
+    pub fn touches(&self, d: &vfbench_detector::Detection) -> bool {
+        d.rects.iter().any(|r| {
+            let c = &r.corners_px;
+            (0..4).any(|i| {
+                let (a, b) = (c[i], c[(i + 1) % 4]);
+                self.covers(a.0, a.1) || self.covers(0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1))
+            }) || self.covers(r.center_px.0, r.center_px.1)
+        })
+    }
+}
+
+fn convex_hull(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
+    let mut hull: Vec<(f64, f64)> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        for &q in iter {
+            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Marks the pixels inside the convex polygon or within `margin` of it.
+fn fill_hull(mask: &mut [bool], w: u32, h: u32, hull: &[(f64, f64)], margin: f64) {
+    if hull.len() < 3 {
+        return;
+    }
+    let (mut u0, mut u1, mut v0, mut v1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for p in hull {
+        u0 = u0.min(p.0);
+        u1 = u1.max(p.0);
+        v0 = v0.min(p.1);
+        v1 = v1.max(p.1);
+    }
+    let clamp = |x: f64, hi: u32| x.max(0.0).min(hi as f64 - 1.0) as u32;
+    let (u0, u1, v0, v1) = (clamp(u0 - margin, w), clamp(u1 + margin, w), clamp(v0 - margin, h), clamp(v1 + margin, h));
+    let n = hull.len();
+    for v in v0..=v1 {
+        for u in u0..=u1 {
+            let p = (u as f64, v as f64);
+            // Signed distance to each edge of the counter-clockwise hull (positive inside).
+            let mut inside_dist = f64::INFINITY;
+            for i in 0..n {
+                let (a, b) = (hull[i], hull[(i + 1) % n]);
+                let (ex, ey) = (b.0 - a.0, b.1 - a.1);
+                let len = (ex * ex + ey * ey).sqrt().max(1e-9);
+                let d = (ex * (p.1 - a.1) - ey * (p.0 - a.0)) / len;
+                inside_dist = inside_dist.min(d);
+            }
+            if inside_dist >= -margin {
+                mask[(v * w + u) as usize] = true;
+            }
+        }
+    }
+}
+
 /// Runs the camera model and Algorithm 1 on a frame and expresses the samples in the world.
-pub fn detect_in_world(frame: &Frame, camera: &CameraModel, rng: &mut impl rand::Rng, params: &DetectorParams, top_z_world: f64) -> Result<Vec<WorldDetection>, DetectorError> {
+/// Detections that touch the tool mask (partly hidden by the tool) are dropped.
+pub fn detect_in_world(frame: &Frame, camera: &CameraModel, rng: &mut impl rand::Rng, params: &DetectorParams, top_z_world: f64, mask: Option<&ToolMask>) -> Result<Vec<WorldDetection>, DetectorError> {
     let k = frame.intrinsics.ok_or_else(|| DetectorError::InvalidParams("frame without intrinsics".into()))?;
     let mut gray = frame.gray();
     camera.apply(&mut gray, frame.width as usize, frame.height as usize, rng);
@@ -53,6 +164,7 @@ pub fn detect_in_world(frame: &Frame, camera: &CameraModel, rng: &mut impl rand:
     let dets = detect(&image, &intrinsics, &connector_model(), PoseMethod::Plane(plane), params)?;
     Ok(dets
         .into_iter()
+        .filter(|d| mask.map(|m| !m.touches(d)).unwrap_or(true))
         .map(|d| WorldDetection { samples: d.samples.iter().map(|s| frame.world_from_camera * s).collect(), center_px: d.center_px, detection: d })
         .collect())
 }

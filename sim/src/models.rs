@@ -121,7 +121,9 @@ pub mod tool {
     pub const MASS_KG: f64 = 0.6;
     /// CAM1 position in the tool frame: past the board's end (+x) and beside it (+y).
     pub const CAM1_POS_M: [f64; 3] = [0.045, 0.03, 0.04];
-    /// CAM1 tilts towards the plug: about tool y by this angle towards −x, and towards −y.
+    /// CAM1 tilts towards the plug: by this angle towards −x, and towards −y. The target is in
+    /// view from 20 cm down to about 2 cm above the socket; closer, the plug hides it and the
+    /// tracker keeps its last estimate (experiments: a hidden connector is not a missed one).
     pub const CAM1_TILT_X_DEG: f64 = 20.0;
     pub const CAM1_TILT_Y_DEG: f64 = 12.0;
     /// CAM1 vertical field of view (deg): a common 640×480 board camera (≈ 70° diagonal).

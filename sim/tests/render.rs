@@ -9,6 +9,22 @@ struct Component {
     area: usize,
     min: (usize, usize),
     max: (usize, usize),
+    /// Σx, Σy, Σx², Σxy, Σy² of the pixels, for the elongation.
+    moments: [f64; 5],
+}
+
+impl Component {
+    /// √(λmax/λmin) of the pixel covariance: L/W for a rectangle, whatever its rotation.
+    fn elongation(&self) -> f64 {
+        let n = self.area as f64;
+        let [sx, sy, sxx, sxy, syy] = self.moments;
+        let (mx, my) = (sx / n, sy / n);
+        let (a, b, c) = (sxx / n - mx * mx, sxy / n - mx * my, syy / n - my * my);
+        let tr = a + c;
+        let det = a * c - b * b;
+        let disc = (0.25 * tr * tr - det).max(0.0).sqrt();
+        ((0.5 * tr + disc) / (0.5 * tr - disc).max(1e-9)).sqrt()
+    }
 }
 
 /// 4-connected components of `gray > threshold`.
@@ -22,10 +38,16 @@ fn light_components(gray: &[u8], w: usize, h: usize, threshold: u8) -> Vec<Compo
         }
         seen[start] = true;
         stack.push(start);
-        let mut c = Component { area: 0, min: (usize::MAX, usize::MAX), max: (0, 0) };
+        let mut c = Component { area: 0, min: (usize::MAX, usize::MAX), max: (0, 0), moments: [0.0; 5] };
         while let Some(i) = stack.pop() {
             let (x, y) = (i % w, i / w);
             c.area += 1;
+            let (fx, fy) = (x as f64, y as f64);
+            c.moments[0] += fx;
+            c.moments[1] += fy;
+            c.moments[2] += fx * fx;
+            c.moments[3] += fx * fy;
+            c.moments[4] += fy * fy;
             c.min = (c.min.0.min(x), c.min.1.min(y));
             c.max = (c.max.0.max(x), c.max.1.max(y));
             let mut push = |j: usize| {
@@ -108,9 +130,8 @@ fn cam1_above_the_board_shows_every_connector_as_a_light_rectangle() {
             let k = hit.unwrap_or_else(|| panic!("socket {} at ({u:.0}, {v:.0}) not inside a light component", s.label));
             assert!(!used[k], "two sockets in one component");
             used[k] = true;
-            let c = &comps[k];
-            let (bw, bh) = ((c.max.0 - c.min.0 + 1) as f64, (c.max.1 - c.min.1 + 1) as f64);
-            assert!(bw.max(bh) / bw.min(bh) > 2.5, "socket {} not elongated: {bw}x{bh}", s.label);
+            let e = comps[k].elongation();
+            assert!(e > 2.5, "socket {} not elongated: {e:.2}", s.label);
         }
     }
 }
@@ -124,10 +145,14 @@ fn depth_at_the_image_centre_is_the_true_distance_to_the_board() {
     let cam = sim.camera("cam1").unwrap();
     let mut checked = 0;
     // Several camera poses: swing about A1 and lift/lower with A2/A4.
-    for (dq1, dq2) in [(0.0, 0.0), (0.03, 0.0), (-0.03, 0.0), (0.0, 0.05), (0.0, -0.05), (0.05, 0.03), (-0.05, -0.03)] {
+    // Swing about A1 and pitch the wrist with A6 (the camera looks back past the plug, so the
+    // tool must pitch for the image centre to land on the board).
+    let swings: Vec<f64> = (-4..=4).map(|i| 0.015 * i as f64).collect();
+    let pitches = [-0.5, -0.45, -0.4, -0.35, -0.3, -0.25];
+    for (dq1, dq6) in swings.iter().flat_map(|&a| pitches.iter().map(move |&b| (a, b))) {
         let mut q = home_q;
         q[0] += dq1;
-        q[1] += dq2;
+        q[5] += dq6;
         sim.set_arm_state(&arm, &q, &ArmVector::zeros()).unwrap();
         sim.refresh().unwrap();
         let frame = renderer.render(&mut sim, cam, Channels::RgbDepth).unwrap();
@@ -151,7 +176,7 @@ fn depth_at_the_image_centre_is_the_true_distance_to_the_board() {
         assert!((depth - t).abs() < 1e-3, "depth {depth:.4} m vs true {t:.4} m");
         checked += 1;
     }
-    assert!(checked >= 3, "only {checked} poses hit bare board");
+    assert!(checked >= 5, "only {checked} of 54 poses hit bare board");
 }
 
 #[test]
