@@ -151,3 +151,63 @@ pub fn markdown(report: &Report) -> String {
     }
     s
 }
+
+/// Real-time factor of closed-loop trials with the per-stage breakdown.
+#[derive(Debug, Serialize)]
+pub struct LoopReport {
+    pub provenance: Provenance,
+    pub condition: String,
+    pub seeds: Vec<u64>,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+    /// Simulated seconds per wall-clock second.
+    pub real_time_factor: f64,
+    /// Wall-clock seconds of each stage per simulated second.
+    pub per_sim_second_s: Vec<(String, f64)>,
+    /// Mean and worst cost of one call of each stage (µs).
+    pub per_call_us: Vec<(String, f64, f64)>,
+}
+
+pub fn run_loop(condition: crate::episode::Condition, seeds: &[u64]) -> Result<LoopReport> {
+    let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
+    let (mut sim_t, mut wall_t) = (0.0, 0.0);
+    let mut totals = [0.0f64; 4];
+    let mut worst = [0.0f64; 4];
+    let mut calls = [0u64; 4];
+    for &seed in seeds {
+        let r = crate::episode::run_trial(&crate::episode::TrialConfig::new(condition, seed), &fixtures)?;
+        sim_t += r.sim_time_s;
+        wall_t += r.wall_time_s;
+        let c = &r.costs;
+        for (i, cost) in [c.physics, c.render, c.detection, c.controller].iter().enumerate() {
+            totals[i] += cost.total_s();
+            worst[i] = worst[i].max(cost.max_us);
+            calls[i] += cost.calls;
+        }
+    }
+    let names = ["physics step", "render CAM1 640x480", "camera model + detection + MLE + tracking", "controller tick"];
+    Ok(LoopReport {
+        provenance: Provenance::collect(),
+        condition: condition.name().into(),
+        seeds: seeds.to_vec(),
+        sim_time_s: sim_t,
+        wall_time_s: wall_t,
+        real_time_factor: sim_t / wall_t,
+        per_sim_second_s: names.iter().zip(totals.iter()).map(|(n, t)| (n.to_string(), t / sim_t)).collect(),
+        per_call_us: names.iter().enumerate().map(|(i, n)| (n.to_string(), totals[i] * 1e6 / calls[i].max(1) as f64, worst[i])).collect(),
+    })
+}
+
+pub fn loop_markdown(r: &LoopReport) -> String {
+    let mut s = String::from("# Closed-loop real-time factor\n\n");
+    s.push_str(&format!(
+        "Command: `{}` — revision `{}` — {} — {} ({} cores). Condition {}, seeds {:?}, camera 30 Hz.\n\n",
+        r.provenance.command, r.provenance.git_revision, r.provenance.date_utc, r.provenance.cpu, r.provenance.cores, r.condition, r.seeds
+    ));
+    s.push_str(&format!("**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}** (one thread).\n\n", r.sim_time_s, r.wall_time_s, r.real_time_factor));
+    s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) |\n|---|---:|---:|---:|\n");
+    for ((n, per), (_, mean, worst)) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()) {
+        s.push_str(&format!("| {n} | {per:.3} | {mean:.1} | {worst:.0} |\n"));
+    }
+    s
+}

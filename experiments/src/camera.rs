@@ -45,36 +45,69 @@ impl CameraModel {
     }
 }
 
-fn kernel(sigma: f64) -> Vec<f64> {
+/// Integer kernel (weights summing to 2^12) of a sampled Gaussian, radius ⌈3σ⌉.
+fn kernel(sigma: f64) -> Vec<u32> {
     let r = (3.0 * sigma).ceil() as i64;
-    let mut k: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp()).collect();
+    let k: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp()).collect();
     let s: f64 = k.iter().sum();
-    k.iter_mut().for_each(|v| *v /= s);
-    k
+    let mut q: Vec<u32> = k.iter().map(|v| (v / s * 4096.0).round() as u32).collect();
+    // Put the rounding remainder on the centre so the weights sum to exactly 4096.
+    let total: i64 = q.iter().map(|&v| v as i64).sum();
+    let c = q.len() / 2;
+    q[c] = (q[c] as i64 + 4096 - total) as u32;
+    q
 }
 
+/// Separable Gaussian blur in fixed point (12-bit weights), borders clamped.
 fn blur(gray: &mut [u8], w: usize, h: usize, sigma: f64) {
     let k = kernel(sigma);
-    let r = (k.len() / 2) as i64;
-    let mut tmp = vec![0.0f64; w * h];
+    let r = k.len() / 2;
+    let mut tmp = vec![0u16; w * h];
     for y in 0..h {
+        let row = &gray[y * w..(y + 1) * w];
+        let out = &mut tmp[y * w..(y + 1) * w];
         for x in 0..w {
-            let mut acc = 0.0;
-            for (i, kv) in k.iter().enumerate() {
-                let xx = (x as i64 + i as i64 - r).clamp(0, w as i64 - 1) as usize;
-                acc += kv * gray[y * w + xx] as f64;
+            let mut acc = 0u32;
+            if x >= r && x + r < w {
+                for (i, &kv) in k.iter().enumerate() {
+                    acc += kv * row[x + i - r] as u32;
+                }
+            } else {
+                for (i, &kv) in k.iter().enumerate() {
+                    let xx = (x as i64 + i as i64 - r as i64).clamp(0, w as i64 - 1) as usize;
+                    acc += kv * row[xx] as u32;
+                }
             }
-            tmp[y * w + x] = acc;
+            // 8 extra bits of precision for the second pass.
+            out[x] = ((acc + 8) >> 4) as u16;
         }
     }
     for y in 0..h {
         for x in 0..w {
-            let mut acc = 0.0;
-            for (i, kv) in k.iter().enumerate() {
-                let yy = (y as i64 + i as i64 - r).clamp(0, h as i64 - 1) as usize;
-                acc += kv * tmp[yy * w + x];
+            let mut acc = 0u64;
+            for (i, &kv) in k.iter().enumerate() {
+                let yy = (y as i64 + i as i64 - r as i64).clamp(0, h as i64 - 1) as usize;
+                acc += kv as u64 * tmp[yy * w + x] as u64;
             }
-            gray[y * w + x] = acc.round().clamp(0.0, 255.0) as u8;
+            gray[y * w + x] = ((acc + (1 << 19)) >> 20).min(255) as u8;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blur_keeps_a_flat_image_and_spreads_an_edge() {
+        let (w, h) = (64, 48);
+        let mut flat = vec![137u8; w * h];
+        blur(&mut flat, w, h, 1.2);
+        assert!(flat.iter().all(|&v| v == 137));
+        let mut edge: Vec<u8> = (0..w * h).map(|i| if i % w < 32 { 20 } else { 220 }).collect();
+        blur(&mut edge, w, h, 1.2);
+        let row = &edge[10 * w..11 * w];
+        assert!(row[31] > 20 && row[31] < 120 && row[32] > 120 && row[32] < 220, "{:?}", &row[28..36]);
+        assert_eq!((row[0], row[63]), (20, 220));
     }
 }

@@ -30,3 +30,124 @@ fn load_one(root: &Path, target: char) -> Result<Option<TrajectoryFixture>> {
 pub fn load_fixtures(root: &Path) -> Result<Fixtures> {
     Ok(Fixtures { towards_e: load_one(root, 'E')?, towards_f: load_one(root, 'F')? })
 }
+
+use rand::{Rng, SeedableRng};
+use vfbench_controller::gmm::{EmSettings, TimedPose};
+use vfbench_controller::manifold::Pose;
+
+use crate::episode::{run_trial, Condition, TrialConfig};
+
+/// Records `n` demonstrations towards `target`: simulated operators (participants drawn per
+/// demonstration) without any fixture and without camera rendering (nothing would use it),
+/// starting 15–25 cm above the board at ±5 cm offsets, the remote end-effector path every 10 ms
+/// during the approach: from the start to where the operator, judging from afar, thinks the
+/// pre-insertion pose is. Their end points scatter by the perception error at a distance (a few
+/// millimetres), the variability a fixture learnt from people's approaches carries. Seeds are
+/// `seed_base + i`.
+pub fn record(target: char, n: usize, seed_base: u64) -> Result<Vec<Vec<(f64, Pose)>>> {
+    let mut demos = Vec::with_capacity(n);
+    for i in 0..n {
+        let seed = seed_base + i as u64;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0xDE30);
+        let mut config = TrialConfig::new(Condition::NoFixture, seed);
+        config.target = target;
+        config.camera_enabled = false;
+        config.record_path = true;
+        config.time_limit_s = 12.0;
+        config.start_height_m = rng.random_range(0.15..0.25);
+        config.start_offset_xy_m = [rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05)];
+        let r = run_trial(&config, &Fixtures { towards_e: None, towards_f: None })?;
+        if r.path.len() >= 20 {
+            demos.push(r.path);
+        }
+    }
+    Ok(demos)
+}
+
+/// Resamples a path to `m` points equally spaced in time (linear in position, slerp in rotation).
+fn resample(path: &[(f64, Pose)], m: usize) -> Vec<Pose> {
+    let (t0, t1) = (path[0].0, path[path.len() - 1].0);
+    let mut out = Vec::with_capacity(m);
+    let mut j = 0;
+    for i in 0..m {
+        let t = t0 + (t1 - t0) * i as f64 / (m - 1) as f64;
+        while j + 1 < path.len() - 1 && path[j + 1].0 < t {
+            j += 1;
+        }
+        let (ta, a) = path[j];
+        let (tb, b) = path[(j + 1).min(path.len() - 1)];
+        let s = if tb > ta { ((t - ta) / (tb - ta)).clamp(0.0, 1.0) } else { 0.0 };
+        out.push(vfbench_controller::manifold::interpolate(&a, &b, s));
+    }
+    out
+}
+
+/// Dynamic time warping of `x` onto `reference` (position distance): for each point of x, the
+/// reference index it aligns with, monotone, both ends matched.
+pub fn dtw(reference: &[Pose], x: &[Pose]) -> Vec<usize> {
+    let (n, m) = (reference.len(), x.len());
+    let inf = f64::INFINITY;
+    let mut cost = vec![inf; (n + 1) * (m + 1)];
+    cost[0] = 0.0;
+    for i in 1..=n {
+        for j in 1..=m {
+            let d = (reference[i - 1].position - x[j - 1].position).norm();
+            let best = cost[(i - 1) * (m + 1) + j].min(cost[i * (m + 1) + j - 1]).min(cost[(i - 1) * (m + 1) + j - 1]);
+            cost[i * (m + 1) + j] = d + best;
+        }
+    }
+    // Backtrack.
+    let mut map = vec![0usize; m];
+    let (mut i, mut j) = (n, m);
+    while i > 0 && j > 0 {
+        map[j - 1] = i - 1;
+        let diag = cost[(i - 1) * (m + 1) + j - 1];
+        let up = cost[(i - 1) * (m + 1) + j];
+        let left = cost[i * (m + 1) + j - 1];
+        if diag <= up && diag <= left {
+            i -= 1;
+            j -= 1;
+        } else if up < left {
+            i -= 1;
+        } else {
+            j -= 1;
+        }
+    }
+    map
+}
+
+/// Time-normalised data (t ∈ [0, 1] from DTW against the first demonstration).
+pub fn normalise(demos: &[Vec<(f64, Pose)>], points_per_demo: usize) -> Vec<TimedPose> {
+    let resampled: Vec<Vec<Pose>> = demos.iter().map(|d| resample(d, points_per_demo)).collect();
+    let Some(reference) = resampled.first() else { return Vec::new() };
+    let mut data = Vec::new();
+    for d in &resampled {
+        let map = dtw(reference, d);
+        for (k, pose) in d.iter().enumerate() {
+            data.push(TimedPose { t: map[k] as f64 / (points_per_demo - 1) as f64, pose: *pose });
+        }
+    }
+    data
+}
+
+/// Records, normalises, fits and writes the fixture towards `target`; returns a summary line.
+pub fn train(root: &Path, target: char, n_demos: usize, components: usize, seed_base: u64) -> Result<String> {
+    let demos = record(target, n_demos, seed_base)?;
+    let data = normalise(&demos, 100);
+    let (gmm, report) = Gmm::fit(&data, components, &EmSettings::default())?;
+    let path = fixture_path(root, target);
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let header = format!(
+        "# trained by `vfbench train-fixture`: {} demonstrations towards {target} (seeds {}..{}), DTW to the first, {} points, K = {components}, EM {} iterations, log-likelihood {:.1}\n",
+        demos.len(),
+        seed_base,
+        seed_base + n_demos as u64,
+        data.len(),
+        report.log_likelihood.len() - 1,
+        report.log_likelihood.last().copied().unwrap_or(f64::NAN)
+    );
+    std::fs::write(&path, format!("{header}{}", gmm.to_text())).with_context(|| format!("writing {}", path.display()))?;
+    Ok(header.trim_start_matches("# ").trim().to_string())
+}

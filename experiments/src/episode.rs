@@ -72,6 +72,19 @@ pub struct TrialConfig {
     /// Print a line every 0.25 s of simulated time to stderr (debugging).
     #[serde(default)]
     pub trace: bool,
+    /// Render and detect at all (demonstrations without fixtures are recorded without camera).
+    #[serde(default = "yes")]
+    pub camera_enabled: bool,
+    /// Offset of the start pose from above the board centre (m, world x and y).
+    #[serde(default)]
+    pub start_offset_xy_m: [f64; 2],
+    /// Record the remote end-effector path every 10 ms (demonstrations).
+    #[serde(default)]
+    pub record_path: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl TrialConfig {
@@ -89,6 +102,9 @@ impl TrialConfig {
             start_height_m: 0.2,
             calibration: Calibration::default(),
             trace: false,
+            camera_enabled: true,
+            start_offset_xy_m: [0.0, 0.0],
+            record_path: false,
         }
     }
 }
@@ -149,6 +165,10 @@ pub struct TrialResult {
     pub participant: Participant,
     pub costs: StageCosts,
     pub wall_time_s: f64,
+    /// The remote end-effector path (t, pose) every 10 ms during the approach (the trajectory
+    /// fixture guides towards the insertion region, Section V), if recorded.
+    #[serde(skip)]
+    pub path: Vec<(f64, Pose)>,
 }
 
 /// Trained trajectory fixtures: towards E for the probabilistic condition (VI-C) and towards F
@@ -185,11 +205,11 @@ struct World {
     input: ArmId,
 }
 
-fn place_start(sim: &mut Sim, remote: &ArmId, input: &ArmId, height_m: f64) -> Result<()> {
+fn place_start(sim: &mut Sim, remote: &ArmId, input: &ArmId, height_m: f64, offset_xy_m: [f64; 2]) -> Result<()> {
     sim.reset_to_keyframe("home")?;
     let b = cubesat::BACKPLANE_POS_M;
     let start = Isometry3::from_parts(
-        nalgebra::Translation3::new(b[0], b[1], cubesat::BOARD_TOP_Z_M + height_m),
+        nalgebra::Translation3::new(b[0] + offset_xy_m[0], b[1] + offset_xy_m[1], cubesat::BOARD_TOP_Z_M + height_m),
         nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2) * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
     );
     let q = crate::ik::solve(sim, remote, &start).context("placing the remote arm at the start pose")?;
@@ -212,7 +232,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
     let board = sim.body("backplane")?;
     let contact = sim.watch_contacts(plug, board);
     let mut world = World { sim, remote, input };
-    place_start(&mut world.sim, &world.remote, &world.input, config.start_height_m)?;
+    place_start(&mut world.sim, &world.remote, &world.input, config.start_height_m, config.start_offset_xy_m)?;
     let sim = &mut world.sim;
     let mut renderer = Renderer::new(sim, 640, 480)?;
 
@@ -265,6 +285,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
     let mut manipulation_time = None;
     let board_z = cubesat::BOARD_TOP_Z_M;
     let mut switched = false;
+    let mut path: Vec<(f64, Pose)> = Vec::new();
 
     for _ in 0..steps {
         let t = sim.time_secs();
@@ -281,10 +302,13 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         let x_ee = to_pose(&rs.world_from_ee);
         let x_in = to_pose(&is.world_from_ee);
         let v_r: Vector6<f64> = rs.jacobian_ee * rs.qd;
+        if config.record_path && (t * 1000.0).round() as u64 % 10 == 0 && operator.phase == Phase::Approach {
+            path.push((t, x_ee));
+        }
         let v_i: Vector6<f64> = is.jacobian_ee * is.qd;
 
         // Camera: capture at the camera rate, deliver after the latency.
-        if t + 1e-9 >= next_capture {
+        if config.camera_enabled && t + 1e-9 >= next_capture {
             next_capture += capture_period;
             let c0 = Instant::now();
             let mut frame = renderer.render(sim, cam, Channels::Rgb)?;
@@ -382,6 +406,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
             Condition::MultiModal => {
                 let traj_target = trajectory.and_then(|tf| tf.expert(&x_ee).ok()).map(|g| g.mean);
                 w_vf = baseline_wrench(&x_ee, vision_target.as_ref(), traj_target.as_ref(), &baseline)?;
+                vfbench_controller::fixture::bound_wrench(&mut w_vf, 15.0, 4.0);
             }
             Condition::NoFixture => {}
         }
@@ -480,5 +505,6 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         participant,
         costs,
         wall_time_s: wall.elapsed().as_secs_f64(),
+        path,
     })
 }

@@ -65,6 +65,17 @@ enum Command {
         /// End the trial after this many simulated seconds.
         #[arg(long, default_value_t = 90.0)]
         time_limit: f64,
+        /// Also print the wall-clock costs (they vary between runs; the metrics do not).
+        #[arg(long)]
+        with_costs: bool,
+    },
+    /// Record demonstrations from simulated operators and fit the trajectory fixtures
+    /// (models/fixtures/trajectory_towards_{E,F}.gmm).
+    TrainFixture {
+        #[arg(long, default_value_t = 100)]
+        demos: usize,
+        #[arg(long, default_value_t = vfbench_controller::gmm::DEFAULT_COMPONENTS)]
+        components: usize,
     },
     /// Evaluate the detector on CAM1 renders against ground truth; write results/detector/eval.{json,md}.
     EvalDetector {
@@ -75,6 +86,16 @@ enum Command {
         quick: bool,
         #[arg(long)]
         scene: Option<PathBuf>,
+    },
+    /// Real-time factor of closed-loop trials with its breakdown per stage; writes
+    /// results/bench/closed_loop.{json,md}.
+    BenchLoop {
+        #[arg(long, value_enum, default_value = "prob-multi-modal")]
+        condition: vfbench::episode::Condition,
+        #[arg(long, default_value_t = 3)]
+        trials: u64,
+        #[arg(long, default_value = "results/bench")]
+        out: PathBuf,
     },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
@@ -119,7 +140,7 @@ fn main() -> Result<()> {
             std::fs::write(out.join("sim.md"), md)?;
             println!("\nwrote {}/sim.{{json,md}}", out.display());
         }
-        Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit } => {
+        Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit, with_costs } => {
             let mut config = vfbench::episode::TrialConfig::new(condition, seed);
             config.lens_covered = lens_covered;
             config.trace = trace;
@@ -127,7 +148,21 @@ fn main() -> Result<()> {
             config.switch_to = switch_to.map(|c| (switch_at, c.to_ascii_uppercase()));
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
             let result = vfbench::episode::run_trial(&config, &fixtures)?;
-            println!("{}", serde_json::to_string(&result)?);
+            let mut value = serde_json::to_value(&result)?;
+            if !with_costs {
+                if let Some(map) = value.as_object_mut() {
+                    map.remove("costs");
+                    map.remove("wall_time_s");
+                }
+            }
+            println!("{}", serde_json::to_string(&value)?);
+        }
+        Command::TrainFixture { demos, components } => {
+            let root = vfbench_sim::repo_root();
+            for (target, seed_base) in [('E', 10_000u64), ('F', 20_000u64)] {
+                let line = vfbench::demos::train(&root, target, demos, components, seed_base)?;
+                println!("{line}");
+            }
         }
         Command::EvalDetector { out, quick, scene } => {
             let scene = scene_or_default(scene);
@@ -138,6 +173,15 @@ fn main() -> Result<()> {
             std::fs::write(out.join("eval.json"), serde_json::to_string_pretty(&report)?)?;
             std::fs::write(out.join("eval.md"), md)?;
             println!("\nwrote {}/eval.{{json,md}}", out.display());
+        }
+        Command::BenchLoop { condition, trials, out } => {
+            let seeds: Vec<u64> = (1..=trials).collect();
+            let report = vfbench::bench::run_loop(condition, &seeds)?;
+            let md = vfbench::bench::loop_markdown(&report);
+            print!("{md}");
+            std::fs::create_dir_all(&out)?;
+            std::fs::write(out.join("closed_loop.json"), serde_json::to_string_pretty(&report)?)?;
+            std::fs::write(out.join("closed_loop.md"), md)?;
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();
