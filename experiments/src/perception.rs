@@ -48,15 +48,18 @@ pub fn horizontal_plane_in_camera(world_from_camera: &Isometry3<f64>, z_world: f
 pub struct ToolMask {
     pub width: u32,
     pub height: u32,
-    mask: Vec<bool>,
+    /// Convex hulls of the projected tool boxes (counter-clockwise), tested on demand: a frame
+    /// needs a few dozen queries, not a raster.
+    hulls: Vec<Vec<(f64, f64)>>,
+    margin_px: f64,
 }
 
 impl ToolMask {
     pub fn new(frame: &Frame, world_from_ee: &Isometry3<f64>, margin_px: f64) -> ToolMask {
         use vfbench_sim::models::tool;
         let (w, h) = (frame.width, frame.height);
-        let mut mask = vec![false; (w * h) as usize];
-        let Some(k) = frame.intrinsics else { return ToolMask { width: w, height: h, mask } };
+        let mut hulls = Vec::new();
+        let Some(k) = frame.intrinsics else { return ToolMask { width: w, height: h, hulls, margin_px } };
         let cam_from_world = frame.world_from_camera.inverse();
         // Boxes in the tool frame relative to the ee site (tip at tool z = EE_Z_M): (centre, half).
         let ee_z = tool::EE_Z_M;
@@ -76,16 +79,17 @@ impl ToolMask {
                 let z = p.z.max(1e-3);
                 pts.push((k.fx_px * p.x / z + k.cx_px, k.fy_px * p.y / z + k.cy_px));
             }
-            fill_hull(&mut mask, w, h, &convex_hull(pts), margin_px);
+            hulls.push(convex_hull(pts));
         }
-        ToolMask { width: w, height: h, mask }
+        ToolMask { width: w, height: h, hulls, margin_px }
     }
 
+    /// True if the pixel lies inside a tool hull or within the margin of it.
     pub fn covers(&self, u: f64, v: f64) -> bool {
         if u < 0.0 || v < 0.0 || u >= self.width as f64 || v >= self.height as f64 {
             return false;
         }
-        self.mask[(v as u32 * self.width + u as u32) as usize]
+        self.hulls.iter().any(|hull| hull.len() >= 3 && signed_inside_distance(hull, (u, v)) >= -self.margin_px)
     }
 
     /// True if any corner, edge midpoint or the centre of the detection lies on the tool.
@@ -118,38 +122,18 @@ fn convex_hull(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     hull
 }
 
-/// Marks the pixels inside the convex polygon or within `margin` of it.
-fn fill_hull(mask: &mut [bool], w: u32, h: u32, hull: &[(f64, f64)], margin: f64) {
-    if hull.len() < 3 {
-        return;
-    }
-    let (mut u0, mut u1, mut v0, mut v1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for p in hull {
-        u0 = u0.min(p.0);
-        u1 = u1.max(p.0);
-        v0 = v0.min(p.1);
-        v1 = v1.max(p.1);
-    }
-    let clamp = |x: f64, hi: u32| x.max(0.0).min(hi as f64 - 1.0) as u32;
-    let (u0, u1, v0, v1) = (clamp(u0 - margin, w), clamp(u1 + margin, w), clamp(v0 - margin, h), clamp(v1 + margin, h));
+/// Distance of p inside a counter-clockwise convex polygon (negative outside: minus the distance
+/// to the nearest edge line, which is a lower bound of the true outside distance near edges).
+fn signed_inside_distance(hull: &[(f64, f64)], p: (f64, f64)) -> f64 {
     let n = hull.len();
-    for v in v0..=v1 {
-        for u in u0..=u1 {
-            let p = (u as f64, v as f64);
-            // Signed distance to each edge of the counter-clockwise hull (positive inside).
-            let mut inside_dist = f64::INFINITY;
-            for i in 0..n {
-                let (a, b) = (hull[i], hull[(i + 1) % n]);
-                let (ex, ey) = (b.0 - a.0, b.1 - a.1);
-                let len = (ex * ex + ey * ey).sqrt().max(1e-9);
-                let d = (ex * (p.1 - a.1) - ey * (p.0 - a.0)) / len;
-                inside_dist = inside_dist.min(d);
-            }
-            if inside_dist >= -margin {
-                mask[(v * w + u) as usize] = true;
-            }
-        }
+    let mut inside = f64::INFINITY;
+    for i in 0..n {
+        let (a, b) = (hull[i], hull[(i + 1) % n]);
+        let (ex, ey) = (b.0 - a.0, b.1 - a.1);
+        let len = (ex * ex + ey * ey).sqrt().max(1e-9);
+        inside = inside.min((ex * (p.1 - a.1) - ey * (p.0 - a.0)) / len);
     }
+    inside
 }
 
 /// Runs the camera model and Algorithm 1 on a frame and expresses the samples in the world.
