@@ -109,6 +109,16 @@ fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
     scene.unwrap_or_else(vfbench_sim::default_scene_path)
 }
 
+/// Prints a report and writes it as `{name}.md` and `{name}.json` into `out`.
+fn write_report(out: &std::path::Path, name: &str, md: &str, report: &impl serde::Serialize) -> Result<()> {
+    print!("{md}");
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    std::fs::write(out.join(format!("{name}.json")), serde_json::to_string_pretty(report)?)?;
+    std::fs::write(out.join(format!("{name}.md")), md)?;
+    println!("\nwrote {}/{name}.{{json,md}}", out.display());
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
@@ -133,12 +143,7 @@ fn main() -> Result<()> {
         Command::Bench { out, quick, scene } => {
             let scene = scene_or_default(scene);
             let report = vfbench::bench::run(&scene, quick)?;
-            let md = vfbench::bench::markdown(&report);
-            print!("{md}");
-            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-            std::fs::write(out.join("sim.json"), serde_json::to_string_pretty(&report)?)?;
-            std::fs::write(out.join("sim.md"), md)?;
-            println!("\nwrote {}/sim.{{json,md}}", out.display());
+            write_report(&out, "sim", &vfbench::bench::markdown(&report), &report)?;
         }
         Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit, with_costs } => {
             let mut config = vfbench::episode::TrialConfig::new(condition, seed);
@@ -167,21 +172,12 @@ fn main() -> Result<()> {
         Command::EvalDetector { out, quick, scene } => {
             let scene = scene_or_default(scene);
             let report = vfbench::detector_eval::run(&scene, quick)?;
-            let md = vfbench::detector_eval::markdown(&report);
-            print!("{md}");
-            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-            std::fs::write(out.join("eval.json"), serde_json::to_string_pretty(&report)?)?;
-            std::fs::write(out.join("eval.md"), md)?;
-            println!("\nwrote {}/eval.{{json,md}}", out.display());
+            write_report(&out, "eval", &vfbench::detector_eval::markdown(&report), &report)?;
         }
         Command::BenchLoop { condition, trials, out } => {
             let seeds: Vec<u64> = (1..=trials).collect();
             let report = vfbench::bench::run_loop(condition, &seeds)?;
-            let md = vfbench::bench::loop_markdown(&report);
-            print!("{md}");
-            std::fs::create_dir_all(&out)?;
-            std::fs::write(out.join("closed_loop.json"), serde_json::to_string_pretty(&report)?)?;
-            std::fs::write(out.join("closed_loop.md"), md)?;
+            write_report(&out, "closed_loop", &vfbench::bench::loop_markdown(&report), &report)?;
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

@@ -236,9 +236,10 @@ impl Operator {
         }
         let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
         match self.phase {
-            Phase::Approach => {
+            // At the end of the approach, and after backing off from a jam: look again (from
+            // close: a finer estimate) and move onto the refined pre-insertion pose.
+            Phase::Approach | Phase::BackOff => {
                 if self.plan.map(|p| p.done(t)).unwrap_or(true) {
-                    // Look again from close up, move onto the refined pre-insertion pose.
                     self.perceived_target = self.look(s.target_truth, height);
                     self.plan_to(cmd, above(&self.perceived_target, self.pre_insert_m), t, 0.002);
                     self.phase = Phase::Align;
@@ -280,15 +281,6 @@ impl Operator {
                     }
                 } else {
                     self.stall_since = None;
-                }
-            }
-            Phase::BackOff => {
-                if self.plan.map(|p| p.done(t)).unwrap_or(true) {
-                    // Look again (from close: a finer estimate) and realign.
-                    self.perceived_target = self.look(s.target_truth, height);
-                    self.plan_to(cmd, above(&self.perceived_target, self.pre_insert_m), t, 0.002);
-                    self.phase = Phase::Align;
-                    self.phase_start = t;
                 }
             }
             Phase::Holding => {}
