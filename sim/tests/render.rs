@@ -148,7 +148,7 @@ fn depth_at_the_image_centre_is_the_true_distance_to_the_board() {
     // Swing about A1 and pitch the wrist with A6 (the camera looks back past the plug, so the
     // tool must pitch for the image centre to land on the board).
     let swings: Vec<f64> = (-4..=4).map(|i| 0.015 * i as f64).collect();
-    let pitches = [-0.5, -0.45, -0.4, -0.35, -0.3, -0.25];
+    let pitches = [-0.4, -0.3, -0.2, -0.1, 0.0, 0.1, 0.2];
     for (dq1, dq6) in swings.iter().flat_map(|&a| pitches.iter().map(move |&b| (a, b))) {
         let mut q = home_q;
         q[0] += dq1;
@@ -176,7 +176,7 @@ fn depth_at_the_image_centre_is_the_true_distance_to_the_board() {
         assert!((depth - t).abs() < 1e-3, "depth {depth:.4} m vs true {t:.4} m");
         checked += 1;
     }
-    assert!(checked >= 5, "only {checked} of 54 poses hit bare board");
+    assert!(checked >= 5, "only {checked} of 63 poses hit bare board");
 }
 
 #[test]
