@@ -154,11 +154,16 @@ fn main() -> Result<()> {
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
             let result = vfbench::episode::run_trial(&config, &fixtures)?;
             let mut value = serde_json::to_value(&result)?;
-            if !with_costs {
-                if let Some(map) = value.as_object_mut() {
+            if let Some(map) = value.as_object_mut() {
+                if !with_costs {
                     map.remove("costs");
                     map.remove("wall_time_s");
                 }
+                // Provenance next to the result: the resolved configuration and the revision.
+                map.insert("config".into(), serde_json::to_value(&config)?);
+                let prov = vfbench::provenance::Provenance::collect();
+                map.insert("git_revision".into(), serde_json::Value::String(prov.git_revision));
+                map.insert("git_dirty".into(), serde_json::Value::Bool(prov.git_dirty));
             }
             println!("{}", serde_json::to_string(&value)?);
         }
