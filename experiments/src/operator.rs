@@ -193,8 +193,11 @@ impl Operator {
     fn look(&mut self, truth: &Pose, height_m: f64) -> Pose {
         let p = &self.participant;
         let sigma = p.perception_floor_m + p.perception_slope * height_m.max(0.0);
-        let n = Normal::new(0.0, sigma).unwrap_or_else(|_| Normal::new(0.0, 1e-3).expect("valid"));
-        let e = Vector3::new(n.sample(&mut self.rng), n.sample(&mut self.rng), 0.0);
+        // A non-finite σ (it cannot be with the sampled parameters) means a perfect look.
+        let e = match Normal::new(0.0, sigma) {
+            Ok(n) => Vector3::new(n.sample(&mut self.rng), n.sample(&mut self.rng), 0.0),
+            Err(_) => Vector3::zeros(),
+        };
         let yaw_sigma = p.perception_yaw_floor_rad + 0.05 * height_m.max(0.0);
         let yaw = Normal::new(0.0, yaw_sigma).map(|n| n.sample(&mut self.rng)).unwrap_or(0.0);
         let dq = Quat::from_axis_angle(&Vector3::z(), yaw);
