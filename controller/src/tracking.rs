@@ -23,8 +23,9 @@ pub struct TrackerParams {
     /// A track missed in this many consecutive updates while it should have been visible is
     /// removed. Default 10 (⅓ s at 30 Hz).
     pub max_missed: u32,
-    /// A track out of view is kept this many updates (default 300, 10 s at 30 Hz): a connector
-    /// that leaves the field of view, or hides under the plug, during a slow alignment is still there.
+    /// A track not detected is kept at most this many updates (default 1800, 60 s at 30 Hz) while
+    /// it does not count as missed: a connector
+    /// hidden under the plug during a slow alignment is still there (connectors do not move).
     pub max_unseen: u32,
     /// Process noise Q added per update. The connectors do not move, but the detector's error
     /// changes with distance and view angle; Q lets the track follow better measurements.
@@ -39,7 +40,7 @@ impl Default for TrackerParams {
             q[(i, i)] = 4e-8;
             q[(i + 3, i + 3)] = 4e-6;
         }
-        TrackerParams { gate_m: 0.01, gate_rad: 0.8, max_missed: 10, max_unseen: 300, process_noise: q }
+        TrackerParams { gate_m: 0.01, gate_rad: 0.8, max_missed: 10, max_unseen: 1800, process_noise: q }
     }
 }
 

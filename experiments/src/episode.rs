@@ -346,20 +346,17 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                 let from_site = insertion_offset().inverse();
                 let in_view = |g: &Gaussian| {
                     let socket = g.mean.compose(&from_site);
-                    let px: Vec<Option<(f64, f64)>> = outline
-                        .iter()
-                        .map(|c| {
-                            let world = socket.position + socket.rotation.rotate(c);
+                    // A 5 × 3 grid over the outline (corners, edges, slot): the tool hides a
+                    // connector if it covers any of them.
+                    let (c0, c1, c3) = (outline[0], outline[1], outline[3]);
+                    let hidden_by_tool = (0..5).any(|i| {
+                        (0..3).any(|j| {
+                            let local = c0 + (c1 - c0) * (i as f64 / 4.0) + (c3 - c0) * (j as f64 / 2.0);
+                            let world = socket.position + socket.rotation.rotate(&local);
                             let p = cam_from_world * nalgebra::Point3::from(world);
-                            if p.z > 0.04 { k.and_then(|k| k.project(&p.coords)) } else { None }
+                            p.z > 0.0 && k.and_then(|k| k.project(&p.coords)).map(|(u, v)| hidden.covers(u, v)).unwrap_or(false)
                         })
-                        .collect();
-                    let behind_tool = |(u, v): (f64, f64)| hidden.covers(u, v);
-                    let hidden_by_tool = px.iter().any(|p| p.map(behind_tool).unwrap_or(false))
-                        || (0..4).any(|i| match (px[i], px[(i + 1) % 4]) {
-                            (Some(a), Some(b)) => behind_tool((0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1))),
-                            _ => false,
-                        });
+                    });
                     !hidden_by_tool
                 };
                 let _ = (w_px, h_px);
