@@ -131,7 +131,13 @@ pub fn run(scene: &Path, quick: bool) -> Result<Report> {
         render_fps(scene, 320, 240, Channels::Rgb, frames, reps)?,
         render_fps(scene, 320, 240, Channels::RgbDepth, frames, reps)?,
     ];
-    Ok(Report { provenance: Provenance::collect(), scene: scene.display().to_string(), figures })
+    // Relative to the repository root when inside it: no machine path in committed results.
+    let root = vfbench_sim::repo_root().canonicalize().ok();
+    let shown = match (root, scene.canonicalize().ok()) {
+        (Some(r), Some(s)) => s.strip_prefix(&r).map(|p| p.display().to_string()).unwrap_or_else(|_| s.display().to_string()),
+        _ => scene.display().to_string(),
+    };
+    Ok(Report { provenance: Provenance::collect(), scene: shown, figures })
 }
 
 pub fn markdown(report: &Report) -> String {

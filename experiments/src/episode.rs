@@ -199,12 +199,6 @@ pub fn insertion_state(ee: &Pose, site: &Pose) -> (f64, f64, f64) {
     (lateral, angle, depth)
 }
 
-struct World {
-    sim: Sim,
-    remote: ArmId,
-    input: ArmId,
-}
-
 fn place_start(sim: &mut Sim, remote: &ArmId, input: &ArmId, height_m: f64, offset_xy_m: [f64; 2]) -> Result<()> {
     sim.reset_to_keyframe("home")?;
     let b = cubesat::BACKPLANE_POS_M;
@@ -231,9 +225,8 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
     let plug = sim.body("remote_plug")?;
     let board = sim.body("backplane")?;
     let contact = sim.watch_contacts(plug, board);
-    let mut world = World { sim, remote, input };
-    place_start(&mut world.sim, &world.remote, &world.input, config.start_height_m, config.start_offset_xy_m)?;
-    let sim = &mut world.sim;
+    place_start(&mut sim, &remote, &input, config.start_height_m, config.start_offset_xy_m)?;
+    let sim = &mut sim;
     let mut renderer = Renderer::new(sim, 640, 480)?;
 
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(config.seed);
@@ -338,7 +331,6 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                 // A track counts as missed only if its connector projects well inside the image.
                 let cam_from_world = frame.world_from_camera.inverse();
                 let k = frame.intrinsics;
-                let (w_px, h_px) = (frame.width as f64, frame.height as f64);
                 // A connector hidden behind the tool is not missing: its track is kept (up to
                 // max_unseen). One that simply left the field of view counts as missed, so the
                 // fixtures of connectors no longer seen disappear (Section IV-A).
@@ -359,7 +351,6 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                     });
                     !hidden_by_tool
                 };
-                let _ = (w_px, h_px);
                 tracker.update_with_visibility(&measurements, in_view);
                 if first_detection.is_none() && !tracker.tracks().is_empty() {
                     first_detection = Some(t);

@@ -3,8 +3,7 @@
 //! With the `regenerate` feature, also runs bindgen over the system headers and overwrites
 //! `src/bindings.rs` (a deliberate developer action; the file is checked in).
 
-use std::path::PathBuf;
-
+#[cfg(feature = "regenerate")]
 const HEADER_DIR: &str = "/usr/include/mujoco";
 
 fn main() {
@@ -22,11 +21,11 @@ fn main() {
 
     #[cfg(feature = "regenerate")]
     regenerate();
-    let _ = PathBuf::from(HEADER_DIR);
 }
 
 #[cfg(feature = "regenerate")]
 fn regenerate() {
+    use std::path::PathBuf;
     let out = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"))
         .join("src")
         .join("bindings.rs");

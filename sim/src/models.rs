@@ -259,7 +259,7 @@ pub fn backplane_mjcf() -> String {
     for s in SOCKETS {
         let cls = if s.damaged { "housing_damaged" } else { "housing" };
         let _ = writeln!(x, "      <body name=\"socket_{}\" pos=\"{} {} {}\" euler=\"0 0 {}\">", s.label, fmt_num(s.x_m), fmt_num(s.y_m), fmt_num(top), fmt_num(s.yaw_deg));
-        write_socket_geoms(&mut x, s.label, cls, "        ");
+        write_socket_geoms(&mut x, cls, "        ");
         let _ = writeln!(x, "        <site name=\"socket_{}\" class=\"socket_site\" pos=\"0 0 {}\" euler=\"180 0 0\"/>", s.label, fmt_num(FLOOR_M));
         let _ = writeln!(x, "      </body>");
     }
@@ -271,7 +271,7 @@ pub fn backplane_mjcf() -> String {
 /// polarity end). Each wall is three boxes: a lower part up to the chamfer, an upper part behind
 /// it, and a box turned by 45° whose face is the chamfer. All boxes reach 1 mm into the floor or
 /// beyond the plug face they can touch (DESIGN.md: MuJoCo 2.2.2's box–box false contacts).
-fn write_socket_geoms(x: &mut String, label: char, cls: &str, ind: &str) {
+fn write_socket_geoms(x: &mut String, cls: &str, ind: &str) {
     use cubesat::*;
     let (a, b) = (CAVITY_HALF_M[0], CAVITY_HALF_M[1]);
     let (c, t, tk, h) = (CHAMFER_M, WALL_M, KEY_WALL_M, housing_height_m());
@@ -301,7 +301,6 @@ fn write_socket_geoms(x: &mut String, label: char, cls: &str, ind: &str) {
         geom([0.5 * (thick - c), w, 0.5 * c], [sx * (a + c + 0.5 * (thick - c)), 0.0, h - 0.5 * c], None, cls);
         geom([slant_half, b, th], [sx * (a + 0.5 * c + back), 0.0, h - 0.5 * c - back], Some([0.0, -sx * 45.0, 0.0]), cls);
     }
-    let _ = label;
 }
 
 /// A probe scene for the contact physics: the backplane and a free plug above socket F, held

@@ -72,12 +72,6 @@ int vf_make_data(const mjModel *m, mjData **out) {
   VF_GUARD_END
 }
 
-int vf_step(const mjModel *m, mjData *d) {
-  VF_GUARD_BEGIN
-  mj_step(m, d);
-  VF_GUARD_END
-}
-
 int vf_step1(const mjModel *m, mjData *d) {
   VF_GUARD_BEGIN
   mj_step1(m, d);
@@ -87,12 +81,6 @@ int vf_step1(const mjModel *m, mjData *d) {
 int vf_step2(const mjModel *m, mjData *d) {
   VF_GUARD_BEGIN
   mj_step2(m, d);
-  VF_GUARD_END
-}
-
-int vf_forward(const mjModel *m, mjData *d) {
-  VF_GUARD_BEGIN
-  mj_forward(m, d);
   VF_GUARD_END
 }
 

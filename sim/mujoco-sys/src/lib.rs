@@ -26,10 +26,8 @@ pub mod guard {
         /// 0: loaded; 1: mju_error (see vf_last_error); 2: parser error written into `err`.
         pub fn vf_load_xml(file: *const c_char, err: *mut c_char, err_size: c_int, out: *mut *mut mjModel) -> c_int;
         pub fn vf_make_data(m: *const mjModel, out: *mut *mut mjData) -> c_int;
-        pub fn vf_step(m: *const mjModel, d: *mut mjData) -> c_int;
         pub fn vf_step1(m: *const mjModel, d: *mut mjData) -> c_int;
         pub fn vf_step2(m: *const mjModel, d: *mut mjData) -> c_int;
-        pub fn vf_forward(m: *const mjModel, d: *mut mjData) -> c_int;
         pub fn vf_make_context(m: *const mjModel, con: *mut mjrContext, font_scale: c_int) -> c_int;
         pub fn vf_render(
             m: *const mjModel,
