@@ -30,7 +30,12 @@ fn experts(n: usize) -> Vec<Gaussian> {
 }
 
 fn trajectory() -> TrajectoryFixture {
-    TrajectoryFixture::from_samples((0..100).map(|i| Gaussian::new(Pose::new(Vector3::new(0.0, 0.0, 0.3 - 0.003 * i as f64), down()), Cov6::identity() * 1e-4)).collect()).unwrap()
+    TrajectoryFixture::from_samples(
+        (0..100)
+            .map(|i| Gaussian::new(Pose::new(Vector3::new(0.0, 0.0, 0.3 - 0.003 * i as f64), down()), Cov6::identity() * 1e-4))
+            .collect(),
+    )
+    .unwrap()
 }
 
 fn x_ee() -> Pose {
@@ -44,16 +49,25 @@ fn benches(c: &mut Criterion) {
     let x = x_ee();
     for n in [1usize, 6, 16] {
         let ex = experts(n);
-        c.bench_function(&format!("tick: MoE {n} experts + stiffness (P=1)"), |b| b.iter(|| ctl.tick(black_box(&x), black_box(&ex), Some(&target), None).unwrap()));
-        c.bench_function(&format!("tick: MoE {n} experts + trajectory + PoE (P=2)"), |b| b.iter(|| ctl.tick(black_box(&x), black_box(&ex), Some(&target), Some(&traj)).unwrap()));
+        c.bench_function(&format!("tick: MoE {n} experts + stiffness (P=1)"), |b| {
+            b.iter(|| ctl.tick(black_box(&x), black_box(&ex), Some(&target), None).unwrap())
+        });
+        c.bench_function(&format!("tick: MoE {n} experts + trajectory + PoE (P=2)"), |b| {
+            b.iter(|| ctl.tick(black_box(&x), black_box(&ex), Some(&target), Some(&traj)).unwrap())
+        });
     }
     let moe = VisualServoingMoe::new(MoeParams::default()).unwrap();
     let ex6 = experts(6);
     c.bench_function("stage: MoE (7)-(10), 6 experts", |b| b.iter(|| moe.evaluate(black_box(&x), black_box(&ex6), Some(&target)).unwrap()));
     c.bench_function("stage: trajectory expert, D = 100", |b| b.iter(|| traj.expert(black_box(&x)).unwrap()));
     let cov = Cov6::identity() * 1e-6;
-    c.bench_function("stage: variable stiffness (11)", |b| b.iter(|| variable_stiffness(black_box(&cov), &StiffnessParams::default()).unwrap()));
-    let we = [WrenchExpert { wrench: nalgebra::Vector6::repeat(1.0), cov }, WrenchExpert { wrench: nalgebra::Vector6::repeat(-1.0), cov: cov * 1e4 }];
+    c.bench_function("stage: variable stiffness (11)", |b| {
+        b.iter(|| variable_stiffness(black_box(&cov), &StiffnessParams::default()).unwrap())
+    });
+    let we = [
+        WrenchExpert { wrench: nalgebra::Vector6::repeat(1.0), cov },
+        WrenchExpert { wrench: nalgebra::Vector6::repeat(-1.0), cov: cov * 1e4 },
+    ];
     c.bench_function("stage: PoE (16), 2 experts", |b| b.iter(|| product_of_experts(black_box(&we)).unwrap()));
 }
 

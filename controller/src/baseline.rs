@@ -53,7 +53,12 @@ pub fn vision_weight(distance_m: f64, p: &BaselineParams) -> f64 {
 }
 
 /// The baseline wrench (world frame). Either input may be missing; both missing gives zero.
-pub fn baseline_wrench(x_ee: &Pose, vision_target: Option<&Pose>, trajectory_target: Option<&Pose>, p: &BaselineParams) -> Result<Vector6<f64>, ControllerError> {
+pub fn baseline_wrench(
+    x_ee: &Pose,
+    vision_target: Option<&Pose>,
+    trajectory_target: Option<&Pose>,
+    p: &BaselineParams,
+) -> Result<Vector6<f64>, ControllerError> {
     if !x_ee.is_finite() {
         return Err(ControllerError::NonFinite("end-effector pose"));
     }

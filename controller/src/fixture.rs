@@ -105,8 +105,12 @@ pub struct VirtualFixtureController {
 
 impl VirtualFixtureController {
     pub fn new(params: ControllerParams) -> Result<Self, ControllerError> {
-        if !(params.max_force_n.is_finite() && params.max_force_n >= 0.0 && params.max_torque_nm.is_finite() && params.max_torque_nm >= 0.0) {
-            return Err(ControllerError::InvalidParameter { name: "max_force_n/max_torque_nm", reason: "must be non-negative and finite".into() });
+        if !(params.max_force_n.is_finite() && params.max_force_n >= 0.0 && params.max_torque_nm.is_finite() && params.max_torque_nm >= 0.0)
+        {
+            return Err(ControllerError::InvalidParameter {
+                name: "max_force_n/max_torque_nm",
+                reason: "must be non-negative and finite".into(),
+            });
         }
         Ok(VirtualFixtureController { params, moe: VisualServoingMoe::new(params.moe)? })
     }
@@ -114,7 +118,13 @@ impl VirtualFixtureController {
     /// One tick. `experts`: the tracked connectors as attractor Gaussians (world frame; P ≥ 0 of
     /// them). `x_target`: expected target for the initialization expert. `trajectory`: the
     /// position-based fixture, if used (P = 2). Allocation-free.
-    pub fn tick(&self, x_ee: &Pose, experts: &[Gaussian], x_target: Option<&Pose>, trajectory: Option<&TrajectoryFixture>) -> Result<FixtureOutput, ControllerError> {
+    pub fn tick(
+        &self,
+        x_ee: &Pose,
+        experts: &[Gaussian],
+        x_target: Option<&Pose>,
+        trajectory: Option<&TrajectoryFixture>,
+    ) -> Result<FixtureOutput, ControllerError> {
         if !x_ee.is_finite() {
             return Err(ControllerError::NonFinite("end-effector pose"));
         }

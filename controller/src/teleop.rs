@@ -93,7 +93,9 @@ pub fn couple(
     input_twist: &Vector6<f64>,
     w_vf: &Vector6<f64>,
 ) -> Result<CouplingWrenches, ControllerError> {
-    if !(remote_ee.is_finite() && input_ee.is_finite()) || remote_twist.iter().chain(input_twist.iter()).chain(w_vf.iter()).any(|v| !v.is_finite()) {
+    if !(remote_ee.is_finite() && input_ee.is_finite())
+        || remote_twist.iter().chain(input_twist.iter()).chain(w_vf.iter()).any(|v| !v.is_finite())
+    {
         return Err(ControllerError::NonFinite("teleoperation state"));
     }
     let target = frames.input_pose_in_remote(input_ee);

@@ -26,9 +26,7 @@ impl TrajectoryFixture {
             return Err(ControllerError::InvalidParameter { name: "D", reason: "need at least 2 samples".into() });
         }
         let (t0, t1) = t_range;
-        let samples = (0..d)
-            .map(|i| gmm.condition(t0 + (t1 - t0) * i as f64 / (d - 1) as f64, settings))
-            .collect::<Result<Vec<_>, _>>()?;
+        let samples = (0..d).map(|i| gmm.condition(t0 + (t1 - t0) * i as f64 / (d - 1) as f64, settings)).collect::<Result<Vec<_>, _>>()?;
         Ok(TrajectoryFixture { samples })
     }
 

@@ -25,7 +25,15 @@ fn sample(g: &Gaussian, n: usize, seed: u64) -> Vec<Pose> {
 fn mle_recovers_mean_and_covariance_within_sampling_error() {
     let mean = Pose::new(Vector3::new(0.55, -0.02, 0.03), Quat::from_axis_angle(&Vector3::new(0.3, -0.2, 1.0), 2.8));
     // Correlated covariance: 1–3 mm in position, 1–3° (half-angle 0.009–0.026) in rotation.
-    let a = Matrix6::from_fn(|i, j| if i == j { [1e-3, 2e-3, 3e-3, 0.01, 0.015, 0.025][i] } else if j < i { 2e-4 * ((i + j) % 3) as f64 } else { 0.0 });
+    let a = Matrix6::from_fn(|i, j| {
+        if i == j {
+            [1e-3, 2e-3, 3e-3, 0.01, 0.015, 0.025][i]
+        } else if j < i {
+            2e-4 * ((i + j) % 3) as f64
+        } else {
+            0.0
+        }
+    });
     let cov: Cov6 = a * a.transpose();
     let truth = Gaussian::new(mean, cov);
     let n = 20_000;
@@ -46,7 +54,13 @@ fn mle_recovers_mean_and_covariance_within_sampling_error() {
     for i in 0..6 {
         for j in 0..6 {
             let se = ((cov[(i, i)] * cov[(j, j)] + cov[(i, j)].powi(2)) / n as f64).sqrt();
-            assert!((g.cov[(i, j)] - cov[(i, j)]).abs() < 5.0 * se, "cov ({i},{j}): {:.3e} vs {:.3e} (5 SE {:.1e})", g.cov[(i, j)], cov[(i, j)], 5.0 * se);
+            assert!(
+                (g.cov[(i, j)] - cov[(i, j)]).abs() < 5.0 * se,
+                "cov ({i},{j}): {:.3e} vs {:.3e} (5 SE {:.1e})",
+                g.cov[(i, j)],
+                cov[(i, j)],
+                5.0 * se
+            );
         }
     }
 }

@@ -82,7 +82,9 @@ proptest! {
 #[test]
 fn no_nan_near_the_identity_or_at_antipodes() {
     for eps in [0.0, 1e-300, 1e-20, 1e-13, 1e-12, 1e-11, 1e-8] {
-        for q in [Quat::new(1.0, eps, 0.0, 0.0), Quat::new(-1.0, 0.0, eps, 0.0), Quat::new(eps, 1.0, 0.0, 0.0), Quat::new(-eps, 0.0, 0.0, 1.0)] {
+        for q in
+            [Quat::new(1.0, eps, 0.0, 0.0), Quat::new(-1.0, 0.0, eps, 0.0), Quat::new(eps, 1.0, 0.0, 0.0), Quat::new(-eps, 0.0, 0.0, 1.0)]
+        {
             let l = q.log();
             assert!(l.iter().all(|v| v.is_finite()), "{q:?} -> {l:?}");
             let back = Quat::exp(&l);

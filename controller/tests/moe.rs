@@ -15,8 +15,14 @@ use vfbench_controller::stiffness::{variable_stiffness, StiffnessParams};
 const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 
 /// (label, x, y, yaw) of the sockets, board frame, z = 0.
-const SOCKETS: [(char, f64, f64, f64); 6] =
-    [('A', -0.03, 0.024, HALF_PI), ('B', 0.0, 0.024, -HALF_PI), ('C', 0.03, 0.024, HALF_PI), ('D', 0.03, -0.024, -HALF_PI), ('E', 0.0, -0.024, HALF_PI), ('F', -0.03, -0.024, HALF_PI)];
+const SOCKETS: [(char, f64, f64, f64); 6] = [
+    ('A', -0.03, 0.024, HALF_PI),
+    ('B', 0.0, 0.024, -HALF_PI),
+    ('C', 0.03, 0.024, HALF_PI),
+    ('D', 0.03, -0.024, -HALF_PI),
+    ('E', 0.0, -0.024, HALF_PI),
+    ('F', -0.03, -0.024, HALF_PI),
+];
 
 /// A detector-like expert: 0.3 mm and 0.005 (half-angle rad, ≈ 0.6°) standard deviations.
 fn expert_cov() -> Cov6 {
@@ -72,7 +78,9 @@ fn with_the_papers_gating_lengths_neighbours_in_view_soften_the_fixture() {
     let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default()).unwrap();
     assert!(k[(0, 0)] < 1.0 && k[(1, 1)] < 1.0, "{k}");
     // Gating lengths scaled to the spacing (l = 5 mm) separate them again, all six in view.
-    let scaled = VisualServoingMoe::new(MoeParams { init_expert: None, gating_lengths: [0.005, 0.005, 0.005, 0.2, 0.2, 0.2], ..Default::default() }).unwrap();
+    let scaled =
+        VisualServoingMoe::new(MoeParams { init_expert: None, gating_lengths: [0.005, 0.005, 0.005, 0.2, 0.2, 0.2], ..Default::default() })
+            .unwrap();
     let out = scaled.evaluate(&x_ee, &ex, None).unwrap().unwrap();
     assert!(out.weights()[idx('A')] > 1.0 - 1e-9, "weights {:?}", out.weights());
     let rel = (out.gaussian.cov - ex[idx('A')].cov).norm() / ex[idx('A')].cov.norm();
@@ -126,7 +134,9 @@ fn orientation_beats_proximity_for_a_connector_turned_by_180_degrees() {
     let p = out.gaussian.mean.position;
     assert!((p - ex[0].mean.position).norm() < 1e-6, "attractor {p:?}");
     // Without the orientation term (huge l_w), D would win by proximity.
-    let pos_only = VisualServoingMoe::new(MoeParams { init_expert: None, gating_lengths: [0.06, 0.06, 0.06, 1e6, 1e6, 1e6], ..Default::default() }).unwrap();
+    let pos_only =
+        VisualServoingMoe::new(MoeParams { init_expert: None, gating_lengths: [0.06, 0.06, 0.06, 1e6, 1e6, 1e6], ..Default::default() })
+            .unwrap();
     let out = pos_only.evaluate(&x_ee, &ex, None).unwrap().unwrap();
     assert!(out.weights()[1] > out.weights()[0]);
 }

@@ -86,7 +86,14 @@ fn demonstrations(n_traj: usize, n_points: usize, seed: u64) -> Vec<TimedPose> {
         for i in 0..n_points {
             let t = i as f64 / (n_points - 1) as f64;
             let base = reference_pose(t);
-            let u = nalgebra::Vector6::new(noise_p.sample(&mut rng), noise_p.sample(&mut rng), noise_p.sample(&mut rng), noise_r.sample(&mut rng), noise_r.sample(&mut rng), noise_r.sample(&mut rng));
+            let u = nalgebra::Vector6::new(
+                noise_p.sample(&mut rng),
+                noise_p.sample(&mut rng),
+                noise_p.sample(&mut rng),
+                noise_r.sample(&mut rng),
+                noise_r.sample(&mut rng),
+                noise_r.sample(&mut rng),
+            );
             out.push(TimedPose { t, pose: base.exp(&u) });
         }
     }

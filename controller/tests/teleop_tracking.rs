@@ -12,7 +12,9 @@ use vfbench_controller::tracking::{Tracker, TrackerParams};
 
 fn frames() -> FrameMap {
     // The input device's world is the remote world shifted by 1.5 m along y and turned by 90°.
-    FrameMap { remote_from_input: Pose::new(Vector3::new(0.0, -1.5, 0.0), Quat::from_axis_angle(&Vector3::z(), std::f64::consts::FRAC_PI_2)) }
+    FrameMap {
+        remote_from_input: Pose::new(Vector3::new(0.0, -1.5, 0.0), Quat::from_axis_angle(&Vector3::z(), std::f64::consts::FRAC_PI_2)),
+    }
 }
 
 #[test]

@@ -13,7 +13,14 @@ const H: u32 = 480;
 fn scene() -> (Vec<u8>, Intrinsics, ConnectorModel) {
     let f = 240.0 / 29f64.to_radians().tan();
     let k = Intrinsics { fx_px: f, fy_px: f, cx_px: 319.5, cy_px: 239.5 };
-    let model = ConnectorModel { outline_m: [Vector3::new(-0.0143, -0.0041, 0.0), Vector3::new(0.0173, -0.0041, 0.0), Vector3::new(0.0173, 0.0041, 0.0), Vector3::new(-0.0143, 0.0041, 0.0)] };
+    let model = ConnectorModel {
+        outline_m: [
+            Vector3::new(-0.0143, -0.0041, 0.0),
+            Vector3::new(0.0173, -0.0041, 0.0),
+            Vector3::new(0.0173, 0.0041, 0.0),
+            Vector3::new(-0.0143, 0.0041, 0.0),
+        ],
+    };
     let placed = [(-0.03, -0.02, 1.57), (0.0, -0.02, -1.57), (0.03, -0.02, 1.77), (-0.025, 0.022, 0.0), (0.025, 0.022, 3.04)];
     let mut img = vec![0u8; (W * H) as usize];
     for v in 0..H {
@@ -46,10 +53,16 @@ fn bench(c: &mut Criterion) {
     let seven = DetectorParams::default();
     assert_eq!(seven.thresholds().len(), 7);
     assert_eq!(detect(&image, &k, &model, plane, &seven).unwrap().len(), 5);
-    c.bench_function("detect 640x480, 7 thresholds, 5 connectors (plane)", |b| b.iter(|| detect(black_box(&image), &k, &model, plane, &seven).unwrap()));
-    c.bench_function("detect 640x480, 7 thresholds, 5 connectors (IPPE PnP)", |b| b.iter(|| detect(black_box(&image), &k, &model, PoseMethod::Pnp, &seven).unwrap()));
+    c.bench_function("detect 640x480, 7 thresholds, 5 connectors (plane)", |b| {
+        b.iter(|| detect(black_box(&image), &k, &model, plane, &seven).unwrap())
+    });
+    c.bench_function("detect 640x480, 7 thresholds, 5 connectors (IPPE PnP)", |b| {
+        b.iter(|| detect(black_box(&image), &k, &model, PoseMethod::Pnp, &seven).unwrap())
+    });
     let one = DetectorParams::single_threshold(100);
-    c.bench_function("detect 640x480, 1 threshold (ref. [3] baseline)", |b| b.iter(|| detect(black_box(&image), &k, &model, plane, &one).unwrap()));
+    c.bench_function("detect 640x480, 1 threshold (ref. [3] baseline)", |b| {
+        b.iter(|| detect(black_box(&image), &k, &model, plane, &one).unwrap())
+    });
 }
 
 criterion_group!(benches, bench);

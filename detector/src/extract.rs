@@ -70,7 +70,12 @@ pub fn rectangles(image: &GrayImage, threshold: u8, params: &DetectorParams) -> 
         } else {
             let mut pts = [opencv::core::Point2f::default(); 4];
             rr.points(&mut pts)?;
-            [(pts[0].x as f64, pts[0].y as f64), (pts[1].x as f64, pts[1].y as f64), (pts[2].x as f64, pts[2].y as f64), (pts[3].x as f64, pts[3].y as f64)]
+            [
+                (pts[0].x as f64, pts[0].y as f64),
+                (pts[1].x as f64, pts[1].y as f64),
+                (pts[2].x as f64, pts[2].y as f64),
+                (pts[3].x as f64, pts[3].y as f64),
+            ]
         };
         let quad = refine_corners(&quad, &points).unwrap_or(quad);
         if let Some(rect) = orient(&quad, image, threshold, params) {
@@ -170,7 +175,8 @@ fn orient(quad: &[P2; 4], image: &GrayImage, threshold: u8, params: &DetectorPar
     let c = ((quad[0].0 + quad[1].0 + quad[2].0 + quad[3].0) / 4.0, (quad[0].1 + quad[1].1 + quad[2].1 + quad[3].1) / 4.0);
     let s01 = norm(sub(quad[1], quad[0])) + norm(sub(quad[3], quad[2]));
     let s12 = norm(sub(quad[2], quad[1])) + norm(sub(quad[0], quad[3]));
-    let axis = if s01 >= s12 { sub(sub(quad[1], quad[0]), sub(quad[3], quad[2])) } else { sub(sub(quad[2], quad[1]), sub(quad[0], quad[3])) };
+    let axis =
+        if s01 >= s12 { sub(sub(quad[1], quad[0]), sub(quad[3], quad[2])) } else { sub(sub(quad[2], quad[1]), sub(quad[0], quad[3])) };
     let l = norm(axis);
     if l <= 0.0 {
         return None;
@@ -180,8 +186,14 @@ fn orient(quad: &[P2; 4], image: &GrayImage, threshold: u8, params: &DetectorPar
     let short = s01.min(s12) / 2.0;
     // Dark pixels inside the outline (the slot), polygon test on the bounding box.
     let (mut n, mut sum) = (0usize, 0.0);
-    let (u0, u1) = (quad.iter().map(|p| p.0).fold(f64::INFINITY, f64::min).floor().max(0.0) as u32, quad.iter().map(|p| p.0).fold(0.0, f64::max).ceil() as u32);
-    let (v0, v1) = (quad.iter().map(|p| p.1).fold(f64::INFINITY, f64::min).floor().max(0.0) as u32, quad.iter().map(|p| p.1).fold(0.0, f64::max).ceil() as u32);
+    let (u0, u1) = (
+        quad.iter().map(|p| p.0).fold(f64::INFINITY, f64::min).floor().max(0.0) as u32,
+        quad.iter().map(|p| p.0).fold(0.0, f64::max).ceil() as u32,
+    );
+    let (v0, v1) = (
+        quad.iter().map(|p| p.1).fold(f64::INFINITY, f64::min).floor().max(0.0) as u32,
+        quad.iter().map(|p| p.1).fold(0.0, f64::max).ceil() as u32,
+    );
     for v in v0..=v1.min(image.height - 1) {
         for u in u0..=u1.min(image.width - 1) {
             let p = (u as f64, v as f64);

@@ -7,7 +7,9 @@ use crate::{DetectorParams, Rect};
 
 pub fn group_by_xy(rects: &[Rect], params: &DetectorParams) -> Vec<Vec<Rect>> {
     let mut order: Vec<&Rect> = rects.iter().collect();
-    order.sort_by(|a, b| a.threshold.cmp(&b.threshold).then(a.center_px.1.total_cmp(&b.center_px.1)).then(a.center_px.0.total_cmp(&b.center_px.0)));
+    order.sort_by(|a, b| {
+        a.threshold.cmp(&b.threshold).then(a.center_px.1.total_cmp(&b.center_px.1)).then(a.center_px.0.total_cmp(&b.center_px.0))
+    });
     let mut groups: Vec<Vec<Rect>> = Vec::new();
     for r in order {
         let mut best: Option<(f64, usize)> = None;

@@ -181,7 +181,13 @@ pub enum PoseMethod {
 
 /// Algorithm 1: rectangles for every threshold, grouped, converted to pose samples.
 /// Images it cannot use (all black, all white, noise) give an empty result.
-pub fn detect(image: &GrayImage, intrinsics: &Intrinsics, model: &ConnectorModel, method: PoseMethod, params: &DetectorParams) -> Result<Vec<Detection>, DetectorError> {
+pub fn detect(
+    image: &GrayImage,
+    intrinsics: &Intrinsics,
+    model: &ConnectorModel,
+    method: PoseMethod,
+    params: &DetectorParams,
+) -> Result<Vec<Detection>, DetectorError> {
     let thresholds = params.thresholds();
     if params.min_samples == 0 || params.min_samples > thresholds.len() {
         return Err(DetectorError::InvalidParams(format!("min_samples {} with {} thresholds", params.min_samples, thresholds.len())));

@@ -11,7 +11,12 @@ use opencv::prelude::*;
 
 use crate::{ConnectorModel, DetectorError, Intrinsics, PoseMethod, Rect};
 
-pub fn convert_to_6d(rect: &Rect, k: &Intrinsics, model: &ConnectorModel, method: PoseMethod) -> Result<Option<Isometry3<f64>>, DetectorError> {
+pub fn convert_to_6d(
+    rect: &Rect,
+    k: &Intrinsics,
+    model: &ConnectorModel,
+    method: PoseMethod,
+) -> Result<Option<Isometry3<f64>>, DetectorError> {
     match method {
         PoseMethod::Plane(plane) => {
             let mut pts = [Vector3::zeros(); 4];

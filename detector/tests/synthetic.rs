@@ -38,7 +38,10 @@ impl Placed {
         let (x, y) = self.axes();
         let z = x.cross(&y);
         let r = Matrix3::from_columns(&[x, y, z]);
-        Isometry3::from_parts(Translation3::new(self.x, self.y, Z), UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)))
+        Isometry3::from_parts(
+            Translation3::new(self.x, self.y, Z),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)),
+        )
     }
 }
 
@@ -162,7 +165,8 @@ fn pnp_without_the_plane_also_recovers_the_poses() {
             // PnP on four corners of a small, nearly fronto-parallel rectangle is weak in tilt
             // (DESIGN.md), which is why the plane method is the default.
             let (xs, xt) = (s.rotation * Vector3::x(), truth.rotation * Vector3::x());
-            let yaw_err = (xs.y.atan2(xs.x) - xt.y.atan2(xt.x) + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+            let yaw_err =
+                (xs.y.atan2(xs.x) - xt.y.atan2(xt.x) + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
             let tilt = (s.rotation * Vector3::z()).dot(&(truth.rotation * Vector3::z())).clamp(-1.0, 1.0).acos();
             assert!(dp < 2e-3, "PnP position error {:.3} mm", dp * 1e3);
             assert!(yaw_err.abs() < 1f64.to_radians(), "PnP yaw error {:.2} deg", yaw_err.to_degrees());
@@ -195,7 +199,13 @@ fn unusable_images_give_empty_results_or_errors() {
         assert!(dets.is_empty(), "{name}: {} detections", dets.len());
     }
     assert!(matches!(detect(&GrayImage { width: 0, height: 0, data: &[] }, &k, &m, plane(), &p), Err(DetectorError::EmptyImage { .. })));
-    assert!(matches!(detect(&GrayImage { width: W, height: H, data: &black[..100] }, &k, &m, plane(), &p), Err(DetectorError::WrongSize { .. })));
+    assert!(matches!(
+        detect(&GrayImage { width: W, height: H, data: &black[..100] }, &k, &m, plane(), &p),
+        Err(DetectorError::WrongSize { .. })
+    ));
     let bad = DetectorParams { min_samples: 99, ..Default::default() };
-    assert!(matches!(detect(&GrayImage { width: W, height: H, data: &black }, &k, &m, plane(), &bad), Err(DetectorError::InvalidParams(_))));
+    assert!(matches!(
+        detect(&GrayImage { width: W, height: H, data: &black }, &k, &m, plane(), &bad),
+        Err(DetectorError::InvalidParams(_))
+    ));
 }

@@ -26,7 +26,15 @@ pub struct Figure {
 fn figure(name: &str, unit: &str, mut samples: Vec<f64>, note: String) -> Figure {
     samples.sort_by(|a, b| a.total_cmp(b));
     let median = samples[samples.len() / 2];
-    Figure { name: name.into(), unit: unit.into(), median, min: samples[0], max: samples[samples.len() - 1], repetitions: samples.len(), note }
+    Figure {
+        name: name.into(),
+        unit: unit.into(),
+        median,
+        min: samples[0],
+        max: samples[samples.len() - 1],
+        repetitions: samples.len(),
+        note,
+    }
 }
 
 /// Steps/s of the study scene with both arms gravity compensated through the per-step API
@@ -153,7 +161,10 @@ pub fn markdown(report: &Report) -> String {
     ));
     s.push_str("| what | median | min | max | unit | reps | note |\n|---|---:|---:|---:|---|---:|---|\n");
     for f in &report.figures {
-        s.push_str(&format!("| {} | {:.0} | {:.0} | {:.0} | {} | {} | {} |\n", f.name, f.median, f.min, f.max, f.unit, f.repetitions, f.note));
+        s.push_str(&format!(
+            "| {} | {:.0} | {:.0} | {:.0} | {} | {} | {} |\n",
+            f.name, f.median, f.min, f.max, f.unit, f.repetitions, f.note
+        ));
     }
     s
 }
@@ -210,7 +221,10 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         "Command: `{}` — revision `{}` — {} — {} ({} cores). Condition {}, seeds {:?}, camera 30 Hz.\n\n",
         r.provenance.command, r.provenance.git_revision, r.provenance.date_utc, r.provenance.cpu, r.provenance.cores, r.condition, r.seeds
     ));
-    s.push_str(&format!("**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}** (one thread).\n\n", r.sim_time_s, r.wall_time_s, r.real_time_factor));
+    s.push_str(&format!(
+        "**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}** (one thread).\n\n",
+        r.sim_time_s, r.wall_time_s, r.real_time_factor
+    ));
     s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) |\n|---|---:|---:|---:|\n");
     for ((n, per), (_, mean, worst)) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()) {
         s.push_str(&format!("| {n} | {per:.3} | {mean:.1} | {worst:.0} |\n"));

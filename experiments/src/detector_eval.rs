@@ -79,7 +79,8 @@ pub struct View {
 pub fn tool_pose(view: &View) -> Isometry3<f64> {
     let b = cubesat::BACKPLANE_POS_M;
     let p = Vector3::new(b[0] + view.x_m, b[1] + view.y_m, cubesat::BOARD_TOP_Z_M + view.ee_height_m);
-    let down = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), (90.0 + view.yaw_deg).to_radians()) * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+    let down = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), (90.0 + view.yaw_deg).to_radians())
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
     let rot = down * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), view.tilt_deg.to_radians());
     Isometry3::from_parts(Translation3::from(p), rot)
 }
@@ -123,7 +124,17 @@ fn to_pose(iso: &Isometry3<f64>) -> Pose {
 
 /// Renders CAM1 for a view under a lighting and compares every detection with the sockets.
 #[allow(clippy::too_many_arguments)]
-pub fn evaluate_view(sim: &mut Sim, renderer: &mut Renderer, arm: &ArmId, lights: &Lights, params: &DetectorParams, camera: &CameraModel, seed: u64, view: &View, lighting: Lighting) -> Result<ViewResult> {
+pub fn evaluate_view(
+    sim: &mut Sim,
+    renderer: &mut Renderer,
+    arm: &ArmId,
+    lights: &Lights,
+    params: &DetectorParams,
+    camera: &CameraModel,
+    seed: u64,
+    view: &View,
+    lighting: Lighting,
+) -> Result<ViewResult> {
     place(sim, arm, view)?;
     lights.apply(sim, lighting);
     let cam = sim.camera("cam1")?;
@@ -135,7 +146,8 @@ pub fn evaluate_view(sim: &mut Sim, renderer: &mut Renderer, arm: &ArmId, lights
     let mask = ToolMask::new(&frame, &ee, 2.0);
     let dets = detect_in_world(&frame, camera, &mut rng, params, housing_top_z_m(), Some(&mask))?;
     let detect_ms = t.elapsed().as_secs_f64() * 1e3;
-    let truths: Vec<(char, Isometry3<f64>)> = cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)))).collect::<Result<_>>()?;
+    let truths: Vec<(char, Isometry3<f64>)> =
+        cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)))).collect::<Result<_>>()?;
     let cam_pos = frame.world_from_camera.translation.vector;
     let mut connectors = Vec::new();
     let mut false_detections = 0;
@@ -143,7 +155,8 @@ pub fn evaluate_view(sim: &mut Sim, renderer: &mut Renderer, arm: &ArmId, lights
         let poses: Vec<Pose> = d.samples.iter().map(to_pose).collect();
         let settings = MleSettings { min_variance: [0.0; 6], ..Default::default() };
         let mean = Gaussian::mle(&poses, &settings).map(|e| e.gaussian.mean).unwrap_or(poses[0]);
-        let nearest = truths.iter().map(|(l, t)| (*l, *t, (t.translation.vector - mean.position).norm())).min_by(|a, b| a.2.total_cmp(&b.2));
+        let nearest =
+            truths.iter().map(|(l, t)| (*l, *t, (t.translation.vector - mean.position).norm())).min_by(|a, b| a.2.total_cmp(&b.2));
         let Some((label, truth, dist)) = nearest else { continue };
         if dist > 0.005 {
             false_detections += 1;
@@ -208,7 +221,17 @@ pub fn run(scene: &std::path::Path, quick: bool) -> Result<EvalReport> {
     let step = if quick { 20 } else { 5 };
     for tilt in (0..=60).step_by(step) {
         let view = View { x_m: 0.0, y_m: 0.0, ee_height_m: 0.10, yaw_deg: 0.0, tilt_deg: tilt as f64 };
-        tilt_sweep.push(evaluate_view(&mut sim, &mut renderer, &arm, &lights, &params, &camera, 1000 + tilt as u64, &view, Lighting::Nominal)?);
+        tilt_sweep.push(evaluate_view(
+            &mut sim,
+            &mut renderer,
+            &arm,
+            &lights,
+            &params,
+            &camera,
+            1000 + tilt as u64,
+            &view,
+            Lighting::Nominal,
+        )?);
     }
     Ok(EvalReport { provenance: crate::provenance::Provenance::collect(), views, tilt_sweep })
 }
@@ -236,11 +259,13 @@ pub fn markdown(r: &EvalReport) -> String {
     s.push_str(&format!("Command: `{}`, revision `{}`, {}.\n\n", r.provenance.command, r.provenance.git_revision, r.provenance.date_utc));
     s.push_str("Per end-effector height (camera ≈ 5 cm higher), over yaw, tilt and lighting; errors of each connector's sample mean against the socket pose in MuJoCo.\n\n");
     s.push_str("| ee height (cm) | camera height (cm) | lighting | views | connectors found | median pos. error (mm) | max pos. error (mm) | median angle error (°) | max angle error (°) | median spread (mm) | median spread (°) | false det. | camera model + detection (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    let mut keys: Vec<(i64, String)> = r.views.iter().map(|v| ((v.view.ee_height_m * 1000.0).round() as i64, format!("{:?}", v.lighting))).collect();
+    let mut keys: Vec<(i64, String)> =
+        r.views.iter().map(|v| ((v.view.ee_height_m * 1000.0).round() as i64, format!("{:?}", v.lighting))).collect();
     keys.sort();
     keys.dedup();
     for (h, l) in keys {
-        let vs: Vec<&ViewResult> = r.views.iter().filter(|v| (v.view.ee_height_m * 1000.0).round() as i64 == h && format!("{:?}", v.lighting) == l).collect();
+        let vs: Vec<&ViewResult> =
+            r.views.iter().filter(|v| (v.view.ee_height_m * 1000.0).round() as i64 == h && format!("{:?}", v.lighting) == l).collect();
         let cs: Vec<&ConnectorResult> = vs.iter().flat_map(|v| v.connectors.iter()).collect();
         let pe: Vec<f64> = cs.iter().map(|c| c.position_error_m * 1e3).collect();
         let ae: Vec<f64> = cs.iter().map(|c| c.angle_error_deg).collect();

@@ -204,7 +204,8 @@ fn place_start(sim: &mut Sim, remote: &ArmId, input: &ArmId, height_m: f64, offs
     let b = cubesat::BACKPLANE_POS_M;
     let start = Isometry3::from_parts(
         nalgebra::Translation3::new(b[0] + offset_xy_m[0], b[1] + offset_xy_m[1], cubesat::BOARD_TOP_Z_M + height_m),
-        nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2) * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
+        nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2)
+            * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
     );
     let q = crate::ik::solve(sim, remote, &start).context("placing the remote arm at the start pose")?;
     sim.set_arm_state(remote, &q, &vfbench_sim::ArmVector::zeros())?;
@@ -319,7 +320,8 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
             // Wider than the rejection mask: a connector this close to the tool may be rejected,
             // so it does not count as seen-and-missing.
             let hidden = ToolMask::new(&frame, &ee_at_capture, 12.0);
-            let dets: Vec<WorldDetection> = detect_in_world(&frame, &config.camera, &mut cam_rng, &det_params, housing_top_z_m(), Some(&mask)).unwrap_or_default();
+            let dets: Vec<WorldDetection> =
+                detect_in_world(&frame, &config.camera, &mut cam_rng, &det_params, housing_top_z_m(), Some(&mask)).unwrap_or_default();
             if multi {
                 let measurements: Vec<Gaussian> = dets
                     .iter()
@@ -417,13 +419,25 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                 let d = tr.gaussian.mean.position - target_site.position;
                 eprintln!(
                     "      track {} [{:7.2} {:7.2} {:7.2}] mm angle {:6.1} deg hits {} missed {} sd {:.2} mm",
-                    tr.id, d.x * 1e3, d.y * 1e3, d.z * 1e3,
+                    tr.id,
+                    d.x * 1e3,
+                    d.y * 1e3,
+                    d.z * 1e3,
                     (target_site.rotation.inv() * tr.gaussian.mean.rotation).angle().to_degrees(),
-                    tr.hits, tr.missed, tr.gaussian.cov[(0, 0)].sqrt() * 1e3
+                    tr.hits,
+                    tr.missed,
+                    tr.gaussian.cov[(0, 0)].sqrt() * 1e3
                 );
             }
         }
-        let w_hand = operator.act(&Perception { time_secs: t, target_truth: &target_site, board_z_m: board_z, remote_ee: &x_ee, input_ee: &x_in, input_twist: &v_i });
+        let w_hand = operator.act(&Perception {
+            time_secs: t,
+            target_truth: &target_site,
+            board_z_m: board_z,
+            remote_ee: &x_ee,
+            input_ee: &x_in,
+            input_twist: &v_i,
+        });
         effort += w_hand.fixed_rows::<3>(0).norm() * dt;
         let tau_r = rs.bias_torque + joint_torques(&rs.jacobian_ee, &w.remote, &rs.qd, 2.0);
         let tau_i = is.bias_torque + joint_torques(&is.jacobian_ee, &(w.input + w_hand), &is.qd, 2.0);
@@ -488,7 +502,11 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         mean_contact_force_n: if contact_n > 0 { contact_sum / contact_n as f64 } else { 0.0 },
         effort_n_s: effort,
         jams: operator.jams,
-        trajectory_force_at_target_n: if traj_force.is_empty() { None } else { Some(traj_force.iter().map(|(_, f)| f).sum::<f64>() / traj_force.len() as f64) },
+        trajectory_force_at_target_n: if traj_force.is_empty() {
+            None
+        } else {
+            Some(traj_force.iter().map(|(_, f)| f).sum::<f64>() / traj_force.len() as f64)
+        },
         time_to_first_detection_s: first_detection,
         participant,
         costs,

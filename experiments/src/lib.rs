@@ -3,10 +3,10 @@
 
 pub mod bench;
 pub mod camera;
-pub mod ik;
-pub mod operator;
-pub mod perception;
 pub mod demos;
 pub mod detector_eval;
 pub mod episode;
+pub mod ik;
+pub mod operator;
+pub mod perception;
 pub mod provenance;

@@ -7,7 +7,11 @@ use clap::{Parser, Subcommand};
 use vfbench_sim::{image, Channels, Renderer, Sim};
 
 #[derive(Parser)]
-#[command(name = "vfbench", version, about = "Simulated reproduction of probabilistic multi-modal virtual fixtures (Mühlbauer et al., RA-L 2024)")]
+#[command(
+    name = "vfbench",
+    version,
+    about = "Simulated reproduction of probabilistic multi-modal virtual fixtures (Mühlbauer et al., RA-L 2024)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -311,9 +311,11 @@ impl Operator {
         // Hand impedance on the handle.
         let p = &self.participant;
         let dp = goal.position - s.input_ee.position;
-        let force = dp * p.hand_stiffness_n_per_m - Vector3::new(s.input_twist[0], s.input_twist[1], s.input_twist[2]) * p.hand_damping_n_s_per_m;
+        let force =
+            dp * p.hand_stiffness_n_per_m - Vector3::new(s.input_twist[0], s.input_twist[1], s.input_twist[2]) * p.hand_damping_n_s_per_m;
         let dq: UnitQuaternion<f64> = goal.rotation.to_nalgebra() * s.input_ee.rotation.to_nalgebra().inverse();
-        let torque = dq.scaled_axis() * p.hand_stiffness_rot - Vector3::new(s.input_twist[3], s.input_twist[4], s.input_twist[5]) * p.hand_damping_rot;
+        let torque = dq.scaled_axis() * p.hand_stiffness_rot
+            - Vector3::new(s.input_twist[3], s.input_twist[4], s.input_twist[5]) * p.hand_damping_rot;
         Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z)
     }
 }

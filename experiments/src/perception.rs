@@ -138,7 +138,14 @@ fn signed_inside_distance(hull: &[(f64, f64)], p: (f64, f64)) -> f64 {
 
 /// Runs the camera model and Algorithm 1 on a frame and expresses the samples in the world.
 /// Detections that touch the tool mask (partly hidden by the tool) are dropped.
-pub fn detect_in_world(frame: &Frame, camera: &CameraModel, rng: &mut impl rand::Rng, params: &DetectorParams, top_z_world: f64, mask: Option<&ToolMask>) -> Result<Vec<WorldDetection>, DetectorError> {
+pub fn detect_in_world(
+    frame: &Frame,
+    camera: &CameraModel,
+    rng: &mut impl rand::Rng,
+    params: &DetectorParams,
+    top_z_world: f64,
+    mask: Option<&ToolMask>,
+) -> Result<Vec<WorldDetection>, DetectorError> {
     let k = frame.intrinsics.ok_or_else(|| DetectorError::InvalidParams("frame without intrinsics".into()))?;
     let mut gray = frame.gray();
     camera.apply(&mut gray, frame.width as usize, frame.height as usize, rng);
@@ -149,6 +156,10 @@ pub fn detect_in_world(frame: &Frame, camera: &CameraModel, rng: &mut impl rand:
     Ok(dets
         .into_iter()
         .filter(|d| mask.map(|m| !m.touches(d)).unwrap_or(true))
-        .map(|d| WorldDetection { samples: d.samples.iter().map(|s| frame.world_from_camera * s).collect(), center_px: d.center_px, detection: d })
+        .map(|d| WorldDetection {
+            samples: d.samples.iter().map(|s| frame.world_from_camera * s).collect(),
+            center_px: d.center_px,
+            detection: d,
+        })
         .collect())
 }

@@ -23,7 +23,18 @@ fn bench() -> Bench {
 }
 
 fn eval(b: &mut Bench, view: View, lighting: Lighting, seed: u64) -> ViewResult {
-    evaluate_view(&mut b.sim, &mut b.renderer, &b.arm, &b.lights, &DetectorParams::default(), &CameraModel::default(), seed, &view, lighting).unwrap()
+    evaluate_view(
+        &mut b.sim,
+        &mut b.renderer,
+        &b.arm,
+        &b.lights,
+        &DetectorParams::default(),
+        &CameraModel::default(),
+        seed,
+        &view,
+        lighting,
+    )
+    .unwrap()
 }
 
 fn view(ee_height_m: f64, yaw_deg: f64, tilt_deg: f64) -> View {

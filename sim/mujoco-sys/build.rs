@@ -26,9 +26,7 @@ fn main() {
 #[cfg(feature = "regenerate")]
 fn regenerate() {
     use std::path::PathBuf;
-    let out = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR"))
-        .join("src")
-        .join("bindings.rs");
+    let out = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR")).join("src").join("bindings.rs");
     let bindings = bindgen::Builder::default()
         .header(format!("{HEADER_DIR}/mujoco.h"))
         .clang_arg("-I/usr/include")

@@ -6,7 +6,13 @@ use std::path::Path;
 
 use crate::error::ImageError;
 
-fn encoder_for(path: &Path, width: u32, height: u32, color: png::ColorType, depth: png::BitDepth) -> Result<png::Writer<BufWriter<File>>, ImageError> {
+fn encoder_for(
+    path: &Path,
+    width: u32,
+    height: u32,
+    color: png::ColorType,
+    depth: png::BitDepth,
+) -> Result<png::Writer<BufWriter<File>>, ImageError> {
     let file = File::create(path).map_err(|source| ImageError::Io { path: path.to_path_buf(), source })?;
     let mut enc = png::Encoder::new(BufWriter::new(file), width, height);
     enc.set_color(color);

@@ -176,11 +176,31 @@ pub fn lwr_mjcf(prefix: &str, base_pos_m: [f64; 3], attachment: Attachment) -> S
         let class = if i < 4 { "lwr_proximal" } else { "lwr_distal" };
         let _ = writeln!(x, "{indent}<body name=\"{prefix}link{}\" pos=\"0 0 {}\">", i + 1, fmt_num(offsets[i]));
         indent.push_str("  ");
-        let _ = writeln!(x, "{indent}<inertial pos=\"0 0 {}\" mass=\"{}\" diaginertia=\"{} {} {}\"/>", fmt_num(com), fmt_num(m), fmt_num(ixx), fmt_num(ixx), fmt_num(izz));
+        let _ = writeln!(
+            x,
+            "{indent}<inertial pos=\"0 0 {}\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
+            fmt_num(com),
+            fmt_num(m),
+            fmt_num(ixx),
+            fmt_num(ixx),
+            fmt_num(izz)
+        );
         let lim = lwr::LIMITS_DEG[i];
-        let _ = writeln!(x, "{indent}<joint name=\"{prefix}a{}\" class=\"{class}\" axis=\"{}\" range=\"{} {}\"/>", i + 1, v3(lwr::AXES[i]), fmt_num(-lim), fmt_num(lim));
+        let _ = writeln!(
+            x,
+            "{indent}<joint name=\"{prefix}a{}\" class=\"{class}\" axis=\"{}\" range=\"{} {}\"/>",
+            i + 1,
+            v3(lwr::AXES[i]),
+            fmt_num(-lim),
+            fmt_num(lim)
+        );
         if lengths[i] > 0.0 {
-            let _ = writeln!(x, "{indent}<geom class=\"lwr_link\" type=\"capsule\" fromto=\"0 0 0 0 0 {}\" size=\"{}\"/>", fmt_num(lengths[i]), fmt_num(r));
+            let _ = writeln!(
+                x,
+                "{indent}<geom class=\"lwr_link\" type=\"capsule\" fromto=\"0 0 0 0 0 {}\" size=\"{}\"/>",
+                fmt_num(lengths[i]),
+                fmt_num(r)
+            );
         } else {
             let _ = writeln!(x, "{indent}<geom class=\"lwr_link\" type=\"sphere\" size=\"{}\"/>", fmt_num(r));
         }
@@ -199,7 +219,14 @@ pub fn lwr_mjcf(prefix: &str, base_pos_m: [f64; 3], attachment: Attachment) -> S
     let _ = writeln!(x, "    </body>\n  </worldbody>\n  <actuator>");
     for i in 0..7 {
         let t = lwr::TORQUE_LIMITS_NM[i];
-        let _ = writeln!(x, "    <motor name=\"{prefix}a{}_motor\" class=\"lwr\" joint=\"{prefix}a{}\" ctrlrange=\"{} {}\"/>", i + 1, i + 1, fmt_num(-t), fmt_num(t));
+        let _ = writeln!(
+            x,
+            "    <motor name=\"{prefix}a{}_motor\" class=\"lwr\" joint=\"{prefix}a{}\" ctrlrange=\"{} {}\"/>",
+            i + 1,
+            i + 1,
+            fmt_num(-t),
+            fmt_num(t)
+        );
     }
     let _ = writeln!(x, "  </actuator>\n</mujoco>");
     x
@@ -224,8 +251,18 @@ fn write_subsystem_tool(x: &mut String, prefix: &str, ind: &str) {
     use cubesat::PLUG_HALF_M;
     use tool::*;
     let _ = writeln!(x, "{ind}<inertial pos=\"0 0 0.05\" mass=\"{}\" diaginertia=\"0.0008 0.0008 0.0004\"/>", fmt_num(MASS_KG));
-    let _ = writeln!(x, "{ind}<geom name=\"{prefix}gripper\" class=\"tool_body\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>", v3(GRIPPER_HALF_M), fmt_num(GRIPPER_HALF_M[2]));
-    let _ = writeln!(x, "{ind}<geom name=\"{prefix}subsystem\" class=\"subsystem_board\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>", v3(SUBSYSTEM_HALF_M), fmt_num(2.0 * GRIPPER_HALF_M[2] + SUBSYSTEM_HALF_M[2]));
+    let _ = writeln!(
+        x,
+        "{ind}<geom name=\"{prefix}gripper\" class=\"tool_body\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>",
+        v3(GRIPPER_HALF_M),
+        fmt_num(GRIPPER_HALF_M[2])
+    );
+    let _ = writeln!(
+        x,
+        "{ind}<geom name=\"{prefix}subsystem\" class=\"subsystem_board\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>",
+        v3(SUBSYSTEM_HALF_M),
+        fmt_num(2.0 * GRIPPER_HALF_M[2] + SUBSYSTEM_HALF_M[2])
+    );
     let _ = writeln!(x, "{ind}<body name=\"{prefix}plug\" pos=\"0 0 {}\">", fmt_num(BOARD_EDGE_Z_M + PLUG_HALF_M[2]));
     let _ = writeln!(x, "{ind}  <geom name=\"{prefix}plug\" class=\"plug\" type=\"box\" size=\"{}\"/>", v3(PLUG_HALF_M));
     let _ = writeln!(x, "{ind}</body>");
@@ -238,7 +275,13 @@ fn write_subsystem_tool(x: &mut String, prefix: &str, ind: &str) {
         camera_xyaxes(dir, [1.0, 0.0, 0.0]),
         fmt_num(CAM1_FOVY_DEG)
     );
-    let _ = writeln!(x, "{ind}<geom class=\"tool_body\" type=\"box\" size=\"0.012 0.008 0.01\" pos=\"{} {} {}\"/>", fmt_num(CAM1_POS_M[0]), fmt_num(CAM1_POS_M[1]), fmt_num(CAM1_POS_M[2] - 0.011));
+    let _ = writeln!(
+        x,
+        "{ind}<geom class=\"tool_body\" type=\"box\" size=\"0.012 0.008 0.01\" pos=\"{} {} {}\"/>",
+        fmt_num(CAM1_POS_M[0]),
+        fmt_num(CAM1_POS_M[1]),
+        fmt_num(CAM1_POS_M[2] - 0.011)
+    );
 }
 
 fn write_handle(x: &mut String, prefix: &str, ind: &str) {
@@ -253,14 +296,37 @@ pub fn backplane_mjcf() -> String {
     let mut x = String::new();
     let _ = writeln!(x, "<mujoco model=\"backplane\">\n  {HEADER}\n  <worldbody>");
     let _ = writeln!(x, "    <body name=\"backplane\" pos=\"{}\" childclass=\"backplane\">", v3(BACKPLANE_POS_M));
-    let _ = writeln!(x, "      <geom name=\"mount\" class=\"mount\" type=\"box\" size=\"0.04 0.04 {}\" pos=\"0 0 {}\"/>", fmt_num(0.5 * MOUNT_HEIGHT_M), fmt_num(-0.5 * MOUNT_HEIGHT_M));
-    let _ = writeln!(x, "      <geom name=\"board\" class=\"board\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>", v3(BOARD_HALF_M), fmt_num(BOARD_HALF_M[2]));
+    let _ = writeln!(
+        x,
+        "      <geom name=\"mount\" class=\"mount\" type=\"box\" size=\"0.04 0.04 {}\" pos=\"0 0 {}\"/>",
+        fmt_num(0.5 * MOUNT_HEIGHT_M),
+        fmt_num(-0.5 * MOUNT_HEIGHT_M)
+    );
+    let _ = writeln!(
+        x,
+        "      <geom name=\"board\" class=\"board\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>",
+        v3(BOARD_HALF_M),
+        fmt_num(BOARD_HALF_M[2])
+    );
     let top = 2.0 * BOARD_HALF_M[2];
     for s in SOCKETS {
         let cls = if s.damaged { "housing_damaged" } else { "housing" };
-        let _ = writeln!(x, "      <body name=\"socket_{}\" pos=\"{} {} {}\" euler=\"0 0 {}\">", s.label, fmt_num(s.x_m), fmt_num(s.y_m), fmt_num(top), fmt_num(s.yaw_deg));
+        let _ = writeln!(
+            x,
+            "      <body name=\"socket_{}\" pos=\"{} {} {}\" euler=\"0 0 {}\">",
+            s.label,
+            fmt_num(s.x_m),
+            fmt_num(s.y_m),
+            fmt_num(top),
+            fmt_num(s.yaw_deg)
+        );
         write_socket_geoms(&mut x, cls, "        ");
-        let _ = writeln!(x, "        <site name=\"socket_{}\" class=\"socket_site\" pos=\"0 0 {}\" euler=\"180 0 0\"/>", s.label, fmt_num(FLOOR_M));
+        let _ = writeln!(
+            x,
+            "        <site name=\"socket_{}\" class=\"socket_site\" pos=\"0 0 {}\" euler=\"180 0 0\"/>",
+            s.label,
+            fmt_num(FLOOR_M)
+        );
         let _ = writeln!(x, "      </body>");
     }
     let _ = writeln!(x, "    </body>\n  </worldbody>\n</mujoco>");
@@ -324,7 +390,12 @@ pub fn plug_probe_scene_mjcf() -> String {
         let _ = writeln!(x, "        <joint name=\"{j}\" type=\"slide\" axis=\"{axis}\" damping=\"{damping}\" armature=\"0.05\"/>");
     }
     let _ = writeln!(x, "        <joint name=\"probe_yaw\" type=\"hinge\" axis=\"0 0 1\" damping=\"0.02\" armature=\"1e-4\"/>");
-    let _ = writeln!(x, "        <geom name=\"probe_plug\" class=\"plug\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>", v3(PLUG_HALF_M), fmt_num(PLUG_HALF_M[2]));
+    let _ = writeln!(
+        x,
+        "        <geom name=\"probe_plug\" class=\"plug\" type=\"box\" size=\"{}\" pos=\"0 0 {}\"/>",
+        v3(PLUG_HALF_M),
+        fmt_num(PLUG_HALF_M[2])
+    );
     let _ = writeln!(x, "        <site name=\"probe_tip\" pos=\"0 0 0\" euler=\"180 0 0\"/>");
     let _ = writeln!(x, "      </body>\n    </body>\n  </worldbody>\n  <actuator>");
     let _ = writeln!(x, "    <position name=\"probe_x_servo\" joint=\"probe_x\" kp=\"2000\"/>\n    <position name=\"probe_y_servo\" joint=\"probe_y\" kp=\"2000\"/>\n    <position name=\"probe_yaw_servo\" joint=\"probe_yaw\" kp=\"0.5\"/>");

@@ -24,7 +24,13 @@ const GL_UNSIGNED_BYTE: c_uint = 0x1401;
 
 #[link(name = "OSMesa")]
 extern "C" {
-    fn OSMesaCreateContextExt(format: c_uint, depth_bits: c_int, stencil_bits: c_int, accum_bits: c_int, sharelist: OSMesaContext) -> OSMesaContext;
+    fn OSMesaCreateContextExt(
+        format: c_uint,
+        depth_bits: c_int,
+        stencil_bits: c_int,
+        accum_bits: c_int,
+        sharelist: OSMesaContext,
+    ) -> OSMesaContext;
     fn OSMesaMakeCurrent(ctx: OSMesaContext, buffer: *mut c_void, gl_type: c_uint, width: c_int, height: c_int) -> u8;
     fn OSMesaDestroyContext(ctx: OSMesaContext);
 }
@@ -47,24 +53,14 @@ pub struct PinholeIntrinsics {
 impl PinholeIntrinsics {
     pub fn from_fovy(fovy_deg: f64, width: u32, height: u32) -> Self {
         let f = 0.5 * height as f64 / (0.5 * fovy_deg.to_radians()).tan();
-        PinholeIntrinsics {
-            width,
-            height,
-            fx_px: f,
-            fy_px: f,
-            cx_px: (width as f64 - 1.0) / 2.0,
-            cy_px: (height as f64 - 1.0) / 2.0,
-        }
+        PinholeIntrinsics { width, height, fx_px: f, fy_px: f, cx_px: (width as f64 - 1.0) / 2.0, cy_px: (height as f64 - 1.0) / 2.0 }
     }
     /// Projects a point given in the optical (OpenCV) camera frame; None behind the camera.
     pub fn project(&self, cam_from_point: &Vector3<f64>) -> Option<(f64, f64)> {
         if cam_from_point.z <= 0.0 {
             return None;
         }
-        Some((
-            self.fx_px * cam_from_point.x / cam_from_point.z + self.cx_px,
-            self.fy_px * cam_from_point.y / cam_from_point.z + self.cy_px,
-        ))
+        Some((self.fx_px * cam_from_point.x / cam_from_point.z + self.cx_px, self.fy_px * cam_from_point.y / cam_from_point.z + self.cy_px))
     }
 }
 
@@ -87,10 +83,7 @@ pub struct Frame {
 impl Frame {
     /// Grayscale (ITU-R BT.601 luma, rounded) of the RGB image, row-major, top row first.
     pub fn gray(&self) -> Vec<u8> {
-        self.rgb
-            .chunks_exact(3)
-            .map(|p| ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8)
-            .collect()
+        self.rgb.chunks_exact(3).map(|p| ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8).collect()
     }
     /// Depth (m) at pixel (u, v), None outside the image or without depth.
     pub fn depth_at(&self, u: u32, v: u32) -> Option<f32> {
@@ -170,18 +163,7 @@ impl Renderer {
             return Err(RenderError::MuJoCo(msg));
         }
         let n = (width * height) as usize;
-        Ok(Renderer {
-            ctx,
-            _tiny: tiny,
-            scene,
-            context,
-            option,
-            camera,
-            width,
-            height,
-            raw_rgb: vec![0; 3 * n],
-            raw_depth: vec![0.0; n],
-        })
+        Ok(Renderer { ctx, _tiny: tiny, scene, context, option, camera, width, height, raw_rgb: vec![0; 3 * n], raw_depth: vec![0.0; n] })
     }
 
     pub fn size(&self) -> (u32, u32) {

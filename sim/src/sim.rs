@@ -172,10 +172,7 @@ impl Sim {
         if !path.is_file() {
             return Err(SimError::FileNotFound(path.to_path_buf()));
         }
-        let c_path = path
-            .to_str()
-            .and_then(|s| CString::new(s).ok())
-            .ok_or_else(|| SimError::BadPath(path.to_path_buf()))?;
+        let c_path = path.to_str().and_then(|s| CString::new(s).ok()).ok_or_else(|| SimError::BadPath(path.to_path_buf()))?;
         let mut err = vec![0 as std::os::raw::c_char; 1024];
         let mut model: *mut sys::mjModel = std::ptr::null_mut();
         let warnings_before = unsafe { sys::guard::vf_warning_counter() };
@@ -372,7 +369,8 @@ impl Sim {
             }
             (0..ngeom).map(|g| inside[unsafe { *m.geom_bodyid.add(g) } as usize]).collect::<Vec<bool>>()
         };
-        let pair = WatchedPair { in_a: in_subtree(a.0), in_b: in_subtree(b.0), last: ContactReading::default(), net_world_n: Vector3::zeros() };
+        let pair =
+            WatchedPair { in_a: in_subtree(a.0), in_b: in_subtree(b.0), last: ContactReading::default(), net_world_n: Vector3::zeros() };
         self.pairs.push(pair);
         ContactPairId(self.pairs.len() - 1)
     }

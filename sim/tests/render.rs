@@ -120,7 +120,8 @@ fn cam1_above_the_board_shows_every_connector_as_a_light_rectangle() {
     // A plain threshold finds the five intact housings; the scorched E is darker. A lower one
     // finds all six. Nothing else in view (board, table, subsystem board) is that light.
     for (threshold, expected) in [(150u8, 5usize), (75, 6)] {
-        let comps: Vec<Component> = light_components(&gray, w, h, threshold).into_iter().filter(|c| c.area >= 30).filter(off_plug).collect();
+        let comps: Vec<Component> =
+            light_components(&gray, w, h, threshold).into_iter().filter(|c| c.area >= 30).filter(off_plug).collect();
         assert_eq!(comps.len(), expected, "threshold {threshold}: {} components", comps.len());
         let mut used = vec![false; comps.len()];
         for s in cubesat::SOCKETS.iter().filter(|s| threshold < 100 || !s.damaged) {
