@@ -1,7 +1,9 @@
 //! The controller tick does not touch the heap (counting global allocator, this test binary only).
+//! Allocations are counted per thread: the test harness's other threads (output capture, timers)
+//! allocate too, and must not be charged to the tick.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use nalgebra::Vector3;
 use vfbench_controller::fixture::{ControllerParams, VirtualFixtureController};
@@ -10,11 +12,18 @@ use vfbench_controller::manifold::{Cov6, Pose, Quat};
 use vfbench_controller::trajectory::TrajectoryFixture;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // try_with: the thread-local may already be gone while a thread shuts down.
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         System.alloc(layout)
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -39,13 +48,17 @@ fn tick_allocates_nothing() {
     let ctl = VirtualFixtureController::new(ControllerParams::default()).unwrap();
     let x_ee = Pose::new(Vector3::new(0.01, 0.01, 0.05), down);
     let _ = ctl.tick(&x_ee, &experts, Some(&target), Some(&traj)).unwrap();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    // The counter works on this thread (so a zero below means something).
+    let probe = allocations();
+    drop(std::hint::black_box(Box::new(1u64)));
+    assert!(allocations() > probe);
+    let before = allocations();
     let mut sum = 0.0;
     for k in 0..1000 {
         let x = Pose::new(x_ee.position + Vector3::new(0.0, 0.0, 1e-4 * k as f64), down);
         sum += ctl.tick(&x, &experts, Some(&target), Some(&traj)).unwrap().wrench_world[0];
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(sum.is_finite());
     assert_eq!(after - before, 0, "the tick allocated {} times in 1000 calls", after - before);
 }
