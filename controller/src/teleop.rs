@@ -10,15 +10,38 @@
 //! difference. Ad_ir maps a wrench at the remote end effector to the corresponding point of the
 //! input device: with the two end-effector points in correspondence the moment arm vanishes and
 //! Ad_ir = diag(R_ir, R_ir), R_ir the rotation from the remote world to the input world.
+//!
+//! What (2) feeds back ([`Feedback`]): read literally, w_ee,remote includes w_VF, and then at the
+//! remote's quasi-static equilibrium in free space (coupling = −w_VF) the input gets zero: the
+//! hand would feel a fixture only while the remote accelerates, and the fixture would merely pull
+//! the remote away from the hand against the coupling spring. The paper says the opposite: w_VF
+//! "is applied to the end effector of the remote robot only" and "the user also receives useful
+//! feedback through the coupling" of a "position-computed force architecture". The default,
+//! [`Feedback::Coupling`], therefore feeds back the position-computed coupling force:
+//! w_ee,input = −α Ad_ir α (K Δx + D Δẋ). At equilibrium that equals α Ad_ir w_VF in free space
+//! and the environment's reaction in contact: the hand feels both the fixture and the contact.
+//! [`Feedback::RemoteWrench`] keeps the literal reading for comparison.
 
 use nalgebra::{Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 use crate::error::ControllerError;
 use crate::manifold::Pose;
 
+/// Which wrench (2) sends to the input device (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Feedback {
+    /// −α Ad_ir α (K Δx + D Δẋ): the position-computed coupling force (default).
+    #[default]
+    Coupling,
+    /// −α Ad_ir w_ee,remote with w_ee,remote of (1), fixture included (the literal reading).
+    RemoteWrench,
+}
+
 /// Parameters of (1)–(2). The paper gives none of these; defaults and reasons:
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TeleopParams {
+    /// What the input device feels (module docs). Default [`Feedback::Coupling`].
+    pub feedback: Feedback,
     /// α: force scaling of the coupling. Default 1 (a symmetric coupling; the paper's system
     /// scales motions but gives no value).
     pub alpha: f64,
@@ -33,6 +56,7 @@ pub struct TeleopParams {
 impl Default for TeleopParams {
     fn default() -> Self {
         TeleopParams {
+            feedback: Feedback::Coupling,
             alpha: 1.0,
             stiffness: Vector6::new(1000.0, 1000.0, 1000.0, 15.0, 15.0, 15.0),
             damping: Vector6::new(40.0, 40.0, 40.0, 0.6, 0.6, 0.6),
@@ -103,7 +127,11 @@ pub fn couple(
     let dxd = frames.input_to_remote(input_twist) - remote_twist;
     let coupling = params.alpha * (params.stiffness.component_mul(&dx) + params.damping.component_mul(&dxd));
     let remote = coupling + w_vf;
-    let input = -params.alpha * frames.remote_to_input(&remote);
+    let fed_back = match params.feedback {
+        Feedback::Coupling => coupling,
+        Feedback::RemoteWrench => remote,
+    };
+    let input = -params.alpha * frames.remote_to_input(&fed_back);
     Ok(CouplingWrenches { remote, input, coupling })
 }
 

@@ -30,10 +30,11 @@ fn coupling_is_a_spring_between_the_two_end_effectors() {
     // (2): the input feels −α Ad w_remote, i.e. −10 N along the remote x, which is the input's −y
     // after the 90° turn... expressed in the input world: R_ri^T (−10, 0, 0) = (0, 10, 0).
     assert!((w.input - Vector6::new(0.0, 10.0, 0.0, 0.0, 0.0, 0.0)).norm() < 1e-9, "{}", w.input);
-    // The fixture wrench adds on the remote side and is felt through (2).
+    // The fixture wrench adds on the remote side only; the input feels the coupling spring.
     let vf = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.1);
     let w2 = couple(&p, &f, &remote, &Vector6::zeros(), &input, &Vector6::zeros(), &vf).unwrap();
     assert!((w2.remote - w.remote - vf).norm() < 1e-12);
+    assert!((w2.input - w.input).norm() < 1e-12);
     // A rotation offset gives a restoring torque with the full angle: 15 N·m/rad × 0.1 rad.
     let rotated = Pose::new(remote.position, Quat::from_axis_angle(&Vector3::z(), 0.1) * remote.rotation);
     let d = displacement(&remote, &rotated);
@@ -41,6 +42,28 @@ fn coupling_is_a_spring_between_the_two_end_effectors() {
     // Bad input is refused.
     let nan = Pose::new(Vector3::new(f64::NAN, 0.0, 0.0), Quat::IDENTITY);
     assert!(couple(&p, &f, &nan, &Vector6::zeros(), &input, &Vector6::zeros(), &Vector6::zeros()).is_err());
+}
+
+/// At the remote's free-space equilibrium (coupling balances the fixture) the default feedback
+/// lets the hand feel the fixture, Ad_ir w_VF; the literal reading of (2) feels nothing.
+#[test]
+fn the_hand_feels_the_fixture_at_equilibrium_with_coupling_feedback() {
+    use vfbench_controller::teleop::Feedback;
+    let f = frames();
+    let remote = down_pose(0.5, 0.0, 0.2, 0.0);
+    // A fixture pulling the remote 3 N along +x has displaced it until the spring (1000 N/m)
+    // pulls back 3 N: the input maps 3 mm behind it along −x.
+    let vf = Vector6::new(3.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let target_in_remote = Pose::new(remote.position - Vector3::new(0.003, 0.0, 0.0), remote.rotation);
+    let input = f.remote_from_input.inverse().compose(&target_in_remote);
+    let coupling = TeleopParams::default();
+    let w = couple(&coupling, &f, &remote, &Vector6::zeros(), &input, &Vector6::zeros(), &vf).unwrap();
+    assert!(w.remote.norm() < 1e-9, "equilibrium: {}", w.remote);
+    // Ad_ir of (3, 0, 0) in the remote world: R_ri^T (3, 0, 0) = (0, −3, 0) in the input world.
+    assert!((w.input - Vector6::new(0.0, -3.0, 0.0, 0.0, 0.0, 0.0)).norm() < 1e-9, "{}", w.input);
+    let literal = TeleopParams { feedback: Feedback::RemoteWrench, ..coupling };
+    let w = couple(&literal, &f, &remote, &Vector6::zeros(), &input, &Vector6::zeros(), &vf).unwrap();
+    assert!(w.input.norm() < 1e-9, "{}", w.input);
 }
 
 #[test]

@@ -185,14 +185,15 @@ pub struct LoopReport {
     pub per_call_us: Vec<(String, f64, f64)>,
 }
 
-pub fn run_loop(condition: crate::episode::Condition, seeds: &[u64]) -> Result<LoopReport> {
+pub fn run_loop(condition: crate::episode::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
     let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
     let (mut sim_t, mut wall_t) = (0.0, 0.0);
     let mut totals = [0.0f64; 4];
     let mut worst = [0.0f64; 4];
     let mut calls = [0u64; 4];
     for &seed in seeds {
-        let r = crate::episode::run_trial(&crate::episode::TrialConfig::new(condition, seed), &fixtures)?;
+        let config = crate::episode::TrialConfig { camera_size_px, ..crate::episode::TrialConfig::new(condition, seed) };
+        let r = crate::episode::run_trial(&config, &fixtures)?;
         sim_t += r.sim_time_s;
         wall_t += r.wall_time_s;
         let c = &r.costs;
@@ -202,7 +203,8 @@ pub fn run_loop(condition: crate::episode::Condition, seeds: &[u64]) -> Result<L
             calls[i] += cost.calls;
         }
     }
-    let names = ["physics step", "render CAM1 640x480", "camera model + detection + MLE + tracking", "controller tick"];
+    let render = format!("render CAM1 {}x{}", camera_size_px[0], camera_size_px[1]);
+    let names = ["physics step", render.as_str(), "camera model + detection + MLE + tracking", "controller tick"];
     Ok(LoopReport {
         provenance: Provenance::collect(),
         condition: condition.name().into(),

@@ -9,7 +9,6 @@
 //! σ = 2 gray levels, a well-lit industrial sensor.
 
 use rand::Rng;
-use rand_distr::{Distribution, Normal};
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CameraModel {
@@ -27,21 +26,63 @@ impl CameraModel {
     pub const IDEAL: CameraModel = CameraModel { blur_sigma_px: 0.0, noise_sigma: 0.0 };
 
     /// Applies blur and noise to a grayscale image in place.
+    ///
+    /// Noise: the rounded Gaussian round(N(0, σ²)) drawn by inverse transform from a table of
+    /// its 4096 quantiles, 12 random bits per pixel (five pixels per 64-bit draw). Since every
+    /// pixel is an integer, round(v + n) = v + round(n): the result is exactly the rounded noisy
+    /// value, with the tails cut at the 1/8192 quantile (±3.4σ).
     pub fn apply(&self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) {
         if gray.len() != width * height || width == 0 || height == 0 {
             return;
         }
-        if self.blur_sigma_px > 0.0 {
+        if self.blur_sigma_px > 0.0 && self.blur_sigma_px.is_finite() {
             blur(gray, width, height, self.blur_sigma_px);
         }
-        if self.noise_sigma > 0.0 {
-            if let Ok(normal) = Normal::new(0.0, self.noise_sigma) {
-                for p in gray.iter_mut() {
-                    let v = *p as f64 + normal.sample(rng);
-                    *p = v.round().clamp(0.0, 255.0) as u8;
+        if self.noise_sigma > 0.0 && self.noise_sigma.is_finite() {
+            let table = noise_table(self.noise_sigma);
+            for chunk in gray.chunks_mut(5) {
+                let mut bits = rng.next_u64();
+                for p in chunk.iter_mut() {
+                    let n = table[(bits & 0xFFF) as usize];
+                    bits >>= 12;
+                    *p = (*p as i16 + n).clamp(0, 255) as u8;
                 }
             }
         }
+    }
+}
+
+/// round(σ Φ⁻¹((i + ½)/4096)) for i in 0..4096.
+fn noise_table(sigma: f64) -> Vec<i16> {
+    (0..4096).map(|i| (sigma * inverse_normal_cdf((i as f64 + 0.5) / 4096.0)).round().clamp(-255.0, 255.0) as i16).collect()
+}
+
+/// Φ⁻¹(p) for p in (0, 1): P. J. Acklam's rational approximation (relative error < 1.2e-9),
+/// with its lower/central/upper regions split at p = 0.02425.
+pub fn inverse_normal_cdf(p: f64) -> f64 {
+    const A: [f64; 6] =
+        [-3.969683028665376e1, 2.209460984245205e2, -2.759285104469687e2, 1.383577518672690e2, -3.066479806614716e1, 2.506628277459239];
+    const B: [f64; 5] = [-5.447609879822406e1, 1.615858368580409e2, -1.556989798598866e2, 6.680131188771972e1, -1.328068155288572e1];
+    const C: [f64; 6] =
+        [-7.784894002430293e-3, -3.223964580411365e-1, -2.400758277161838, -2.549732539343734, 4.374664141464968, 2.938163982698783];
+    const D: [f64; 4] = [7.784695709041462e-3, 3.224671290700398e-1, 2.445134137142996, 3.754408661907416];
+    const P_LOW: f64 = 0.02425;
+    if !(p > 0.0 && p < 1.0) {
+        return if p <= 0.0 { f64::NEG_INFINITY } else { f64::INFINITY };
+    }
+    let tail = |q: f64| {
+        let q = (-2.0 * q.ln()).sqrt();
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5]) / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+    };
+    if p < P_LOW {
+        tail(p)
+    } else if p > 1.0 - P_LOW {
+        -tail(1.0 - p)
+    } else {
+        let q = p - 0.5;
+        let r = q * q;
+        (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q
+            / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
     }
 }
 
@@ -58,38 +99,43 @@ fn kernel(sigma: f64) -> Vec<u32> {
     q
 }
 
-/// Separable Gaussian blur in fixed point (12-bit weights), borders clamped.
+/// Separable Gaussian blur in fixed point (12-bit weights), borders clamped. The vertical pass
+/// runs along rows (one accumulator row), so both passes read memory in order.
 fn blur(gray: &mut [u8], w: usize, h: usize, sigma: f64) {
     let k = kernel(sigma);
     let r = k.len() / 2;
     let mut tmp = vec![0u16; w * h];
+    // Each row is padded with its clamped border values, then accumulated tap by tap.
+    let mut padded = vec![0u32; w + 2 * r];
+    let mut acc = vec![0u32; w];
     for y in 0..h {
         let row = &gray[y * w..(y + 1) * w];
-        let out = &mut tmp[y * w..(y + 1) * w];
-        for x in 0..w {
-            let mut acc = 0u32;
-            if x >= r && x + r < w {
-                for (i, &kv) in k.iter().enumerate() {
-                    acc += kv * row[x + i - r] as u32;
-                }
-            } else {
-                for (i, &kv) in k.iter().enumerate() {
-                    let xx = (x as i64 + i as i64 - r as i64).clamp(0, w as i64 - 1) as usize;
-                    acc += kv * row[xx] as u32;
-                }
+        for (i, p) in padded.iter_mut().enumerate() {
+            *p = row[(i as i64 - r as i64).clamp(0, w as i64 - 1) as usize] as u32;
+        }
+        acc.iter_mut().for_each(|a| *a = 0);
+        for (i, &kv) in k.iter().enumerate() {
+            for (a, &p) in acc.iter_mut().zip(&padded[i..i + w]) {
+                *a += kv * p;
             }
-            // 8 extra bits of precision for the second pass.
-            out[x] = ((acc + 8) >> 4) as u16;
+        }
+        // 8 extra bits of precision for the second pass.
+        for (o, &a) in tmp[y * w..(y + 1) * w].iter_mut().zip(&acc) {
+            *o = ((a + 8) >> 4) as u16;
         }
     }
+    // Σ 4096 · 65535 < 2^32: a u32 accumulator cannot overflow.
     for y in 0..h {
-        for x in 0..w {
-            let mut acc = 0u64;
-            for (i, &kv) in k.iter().enumerate() {
-                let yy = (y as i64 + i as i64 - r as i64).clamp(0, h as i64 - 1) as usize;
-                acc += kv as u64 * tmp[yy * w + x] as u64;
+        acc.iter_mut().for_each(|a| *a = 0);
+        for (i, &kv) in k.iter().enumerate() {
+            let yy = (y as i64 + i as i64 - r as i64).clamp(0, h as i64 - 1) as usize;
+            let src = &tmp[yy * w..(yy + 1) * w];
+            for (a, &s) in acc.iter_mut().zip(src) {
+                *a += kv * s as u32;
             }
-            gray[y * w + x] = ((acc + (1 << 19)) >> 20).min(255) as u8;
+        }
+        for (g, &a) in gray[y * w..(y + 1) * w].iter_mut().zip(&acc) {
+            *g = ((a + (1 << 19)) >> 20).min(255) as u8;
         }
     }
 }
@@ -109,5 +155,61 @@ mod tests {
         let row = &edge[10 * w..11 * w];
         assert!(row[31] > 20 && row[31] < 120 && row[32] > 120 && row[32] < 220, "{:?}", &row[28..36]);
         assert_eq!((row[0], row[63]), (20, 220));
+    }
+
+    /// Reference: a direct 2-D convolution in f64 with the same normalised kernel.
+    #[test]
+    fn blur_matches_a_floating_point_convolution() {
+        let (w, h) = (37, 29);
+        let img: Vec<u8> = (0..w * h).map(|i| ((i * 7919) % 251) as u8).collect();
+        let mut fast = img.clone();
+        blur(&mut fast, w, h, 1.2);
+        let k: Vec<f64> = kernel(1.2).iter().map(|&v| v as f64 / 4096.0).collect();
+        let r = k.len() as i64 / 2;
+        for y in 0..h as i64 {
+            for x in 0..w as i64 {
+                let mut acc = 0.0;
+                for (j, ky) in k.iter().enumerate() {
+                    for (i, kx) in k.iter().enumerate() {
+                        let yy = (y + j as i64 - r).clamp(0, h as i64 - 1) as usize;
+                        let xx = (x + i as i64 - r).clamp(0, w as i64 - 1) as usize;
+                        acc += ky * kx * img[yy * w + xx] as f64;
+                    }
+                }
+                let got = fast[y as usize * w + x as usize] as f64;
+                assert!((got - acc).abs() <= 1.0, "({x}, {y}): {got} vs {acc}");
+            }
+        }
+    }
+
+    /// Reference quantiles of the standard normal (any statistical table, e.g. scipy.stats.norm.ppf).
+    #[test]
+    fn inverse_normal_cdf_matches_tables() {
+        for (p, z) in
+            [(0.5, 0.0), (0.975, 1.959963984540054), (0.8413447460685429, 1.0), (0.001, -3.090232306167813), (0.02, -2.053748910631823)]
+        {
+            assert!((inverse_normal_cdf(p) - z).abs() < 1e-8, "{p}: {} vs {z}", inverse_normal_cdf(p));
+        }
+        assert_eq!(inverse_normal_cdf(0.0), f64::NEG_INFINITY);
+        assert_eq!(inverse_normal_cdf(1.0), f64::INFINITY);
+    }
+
+    /// The noise is zero-mean with the variance of a rounded Gaussian (σ² + 1/12, Sheppard),
+    /// and the same seed gives the same image.
+    #[test]
+    fn noise_has_the_modelled_statistics_and_is_seeded() {
+        use rand::SeedableRng;
+        let model = CameraModel { blur_sigma_px: 0.0, noise_sigma: 2.0 };
+        let (w, h) = (640, 480);
+        let mut a = vec![128u8; w * h];
+        model.apply(&mut a, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+        let n = a.len() as f64;
+        let mean = a.iter().map(|&v| v as f64 - 128.0).sum::<f64>() / n;
+        let var = a.iter().map(|&v| (v as f64 - 128.0 - mean).powi(2)).sum::<f64>() / n;
+        assert!(mean.abs() < 0.02, "mean {mean}");
+        assert!((var - (4.0 + 1.0 / 12.0)).abs() < 0.05, "variance {var}");
+        let mut b = vec![128u8; w * h];
+        model.apply(&mut b, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+        assert_eq!(a, b);
     }
 }

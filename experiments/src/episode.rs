@@ -55,16 +55,30 @@ impl Condition {
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct TrialConfig {
     pub condition: Condition,
+    /// The trial's seed: the operator's moment-to-moment noise (perception draws, tremor
+    /// phases, dwell), the camera noise.
     pub seed: u64,
+    /// The participant's seed: the person's parameters (the same person across the trials of
+    /// a study). None: drawn from `seed`.
+    #[serde(default)]
+    pub participant_seed: Option<u64>,
     /// The operator's target connector (VI-C: the front-left F).
     pub target: char,
     /// Optionally switch to another connector at a time (s) of the trial.
     pub switch_to: Option<(f64, char)>,
     pub camera_rate_hz: f64,
     pub camera_latency_s: f64,
+    /// CAM1 image size (pixels, at most the models' 640 × 480 offscreen buffer).
+    #[serde(default = "camera_size")]
+    pub camera_size_px: [u32; 2],
     pub camera: CameraModel,
     /// A covered lens: every frame black.
     pub lens_covered: bool,
+    /// Gating length l_x = l_y of (8) (m). The paper's 0.06 is for its board; ours has
+    /// same-orientation neighbours 30–48 mm apart, and with l = 6 cm the MoE never singles one
+    /// out (controller/README.md). Default 0.01: a neighbour 48 mm away keeps a weight of 1e-4.
+    #[serde(default = "gating_length")]
+    pub gating_length_xy_m: f64,
     pub time_limit_s: f64,
     /// Start: plug this high above the board centre (m).
     pub start_height_m: f64,
@@ -87,17 +101,28 @@ fn yes() -> bool {
     true
 }
 
+fn gating_length() -> f64 {
+    0.01
+}
+
+fn camera_size() -> [u32; 2] {
+    [640, 480]
+}
+
 impl TrialConfig {
     pub fn new(condition: Condition, seed: u64) -> TrialConfig {
         TrialConfig {
             condition,
             seed,
+            participant_seed: None,
             target: 'F',
             switch_to: None,
             camera_rate_hz: 30.0,
             camera_latency_s: 0.033,
+            camera_size_px: camera_size(),
             camera: CameraModel::default(),
             lens_covered: false,
+            gating_length_xy_m: gating_length(),
             time_limit_s: 90.0,
             start_height_m: 0.2,
             calibration: Calibration::default(),
@@ -153,6 +178,8 @@ pub struct TrialResult {
     /// Final lateral position and angle error of the plug tip against the target socket.
     pub final_position_error_m: f64,
     pub final_angle_error_deg: f64,
+    /// Where the plug tip ended (world x, y in m).
+    pub final_tip_xy_m: [f64; 2],
     pub peak_contact_force_n: f64,
     pub mean_contact_force_n: f64,
     /// ∫ ‖hand force‖ dt on the input device (N·s): the operator's effort.
@@ -228,9 +255,9 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
     let contact = sim.watch_contacts(plug, board);
     place_start(&mut sim, &remote, &input, config.start_height_m, config.start_offset_xy_m)?;
     let sim = &mut sim;
-    let mut renderer = Renderer::new(sim, 640, 480)?;
+    let mut renderer = Renderer::new(sim, config.camera_size_px[0], config.camera_size_px[1])?;
 
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(config.seed);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(config.participant_seed.unwrap_or(config.seed));
     let participant = Participant::sample(&mut rng, &config.calibration);
     let frames = FrameMap {
         remote_from_input: Pose::new(Vector3::from(models::REMOTE_BASE_POS_M) - Vector3::from(models::INPUT_BASE_POS_M), Quat::IDENTITY),
@@ -238,7 +265,10 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
     let mut operator = Operator::new(participant, frames.remote_from_input.inverse(), config.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let teleop = TeleopParams::default();
     // Fixture forces bounded at 15 N: a fixture that jumps to a wrong target must not yank the arm.
-    let controller = VirtualFixtureController::new(ControllerParams { max_force_n: 15.0, ..Default::default() })?;
+    let mut controller_params = ControllerParams { max_force_n: 15.0, ..Default::default() };
+    controller_params.moe.gating_lengths[0] = config.gating_length_xy_m;
+    controller_params.moe.gating_lengths[1] = config.gating_length_xy_m;
+    let controller = VirtualFixtureController::new(controller_params)?;
     let baseline = BaselineParams::default();
     let mut tracker = Tracker::new(TrackerParams::default());
     let (det_params, multi) = match config.condition {
@@ -316,7 +346,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         while pending.front().map(|f| f.0.time_secs + config.camera_latency_s <= t + 1e-9).unwrap_or(false) {
             let Some((frame, ee_at_capture)) = pending.pop_front() else { break };
             let c0 = Instant::now();
-            let mask = ToolMask::new(&frame, &ee_at_capture, 2.0);
+            let mask = ToolMask::new(&frame, &ee_at_capture, 6.0);
             // Wider than the rejection mask: a connector this close to the tool may be rejected,
             // so it does not count as seen-and-missing.
             let hidden = ToolMask::new(&frame, &ee_at_capture, 12.0);
@@ -365,6 +395,13 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                     .map(|p| ((p.position - nominal_vision_target.position).norm(), p))
                     .filter(|(d, _)| *d < 0.015)
                     .min_by(|a, b| a.0.total_cmp(&b.0));
+                if config.trace {
+                    eprintln!(
+                        "      frame: {} detections, best {:?} mm",
+                        dets.len(),
+                        best.map(|b| (b.0 * 1e3, (b.1.rotation.inv() * target_site.rotation).angle().to_degrees()))
+                    );
+                }
                 if let Some((_, p)) = best {
                     vision_target = Some(p);
                     first_detection.get_or_insert(t);
@@ -406,8 +443,10 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         let w = couple(&teleop, &frames, &x_ee, &v_r, &x_in, &v_i, &w_vf)?;
         if config.trace && (t * 1000.0).round() as u64 % 250 == 0 {
             let e = x_ee.position - target_site.position;
+            let tilt = x_ee.rotation.rotate(&Vector3::z()).angle(&target_site.rotation.rotate(&Vector3::z())).to_degrees();
+            let vision = vision_target.map(|v| (v.rotation.inv() * target_site.rotation).angle().to_degrees()).unwrap_or(f64::NAN);
             eprintln!(
-                "t {t:6.2} {:?} ee-target [{:7.2} {:7.2} {:7.2}] mm yaw {:6.2} deg tracks {} w_vf [{:6.2} {:6.2} {:6.2}] coupling [{:6.2} {:6.2} {:6.2}] contact {:.2}",
+                "t {t:6.2} {:?} ee-target [{:7.2} {:7.2} {:7.2}] mm angle {:6.2} tilt {tilt:5.2} vision {vision:5.2} deg tracks {} w_vf [{:6.2} {:6.2} {:6.2}] coupling [{:6.2} {:6.2} {:6.2}] contact {:.2}",
                 operator.phase,
                 e.x * 1e3, e.y * 1e3, e.z * 1e3,
                 insertion_state(&x_ee, &target_site).1.to_degrees(),
@@ -437,6 +476,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
             remote_ee: &x_ee,
             input_ee: &x_in,
             input_twist: &v_i,
+            felt_wrench: &w.input,
         });
         effort += w_hand.fixed_rows::<3>(0).norm() * dt;
         let tau_r = rs.bias_torque + joint_torques(&rs.jacobian_ee, &w.remote, &rs.qd, 2.0);
@@ -488,6 +528,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         }
     }
     let rs = sim.arm_state(&remote);
+    let final_tip = rs.world_from_ee.translation.vector;
     let (lateral, angle, _) = insertion_state(&to_pose(&rs.world_from_ee), &target_site);
     Ok(TrialResult {
         condition: config.condition,
@@ -498,6 +539,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         sim_time_s: sim.time_secs(),
         final_position_error_m: lateral,
         final_angle_error_deg: angle.to_degrees(),
+        final_tip_xy_m: [final_tip.x, final_tip.y],
         peak_contact_force_n: peak_contact,
         mean_contact_force_n: if contact_n > 0 { contact_sum / contact_n as f64 } else { 0.0 },
         effort_n_s: effort,

@@ -72,6 +72,12 @@ enum Command {
         /// Also print the wall-clock costs (they vary between runs; the metrics do not).
         #[arg(long)]
         with_costs: bool,
+        /// Override the operator calibration's mean alignment dwell (s).
+        #[arg(long)]
+        align_dwell: Option<f64>,
+        /// Override the operator calibration's Fitts slope (s/bit).
+        #[arg(long)]
+        fitts_b: Option<f64>,
     },
     /// Record demonstrations from simulated operators and fit the trajectory fixtures
     /// (models/fixtures/trajectory_towards_{E,F}.gmm).
@@ -100,6 +106,9 @@ enum Command {
         trials: u64,
         #[arg(long, default_value = "results/bench")]
         out: PathBuf,
+        /// CAM1 image size, e.g. 320x240 (at most 640x480).
+        #[arg(long, default_value = "640x480", value_parser = parse_size)]
+        camera_size: [u32; 2],
     },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
@@ -107,6 +116,13 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
+}
+
+/// "WIDTHxHEIGHT" → [width, height].
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
+    let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("{v:?}: {e}"));
+    Ok([p(w)?, p(h)?])
 }
 
 fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
@@ -149,8 +165,14 @@ fn main() -> Result<()> {
             let report = vfbench::bench::run(&scene, quick)?;
             write_report(&out, "sim", &vfbench::bench::markdown(&report), &report)?;
         }
-        Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit, with_costs } => {
+        Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit, with_costs, align_dwell, fitts_b } => {
             let mut config = vfbench::episode::TrialConfig::new(condition, seed);
+            if let Some(v) = align_dwell {
+                config.calibration.align_dwell_s = v;
+            }
+            if let Some(v) = fitts_b {
+                config.calibration.fitts_b_s_per_bit = v;
+            }
             config.lens_covered = lens_covered;
             config.trace = trace;
             config.time_limit_s = time_limit;
@@ -183,10 +205,15 @@ fn main() -> Result<()> {
             let report = vfbench::detector_eval::run(&scene, quick)?;
             write_report(&out, "eval", &vfbench::detector_eval::markdown(&report), &report)?;
         }
-        Command::BenchLoop { condition, trials, out } => {
+        Command::BenchLoop { condition, trials, out, camera_size } => {
             let seeds: Vec<u64> = (1..=trials).collect();
-            let report = vfbench::bench::run_loop(condition, &seeds)?;
-            write_report(&out, "closed_loop", &vfbench::bench::loop_markdown(&report), &report)?;
+            let report = vfbench::bench::run_loop(condition, &seeds, camera_size)?;
+            let name = if camera_size == [640, 480] {
+                "closed_loop".to_string()
+            } else {
+                format!("closed_loop_{}x{}", camera_size[0], camera_size[1])
+            };
+            write_report(&out, &name, &vfbench::bench::loop_markdown(&report), &report)?;
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

@@ -47,8 +47,16 @@ pub struct Participant {
     pub visual_gain_per_s: f64,
     /// Insertion speed along the axis (m/s).
     pub insert_speed_m_per_s: f64,
-    /// How long the person looks before starting the insertion (s).
+    /// How long this person looks, on average, before starting the insertion (s): the
+    /// calibration's mean × a log-normal factor (σ_log 0.5, mean 1) between people. Each trial
+    /// multiplies it by another log-normal factor (σ_log 0.4, mean 1): task times of people are
+    /// right-skewed, between and within persons.
     pub align_dwell_s: f64,
+    /// Yielding to haptic guidance (m per N·s): the hand's intended position drifts along the
+    /// lateral force the handle exerts on it, at this rate per newton. Assumption (no source
+    /// gives it): 0.5–2 mm/s per N, so that a 1 N pull is followed at about the speed of the
+    /// visual correction of a 1 mm error.
+    pub yield_m_per_n_s: f64,
 }
 
 impl Participant {
@@ -67,14 +75,21 @@ impl Participant {
             visual_delay_s: n01(rng, 0.2, 0.03).clamp(0.12, 0.3),
             fitts_a_s: 0.3,
             fitts_b_s_per_bit: calibration.fitts_b_s_per_bit * rng.random_range(0.7..1.3),
-            perception_floor_m: rng.random_range(0.2e-3..0.5e-3),
+            perception_floor_m: rng.random_range(0.4e-3..0.9e-3),
             perception_slope: rng.random_range(0.01..0.03),
             perception_yaw_floor_rad: rng.random_range(0.3..1.0f64).to_radians(),
             visual_gain_per_s: rng.random_range(1.0..2.0),
             insert_speed_m_per_s: rng.random_range(3e-3..8e-3),
-            align_dwell_s: calibration.align_dwell_s * rng.random_range(0.6..1.4),
+            align_dwell_s: calibration.align_dwell_s * mean_one_lognormal(rng, 0.5),
+            yield_m_per_n_s: rng.random_range(0.5e-3..2e-3),
         }
     }
+}
+
+/// exp(N(−σ²/2, σ²)): a log-normal factor of mean 1.
+pub fn mean_one_lognormal(rng: &mut (impl Rng + ?Sized), sigma_log: f64) -> f64 {
+    let z: f64 = rng.sample(rand_distr::StandardNormal);
+    (sigma_log * z - 0.5 * sigma_log * sigma_log).exp()
 }
 
 /// The calibrated parameters (the Multi-Modal baseline's 22.9 s mean manipulation time of
@@ -87,7 +102,7 @@ pub struct Calibration {
 
 impl Default for Calibration {
     fn default() -> Self {
-        Calibration { fitts_b_s_per_bit: 0.8, align_dwell_s: 3.0 }
+        Calibration { fitts_b_s_per_bit: 1.2, align_dwell_s: 10.5 }
     }
 }
 
@@ -134,6 +149,8 @@ pub struct Perception<'a> {
     /// The input handle pose and twist (felt by the hand).
     pub input_ee: &'a Pose,
     pub input_twist: &'a Vector6<f64>,
+    /// The wrench the input device exerts on the hand (input world frame): what the hand feels.
+    pub felt_wrench: &'a Vector6<f64>,
 }
 
 /// The operator's state.
@@ -155,6 +172,8 @@ pub struct Operator {
     pre_insert_m: f64,
     /// The target changed: re-plan from wherever the tool is.
     retarget: bool,
+    /// This trial's alignment dwell (s).
+    dwell_s: f64,
 }
 
 fn above(p: &Pose, h: f64) -> Pose {
@@ -166,6 +185,7 @@ impl Operator {
         use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let tremor_phase = [rng.random_range(0.0..6.3), rng.random_range(0.0..6.3), rng.random_range(0.0..6.3)];
+        let dwell_s = participant.align_dwell_s * mean_one_lognormal(&mut rng, 0.4);
         Operator {
             participant,
             phase: Phase::Approach,
@@ -181,6 +201,7 @@ impl Operator {
             input_from_remote,
             pre_insert_m: 0.015,
             retarget: true,
+            dwell_s,
         }
     }
 
@@ -250,7 +271,7 @@ impl Operator {
                 }
             }
             Phase::Align => {
-                let settled = self.plan.map(|p| p.done(t)).unwrap_or(true) && t - self.phase_start > self.participant.align_dwell_s;
+                let settled = self.plan.map(|p| p.done(t)).unwrap_or(true) && t - self.phase_start > self.dwell_s;
                 if settled {
                     let start = cmd;
                     let end = Pose::new(self.perceived_target.position - Vector3::new(0.0, 0.0, 0.001), self.perceived_target.rotation);
@@ -291,8 +312,20 @@ impl Operator {
         // Visual correction: integrate the delayed error between intention and tool.
         let dt = 1e-3;
         let err = cmd.position - seen.position;
-        let lateral = Vector3::new(err.x, err.y, if matches!(self.phase, Phase::Insert | Phase::Holding) { 0.0 } else { err.z });
-        self.correction += self.participant.visual_gain_per_s * lateral * dt;
+        // Offsets below the just-noticeable one (taken equal to the perception error σ at this
+        // height) are not corrected: near the target a fixture may pull the tool by less than
+        // that without the person fighting it; a larger pull is resisted by the excess.
+        let xy = Vector3::new(err.x, err.y, 0.0);
+        let jnd = self.participant.perception_floor_m + self.participant.perception_slope * height.max(0.0);
+        let excess = if xy.norm() > jnd { xy * (1.0 - jnd / xy.norm()) } else { Vector3::zeros() };
+        // Height is left to the planned motion: a person hovering above a board does not servo
+        // millimetres of height (and a delayed height loop through the soft hand-device chain
+        // was seen to limit-cycle at ≈ 0.7 Hz after back-offs).
+        // Yielding: the intention follows the lateral force felt on the handle (expressed in
+        // the remote world, the frame the person reasons in through the camera views).
+        let felt = self.input_from_remote.rotation.inv().rotate(&Vector3::new(s.felt_wrench[0], s.felt_wrench[1], 0.0));
+        let felt_xy = Vector3::new(felt.x, felt.y, 0.0);
+        self.correction += (self.participant.visual_gain_per_s * excess + self.participant.yield_m_per_n_s * felt_xy) * dt;
         self.correction = self.correction.map(|c| c.clamp(-0.02, 0.02));
         // Tremor: three independent sinusoids at the participant's frequency.
         let amp = self.participant.tremor_rms_m * std::f64::consts::SQRT_2;

@@ -92,13 +92,17 @@ impl ToolMask {
         self.hulls.iter().any(|hull| hull.len() >= 3 && signed_inside_distance(hull, (u, v)) >= -self.margin_px)
     }
 
-    /// True if any corner, edge midpoint or the centre of the detection lies on the tool.
+    /// True if any point of the detection's outline (9 per side) or its centre lies on the tool:
+    /// a connector the tool partly hides has a distorted outline and a biased pose.
     pub fn touches(&self, d: &vfbench_detector::Detection) -> bool {
         d.rects.iter().any(|r| {
             let c = &r.corners_px;
             (0..4).any(|i| {
                 let (a, b) = (c[i], c[(i + 1) % 4]);
-                self.covers(a.0, a.1) || self.covers(0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1))
+                (0..9).any(|k| {
+                    let s = k as f64 / 9.0;
+                    self.covers(a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1))
+                })
             }) || self.covers(r.center_px.0, r.center_px.1)
         })
     }

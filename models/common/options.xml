@@ -8,7 +8,7 @@
   <visual>
     <!-- Offscreen buffer for CAM1 at 640x480. No multisampling, no shadows: 142 fps (DESIGN.md). -->
     <global offwidth="640" offheight="480"/>
-    <quality shadowsize="0" offsamples="0"/>
+    <quality shadowsize="0" offsamples="0" numslices="12" numstacks="6" numquads="1"/>
     <map znear="0.005" zfar="20"/>
     <headlight ambient="0.15 0.15 0.15" diffuse="0.25 0.25 0.25" specular="0.02 0.02 0.02"/>
   </visual>

@@ -153,6 +153,11 @@ impl Renderer {
             sys::mjr_defaultContext(context.as_mut());
             sys::mjv_makeScene(sim.raw_model(), scene.as_mut(), 2000);
         }
+        // No skybox, haze or reflections: CAM1 looks down at the board and table, and these
+        // passes cost render time without changing what the detector sees.
+        for flag in [sys::mjRND_SKYBOX, sys::mjRND_HAZE, sys::mjRND_REFLECTION] {
+            scene.flags[flag as usize] = 0;
+        }
         let rc = unsafe { sys::guard::vf_make_context(sim.raw_model(), context.as_mut(), sys::mjFONTSCALE_100 as i32) };
         if rc != 0 {
             let msg = last_mujoco_error();
