@@ -1,5 +1,5 @@
-//! vfbench experiments: the glue between `vfbench-sim`, the controller and the detector.
-//! At this stage: inverse kinematics for placing the arms, and the simulation benchmarks.
+//! vfbench experiments: the glue between `vfbench-sim`, the controller and the detector: the
+//! closed-loop episode, the simulated operator, the study runner and its statistics.
 
 pub mod bench;
 pub mod camera;
@@ -10,3 +10,4 @@ pub mod ik;
 pub mod operator;
 pub mod perception;
 pub mod provenance;
+pub mod stats;
