@@ -10,6 +10,7 @@ PACKAGES=(
   clang            # the opencv crate's build script and bindgen need libclang
   libclang-dev
   pkg-config
+  fonts-dejavu-core  # DejaVu Sans for the labels of the study's figures
 )
 
 missing=()

@@ -51,8 +51,10 @@ impl Condition {
     }
 }
 
-/// Everything a trial depends on besides its seed.
+/// Everything a trial depends on besides its seed. Missing fields of a configuration file take
+/// the defaults of [`TrialConfig::new`].
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TrialConfig {
     pub condition: Condition,
     /// The trial's seed: the operator's moment-to-moment noise (perception draws, tremor
@@ -95,6 +97,26 @@ pub struct TrialConfig {
     /// Record the remote end-effector path every 10 ms (demonstrations).
     #[serde(default)]
     pub record_path: bool,
+    /// Record the forces every 10 ms (figures).
+    #[serde(default)]
+    pub record_forces: bool,
+}
+
+/// The forces at one instant (N), for figures.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ForceSample {
+    pub t_s: f64,
+    /// Plug tip height above the board (m).
+    pub height_m: f64,
+    /// ‖ŵ_VF‖: what the remote robot gets from the fixtures.
+    pub fused_n: f64,
+    /// ‖w_VS‖ and ‖w_PB‖ of the probabilistic conditions, each fixture alone before the
+    /// product (NaN otherwise).
+    pub visual_n: f64,
+    pub trajectory_n: f64,
+    pub contact_n: f64,
+    /// ‖hand force‖ on the input device.
+    pub hand_n: f64,
 }
 
 fn yes() -> bool {
@@ -109,7 +131,51 @@ fn camera_size() -> [u32; 2] {
     [640, 480]
 }
 
+impl Default for TrialConfig {
+    fn default() -> Self {
+        TrialConfig::new(Condition::ProbMultiModal, 1)
+    }
+}
+
 impl TrialConfig {
+    /// A clear error for values no trial can run with (checked before any work starts).
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be positive and finite, got {v}"))
+            }
+        };
+        positive("time_limit_s", self.time_limit_s)?;
+        positive("camera_rate_hz", self.camera_rate_hz)?;
+        positive("start_height_m", self.start_height_m)?;
+        positive("gating_length_xy_m", self.gating_length_xy_m)?;
+        positive("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit)?;
+        positive("calibration.align_dwell_s", self.calibration.align_dwell_s)?;
+        if !(self.camera_latency_s.is_finite() && self.camera_latency_s >= 0.0) {
+            return Err(format!("camera_latency_s must be ≥ 0, got {}", self.camera_latency_s));
+        }
+        let [w, h] = self.camera_size_px;
+        if w == 0 || h == 0 || w > 640 || h > 480 {
+            return Err(format!("camera_size_px must be within 1..=640 × 1..=480 (the models' offscreen buffer), got {w} × {h}"));
+        }
+        let labels: Vec<char> = cubesat::SOCKETS.iter().map(|s| s.label).collect();
+        for label in std::iter::once(self.target).chain(self.switch_to.map(|s| s.1)) {
+            if !labels.contains(&label) {
+                return Err(format!("unknown connector {label:?}: the board has {labels:?}"));
+            }
+        }
+        if !(self.camera.blur_sigma_px.is_finite()
+            && self.camera.blur_sigma_px >= 0.0
+            && self.camera.noise_sigma.is_finite()
+            && self.camera.noise_sigma >= 0.0)
+        {
+            return Err("camera blur and noise must be ≥ 0".into());
+        }
+        Ok(())
+    }
+
     pub fn new(condition: Condition, seed: u64) -> TrialConfig {
         TrialConfig {
             condition,
@@ -130,6 +196,7 @@ impl TrialConfig {
             camera_enabled: true,
             start_offset_xy_m: [0.0, 0.0],
             record_path: false,
+            record_forces: false,
         }
     }
 }
@@ -196,6 +263,9 @@ pub struct TrialResult {
     /// fixture guides towards the insertion region, Section V), if recorded.
     #[serde(skip)]
     pub path: Vec<(f64, Pose)>,
+    /// Forces every 10 ms, if recorded.
+    #[serde(skip)]
+    pub forces: Vec<ForceSample>,
 }
 
 /// Trained trajectory fixtures: towards E for the probabilistic condition (VI-C) and towards F
@@ -310,6 +380,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
     let board_z = cubesat::BOARD_TOP_Z_M;
     let mut switched = false;
     let mut path: Vec<(f64, Pose)> = Vec::new();
+    let mut forces: Vec<ForceSample> = Vec::new();
 
     for _ in 0..steps {
         let t = sim.time_secs();
@@ -413,12 +484,15 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         // Fixtures.
         let c0 = Instant::now();
         let mut w_vf = Vector6::zeros();
+        let (mut f_vs, mut f_pb) = (f64::NAN, f64::NAN);
         match config.condition {
             Condition::ProbMultiModal | Condition::ProbVisualServoing => {
                 experts.clear();
                 experts.extend(tracker.tracks().iter().take(vfbench_controller::moe::MAX_EXPERTS).map(|tr| tr.gaussian));
                 let out = controller.tick(&x_ee, &experts, Some(&x_targ), trajectory)?;
                 w_vf = out.wrench_world;
+                f_vs = out.wrench_vs_world.fixed_rows::<3>(0).norm();
+                f_pb = out.wrench_pb_world.fixed_rows::<3>(0).norm();
                 if trajectory.is_some() {
                     let lateral = ((x_ee.position - target_site.position).xy()).norm();
                     if lateral < 0.002 && x_ee.position.z - target_site.position.z < 0.02 {
@@ -479,6 +553,17 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
             felt_wrench: &w.input,
         });
         effort += w_hand.fixed_rows::<3>(0).norm() * dt;
+        if config.record_forces && (t * 1000.0).round() as u64 % 10 == 0 {
+            forces.push(ForceSample {
+                t_s: t,
+                height_m: x_ee.position.z - board_z,
+                fused_n: w_vf.fixed_rows::<3>(0).norm(),
+                visual_n: f_vs,
+                trajectory_n: f_pb,
+                contact_n: sim.contact(contact).net_force_n,
+                hand_n: w_hand.fixed_rows::<3>(0).norm(),
+            });
+        }
         let tau_r = rs.bias_torque + joint_torques(&rs.jacobian_ee, &w.remote, &rs.qd, 2.0);
         let tau_i = is.bias_torque + joint_torques(&is.jacobian_ee, &(w.input + w_hand), &is.qd, 2.0);
         sim.set_arm_torque(&remote, &tau_r)?;
@@ -554,5 +639,6 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         costs,
         wall_time_s: wall.elapsed().as_secs_f64(),
         path,
+        forces,
     })
 }

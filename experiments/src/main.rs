@@ -49,6 +49,39 @@ enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
     },
+    /// Run the simulated pilot study (Section VI-C): 15 participants × the conditions × 3 trials,
+    /// counterbalanced, in parallel; writes results/study/ (trials.csv, summary.csv, report.md,
+    /// figures). Interrupted studies resume where they stopped.
+    Study {
+        /// A JSON study configuration (fields of StudyConfig; missing ones take the defaults).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        participants: Option<usize>,
+        /// Trials per condition and participant.
+        #[arg(long)]
+        trials: Option<usize>,
+        /// Comma-separated conditions (default: the three of Table I).
+        #[arg(long, value_enum, value_delimiter = ',')]
+        conditions: Option<Vec<vfbench::episode::Condition>>,
+        /// The study seed.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Simulated seconds before a trial ends as a failure.
+        #[arg(long)]
+        time_limit: Option<f64>,
+        /// Worker threads (default: all cores). The numbers do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Smoke run: 3 participants, 1 trial per condition, 60 s limit.
+        #[arg(long)]
+        quick: bool,
+        #[arg(long, default_value = "results/study")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
     /// Run one trial headlessly and print its metrics as one JSON line.
     Trial {
         #[arg(long, value_enum)]
@@ -164,6 +197,56 @@ fn main() -> Result<()> {
             let scene = scene_or_default(scene);
             let report = vfbench::bench::run(&scene, quick)?;
             write_report(&out, "sim", &vfbench::bench::markdown(&report), &report)?;
+        }
+        Command::Study { config, participants, trials, conditions, seed, time_limit, threads, quick, out, no_figures } => {
+            let mut study = match (&config, quick) {
+                (Some(path), _) => {
+                    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+                    serde_json::from_str::<vfbench::study::StudyConfig>(&text)
+                        .with_context(|| format!("{}: not a study configuration", path.display()))?
+                }
+                (None, true) => vfbench::study::StudyConfig::quick(),
+                (None, false) => vfbench::study::StudyConfig::default(),
+            };
+            if let Some(v) = participants {
+                study.participants = v;
+            }
+            if let Some(v) = trials {
+                study.trials_per_condition = v;
+            }
+            if let Some(v) = conditions {
+                study.conditions = v;
+            }
+            if let Some(v) = seed {
+                study.seed = v;
+            }
+            if let Some(v) = time_limit {
+                study.trial.time_limit_s = v;
+            }
+            study.validate().context("bad study configuration")?;
+            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+            // The command as typed, with the program's name only (no machine path).
+            let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
+            let started = std::time::Instant::now();
+            eprintln!("vfbench study: {} trials on {threads} threads into {}", study.plan().len(), out.display());
+            let records = vfbench::study::run_study(&study, &out, threads, &vfbench::study::trial_runner(&fixtures), &command)?;
+            let trials_wall = started.elapsed().as_secs_f64();
+            let manifest: vfbench::study::StudyManifest = serde_json::from_str(&std::fs::read_to_string(out.join("study.json"))?)?;
+            let summary = vfbench::report::write_outputs(&out, &manifest, &records, &fixtures, trials_wall, !no_figures)?;
+            for s in &summary {
+                println!(
+                    "{:<22} inserted {:>3}/{:<3} time mean {:6.1} s (SD {:5.1}) median {:6.1} s  effort {:6.1} N·s",
+                    s.condition.name(),
+                    s.inserted,
+                    s.trials,
+                    s.time_mean_s,
+                    s.time_sd_s,
+                    s.time_median_s,
+                    s.effort_mean_n_s
+                );
+            }
+            println!("wrote {}/report.md ({:.1} min)", out.display(), started.elapsed().as_secs_f64() / 60.0);
         }
         Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit, with_costs, align_dwell, fitts_b } => {
             let mut config = vfbench::episode::TrialConfig::new(condition, seed);

@@ -1,0 +1,224 @@
+//! PNG figures of the study report (plotters into an RGB buffer, encoded by the `png` crate):
+//! manipulation time per condition, the fixture forces over one trial, and the gating map of
+//! Fig. 5. Labels use DejaVu Sans (Debian's fonts-dejavu-core, `scripts/ensure-deps.sh`), or the
+//! TrueType file named by `VFBENCH_FONT`.
+
+use std::path::Path;
+
+use anyhow::{anyhow, Context, Result};
+use plotters::prelude::*;
+
+use crate::episode::{Condition, ForceSample};
+
+const FONT_PATHS: [&str; 2] = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"];
+
+/// Registers the label font once; an error says which file was missing.
+pub fn init_font() -> Result<()> {
+    static DONE: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
+    DONE.get_or_init(|| {
+        let candidates: Vec<String> = std::env::var("VFBENCH_FONT").into_iter().chain(FONT_PATHS.iter().map(|s| s.to_string())).collect();
+        for path in &candidates {
+            if let Ok(bytes) = std::fs::read(path) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+                    .map_err(|_| format!("{path}: not a usable font"));
+            }
+        }
+        Err(format!("no label font found (tried {candidates:?}; install fonts-dejavu-core or set VFBENCH_FONT)"))
+    })
+    .clone()
+    .map_err(|e| anyhow!(e))
+}
+
+fn save_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<()> {
+    vfbench_sim::image::save_png_rgb(path, w, h, rgb).with_context(|| format!("writing {}", path.display()))
+}
+
+fn draw<F>(path: &Path, size: (u32, u32), f: F) -> Result<()>
+where
+    F: FnOnce(DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<()>,
+{
+    init_font()?;
+    let mut buf = vec![255u8; (size.0 * size.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+        f(root.clone())?;
+        root.present().map_err(|e| anyhow!("{e}"))?;
+    }
+    save_png(path, &buf, size)
+}
+
+fn condition_colour(c: Condition) -> RGBColor {
+    match c {
+        Condition::ProbMultiModal => RGBColor(31, 119, 180),
+        Condition::ProbVisualServoing => RGBColor(44, 160, 44),
+        Condition::MultiModal => RGBColor(214, 39, 40),
+        Condition::NoFixture => RGBColor(127, 127, 127),
+    }
+}
+
+/// Box plot (quartiles; whiskers at the 1.5 IQR fences, as plotters draws them) of the successful trials'
+/// manipulation times per condition, every trial as a dot beside its box.
+pub fn manipulation_time_boxplot(path: &Path, groups: &[(Condition, Vec<f64>)]) -> Result<()> {
+    let max = groups.iter().flat_map(|(_, v)| v.iter().copied()).fold(10.0f64, f64::max) * 1.1;
+    let labels: Vec<String> = groups.iter().map(|(c, v)| format!("{} (n={})", c.name(), v.len())).collect();
+    draw(path, (900, 560), |root| {
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Manipulation time per condition (successful trials)", ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(labels.as_slice().into_segmented(), 0f32..max as f32)
+            .map_err(|e| anyhow!("{e}"))?;
+        chart
+            .configure_mesh()
+            .y_desc("manipulation time (s)")
+            .x_labels(labels.len())
+            .x_label_formatter(&|v| match v {
+                SegmentValue::CenterOf(s) | SegmentValue::Exact(s) => s.to_string(),
+                SegmentValue::Last => String::new(),
+            })
+            .label_style(("sans-serif", 15))
+            .disable_x_mesh()
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
+        for ((c, v), label) in groups.iter().zip(&labels) {
+            if v.is_empty() {
+                continue;
+            }
+            let q = Quartiles::new(v);
+            let colour = condition_colour(*c);
+            chart
+                .draw_series(std::iter::once(
+                    Boxplot::new_vertical(SegmentValue::CenterOf(label), &q).width(60).style(colour.stroke_width(2)),
+                ))
+                .map_err(|e| anyhow!("{e}"))?;
+            chart
+                .draw_series(v.iter().map(|&t| Circle::new((SegmentValue::CenterOf(label), t as f32), 3, colour.mix(0.5).filled())))
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+        Ok(())
+    })
+}
+
+/// The forces of one trial per condition over time (one panel each).
+pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSample>)]) -> Result<()> {
+    let rows = traces.len().max(1);
+    draw(path, (1000, 300 * rows as u32), |root| {
+        let panels = root.split_evenly((rows, 1));
+        for (panel, (c, title, samples)) in panels.iter().zip(traces) {
+            let t_max = samples.last().map(|s| s.t_s).unwrap_or(1.0).max(1.0);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("{} — {title}", c.name()), ("sans-serif", 18))
+                .margin(10)
+                .x_label_area_size(35)
+                .y_label_area_size(55)
+                .right_y_label_area_size(55)
+                .build_cartesian_2d(0f64..t_max, 0f64..16.0)
+                .map_err(|e| anyhow!("{e}"))?
+                .set_secondary_coord(0f64..t_max, 0f64..220.0);
+            chart
+                .configure_mesh()
+                .x_desc("time (s)")
+                .y_desc("force (N)")
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+            chart
+                .configure_secondary_axes()
+                .y_desc("plug height (mm)")
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+            let series: [(&str, RGBColor, fn(&ForceSample) -> f64); 5] = [
+                ("visual fixture alone", RGBColor(44, 160, 44), |s| s.visual_n),
+                ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), |s| s.trajectory_n),
+                ("hand", RGBColor(31, 119, 180), |s| s.hand_n),
+                ("contact (clipped at 16)", RGBColor(120, 120, 120), |s| s.contact_n.min(16.0)),
+                // Last, on top: what the remote robot gets.
+                ("fused fixture ŵ_VF (on the robot)", RGBColor(148, 103, 189), |s| s.fused_n),
+            ];
+            for (name, colour, f) in series {
+                if samples.iter().all(|s| !f(s).is_finite()) {
+                    continue;
+                }
+                chart
+                    .draw_series(LineSeries::new(
+                        samples.iter().filter(|s| f(s).is_finite()).map(|s| (s.t_s, f(s))),
+                        colour.stroke_width(2),
+                    ))
+                    .map_err(|e| anyhow!("{e}"))?
+                    .label(name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            }
+            chart
+                .draw_secondary_series(LineSeries::new(samples.iter().map(|s| (s.t_s, s.height_m * 1e3)), BLACK.mix(0.4)))
+                .map_err(|e| anyhow!("{e}"))?
+                .label("height")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.4)));
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK.mix(0.3))
+                .label_font(("sans-serif", 12))
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+        Ok(())
+    })
+}
+
+/// Fig. 5: the raw gating weights max_m h_m over the board's xy plane (other distances zero),
+/// one panel per gating length. `connectors` are (label, x, y) in metres, `extent` the half
+/// size of the plotted square around `centre`.
+pub fn gating_map(
+    path: &Path,
+    centre: (f64, f64),
+    extent_m: f64,
+    connectors: &[(char, f64, f64)],
+    panels: &[(String, Box<dyn Fn(f64, f64) -> f64 + '_>)],
+) -> Result<()> {
+    let n = panels.len().max(1) as u32;
+    draw(path, (520 * n, 560), |root| {
+        let areas = root.split_evenly((1, n as usize));
+        for (area, (title, h)) in areas.iter().zip(panels) {
+            let (x0, x1, y0, y1) = (centre.0 - extent_m, centre.0 + extent_m, centre.1 - extent_m, centre.1 + extent_m);
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, ("sans-serif", 18))
+                .margin(10)
+                .x_label_area_size(35)
+                .y_label_area_size(50)
+                .build_cartesian_2d((x0 - centre.0) * 1e3..(x1 - centre.0) * 1e3, (y0 - centre.1) * 1e3..(y1 - centre.1) * 1e3)
+                .map_err(|e| anyhow!("{e}"))?;
+            chart.configure_mesh().x_desc("x (mm)").y_desc("y (mm)").label_style(("sans-serif", 13)).draw().map_err(|e| anyhow!("{e}"))?;
+            let steps = 120;
+            let d = 2.0 * extent_m / steps as f64;
+            let mut cells = Vec::with_capacity(steps * steps);
+            for i in 0..steps {
+                for j in 0..steps {
+                    let (x, y) = (x0 + (i as f64 + 0.5) * d, y0 + (j as f64 + 0.5) * d);
+                    let v = h(x, y).clamp(0.0, 1.0);
+                    let c = ViridisRGB::get_color(v);
+                    let r = [
+                        ((x - 0.5 * d - centre.0) * 1e3, (y - 0.5 * d - centre.1) * 1e3),
+                        ((x + 0.5 * d - centre.0) * 1e3, (y + 0.5 * d - centre.1) * 1e3),
+                    ];
+                    cells.push(Rectangle::new(r, c.filled()));
+                }
+            }
+            chart.draw_series(cells).map_err(|e| anyhow!("{e}"))?;
+            chart
+                .draw_series(connectors.iter().map(|(l, x, y)| {
+                    Text::new(
+                        format!("{l}"),
+                        ((x - centre.0) * 1e3 - 2.0, (y - centre.1) * 1e3 + 2.0),
+                        ("sans-serif", 18).into_font().color(&WHITE),
+                    )
+                }))
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+        Ok(())
+    })
+}

@@ -1,0 +1,499 @@
+//! The study's summary and report: Table I per condition beside the paper's, Table II (two-way
+//! repeated-measures ANOVA Fixture × Run with Greenhouse–Geisser correction and partial η²), the
+//! Friedman test and Bonferroni-adjusted Wilcoxon signed-rank tests, and the figures.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde::Serialize;
+
+use crate::episode::Condition;
+use crate::stats::{bonferroni, friedman, rm_anova_two_way, wilcoxon, AnovaRow};
+use crate::study::{StudyConfig, StudyManifest, TrialRecord};
+
+/// Table I of the paper: (condition, flexibility, manipulation time mean, bracket, workload
+/// mean, bracket, SUS mean, bracket). The brackets are labelled "variance" in the paper.
+pub const PAPER_TABLE_I: [(Condition, &str, f64, f64, f64, f64, f64, f64); 3] = [
+    (Condition::ProbMultiModal, "high", 27.8, 18.1, 5.9, 3.4, 70.2, 15.6),
+    (Condition::ProbVisualServoing, "high", 29.0, 18.8, 6.5, 3.6, 70.2, 15.8),
+    (Condition::MultiModal, "low", 22.9, 15.7, 4.7, 2.9, 81.0, 12.4),
+];
+
+/// Table II of the paper: (dependent variable, factor, df1, df2, F, p).
+pub const PAPER_TABLE_II: [(&str, &str, &str, &str, &str, &str); 6] = [
+    ("Manipulation time", "Fixture", "2", "28", "1.0764", "n.s."),
+    ("Manipulation time", "Run", "2", "28", "1.5299", "n.s."),
+    ("Manipulation time", "Fixture × Run", "8 (sic; 4 for 3 × 3 levels)", "56", "0.7131", "n.s."),
+    ("Average TLX", "Fixture", "1.39 (GG)", "19.46 (GG)", "4.1347", "< .05"),
+    ("Average TLX", "Run", "2", "28", "9.8455", "< .001"),
+    ("Average TLX", "Fixture × Run", "8 (sic)", "56", "1.1958", "n.s."),
+];
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ConditionSummary {
+    pub condition: Condition,
+    pub trials: usize,
+    pub inserted: usize,
+    pub success_rate: f64,
+    /// Over the successful trials.
+    pub time_mean_s: f64,
+    pub time_variance_s2: f64,
+    pub time_sd_s: f64,
+    pub time_median_s: f64,
+    pub time_min_s: f64,
+    pub time_max_s: f64,
+    /// Over all trials that ran.
+    pub effort_mean_n_s: f64,
+    pub effort_sd_n_s: f64,
+    pub jams_per_trial: f64,
+    pub final_error_median_mm: f64,
+    pub peak_contact_median_n: f64,
+    pub trajectory_force_at_target_mean_n: Option<f64>,
+    pub first_detection_median_s: Option<f64>,
+    pub failures: Vec<(String, String)>,
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+fn var(v: &[f64]) -> f64 {
+    if v.len() < 2 {
+        return f64::NAN;
+    }
+    let m = mean(v);
+    v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64
+}
+
+pub fn median(v: &[f64]) -> f64 {
+    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if s.is_empty() {
+        return f64::NAN;
+    }
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
+}
+
+pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<ConditionSummary> {
+    conditions
+        .iter()
+        .map(|&c| {
+            let rs: Vec<&TrialRecord> = records.iter().filter(|r| r.plan.condition == c).collect();
+            let times: Vec<f64> = rs.iter().filter(|r| r.success).filter_map(|r| r.manipulation_time_s).collect();
+            let effort: Vec<f64> = rs.iter().map(|r| r.effort_n_s).filter(|v| v.is_finite()).collect();
+            let traj: Vec<f64> = rs.iter().filter_map(|r| r.trajectory_force_at_target_n).collect();
+            let det: Vec<f64> = rs.iter().filter_map(|r| r.time_to_first_detection_s).collect();
+            let inserted = rs.iter().filter(|r| r.success).count();
+            ConditionSummary {
+                condition: c,
+                trials: rs.len(),
+                inserted,
+                success_rate: if rs.is_empty() { f64::NAN } else { inserted as f64 / rs.len() as f64 },
+                time_mean_s: mean(&times),
+                time_variance_s2: var(&times),
+                time_sd_s: var(&times).sqrt(),
+                time_median_s: median(&times),
+                time_min_s: times.iter().copied().fold(f64::NAN, f64::min),
+                time_max_s: times.iter().copied().fold(f64::NAN, f64::max),
+                effort_mean_n_s: mean(&effort),
+                effort_sd_n_s: var(&effort).sqrt(),
+                jams_per_trial: mean(&rs.iter().map(|r| r.jams as f64).collect::<Vec<_>>()),
+                final_error_median_mm: median(&rs.iter().map(|r| r.final_position_error_mm).collect::<Vec<_>>()),
+                peak_contact_median_n: median(&rs.iter().map(|r| r.peak_contact_force_n).collect::<Vec<_>>()),
+                trajectory_force_at_target_mean_n: if traj.is_empty() { None } else { Some(mean(&traj)) },
+                first_detection_median_s: if det.is_empty() { None } else { Some(median(&det)) },
+                failures: rs.iter().filter(|r| !r.success).map(|r| (r.plan.id.clone(), r.reason.clone())).collect(),
+            }
+        })
+        .collect()
+}
+
+pub fn write_summary_csv(summary: &[ConditionSummary], path: &Path) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    w.write_record([
+        "condition",
+        "trials",
+        "inserted",
+        "success_rate",
+        "time_mean_s",
+        "time_variance_s2",
+        "time_sd_s",
+        "time_median_s",
+        "time_min_s",
+        "time_max_s",
+        "effort_mean_n_s",
+        "effort_sd_n_s",
+        "jams_per_trial",
+        "final_error_median_mm",
+        "peak_contact_median_n",
+        "trajectory_force_at_target_mean_n",
+        "first_detection_median_s",
+    ])?;
+    let f = |v: f64| format!("{v:.4}");
+    for s in summary {
+        w.write_record([
+            s.condition.name().to_string(),
+            s.trials.to_string(),
+            s.inserted.to_string(),
+            f(s.success_rate),
+            f(s.time_mean_s),
+            f(s.time_variance_s2),
+            f(s.time_sd_s),
+            f(s.time_median_s),
+            f(s.time_min_s),
+            f(s.time_max_s),
+            f(s.effort_mean_n_s),
+            f(s.effort_sd_n_s),
+            f(s.jams_per_trial),
+            f(s.final_error_median_mm),
+            f(s.peak_contact_median_n),
+            s.trajectory_force_at_target_mean_n.map(f).unwrap_or_default(),
+            s.first_detection_median_s.map(f).unwrap_or_default(),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// The repeated-measures layout y[participant][condition][run] of one metric; participants
+/// missing any cell (a failed trial) are left out, as pingouin does. Returns the data and the
+/// excluded participants.
+pub fn layout(
+    config: &StudyConfig,
+    records: &[TrialRecord],
+    metric: impl Fn(&TrialRecord) -> Option<f64>,
+) -> (Vec<Vec<Vec<f64>>>, Vec<usize>) {
+    let (mut y, mut excluded) = (Vec::new(), Vec::new());
+    for p in 1..=config.participants {
+        let cells: Option<Vec<Vec<f64>>> = config
+            .conditions
+            .iter()
+            .map(|&c| {
+                (1..=config.trials_per_condition)
+                    .map(|run| {
+                        records
+                            .iter()
+                            .find(|r| r.plan.participant == p && r.plan.condition == c && r.plan.run == run)
+                            .and_then(&metric)
+                            .filter(|v| v.is_finite())
+                    })
+                    .collect()
+            })
+            .collect();
+        match cells {
+            Some(c) => y.push(c),
+            None => excluded.push(p),
+        }
+    }
+    (y, excluded)
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Inference {
+    pub variable: String,
+    pub participants_used: usize,
+    pub excluded: Vec<usize>,
+    pub anova: Option<Vec<AnovaRow>>,
+    pub anova_error: Option<String>,
+    /// Friedman over the participants' means per condition.
+    pub friedman: Option<(f64, f64)>,
+    /// (a, b, T, p, p Bonferroni).
+    pub wilcoxon: Vec<(String, String, f64, f64, f64)>,
+}
+
+pub fn infer(config: &StudyConfig, records: &[TrialRecord], variable: &str, metric: impl Fn(&TrialRecord) -> Option<f64>) -> Inference {
+    let (y, excluded) = layout(config, records, metric);
+    let (anova, anova_error) = match rm_anova_two_way(&y, ["Fixture", "Run"]) {
+        Ok(rows) => (Some(rows), None),
+        Err(e) => (None, Some(e.to_string())),
+    };
+    let means: Vec<Vec<f64>> = y.iter().map(|s| s.iter().map(|c| mean(c)).collect()).collect();
+    let fr = friedman(&means).ok().map(|t| (t.statistic, t.p));
+    let k = config.conditions.len();
+    let m = k * (k - 1) / 2;
+    let mut pairs = Vec::new();
+    for i in 0..k {
+        for j in i + 1..k {
+            let a: Vec<f64> = means.iter().map(|s| s[i]).collect();
+            let b: Vec<f64> = means.iter().map(|s| s[j]).collect();
+            if let Ok(w) = wilcoxon(&a, &b) {
+                pairs.push((
+                    config.conditions[i].name().to_string(),
+                    config.conditions[j].name().to_string(),
+                    w.statistic,
+                    w.p,
+                    bonferroni(w.p, m),
+                ));
+            }
+        }
+    }
+    Inference { variable: variable.into(), participants_used: y.len(), excluded, anova, anova_error, friedman: fr, wilcoxon: pairs }
+}
+
+fn p_text(p: f64) -> String {
+    if !p.is_finite() {
+        "–".into()
+    } else if p < 0.001 {
+        "< .001".into()
+    } else {
+        format!("{p:.3}")
+    }
+}
+
+fn inference_md(s: &mut String, inf: &Inference) {
+    let _ = writeln!(
+        s,
+        "\n**{}** — {} participants{}.\n",
+        inf.variable,
+        inf.participants_used,
+        if inf.excluded.is_empty() { String::new() } else { format!(" (left out, a cell without a value: {:?})", inf.excluded) }
+    );
+    if let Some(rows) = &inf.anova {
+        let _ = writeln!(s, "| factor | df1 | df2 | F | p | ε (GG) | df1·ε | df2·ε | p (GG) | partial η² |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        for r in rows {
+            let _ = writeln!(
+                s,
+                "| {} | {:.0} | {:.0} | {:.4} | {} | {:.3} | {:.2} | {:.2} | {} | {:.4} |",
+                r.source,
+                r.df1,
+                r.df2,
+                r.f,
+                p_text(r.p_unc),
+                r.epsilon_gg,
+                r.df1 * r.epsilon_gg,
+                r.df2 * r.epsilon_gg,
+                p_text(r.p_gg),
+                r.partial_eta_sq
+            );
+        }
+    } else if let Some(e) = &inf.anova_error {
+        let _ = writeln!(s, "ANOVA not computed: {e}");
+    }
+    if let Some((chi, p)) = inf.friedman {
+        let _ = writeln!(s, "\nFriedman over the participants' condition means: χ² = {chi:.3}, p = {}.", p_text(p));
+    }
+    if !inf.wilcoxon.is_empty() {
+        let _ = writeln!(s, "\n| Wilcoxon signed-rank | T | p | p (Bonferroni) |\n|---|---:|---:|---:|");
+        for (a, b, t, p, pb) in &inf.wilcoxon {
+            let _ = writeln!(s, "| {a} vs {b} | {t:.1} | {} | {} |", p_text(*p), p_text(*pb));
+        }
+    }
+}
+
+/// The Markdown report.
+pub fn markdown(
+    manifest: &StudyManifest,
+    summary: &[ConditionSummary],
+    inferences: &[Inference],
+    wall_s: f64,
+    figures: &[String],
+) -> String {
+    let c = &manifest.config;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Simulated pilot study (Section VI-C)\n");
+    let _ = writeln!(
+        s,
+        "Command: `{}` — revision `{}`{} — started {} — {} participants × {} conditions × {} trials, study seed {}; \
+         this pass took {:.1} min of wall time. The resolved configuration, the plan and every seed are in `study.json`; \
+         every trial in `trials.csv`, `trials.jsonl`.\n",
+        manifest.command,
+        manifest.git_revision,
+        if manifest.git_dirty { " (uncommitted changes)" } else { "" },
+        manifest.started_utc,
+        c.participants,
+        c.conditions.len(),
+        c.trials_per_condition,
+        c.seed,
+        wall_s / 60.0
+    );
+    let _ = writeln!(s, "## Table I — simulation beside the paper\n");
+    let _ = writeln!(
+        s,
+        "Simulated: inserted / trials; manipulation time over the inserted trials, mean (variance) [SD], median; \
+         the workload proxy is the operator's effort ∫‖F_hand‖dt on the input device (N·s), mean (SD) over all trials. \
+         Paper: manipulation time and NASA-TLX workload mean (bracket; the paper labels it variance), SUS.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| condition | flexibility (paper) | inserted | time mean (var) [SD] s | median s | effort N·s | jams / trial | paper time s | paper TLX | paper SUS |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for row in summary {
+        let paper = PAPER_TABLE_I.iter().find(|p| p.0 == row.condition);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}/{} | {:.1} ({:.1}) [{:.1}] | {:.1} | {:.1} ({:.1}) | {:.2} | {} | {} | {} |",
+            row.condition.name(),
+            paper.map(|p| p.1).unwrap_or("–"),
+            row.inserted,
+            row.trials,
+            row.time_mean_s,
+            row.time_variance_s2,
+            row.time_sd_s,
+            row.time_median_s,
+            row.effort_mean_n_s,
+            row.effort_sd_n_s,
+            row.jams_per_trial,
+            paper.map(|p| format!("{} ({})", p.2, p.3)).unwrap_or("–".into()),
+            paper.map(|p| format!("{} ({})", p.4, p.5)).unwrap_or("–".into()),
+            paper.map(|p| format!("{} ({})", p.6, p.7)).unwrap_or("–".into()),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nNo NASA-TLX or SUS numbers are simulated: they are a person's ratings. What a simulation can give instead is \
+         physical: the hand's effort, the jams, the contact forces, the time. The effort is a proxy of the physical \
+         demand only, not of mental demand or frustration.\n"
+    );
+    let _ = writeln!(s, "| condition | final error median mm | peak contact median N | trajectory force at target N | first detection median s |\n|---|---:|---:|---:|---:|");
+    for row in summary {
+        let _ = writeln!(
+            s,
+            "| {} | {:.2} | {:.1} | {} | {} |",
+            row.condition.name(),
+            row.final_error_median_mm,
+            row.peak_contact_median_n,
+            row.trajectory_force_at_target_mean_n.map(|v| format!("{v:.4}")).unwrap_or("–".into()),
+            row.first_detection_median_s.map(|v| format!("{v:.2}")).unwrap_or("–".into()),
+        );
+    }
+    let failures: Vec<&(String, String)> = summary.iter().flat_map(|r| r.failures.iter()).collect();
+    if !failures.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nTrials that did not insert: {}.",
+            failures.iter().map(|(id, why)| format!("{id} ({why})")).collect::<Vec<_>>().join(", ")
+        );
+    }
+    let _ = writeln!(s, "\n## Table II — repeated-measures ANOVA (Fixture × Run)\n");
+    let _ = writeln!(s, "The paper's Table II:\n\n| variable | factor | df1 | df2 | F | p |\n|---|---|---|---|---:|---|");
+    for r in PAPER_TABLE_II {
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} |", r.0, r.1, r.2, r.3, r.4, r.5);
+    }
+    let _ = writeln!(
+        s,
+        "\nSimulated (Greenhouse–Geisser ε per effect as pingouin computes it; the paper's Friedman and Wilcoxon tests \
+         were on SUS, here they are on the same variables as the ANOVA, over each participant's mean per condition):"
+    );
+    for inf in inferences {
+        inference_md(&mut s, inf);
+    }
+    if !figures.is_empty() {
+        let _ = writeln!(s, "\n## Figures\n");
+        for f in figures {
+            let _ = writeln!(s, "![{f}]({f})\n");
+        }
+    }
+    s
+}
+
+/// Everything `vfbench study` writes after the trials: CSVs, figures, report.{md,json}.
+pub fn write_outputs(
+    out: &Path,
+    manifest: &StudyManifest,
+    records: &[TrialRecord],
+    fixtures: &crate::episode::Fixtures,
+    wall_s: f64,
+    with_figures: bool,
+) -> Result<Vec<ConditionSummary>> {
+    let config = &manifest.config;
+    crate::study::write_trials_csv(records, &out.join("trials.csv"))?;
+    let summary = summarise(&config.conditions, records);
+    write_summary_csv(&summary, &out.join("summary.csv"))?;
+    let inferences = vec![
+        infer(config, records, "Manipulation time (s)", |r| if r.success { r.manipulation_time_s } else { None }),
+        infer(config, records, "Effort ∫‖F_hand‖dt (N·s), the workload proxy", |r| Some(r.effort_n_s)),
+    ];
+    let mut figures = Vec::new();
+    if with_figures {
+        match make_figures(out, config, records, &summary, fixtures) {
+            Ok(f) => figures = f,
+            Err(e) => eprintln!("vfbench study: figures skipped: {e:#}"),
+        }
+    }
+    std::fs::write(out.join("report.md"), markdown(manifest, &summary, &inferences, wall_s, &figures))?;
+    #[derive(Serialize)]
+    struct Report<'a> {
+        summary: &'a [ConditionSummary],
+        inferences: &'a [Inference],
+    }
+    std::fs::write(out.join("report.json"), serde_json::to_string_pretty(&Report { summary: &summary, inferences: &inferences })?)?;
+    Ok(summary)
+}
+
+fn make_figures(
+    out: &Path,
+    config: &StudyConfig,
+    records: &[TrialRecord],
+    summary: &[ConditionSummary],
+    fixtures: &crate::episode::Fixtures,
+) -> Result<Vec<String>> {
+    use vfbench_controller::manifold::{Pose, Quat};
+    use vfbench_controller::moe::{gate, MoeParams};
+    let mut names = Vec::new();
+    let groups: Vec<(Condition, Vec<f64>)> = summary
+        .iter()
+        .map(|s| {
+            (
+                s.condition,
+                records.iter().filter(|r| r.plan.condition == s.condition && r.success).filter_map(|r| r.manipulation_time_s).collect(),
+            )
+        })
+        .collect();
+    crate::figures::manipulation_time_boxplot(&out.join("manipulation_time.png"), &groups)?;
+    names.push("manipulation_time.png".to_string());
+
+    // The forces of participant 1's first trial in each condition, run again with recording.
+    let plan = config.plan();
+    let mut traces = Vec::new();
+    for &c in &config.conditions {
+        if let Some(p) = plan.iter().find(|p| p.participant == 1 && p.condition == c && p.run == 1) {
+            let mut t = config.trial_config(c, p.participant_seed, p.seed);
+            t.record_forces = true;
+            let r = crate::episode::run_trial(&t, fixtures)?;
+            let title = format!("{} ({}, {:.1} s)", p.id, r.reason, r.manipulation_time_s.unwrap_or(f64::NAN));
+            traces.push((c, title, r.forces));
+        }
+    }
+    crate::figures::forces_over_trial(&out.join("forces.png"), &traces)?;
+    names.push("forces.png".to_string());
+
+    // Fig. 5 with the board's true connector poses: the paper's l = 6 cm and the study's.
+    let sim = vfbench_sim::Sim::load(&vfbench_sim::default_scene_path())?;
+    let mut sockets = Vec::new();
+    for s in vfbench_sim::models::cubesat::SOCKETS.iter() {
+        let iso = sim.site_pose(sim.site(&format!("socket_{}", s.label))?);
+        sockets.push((s.label, Pose::new(iso.translation.vector, Quat::from_nalgebra(&iso.rotation))));
+    }
+    let labels: Vec<(char, f64, f64)> = sockets.iter().map(|(l, p)| (*l, p.position.x, p.position.y)).collect();
+    let b = vfbench_sim::models::cubesat::BACKPLANE_POS_M;
+    let weights = |params: MoeParams| {
+        let sockets = sockets.clone();
+        move |x: f64, y: f64| {
+            sockets
+                .iter()
+                .map(|(_, mu)| gate(&Pose::new(nalgebra::Vector3::new(x, y, mu.position.z), mu.rotation), mu, &params))
+                .fold(0.0, f64::max)
+        }
+    };
+    let paper = MoeParams::default();
+    let mut ours = MoeParams::default();
+    ours.gating_lengths[0] = config.trial.gating_length_xy_m;
+    ours.gating_lengths[1] = config.trial.gating_length_xy_m;
+    let panels: Vec<(String, Box<dyn Fn(f64, f64) -> f64>)> = vec![
+        (format!("max h_m, l = {:.0} mm (paper)", paper.gating_lengths[0] * 1e3), Box::new(weights(paper))),
+        (format!("max h_m, l = {:.0} mm (study)", ours.gating_lengths[0] * 1e3), Box::new(weights(ours))),
+    ];
+    crate::figures::gating_map(&out.join("gating_map.png"), (b[0], b[1]), 0.06, &labels, &panels)?;
+    names.push("gating_map.png".to_string());
+    Ok(names)
+}
