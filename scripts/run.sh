@@ -1,14 +1,11 @@
 #!/usr/bin/env bash
-# The main job. At this stage of the project: render CAM1 and CAM2 in the home pose, run one
-# closed-loop trial of each probabilistic condition, and the simulation benchmarks
-# (results/bench/). Later: the default study.
+# The main job: the simulated pilot study with the paper's design (15 participants × the three
+# conditions of Table I × 3 trials, counterbalanced) into results/study/ — report.md holds
+# Table I and Table II beside the paper's. Extra arguments go to `vfbench study`, e.g.
+#   bash scripts/run.sh --quick --out results/smoke     # a 9-trial smoke run
+# An interrupted run resumes where it stopped when started again with the same arguments.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/ensure-deps.sh
 cargo build --release --locked -p vfbench
-mkdir -p results/renders
-./target/release/vfbench render --camera cam1 --out results/renders/cam1_home.png --depth-out results/renders/cam1_home_depth.png
-./target/release/vfbench render --camera cam2 --out results/renders/cam2_home.png
-./target/release/vfbench trial --condition prob-multi-modal --seed 1
-./target/release/vfbench trial --condition prob-visual-servoing --seed 1
-./target/release/vfbench bench "$@"
+./target/release/vfbench study "$@"

@@ -102,7 +102,7 @@ pub struct Calibration {
 
 impl Default for Calibration {
     fn default() -> Self {
-        Calibration { fitts_b_s_per_bit: 1.2, align_dwell_s: 10.5 }
+        Calibration { fitts_b_s_per_bit: 1.2, align_dwell_s: 12.0 }
     }
 }
 
