@@ -100,6 +100,10 @@ pub struct TrialConfig {
     /// Record the forces every 10 ms (figures).
     #[serde(default)]
     pub record_forces: bool,
+    /// Write a rerun recording of the trial here (`src/recording.rs`). Output only: it does not
+    /// change the trial's numbers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rrd_path: Option<std::path::PathBuf>,
 }
 
 /// The forces at one instant (N), for figures.
@@ -197,6 +201,7 @@ impl TrialConfig {
             start_offset_xy_m: [0.0, 0.0],
             record_path: false,
             record_forces: false,
+            rrd_path: None,
         }
     }
 }
@@ -350,6 +355,11 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
         Condition::MultiModal => fixtures.towards_f.as_ref(),
         _ => None,
     };
+    let mut recorder = match &config.rrd_path {
+        Some(path) => Some(crate::recording::Recorder::create(path, sim, trajectory, &serde_json::to_string_pretty(config)?)?),
+        None => None,
+    };
+    let mut last_output: Option<vfbench_controller::fixture::FixtureOutput> = None;
     let socket_pose = |sim: &Sim, label: char| -> Result<Pose> { Ok(to_pose(&sim.site_pose(sim.site(&format!("socket_{label}"))?))) };
     let mut target_label = config.target;
     let mut target_site = socket_pose(sim, target_label)?;
@@ -423,6 +433,10 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
             let hidden = ToolMask::new(&frame, &ee_at_capture, 12.0);
             let dets: Vec<WorldDetection> =
                 detect_in_world(&frame, &config.camera, &mut cam_rng, &det_params, housing_top_z_m(), Some(&mask)).unwrap_or_default();
+            if let Some(rec) = recorder.as_mut().filter(|r| r.wants_image(frame.time_secs)) {
+                let rects: Vec<[(f64, f64); 4]> = dets.iter().flat_map(|d| d.detection.rects.iter().map(|r| r.corners_px)).collect();
+                rec.log_image(frame.time_secs, &frame.gray(), [frame.width, frame.height], &rects)?;
+            }
             if multi {
                 let measurements: Vec<Gaussian> = dets
                     .iter()
@@ -493,6 +507,7 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                 w_vf = out.wrench_world;
                 f_vs = out.wrench_vs_world.fixed_rows::<3>(0).norm();
                 f_pb = out.wrench_pb_world.fixed_rows::<3>(0).norm();
+                last_output = Some(out);
                 if trajectory.is_some() {
                     let lateral = ((x_ee.position - target_site.position).xy()).norm();
                     if lateral < 0.002 && x_ee.position.z - target_site.position.z < 0.02 {
@@ -553,6 +568,23 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
             felt_wrench: &w.input,
         });
         effort += w_hand.fixed_rows::<3>(0).norm() * dt;
+        if let Some(rec) = recorder.as_mut().filter(|r| r.wants_state(t)) {
+            rec.log_state(
+                sim,
+                &crate::recording::StateSample {
+                    t_s: t,
+                    ee: &x_ee,
+                    tracks: tracker.tracks(),
+                    moe: last_output.as_ref().and_then(|o| o.moe.as_ref()),
+                    fused_wrench: &w_vf,
+                    fused_cov: last_output.as_ref().and_then(|o| o.fused_cov.as_ref()),
+                    visual_n: f_vs,
+                    trajectory_n: f_pb,
+                    contact_n: sim.contact(contact).net_force_n,
+                    hand_n: w_hand.fixed_rows::<3>(0).norm(),
+                },
+            )?;
+        }
         if config.record_forces && (t * 1000.0).round() as u64 % 10 == 0 {
             forces.push(ForceSample {
                 t_s: t,
@@ -611,6 +643,9 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
             result_reason = "gave up after 12 jams".into();
             break;
         }
+    }
+    if let Some(rec) = recorder {
+        rec.finish()?;
     }
     let rs = sim.arm_state(&remote);
     let final_tip = rs.world_from_ee.translation.vector;

@@ -117,7 +117,7 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 .right_y_label_area_size(55)
                 .build_cartesian_2d(0f64..t_max, 0f64..16.0)
                 .map_err(|e| anyhow!("{e}"))?
-                .set_secondary_coord(0f64..t_max, 0f64..220.0);
+                .set_secondary_coord(0f64..t_max, -10f64..220.0);
             chart
                 .configure_mesh()
                 .x_desc("time (s)")

@@ -11,6 +11,7 @@ pub mod ik;
 pub mod operator;
 pub mod perception;
 pub mod provenance;
+pub mod recording;
 pub mod report;
 pub mod stats;
 pub mod study;

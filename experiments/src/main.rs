@@ -81,6 +81,10 @@ enum Command {
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
+        /// Record these trials (comma-separated ids such as p01-multi-modal-r1) for the rerun
+        /// viewer into OUT/rrd/ID.rrd.
+        #[arg(long, value_delimiter = ',')]
+        rrd: Vec<String>,
     },
     /// Run one trial headlessly and print its metrics as one JSON line.
     Trial {
@@ -111,6 +115,9 @@ enum Command {
         /// Override the operator calibration's Fitts slope (s/bit).
         #[arg(long)]
         fitts_b: Option<f64>,
+        /// Record the trial for the rerun viewer (`rerun FILE`).
+        #[arg(long)]
+        rrd: Option<PathBuf>,
     },
     /// Record demonstrations from simulated operators and fit the trajectory fixtures
     /// (models/fixtures/trajectory_towards_{E,F}.gmm).
@@ -198,7 +205,7 @@ fn main() -> Result<()> {
             let report = vfbench::bench::run(&scene, quick)?;
             write_report(&out, "sim", &vfbench::bench::markdown(&report), &report)?;
         }
-        Command::Study { config, participants, trials, conditions, seed, time_limit, threads, quick, out, no_figures } => {
+        Command::Study { config, participants, trials, conditions, seed, time_limit, threads, quick, out, no_figures, rrd } => {
             let mut study = match (&config, quick) {
                 (Some(path), _) => {
                     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
@@ -230,7 +237,22 @@ fn main() -> Result<()> {
             let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
             let started = std::time::Instant::now();
             eprintln!("vfbench study: {} trials on {threads} threads into {}", study.plan().len(), out.display());
-            let records = vfbench::study::run_study(&study, &out, threads, &vfbench::study::trial_runner(&fixtures), &command)?;
+            // Recordings of chosen trials: found by their seeds, written beside the results.
+            let plan = study.plan();
+            let mut record: std::collections::BTreeMap<u64, PathBuf> = std::collections::BTreeMap::new();
+            for id in &rrd {
+                let p = plan.iter().find(|p| &p.id == id).with_context(|| format!("--rrd {id}: no such trial in this study"))?;
+                record.insert(p.seed, out.join("rrd").join(format!("{id}.rrd")));
+            }
+            if !record.is_empty() {
+                std::fs::create_dir_all(out.join("rrd"))?;
+            }
+            let runner = |t: &vfbench::episode::TrialConfig| {
+                let mut t = t.clone();
+                t.rrd_path = record.get(&t.seed).cloned();
+                vfbench::episode::run_trial(&t, &fixtures)
+            };
+            let records = vfbench::study::run_study(&study, &out, threads, &runner, &command)?;
             let trials_wall = started.elapsed().as_secs_f64();
             let manifest: vfbench::study::StudyManifest = serde_json::from_str(&std::fs::read_to_string(out.join("study.json"))?)?;
             let summary = vfbench::report::write_outputs(&out, &manifest, &records, &fixtures, trials_wall, !no_figures)?;
@@ -248,8 +270,21 @@ fn main() -> Result<()> {
             }
             println!("wrote {}/report.md ({:.1} min)", out.display(), started.elapsed().as_secs_f64() / 60.0);
         }
-        Command::Trial { condition, seed, lens_covered, switch_to, switch_at, trace, time_limit, with_costs, align_dwell, fitts_b } => {
+        Command::Trial {
+            condition,
+            seed,
+            lens_covered,
+            switch_to,
+            switch_at,
+            trace,
+            time_limit,
+            with_costs,
+            align_dwell,
+            fitts_b,
+            rrd,
+        } => {
             let mut config = vfbench::episode::TrialConfig::new(condition, seed);
+            config.rrd_path = rrd;
             if let Some(v) = align_dwell {
                 config.calibration.align_dwell_s = v;
             }

@@ -1,0 +1,66 @@
+//! A rerun recording of a short trial, read back: every entity the recording promises is there
+//! with the archetype it should have, at the rates of `recording.rs`.
+
+use std::collections::BTreeMap;
+
+use vfbench::episode::{run_trial, Condition, TrialConfig};
+use vfbench::recording::{read_back, IMAGE_PERIOD_S, STATE_PERIOD_S};
+
+#[test]
+fn a_recorded_trial_reads_back_with_every_entity() {
+    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let path = std::env::temp_dir().join(format!("vfbench-recording-{}.rrd", std::process::id()));
+    let mut config = TrialConfig::new(Condition::ProbMultiModal, 1);
+    config.time_limit_s = 4.0;
+    config.rrd_path = Some(path.clone());
+    let with = run_trial(&config, &fixtures).unwrap();
+    // Recording does not change the trial.
+    config.rrd_path = None;
+    let without = run_trial(&config, &fixtures).unwrap();
+    assert_eq!((with.effort_n_s, with.final_position_error_m), (without.effort_n_s, without.final_position_error_m));
+
+    let entries = read_back(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    // Rows per (entity, descriptor).
+    let mut rows: BTreeMap<(String, String), usize> = BTreeMap::new();
+    for (e, d, n) in entries {
+        *rows.entry((e, d)).or_default() += n;
+    }
+    let count = |entity: &str, archetype: &str| -> usize {
+        rows.iter().filter(|((e, d), _)| e == entity && d.contains(archetype)).map(|(_, n)| *n).max().unwrap_or(0)
+    };
+    let states = (4.0 / STATE_PERIOD_S) as usize;
+    for (entity, archetype, at_least) in [
+        ("/world/board", "Boxes3D", 1),
+        ("/world/sockets", "Boxes3D", 1),
+        ("/world/trajectory_fixture", "Ellipsoids3D", 1),
+        ("/trial/config", "TextDocument", 1),
+        ("/world/remote_arm", "LineStrips3D", states - 2),
+        ("/world/input_arm", "LineStrips3D", states - 2),
+        ("/world/ee", "Points3D", states - 2),
+        ("/world/fused", "Arrows3D", states - 2),
+        ("/world/connectors", "Ellipsoids3D", 10),
+        ("/world/moe", "Ellipsoids3D", 10),
+        ("/world/moe/attractor", "Points3D", 10),
+        ("/world/fused/uncertainty", "Ellipsoids3D", 10),
+        ("/plots/force/fused", "Scalars", states - 2),
+        ("/plots/force/hand", "Scalars", states - 2),
+        ("/plots/gating/init_expert", "Scalars", 10),
+        ("/cam1/image", "Image", (4.0 / IMAGE_PERIOD_S) as usize - 1),
+        ("/cam1/image/detections", "LineStrips2D", (4.0 / IMAGE_PERIOD_S) as usize - 1),
+    ] {
+        let n = count(entity, archetype);
+        assert!(n >= at_least, "{entity} ({archetype}): {n} rows, expected ≥ {at_least}; have {:#?}", rows.keys().collect::<Vec<_>>());
+    }
+    assert!(rows.keys().any(|(e, _)| e.starts_with("/plots/gating/track_")), "gating weights of the tracked connectors");
+}
+
+#[test]
+fn garbage_is_not_a_recording() {
+    let path = std::env::temp_dir().join(format!("vfbench-garbage-{}.rrd", std::process::id()));
+    std::fs::write(&path, b"not an rrd file at all").unwrap();
+    let r = read_back(&path);
+    let _ = std::fs::remove_file(&path);
+    assert!(r.is_err() || r.unwrap().is_empty());
+    assert!(read_back(std::path::Path::new("does/not/exist.rrd")).is_err());
+}
