@@ -135,7 +135,7 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 ("visual fixture alone", RGBColor(44, 160, 44), |s| s.visual_n),
                 ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), |s| s.trajectory_n),
                 ("hand", RGBColor(31, 119, 180), |s| s.hand_n),
-                ("contact (clipped at 16)", RGBColor(120, 120, 120), |s| s.contact_n.min(16.0)),
+                ("contact (clipped at 16)", RGBColor(120, 120, 120), |s| s.contact_n.clamp(0.0, 16.0)),
                 // Last, on top: what the remote robot gets.
                 ("fused fixture ŵ_VF (on the robot)", RGBColor(148, 103, 189), |s| s.fused_n),
             ];

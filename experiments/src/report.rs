@@ -296,6 +296,7 @@ pub fn markdown(
     summary: &[ConditionSummary],
     inferences: &[Inference],
     wall_s: f64,
+    records_wall_s: f64,
     figures: &[String],
 ) -> String {
     let c = &manifest.config;
@@ -304,8 +305,9 @@ pub fn markdown(
     let _ = writeln!(
         s,
         "Command: `{}` — revision `{}`{} — started {} — {} participants × {} conditions × {} trials, study seed {}; \
-         this pass took {:.1} min of wall time. The resolved configuration, the plan and every seed are in `study.json`; \
-         every trial in `trials.csv`, `trials.jsonl`.\n",
+         this pass took {:.1} min of wall time (a resumed pass only counts what it ran); the trials' own wall times sum to \
+         {:.1} min. The resolved configuration, the plan and every seed are in `study.json`; every trial in `trials.csv`, \
+         `trials.jsonl`.\n",
         manifest.command,
         manifest.git_revision,
         if manifest.git_dirty { " (uncommitted changes)" } else { "" },
@@ -314,7 +316,8 @@ pub fn markdown(
         c.conditions.len(),
         c.trials_per_condition,
         c.seed,
-        wall_s / 60.0
+        wall_s / 60.0,
+        records_wall_s / 60.0
     );
     let _ = writeln!(s, "## Table I — simulation beside the paper\n");
     let _ = writeln!(
@@ -420,7 +423,8 @@ pub fn write_outputs(
             Err(e) => eprintln!("vfbench study: figures skipped: {e:#}"),
         }
     }
-    std::fs::write(out.join("report.md"), markdown(manifest, &summary, &inferences, wall_s, &figures))?;
+    let records_wall_s: f64 = records.iter().map(|r| r.wall_time_s).filter(|v| v.is_finite()).sum();
+    std::fs::write(out.join("report.md"), markdown(manifest, &summary, &inferences, wall_s, records_wall_s, &figures))?;
     #[derive(Serialize)]
     struct Report<'a> {
         summary: &'a [ConditionSummary],
