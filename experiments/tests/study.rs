@@ -163,3 +163,74 @@ fn the_default_plan_counterbalances_and_seeds_every_trial() {
         .filter(|t| t.participant == 3)
         .all(|t| t.participant_seed == plan.iter().find(|u| u.participant == 3).unwrap().participant_seed));
 }
+
+/// The report from known records: the CSVs have a row per trial and per condition, Table I holds
+/// the hand-computed mean and variance, Table II the ANOVA of the layout, failures are listed.
+#[test]
+fn the_report_summarises_known_records() {
+    let config = StudyConfig { participants: 4, trials_per_condition: 2, ..Default::default() };
+    let plan = config.plan();
+    let records: Vec<TrialRecord> = plan
+        .iter()
+        .map(|p| {
+            let ci = config.conditions.iter().position(|c| *c == p.condition).unwrap() as f64;
+            // Time = 10 + 5·condition + participant + run; participant 4 fails its first multi-modal trial.
+            let failed = p.participant == 4 && p.condition == Condition::MultiModal && p.run == 1;
+            TrialRecord {
+                plan: p.clone(),
+                success: !failed,
+                reason: if failed { "timeout".into() } else { "inserted".into() },
+                manipulation_time_s: (!failed).then(|| 10.0 + 5.0 * ci + p.participant as f64 + p.run as f64),
+                sim_time_s: 30.0,
+                final_position_error_mm: 0.1,
+                final_angle_error_deg: 0.5,
+                peak_contact_force_n: 20.0,
+                mean_contact_force_n: 1.0,
+                effort_n_s: 20.0 + ci + 0.5 * p.participant as f64,
+                jams: 0,
+                trajectory_force_at_target_n: None,
+                time_to_first_detection_s: Some(0.033),
+                costs: None,
+                wall_time_s: 1.0,
+            }
+        })
+        .collect();
+    let out = tmp("report");
+    std::fs::create_dir_all(&out).unwrap();
+    let manifest = vfbench::study::StudyManifest {
+        config: config.clone(),
+        git_revision: "test".into(),
+        git_dirty: false,
+        started_utc: "now".into(),
+        command: "test".into(),
+        plan: plan.clone(),
+    };
+    let fixtures = vfbench::episode::Fixtures { towards_e: None, towards_f: None };
+    let summary = vfbench::report::write_outputs(&out, &manifest, &records, &fixtures, 60.0, false).unwrap();
+    // prob-multi-modal: times 10 + p + r for p in 1..=4, r in 1..=2, mean and sample variance by hand.
+    let t: Vec<f64> = (1..=4).flat_map(|p| (1..=2).map(move |r| 10.0 + p as f64 + r as f64)).collect();
+    let mean = t.iter().sum::<f64>() / 8.0;
+    let var = t.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / 7.0;
+    assert!((summary[0].time_mean_s - mean).abs() < 1e-12 && (summary[0].time_variance_s2 - var).abs() < 1e-12);
+    assert_eq!((summary[2].inserted, summary[2].trials), (7, 8));
+    let csv = std::fs::read_to_string(out.join("trials.csv")).unwrap();
+    assert_eq!(csv.lines().count(), plan.len() + 1);
+    assert_eq!(std::fs::read_to_string(out.join("summary.csv")).unwrap().lines().count(), 4);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains(&format!("| prob-multi-modal | high | 8/8 | {mean:.1} ({var:.1})")), "{md}");
+    assert!(md.contains("p04-multi-modal-r1 (timeout)"));
+    // Time: participant 4 has an empty cell and is left out; effort uses all four.
+    assert!(md.contains("3 participants (left out, a cell without a value: [4])"), "{md}");
+    // df2 = (3 − 1)(3 − 1) = 4 for time with 3 participants, (3 − 1)(4 − 1) = 6 for effort.
+    assert!(md.contains("| Fixture | 2 | 4 |") && md.contains("| Fixture | 2 | 6 |"), "{md}");
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    // The effort differs by exactly 1 N·s per condition for everyone: a perfect Fixture effect.
+    let effort = &report["inferences"][1];
+    assert_eq!(effort["participants_used"], 4);
+    let fixture = &effort["anova"][0];
+    assert!(
+        fixture["p_unc"].as_f64().unwrap() < 1e-6 || fixture["f"].as_f64().unwrap().is_infinite() || fixture["f"].is_null(),
+        "{fixture}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
