@@ -236,7 +236,6 @@ fn main() -> Result<()> {
             // The command as typed, with the program's name only (no machine path).
             let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
             let started = std::time::Instant::now();
-            eprintln!("vfbench study: {} trials on {threads} threads into {}", study.plan().len(), out.display());
             // Recordings of chosen trials: found by their seeds, written beside the results.
             let plan = study.plan();
             let mut record: std::collections::BTreeMap<u64, PathBuf> = std::collections::BTreeMap::new();
@@ -247,6 +246,7 @@ fn main() -> Result<()> {
             if !record.is_empty() {
                 std::fs::create_dir_all(out.join("rrd"))?;
             }
+            eprintln!("vfbench study: {} trials on {threads} threads into {}", plan.len(), out.display());
             let runner = |t: &vfbench::episode::TrialConfig| {
                 let mut t = t.clone();
                 t.rrd_path = record.get(&t.seed).cloned();
