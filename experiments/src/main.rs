@@ -118,6 +118,10 @@ enum Command {
         /// Record the trial for the rerun viewer (`rerun FILE`).
         #[arg(long)]
         rrd: Option<PathBuf>,
+        /// The participant's seed (a study's trials.csv lists it; with --seed this reruns one
+        /// trial of a study with default settings).
+        #[arg(long)]
+        participant_seed: Option<u64>,
     },
     /// Record demonstrations from simulated operators and fit the trajectory fixtures
     /// (models/fixtures/trajectory_towards_{E,F}.gmm).
@@ -282,9 +286,11 @@ fn main() -> Result<()> {
             align_dwell,
             fitts_b,
             rrd,
+            participant_seed,
         } => {
             let mut config = vfbench::episode::TrialConfig::new(condition, seed);
             config.rrd_path = rrd;
+            config.participant_seed = participant_seed;
             if let Some(v) = align_dwell {
                 config.calibration.align_dwell_s = v;
             }
