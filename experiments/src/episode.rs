@@ -543,6 +543,15 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                 w_vf[0], w_vf[1], w_vf[2], w.coupling[0], w.coupling[1], w.coupling[2],
                 sim.contact(contact).net_force_n
             );
+            let pt = operator.perceived_target().position - target_site.position;
+            let c = operator.correction();
+            eprintln!(
+                "      operator: perceived target [{:6.2} {:6.2}] mm, correction [{:6.2} {:6.2}] mm",
+                pt.x * 1e3,
+                pt.y * 1e3,
+                c.x * 1e3,
+                c.y * 1e3
+            );
             for tr in tracker.tracks() {
                 let d = tr.gaussian.mean.position - target_site.position;
                 eprintln!(

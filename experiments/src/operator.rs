@@ -205,6 +205,16 @@ impl Operator {
         }
     }
 
+    /// The accumulated visual correction and yielding of the intention (m, remote world).
+    pub fn correction(&self) -> Vector3<f64> {
+        self.correction
+    }
+
+    /// The target as this person currently perceives it.
+    pub fn perceived_target(&self) -> &Pose {
+        &self.perceived_target
+    }
+
     /// Tells the operator to go for another connector (the paper's flexibility: users switched
     /// targets near the board).
     pub fn switch_target(&mut self) {
