@@ -506,7 +506,9 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                 let out = controller.tick(&x_ee, &experts, Some(&x_targ), trajectory)?;
                 w_vf = out.wrench_world;
                 f_vs = out.wrench_vs_world.fixed_rows::<3>(0).norm();
-                f_pb = out.wrench_pb_world.fixed_rows::<3>(0).norm();
+                if trajectory.is_some() {
+                    f_pb = out.wrench_pb_world.fixed_rows::<3>(0).norm();
+                }
                 last_output = Some(out);
                 if trajectory.is_some() {
                     let lateral = ((x_ee.position - target_site.position).xy()).norm();

@@ -121,7 +121,7 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
             chart
                 .configure_mesh()
                 .x_desc("time (s)")
-                .y_desc("force (N)")
+                .y_desc("force (N, clipped at 16)")
                 .label_style(("sans-serif", 13))
                 .draw()
                 .map_err(|e| anyhow!("{e}"))?;
@@ -135,7 +135,7 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 ("visual fixture alone", RGBColor(44, 160, 44), |s| s.visual_n),
                 ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), |s| s.trajectory_n),
                 ("hand", RGBColor(31, 119, 180), |s| s.hand_n),
-                ("contact (clipped at 16)", RGBColor(120, 120, 120), |s| s.contact_n.clamp(0.0, 16.0)),
+                ("contact", RGBColor(120, 120, 120), |s| s.contact_n),
                 // Last, on top: what the remote robot gets.
                 ("fused fixture ŵ_VF (on the robot)", RGBColor(148, 103, 189), |s| s.fused_n),
             ];
@@ -143,17 +143,24 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 if samples.iter().all(|s| !f(s).is_finite()) {
                     continue;
                 }
+                // Every series clipped to the axis: plotters does not clip lines, and a far
+                // out-of-range point (a contact spike felt by the hand) is drawn across the figure.
                 chart
                     .draw_series(LineSeries::new(
-                        samples.iter().filter(|s| f(s).is_finite()).map(|s| (s.t_s, f(s))),
-                        colour.stroke_width(2),
+                        samples.iter().filter(|s| f(s).is_finite()).map(|s| (s.t_s, f(s).clamp(0.0, 16.0))),
+                        // Width 1: plotters' polygons for wide, near-vertical segments (contact
+                        // spikes) overshoot far beyond the segment.
+                        colour.stroke_width(if name == "contact" { 1 } else { 2 }),
                     ))
                     .map_err(|e| anyhow!("{e}"))?
                     .label(name)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
             }
             chart
-                .draw_secondary_series(LineSeries::new(samples.iter().map(|s| (s.t_s, s.height_m * 1e3)), BLACK.mix(0.4)))
+                .draw_secondary_series(LineSeries::new(
+                    samples.iter().map(|s| (s.t_s, (s.height_m * 1e3).clamp(-10.0, 220.0))),
+                    BLACK.mix(0.4),
+                ))
                 .map_err(|e| anyhow!("{e}"))?
                 .label("height")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.4)));
