@@ -15,6 +15,7 @@ use rand::SeedableRng;
 
 use crate::camera::CameraModel;
 use crate::perception::{detect_in_world, housing_top_z_m, ToolMask};
+use crate::stats::mean;
 
 /// Lighting conditions: scale factors on the scene's key, fill and head lights.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -236,22 +237,15 @@ pub fn run(scene: &std::path::Path, quick: bool) -> Result<EvalReport> {
     Ok(EvalReport { provenance: crate::provenance::Provenance::collect(), views, tilt_sweep })
 }
 
-/// Median (NaN for an empty list).
-pub fn median(v: &[f64]) -> f64 {
+/// The upper median: for an even count the upper of the middle two (NaN for an empty list). The
+/// committed evaluation tables use it; `stats::median` averages the middle two.
+pub fn upper_median(v: &[f64]) -> f64 {
     if v.is_empty() {
         return f64::NAN;
     }
     let mut s = v.to_vec();
     s.sort_by(|a, b| a.total_cmp(b));
     s[s.len() / 2]
-}
-
-fn mean(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v.iter().sum::<f64>() / v.len() as f64
-    }
 }
 
 pub fn markdown(r: &EvalReport) -> String {
@@ -276,12 +270,12 @@ pub fn markdown(r: &EvalReport) -> String {
             l,
             vs.len(),
             cs.len(),
-            median(&pe),
+            upper_median(&pe),
             pe.iter().copied().fold(0.0, f64::max),
-            median(&ae),
+            upper_median(&ae),
             ae.iter().copied().fold(0.0, f64::max),
-            median(&cs.iter().map(|c| c.spread_m * 1e3).collect::<Vec<_>>()),
-            median(&cs.iter().map(|c| c.spread_deg).collect::<Vec<_>>()),
+            upper_median(&cs.iter().map(|c| c.spread_m * 1e3).collect::<Vec<_>>()),
+            upper_median(&cs.iter().map(|c| c.spread_deg).collect::<Vec<_>>()),
             vs.iter().map(|v| v.false_detections).sum::<usize>(),
             mean(&vs.iter().map(|v| v.detect_ms).collect::<Vec<_>>()),
         ));

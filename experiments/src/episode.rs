@@ -509,7 +509,10 @@ pub fn run_trial(config: &TrialConfig, fixtures: &Fixtures) -> Result<TrialResul
                 if trajectory.is_some() {
                     f_pb = out.wrench_pb_world.fixed_rows::<3>(0).norm();
                 }
-                last_output = Some(out);
+                // Kept for the recording only: a FixtureOutput is a kilobyte to copy every tick.
+                if recorder.is_some() {
+                    last_output = Some(out);
+                }
                 if trajectory.is_some() {
                     let lateral = ((x_ee.position - target_site.position).xy()).norm();
                     if lateral < 0.002 && x_ee.position.z - target_site.position.z < 0.02 {

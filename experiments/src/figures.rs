@@ -131,15 +131,17 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 .label_style(("sans-serif", 13))
                 .draw()
                 .map_err(|e| anyhow!("{e}"))?;
-            let series: [(&str, RGBColor, fn(&ForceSample) -> f64); 5] = [
-                ("visual fixture alone", RGBColor(44, 160, 44), |s| s.visual_n),
-                ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), |s| s.trajectory_n),
-                ("hand", RGBColor(31, 119, 180), |s| s.hand_n),
-                ("contact", RGBColor(120, 120, 120), |s| s.contact_n),
+            // (name, colour, line width, value). Width 1 for the contact spikes: plotters'
+            // polygons for wide, near-vertical segments overshoot far beyond the segment.
+            let series: [(&str, RGBColor, u32, fn(&ForceSample) -> f64); 5] = [
+                ("visual fixture alone", RGBColor(44, 160, 44), 2, |s| s.visual_n),
+                ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), 2, |s| s.trajectory_n),
+                ("hand", RGBColor(31, 119, 180), 2, |s| s.hand_n),
+                ("contact", RGBColor(120, 120, 120), 1, |s| s.contact_n),
                 // Last, on top: what the remote robot gets.
-                ("fused fixture ŵ_VF (on the robot)", RGBColor(148, 103, 189), |s| s.fused_n),
+                ("fused fixture ŵ_VF (on the robot)", RGBColor(148, 103, 189), 2, |s| s.fused_n),
             ];
-            for (name, colour, f) in series {
+            for (name, colour, width, f) in series {
                 if samples.iter().all(|s| !f(s).is_finite()) {
                     continue;
                 }
@@ -148,9 +150,7 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 chart
                     .draw_series(LineSeries::new(
                         samples.iter().filter(|s| f(s).is_finite()).map(|s| (s.t_s, f(s).clamp(0.0, 16.0))),
-                        // Width 1: plotters' polygons for wide, near-vertical segments (contact
-                        // spikes) overshoot far beyond the segment.
-                        colour.stroke_width(if name == "contact" { 1 } else { 2 }),
+                        colour.stroke_width(width),
                     ))
                     .map_err(|e| anyhow!("{e}"))?
                     .label(name)

@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use crate::episode::Condition;
-use crate::stats::{bonferroni, friedman, rm_anova_two_way, wilcoxon, AnovaRow};
+use crate::stats::{bonferroni, friedman, mean, median, rm_anova_two_way, sample_variance as var, wilcoxon, AnovaRow};
 use crate::study::{StudyConfig, StudyManifest, TrialRecord};
 
 /// Table I of the paper: (condition, flexibility, manipulation time mean, bracket, workload
@@ -52,36 +52,6 @@ pub struct ConditionSummary {
     pub trajectory_force_at_target_mean_n: Option<f64>,
     pub first_detection_median_s: Option<f64>,
     pub failures: Vec<(String, String)>,
-}
-
-fn mean(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v.iter().sum::<f64>() / v.len() as f64
-    }
-}
-
-fn var(v: &[f64]) -> f64 {
-    if v.len() < 2 {
-        return f64::NAN;
-    }
-    let m = mean(v);
-    v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64
-}
-
-pub fn median(v: &[f64]) -> f64 {
-    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    if s.is_empty() {
-        return f64::NAN;
-    }
-    s.sort_by(f64::total_cmp);
-    let n = s.len();
-    if n % 2 == 1 {
-        s[n / 2]
-    } else {
-        0.5 * (s[n / 2 - 1] + s[n / 2])
-    }
 }
 
 pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<ConditionSummary> {

@@ -209,15 +209,10 @@ pub struct AnovaRow {
     pub partial_eta_sq: f64,
 }
 
-/// Greenhouse–Geisser ε of k repeated levels: rows are subjects, columns levels.
-/// ε = tr(S̃)² / ((k − 1) tr(S̃ S̃)), S̃ = H S H the double-centred sample covariance
-/// (H = I − 11ᵀ/k), which equals the covariance of any orthonormal set of k − 1 contrasts.
-pub fn gg_epsilon(rows: &[Vec<f64>]) -> f64 {
+/// The sample covariance (n − 1 in the denominator) of the rows' vectors.
+fn sample_covariance(rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let n = rows.len();
     let k = rows.first().map(|r| r.len()).unwrap_or(0);
-    if k < 3 || n < 2 {
-        return 1.0;
-    }
     let mean: Vec<f64> = (0..k).map(|j| rows.iter().map(|r| r[j]).sum::<f64>() / n as f64).collect();
     let mut s = vec![vec![0.0; k]; k];
     for r in rows {
@@ -227,15 +222,23 @@ pub fn gg_epsilon(rows: &[Vec<f64>]) -> f64 {
             }
         }
     }
-    let row_mean: Vec<f64> = (0..k).map(|a| s[a].iter().sum::<f64>() / k as f64).collect();
-    let all = row_mean.iter().sum::<f64>() / k as f64;
-    let dc: Vec<Vec<f64>> = (0..k).map(|a| (0..k).map(|b| s[a][b] - row_mean[a] - row_mean[b] + all).collect()).collect();
-    let tr: f64 = (0..k).map(|a| dc[a][a]).sum();
-    let tr2: f64 = (0..k).flat_map(|a| (0..k).map(move |b| (a, b))).map(|(a, b)| dc[a][b] * dc[b][a]).sum();
-    if tr2 <= 0.0 {
-        return 1.0;
-    }
-    (tr * tr / ((k as f64 - 1.0) * tr2)).clamp(1.0 / (k as f64 - 1.0), 1.0)
+    s
+}
+
+/// Greenhouse–Geisser ε of k repeated levels: rows are subjects, columns levels.
+/// ε = tr(S̃)² / ((k − 1) tr(S̃ S̃)), S̃ = H S H the double-centred sample covariance
+/// (H = I − 11ᵀ/k), which equals the covariance of any orthonormal set of k − 1 contrasts. H S H
+/// is the covariance of the rows centred on their own means, H y.
+pub fn gg_epsilon(rows: &[Vec<f64>]) -> f64 {
+    let k = rows.first().map(|r| r.len()).unwrap_or(0);
+    let centred: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| {
+            let m = r.iter().sum::<f64>() / k as f64;
+            r.iter().map(|v| v - m).collect()
+        })
+        .collect();
+    gg_epsilon_contrasts(&centred, k.saturating_sub(1))
 }
 
 fn row(source: &str, ss: f64, ss_err: f64, df1: f64, df2: f64, eps: f64) -> AnovaRow {
@@ -315,28 +318,52 @@ pub fn rm_anova_two_way(y: &[Vec<Vec<f64>>], names: [&str; 2]) -> Result<Vec<Ano
 }
 
 /// ε of vectors that already live in a subspace of dimension `dim` (their covariance has rank ≤
-/// dim): tr(S)² / (dim · tr(S²)), S the sample covariance.
+/// dim): tr(S)² / (dim · tr(S²)), S the sample covariance, within [1/dim, 1].
 fn gg_epsilon_contrasts(rows: &[Vec<f64>], dim: usize) -> f64 {
-    let n = rows.len();
-    let k = rows.first().map(|r| r.len()).unwrap_or(0);
-    if dim < 2 || n < 2 {
+    if dim < 2 || rows.len() < 2 {
         return 1.0;
     }
-    let mean: Vec<f64> = (0..k).map(|j| rows.iter().map(|r| r[j]).sum::<f64>() / n as f64).collect();
-    let mut s = vec![vec![0.0; k]; k];
-    for r in rows {
-        for a in 0..k {
-            for b in 0..k {
-                s[a][b] += (r[a] - mean[a]) * (r[b] - mean[b]) / (n as f64 - 1.0);
-            }
-        }
-    }
+    let s = sample_covariance(rows);
+    let k = s.len();
     let tr: f64 = (0..k).map(|a| s[a][a]).sum();
     let tr2: f64 = (0..k).flat_map(|a| (0..k).map(move |b| (a, b))).map(|(a, b)| s[a][b] * s[b][a]).sum();
     if tr2 <= 0.0 {
         return 1.0;
     }
     (tr * tr / (dim as f64 * tr2)).clamp(1.0 / dim as f64, 1.0)
+}
+
+/// The mean; NaN for no values.
+pub fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+/// The sample variance (n − 1); NaN for fewer than two values.
+pub fn sample_variance(v: &[f64]) -> f64 {
+    if v.len() < 2 {
+        return f64::NAN;
+    }
+    let m = mean(v);
+    v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64
+}
+
+/// The median of the finite values (the mean of the middle two for an even count); NaN for none.
+pub fn median(v: &[f64]) -> f64 {
+    let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if s.is_empty() {
+        return f64::NAN;
+    }
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    if n % 2 == 1 {
+        s[n / 2]
+    } else {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    }
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]

@@ -3,7 +3,7 @@
 //! with tilt. (The full table: `vfbench eval-detector`, detector/README.md.)
 
 use vfbench::camera::CameraModel;
-use vfbench::detector_eval::{evaluate_view, median, Lighting, Lights, View, ViewResult};
+use vfbench::detector_eval::{evaluate_view, upper_median as median, Lighting, Lights, View, ViewResult};
 use vfbench_detector::DetectorParams;
 use vfbench_sim::{Renderer, Sim};
 
