@@ -20,14 +20,17 @@ fn allocations() -> usize {
     ALLOCATIONS.with(|c| c.get())
 }
 
+// SAFETY: every allocation is the system allocator's; the counter allocates nothing.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         // try_with: the thread-local may already be gone while a thread shuts down.
         let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        System.alloc(layout)
+        // SAFETY: the caller's contract for `alloc` is passed on to the system allocator.
+        unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
+        // SAFETY: ptr came from System.alloc above with this layout.
+        unsafe { System.dealloc(ptr, layout) }
     }
 }
 

@@ -185,16 +185,17 @@ pub struct LoopReport {
     pub per_call_us: Vec<(String, f64, f64)>,
 }
 
-pub fn run_loop(condition: crate::episode::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
+pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
     let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
     let (mut sim_t, mut wall_t) = (0.0, 0.0);
     let mut totals = [0.0f64; 4];
     let mut worst = [0.0f64; 4];
     let mut calls = [0u64; 4];
     for &seed in seeds {
-        let config = crate::episode::TrialConfig { camera_size_px, ..crate::episode::TrialConfig::new(condition, seed) };
-        let r = crate::episode::run_trial(&config, &fixtures)?;
-        sim_t += r.sim_time_s;
+        let mut config = crate::config::TrialConfig::new(condition, seed);
+        config.settings.camera_size_px = camera_size_px;
+        let r = crate::episode::run_trial(&config, &fixtures, &crate::config::Outputs::default())?;
+        sim_t += r.metrics.sim_time_s;
         wall_t += r.wall_time_s;
         let c = &r.costs;
         for (i, cost) in [c.physics, c.render, c.detection, c.controller].iter().enumerate() {

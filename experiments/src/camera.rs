@@ -11,6 +11,7 @@
 use rand::Rng;
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CameraModel {
     pub blur_sigma_px: f64,
     pub noise_sigma: f64,

@@ -9,7 +9,7 @@ use vfbench_controller::gmm::Gmm;
 use vfbench_controller::mixture::MeanSettings;
 use vfbench_controller::trajectory::{TrajectoryFixture, DEFAULT_SAMPLES};
 
-use crate::episode::Fixtures;
+use crate::condition::Fixtures;
 
 /// Where the trained fixture for a target connector lives.
 pub fn fixture_path(root: &Path, target: char) -> std::path::PathBuf {
@@ -31,11 +31,14 @@ pub fn load_fixtures(root: &Path) -> Result<Fixtures> {
     Ok(Fixtures { towards_e: load_one(root, 'E')?, towards_f: load_one(root, 'F')? })
 }
 
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use vfbench_controller::gmm::{EmSettings, TimedPose};
 use vfbench_controller::manifold::Pose;
 
-use crate::episode::{run_trial, Condition, TrialConfig};
+use crate::condition::Condition;
+use crate::config::{Outputs, TrialConfig};
+use crate::episode::run_trial;
+use crate::seeds::{self, Stream};
 
 /// Records `n` demonstrations towards `target`: simulated operators (participants drawn per
 /// demonstration) without any fixture and without camera rendering (nothing would use it),
@@ -48,21 +51,24 @@ pub fn record(target: char, n: usize, seed_base: u64) -> Result<Vec<Vec<(f64, Po
     let mut demos = Vec::with_capacity(n);
     for i in 0..n {
         let seed = seed_base + i as u64;
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0xDE30);
+        let mut rng = seeds::rng(seed, Stream::DemoStart);
         let mut config = TrialConfig::new(Condition::NoFixture, seed);
-        config.target = target;
-        config.camera_enabled = false;
-        config.record_path = true;
-        config.time_limit_s = 12.0;
-        config.start_height_m = rng.random_range(0.15..0.25);
-        config.start_offset_xy_m = [rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05)];
-        let r = run_trial(&config, &Fixtures { towards_e: None, towards_f: None })?;
+        let s = &mut config.settings;
+        s.target = target;
+        s.camera_enabled = false;
+        s.time_limit_s = DEMO_TIME_LIMIT_S;
+        s.start_height_m = rng.random_range(0.15..0.25);
+        s.start_offset_xy_m = [rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05)];
+        let r = run_trial(&config, &Fixtures::default(), &Outputs { record_path: true, ..Outputs::default() })?;
         if r.path.len() >= 20 {
             demos.push(r.path);
         }
     }
     Ok(demos)
 }
+
+/// A demonstration's approach ends well within this (s); the rest of the trial is not kept.
+pub const DEMO_TIME_LIMIT_S: f64 = 12.0;
 
 /// Resamples a path to `m` points equally spaced in time (linear in position, slerp in rotation).
 fn resample(path: &[(f64, Pose)], m: usize) -> Vec<Pose> {

@@ -11,10 +11,8 @@ use vfbench_detector::DetectorParams;
 use vfbench_sim::models::cubesat;
 use vfbench_sim::{ArmId, Channels, LightColor, Renderer, Sim};
 
-use rand::SeedableRng;
-
 use crate::camera::CameraModel;
-use crate::perception::{detect_in_world, housing_top_z_m, ToolMask};
+use crate::detection::{detect_in_world, housing_top_z_m, ToolMask};
 use crate::stats::mean;
 
 /// Lighting conditions: scale factors on the scene's key, fill and head lights.
@@ -142,7 +140,7 @@ pub fn evaluate_view(
     let frame = renderer.render(sim, cam, Channels::Rgb)?;
     lights.apply(sim, Lighting::Nominal);
     let t = std::time::Instant::now();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut rng = crate::seeds::rng(seed, crate::seeds::Stream::DetectorEval);
     let ee = sim.site_pose(arm.ee_site());
     let mask = ToolMask::new(&frame, &ee, 2.0);
     let dets = detect_in_world(&frame, camera, &mut rng, params, housing_top_z_m(), Some(&mask))?;

@@ -8,7 +8,8 @@ use std::path::Path;
 use anyhow::{anyhow, Context, Result};
 use plotters::prelude::*;
 
-use crate::episode::{Condition, ForceSample};
+use crate::condition::Condition;
+use crate::episode::ForceSample;
 
 const FONT_PATHS: [&str; 2] = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"];
 
@@ -134,8 +135,8 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
             // (name, colour, line width, value). Width 1 for the contact spikes: plotters'
             // polygons for wide, near-vertical segments overshoot far beyond the segment.
             let series: [(&str, RGBColor, u32, fn(&ForceSample) -> f64); 5] = [
-                ("visual fixture alone", RGBColor(44, 160, 44), 2, |s| s.visual_n),
-                ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), 2, |s| s.trajectory_n),
+                ("visual fixture alone", RGBColor(44, 160, 44), 2, |s| s.visual_n.unwrap_or(f64::NAN)),
+                ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), 2, |s| s.trajectory_n.unwrap_or(f64::NAN)),
                 ("hand", RGBColor(31, 119, 180), 2, |s| s.hand_n),
                 ("contact", RGBColor(120, 120, 120), 1, |s| s.contact_n),
                 // Last, on top: what the remote robot gets.

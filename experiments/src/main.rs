@@ -54,7 +54,7 @@ enum Command {
     /// figures). Interrupted studies resume where they stopped.
     Study {
         /// A JSON study configuration (fields of StudyConfig; missing ones take the defaults).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "quick")]
         config: Option<PathBuf>,
         #[arg(long)]
         participants: Option<usize>,
@@ -63,13 +63,13 @@ enum Command {
         trials: Option<usize>,
         /// Comma-separated conditions (default: the three of Table I).
         #[arg(long, value_enum, value_delimiter = ',')]
-        conditions: Option<Vec<vfbench::episode::Condition>>,
+        conditions: Option<Vec<vfbench::Condition>>,
         /// The study seed.
         #[arg(long)]
         seed: Option<u64>,
         /// Simulated seconds before a trial ends as a failure.
-        #[arg(long)]
-        time_limit: Option<f64>,
+        #[arg(long = "time-limit-s", visible_alias = "time-limit")]
+        time_limit_s: Option<f64>,
         /// Worker threads (default: all cores). The numbers do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
@@ -89,32 +89,32 @@ enum Command {
     /// Run one trial headlessly and print its metrics as one JSON line.
     Trial {
         #[arg(long, value_enum)]
-        condition: vfbench::episode::Condition,
+        condition: vfbench::Condition,
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Cover the lens (every frame black).
         #[arg(long)]
         lens_covered: bool,
-        /// Switch the operator's target to this connector at --switch-at seconds.
+        /// Switch the operator's target to this connector at --switch-at-s seconds.
         #[arg(long)]
         switch_to: Option<char>,
-        #[arg(long, default_value_t = 8.0)]
-        switch_at: f64,
-        /// Print the state every 0.25 s to stderr.
+        #[arg(long = "switch-at-s", visible_alias = "switch-at", default_value_t = 8.0)]
+        switch_at_s: f64,
+        /// Log the state every 0.25 s of simulated time to stderr.
         #[arg(long)]
         trace: bool,
         /// End the trial after this many simulated seconds.
-        #[arg(long, default_value_t = 90.0)]
-        time_limit: f64,
+        #[arg(long = "time-limit-s", visible_alias = "time-limit", default_value_t = 90.0)]
+        time_limit_s: f64,
         /// Also print the wall-clock costs (they vary between runs; the metrics do not).
         #[arg(long)]
         with_costs: bool,
         /// Override the operator calibration's mean alignment dwell (s).
-        #[arg(long)]
-        align_dwell: Option<f64>,
+        #[arg(long = "align-dwell-s", visible_alias = "align-dwell")]
+        align_dwell_s: Option<f64>,
         /// Override the operator calibration's Fitts slope (s/bit).
-        #[arg(long)]
-        fitts_b: Option<f64>,
+        #[arg(long = "fitts-b-s-per-bit", visible_alias = "fitts-b")]
+        fitts_b_s_per_bit: Option<f64>,
         /// Record the trial for the rerun viewer (`rerun FILE`).
         #[arg(long)]
         rrd: Option<PathBuf>,
@@ -145,14 +145,14 @@ enum Command {
     /// results/bench/closed_loop.{json,md}.
     BenchLoop {
         #[arg(long, value_enum, default_value = "prob-multi-modal")]
-        condition: vfbench::episode::Condition,
+        condition: vfbench::Condition,
         #[arg(long, default_value_t = 3)]
         trials: u64,
         #[arg(long, default_value = "results/bench")]
         out: PathBuf,
-        /// CAM1 image size, e.g. 320x240 (at most 640x480).
-        #[arg(long, default_value = "640x480", value_parser = parse_size)]
-        camera_size: [u32; 2],
+        /// CAM1 image size in pixels, e.g. 320x240 (at most 640x480).
+        #[arg(long = "camera-size-px", visible_alias = "camera-size", default_value = "640x480", value_parser = parse_size)]
+        camera_size_px: [u32; 2],
     },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
@@ -183,8 +183,19 @@ fn write_report(out: &std::path::Path, name: &str, md: &str, report: &impl serde
     Ok(())
 }
 
+/// Log lines on stderr: info and above by default (`RUST_LOG` overrides), the trace target at
+/// debug when `--trace` asks for it.
+fn init_logging(trace: bool) {
+    let mut builder = env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("info"));
+    if trace {
+        builder.filter_module(vfbench::trace::TARGET, log::LevelFilter::Debug);
+    }
+    builder.format_timestamp(None).format_target(false).init();
+}
+
 fn main() -> Result<()> {
     let cli = Cli::parse();
+    init_logging(matches!(cli.command, Command::Trial { trace: true, .. }));
     match cli.command {
         Command::Render { camera, width, height, out, depth_out, scene } => {
             let scene = scene_or_default(scene);
@@ -209,7 +220,7 @@ fn main() -> Result<()> {
             let report = vfbench::bench::run(&scene, quick)?;
             write_report(&out, "sim", &vfbench::bench::markdown(&report), &report)?;
         }
-        Command::Study { config, participants, trials, conditions, seed, time_limit, threads, quick, out, no_figures, rrd } => {
+        Command::Study { config, participants, trials, conditions, seed, time_limit_s, threads, quick, out, no_figures, rrd } => {
             let mut study = match (&config, quick) {
                 (Some(path), _) => {
                     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
@@ -231,7 +242,7 @@ fn main() -> Result<()> {
             if let Some(v) = seed {
                 study.seed = v;
             }
-            if let Some(v) = time_limit {
+            if let Some(v) = time_limit_s {
                 study.trial.time_limit_s = v;
             }
             study.validate().context("bad study configuration")?;
@@ -240,26 +251,12 @@ fn main() -> Result<()> {
             // The command as typed, with the program's name only (no machine path).
             let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
             let started = std::time::Instant::now();
-            // Recordings of chosen trials: found by their seeds, written beside the results.
-            let plan = study.plan();
-            let mut record: std::collections::BTreeMap<u64, PathBuf> = std::collections::BTreeMap::new();
-            for id in &rrd {
-                let p = plan.iter().find(|p| &p.id == id).with_context(|| format!("--rrd {id}: no such trial in this study"))?;
-                record.insert(p.seed, out.join("rrd").join(format!("{id}.rrd")));
-            }
-            if !record.is_empty() {
-                std::fs::create_dir_all(out.join("rrd"))?;
-            }
-            eprintln!("vfbench study: {} trials on {threads} threads into {}", plan.len(), out.display());
-            let runner = |t: &vfbench::episode::TrialConfig| {
-                let mut t = t.clone();
-                t.rrd_path = record.get(&t.seed).cloned();
-                vfbench::episode::run_trial(&t, &fixtures)
-            };
-            let records = vfbench::study::run_study(&study, &out, threads, &runner, &command)?;
+            log::info!("{} trials on {threads} threads into {}", study.plan().len(), out.display());
+            let options = vfbench::study::RunOptions { threads, rrd, progress: true };
+            let records = vfbench::study::run_study(&study, &out, &options, &vfbench::study::trial_runner(&fixtures), &command)?;
             let trials_wall = started.elapsed().as_secs_f64();
             let manifest: vfbench::study::StudyManifest = serde_json::from_str(&std::fs::read_to_string(out.join("study.json"))?)?;
-            let summary = vfbench::report::write_outputs(&out, &manifest, &records, &fixtures, trials_wall, !no_figures)?;
+            let summary = vfbench::report::write_outputs(&out, &manifest, &records, trials_wall, !no_figures)?;
             for s in &summary {
                 println!(
                     "{:<22} inserted {:>3}/{:<3} time mean {:6.1} s (SD {:5.1}) median {:6.1} s  effort {:6.1} N·s",
@@ -279,30 +276,31 @@ fn main() -> Result<()> {
             seed,
             lens_covered,
             switch_to,
-            switch_at,
+            switch_at_s,
             trace,
-            time_limit,
+            time_limit_s,
             with_costs,
-            align_dwell,
-            fitts_b,
+            align_dwell_s,
+            fitts_b_s_per_bit,
             rrd,
             participant_seed,
         } => {
-            let mut config = vfbench::episode::TrialConfig::new(condition, seed);
-            config.rrd_path = rrd;
+            let mut config = vfbench::TrialConfig::new(condition, seed);
             config.participant_seed = participant_seed;
-            if let Some(v) = align_dwell {
-                config.calibration.align_dwell_s = v;
+            let s = &mut config.settings;
+            if let Some(v) = align_dwell_s {
+                s.calibration.align_dwell_s = v;
             }
-            if let Some(v) = fitts_b {
-                config.calibration.fitts_b_s_per_bit = v;
+            if let Some(v) = fitts_b_s_per_bit {
+                s.calibration.fitts_b_s_per_bit = v;
             }
-            config.lens_covered = lens_covered;
-            config.trace = trace;
-            config.time_limit_s = time_limit;
-            config.switch_to = switch_to.map(|c| (switch_at, c.to_ascii_uppercase()));
+            s.lens_covered = lens_covered;
+            s.time_limit_s = time_limit_s;
+            s.switch_to = switch_to.map(|c| (switch_at_s, c.to_ascii_uppercase()));
+            s.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
+            let outputs = vfbench::Outputs { trace, rrd_path: rrd, ..Default::default() };
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let result = vfbench::episode::run_trial(&config, &fixtures)?;
+            let result = vfbench::run_trial(&config, &fixtures, &outputs)?;
             let mut value = serde_json::to_value(&result)?;
             if let Some(map) = value.as_object_mut() {
                 if !with_costs {
@@ -329,13 +327,13 @@ fn main() -> Result<()> {
             let report = vfbench::detector_eval::run(&scene, quick)?;
             write_report(&out, "eval", &vfbench::detector_eval::markdown(&report), &report)?;
         }
-        Command::BenchLoop { condition, trials, out, camera_size } => {
+        Command::BenchLoop { condition, trials, out, camera_size_px } => {
             let seeds: Vec<u64> = (1..=trials).collect();
-            let report = vfbench::bench::run_loop(condition, &seeds, camera_size)?;
-            let name = if camera_size == [640, 480] {
+            let report = vfbench::bench::run_loop(condition, &seeds, camera_size_px)?;
+            let name = if camera_size_px == [640, 480] {
                 "closed_loop".to_string()
             } else {
-                format!("closed_loop_{}x{}", camera_size[0], camera_size[1])
+                format!("closed_loop_{}x{}", camera_size_px[0], camera_size_px[1])
             };
             write_report(&out, &name, &vfbench::bench::loop_markdown(&report), &report)?;
         }

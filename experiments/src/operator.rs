@@ -95,6 +95,7 @@ pub fn mean_one_lognormal(rng: &mut (impl Rng + ?Sized), sigma_log: f64) -> f64 
 /// The calibrated parameters (the Multi-Modal baseline's 22.9 s mean manipulation time of
 /// ref. [3], Table I, is the one target; see README).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Calibration {
     pub fitts_b_s_per_bit: f64,
     pub align_dwell_s: f64,
@@ -136,8 +137,8 @@ impl MinJerk {
     }
 }
 
-/// What the operator perceives of the world at one instant (built by the episode).
-pub struct Perception<'a> {
+/// What the operator senses of the world at one instant (built by the episode).
+pub struct Senses<'a> {
     pub time_secs: f64,
     /// The true pose the remote plug should reach for each candidate target (insertion poses);
     /// the operator only ever sees them through its perception error.
@@ -251,7 +252,7 @@ impl Operator {
     }
 
     /// The hand's wrench on the input handle (input world frame).
-    pub fn act(&mut self, s: &Perception) -> Vector6<f64> {
+    pub fn act(&mut self, s: &Senses) -> Vector6<f64> {
         let t = s.time_secs;
         self.history.push_back((t, *s.remote_ee));
         while self.history.len() > 2 && self.history[1].0 < t - self.participant.visual_delay_s - 0.4 {

@@ -1,169 +1,236 @@
-//! From a rendered CAM1 frame to connector pose samples in the world frame: the glue between
-//! `vfbench-sim` (images, camera pose from the robot's kinematics) and `vfbench-detector`.
-//!
-//! The detector's connector frame is the socket body frame of `models/cubesat` (origin at the
-//! cavity centre on the board surface, z up, x towards the polarity end); its visible outline is
-//! the top face of the housing. The plane of that face is known from the expected board height
-//! (the paper supplies the PCB location externally) and the camera pose (the robot's forward
-//! kinematics): `PoseMethod::Plane`.
+//! The camera stage of a trial (Section IV-A): CAM1 is captured at the camera rate, delivered
+//! after the latency, put through the camera model and the condition's detector, and its
+//! detections become either tracked Gaussians (MLE (5)–(6), insertion pose, Kalman tracking) or,
+//! for ref. [3], one vision target.
 
-use nalgebra::{Isometry3, Vector3};
-use vfbench_detector::{detect, ConnectorModel, Detection, DetectorError, DetectorParams, GrayImage, Intrinsics, Plane, PoseMethod};
-use vfbench_sim::models::cubesat;
-use vfbench_sim::Frame;
+use std::collections::VecDeque;
+use std::time::Instant;
 
-use crate::camera::CameraModel;
+use anyhow::Result;
+use nalgebra::Isometry3;
+use vfbench_controller::gaussian::{Gaussian, MleSettings};
+use vfbench_controller::manifold::Pose;
+use vfbench_controller::moe::MAX_EXPERTS;
+use vfbench_controller::tracking::{Tracker, TrackerParams};
+use vfbench_detector::DetectorParams;
+use vfbench_sim::{CameraId, Channels, Frame, Renderer, Sim, SiteId};
 
-/// The housing outline in the socket frame, from the model's dimensions.
-pub fn connector_model() -> ConnectorModel {
-    let (x0, x1) = cubesat::housing_extent_x_m();
-    let y = cubesat::housing_half_width_m();
-    let z = cubesat::housing_height_m();
-    ConnectorModel { outline_m: [Vector3::new(x0, -y, z), Vector3::new(x1, -y, z), Vector3::new(x1, y, z), Vector3::new(x0, y, z)] }
+use crate::condition::Vision;
+use crate::config::TrialSettings;
+use crate::detection::{connector_model, detect_in_world, housing_top_z_m, ToolMask, WorldDetection};
+use crate::geometry::{insertion_offset, to_pose};
+use crate::metrics::StageCosts;
+use crate::recording::Recorder;
+use crate::seeds::{self, Stream};
+
+/// Detections touching the tool, dilated by this margin (px), are dropped: the tool partly
+/// hides them and their outline is distorted. Measured: with 3 px a partly hidden target passed
+/// and left the baseline a stale 1.8° yaw (experiments/README.md).
+pub const TOOL_REJECT_MARGIN_PX: f64 = 6.0;
+/// A track whose connector lies within this margin (px) of the tool is "hidden", not missing:
+/// wider than the rejection margin, since a connector that close may have been rejected.
+pub const TOOL_HIDDEN_MARGIN_PX: f64 = 12.0;
+/// Timing slack for comparing simulated times (s): well under the 1 ms step.
+const TIME_EPS_S: f64 = 1e-9;
+
+/// Errors the trial survives, counted for its metrics.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PerceptionErrors {
+    /// Frames the detector refused (an error, not "nothing found").
+    pub detector: u32,
+    /// Detections whose samples gave no Gaussian (degenerate MLE).
+    pub mle: u32,
 }
 
-/// Height of the housings' top faces in the world (m).
-pub fn housing_top_z_m() -> f64 {
-    cubesat::BOARD_TOP_Z_M + cubesat::housing_height_m()
+pub struct Perception {
+    renderer: Renderer,
+    cam: CameraId,
+    ee_site: SiteId,
+    enabled: bool,
+    lens_covered: bool,
+    capture_period_s: f64,
+    next_capture_s: f64,
+    latency_s: f64,
+    /// Frames captured and not yet delivered, with the end-effector pose at capture.
+    pending: VecDeque<(Frame, Isometry3<f64>)>,
+    camera: crate::camera::CameraModel,
+    rng: rand_chacha::ChaCha8Rng,
+    detector: DetectorParams,
+    vision: Vision,
+    tracker: Tracker,
+    /// ref. [3]: the target programmed in advance, and the current vision target.
+    programmed_target: Pose,
+    vision_target: Option<Pose>,
+    experts: Vec<Gaussian>,
+    pub first_detection_s: Option<f64>,
+    pub errors: PerceptionErrors,
 }
 
-/// One detected connector in the world frame.
-#[derive(Debug, Clone)]
-pub struct WorldDetection {
-    /// world_from_connector for each threshold's rectangle.
-    pub samples: Vec<Isometry3<f64>>,
-    pub center_px: (f64, f64),
-    pub detection: Detection,
-}
-
-/// The plane z = `z_world` in the optical camera frame of `world_from_camera`.
-pub fn horizontal_plane_in_camera(world_from_camera: &Isometry3<f64>, z_world: f64) -> Plane {
-    let normal = world_from_camera.rotation.inverse() * Vector3::z();
-    Plane { normal, offset_m: z_world - world_from_camera.translation.vector.z }
-}
-
-/// Pixels of CAM1's image covered by the robot's own tool (plug, subsystem board, gripper),
-/// dilated by `margin_px`: the in-hand camera is rigidly attached to the tool, so this is known
-/// from the tool's geometry (models::tool) and the end-effector pose, without looking.
-pub struct ToolMask {
-    pub width: u32,
-    pub height: u32,
-    /// Convex hulls of the projected tool boxes (counter-clockwise), tested on demand: a frame
-    /// needs a few dozen queries, not a raster.
-    hulls: Vec<Vec<(f64, f64)>>,
-    margin_px: f64,
-}
-
-impl ToolMask {
-    pub fn new(frame: &Frame, world_from_ee: &Isometry3<f64>, margin_px: f64) -> ToolMask {
-        use vfbench_sim::models::tool;
-        let (w, h) = (frame.width, frame.height);
-        let mut hulls = Vec::new();
-        let Some(k) = frame.intrinsics else { return ToolMask { width: w, height: h, hulls, margin_px } };
-        let cam_from_world = frame.world_from_camera.inverse();
-        // Boxes in the tool frame relative to the ee site (tip at tool z = EE_Z_M): (centre, half).
-        let ee_z = tool::EE_Z_M;
-        let plug = cubesat::PLUG_HALF_M;
-        let boxes = [
-            ([0.0, 0.0, -plug[2]], plug),
-            ([0.0, 0.0, 2.0 * tool::GRIPPER_HALF_M[2] + tool::SUBSYSTEM_HALF_M[2] - ee_z], tool::SUBSYSTEM_HALF_M),
-            ([0.0, 0.0, tool::GRIPPER_HALF_M[2] - ee_z], tool::GRIPPER_HALF_M),
-        ];
-        for (c, half) in boxes {
-            let mut pts: Vec<(f64, f64)> = Vec::new();
-            for i in 0..8 {
-                let s = |b: usize| if i & (1 << b) != 0 { 1.0 } else { -1.0 };
-                let local = nalgebra::Point3::new(c[0] + s(0) * half[0], c[1] + s(1) * half[1], c[2] + s(2) * half[2]);
-                let p = cam_from_world * (world_from_ee * local);
-                // Points behind or at the camera: project them onto a near plane.
-                let z = p.z.max(1e-3);
-                pts.push((k.fx_px * p.x / z + k.cx_px, k.fy_px * p.y / z + k.cy_px));
-            }
-            hulls.push(convex_hull(pts));
-        }
-        ToolMask { width: w, height: h, hulls, margin_px }
-    }
-
-    /// True if the pixel lies inside a tool hull or within the margin of it.
-    pub fn covers(&self, u: f64, v: f64) -> bool {
-        if u < 0.0 || v < 0.0 || u >= self.width as f64 || v >= self.height as f64 {
-            return false;
-        }
-        self.hulls.iter().any(|hull| hull.len() >= 3 && signed_inside_distance(hull, (u, v)) >= -self.margin_px)
-    }
-
-    /// True if any point of the detection's outline (9 per side) or its centre lies on the tool:
-    /// a connector the tool partly hides has a distorted outline and a biased pose.
-    pub fn touches(&self, d: &vfbench_detector::Detection) -> bool {
-        d.rects.iter().any(|r| {
-            let c = &r.corners_px;
-            (0..4).any(|i| {
-                let (a, b) = (c[i], c[(i + 1) % 4]);
-                (0..9).any(|k| {
-                    let s = k as f64 / 9.0;
-                    self.covers(a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1))
-                })
-            }) || self.covers(r.center_px.0, r.center_px.1)
+impl Perception {
+    pub fn new(
+        sim: &Sim,
+        settings: &TrialSettings,
+        seed: u64,
+        detector: DetectorParams,
+        vision: Vision,
+        programmed_target: Pose,
+        ee_site: SiteId,
+    ) -> Result<Perception> {
+        let [w, h] = settings.camera_size_px;
+        Ok(Perception {
+            renderer: Renderer::new(sim, w, h)?,
+            cam: sim.camera("cam1")?,
+            ee_site,
+            enabled: settings.camera_enabled,
+            lens_covered: settings.lens_covered,
+            capture_period_s: 1.0 / settings.camera_rate_hz,
+            next_capture_s: 0.0,
+            latency_s: settings.camera_latency_s,
+            pending: VecDeque::new(),
+            camera: settings.camera,
+            rng: seeds::rng(seed, Stream::Camera),
+            detector,
+            vision,
+            tracker: Tracker::new(TrackerParams::default()),
+            programmed_target,
+            vision_target: None,
+            experts: Vec::with_capacity(MAX_EXPERTS),
+            first_detection_s: None,
+            errors: PerceptionErrors::default(),
         })
     }
-}
 
-fn convex_hull(mut p: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
-    let mut hull: Vec<(f64, f64)> = Vec::new();
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
-        for &q in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0 {
-                hull.pop();
-            }
-            hull.push(q);
+    /// Captures a frame if one is due at `t_s`.
+    pub fn capture(&mut self, sim: &mut Sim, t_s: f64, costs: &mut StageCosts) -> Result<()> {
+        if !self.enabled || t_s + TIME_EPS_S < self.next_capture_s {
+            return Ok(());
         }
-        hull.pop();
+        self.next_capture_s += self.capture_period_s;
+        let c0 = Instant::now();
+        let mut frame = self.renderer.render(sim, self.cam, Channels::Rgb)?;
+        if self.lens_covered {
+            frame.rgb.iter_mut().for_each(|v| *v = 0);
+        }
+        costs.render.add(c0.elapsed());
+        self.pending.push_back((frame, sim.site_pose(self.ee_site)));
+        Ok(())
     }
-    hull
+
+    /// Delivers every frame whose latency has passed at `t_s`: detection, then tracking or the
+    /// vision target. `trace_target` (the current target's insertion pose) when tracing.
+    pub fn deliver(
+        &mut self,
+        t_s: f64,
+        recorder: Option<&mut Recorder>,
+        trace_target: Option<&Pose>,
+        costs: &mut StageCosts,
+    ) -> Result<()> {
+        let mut recorder = recorder;
+        while self.pending.front().is_some_and(|(f, _)| f.time_secs + self.latency_s <= t_s + TIME_EPS_S) {
+            let Some((frame, ee_at_capture)) = self.pending.pop_front() else { break };
+            let c0 = Instant::now();
+            let reject = ToolMask::new(&frame, &ee_at_capture, TOOL_REJECT_MARGIN_PX);
+            let dets = match detect_in_world(&frame, &self.camera, &mut self.rng, &self.detector, housing_top_z_m(), Some(&reject)) {
+                Ok(d) => d,
+                Err(e) => {
+                    self.errors.detector += 1;
+                    log::debug!("t {t_s:.3} s: detector error: {e}");
+                    Vec::new()
+                }
+            };
+            if let Some(rec) = recorder.as_deref_mut().filter(|r| r.wants_image(frame.time_secs)) {
+                let rects: Vec<[(f64, f64); 4]> = dets.iter().flat_map(|d| d.detection.rects.iter().map(|r| r.corners_px)).collect();
+                rec.log_image(frame.time_secs, &frame.gray(), [frame.width, frame.height], &rects)?;
+            }
+            match self.vision {
+                Vision::Tracked => self.track(t_s, &frame, &ee_at_capture, &dets),
+                Vision::ProgrammedTarget { accept_radius_m } => self.follow_programmed(t_s, &dets, accept_radius_m, trace_target),
+            }
+            costs.detection.add(c0.elapsed());
+        }
+        Ok(())
+    }
+
+    /// Section IV-A: an MLE Gaussian per detection, moved to the insertion pose, fused into the
+    /// tracks. A track counts as missed only if its connector is in view and not behind the tool.
+    fn track(&mut self, t_s: f64, frame: &Frame, ee_at_capture: &Isometry3<f64>, dets: &[WorldDetection]) {
+        let mut measurements = Vec::with_capacity(dets.len());
+        for d in dets {
+            let poses: Vec<Pose> = d.samples.iter().map(to_pose).collect();
+            match Gaussian::mle(&poses, &MleSettings::default()) {
+                Ok(e) => measurements.push(e.gaussian.right_compose(&insertion_offset())),
+                Err(e) => {
+                    self.errors.mle += 1;
+                    log::debug!("t {t_s:.3} s: no Gaussian from {} samples: {e}", poses.len());
+                }
+            }
+        }
+        let hidden = ToolMask::new(frame, ee_at_capture, TOOL_HIDDEN_MARGIN_PX);
+        let visible = Visibility { frame, hidden: &hidden };
+        self.tracker.update_with_visibility(&measurements, |g| visible.in_view(g));
+        if self.first_detection_s.is_none() && !self.tracker.tracks().is_empty() {
+            self.first_detection_s = Some(t_s);
+        }
+    }
+
+    /// ref. [3]: the one detection nearest the programmed target, if within the radius.
+    fn follow_programmed(&mut self, t_s: f64, dets: &[WorldDetection], radius_m: f64, trace_target: Option<&Pose>) {
+        let best = dets
+            .iter()
+            .filter_map(|d| d.samples.first().map(|s| to_pose(s).compose(&insertion_offset())))
+            .map(|p| ((p.position - self.programmed_target.position).norm(), p))
+            .filter(|(d, _)| *d < radius_m)
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(target) = trace_target {
+            crate::trace::baseline_frame(dets.len(), best.as_ref(), target);
+        }
+        if let Some((_, p)) = best {
+            self.vision_target = Some(p);
+            self.first_detection_s.get_or_insert(t_s);
+        }
+    }
+
+    /// The tracked connectors as the MoE's experts (at most [`MAX_EXPERTS`]).
+    pub fn experts(&mut self) -> &[Gaussian] {
+        self.experts.clear();
+        self.experts.extend(self.tracker.tracks().iter().take(MAX_EXPERTS).map(|tr| tr.gaussian));
+        &self.experts
+    }
+
+    pub fn tracker(&self) -> &Tracker {
+        &self.tracker
+    }
+
+    pub fn vision_target(&self) -> Option<&Pose> {
+        self.vision_target.as_ref()
+    }
 }
 
-/// Distance of p inside a counter-clockwise convex polygon (negative outside: minus the distance
-/// to the nearest edge line, which is a lower bound of the true outside distance near edges).
-fn signed_inside_distance(hull: &[(f64, f64)], p: (f64, f64)) -> f64 {
-    let n = hull.len();
-    let mut inside = f64::INFINITY;
-    for i in 0..n {
-        let (a, b) = (hull[i], hull[(i + 1) % n]);
-        let (ex, ey) = (b.0 - a.0, b.1 - a.1);
-        let len = (ex * ex + ey * ey).sqrt().max(1e-9);
-        inside = inside.min((ex * (p.1 - a.1) - ey * (p.0 - a.0)) / len);
-    }
-    inside
+/// Whether a tracked connector should have been seen in a frame: a connector hidden behind the
+/// tool is not missing (its track is kept up to `max_unseen`); one that left the field of view
+/// counts as missed, so the fixtures of connectors no longer seen disappear (Section IV-A).
+struct Visibility<'a> {
+    frame: &'a Frame,
+    hidden: &'a ToolMask,
 }
 
-/// Runs the camera model and Algorithm 1 on a frame and expresses the samples in the world.
-/// Detections that touch the tool mask (partly hidden by the tool) are dropped.
-pub fn detect_in_world(
-    frame: &Frame,
-    camera: &CameraModel,
-    rng: &mut impl rand::Rng,
-    params: &DetectorParams,
-    top_z_world: f64,
-    mask: Option<&ToolMask>,
-) -> Result<Vec<WorldDetection>, DetectorError> {
-    let k = frame.intrinsics.ok_or_else(|| DetectorError::InvalidParams("frame without intrinsics".into()))?;
-    let mut gray = frame.gray();
-    camera.apply(&mut gray, frame.width as usize, frame.height as usize, rng);
-    let image = GrayImage { width: frame.width, height: frame.height, data: &gray };
-    let intrinsics = Intrinsics { fx_px: k.fx_px, fy_px: k.fy_px, cx_px: k.cx_px, cy_px: k.cy_px };
-    let plane = horizontal_plane_in_camera(&frame.world_from_camera, top_z_world);
-    let dets = detect(&image, &intrinsics, &connector_model(), PoseMethod::Plane(plane), params)?;
-    Ok(dets
-        .into_iter()
-        .filter(|d| mask.map(|m| !m.touches(d)).unwrap_or(true))
-        .map(|d| WorldDetection {
-            samples: d.samples.iter().map(|s| frame.world_from_camera * s).collect(),
-            center_px: d.center_px,
-            detection: d,
-        })
-        .collect())
+impl Visibility<'_> {
+    /// A 5 × 3 grid over the housing outline (corners, edges, slot): the tool hides a connector
+    /// if it covers any of them.
+    fn in_view(&self, g: &Gaussian) -> bool {
+        let cam_from_world = self.frame.world_from_camera.inverse();
+        let k = self.frame.intrinsics;
+        let outline = connector_model().outline_m;
+        let socket = g.mean.compose(&insertion_offset().inverse());
+        let (c0, c1, c3) = (outline[0], outline[1], outline[3]);
+        let hidden_by_tool = (0..5).any(|i| {
+            (0..3).any(|j| {
+                let local = c0 + (c1 - c0) * (i as f64 / 4.0) + (c3 - c0) * (j as f64 / 2.0);
+                let world = socket.position + socket.rotation.rotate(&local);
+                let p = cam_from_world * nalgebra::Point3::from(world);
+                p.z > 0.0 && k.and_then(|k| k.project(&p.coords)).is_some_and(|(u, v)| self.hidden.covers(u, v))
+            })
+        });
+        !hidden_by_tool
+    }
 }

@@ -5,10 +5,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result};
-use serde::Serialize;
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
 
-use crate::episode::Condition;
+use crate::condition::Condition;
+use crate::metrics::Metrics;
 use crate::stats::{bonferroni, friedman, mean, median, rm_anova_two_way, sample_variance as var, wilcoxon, AnovaRow};
 use crate::study::{StudyConfig, StudyManifest, TrialRecord};
 
@@ -30,27 +31,41 @@ pub const PAPER_TABLE_II: [(&str, &str, &str, &str, &str, &str); 6] = [
     ("Average TLX", "Fixture × Run", "8 (sic)", "56", "1.1958", "n.s."),
 ];
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ConditionSummary {
     pub condition: Condition,
     pub trials: usize,
     pub inserted: usize,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub success_rate: f64,
     /// Over the successful trials.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub time_mean_s: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub time_variance_s2: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub time_sd_s: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub time_median_s: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub time_min_s: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub time_max_s: f64,
     /// Over all trials that ran.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub effort_mean_n_s: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub effort_sd_n_s: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub jams_per_trial: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub final_error_median_mm: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub peak_contact_median_n: f64,
     pub trajectory_force_at_target_mean_n: Option<f64>,
     pub first_detection_median_s: Option<f64>,
+    /// Detector, MLE, trajectory and MuJoCo errors the trials survived, summed.
+    pub errors_survived: u64,
     pub failures: Vec<(String, String)>,
 }
 
@@ -59,11 +74,13 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
         .iter()
         .map(|&c| {
             let rs: Vec<&TrialRecord> = records.iter().filter(|r| r.plan.condition == c).collect();
-            let times: Vec<f64> = rs.iter().filter(|r| r.success).filter_map(|r| r.manipulation_time_s).collect();
-            let effort: Vec<f64> = rs.iter().map(|r| r.effort_n_s).filter(|v| v.is_finite()).collect();
-            let traj: Vec<f64> = rs.iter().filter_map(|r| r.trajectory_force_at_target_n).collect();
-            let det: Vec<f64> = rs.iter().filter_map(|r| r.time_to_first_detection_s).collect();
-            let inserted = rs.iter().filter(|r| r.success).count();
+            let ran: Vec<&Metrics> = rs.iter().filter_map(|r| r.metrics.as_ref()).collect();
+            let times: Vec<f64> = ran.iter().filter(|m| m.success).filter_map(|m| m.manipulation_time_s).collect();
+            let effort: Vec<f64> = ran.iter().map(|m| m.effort_n_s).filter(|v| v.is_finite()).collect();
+            let traj: Vec<f64> = ran.iter().filter_map(|m| m.trajectory_force_at_target_n).collect();
+            let det: Vec<f64> = ran.iter().filter_map(|m| m.time_to_first_detection_s).collect();
+            let inserted = ran.iter().filter(|m| m.success).count();
+            let over_ran = |f: fn(&Metrics) -> f64| ran.iter().map(|m| f(m)).collect::<Vec<f64>>();
             ConditionSummary {
                 condition: c,
                 trials: rs.len(),
@@ -77,72 +94,29 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
                 time_max_s: times.iter().copied().fold(f64::NAN, f64::max),
                 effort_mean_n_s: mean(&effort),
                 effort_sd_n_s: var(&effort).sqrt(),
-                jams_per_trial: mean(&rs.iter().map(|r| r.jams as f64).collect::<Vec<_>>()),
-                final_error_median_mm: median(&rs.iter().map(|r| r.final_position_error_mm).collect::<Vec<_>>()),
-                peak_contact_median_n: median(&rs.iter().map(|r| r.peak_contact_force_n).collect::<Vec<_>>()),
+                jams_per_trial: mean(&over_ran(|m| m.jams as f64)),
+                final_error_median_mm: median(&over_ran(|m| m.final_position_error_mm)),
+                peak_contact_median_n: median(&over_ran(|m| m.peak_contact_force_n)),
                 trajectory_force_at_target_mean_n: if traj.is_empty() { None } else { Some(mean(&traj)) },
                 first_detection_median_s: if det.is_empty() { None } else { Some(median(&det)) },
-                failures: rs.iter().filter(|r| !r.success).map(|r| (r.plan.id.clone(), r.reason.clone())).collect(),
+                errors_survived: ran.iter().map(|m| (m.detector_errors + m.mle_errors + m.trajectory_errors + m.sim_warnings) as u64).sum(),
+                failures: rs.iter().filter(|r| !r.success()).map(|r| (r.plan.id.clone(), r.reason().to_string())).collect(),
             }
         })
         .collect()
 }
 
+/// summary.csv: one row per condition, columns from [`ConditionSummary`]'s serde form.
 pub fn write_summary_csv(summary: &[ConditionSummary], path: &Path) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
-    w.write_record([
-        "condition",
-        "trials",
-        "inserted",
-        "success_rate",
-        "time_mean_s",
-        "time_variance_s2",
-        "time_sd_s",
-        "time_median_s",
-        "time_min_s",
-        "time_max_s",
-        "effort_mean_n_s",
-        "effort_sd_n_s",
-        "jams_per_trial",
-        "final_error_median_mm",
-        "peak_contact_median_n",
-        "trajectory_force_at_target_mean_n",
-        "first_detection_median_s",
-    ])?;
-    let f = |v: f64| format!("{v:.4}");
-    for s in summary {
-        w.write_record([
-            s.condition.name().to_string(),
-            s.trials.to_string(),
-            s.inserted.to_string(),
-            f(s.success_rate),
-            f(s.time_mean_s),
-            f(s.time_variance_s2),
-            f(s.time_sd_s),
-            f(s.time_median_s),
-            f(s.time_min_s),
-            f(s.time_max_s),
-            f(s.effort_mean_n_s),
-            f(s.effort_sd_n_s),
-            f(s.jams_per_trial),
-            f(s.final_error_median_mm),
-            f(s.peak_contact_median_n),
-            s.trajectory_force_at_target_mean_n.map(f).unwrap_or_default(),
-            s.first_detection_median_s.map(f).unwrap_or_default(),
-        ])?;
-    }
-    w.flush()?;
-    Ok(())
+    // Every field present (Options as null): the columns.
+    let template = summarise(&[Condition::NoFixture], &[]).remove(0);
+    crate::table::write_csv(path, &template, summary, &[])
 }
 
 /// The repeated-measures layout y[participant][condition][run] of one metric; participants
 /// missing any cell (a failed trial) are left out, as pingouin does. Returns the data and the
 /// excluded participants.
-pub fn layout(
-    config: &StudyConfig,
-    records: &[TrialRecord],
-    metric: impl Fn(&TrialRecord) -> Option<f64>,
-) -> (Vec<Vec<Vec<f64>>>, Vec<usize>) {
+pub fn layout(config: &StudyConfig, records: &[TrialRecord], metric: impl Fn(&Metrics) -> Option<f64>) -> (Vec<Vec<Vec<f64>>>, Vec<usize>) {
     let (mut y, mut excluded) = (Vec::new(), Vec::new());
     for p in 1..=config.participants {
         let cells: Option<Vec<Vec<f64>>> = config
@@ -154,6 +128,7 @@ pub fn layout(
                         records
                             .iter()
                             .find(|r| r.plan.participant == p && r.plan.condition == c && r.plan.run == run)
+                            .and_then(|r| r.metrics.as_ref())
                             .and_then(&metric)
                             .filter(|v| v.is_finite())
                     })
@@ -181,7 +156,7 @@ pub struct Inference {
     pub wilcoxon: Vec<(String, String, f64, f64, f64)>,
 }
 
-pub fn infer(config: &StudyConfig, records: &[TrialRecord], variable: &str, metric: impl Fn(&TrialRecord) -> Option<f64>) -> Inference {
+pub fn infer(config: &StudyConfig, records: &[TrialRecord], variable: &str, metric: impl Fn(&Metrics) -> Option<f64>) -> Inference {
     let (y, excluded) = layout(config, records, metric);
     let (anova, anova_error) = match rm_anova_two_way(&y, ["Fixture", "Run"]) {
         Ok(rows) => (Some(rows), None),
@@ -369,12 +344,12 @@ pub fn markdown(
     s
 }
 
-/// Everything `vfbench study` writes after the trials: CSVs, figures, report.{md,json}.
+/// Everything `vfbench study` writes after the trials: CSVs, figures, report.{md,json}. The
+/// figures use only what the trials recorded (trials.jsonl and the kept force series).
 pub fn write_outputs(
     out: &Path,
     manifest: &StudyManifest,
     records: &[TrialRecord],
-    fixtures: &crate::episode::Fixtures,
     wall_s: f64,
     with_figures: bool,
 ) -> Result<Vec<ConditionSummary>> {
@@ -383,14 +358,14 @@ pub fn write_outputs(
     let summary = summarise(&config.conditions, records);
     write_summary_csv(&summary, &out.join("summary.csv"))?;
     let inferences = vec![
-        infer(config, records, "Manipulation time (s)", |r| if r.success { r.manipulation_time_s } else { None }),
-        infer(config, records, "Effort ∫‖F_hand‖dt (N·s), the workload proxy", |r| Some(r.effort_n_s)),
+        infer(config, records, "Manipulation time (s)", |m| if m.success { m.manipulation_time_s } else { None }),
+        infer(config, records, "Effort ∫‖F_hand‖dt (N·s), the workload proxy", |m| Some(m.effort_n_s)),
     ];
     let mut figures = Vec::new();
     if with_figures {
-        match make_figures(out, config, records, &summary, fixtures) {
+        match make_figures(out, config, records, &summary) {
             Ok(f) => figures = f,
-            Err(e) => eprintln!("vfbench study: figures skipped: {e:#}"),
+            Err(e) => log::warn!("figures skipped: {e:#}"),
         }
     }
     let records_wall_s: f64 = records.iter().map(|r| r.wall_time_s).filter(|v| v.is_finite()).sum();
@@ -404,50 +379,46 @@ pub fn write_outputs(
     Ok(summary)
 }
 
-fn make_figures(
-    out: &Path,
-    config: &StudyConfig,
-    records: &[TrialRecord],
-    summary: &[ConditionSummary],
-    fixtures: &crate::episode::Fixtures,
-) -> Result<Vec<String>> {
-    use vfbench_controller::manifold::{Pose, Quat};
+fn make_figures(out: &Path, config: &StudyConfig, records: &[TrialRecord], summary: &[ConditionSummary]) -> Result<Vec<String>> {
+    use vfbench_controller::manifold::Pose;
     use vfbench_controller::moe::{gate, MoeParams};
     let mut names = Vec::new();
     let groups: Vec<(Condition, Vec<f64>)> = summary
         .iter()
         .map(|s| {
-            (
-                s.condition,
-                records.iter().filter(|r| r.plan.condition == s.condition && r.success).filter_map(|r| r.manipulation_time_s).collect(),
-            )
+            let times = records
+                .iter()
+                .filter(|r| r.plan.condition == s.condition)
+                .filter_map(|r| r.metrics.as_ref())
+                .filter(|m| m.success)
+                .filter_map(|m| m.manipulation_time_s)
+                .collect();
+            (s.condition, times)
         })
         .collect();
     crate::figures::manipulation_time_boxplot(&out.join("manipulation_time.png"), &groups)?;
     names.push("manipulation_time.png".to_string());
 
-    // The forces of participant 1's first trial in each condition, run again with recording.
-    let plan = config.plan();
+    // The forces the figure trials kept while they ran (`study.rs`).
     let mut traces = Vec::new();
-    for &c in &config.conditions {
-        if let Some(p) = plan.iter().find(|p| p.participant == 1 && p.condition == c && p.run == 1) {
-            let mut t = config.trial_config(c, p.participant_seed, p.seed);
-            t.record_forces = true;
-            let r = crate::episode::run_trial(&t, fixtures)?;
-            let title = format!("{} ({}, {:.1} s)", p.id, r.reason, r.manipulation_time_s.unwrap_or(f64::NAN));
-            traces.push((c, title, r.forces));
+    for id in config.force_figure_trials() {
+        let Some(r) = records.iter().find(|r| r.plan.id == id) else { continue };
+        match crate::study::read_forces(out, &id) {
+            Ok(forces) => {
+                let time = r.metric(|m| m.manipulation_time_s).flatten().unwrap_or(f64::NAN);
+                traces.push((r.plan.condition, format!("{id} ({}, {time:.1} s)", r.reason()), forces));
+            }
+            Err(e) => log::warn!("forces figure without {id}: {e:#}"),
         }
     }
-    crate::figures::forces_over_trial(&out.join("forces.png"), &traces)?;
-    names.push("forces.png".to_string());
-
-    // Fig. 5 with the board's true connector poses: the paper's l = 6 cm and the study's.
-    let sim = vfbench_sim::Sim::load(&vfbench_sim::default_scene_path())?;
-    let mut sockets = Vec::new();
-    for s in vfbench_sim::models::cubesat::SOCKETS.iter() {
-        let iso = sim.site_pose(sim.site(&format!("socket_{}", s.label))?);
-        sockets.push((s.label, Pose::new(iso.translation.vector, Quat::from_nalgebra(&iso.rotation))));
+    if !traces.is_empty() {
+        crate::figures::forces_over_trial(&out.join("forces.png"), &traces)?;
+        names.push("forces.png".to_string());
     }
+
+    // Fig. 5 with the board's connector poses (from the model's constants): the paper's
+    // l = 6 cm and the study's.
+    let sockets = crate::geometry::analytic_sockets();
     let labels: Vec<(char, f64, f64)> = sockets.iter().map(|(l, p)| (*l, p.position.x, p.position.y)).collect();
     let b = vfbench_sim::models::cubesat::BACKPLANE_POS_M;
     let weights = |params: MoeParams| {

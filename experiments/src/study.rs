@@ -3,11 +3,11 @@
 //! counterbalanced across participants (all orders in turn), every trial seeded.
 //!
 //! Determinism: a trial is its configuration plus two seeds (the participant's and its own),
-//! derived from the study seed by SplitMix64, so the numbers do not depend on the thread count
+//! derived from the study seed (`seeds.rs`), so the numbers do not depend on the thread count
 //! or on the order in which workers pick trials. Resume: finished trials are appended to
 //! `trials.jsonl` as they end; a restarted study skips the ids found there.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -16,9 +16,13 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
-use crate::episode::{run_trial, Condition, Fixtures, TrialConfig, TrialResult};
+use crate::condition::Condition;
+use crate::config::{Outputs, TrialConfig, TrialSettings};
+use crate::episode::{ForceSample, TrialResult};
+use crate::metrics::{Metrics, StageCosts};
+use crate::seeds::derive_seed;
 
-/// What a study is: its design and the template of every trial.
+/// What a study is: its design and the settings of every trial.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct StudyConfig {
@@ -28,47 +32,19 @@ pub struct StudyConfig {
     pub conditions: Vec<Condition>,
     /// The study seed: every participant's and trial's seed derives from it.
     pub seed: u64,
-    /// The template of every trial (its condition and seeds are set per trial).
-    pub trial: TrialTemplate,
-}
-
-/// The trial settings a study may change (the rest of [`TrialConfig`] is per trial).
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(default, deny_unknown_fields)]
-pub struct TrialTemplate {
-    pub time_limit_s: f64,
-    pub camera_rate_hz: f64,
-    pub camera_latency_s: f64,
-    pub camera_size_px: [u32; 2],
-    pub gating_length_xy_m: f64,
-    pub calibration: crate::operator::Calibration,
-    pub camera: crate::camera::CameraModel,
-    pub target: char,
-}
-
-impl Default for TrialTemplate {
-    fn default() -> Self {
-        let t = TrialConfig::default();
-        TrialTemplate {
-            time_limit_s: t.time_limit_s,
-            camera_rate_hz: t.camera_rate_hz,
-            camera_latency_s: t.camera_latency_s,
-            camera_size_px: t.camera_size_px,
-            gating_length_xy_m: t.gating_length_xy_m,
-            calibration: t.calibration,
-            camera: t.camera,
-            target: t.target,
-        }
-    }
+    /// The settings of every trial (its condition and seeds are set per trial).
+    pub trial: TrialSettings,
 }
 
 /// The paper's three conditions of Table I.
 pub const TABLE_I: [Condition; 3] = [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal];
+/// At most this many conditions: counterbalancing enumerates their orders (6! = 720).
+pub const MAX_CONDITIONS: usize = 6;
 
 impl Default for StudyConfig {
     /// The paper's design: 15 participants, 3 trials per condition, the three conditions.
     fn default() -> Self {
-        StudyConfig { participants: 15, trials_per_condition: 3, conditions: TABLE_I.to_vec(), seed: 1, trial: TrialTemplate::default() }
+        StudyConfig { participants: 15, trials_per_condition: 3, conditions: TABLE_I.to_vec(), seed: 1, trial: TrialSettings::default() }
     }
 }
 
@@ -95,27 +71,18 @@ impl StudyConfig {
                 bail!("condition {} is listed twice", c.name());
             }
         }
-        if self.conditions.len() > 6 {
-            bail!("at most 6 conditions (counterbalancing enumerates their orders)");
+        if self.conditions.len() > MAX_CONDITIONS {
+            bail!("at most {MAX_CONDITIONS} conditions (counterbalancing enumerates their orders)");
         }
-        self.trial_config(Condition::ProbMultiModal, 0, 0).validate().map_err(|e| anyhow::anyhow!("trial settings: {e}"))
+        self.trial.validate().map_err(|e| anyhow::anyhow!("trial settings: {e}"))
     }
 
-    pub fn trial_config(&self, condition: Condition, participant_seed: u64, seed: u64) -> TrialConfig {
-        let t = &self.trial;
+    pub fn trial_config(&self, plan: &PlannedTrial) -> TrialConfig {
         TrialConfig {
-            condition,
-            seed,
-            participant_seed: Some(participant_seed),
-            time_limit_s: t.time_limit_s,
-            camera_rate_hz: t.camera_rate_hz,
-            camera_latency_s: t.camera_latency_s,
-            camera_size_px: t.camera_size_px,
-            gating_length_xy_m: t.gating_length_xy_m,
-            calibration: t.calibration,
-            camera: t.camera,
-            target: t.target,
-            ..TrialConfig::new(condition, seed)
+            condition: plan.condition,
+            seed: plan.seed,
+            participant_seed: Some(plan.participant_seed),
+            settings: self.trial.clone(),
         }
     }
 
@@ -129,7 +96,7 @@ impl StudyConfig {
             for (block, &ci) in order.iter().enumerate() {
                 let condition = self.conditions[ci];
                 for run in 1..=self.trials_per_condition {
-                    let seed = derive_seed(self.seed, &[p as u64, condition_code(condition), run as u64]);
+                    let seed = derive_seed(self.seed, &[p as u64, condition.seed_code(), run as u64]);
                     plan.push(PlannedTrial {
                         id: format!("p{p:02}-{}-r{run}", condition.name()),
                         participant: p,
@@ -144,27 +111,11 @@ impl StudyConfig {
         }
         plan
     }
-}
 
-/// A condition's fixed code for seeding (independent of its position in the config).
-fn condition_code(c: Condition) -> u64 {
-    match c {
-        Condition::ProbMultiModal => 1,
-        Condition::ProbVisualServoing => 2,
-        Condition::MultiModal => 3,
-        Condition::NoFixture => 4,
+    /// The trials whose forces the report plots: participant 1's first trial of each condition.
+    pub fn force_figure_trials(&self) -> Vec<String> {
+        self.conditions.iter().map(|c| format!("p01-{}-r1", c.name())).collect()
     }
-}
-
-/// SplitMix64 (Steele, Lea & Flood 2014) over the study seed and the path of indices.
-pub fn derive_seed(seed: u64, path: &[u64]) -> u64 {
-    let mix = |mut z: u64| {
-        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    };
-    path.iter().fold(mix(seed), |h, &v| mix(h ^ mix(v)))
 }
 
 /// All orders of 0..k in lexicographic order.
@@ -200,66 +151,63 @@ pub struct PlannedTrial {
     pub seed: u64,
 }
 
-/// One finished trial: the plan entry and the metrics (or why it failed).
-#[derive(Debug, Clone, Serialize, Deserialize)]
+/// One finished trial: the plan entry and its metrics, or why it has none.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
     #[serde(flatten)]
     pub plan: PlannedTrial,
-    pub success: bool,
-    pub reason: String,
-    pub manipulation_time_s: Option<f64>,
-    pub sim_time_s: f64,
-    pub final_position_error_mm: f64,
-    pub final_angle_error_deg: f64,
-    pub peak_contact_force_n: f64,
-    pub mean_contact_force_n: f64,
-    pub effort_n_s: f64,
-    pub jams: u32,
-    pub trajectory_force_at_target_n: Option<f64>,
-    pub time_to_first_detection_s: Option<f64>,
-    /// Wall-clock costs (µs; they vary between runs and machines, the metrics above do not).
-    pub costs: Option<serde_json::Value>,
+    /// None when the trial could not run to its end (`failure` says why).
+    pub metrics: Option<Metrics>,
+    /// An error or a panic that stopped the trial.
+    pub failure: Option<String>,
+    /// Wall-clock costs (µs; they vary between runs and machines, the metrics do not).
+    pub costs: Option<StageCosts>,
     pub wall_time_s: f64,
 }
 
 impl TrialRecord {
-    fn from_result(plan: PlannedTrial, r: &TrialResult) -> TrialRecord {
-        TrialRecord {
-            plan,
-            success: r.success,
-            reason: r.reason.clone(),
-            manipulation_time_s: r.manipulation_time_s,
-            sim_time_s: r.sim_time_s,
-            final_position_error_mm: r.final_position_error_m * 1e3,
-            final_angle_error_deg: r.final_angle_error_deg,
-            peak_contact_force_n: r.peak_contact_force_n,
-            mean_contact_force_n: r.mean_contact_force_n,
-            effort_n_s: r.effort_n_s,
-            jams: r.jams,
-            trajectory_force_at_target_n: r.trajectory_force_at_target_n,
-            time_to_first_detection_s: r.time_to_first_detection_s,
-            costs: serde_json::to_value(&r.costs).ok(),
-            wall_time_s: r.wall_time_s,
+    pub fn success(&self) -> bool {
+        self.metrics.as_ref().is_some_and(|m| m.success)
+    }
+
+    /// Why the trial ended: its end reason, or its failure.
+    pub fn reason(&self) -> &str {
+        match (&self.metrics, &self.failure) {
+            (Some(m), _) => &m.reason,
+            (None, Some(f)) => f,
+            (None, None) => "unknown",
         }
     }
 
-    fn failed(plan: PlannedTrial, reason: String, wall_time_s: f64) -> TrialRecord {
+    /// A metric of a trial that ran (None for a failed one).
+    pub fn metric<T>(&self, f: impl Fn(&Metrics) -> T) -> Option<T> {
+        self.metrics.as_ref().map(f)
+    }
+
+    fn from_result(plan: PlannedTrial, r: TrialResult) -> TrialRecord {
+        TrialRecord { plan, metrics: Some(r.metrics), failure: None, costs: Some(r.costs), wall_time_s: r.wall_time_s }
+    }
+
+    fn failed(plan: PlannedTrial, failure: String, wall_time_s: f64) -> TrialRecord {
+        TrialRecord { plan, metrics: None, failure: Some(failure), costs: None, wall_time_s }
+    }
+
+    /// A record with every field present: the columns of trials.csv.
+    pub fn template() -> TrialRecord {
         TrialRecord {
-            plan,
-            success: false,
-            reason,
-            manipulation_time_s: None,
-            sim_time_s: f64::NAN,
-            final_position_error_mm: f64::NAN,
-            final_angle_error_deg: f64::NAN,
-            peak_contact_force_n: f64::NAN,
-            mean_contact_force_n: f64::NAN,
-            effort_n_s: f64::NAN,
-            jams: 0,
-            trajectory_force_at_target_n: None,
-            time_to_first_detection_s: None,
-            costs: None,
-            wall_time_s,
+            plan: PlannedTrial {
+                id: String::new(),
+                participant: 0,
+                condition: Condition::NoFixture,
+                block: 0,
+                run: 0,
+                participant_seed: 0,
+                seed: 0,
+            },
+            metrics: Some(Metrics::default()),
+            failure: Some(String::new()),
+            costs: Some(StageCosts::default()),
+            wall_time_s: 0.0,
         }
     }
 }
@@ -275,21 +223,46 @@ pub struct StudyManifest {
     pub plan: Vec<PlannedTrial>,
 }
 
-/// What runs one trial: [`run_trial`] with the trained fixtures in a study; tests substitute it.
-pub type Runner<'a> = dyn Fn(&TrialConfig) -> Result<TrialResult> + Sync + 'a;
+/// What runs one trial: [`crate::episode::run_trial`] with the trained fixtures in a study;
+/// tests substitute it.
+pub type Runner<'a> = dyn Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + 'a;
 
 /// The study's runner: the closed-loop trial with the trained fixtures.
-pub fn trial_runner(fixtures: &Fixtures) -> impl Fn(&TrialConfig) -> Result<TrialResult> + Sync + '_ {
-    move |t| run_trial(t, fixtures)
+pub fn trial_runner(fixtures: &crate::condition::Fixtures) -> impl Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + '_ {
+    move |t, o| crate::episode::run_trial(t, fixtures, o)
 }
 
-/// Runs a trial, turning an error or a panic into a failed record.
-pub fn run_planned(config: &StudyConfig, plan: &PlannedTrial, runner: &Runner) -> TrialRecord {
+/// How a study runs (none of it changes the numbers).
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Worker threads (at least 1).
+    pub threads: usize,
+    /// Trials to record for the rerun viewer, into `OUT/rrd/ID.rrd`.
+    pub rrd: Vec<String>,
+    /// Show a progress bar on a terminal.
+    pub progress: bool,
+}
+
+/// Where a figure trial's forces are kept: `OUT/forces/ID.json`.
+pub fn forces_path(out: &Path, id: &str) -> PathBuf {
+    out.join("forces").join(format!("{id}.json"))
+}
+
+/// Runs a trial, turning an error or a panic into a failed record; keeps what `outputs` asks
+/// for beside the results.
+pub fn run_planned(config: &StudyConfig, plan: &PlannedTrial, runner: &Runner, outputs: &Outputs, out: &Path) -> TrialRecord {
     let wall = Instant::now();
-    let trial = config.trial_config(plan.condition, plan.participant_seed, plan.seed);
-    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| runner(&trial)));
+    let trial = config.trial_config(plan);
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| runner(&trial, outputs)));
     match outcome {
-        Ok(Ok(r)) => TrialRecord::from_result(plan.clone(), &r),
+        Ok(Ok(r)) => {
+            if outputs.record_forces {
+                if let Err(e) = write_forces(&forces_path(out, &plan.id), &r.forces) {
+                    log::warn!("{}: forces not kept: {e:#}", plan.id);
+                }
+            }
+            TrialRecord::from_result(plan.clone(), r)
+        }
         Ok(Err(e)) => TrialRecord::failed(plan.clone(), format!("error: {e:#}"), wall.elapsed().as_secs_f64()),
         Err(panic) => {
             let msg =
@@ -299,62 +272,49 @@ pub fn run_planned(config: &StudyConfig, plan: &PlannedTrial, runner: &Runner) -
     }
 }
 
+fn write_forces(path: &Path, forces: &[ForceSample]) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(path, serde_json::to_string(forces)?).with_context(|| format!("writing {}", path.display()))
+}
+
+/// The forces a figure trial kept, if they are there.
+pub fn read_forces(out: &Path, id: &str) -> Result<Vec<ForceSample>> {
+    let path = forces_path(out, id);
+    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not a force series", path.display()))
+}
+
 /// Reads the finished trials of `trials.jsonl` (a torn last line from an interruption is
 /// skipped and its trial run again).
 pub fn read_records(path: &Path) -> Result<BTreeMap<String, TrialRecord>> {
     let mut done = BTreeMap::new();
-    let Ok(text) = std::fs::read_to_string(path) else { return Ok(done) };
-    for line in text.lines() {
-        if let Ok(r) = serde_json::from_str::<TrialRecord>(line) {
-            done.insert(r.plan.id.clone(), r);
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(done),
+        Err(e) => return Err(e).with_context(|| format!("reading {}", path.display())),
+    };
+    for (i, line) in text.lines().enumerate() {
+        match serde_json::from_str::<TrialRecord>(line) {
+            Ok(r) => {
+                done.insert(r.plan.id.clone(), r);
+            }
+            Err(e) => log::warn!("{}:{}: unreadable record skipped, its trial runs again ({e})", path.display(), i + 1),
         }
     }
     Ok(done)
 }
 
-/// Progress on stderr: a bar with the ETA, redrawn in place on a terminal, a line every 5%
-/// otherwise.
-struct Progress {
-    total: usize,
-    start: Instant,
-    tty: bool,
-    last_pct: usize,
-}
-
-impl Progress {
-    fn show(&mut self, done: usize, fresh: usize, fresh_total: usize, last: &str) {
-        let elapsed = self.start.elapsed().as_secs_f64();
-        let eta = if fresh > 0 { elapsed / fresh as f64 * (fresh_total - fresh) as f64 } else { f64::NAN };
-        let width = 30;
-        let filled = width * done / self.total.max(1);
-        let bar: String = "#".repeat(filled) + &"-".repeat(width - filled);
-        let line = format!("[{bar}] {done}/{} trials  elapsed {}  ETA {}  last: {last}", self.total, clock(elapsed), clock(eta));
-        let pct = 100 * done / self.total.max(1);
-        if self.tty {
-            eprint!("\r{line:<120}");
-            if done == self.total {
-                eprintln!();
-            }
-        } else if pct >= self.last_pct + 5 || done == self.total {
-            self.last_pct = pct;
-            eprintln!("{line}");
-        }
-    }
-}
-
-fn clock(s: f64) -> String {
-    if !s.is_finite() {
-        return "--:--".into();
-    }
-    let s = s.round() as u64;
-    format!("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
-}
-
-/// Runs (or resumes) a study into `out` with `threads` workers; returns every record in plan
-/// order.
-pub fn run_study(config: &StudyConfig, out: &Path, threads: usize, runner: &Runner, command: &str) -> Result<Vec<TrialRecord>> {
+/// Runs (or resumes) a study into `out`; returns every record in plan order.
+pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner: &Runner, command: &str) -> Result<Vec<TrialRecord>> {
     config.validate()?;
     let plan = config.plan();
+    for id in &options.rrd {
+        if !plan.iter().any(|p| &p.id == id) {
+            bail!("--rrd {id}: no such trial in this study");
+        }
+    }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let manifest_path = out.join("study.json");
     if let Ok(text) = std::fs::read_to_string(&manifest_path) {
@@ -393,113 +353,98 @@ pub fn run_study(config: &StudyConfig, out: &Path, threads: usize, runner: &Runn
     }
     let todo: Vec<&PlannedTrial> = plan.iter().filter(|p| !done.contains_key(&p.id)).collect();
     if !done.is_empty() {
-        eprintln!("vfbench study: resuming, {} of {} trials already done", done.len(), plan.len());
+        log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
     }
-    let mut progress =
-        Progress { total: plan.len(), start: Instant::now(), tty: std::io::IsTerminal::is_terminal(&std::io::stderr()), last_pct: 0 };
+    let force_trials: BTreeSet<String> = config.force_figure_trials().into_iter().collect();
+    let outputs_of = |p: &PlannedTrial| Outputs {
+        record_forces: force_trials.contains(&p.id),
+        rrd_path: options.rrd.contains(&p.id).then(|| out.join("rrd").join(format!("{}.rrd", p.id))),
+        ..Outputs::default()
+    };
+    if !options.rrd.is_empty() {
+        std::fs::create_dir_all(out.join("rrd"))?;
+    }
+    let progress = Progress::new(plan.len(), done.len(), options.progress);
     let next = AtomicUsize::new(0);
     let (tx, rx) = std::sync::mpsc::channel::<TrialRecord>();
     let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
-    let already = done.len();
-    let threads = threads.max(1).min(todo.len().max(1));
+    let threads = options.threads.max(1).min(todo.len().max(1));
     std::thread::scope(|scope| -> Result<()> {
         for _ in 0..threads {
             let tx = tx.clone();
-            let (next, todo) = (&next, &todo);
+            let (next, todo, outputs_of) = (&next, &todo, &outputs_of);
             scope.spawn(move || loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(p) = todo.get(i) else { break };
-                if tx.send(run_planned(config, p, runner)).is_err() {
+                if tx.send(run_planned(config, p, runner, &outputs_of(p), out)).is_err() {
                     break;
                 }
             });
         }
         drop(tx);
-        let mut fresh = 0;
         for r in rx {
             writeln!(file, "{}", serde_json::to_string(&r)?)?;
             file.flush()?;
-            fresh += 1;
-            let last = format!("{} {}", r.plan.id, if r.success { "inserted" } else { r.reason.as_str() });
+            progress.done(&r);
             done.insert(r.plan.id.clone(), r);
-            progress.show(already + fresh, fresh, todo.len(), &last);
         }
         Ok(())
     })?;
+    progress.finish();
     Ok(plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect())
 }
 
-/// The per-trial CSV: one row per trial in plan order, every metric.
-pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
-    w.write_record([
-        "id",
-        "participant",
-        "condition",
-        "block",
-        "run",
-        "participant_seed",
-        "seed",
-        "success",
-        "reason",
-        "manipulation_time_s",
-        "sim_time_s",
-        "final_position_error_mm",
-        "final_angle_error_deg",
-        "peak_contact_force_n",
-        "mean_contact_force_n",
-        "effort_n_s",
-        "jams",
-        "trajectory_force_at_target_n",
-        "time_to_first_detection_s",
-        "cost_physics_mean_us",
-        "cost_physics_max_us",
-        "cost_render_mean_us",
-        "cost_render_max_us",
-        "cost_detection_mean_us",
-        "cost_detection_max_us",
-        "cost_controller_mean_us",
-        "cost_controller_max_us",
-        "wall_time_s",
-    ])?;
-    let opt = |v: Option<f64>| v.map(|v| format!("{v}")).unwrap_or_default();
-    for r in records {
-        let cost =
-            |stage: &str, what: &str| r.costs.as_ref().and_then(|c| c[stage][what].as_f64()).map(|v| format!("{v:.1}")).unwrap_or_default();
-        let p = &r.plan;
-        w.write_record([
-            p.id.clone(),
-            p.participant.to_string(),
-            p.condition.name().to_string(),
-            p.block.to_string(),
-            p.run.to_string(),
-            p.participant_seed.to_string(),
-            p.seed.to_string(),
-            r.success.to_string(),
-            r.reason.clone(),
-            opt(r.manipulation_time_s),
-            format!("{}", r.sim_time_s),
-            format!("{}", r.final_position_error_mm),
-            format!("{}", r.final_angle_error_deg),
-            format!("{}", r.peak_contact_force_n),
-            format!("{}", r.mean_contact_force_n),
-            format!("{}", r.effort_n_s),
-            r.jams.to_string(),
-            opt(r.trajectory_force_at_target_n),
-            opt(r.time_to_first_detection_s),
-            cost("physics", "mean_us"),
-            cost("physics", "max_us"),
-            cost("render", "mean_us"),
-            cost("render", "max_us"),
-            cost("detection", "mean_us"),
-            cost("detection", "max_us"),
-            cost("controller", "mean_us"),
-            cost("controller", "max_us"),
-            format!("{:.2}", r.wall_time_s),
-        ])?;
+/// The study's progress: a bar with the ETA on a terminal (indicatif), a log line every 10 %
+/// otherwise.
+struct Progress {
+    bar: indicatif::ProgressBar,
+    total: usize,
+    logged_tenths: std::cell::Cell<usize>,
+}
+
+impl Progress {
+    fn new(total: usize, already: usize, show: bool) -> Progress {
+        let bar = if show && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            let bar = indicatif::ProgressBar::new(total as u64);
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} trials  elapsed {elapsed_precise}  ETA {eta_precise}  {msg}")
+            {
+                bar.set_style(style);
+            }
+            bar
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        bar.set_position(already as u64);
+        bar.reset_eta();
+        Progress { bar, total, logged_tenths: std::cell::Cell::new(10 * already / total.max(1)) }
     }
-    w.flush()?;
-    Ok(())
+
+    fn done(&self, r: &TrialRecord) {
+        self.bar.inc(1);
+        self.bar.set_message(format!("last: {} {}", r.plan.id, r.reason()));
+        let tenths = 10 * self.bar.position() as usize / self.total.max(1);
+        if self.bar.is_hidden() && tenths > self.logged_tenths.get() {
+            self.logged_tenths.set(tenths);
+            log::info!(
+                "{}/{} trials, elapsed {:.0} s, ETA {:.0} s",
+                self.bar.position(),
+                self.total,
+                self.bar.elapsed().as_secs_f64(),
+                self.bar.eta().as_secs_f64()
+            );
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+/// The per-trial CSV: one row per trial in plan order, every metric, columns from the record's
+/// serde form (`table.rs`).
+pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
+    crate::table::write_csv(path, &TrialRecord::template(), records, &["metrics"])
 }
 
 /// The output folder of a study by default: results/study.

@@ -7,7 +7,7 @@
 //! suite fast; the dwell only delays the insertion, the loop is the same.
 
 use vfbench::demos::load_fixtures;
-use vfbench::episode::{run_trial, Condition, Fixtures, TrialConfig, TrialResult};
+use vfbench::{run_trial, Condition, Fixtures, Metrics, Outputs, TrialConfig};
 
 fn fixtures() -> Fixtures {
     load_fixtures(&vfbench_sim::repo_root()).expect("trained fixtures in models/fixtures")
@@ -15,33 +15,34 @@ fn fixtures() -> Fixtures {
 
 fn config(condition: Condition, seed: u64) -> TrialConfig {
     let mut config = TrialConfig::new(condition, seed);
-    config.time_limit_s = 45.0;
-    config.calibration.align_dwell_s = 2.0;
+    config.settings.time_limit_s = 45.0;
+    config.settings.calibration.align_dwell_s = 2.0;
     config
 }
 
-fn trial(condition: Condition, seed: u64) -> TrialResult {
-    run_trial(&config(condition, seed), &fixtures()).unwrap()
+fn run(config: &TrialConfig) -> Metrics {
+    run_trial(config, &fixtures(), &Outputs::default()).unwrap().metrics
 }
 
-fn assert_inserted(r: &TrialResult) {
-    assert!(r.success, "{:?} seed {}: {}", r.condition, r.seed, r.reason);
-    assert!(r.final_position_error_m < 0.7e-3 && r.final_angle_error_deg < 4.0, "{r:?}");
+fn trial(condition: Condition, seed: u64) -> Metrics {
+    run(&config(condition, seed))
+}
+
+fn assert_inserted(condition: Condition, seed: u64, r: &Metrics) {
+    assert!(r.success, "{condition:?} seed {seed}: {}", r.reason);
+    assert!(r.final_position_error_mm < 0.7 && r.final_angle_error_deg < 4.0, "{r:?}");
     assert!(r.manipulation_time_s.unwrap() > 1.0);
+    assert_eq!((r.detector_errors, r.mle_errors, r.trajectory_errors, r.sim_warnings), (0, 0, 0, 0), "{r:?}");
 }
 
 #[test]
 fn a_seeded_visual_servoing_trial_inserts_and_is_reproducible() {
     let a = trial(Condition::ProbVisualServoing, 1);
-    assert_inserted(&a);
+    assert_inserted(Condition::ProbVisualServoing, 1, &a);
     assert!(a.time_to_first_detection_s.is_some());
     let b = trial(Condition::ProbVisualServoing, 1);
     // Same seed, same numbers (wall-clock costs aside).
-    assert_eq!(a.manipulation_time_s, b.manipulation_time_s);
-    assert_eq!(a.final_position_error_m, b.final_position_error_m);
-    assert_eq!(a.effort_n_s, b.effort_n_s);
-    assert_eq!(a.peak_contact_force_n, b.peak_contact_force_n);
-    assert_eq!(a.jams, b.jams);
+    assert_eq!(a, b);
 }
 
 #[test]
@@ -56,7 +57,7 @@ fn every_condition_inserts_in_seeded_trials() {
         (Condition::NoFixture, &[7][..]),
     ] {
         for &seed in seeds {
-            assert_inserted(&trial(condition, seed));
+            assert_inserted(condition, seed, &trial(condition, seed));
         }
     }
 }
@@ -65,7 +66,7 @@ fn every_condition_inserts_in_seeded_trials() {
 fn the_trajectory_fixture_costs_little_at_the_target() {
     // Section VI-D: the fixture towards E, 3 cm off the target F, adds little force at F.
     let r = trial(Condition::ProbMultiModal, 5);
-    assert_inserted(&r);
+    assert_inserted(Condition::ProbMultiModal, 5, &r);
     let f = r.trajectory_force_at_target_n.expect("measured near the target");
     assert!(f < 0.5, "trajectory fixture adds {f:.3} N at the target");
 }
@@ -73,12 +74,14 @@ fn the_trajectory_fixture_costs_little_at_the_target() {
 #[test]
 fn a_covered_lens_leaves_no_visual_fixture_and_the_trial_ends_cleanly() {
     let mut config = config(Condition::ProbVisualServoing, 3);
-    config.lens_covered = true;
-    config.time_limit_s = 15.0;
-    let r = run_trial(&config, &fixtures()).unwrap();
+    config.settings.lens_covered = true;
+    config.settings.time_limit_s = 15.0;
+    let r = run(&config);
     assert!(r.time_to_first_detection_s.is_none(), "{r:?}");
     assert!(r.success || r.reason == "timeout", "{}", r.reason);
-    assert!(r.final_position_error_m.is_finite());
+    assert!(r.final_position_error_mm.is_finite());
+    // A black frame is "nothing found", not a detector error.
+    assert_eq!(r.detector_errors, 0);
 }
 
 /// The paper's flexibility claim (Table I, VI-D): 5 s into the trial the operator decides on the
@@ -92,17 +95,48 @@ fn the_probabilistic_fixtures_let_the_operator_switch_connectors_and_the_baselin
     let (a, f) = (site("socket_A"), site("socket_F"));
     let switched = |condition| {
         let mut c = config(condition, 2);
-        c.switch_to = Some((5.0, 'A'));
-        c.time_limit_s = 40.0;
-        run_trial(&c, &fixtures()).unwrap()
+        c.settings.switch_to = Some((5.0, 'A'));
+        c.settings.time_limit_s = 40.0;
+        run(&c)
     };
     for condition in [Condition::ProbMultiModal, Condition::ProbVisualServoing] {
         let r = switched(condition);
-        assert_inserted(&r);
+        assert_inserted(condition, 2, &r);
     }
     let r = switched(Condition::MultiModal);
     assert!(!r.success, "the baseline let the operator insert into A: {r:?}");
     let tip = nalgebra::Vector2::new(r.final_tip_xy_m[0], r.final_tip_xy_m[1]);
     let towards_f = (tip - a).dot(&(f - a).normalize());
     assert!(towards_f > 5e-3, "the plug ended {:.1} mm from A towards F", towards_f * 1e3);
+}
+
+/// A condition whose trajectory fixture is not trained is refused, not run as another one.
+#[test]
+fn a_missing_trajectory_fixture_is_an_error_not_another_condition() {
+    let none = Fixtures::default();
+    for condition in [Condition::ProbMultiModal, Condition::MultiModal] {
+        let err = run_trial(&config(condition, 1), &none, &Outputs::default()).unwrap_err();
+        assert!(format!("{err:#}").contains("train-fixture"), "{err:#}");
+    }
+    // The conditions without one still run.
+    let mut c = config(Condition::ProbVisualServoing, 1);
+    c.settings.time_limit_s = 0.5;
+    assert!(run_trial(&c, &none, &Outputs::default()).is_ok());
+}
+
+/// What is observed of a trial does not change it: the same metrics with the forces and the
+/// path kept, and with the trace on.
+#[test]
+fn keeping_forces_paths_and_traces_changes_no_number() {
+    let mut c = config(Condition::ProbMultiModal, 3);
+    c.settings.time_limit_s = 6.0;
+    let plain = run_trial(&c, &fixtures(), &Outputs::default()).unwrap();
+    let kept = run_trial(&c, &fixtures(), &Outputs { record_forces: true, record_path: true, trace: true, rrd_path: None }).unwrap();
+    assert_eq!(plain.metrics, kept.metrics);
+    assert!(plain.forces.is_empty() && plain.path.is_empty());
+    // Every 10 ms of the 6 s; the path only during the approach.
+    let expected = kept.metrics.sim_time_s * 100.0;
+    assert!((kept.forces.len() as f64 - expected).abs() <= 1.0, "{} force samples in {} s", kept.forces.len(), kept.metrics.sim_time_s);
+    assert!(!kept.path.is_empty() && kept.path.len() < kept.forces.len());
+    assert!(kept.forces.iter().all(|f| f.visual_n.is_some() && f.trajectory_n.is_some()));
 }

@@ -3,21 +3,19 @@
 
 use std::collections::BTreeMap;
 
-use vfbench::episode::{run_trial, Condition, TrialConfig};
 use vfbench::recording::{read_back, IMAGE_PERIOD_S, STATE_PERIOD_S};
+use vfbench::{run_trial, Condition, Outputs, TrialConfig};
 
 #[test]
 fn a_recorded_trial_reads_back_with_every_entity() {
     let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let path = std::env::temp_dir().join(format!("vfbench-recording-{}.rrd", std::process::id()));
     let mut config = TrialConfig::new(Condition::ProbMultiModal, 1);
-    config.time_limit_s = 4.0;
-    config.rrd_path = Some(path.clone());
-    let with = run_trial(&config, &fixtures).unwrap();
+    config.settings.time_limit_s = 4.0;
+    let with = run_trial(&config, &fixtures, &Outputs { rrd_path: Some(path.clone()), ..Outputs::default() }).unwrap();
     // Recording does not change the trial.
-    config.rrd_path = None;
-    let without = run_trial(&config, &fixtures).unwrap();
-    assert_eq!((with.effort_n_s, with.final_position_error_m), (without.effort_n_s, without.final_position_error_m));
+    let without = run_trial(&config, &fixtures, &Outputs::default()).unwrap();
+    assert_eq!(with.metrics, without.metrics);
 
     let entries = read_back(&path).unwrap();
     let _ = std::fs::remove_file(&path);

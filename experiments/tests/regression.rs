@@ -1,6 +1,7 @@
 //! CI regression on insertion success: a short seeded batch of every condition (3 simulated
 //! participants × 1 trial, 60 s limit: the `--quick` study with the no-fixture floor added)
-//! against the committed baseline `results/regression/baseline.json`.
+//! against the committed baseline `results/regression/baseline.json`, which holds the batch's
+//! configuration and its per-condition summary rows (`report::ConditionSummary`, serde).
 //!
 //! Bounds (stated here and in results/regression/README.md):
 //! - success rate of each condition ≥ baseline − 1/3 (one trial of slack: rendering on another
@@ -10,10 +11,17 @@
 //!
 //! `VFBENCH_BLESS=1 cargo test --release -p vfbench --test regression` rewrites the baseline.
 
-use serde_json::{json, Value};
-use vfbench::episode::Condition;
-use vfbench::report::summarise;
-use vfbench::study::{run_study, StudyConfig};
+use serde::{Deserialize, Serialize};
+use vfbench::report::{summarise, ConditionSummary};
+use vfbench::study::{run_study, RunOptions, StudyConfig};
+use vfbench::Condition;
+
+#[derive(Serialize, Deserialize)]
+struct Baseline {
+    git_revision: String,
+    config: StudyConfig,
+    conditions: Vec<ConditionSummary>,
+}
 
 #[test]
 fn insertion_success_and_time_do_not_regress() {
@@ -23,46 +31,34 @@ fn insertion_success_and_time_do_not_regress() {
     config.conditions = Condition::ALL.to_vec();
     let out = std::env::temp_dir().join(format!("vfbench-regression-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let records = run_study(&config, &out, 2, &vfbench::study::trial_runner(&fixtures), "regression test").unwrap();
+    let options = RunOptions { threads: 2, ..Default::default() };
+    let records = run_study(&config, &out, &options, &vfbench::study::trial_runner(&fixtures), "regression test").unwrap();
     let _ = std::fs::remove_dir_all(&out);
-    let summary = summarise(&config.conditions, &records);
-    let now: Vec<Value> = summary
-        .iter()
-        .map(|s| {
-            json!({
-                "condition": s.condition.name(),
-                "trials": s.trials,
-                "success_rate": s.success_rate,
-                "median_time_s": if s.time_median_s.is_finite() { json!(s.time_median_s) } else { Value::Null },
-            })
-        })
-        .collect();
+    let now = summarise(&config.conditions, &records);
     let path = root.join("results/regression/baseline.json");
     if std::env::var("VFBENCH_BLESS").is_ok() {
-        let rev = vfbench::provenance::Provenance::collect().git_revision;
-        let doc = json!({ "git_revision": rev, "config": config, "conditions": now });
+        let doc = Baseline { git_revision: vfbench::provenance::Provenance::collect().git_revision, config, conditions: now };
         std::fs::write(&path, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
         return;
     }
-    let baseline: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("results/regression/baseline.json")).unwrap();
-    assert_eq!(baseline["config"], serde_json::to_value(&config).unwrap(), "the batch changed: re-bless the baseline");
+    let text = std::fs::read_to_string(&path).expect("results/regression/baseline.json");
+    let baseline: Baseline = serde_json::from_str(&text).expect("a baseline of this format (re-bless it)");
+    assert_eq!(baseline.config, config, "the batch changed: re-bless the baseline");
     let mut report = Vec::new();
     let (mut fixture_now, mut fixture_base, mut fixture_n) = (0.0, 0.0, 0.0);
-    for (b, n) in baseline["conditions"].as_array().unwrap().iter().zip(&now) {
-        assert_eq!(b["condition"], n["condition"]);
-        let (sb, sn) = (b["success_rate"].as_f64().unwrap(), n["success_rate"].as_f64().unwrap());
-        if sn < sb - 1.0 / 3.0 - 1e-9 {
-            report.push(format!("{}: success rate {sn:.2} < baseline {sb:.2} − 1/3", n["condition"]));
+    for (b, n) in baseline.conditions.iter().zip(&now) {
+        assert_eq!(b.condition, n.condition);
+        let name = n.condition.name();
+        if n.success_rate < b.success_rate - 1.0 / 3.0 - 1e-9 {
+            report.push(format!("{name}: success rate {:.2} < baseline {:.2} − 1/3", n.success_rate, b.success_rate));
         }
-        if n["condition"] != "no-fixture" {
-            fixture_now += sn;
-            fixture_base += sb;
+        if n.condition != Condition::NoFixture {
+            fixture_now += n.success_rate;
+            fixture_base += b.success_rate;
             fixture_n += 1.0;
         }
-        if let (Some(tb), Some(tn)) = (b["median_time_s"].as_f64(), n["median_time_s"].as_f64()) {
-            if tn > 1.5 * tb + 3.0 {
-                report.push(format!("{}: median time {tn:.1} s > 1.5 × baseline {tb:.1} s + 3 s", n["condition"]));
-            }
+        if b.time_median_s.is_finite() && n.time_median_s > 1.5 * b.time_median_s + 3.0 {
+            report.push(format!("{name}: median time {:.1} s > 1.5 × baseline {:.1} s + 3 s", n.time_median_s, b.time_median_s));
         }
     }
     if fixture_now / fixture_n < fixture_base / fixture_n - 0.15 {

@@ -5,8 +5,8 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use vfbench::episode::{run_trial, Condition, TrialConfig};
-use vfbench::study::{read_records, run_study, StudyConfig, TrialRecord};
+use vfbench::study::{read_records, run_study, RunOptions, StudyConfig, TrialRecord};
+use vfbench::{run_trial, Condition, Metrics, Outputs, TrialConfig};
 
 fn tiny() -> StudyConfig {
     let mut c = StudyConfig {
@@ -26,6 +26,10 @@ fn tmp(name: &str) -> std::path::PathBuf {
     d
 }
 
+fn opts(threads: usize) -> RunOptions {
+    RunOptions { threads, ..Default::default() }
+}
+
 /// The metrics of a record without its wall-clock costs.
 fn metrics(r: &TrialRecord) -> String {
     let mut v = serde_json::to_value(r).unwrap();
@@ -40,13 +44,13 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let calls = AtomicUsize::new(0);
-    let runner = |t: &TrialConfig| {
+    let runner = |t: &TrialConfig, o: &Outputs| {
         calls.fetch_add(1, Ordering::SeqCst);
-        run_trial(t, &fixtures)
+        run_trial(t, &fixtures, o)
     };
     let (a, b) = (tmp("one"), tmp("two"));
-    let one: Vec<String> = run_study(&config, &a, 1, &runner, "test").unwrap().iter().map(metrics).collect();
-    let two: Vec<String> = run_study(&config, &b, 2, &runner, "test").unwrap().iter().map(metrics).collect();
+    let one: Vec<String> = run_study(&config, &a, &opts(1), &runner, "test").unwrap().iter().map(metrics).collect();
+    let two: Vec<String> = run_study(&config, &b, &opts(2), &runner, "test").unwrap().iter().map(metrics).collect();
     assert_eq!(one.len(), 4);
     assert_eq!(one, two);
     assert_eq!(calls.load(Ordering::SeqCst), 8);
@@ -57,7 +61,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     let lines: Vec<&str> = text.lines().collect();
     let torn = &lines[2][..lines[2].len() / 2];
     std::fs::write(&path, format!("{}\n{}\n{torn}", lines[0], lines[1])).unwrap();
-    let again: Vec<String> = run_study(&config, &a, 2, &runner, "test").unwrap().iter().map(metrics).collect();
+    let again: Vec<String> = run_study(&config, &a, &opts(2), &runner, "test").unwrap().iter().map(metrics).collect();
     assert_eq!(again, one);
     assert_eq!(calls.load(Ordering::SeqCst), 10, "only the two lost trials ran again");
     let records: BTreeMap<String, TrialRecord> = read_records(&path).unwrap();
@@ -67,7 +71,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     // Resuming into a folder of another study is refused.
     let mut other = config.clone();
     other.seed = 2;
-    let err = run_study(&other, &a, 1, &runner, "test").unwrap_err().to_string();
+    let err = run_study(&other, &a, &opts(1), &runner, "test").unwrap_err().to_string();
     assert!(err.contains("another configuration"), "{err}");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
@@ -79,27 +83,28 @@ fn a_panicking_or_failing_trial_is_recorded_and_the_study_goes_on() {
     let config = tiny();
     let plan = config.plan();
     let (bad_panic, bad_error) = (plan[0].seed, plan[1].seed);
-    let runner = |t: &TrialConfig| {
+    let runner = |t: &TrialConfig, o: &Outputs| {
         if t.seed == bad_panic {
             panic!("injected failure");
         }
         if t.seed == bad_error {
             anyhow::bail!("injected error");
         }
-        run_trial(t, &fixtures)
+        run_trial(t, &fixtures, o)
     };
     let out = tmp("panic");
-    let records = run_study(&config, &out, 2, &runner, "test").unwrap();
+    let records = run_study(&config, &out, &opts(2), &runner, "test").unwrap();
     assert_eq!(records.len(), 4);
-    assert!(!records[0].success && records[0].reason.contains("panic: injected failure"), "{}", records[0].reason);
-    assert!(!records[1].success && records[1].reason.contains("error: injected error"), "{}", records[1].reason);
-    assert!(records[2..].iter().all(|r| r.sim_time_s > 1.9), "the other trials ran");
+    assert!(!records[0].success() && records[0].reason().contains("panic: injected failure"), "{}", records[0].reason());
+    assert!(!records[1].success() && records[1].reason().contains("error: injected error"), "{}", records[1].reason());
+    assert!(records[..2].iter().all(|r| r.metrics.is_none()), "a failed trial has no metrics");
+    assert!(records[2..].iter().all(|r| r.metric(|m| m.sim_time_s).unwrap() > 1.9), "the other trials ran");
     let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
 fn a_bad_configuration_is_refused_before_any_work() {
-    let runner = |_: &TrialConfig| -> anyhow::Result<vfbench::episode::TrialResult> { panic!("no trial may run") };
+    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench::TrialResult> { panic!("no trial may run") };
     let bad = [
         StudyConfig { participants: 0, ..Default::default() },
         StudyConfig { conditions: vec![], ..Default::default() },
@@ -122,7 +127,7 @@ fn a_bad_configuration_is_refused_before_any_work() {
     ];
     for c in bad {
         let out = tmp("bad");
-        assert!(run_study(&c, &out, 1, &runner, "test").is_err(), "{c:?}");
+        assert!(run_study(&c, &out, &opts(1), &runner, "test").is_err(), "{c:?}");
         assert!(!out.join("study.json").exists(), "nothing written for {c:?}");
     }
     // Unknown fields of a configuration file are an error, not silently ignored.
@@ -176,8 +181,7 @@ fn the_report_summarises_known_records() {
             let ci = config.conditions.iter().position(|c| *c == p.condition).unwrap() as f64;
             // Time = 10 + 5·condition + participant + run; participant 4 fails its first multi-modal trial.
             let failed = p.participant == 4 && p.condition == Condition::MultiModal && p.run == 1;
-            TrialRecord {
-                plan: p.clone(),
+            let metrics = Metrics {
                 success: !failed,
                 reason: if failed { "timeout".into() } else { "inserted".into() },
                 manipulation_time_s: (!failed).then(|| 10.0 + 5.0 * ci + p.participant as f64 + p.run as f64),
@@ -187,12 +191,10 @@ fn the_report_summarises_known_records() {
                 peak_contact_force_n: 20.0,
                 mean_contact_force_n: 1.0,
                 effort_n_s: 20.0 + ci + 0.5 * p.participant as f64,
-                jams: 0,
-                trajectory_force_at_target_n: None,
                 time_to_first_detection_s: Some(0.033),
-                costs: None,
-                wall_time_s: 1.0,
-            }
+                ..Metrics::default()
+            };
+            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0 }
         })
         .collect();
     let out = tmp("report");
@@ -205,8 +207,7 @@ fn the_report_summarises_known_records() {
         command: "test".into(),
         plan: plan.clone(),
     };
-    let fixtures = vfbench::episode::Fixtures { towards_e: None, towards_f: None };
-    let summary = vfbench::report::write_outputs(&out, &manifest, &records, &fixtures, 60.0, false).unwrap();
+    let summary = vfbench::report::write_outputs(&out, &manifest, &records, 60.0, false).unwrap();
     // prob-multi-modal: times 10 + p + r for p in 1..=4, r in 1..=2, mean and sample variance by hand.
     let t: Vec<f64> = (1..=4).flat_map(|p| (1..=2).map(move |r| 10.0 + p as f64 + r as f64)).collect();
     let mean = t.iter().sum::<f64>() / 8.0;
@@ -215,6 +216,25 @@ fn the_report_summarises_known_records() {
     assert_eq!((summary[2].inserted, summary[2].trials), (7, 8));
     let csv = std::fs::read_to_string(out.join("trials.csv")).unwrap();
     assert_eq!(csv.lines().count(), plan.len() + 1);
+    // The header comes from the record's fields: the plan's, every metric's, the costs'.
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for column in [
+        "id",
+        "participant_seed",
+        "success",
+        "manipulation_time_s",
+        "effort_n_s",
+        "detector_errors",
+        "sim_warnings",
+        "failure",
+        "costs_render_mean_us",
+        "wall_time_s",
+    ] {
+        assert!(header.contains(&column), "{column} missing from {header:?}");
+    }
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let at = |c: &str| header.iter().position(|h| *h == c).unwrap();
+    assert_eq!((row[at("id")], row[at("success")], row[at("manipulation_time_s")]), (plan[0].id.as_str(), "true", "12.0"));
     assert_eq!(std::fs::read_to_string(out.join("summary.csv")).unwrap().lines().count(), 4);
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains(&format!("| prob-multi-modal | high | 8/8 | {mean:.1} ({var:.1})")), "{md}");

@@ -679,10 +679,11 @@ impl Sim {
     }
 }
 
-/// SAFETY: pos points to 3 and mat to 9 (row-major) valid values.
+/// # Safety
+/// `pos` points to 3 and `mat` to 9 (row-major) valid, initialised values.
 unsafe fn pose_from(pos: *const f64, mat: *const f64) -> Isometry3<f64> {
-    let p = Vector3::new(*pos, *pos.add(1), *pos.add(2));
-    let r = Matrix3::from_row_slice(std::slice::from_raw_parts(mat, 9));
+    // SAFETY: the caller guarantees 3 readable values at pos and 9 at mat.
+    let (p, r) = unsafe { (Vector3::new(*pos, *pos.add(1), *pos.add(2)), Matrix3::from_row_slice(std::slice::from_raw_parts(mat, 9))) };
     let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
     Isometry3::from_parts(Translation3::from(p), rot)
 }

@@ -1,0 +1,159 @@
+//! What a trial is: its condition, its two seeds and its settings ([`TrialConfig`]); and what is
+//! observed of it without changing its numbers ([`Outputs`]).
+//!
+//! A study's template of every trial is a [`TrialSettings`]: the study sets the condition and
+//! the seeds per trial and copies nothing else.
+
+use serde::{Deserialize, Serialize};
+use vfbench_sim::models::cubesat;
+
+use crate::camera::CameraModel;
+use crate::condition::Condition;
+use crate::operator::Calibration;
+
+/// Upper bound of the camera image (pixels): the models' offscreen buffer.
+pub const MAX_CAMERA_SIZE_PX: [u32; 2] = [640, 480];
+
+/// One trial: a condition, the seeds, the settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrialConfig {
+    pub condition: Condition,
+    /// The trial's seed: the operator's moment-to-moment noise (perception draws, tremor
+    /// phases, dwell) and the camera noise (`seeds.rs`).
+    pub seed: u64,
+    /// The participant's seed: the person's parameters (the same person across the trials of a
+    /// study). None: drawn from `seed`.
+    #[serde(default)]
+    pub participant_seed: Option<u64>,
+    #[serde(default)]
+    pub settings: TrialSettings,
+}
+
+/// Everything a trial depends on besides its condition and seeds. Missing fields of a
+/// configuration file take the defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrialSettings {
+    /// The operator's target connector (VI-C: the front-left F).
+    pub target: char,
+    /// Optionally switch to another connector at a time (s) of the trial.
+    pub switch_to: Option<(f64, char)>,
+    pub camera_rate_hz: f64,
+    pub camera_latency_s: f64,
+    /// CAM1 image size (pixels, at most [`MAX_CAMERA_SIZE_PX`]).
+    pub camera_size_px: [u32; 2],
+    pub camera: CameraModel,
+    /// A covered lens: every frame black.
+    pub lens_covered: bool,
+    /// Gating length l_x = l_y of (8) (m). The paper's 0.06 is for its board; ours has
+    /// same-orientation neighbours 30–48 mm apart, and with l = 6 cm the MoE never singles one
+    /// out (controller/README.md). Default 0.01: a neighbour 48 mm away keeps a weight of 1e-4.
+    pub gating_length_xy_m: f64,
+    pub time_limit_s: f64,
+    /// Start: plug this high above the board centre (m).
+    pub start_height_m: f64,
+    /// Offset of the start pose from above the board centre (m, world x and y).
+    pub start_offset_xy_m: [f64; 2],
+    pub calibration: Calibration,
+    /// Render and detect at all (demonstrations without fixtures are recorded without camera).
+    pub camera_enabled: bool,
+}
+
+impl Default for TrialSettings {
+    fn default() -> Self {
+        TrialSettings {
+            target: 'F',
+            switch_to: None,
+            camera_rate_hz: 30.0,
+            camera_latency_s: 0.033,
+            camera_size_px: MAX_CAMERA_SIZE_PX,
+            camera: CameraModel::default(),
+            lens_covered: false,
+            gating_length_xy_m: 0.01,
+            time_limit_s: 90.0,
+            start_height_m: 0.2,
+            start_offset_xy_m: [0.0, 0.0],
+            calibration: Calibration::default(),
+            camera_enabled: true,
+        }
+    }
+}
+
+/// What is observed of a trial. None of it changes the trial's numbers (tested).
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    /// Log a state line every [`crate::trace::PERIOD_S`] of simulated time (target
+    /// `vfbench::trace`, level debug).
+    pub trace: bool,
+    /// Keep the remote end-effector path every 10 ms of the approach (demonstrations).
+    pub record_path: bool,
+    /// Keep the forces every 10 ms (the report's forces figure).
+    pub record_forces: bool,
+    /// Write a rerun recording of the trial here (`recording.rs`).
+    pub rrd_path: Option<std::path::PathBuf>,
+}
+
+impl TrialConfig {
+    /// A trial of `condition` with default settings.
+    pub fn new(condition: Condition, seed: u64) -> TrialConfig {
+        TrialConfig { condition, seed, participant_seed: None, settings: TrialSettings::default() }
+    }
+
+    /// The seed of the participant's parameters.
+    pub fn participant_seed(&self) -> u64 {
+        self.participant_seed.unwrap_or(self.seed)
+    }
+}
+
+impl Default for TrialConfig {
+    fn default() -> Self {
+        TrialConfig::new(Condition::ProbMultiModal, 1)
+    }
+}
+
+impl TrialSettings {
+    /// A clear error for values no trial can run with (checked before any work starts).
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be positive and finite, got {v}"))
+            }
+        };
+        positive("time_limit_s", self.time_limit_s)?;
+        positive("camera_rate_hz", self.camera_rate_hz)?;
+        positive("start_height_m", self.start_height_m)?;
+        positive("gating_length_xy_m", self.gating_length_xy_m)?;
+        positive("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit)?;
+        positive("calibration.align_dwell_s", self.calibration.align_dwell_s)?;
+        if !(self.camera_latency_s.is_finite() && self.camera_latency_s >= 0.0) {
+            return Err(format!("camera_latency_s must be ≥ 0, got {}", self.camera_latency_s));
+        }
+        let [w, h] = self.camera_size_px;
+        let [max_w, max_h] = MAX_CAMERA_SIZE_PX;
+        if w == 0 || h == 0 || w > max_w || h > max_h {
+            return Err(format!("camera_size_px must be within 1..={max_w} × 1..={max_h} (the models' offscreen buffer), got {w} × {h}"));
+        }
+        let labels: Vec<char> = cubesat::SOCKETS.iter().map(|s| s.label).collect();
+        for label in std::iter::once(self.target).chain(self.switch_to.map(|s| s.1)) {
+            if !labels.contains(&label) {
+                return Err(format!("unknown connector {label:?}: the board has {labels:?}"));
+            }
+        }
+        if let Some((t, _)) = self.switch_to {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(format!("the switch time must be ≥ 0 s, got {t}"));
+            }
+        }
+        if !(self.camera.blur_sigma_px.is_finite()
+            && self.camera.blur_sigma_px >= 0.0
+            && self.camera.noise_sigma.is_finite()
+            && self.camera.noise_sigma >= 0.0)
+        {
+            return Err("camera blur and noise must be ≥ 0".into());
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,169 @@
+//! A trial's metrics, defined once: [`Metrics`] is what trials.jsonl, trials.csv, the report
+//! and the regression baseline read, and it is filled tick by tick in [`Metrics::observe`].
+//! Adding a metric is a field here and its line in `observe` (or `finish`).
+//!
+//! Also the wall-clock costs of the loop's stages ([`StageCosts`]): they vary between runs and
+//! machines, the metrics do not.
+
+use std::collections::VecDeque;
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+use vfbench_controller::manifold::Pose;
+
+use crate::condition::FixtureForces;
+use crate::geometry::InsertionState;
+
+/// Manipulation time starts when the plug first comes this close to the board (m).
+/// Assumption: the paper times "the manipulation"; 10 cm is where the board fills CAM1's view.
+pub const MANIPULATION_START_HEIGHT_M: f64 = 0.10;
+/// The trajectory fixture's share at the target (VI-D) is measured while the plug is within
+/// this distance of the target's axis (m) …
+pub const AT_TARGET_LATERAL_M: f64 = 0.002;
+/// … and this height above its insertion pose (m) …
+pub const AT_TARGET_HEIGHT_M: f64 = 0.02;
+/// … over the last this many seconds before the trial ends.
+pub const AT_TARGET_WINDOW_S: f64 = 0.5;
+
+/// The metrics of one trial.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Metrics {
+    pub success: bool,
+    /// Why the trial ended ("inserted", "timeout", "wrong socket E", "gave up after 12 jams",
+    /// "simulation: …"; `judge.rs`).
+    pub reason: String,
+    /// From the plug first [`MANIPULATION_START_HEIGHT_M`] above the board to insertion (s);
+    /// None if never inserted.
+    pub manipulation_time_s: Option<f64>,
+    /// When the plug first came within [`MANIPULATION_START_HEIGHT_M`] of the board (s).
+    pub manipulation_start_s: Option<f64>,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub sim_time_s: f64,
+    /// Final lateral position and angle error of the plug tip against the target socket.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub final_position_error_mm: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub final_angle_error_deg: f64,
+    /// Where the plug tip ended (world x, y in m).
+    pub final_tip_xy_m: [f64; 2],
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub peak_contact_force_n: f64,
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub mean_contact_force_n: f64,
+    /// ∫ ‖hand force‖ dt on the input device (N·s): the operator's effort.
+    #[serde(deserialize_with = "crate::table::f64_or_nan")]
+    pub effort_n_s: f64,
+    pub jams: u32,
+    /// Mean force (N) the trajectory fixture adds to the visual one at the target (P = 2 only):
+    /// ‖ŵ − w_VS‖ over the last [`AT_TARGET_WINDOW_S`] near the target.
+    pub trajectory_force_at_target_n: Option<f64>,
+    pub time_to_first_detection_s: Option<f64>,
+    /// Errors the trial survived: frames the detector refused, detections without a Gaussian,
+    /// ticks without a trajectory expert, MuJoCo warnings.
+    pub detector_errors: u32,
+    pub mle_errors: u32,
+    pub trajectory_errors: u32,
+    pub sim_warnings: u32,
+}
+
+/// What the metrics see of one tick: the state before the step, the contact after it.
+pub struct TickSample<'a> {
+    pub t_s: f64,
+    pub dt_s: f64,
+    /// Plug tip (end effector) and the current target's insertion pose.
+    pub x_ee: &'a Pose,
+    pub target_site: &'a Pose,
+    pub height_above_board_m: f64,
+    pub fixture: &'a FixtureForces,
+    pub hand_force_n: f64,
+    pub contact_n: f64,
+    pub sim_warnings: usize,
+}
+
+/// The running sums behind the means.
+#[derive(Debug, Default)]
+pub struct Running {
+    contact_sum_n: f64,
+    steps: u64,
+    /// (t, ‖ŵ − w_VS‖) near the target, the last [`AT_TARGET_WINDOW_S`].
+    at_target: VecDeque<(f64, f64)>,
+}
+
+impl Running {
+    pub fn new() -> Running {
+        Running { at_target: VecDeque::with_capacity(1024), ..Default::default() }
+    }
+}
+
+impl Metrics {
+    /// Updates the metrics with one tick.
+    pub fn observe(&mut self, s: &TickSample, run: &mut Running) {
+        self.effort_n_s += s.hand_force_n * s.dt_s;
+        self.trajectory_errors += s.fixture.trajectory_error as u32;
+        if let Some(added_n) = s.fixture.trajectory_added_n {
+            let lateral = (s.x_ee.position - s.target_site.position).xy().norm();
+            if lateral < AT_TARGET_LATERAL_M && s.x_ee.position.z - s.target_site.position.z < AT_TARGET_HEIGHT_M {
+                run.at_target.push_back((s.t_s, added_n));
+                while run.at_target.front().is_some_and(|(t, _)| *t < s.t_s - AT_TARGET_WINDOW_S) {
+                    run.at_target.pop_front();
+                }
+            }
+        }
+        self.peak_contact_force_n = self.peak_contact_force_n.max(s.contact_n);
+        run.contact_sum_n += s.contact_n;
+        run.steps += 1;
+        if self.manipulation_start_s.is_none() && s.height_above_board_m <= MANIPULATION_START_HEIGHT_M {
+            self.manipulation_start_s = Some(s.t_s);
+        }
+        self.sim_warnings += s.sim_warnings as u32;
+    }
+
+    /// The metrics at the end: the final state against the target, the means.
+    pub fn finish(&mut self, run: &Running, sim_time_s: f64, final_tip_xy_m: [f64; 2], at_end: &InsertionState) {
+        self.sim_time_s = sim_time_s;
+        self.final_position_error_mm = at_end.lateral_m * 1e3;
+        self.final_angle_error_deg = at_end.angle_rad.to_degrees();
+        self.final_tip_xy_m = final_tip_xy_m;
+        self.mean_contact_force_n = if run.steps > 0 { run.contact_sum_n / run.steps as f64 } else { 0.0 };
+        self.trajectory_force_at_target_n = if run.at_target.is_empty() {
+            None
+        } else {
+            Some(run.at_target.iter().map(|(_, f)| f).sum::<f64>() / run.at_target.len() as f64)
+        };
+    }
+}
+
+/// Mean and worst of a stage's wall-clock cost.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Cost {
+    pub calls: u64,
+    pub mean_us: f64,
+    pub max_us: f64,
+    #[serde(skip)]
+    total_us: f64,
+}
+
+impl Cost {
+    pub fn add(&mut self, elapsed: Duration) {
+        let us = elapsed.as_secs_f64() * 1e6;
+        self.calls += 1;
+        self.total_us += us;
+        self.max_us = self.max_us.max(us);
+        self.mean_us = self.total_us / self.calls as f64;
+    }
+
+    /// The summed cost (s); after deserialisation from the mean and the count.
+    pub fn total_s(&self) -> f64 {
+        self.mean_us * self.calls as f64 * 1e-6
+    }
+}
+
+/// The wall-clock costs of the loop's stages.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct StageCosts {
+    pub physics: Cost,
+    pub render: Cost,
+    pub detection: Cost,
+    pub controller: Cost,
+}
