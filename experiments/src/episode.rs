@@ -294,6 +294,7 @@ impl<'f> Episode<'f> {
                 hand_force_n: w_hand.fixed_rows::<3>(0).norm(),
                 contact_n: self.sim.contact(self.contact).net_force_n,
                 sim_warnings: warnings.len(),
+                phase: self.operator.phase,
             },
             &mut self.running,
         );

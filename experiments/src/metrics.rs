@@ -13,6 +13,7 @@ use vfbench_controller::manifold::Pose;
 
 use crate::condition::FixtureForces;
 use crate::geometry::InsertionState;
+use crate::operator::Phase;
 
 /// Manipulation time starts when the plug first comes this close to the board (m).
 /// Assumption: the paper times "the manipulation"; 10 cm is where the board fills CAM1's view.
@@ -65,6 +66,19 @@ pub struct Metrics {
     pub mle_errors: u32,
     pub trajectory_errors: u32,
     pub sim_warnings: u32,
+    /// Simulated time the operator spent in each phase (s); they sum to `sim_time_s`.
+    pub phase_time_s: PhaseTimes,
+}
+
+/// Time per operator phase (s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseTimes {
+    pub approach: f64,
+    pub align: f64,
+    pub insert: f64,
+    pub back_off: f64,
+    pub holding: f64,
 }
 
 /// What the metrics see of one tick: the state before the step, the contact after it.
@@ -79,6 +93,8 @@ pub struct TickSample<'a> {
     pub hand_force_n: f64,
     pub contact_n: f64,
     pub sim_warnings: usize,
+    /// The operator's phase during the tick.
+    pub phase: Phase,
 }
 
 /// The running sums behind the means.
@@ -117,6 +133,13 @@ impl Metrics {
             self.manipulation_start_s = Some(s.t_s);
         }
         self.sim_warnings += s.sim_warnings as u32;
+        *match s.phase {
+            Phase::Approach => &mut self.phase_time_s.approach,
+            Phase::Align => &mut self.phase_time_s.align,
+            Phase::Insert => &mut self.phase_time_s.insert,
+            Phase::BackOff => &mut self.phase_time_s.back_off,
+            Phase::Holding => &mut self.phase_time_s.holding,
+        } += s.dt_s;
     }
 
     /// The metrics at the end: the final state against the target, the means.

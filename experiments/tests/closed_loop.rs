@@ -33,6 +33,11 @@ fn assert_inserted(condition: Condition, seed: u64, r: &Metrics) {
     assert!(r.final_position_error_mm < 0.7 && r.final_angle_error_deg < 4.0, "{r:?}");
     assert!(r.manipulation_time_s.unwrap() > 1.0);
     assert_eq!((r.detector_errors, r.mle_errors, r.trajectory_errors, r.sim_warnings), (0, 0, 0, 0), "{r:?}");
+    // Every tick is in one phase: the phase times add up to the trial (to rounding over ~1e4 ticks).
+    let p = r.phase_time_s;
+    let sum = p.approach + p.align + p.insert + p.back_off + p.holding;
+    assert!((sum - r.sim_time_s).abs() < 1e-6, "{p:?} sums to {sum}, trial {} s", r.sim_time_s);
+    assert!(p.approach > 0.5 && p.align > 0.0 && p.insert > 0.0, "{p:?}");
 }
 
 #[test]
