@@ -212,9 +212,15 @@ impl TrialRecord {
     }
 }
 
+/// The layout of trials.jsonl and study.json; a folder of another layout is refused, never
+/// misread. 2: records hold `metrics` (or a `failure`), trial settings are `TrialSettings`.
+pub const RECORD_FORMAT: u32 = 2;
+
 /// What `study.json` holds: enough to reproduce the run and to refuse resuming a different one.
 #[derive(Debug, Serialize, Deserialize)]
 pub struct StudyManifest {
+    /// [`RECORD_FORMAT`] of the run.
+    pub format: u32,
     pub config: StudyConfig,
     pub git_revision: String,
     pub git_dirty: bool,
@@ -297,6 +303,9 @@ pub fn read_records(path: &Path) -> Result<BTreeMap<String, TrialRecord>> {
     };
     for (i, line) in text.lines().enumerate() {
         match serde_json::from_str::<TrialRecord>(line) {
+            Ok(r) if r.metrics.is_none() && r.failure.is_none() => {
+                log::warn!("{}:{}: a record with neither metrics nor a failure skipped, its trial runs again", path.display(), i + 1)
+            }
             Ok(r) => {
                 done.insert(r.plan.id.clone(), r);
             }
@@ -318,6 +327,14 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let manifest_path = out.join("study.json");
     if let Ok(text) = std::fs::read_to_string(&manifest_path) {
+        let format = serde_json::from_str::<serde_json::Value>(&text).ok().and_then(|v| v.get("format").and_then(|f| f.as_u64()));
+        if format != Some(RECORD_FORMAT as u64) {
+            bail!(
+                "{} holds a study of another vfbench record format ({}, this one writes {RECORD_FORMAT}); choose another --out or delete it",
+                out.display(),
+                format.map(|f| f.to_string()).unwrap_or_else(|| "1 or unknown".into())
+            );
+        }
         let old: StudyManifest = serde_json::from_str(&text).with_context(|| format!("reading {}", manifest_path.display()))?;
         if old.config != *config {
             bail!(
@@ -330,6 +347,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     } else {
         let prov = crate::provenance::Provenance::collect();
         let manifest = StudyManifest {
+            format: RECORD_FORMAT,
             config: config.clone(),
             git_revision: prov.git_revision,
             git_dirty: prov.git_dirty,

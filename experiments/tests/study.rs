@@ -73,6 +73,14 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     other.seed = 2;
     let err = run_study(&other, &a, &opts(1), &runner, "test").unwrap_err().to_string();
     assert!(err.contains("another configuration"), "{err}");
+
+    // A folder of the earlier record format is refused, not misread as failed trials.
+    let manifest = a.join("study.json");
+    let mut old: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+    old.as_object_mut().unwrap().remove("format");
+    std::fs::write(&manifest, old.to_string()).unwrap();
+    let err = run_study(&config, &a, &opts(1), &runner, "test").unwrap_err().to_string();
+    assert!(err.contains("record format"), "{err}");
     let _ = std::fs::remove_dir_all(&a);
     let _ = std::fs::remove_dir_all(&b);
 }
@@ -200,6 +208,7 @@ fn the_report_summarises_known_records() {
     let out = tmp("report");
     std::fs::create_dir_all(&out).unwrap();
     let manifest = vfbench::study::StudyManifest {
+        format: vfbench::study::RECORD_FORMAT,
         config: config.clone(),
         git_revision: "test".into(),
         git_dirty: false,
