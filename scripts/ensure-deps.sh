@@ -37,3 +37,7 @@ if ! command -v cargo >/dev/null; then
   echo "vfbench: cargo (Rust >= 1.95) is required and was not found on PATH" >&2
   exit 1
 fi
+if ! cargo clippy --version >/dev/null 2>&1; then
+  echo "vfbench: cargo clippy is required by the tests (rustup component add clippy)" >&2
+  exit 1
+fi

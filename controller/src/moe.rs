@@ -78,7 +78,7 @@ impl MoeParams {
         if self.gating_lengths.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
             return Err(ControllerError::InvalidParameter { name: "gating_lengths", reason: "must be positive and finite".into() });
         }
-        if !(self.gamma.is_finite() && self.gamma >= 0.0) || !(self.dead_zone_m.is_finite() && self.dead_zone_m >= 0.0) {
+        if !(self.gamma.is_finite() && self.gamma >= 0.0 && self.dead_zone_m.is_finite() && self.dead_zone_m >= 0.0) {
             return Err(ControllerError::InvalidParameter { name: "gamma/dead_zone_m", reason: "must be non-negative and finite".into() });
         }
         Ok(())

@@ -63,14 +63,12 @@ proptest! {
             experts.push(twin);
         }
         let fixture = traj.and_then(|t| TrajectoryFixture::from_samples(t).ok());
-        match ctl.tick(&x_ee, &experts, target.as_ref(), fixture.as_ref()) {
-            Ok(out) => {
-                let w = out.wrench_world;
-                prop_assert!(w.iter().all(|v| v.is_finite()), "{w}");
-                prop_assert!(w.fixed_rows::<3>(0).norm() <= params.max_force_n + 1e-9);
-                prop_assert!(w.fixed_rows::<3>(3).norm() <= params.max_torque_nm + 1e-9);
-            }
-            Err(_) => {}
+        // An error is an allowed answer; a wrench must be finite and bounded.
+        if let Ok(out) = ctl.tick(&x_ee, &experts, target.as_ref(), fixture.as_ref()) {
+            let w = out.wrench_world;
+            prop_assert!(w.iter().all(|v| v.is_finite()), "{w}");
+            prop_assert!(w.fixed_rows::<3>(0).norm() <= params.max_force_n + 1e-9);
+            prop_assert!(w.fixed_rows::<3>(3).norm() <= params.max_torque_nm + 1e-9);
         }
     }
 }

@@ -93,7 +93,7 @@ impl Condition {
             Condition::MultiModal => Design {
                 detector: DetectorParams::single_threshold(DetectorParams::default().nominal_threshold),
                 vision: Vision::ProgrammedTarget { accept_radius_m: BASELINE_ACCEPT_RADIUS_M },
-                arbitration: Arbitration::HandDesigned { params: BaselineParams::default(), trajectory },
+                arbitration: Arbitration::HandDesigned { params: Box::new(BaselineParams::default()), trajectory },
             },
             Condition::NoFixture => tracked(Arbitration::None),
         })
@@ -146,7 +146,7 @@ pub enum Arbitration<'f> {
     },
     /// ref. [3]'s hand-designed switch between the vision target and the trajectory fixture.
     HandDesigned {
-        params: BaselineParams,
+        params: Box<BaselineParams>,
         trajectory: Option<&'f TrajectoryFixture>,
     },
     None,

@@ -121,7 +121,7 @@ impl<'f> Episode<'f> {
         let settings = &config.settings;
         settings.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
         let design = config.condition.design(fixtures, settings.gating_length_xy_m)?;
-        let mut sim = Sim::load(&vfbench_sim::default_scene_path())?;
+        let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
         let remote = sim.arm("remote_")?;
         let input = sim.arm("input_")?;
         let contact = sim.watch_contacts(sim.body("remote_plug")?, sim.body("backplane")?);
@@ -392,7 +392,7 @@ impl<'f> Episode<'f> {
 
 /// Is `t_s` on the grid of `every_ms` milliseconds?
 fn on_grid(t_s: f64, every_ms: u64) -> bool {
-    (t_s * 1000.0).round() as u64 % every_ms == 0
+    ((t_s * 1000.0).round() as u64).is_multiple_of(every_ms)
 }
 
 fn site_of(sockets: &[(char, Pose)], label: char) -> Result<Pose> {

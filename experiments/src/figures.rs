@@ -11,6 +11,11 @@ use plotters::prelude::*;
 use crate::condition::Condition;
 use crate::episode::ForceSample;
 
+/// A line of the forces figure: (name, colour, line width, value of a sample).
+type Series = (&'static str, RGBColor, u32, fn(&ForceSample) -> f64);
+/// A panel of the gating map: its title and the weight at (x, y).
+pub type Panel<'a> = (String, Box<dyn Fn(f64, f64) -> f64 + 'a>);
+
 const FONT_PATHS: [&str; 2] = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"];
 
 /// Registers the label font once; an error says which file was missing.
@@ -134,7 +139,7 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 .map_err(|e| anyhow!("{e}"))?;
             // (name, colour, line width, value). Width 1 for the contact spikes: plotters'
             // polygons for wide, near-vertical segments overshoot far beyond the segment.
-            let series: [(&str, RGBColor, u32, fn(&ForceSample) -> f64); 5] = [
+            let series: [Series; 5] = [
                 ("visual fixture alone", RGBColor(44, 160, 44), 2, |s| s.visual_n.unwrap_or(f64::NAN)),
                 ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), 2, |s| s.trajectory_n.unwrap_or(f64::NAN)),
                 ("hand", RGBColor(31, 119, 180), 2, |s| s.hand_n),
@@ -186,7 +191,7 @@ pub fn gating_map(
     centre: (f64, f64),
     extent_m: f64,
     connectors: &[(char, f64, f64)],
-    panels: &[(String, Box<dyn Fn(f64, f64) -> f64 + '_>)],
+    panels: &[Panel<'_>],
 ) -> Result<()> {
     let n = panels.len().max(1) as u32;
     draw(path, (520 * n, 560), |root| {

@@ -13,12 +13,21 @@ use crate::metrics::Metrics;
 use crate::stats::{bonferroni, friedman, mean, median, rm_anova_two_way, sample_variance as var, wilcoxon, AnovaRow};
 use crate::study::{StudyConfig, StudyManifest, TrialRecord};
 
-/// Table I of the paper: (condition, flexibility, manipulation time mean, bracket, workload
-/// mean, bracket, SUS mean, bracket). The brackets are labelled "variance" in the paper.
-pub const PAPER_TABLE_I: [(Condition, &str, f64, f64, f64, f64, f64, f64); 3] = [
-    (Condition::ProbMultiModal, "high", 27.8, 18.1, 5.9, 3.4, 70.2, 15.6),
-    (Condition::ProbVisualServoing, "high", 29.0, 18.8, 6.5, 3.6, 70.2, 15.8),
-    (Condition::MultiModal, "low", 22.9, 15.7, 4.7, 2.9, 81.0, 12.4),
+/// A row of the paper's Table I. The brackets are labelled "variance" in the paper.
+#[derive(Debug, Clone, Copy)]
+pub struct PaperTableIRow {
+    pub condition: Condition,
+    pub flexibility: &'static str,
+    pub time_s: (f64, f64),
+    pub tlx: (f64, f64),
+    pub sus: (f64, f64),
+}
+
+/// Table I of the paper: manipulation time, NASA-TLX workload and SUS, mean (bracket).
+pub const PAPER_TABLE_I: [PaperTableIRow; 3] = [
+    PaperTableIRow { condition: Condition::ProbMultiModal, flexibility: "high", time_s: (27.8, 18.1), tlx: (5.9, 3.4), sus: (70.2, 15.6) },
+    PaperTableIRow { condition: Condition::ProbVisualServoing, flexibility: "high", time_s: (29.0, 18.8), tlx: (6.5, 3.6), sus: (70.2, 15.8) },
+    PaperTableIRow { condition: Condition::MultiModal, flexibility: "low", time_s: (22.9, 15.7), tlx: (4.7, 2.9), sus: (81.0, 12.4) },
 ];
 
 /// Table II of the paper: (dependent variable, factor, df1, df2, F, p).
@@ -276,12 +285,12 @@ pub fn markdown(
         "| condition | flexibility (paper) | inserted | time mean (var) [SD] s | median s | effort N·s | jams / trial | paper time s | paper TLX | paper SUS |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for row in summary {
-        let paper = PAPER_TABLE_I.iter().find(|p| p.0 == row.condition);
+        let paper = PAPER_TABLE_I.iter().find(|p| p.condition == row.condition);
         let _ = writeln!(
             s,
             "| {} | {} | {}/{} | {:.1} ({:.1}) [{:.1}] | {:.1} | {:.1} ({:.1}) | {:.2} | {} | {} | {} |",
             row.condition.name(),
-            paper.map(|p| p.1).unwrap_or("–"),
+            paper.map(|p| p.flexibility).unwrap_or("–"),
             row.inserted,
             row.trials,
             row.time_mean_s,
@@ -291,9 +300,9 @@ pub fn markdown(
             row.effort_mean_n_s,
             row.effort_sd_n_s,
             row.jams_per_trial,
-            paper.map(|p| format!("{} ({})", p.2, p.3)).unwrap_or("–".into()),
-            paper.map(|p| format!("{} ({})", p.4, p.5)).unwrap_or("–".into()),
-            paper.map(|p| format!("{} ({})", p.6, p.7)).unwrap_or("–".into()),
+            paper.map(|p| format!("{} ({})", p.time_s.0, p.time_s.1)).unwrap_or("–".into()),
+            paper.map(|p| format!("{} ({})", p.tlx.0, p.tlx.1)).unwrap_or("–".into()),
+            paper.map(|p| format!("{} ({})", p.sus.0, p.sus.1)).unwrap_or("–".into()),
         );
     }
     let _ = writeln!(
@@ -434,7 +443,7 @@ fn make_figures(out: &Path, config: &StudyConfig, records: &[TrialRecord], summa
     let mut ours = MoeParams::default();
     ours.gating_lengths[0] = config.trial.gating_length_xy_m;
     ours.gating_lengths[1] = config.trial.gating_length_xy_m;
-    let panels: Vec<(String, Box<dyn Fn(f64, f64) -> f64>)> = vec![
+    let panels: Vec<crate::figures::Panel> = vec![
         (format!("max h_m, l = {:.0} mm (paper)", paper.gating_lengths[0] * 1e3), Box::new(weights(paper))),
         (format!("max h_m, l = {:.0} mm (study)", ours.gating_lengths[0] * 1e3), Box::new(weights(ours))),
     ];

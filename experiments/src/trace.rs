@@ -15,7 +15,7 @@ pub const TARGET: &str = "vfbench::trace";
 
 /// Is `t_s` a multiple of [`PERIOD_S`] (on the 1 ms grid)?
 pub fn due(t_s: f64) -> bool {
-    (t_s * 1000.0).round() as u64 % (PERIOD_S * 1000.0) as u64 == 0
+    ((t_s * 1000.0).round() as u64).is_multiple_of((PERIOD_S * 1000.0) as u64)
 }
 
 /// What the state lines show.

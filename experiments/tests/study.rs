@@ -192,7 +192,7 @@ fn the_report_summarises_known_records() {
             let metrics = Metrics {
                 success: !failed,
                 reason: if failed { "timeout".into() } else { "inserted".into() },
-                manipulation_time_s: (!failed).then(|| 10.0 + 5.0 * ci + p.participant as f64 + p.run as f64),
+                manipulation_time_s: (!failed).then_some(10.0 + 5.0 * ci + p.participant as f64 + p.run as f64),
                 sim_time_s: 30.0,
                 final_position_error_mm: 0.1,
                 final_angle_error_deg: 0.5,

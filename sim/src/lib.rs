@@ -9,6 +9,9 @@
 //!   need (socket poses, plug size, tolerances).
 //!
 //! MuJoCo's own error handler never runs: errors come back as [`SimError`]/[`RenderError`].
+//!
+//! Every `unsafe` block says why it is sound (`// SAFETY:`); clippy enforces it.
+#![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod error;
 pub mod image;

@@ -137,15 +137,23 @@ impl Renderer {
             return Err(RenderError::NoContext);
         }
         let mut tiny = vec![0u8; 4 * 4 * 4];
+        // SAFETY: ctx is a live context and tiny holds 4 × 4 RGBA bytes, kept in the Renderer.
         if unsafe { OSMesaMakeCurrent(ctx, tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4) } == 0 {
+            // SAFETY: ctx is live and destroyed once, here.
             unsafe { OSMesaDestroyContext(ctx) };
             return Err(RenderError::NoContext);
         }
-        // SAFETY: zeroed structs are then initialised by MuJoCo's default functions.
+        // The four C structs below hold plain numbers and pointers, valid when zeroed; MuJoCo's
+        // default functions initialise them next.
+        // SAFETY: see above.
         let mut scene: Box<sys::mjvScene> = Box::new(unsafe { std::mem::zeroed() });
+        // SAFETY: see above.
         let mut context: Box<sys::mjrContext> = Box::new(unsafe { std::mem::zeroed() });
+        // SAFETY: see above.
         let mut option: Box<sys::mjvOption> = Box::new(unsafe { std::mem::zeroed() });
+        // SAFETY: see above.
         let mut camera: Box<sys::mjvCamera> = Box::new(unsafe { std::mem::zeroed() });
+        // SAFETY: the structs are boxed (stable addresses) and the model is valid.
         unsafe {
             sys::mjv_defaultScene(scene.as_mut());
             sys::mjv_defaultOption(option.as_mut());
@@ -158,9 +166,11 @@ impl Renderer {
         for flag in [sys::mjRND_SKYBOX, sys::mjRND_HAZE, sys::mjRND_REFLECTION] {
             scene.flags[flag as usize] = 0;
         }
+        // SAFETY: the model is valid, the OSMesa context is current, context is initialised.
         let rc = unsafe { sys::guard::vf_make_context(sim.raw_model(), context.as_mut(), sys::mjFONTSCALE_100 as i32) };
         if rc != 0 {
             let msg = last_mujoco_error();
+            // SAFETY: scene was made above and ctx is live; both are freed once, here.
             unsafe {
                 sys::mjv_freeScene(scene.as_mut());
                 OSMesaDestroyContext(ctx);

@@ -29,6 +29,7 @@ static INSTALL_HANDLERS: Once = Once::new();
 /// Replaces MuJoCo's default error and warning handlers (which print, write MUJOCO_LOG.TXT and
 /// exit) by the guard's. Called before any MuJoCo use.
 pub(crate) fn install_handlers() {
+    // SAFETY: the guard's handlers are plain C functions; installing them once, before any model exists, is what MuJoCo's API expects.
     INSTALL_HANDLERS.call_once(|| unsafe { sys::guard::vf_install_handlers() });
 }
 
@@ -175,18 +176,21 @@ impl Sim {
         let c_path = path.to_str().and_then(|s| CString::new(s).ok()).ok_or_else(|| SimError::BadPath(path.to_path_buf()))?;
         let mut err = vec![0 as std::os::raw::c_char; 1024];
         let mut model: *mut sys::mjModel = std::ptr::null_mut();
+        // SAFETY: reads a counter of the C shim; no MuJoCo state is touched.
         let warnings_before = unsafe { sys::guard::vf_warning_counter() };
         // SAFETY: c_path and err outlive the call; err's length is passed.
         let rc = unsafe { sys::guard::vf_load_xml(c_path.as_ptr(), err.as_mut_ptr(), err.len() as i32, &mut model) };
         let message = match rc {
             0 => None,
             1 => Some(last_mujoco_error()),
+            // SAFETY: vf_load_xml wrote a NUL-terminated message into err (rc 2), whose length it was given.
             _ => Some(unsafe { CStr::from_ptr(err.as_ptr()) }.to_string_lossy().trim().to_string()),
         };
         let model = match (message, NonNull::new(model)) {
             (None, Some(m)) => m,
             (msg, m) => {
                 if let Some(m) = m {
+                    // SAFETY: m came from vf_load_xml and is deleted once, here, before the error is returned.
                     unsafe { sys::mj_deleteModel(m.as_ptr()) };
                 }
                 return Err(SimError::Load {
@@ -202,10 +206,12 @@ impl Sim {
             (0, Some(d)) => d,
             _ => {
                 let message = last_mujoco_error();
+                // SAFETY: model came from vf_load_xml, has no data, and is deleted once before returning.
                 unsafe { sys::mj_deleteModel(model.as_ptr()) };
                 return Err(SimError::Load { path: path.to_path_buf(), message });
             }
         };
+        // SAFETY: model is a valid, non-null mjModel from vf_load_xml.
         let nv = unsafe { model.as_ref().nv } as usize;
         let mut sim = Sim {
             model,
@@ -217,6 +223,7 @@ impl Sim {
             jac_rot: vec![0.0; 3 * nv.max(1)],
             pairs: Vec::new(),
         };
+        // SAFETY: reads a counter of the C shim; no MuJoCo state is touched.
         let warnings_after = unsafe { sys::guard::vf_warning_counter() };
         if warnings_after != warnings_before {
             sim.warnings.push(SimWarning { time_secs: 0.0, message: last_mujoco_warning() });
@@ -276,11 +283,13 @@ impl Sim {
     /// A light's colours (the renderer reads them at every frame).
     pub fn light_color(&self, light: LightId) -> LightColor {
         let m = self.m();
+        // SAFETY: light.0 < nlight (resolved from this model); each colour array holds 3 floats per light.
         let get = |p: *mut f32| unsafe { [*p.add(3 * light.0), *p.add(3 * light.0 + 1), *p.add(3 * light.0 + 2)] };
         LightColor { ambient: get(m.light_ambient), diffuse: get(m.light_diffuse), specular: get(m.light_specular) }
     }
     pub fn set_light_color(&mut self, light: LightId, color: &LightColor) {
         let m = self.model.as_ptr();
+        // SAFETY: light.0 < nlight; each colour array of the model holds 3 floats per light; &mut self gives exclusive access.
         unsafe {
             for i in 0..3 {
                 *(*m).light_ambient.add(3 * light.0 + i) = color.ambient[i];
@@ -296,6 +305,7 @@ impl Sim {
     }
     pub fn set_headlight_color(&mut self, color: &LightColor) {
         let m = self.model.as_ptr();
+        // SAFETY: vis.headlight is a plain struct inside the model; &mut self gives exclusive access.
         unsafe {
             (*m).vis.headlight.ambient = color.ambient;
             (*m).vis.headlight.diffuse = color.diffuse;
@@ -312,6 +322,7 @@ impl Sim {
         if jtype != sys::mjJNT_HINGE && jtype != sys::mjJNT_SLIDE {
             return Err(SimError::NotAOneDofJoint { name: name.to_string() });
         }
+        // SAFETY: id < njnt (resolved by name from this model).
         let (qpos_adr, dof_adr) = unsafe { (*m.jnt_qposadr.add(id) as usize, *m.jnt_dofadr.add(id) as usize) };
         Ok(JointId { qpos_adr, dof_adr })
     }
@@ -353,11 +364,11 @@ impl Sim {
         let ngeom = m.ngeom as usize;
         let in_subtree = |root: usize| {
             let mut inside = vec![false; nbody];
-            for body in 0..nbody {
+            for (body, flag) in inside.iter_mut().enumerate() {
                 let mut cur = body;
                 loop {
                     if cur == root {
-                        inside[body] = true;
+                        *flag = true;
                         break;
                     }
                     if cur == 0 {
@@ -367,6 +378,7 @@ impl Sim {
                     cur = unsafe { *m.body_parentid.add(cur) } as usize;
                 }
             }
+            // SAFETY: g < ngeom; geom_bodyid holds a body id < nbody for every geom.
             (0..ngeom).map(|g| inside[unsafe { *m.geom_bodyid.add(g) } as usize]).collect::<Vec<bool>>()
         };
         let pair =
@@ -393,6 +405,7 @@ impl Sim {
         if self.poisoned {
             return Err(SimError::Poisoned);
         }
+        // SAFETY: model and data are valid and belong together; the guard turns MuJoCo errors into rc.
         let rc = unsafe { sys::guard::vf_step1(self.raw_model(), self.raw_data()) };
         self.check_guard(rc)?;
         self.collect_warnings()
@@ -403,10 +416,12 @@ impl Sim {
         if self.poisoned {
             return Err(SimError::Poisoned);
         }
+        // SAFETY: model and data are valid and belong together; the guard turns MuJoCo errors into rc.
         let rc = unsafe { sys::guard::vf_step2(self.raw_model(), self.raw_data()) };
         self.check_guard(rc)?;
         self.collect_warnings()?;
         self.read_contacts();
+        // SAFETY: model and data are valid and belong together; the guard turns MuJoCo errors into rc.
         let rc = unsafe { sys::guard::vf_step1(self.raw_model(), self.raw_data()) };
         self.check_guard(rc)?;
         self.collect_warnings()
@@ -425,6 +440,7 @@ impl Sim {
         // SAFETY: d is valid; contact has ncon entries.
         let ncon = unsafe { (*d).ncon } as usize;
         for i in 0..ncon {
+            // SAFETY: i < ncon: the contact array holds ncon valid entries after the step.
             let con = unsafe { &*(*d).contact.add(i) };
             let (g1, g2) = (con.geom1 as usize, con.geom2 as usize);
             for pair in self.pairs.iter_mut() {
@@ -433,6 +449,7 @@ impl Sim {
                     continue;
                 }
                 let mut local = [0.0f64; 6];
+                // SAFETY: i < ncon and local holds the 6 values mj_contactForce writes.
                 unsafe { sys::mj_contactForce(m, d, i as i32, local.as_mut_ptr()) };
                 // con.frame rows are the contact axes in world coordinates (normal first).
                 let f = &con.frame;
@@ -478,6 +495,7 @@ impl Sim {
 
     /// Resets to the model's initial state (clears a poisoned state).
     pub fn reset(&mut self) -> Result<(), SimError> {
+        // SAFETY: model and data are valid and belong together.
         unsafe { sys::mj_resetData(self.raw_model(), self.raw_data()) };
         self.poisoned = false;
         self.warnings_seen = [0; sys::mjNWARNING as usize];
@@ -487,6 +505,7 @@ impl Sim {
     /// Resets to a named keyframe.
     pub fn reset_to_keyframe(&mut self, name: &str) -> Result<(), SimError> {
         let key = self.id_of(ElementKind::Keyframe, name)?;
+        // SAFETY: key < nkey (resolved by name from this model).
         unsafe { sys::mj_resetDataKeyframe(self.raw_model(), self.raw_data(), key as i32) };
         self.poisoned = false;
         self.warnings_seen = [0; sys::mjNWARNING as usize];
@@ -558,6 +577,7 @@ impl Sim {
         }
         let d = self.data.as_ptr();
         for i in 0..ARM_DOF {
+            // SAFETY: actuator ids were resolved from this model (< nu); &mut self gives exclusive access to ctrl.
             unsafe { *(*d).ctrl.add(arm.actuator[i]) = torque_nm[i] };
         }
         Ok(())
@@ -570,6 +590,7 @@ impl Sim {
         }
         let d = self.data.as_ptr();
         for i in 0..ARM_DOF {
+            // SAFETY: joint addresses were resolved from this model (< nq, < nv); &mut self gives exclusive access.
             unsafe {
                 *(*d).qpos.add(arm.qpos_adr[i]) = q[i];
                 *(*d).qvel.add(arm.dof_adr[i]) = qd[i];
@@ -583,15 +604,18 @@ impl Sim {
         let m = self.m();
         let mut out = [(0.0, 0.0); ARM_DOF];
         for (i, &a) in arm.actuator.iter().enumerate() {
+            // SAFETY: a < nu; actuator_ctrlrange holds 2 values per actuator.
             unsafe { out[i] = (*m.actuator_ctrlrange.add(2 * a), *m.actuator_ctrlrange.add(2 * a + 1)) };
         }
         out
     }
 
     pub fn joint_position(&self, joint: JointId) -> f64 {
+        // SAFETY: qpos_adr < nq (resolved from this model).
         unsafe { *self.d().qpos.add(joint.qpos_adr) }
     }
     pub fn joint_velocity(&self, joint: JointId) -> f64 {
+        // SAFETY: dof_adr < nv (resolved from this model).
         unsafe { *self.d().qvel.add(joint.dof_adr) }
     }
     pub fn set_joint_position(&mut self, joint: JointId, value: f64) -> Result<(), SimError> {
@@ -599,6 +623,7 @@ impl Sim {
             return Err(SimError::NonFinite { what: "joint position" });
         }
         let d = self.data.as_ptr();
+        // SAFETY: qpos_adr < nq (resolved from this model); &mut self gives exclusive access.
         unsafe { *(*d).qpos.add(joint.qpos_adr) = value };
         Ok(())
     }
@@ -607,6 +632,7 @@ impl Sim {
             return Err(SimError::NonFinite { what: "actuator control" });
         }
         let d = self.data.as_ptr();
+        // SAFETY: actuator.0 < nu (resolved from this model); &mut self gives exclusive access.
         unsafe { *(*d).ctrl.add(actuator.0) = value };
         Ok(())
     }
@@ -615,12 +641,14 @@ impl Sim {
         let nu = self.nu();
         let d = self.data.as_ptr();
         for i in 0..nu {
+            // SAFETY: i < nu; &mut self gives exclusive access to ctrl.
             unsafe { *(*d).ctrl.add(i) = 0.0 };
         }
     }
     /// Control range (min, max) of every actuator, in actuator order.
     pub fn ctrl_ranges(&self) -> Vec<(f64, f64)> {
         let m = self.m();
+        // SAFETY: a < nu; actuator_ctrlrange holds 2 values per actuator.
         (0..self.nu()).map(|a| unsafe { (*m.actuator_ctrlrange.add(2 * a), *m.actuator_ctrlrange.add(2 * a + 1)) }).collect()
     }
     /// Sets every control at once (length nu).
@@ -630,6 +658,7 @@ impl Sim {
         }
         let d = self.data.as_ptr();
         for (i, &v) in values.iter().take(self.nu()).enumerate() {
+            // SAFETY: i < nu (take(nu)); &mut self gives exclusive access to ctrl.
             unsafe { *(*d).ctrl.add(i) = v };
         }
         Ok(())
@@ -643,6 +672,7 @@ impl Sim {
         }
         let d = self.data.as_ptr();
         for i in 0..3 {
+            // SAFETY: joint addresses were resolved from this model; &mut self gives exclusive access.
             unsafe {
                 *(*d).xfrc_applied.add(6 * body.0 + i) = force_n[i];
                 *(*d).xfrc_applied.add(6 * body.0 + 3 + i) = torque_nm[i];
@@ -653,19 +683,23 @@ impl Sim {
 
     pub fn site_pose(&self, site: SiteId) -> Isometry3<f64> {
         let d = self.d();
+        // SAFETY: site.0 < nsite; site_xpos holds 3 and site_xmat 9 values per site.
         unsafe { pose_from(d.site_xpos.add(3 * site.0), d.site_xmat.add(9 * site.0)) }
     }
     pub fn body_pose(&self, body: BodyId) -> Isometry3<f64> {
         let d = self.d();
+        // SAFETY: body.0 < nbody; xpos holds 3 and xmat 9 values per body.
         unsafe { pose_from(d.xpos.add(3 * body.0), d.xmat.add(9 * body.0)) }
     }
     /// Pose of a camera in MuJoCo's convention (looks along −z, y up in the image).
     pub fn camera_pose_mujoco(&self, cam: CameraId) -> Isometry3<f64> {
         let d = self.d();
+        // SAFETY: cam.0 < ncam; cam_xpos holds 3 and cam_xmat 9 values per camera.
         unsafe { pose_from(d.cam_xpos.add(3 * cam.0), d.cam_xmat.add(9 * cam.0)) }
     }
     /// Vertical field of view of a camera (degrees).
     pub fn camera_fovy_deg(&self, cam: CameraId) -> f64 {
+        // SAFETY: cam.0 < ncam; cam_fovy holds one value per camera.
         unsafe { *self.m().cam_fovy.add(cam.0) }
     }
     /// Model extent and clip planes used for depth linearisation: (extent, znear, zfar).

@@ -7,10 +7,14 @@
 //!
 //! [`guard`] declares the small C shim (`shim/guard.c`) that turns MuJoCo's fatal errors into
 //! return codes. Nothing here is safe to call; the `vfbench-sim` crate is the safe layer.
-#![allow(non_upper_case_globals, non_camel_case_types, non_snake_case, dead_code)]
-#![allow(clippy::all)]
+#![deny(clippy::undocumented_unsafe_blocks)]
 
-include!("bindings.rs");
+#[allow(non_upper_case_globals, non_camel_case_types, non_snake_case, dead_code, unsafe_op_in_unsafe_fn)]
+#[allow(clippy::all, clippy::undocumented_unsafe_blocks)]
+mod bindings {
+    include!("bindings.rs");
+}
+pub use bindings::*;
 
 /// The C error guard (`shim/guard.c`). Every wrapper returns 0 on success and 1 when MuJoCo raised
 /// an error, whose text [`guard::vf_last_error`] then holds (thread-local).
@@ -53,6 +57,7 @@ mod tests {
         // mjVERSION_HEADER is 222 for MuJoCo 2.2.2; the shared library must agree with the header
         // the bindings were generated from.
         assert_eq!(mjVERSION_HEADER, 222);
+        // SAFETY: mj_version reads a constant; it needs no model or data.
         let v = unsafe { mj_version() };
         assert_eq!(v, mjVERSION_HEADER as i32);
     }
