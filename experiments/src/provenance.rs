@@ -1,4 +1,5 @@
-//! What is written next to every result: the git revision, the command line, the machine.
+//! What is written next to every result: the git revision (of the repository the binary was
+//! built from, whatever the working directory), the command line, the machine.
 
 use serde::Serialize;
 
@@ -14,14 +15,17 @@ pub struct Provenance {
 }
 
 fn run(cmd: &str, args: &[&str]) -> Option<String> {
-    let out = std::process::Command::new(cmd).args(args).output().ok()?;
+    let out = std::process::Command::new(cmd).args(args).current_dir(vfbench_sim::repo_root()).output().ok()?;
     out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 impl Provenance {
     pub fn collect() -> Provenance {
         let git_revision = run("git", &["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
-        let git_dirty = run("git", &["status", "--porcelain", "--untracked-files=no"]).map(|s| !s.is_empty()).unwrap_or(false);
+        // Dirty: the code differs from the revision. Outputs under results/ do not count (a
+        // study regenerating its committed results deletes them first).
+        let git_dirty =
+            run("git", &["status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results"]).map(|s| !s.is_empty()).unwrap_or(false);
         let args: Vec<String> = std::env::args().skip(1).collect();
         let cpu = std::fs::read_to_string("/proc/cpuinfo")
             .ok()
