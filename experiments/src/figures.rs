@@ -186,13 +186,7 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
 /// Fig. 5: the raw gating weights max_m h_m over the board's xy plane (other distances zero),
 /// one panel per gating length. `connectors` are (label, x, y) in metres, `extent` the half
 /// size of the plotted square around `centre`.
-pub fn gating_map(
-    path: &Path,
-    centre: (f64, f64),
-    extent_m: f64,
-    connectors: &[(char, f64, f64)],
-    panels: &[Panel<'_>],
-) -> Result<()> {
+pub fn gating_map(path: &Path, centre: (f64, f64), extent_m: f64, connectors: &[(char, f64, f64)], panels: &[Panel<'_>]) -> Result<()> {
     let n = panels.len().max(1) as u32;
     draw(path, (520 * n, 560), |root| {
         let areas = root.split_evenly((1, n as usize));

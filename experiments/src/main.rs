@@ -24,10 +24,12 @@ enum Command {
         /// Camera name in the scene (cam1: in-hand, cam2: overview).
         #[arg(long, default_value = "cam1")]
         camera: String,
-        #[arg(long, default_value_t = 640)]
-        width: u32,
-        #[arg(long, default_value_t = 480)]
-        height: u32,
+        /// Image width (pixels).
+        #[arg(long = "width-px", visible_alias = "width", default_value_t = 640)]
+        width_px: u32,
+        /// Image height (pixels).
+        #[arg(long = "height-px", visible_alias = "height", default_value_t = 480)]
+        height_px: u32,
         /// Output RGB PNG.
         #[arg(long)]
         out: PathBuf,
@@ -197,12 +199,12 @@ fn main() -> Result<()> {
     let cli = Cli::parse();
     init_logging(matches!(cli.command, Command::Trial { trace: true, .. }));
     match cli.command {
-        Command::Render { camera, width, height, out, depth_out, scene } => {
+        Command::Render { camera, width_px, height_px, out, depth_out, scene } => {
             let scene = scene_or_default(scene);
             let mut sim = Sim::load(&scene)?;
             sim.reset_to_keyframe("home").context("the scene needs a keyframe named 'home'")?;
             let cam = sim.camera(&camera)?;
-            let mut renderer = Renderer::new(&sim, width, height)?;
+            let mut renderer = Renderer::new(&sim, width_px, height_px)?;
             let channels = if depth_out.is_some() { Channels::RgbDepth } else { Channels::Rgb };
             let frame = renderer.render(&mut sim, cam, channels)?;
             image::save_png_rgb(&out, frame.width, frame.height, &frame.rgb)?;

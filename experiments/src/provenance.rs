@@ -24,8 +24,9 @@ impl Provenance {
         let git_revision = run("git", &["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
         // Dirty: the code differs from the revision. Outputs under results/ do not count (a
         // study regenerating its committed results deletes them first).
-        let git_dirty =
-            run("git", &["status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results"]).map(|s| !s.is_empty()).unwrap_or(false);
+        let git_dirty = run("git", &["status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results"])
+            .map(|s| !s.is_empty())
+            .unwrap_or(false);
         let args: Vec<String> = std::env::args().skip(1).collect();
         let cpu = std::fs::read_to_string("/proc/cpuinfo")
             .ok()

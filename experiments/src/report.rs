@@ -26,7 +26,13 @@ pub struct PaperTableIRow {
 /// Table I of the paper: manipulation time, NASA-TLX workload and SUS, mean (bracket).
 pub const PAPER_TABLE_I: [PaperTableIRow; 3] = [
     PaperTableIRow { condition: Condition::ProbMultiModal, flexibility: "high", time_s: (27.8, 18.1), tlx: (5.9, 3.4), sus: (70.2, 15.6) },
-    PaperTableIRow { condition: Condition::ProbVisualServoing, flexibility: "high", time_s: (29.0, 18.8), tlx: (6.5, 3.6), sus: (70.2, 15.8) },
+    PaperTableIRow {
+        condition: Condition::ProbVisualServoing,
+        flexibility: "high",
+        time_s: (29.0, 18.8),
+        tlx: (6.5, 3.6),
+        sus: (70.2, 15.8),
+    },
     PaperTableIRow { condition: Condition::MultiModal, flexibility: "low", time_s: (22.9, 15.7), tlx: (4.7, 2.9), sus: (81.0, 12.4) },
 ];
 

@@ -426,7 +426,9 @@ impl Progress {
     fn new(total: usize, already: usize, show: bool) -> Progress {
         let bar = if show && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
             let bar = indicatif::ProgressBar::new(total as u64);
-            if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} trials  elapsed {elapsed_precise}  ETA {eta_precise}  {msg}") {
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} trials  elapsed {elapsed_precise}  ETA {eta_precise}  {msg}")
+            {
                 bar.set_style(style);
             }
             bar

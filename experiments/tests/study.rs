@@ -263,3 +263,20 @@ fn the_report_summarises_known_records() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The committed study configurations (results/calibration/*.json) still read as studies.
+#[test]
+fn committed_study_configurations_parse() {
+    let dir = vfbench_sim::repo_root().join("results/calibration");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let config: StudyConfig = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            config.validate().unwrap();
+            n += 1;
+        }
+    }
+    assert!(n >= 2, "{n} configurations in {}", dir.display());
+}
