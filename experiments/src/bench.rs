@@ -183,6 +183,30 @@ pub struct LoopReport {
     pub per_sim_second_s: Vec<(String, f64)>,
     /// Mean and worst cost of one call of each stage (µs).
     pub per_call_us: Vec<(String, f64, f64)>,
+    /// The machine's limit for this loop, measured in the same run outside the loop.
+    pub limit: LoopLimit,
+    /// real_time_factor / limit.real_time_factor.
+    pub fraction_of_limit: f64,
+}
+
+/// What the loop could reach if it did nothing but step and render: physics steps/s of the study
+/// scene (both arms gravity compensated, no contact) and CAM1 render + readback fps at the loop's
+/// size, each the median of repetitions as `vfbench bench` measures them;
+/// RTF_limit = 1 / (1000 / steps_per_s + camera_rate_hz / fps).
+#[derive(Debug, Serialize)]
+pub struct LoopLimit {
+    pub physics: Figure,
+    pub render: Figure,
+    pub camera_rate_hz: f64,
+    pub real_time_factor: f64,
+}
+
+fn loop_limit(camera_size_px: [u32; 2], camera_rate_hz: f64, steps_per_sim_s: f64) -> Result<LoopLimit> {
+    let scene = vfbench_sim::default_scene_path();
+    let physics = physics_free(&scene, 20_000, 5)?;
+    let render = render_fps(&scene, camera_size_px[0], camera_size_px[1], Channels::Rgb, 200, 5)?;
+    let real_time_factor = 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / render.median);
+    Ok(LoopLimit { physics, render, camera_rate_hz, real_time_factor })
 }
 
 pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
@@ -204,6 +228,8 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
             calls[i] += cost.calls;
         }
     }
+    let settings = crate::config::TrialSettings::default();
+    let limit = loop_limit(camera_size_px, settings.camera_rate_hz, 1000.0)?;
     let render = format!("render CAM1 {}x{}", camera_size_px[0], camera_size_px[1]);
     let names = ["physics step", render.as_str(), "camera model + detection + MLE + tracking", "controller tick"];
     Ok(LoopReport {
@@ -213,6 +239,8 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
         sim_time_s: sim_t,
         wall_time_s: wall_t,
         real_time_factor: sim_t / wall_t,
+        fraction_of_limit: sim_t / wall_t / limit.real_time_factor,
+        limit,
         per_sim_second_s: names.iter().zip(totals.iter()).map(|(n, t)| (n.to_string(), t / sim_t)).collect(),
         per_call_us: names.iter().enumerate().map(|(i, n)| (n.to_string(), totals[i] * 1e6 / calls[i].max(1) as f64, worst[i])).collect(),
     })
@@ -225,8 +253,17 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         r.provenance.command, r.provenance.git_revision, r.provenance.date_utc, r.provenance.cpu, r.provenance.cores, r.condition, r.seeds
     ));
     s.push_str(&format!(
-        "**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}** (one thread).\n\n",
-        r.sim_time_s, r.wall_time_s, r.real_time_factor
+        "**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}** (one thread), **{:.0} % of this machine's limit** \
+         measured in the same run: {:.0} physics steps/s and {:.0} CAM1 frames/s outside the loop allow {:.2}× with 1000 steps \
+         and {:.0} frames per simulated second.\n\n",
+        r.sim_time_s,
+        r.wall_time_s,
+        r.real_time_factor,
+        100.0 * r.fraction_of_limit,
+        r.limit.physics.median,
+        r.limit.render.median,
+        r.limit.real_time_factor,
+        r.limit.camera_rate_hz
     ));
     s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) |\n|---|---:|---:|---:|\n");
     for ((n, per), (_, mean, worst)) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()) {

@@ -26,25 +26,56 @@ impl Default for CameraModel {
 impl CameraModel {
     pub const IDEAL: CameraModel = CameraModel { blur_sigma_px: 0.0, noise_sigma: 0.0 };
 
+    /// Applies blur and noise to a grayscale image in place (a one-off [`Sensor`]; a loop keeps
+    /// one [`Sensor`] instead).
+    pub fn apply(&self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) {
+        Sensor::new(*self).apply(gray, width, height, rng);
+    }
+}
+
+/// The camera model with what every frame needs made once: the blur kernel, the noise table and
+/// the scratch rows, so a frame allocates nothing once the first has set the sizes.
+pub struct Sensor {
+    model: CameraModel,
+    kernel: Vec<u32>,
+    noise: Vec<i16>,
+    scratch: BlurScratch,
+}
+
+impl Sensor {
+    pub fn new(model: CameraModel) -> Sensor {
+        let blur = model.blur_sigma_px > 0.0 && model.blur_sigma_px.is_finite();
+        let noisy = model.noise_sigma > 0.0 && model.noise_sigma.is_finite();
+        Sensor {
+            model,
+            kernel: if blur { kernel(model.blur_sigma_px) } else { Vec::new() },
+            noise: if noisy { noise_table(model.noise_sigma) } else { Vec::new() },
+            scratch: BlurScratch::default(),
+        }
+    }
+
+    pub fn model(&self) -> &CameraModel {
+        &self.model
+    }
+
     /// Applies blur and noise to a grayscale image in place.
     ///
     /// Noise: the rounded Gaussian round(N(0, σ²)) drawn by inverse transform from a table of
     /// its 4096 quantiles, 12 random bits per pixel (five pixels per 64-bit draw). Since every
     /// pixel is an integer, round(v + n) = v + round(n): the result is exactly the rounded noisy
     /// value, with the tails cut at the 1/8192 quantile (±3.4σ).
-    pub fn apply(&self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) {
+    pub fn apply(&mut self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) {
         if gray.len() != width * height || width == 0 || height == 0 {
             return;
         }
-        if self.blur_sigma_px > 0.0 && self.blur_sigma_px.is_finite() {
-            blur(gray, width, height, self.blur_sigma_px);
+        if !self.kernel.is_empty() {
+            blur_with(gray, width, height, &self.kernel, &mut self.scratch);
         }
-        if self.noise_sigma > 0.0 && self.noise_sigma.is_finite() {
-            let table = noise_table(self.noise_sigma);
+        if !self.noise.is_empty() {
             for chunk in gray.chunks_mut(5) {
                 let mut bits = rng.next_u64();
                 for p in chunk.iter_mut() {
-                    let n = table[(bits & 0xFFF) as usize];
+                    let n = self.noise[(bits & 0xFFF) as usize];
                     bits >>= 12;
                     *p = (*p as i16 + n).clamp(0, 255) as u8;
                 }
@@ -100,15 +131,29 @@ fn kernel(sigma: f64) -> Vec<u32> {
     q
 }
 
-/// Separable Gaussian blur in fixed point (12-bit weights), borders clamped. The vertical pass
-/// runs along rows (one accumulator row), so both passes read memory in order.
+/// Rows the blur reuses between frames.
+#[derive(Default)]
+struct BlurScratch {
+    tmp: Vec<u16>,
+    padded: Vec<u32>,
+    acc: Vec<u32>,
+}
+
+/// Separable Gaussian blur in fixed point (12-bit weights), borders clamped.
+#[cfg(test)]
 fn blur(gray: &mut [u8], w: usize, h: usize, sigma: f64) {
-    let k = kernel(sigma);
+    blur_with(gray, w, h, &kernel(sigma), &mut BlurScratch::default());
+}
+
+/// The blur with a given integer kernel: the vertical pass runs along rows (one accumulator
+/// row), so both passes read memory in order.
+fn blur_with(gray: &mut [u8], w: usize, h: usize, k: &[u32], scratch: &mut BlurScratch) {
     let r = k.len() / 2;
-    let mut tmp = vec![0u16; w * h];
+    let BlurScratch { tmp, padded, acc } = scratch;
+    tmp.resize(w * h, 0);
     // Each row is padded with its clamped border values, then accumulated tap by tap.
-    let mut padded = vec![0u32; w + 2 * r];
-    let mut acc = vec![0u32; w];
+    padded.resize(w + 2 * r, 0);
+    acc.resize(w, 0);
     for y in 0..h {
         let row = &gray[y * w..(y + 1) * w];
         for (i, p) in padded.iter_mut().enumerate() {
@@ -121,7 +166,7 @@ fn blur(gray: &mut [u8], w: usize, h: usize, sigma: f64) {
             }
         }
         // 8 extra bits of precision for the second pass.
-        for (o, &a) in tmp[y * w..(y + 1) * w].iter_mut().zip(&acc) {
+        for (o, &a) in tmp[y * w..(y + 1) * w].iter_mut().zip(acc.iter()) {
             *o = ((a + 8) >> 4) as u16;
         }
     }
@@ -135,7 +180,7 @@ fn blur(gray: &mut [u8], w: usize, h: usize, sigma: f64) {
                 *a += kv * s as u32;
             }
         }
-        for (g, &a) in gray[y * w..(y + 1) * w].iter_mut().zip(&acc) {
+        for (g, &a) in gray[y * w..(y + 1) * w].iter_mut().zip(acc.iter()) {
             *g = ((a + (1 << 19)) >> 20).min(255) as u8;
         }
     }
@@ -156,6 +201,21 @@ mod tests {
         let row = &edge[10 * w..11 * w];
         assert!(row[31] > 20 && row[31] < 120 && row[32] > 120 && row[32] < 220, "{:?}", &row[28..36]);
         assert_eq!((row[0], row[63]), (20, 220));
+    }
+
+    /// A sensor kept across frames of other content and size gives what a fresh one gives.
+    #[test]
+    fn a_reused_sensor_gives_what_a_fresh_one_gives() {
+        use rand::SeedableRng;
+        let model = CameraModel::default();
+        let mut kept = Sensor::new(model);
+        for (k, (w, h)) in [(64usize, 48usize), (37, 29), (64, 48)].into_iter().enumerate() {
+            let img: Vec<u8> = (0..w * h).map(|i| ((i * 31 + k * 97) % 256) as u8).collect();
+            let (mut a, mut b) = (img.clone(), img);
+            kept.apply(&mut a, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64));
+            model.apply(&mut b, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64));
+            assert_eq!(a, b, "frame {k}");
+        }
     }
 
     /// Reference: a direct 2-D convolution in f64 with the same normalised kernel.

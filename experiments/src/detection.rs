@@ -12,7 +12,7 @@ use vfbench_detector::{detect, ConnectorModel, Detection, DetectorError, Detecto
 use vfbench_sim::models::cubesat;
 use vfbench_sim::Frame;
 
-use crate::camera::CameraModel;
+use crate::camera::Sensor;
 
 /// The housing outline in the socket frame, from the model's dimensions.
 pub fn connector_model() -> ConnectorModel {
@@ -144,16 +144,17 @@ fn signed_inside_distance(hull: &[(f64, f64)], p: (f64, f64)) -> f64 {
 /// Detections that touch the tool mask (partly hidden by the tool) are dropped.
 pub fn detect_in_world(
     frame: &Frame,
-    camera: &CameraModel,
+    sensor: &mut Sensor,
+    gray: &mut Vec<u8>,
     rng: &mut impl rand::Rng,
     params: &DetectorParams,
     top_z_world: f64,
     mask: Option<&ToolMask>,
 ) -> Result<Vec<WorldDetection>, DetectorError> {
     let k = frame.intrinsics.ok_or_else(|| DetectorError::InvalidParams("frame without intrinsics".into()))?;
-    let mut gray = frame.gray();
-    camera.apply(&mut gray, frame.width as usize, frame.height as usize, rng);
-    let image = GrayImage { width: frame.width, height: frame.height, data: &gray };
+    frame.gray_into(gray);
+    sensor.apply(gray, frame.width as usize, frame.height as usize, rng);
+    let image = GrayImage { width: frame.width, height: frame.height, data: gray };
     let intrinsics = Intrinsics { fx_px: k.fx_px, fy_px: k.fy_px, cx_px: k.cx_px, cy_px: k.cy_px };
     let plane = horizontal_plane_in_camera(&frame.world_from_camera, top_z_world);
     let dets = detect(&image, &intrinsics, &connector_model(), PoseMethod::Plane(plane), params)?;

@@ -143,7 +143,8 @@ pub fn evaluate_view(
     let mut rng = crate::seeds::rng(seed, crate::seeds::Stream::DetectorEval);
     let ee = sim.site_pose(arm.ee_site());
     let mask = ToolMask::new(&frame, &ee, 2.0);
-    let dets = detect_in_world(&frame, camera, &mut rng, params, housing_top_z_m(), Some(&mask))?;
+    let mut sensor = crate::camera::Sensor::new(*camera);
+    let dets = detect_in_world(&frame, &mut sensor, &mut Vec::new(), &mut rng, params, housing_top_z_m(), Some(&mask))?;
     let detect_ms = t.elapsed().as_secs_f64() * 1e3;
     let truths: Vec<(char, Isometry3<f64>)> =
         cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)))).collect::<Result<_>>()?;

@@ -53,7 +53,11 @@ pub struct Perception {
     latency_s: f64,
     /// Frames captured and not yet delivered, with the end-effector pose at capture.
     pending: VecDeque<(Frame, Isometry3<f64>)>,
-    camera: crate::camera::CameraModel,
+    sensor: crate::camera::Sensor,
+    /// The frame's grey image, reused.
+    gray: Vec<u8>,
+    /// Frames delivered, for the next captures (no allocation per frame).
+    spare: Vec<Frame>,
     rng: rand_chacha::ChaCha8Rng,
     detector: DetectorParams,
     vision: Vision,
@@ -87,7 +91,9 @@ impl Perception {
             next_capture_s: 0.0,
             latency_s: settings.camera_latency_s,
             pending: VecDeque::new(),
-            camera: settings.camera,
+            sensor: crate::camera::Sensor::new(settings.camera),
+            gray: Vec::new(),
+            spare: Vec::new(),
             rng: seeds::rng(seed, Stream::Camera),
             detector,
             vision,
@@ -107,7 +113,8 @@ impl Perception {
         }
         self.next_capture_s += self.capture_period_s;
         let c0 = Instant::now();
-        let mut frame = self.renderer.render(sim, self.cam, Channels::Rgb)?;
+        let mut frame = self.spare.pop().unwrap_or_default();
+        self.renderer.render_into(sim, self.cam, Channels::Rgb, &mut frame)?;
         if self.lens_covered {
             frame.rgb.iter_mut().for_each(|v| *v = 0);
         }
@@ -130,7 +137,15 @@ impl Perception {
             let Some((frame, ee_at_capture)) = self.pending.pop_front() else { break };
             let c0 = Instant::now();
             let reject = ToolMask::new(&frame, &ee_at_capture, TOOL_REJECT_MARGIN_PX);
-            let dets = match detect_in_world(&frame, &self.camera, &mut self.rng, &self.detector, housing_top_z_m(), Some(&reject)) {
+            let dets = match detect_in_world(
+                &frame,
+                &mut self.sensor,
+                &mut self.gray,
+                &mut self.rng,
+                &self.detector,
+                housing_top_z_m(),
+                Some(&reject),
+            ) {
                 Ok(d) => d,
                 Err(e) => {
                     self.errors.detector += 1;
@@ -146,6 +161,7 @@ impl Perception {
                 Vision::Tracked => self.track(t_s, &frame, &ee_at_capture, &dets),
                 Vision::ProgrammedTarget { accept_radius_m } => self.follow_programmed(t_s, &dets, accept_radius_m, trace_target),
             }
+            self.spare.push(frame);
             costs.detection.add(c0.elapsed());
         }
         Ok(())

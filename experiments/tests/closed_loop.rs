@@ -139,9 +139,15 @@ fn keeping_forces_paths_and_traces_changes_no_number() {
     let kept = run_trial(&c, &fixtures(), &Outputs { record_forces: true, record_path: true, trace: true, rrd_path: None }).unwrap();
     assert_eq!(plain.metrics, kept.metrics);
     assert!(plain.forces.is_empty() && plain.path.is_empty());
-    // Every 10 ms of the 6 s; the path only during the approach.
+    // Forces every 10 ms of the trial; the path every 10 ms of the approach, whose length the
+    // phase-time metric gives independently.
     let expected = kept.metrics.sim_time_s * 100.0;
     assert!((kept.forces.len() as f64 - expected).abs() <= 1.0, "{} force samples in {} s", kept.forces.len(), kept.metrics.sim_time_s);
-    assert!(!kept.path.is_empty() && kept.path.len() < kept.forces.len());
+    let approach = kept.metrics.phase_time_s.approach * 100.0;
+    assert!(
+        !kept.path.is_empty() && (kept.path.len() as f64 - approach).abs() <= 1.0,
+        "{} path samples, approach {approach}",
+        kept.path.len()
+    );
     assert!(kept.forces.iter().all(|f| f.visual_n.is_some() && f.trajectory_n.is_some()));
 }

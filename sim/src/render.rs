@@ -5,9 +5,12 @@
 //! back bottom-up; depth is non-linear in [0, 1] and is linearised here as
 //! z = n·f / (f − d·(f − n)), n = znear·extent, f = zfar·extent (distance along the optical axis).
 //!
-//! MuJoCo's GL function loader is process-global, so every GL call of every renderer is
-//! serialised by one mutex. Rendering only reads the simulation state: the physics is unchanged
-//! (tested).
+//! Every renderer owns its OSMesa context and makes it current on the calling thread before
+//! each frame, so renderers on different threads draw at the same time (Mesa dispatches GL
+//! calls through the thread's current context). Only creating and freeing a MuJoCo GL context
+//! is serialised: `mjr_makeContext` loads MuJoCo's process-global GL function pointers. Frames
+//! drawn concurrently equal those drawn alone, bit for bit (tested). Rendering only reads the
+//! simulation state: the physics is unchanged (tested).
 
 use std::os::raw::{c_int, c_uint, c_void};
 use std::sync::Mutex;
@@ -35,7 +38,8 @@ extern "C" {
     fn OSMesaDestroyContext(ctx: OSMesaContext);
 }
 
-static GL_LOCK: Mutex<()> = Mutex::new(());
+/// Held while a MuJoCo GL context is made or freed (MuJoCo's GL loader is process-global).
+static GL_SETUP_LOCK: Mutex<()> = Mutex::new(());
 
 /// Pinhole intrinsics in OpenCV's convention: pixel (u, v) with u to the right, v down, integer
 /// coordinates at pixel centres; `fx = fy = (height / 2) / tan(fovy / 2)`, `cx = (width − 1) / 2`,
@@ -83,7 +87,14 @@ pub struct Frame {
 impl Frame {
     /// Grayscale (ITU-R BT.601 luma, rounded) of the RGB image, row-major, top row first.
     pub fn gray(&self) -> Vec<u8> {
-        self.rgb.chunks_exact(3).map(|p| ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8).collect()
+        let mut out = Vec::new();
+        self.gray_into(&mut out);
+        out
+    }
+    /// [`Frame::gray`] into a reused buffer.
+    pub fn gray_into(&self, out: &mut Vec<u8>) {
+        out.clear();
+        out.extend(self.rgb.chunks_exact(3).map(|p| ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8));
     }
     /// Depth (m) at pixel (u, v), None outside the image or without depth.
     pub fn depth_at(&self, u: u32, v: u32) -> Option<f32> {
@@ -115,7 +126,8 @@ pub struct Renderer {
     raw_depth: Vec<f32>,
 }
 
-// SAFETY: the GL context is only used under GL_LOCK and made current before each use.
+// SAFETY: the context is owned by this value, used by one thread at a time (&mut self) and made
+// current on that thread before each use.
 unsafe impl Send for Renderer {}
 
 impl Renderer {
@@ -130,7 +142,7 @@ impl Renderer {
         if width > max_width || height > max_height {
             return Err(RenderError::TooLarge { width, height, max_width, max_height });
         }
-        let _lock = GL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        let _lock = GL_SETUP_LOCK.lock().unwrap_or_else(|p| p.into_inner());
         // SAFETY: plain OSMesa calls; the tiny buffer outlives the context.
         let ctx = unsafe { OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, std::ptr::null_mut()) };
         if ctx.is_null() {
@@ -192,7 +204,6 @@ impl Renderer {
         self.camera.fixedcamid = cam.0 as i32;
         let want_depth = channels == Channels::RgbDepth;
         {
-            let _lock = GL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
             // SAFETY: the context and buffers belong to self; sizes match the viewport.
             unsafe {
                 if OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4) == 0 {
@@ -260,7 +271,7 @@ pub fn optical_from_mujoco(world_from_mj_cam: Isometry3<f64>) -> Isometry3<f64> 
 
 impl Drop for Renderer {
     fn drop(&mut self) {
-        let _lock = GL_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        let _lock = GL_SETUP_LOCK.lock().unwrap_or_else(|p| p.into_inner());
         // SAFETY: freeing what new() made, with our context current.
         unsafe {
             OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4);

@@ -216,3 +216,35 @@ fn intrinsics_scale_with_resolution() {
     assert!((kl.fy_px - 240.0 / 29f64.to_radians().tan()).abs() < 1e-9);
     assert_eq!(small.rgb.len(), 320 * 240 * 3);
 }
+
+/// Renderers on two threads draw at the same time and give the frames one thread gives alone,
+/// bit for bit: the arm moves under a constant torque and CAM1 is rendered every 25 steps.
+#[test]
+fn renderers_on_two_threads_give_the_frames_of_one() {
+    fn frames(torque_nm: f64) -> Vec<Vec<u8>> {
+        let mut sim = home();
+        let arm = sim.arm("remote_").unwrap();
+        let cam = sim.camera("cam1").unwrap();
+        let mut renderer = Renderer::new(&sim, 320, 240).unwrap();
+        let mut out = Vec::new();
+        for k in 0..500 {
+            let s = sim.arm_state(&arm);
+            let mut tau = s.bias_torque;
+            tau[0] += torque_nm;
+            sim.set_arm_torque(&arm, &tau).unwrap();
+            if k % 25 == 0 {
+                out.push(renderer.render(&mut sim, cam, Channels::Rgb).unwrap().rgb);
+            }
+            sim.step().unwrap();
+        }
+        out
+    }
+    let torques = [1.5, -2.0];
+    let alone: Vec<Vec<Vec<u8>>> = torques.iter().map(|&t| frames(t)).collect();
+    let together: Vec<Vec<Vec<u8>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = torques.iter().map(|&t| scope.spawn(move || frames(t))).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_ne!(alone[0], alone[1], "the two runs should see different scenes");
+    assert!(alone == together, "frames rendered concurrently differ from those rendered alone");
+}
