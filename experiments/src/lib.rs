@@ -27,6 +27,7 @@
 //! | every random stream and its seed | – | [`seeds`] |
 //! | poses of the task (insertion pose, plug against socket) | VI-C | [`geometry`] |
 //! | the study: plan, counterbalancing, parallel runner, resume | VI-C | [`study`] |
+//! | two studies compared trial by trial | – | [`compare`] |
 //! | Table I and Table II, the report | Tables I, II | [`report`], [`stats`] |
 //! | figures from recorded data | Figs. 5, 7 | [`figures`] |
 //! | CSV with columns from serde | – | [`table`] |
@@ -38,6 +39,7 @@
 
 pub mod bench;
 pub mod camera;
+pub mod compare;
 pub mod condition;
 pub mod config;
 pub mod demos;

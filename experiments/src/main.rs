@@ -156,6 +156,14 @@ enum Command {
         #[arg(long = "camera-size-px", visible_alias = "camera-size", default_value = "640x480", value_parser = parse_size)]
         camera_size_px: [u32; 2],
     },
+    /// Compare the trials of two study folders metric by metric (wall-clock costs aside); exit 1
+    /// if any differs.
+    Compare {
+        /// The reference study folder (e.g. results/study).
+        reference: PathBuf,
+        /// The study folder to check (e.g. results/latest).
+        new: PathBuf,
+    },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
         /// Only check that the committed files are up to date (exit 1 if not).
@@ -250,6 +258,13 @@ fn main() -> Result<()> {
             study.validate().context("bad study configuration")?;
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
             let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+            // With a worker per core, llvmpipe's own rasteriser threads only contend with the
+            // workers: rasterise in the calling thread (measured: 12 trials on 2 workers 81 s →
+            // 69 s; frames identical). Set before the first GL context; the user's value wins.
+            if threads > 1 && std::env::var_os("LP_NUM_THREADS").is_none() {
+                // SAFETY: no other thread exists yet; nothing reads the environment concurrently.
+                unsafe { std::env::set_var("LP_NUM_THREADS", "0") };
+            }
             // The command as typed, with the program's name only (no machine path).
             let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
             let started = std::time::Instant::now();
@@ -338,6 +353,14 @@ fn main() -> Result<()> {
                 format!("closed_loop_{}x{}", camera_size_px[0], camera_size_px[1])
             };
             write_report(&out, &name, &vfbench::bench::loop_markdown(&report), &report)?;
+        }
+        Command::Compare { reference, new } => {
+            let comparison = vfbench::compare::compare_studies(&reference, &new)?;
+            print!("{}", comparison.report(&reference));
+            if !comparison.differences.is_empty() {
+                std::process::exit(1);
+            }
+            println!();
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

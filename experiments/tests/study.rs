@@ -54,6 +54,22 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     assert_eq!(one.len(), 4);
     assert_eq!(one, two);
     assert_eq!(calls.load(Ordering::SeqCst), 8);
+    // `vfbench compare`: the two runs match; an edited metric is found with its size.
+    assert!(vfbench::compare::compare_studies(&a, &b).unwrap().differences.is_empty());
+    let edited = tmp("edited");
+    std::fs::create_dir_all(&edited).unwrap();
+    let text = std::fs::read_to_string(b.join("trials.jsonl")).unwrap();
+    let mut lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let effort = lines[1]["metrics"]["effort_n_s"].as_f64().unwrap();
+    lines[1]["metrics"]["effort_n_s"] = serde_json::json!(effort + 0.25);
+    lines.pop();
+    std::fs::write(edited.join("trials.jsonl"), lines.iter().map(|l| l.to_string() + "\n").collect::<String>()).unwrap();
+    let c = vfbench::compare::compare_studies(&a, &edited).unwrap();
+    assert_eq!(c.compared, 3);
+    assert_eq!(c.differences.len(), 2, "{:?}", c.differences);
+    assert!(c.differences.iter().any(|d| d.metric == "effort_n_s" && (d.by.unwrap() - 0.25).abs() < 1e-9), "{:?}", c.differences);
+    assert!(c.differences.iter().any(|d| d.metric == "record" && d.new == "missing"), "{:?}", c.differences);
+    let _ = std::fs::remove_dir_all(&edited);
 
     // Interrupt: drop the last finished trial and tear the line before it.
     let path = a.join("trials.jsonl");
