@@ -96,8 +96,28 @@ fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
 }
 
 fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames: usize, reps: usize) -> Result<Figure> {
+    render_fps_at(scene, width, height, channels, frames, reps, None)
+}
+
+/// Render fps with the remote tool at `tool_pose` (its end-effector site, placed by IK), or in
+/// the home keyframe.
+fn render_fps_at(
+    scene: &Path,
+    width: u32,
+    height: u32,
+    channels: Channels,
+    frames: usize,
+    reps: usize,
+    tool_pose: Option<(&str, Isometry3<f64>)>,
+) -> Result<Figure> {
     let mut sim = Sim::load(scene)?;
     sim.reset_to_keyframe("home")?;
+    if let Some((_, pose)) = &tool_pose {
+        let remote = sim.arm("remote_")?;
+        let q = crate::ik::solve(&mut sim, &remote, pose).context("placing the tool for the render benchmark")?;
+        sim.set_arm_state(&remote, &q, &vfbench_sim::ArmVector::zeros())?;
+        sim.refresh()?;
+    }
     let cam = sim.camera("cam1")?;
     let mut renderer = Renderer::new(&sim, width, height)?;
     let mut frame = Frame::default();
@@ -114,8 +134,9 @@ fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames:
         Channels::Rgb => "RGB",
         Channels::RgbDepth => "RGB + linear depth",
     };
+    let at = tool_pose.map(|(name, _)| format!(", {name}")).unwrap_or_default();
     Ok(figure(
-        &format!("render + readback, CAM1 {width}x{height}, {what}"),
+        &format!("render + readback, CAM1 {width}x{height}, {what}{at}"),
         "frames/s",
         samples,
         format!("{frames} frames per repetition; OSMesa llvmpipe, no MSAA, no shadows"),
@@ -199,6 +220,10 @@ pub struct LoopLimit {
     pub render: Figure,
     pub camera_rate_hz: f64,
     pub real_time_factor: f64,
+    /// The same with CAM1 rendered where the loop spends most frames: the tool 15 mm above the
+    /// target F (the board fills more of the image, and llvmpipe's cost grows with covered pixels).
+    pub render_near_board: Figure,
+    pub real_time_factor_near_board: f64,
 }
 
 fn loop_limit(camera_size_px: [u32; 2], camera_rate_hz: f64, steps_per_sim_s: f64) -> Result<LoopLimit> {
@@ -206,7 +231,16 @@ fn loop_limit(camera_size_px: [u32; 2], camera_rate_hz: f64, steps_per_sim_s: f6
     let physics = physics_free(&scene, 20_000, 5)?;
     let render = render_fps(&scene, camera_size_px[0], camera_size_px[1], Channels::Rgb, 200, 5)?;
     let real_time_factor = 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / render.median);
-    Ok(LoopLimit { physics, render, camera_rate_hz, real_time_factor })
+    let sim = Sim::load(&scene)?;
+    let above_f = {
+        let site = sim.site_pose(sim.site("socket_F")?);
+        let lift = Isometry3::translation(0.0, 0.0, 0.015);
+        lift * site
+    };
+    let render_near_board =
+        render_fps_at(&scene, camera_size_px[0], camera_size_px[1], Channels::Rgb, 200, 5, Some(("tool 15 mm above F", above_f)))?;
+    let real_time_factor_near_board = 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / render_near_board.median);
+    Ok(LoopLimit { physics, render, camera_rate_hz, real_time_factor, render_near_board, real_time_factor_near_board })
 }
 
 pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
@@ -264,6 +298,12 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         r.limit.render.median,
         r.limit.real_time_factor,
         r.limit.camera_rate_hz
+    ));
+    s.push_str(&format!(
+        "With CAM1 rendered near the board (tool 15 mm above F: {:.0} frames/s) the limit is {:.2}× and the loop reaches {:.0} % of it.\n\n",
+        r.limit.render_near_board.median,
+        r.limit.real_time_factor_near_board,
+        100.0 * r.real_time_factor / r.limit.real_time_factor_near_board
     ));
     s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) |\n|---|---:|---:|---:|\n");
     for ((n, per), (_, mean, worst)) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()) {

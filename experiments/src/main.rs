@@ -87,6 +87,10 @@ enum Command {
         /// viewer into OUT/rrd/ID.rrd.
         #[arg(long, value_delimiter = ',')]
         rrd: Vec<String>,
+        /// Run again the trials a previous pass recorded as failed (an error or a panic); by
+        /// default they are kept with their reason.
+        #[arg(long)]
+        retry_failed: bool,
     },
     /// Run one trial headlessly and print its metrics as one JSON line.
     Trial {
@@ -230,7 +234,20 @@ fn main() -> Result<()> {
             let report = vfbench::bench::run(&scene, quick)?;
             write_report(&out, "sim", &vfbench::bench::markdown(&report), &report)?;
         }
-        Command::Study { config, participants, trials, conditions, seed, time_limit_s, threads, quick, out, no_figures, rrd } => {
+        Command::Study {
+            config,
+            participants,
+            trials,
+            conditions,
+            seed,
+            time_limit_s,
+            threads,
+            quick,
+            out,
+            no_figures,
+            rrd,
+            retry_failed,
+        } => {
             let mut study = match (&config, quick) {
                 (Some(path), _) => {
                     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
@@ -269,7 +286,7 @@ fn main() -> Result<()> {
             let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
             let started = std::time::Instant::now();
             log::info!("{} trials on {threads} threads into {}", study.plan().len(), out.display());
-            let options = vfbench::study::RunOptions { threads, rrd, progress: true };
+            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed };
             let records = vfbench::study::run_study(&study, &out, &options, &vfbench::study::trial_runner(&fixtures), &command)?;
             let trials_wall = started.elapsed().as_secs_f64();
             let manifest: vfbench::study::StudyManifest = serde_json::from_str(&std::fs::read_to_string(out.join("study.json"))?)?;

@@ -247,6 +247,36 @@ pub struct RunOptions {
     pub rrd: Vec<String>,
     /// Show a progress bar on a terminal.
     pub progress: bool,
+    /// Run again the trials that failed (an error or a panic); by default they are kept with
+    /// their reason.
+    pub retry_failed: bool,
+}
+
+/// A study folder is written by one process at a time: an advisory lock on `OUT/.lock`, which
+/// names its holder. Released when dropped (or when the process ends, however it ends).
+struct StudyLock {
+    _file: std::fs::File,
+}
+
+impl StudyLock {
+    fn acquire(out: &Path) -> Result<StudyLock> {
+        let path = out.join(".lock");
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .with_context(|| format!("opening {}", path.display()))?;
+        if file.try_lock().is_err() {
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
+        }
+        file.set_len(0)?;
+        let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
+        write!(file, "pid {} on {}, since {}", std::process::id(), host.trim(), crate::provenance::Provenance::collect().date_utc)?;
+        Ok(StudyLock { _file: file })
+    }
 }
 
 /// Where a figure trial's forces are kept: `OUT/forces/ID.json`.
@@ -325,7 +355,15 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         }
     }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let _lock = StudyLock::acquire(out)?;
     let manifest_path = out.join("study.json");
+    let records_path = out.join("trials.jsonl");
+    if !manifest_path.exists() && records_path.exists() {
+        bail!(
+            "{} has trial records but no study.json: which study they belong to is unknown; choose another --out or delete it",
+            out.display()
+        );
+    }
     if let Ok(text) = std::fs::read_to_string(&manifest_path) {
         let format = serde_json::from_str::<serde_json::Value>(&text).ok().and_then(|v| v.get("format").and_then(|f| f.as_u64()));
         if format != Some(RECORD_FORMAT as u64) {
@@ -357,17 +395,39 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         };
         std::fs::write(&manifest_path, serde_json::to_string_pretty(&manifest)?)?;
     }
-    let records_path = out.join("trials.jsonl");
     let mut done = read_records(&records_path)?;
-    done.retain(|id, _| plan.iter().any(|p| &p.id == id));
-    // Rewrite the file without torn lines before appending.
+    for (id, r) in &done {
+        match plan.iter().find(|p| &p.id == id) {
+            Some(p) if *p == r.plan => {}
+            Some(p) => bail!(
+                "{}: the record of {id} was planned otherwise (record {:?}, study {:?}); choose another --out or delete it",
+                records_path.display(),
+                r.plan,
+                p
+            ),
+            None => bail!("{}: {id} is not a trial of this study; choose another --out or delete it", records_path.display()),
+        }
+    }
+    if options.retry_failed {
+        let before = done.len();
+        done.retain(|_, r| r.failure.is_none());
+        if done.len() < before {
+            log::info!("retrying {} failed trials", before - done.len());
+        }
+    }
+    // Rewrite the file without torn lines before appending: into a temporary file, renamed over
+    // the old one, so an interruption leaves either file whole.
     {
-        let mut f = std::fs::File::create(&records_path)?;
+        let tmp = out.join("trials.jsonl.tmp");
+        let mut text = String::new();
         for p in &plan {
             if let Some(r) = done.get(&p.id) {
-                writeln!(f, "{}", serde_json::to_string(r)?)?;
+                text.push_str(&serde_json::to_string(r)?);
+                text.push('\n');
             }
         }
+        std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+        std::fs::rename(&tmp, &records_path).with_context(|| format!("replacing {}", records_path.display()))?;
     }
     let todo: Vec<&PlannedTrial> = plan.iter().filter(|p| !done.contains_key(&p.id)).collect();
     if !done.is_empty() {
@@ -401,7 +461,9 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         }
         drop(tx);
         for r in rx {
-            writeln!(file, "{}", serde_json::to_string(&r)?)?;
+            // One write per record: a whole line, never interleaved.
+            let line = serde_json::to_string(&r)? + "\n";
+            file.write_all(line.as_bytes())?;
             file.flush()?;
             progress.done(&r);
             done.insert(r.plan.id.clone(), r);

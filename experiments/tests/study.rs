@@ -126,6 +126,66 @@ fn a_panicking_or_failing_trial_is_recorded_and_the_study_goes_on() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// A failed trial keeps its reason across a resume and is not run again unless asked.
+#[test]
+fn failed_trials_are_kept_on_resume_unless_retried() {
+    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let config = tiny();
+    let bad = config.plan()[0].seed;
+    let calls = AtomicUsize::new(0);
+    let failing = |t: &TrialConfig, o: &Outputs| {
+        calls.fetch_add(1, Ordering::SeqCst);
+        if t.seed == bad {
+            anyhow::bail!("injected error");
+        }
+        run_trial(t, &fixtures, o)
+    };
+    let healthy = |t: &TrialConfig, o: &Outputs| {
+        calls.fetch_add(1, Ordering::SeqCst);
+        run_trial(t, &fixtures, o)
+    };
+    let out = tmp("retry");
+    run_study(&config, &out, &opts(2), &failing, "test").unwrap();
+    assert_eq!(calls.swap(0, Ordering::SeqCst), 4);
+    let again = run_study(&config, &out, &opts(2), &healthy, "test").unwrap();
+    assert_eq!(calls.swap(0, Ordering::SeqCst), 0, "nothing reran");
+    assert!(again[0].reason().contains("injected error"), "{}", again[0].reason());
+    let retried = run_study(&config, &out, &RunOptions { retry_failed: true, ..opts(2) }, &healthy, "test").unwrap();
+    assert_eq!(calls.load(Ordering::SeqCst), 1, "only the failed trial reran");
+    assert!(retried[0].failure.is_none() && retried[0].metrics.is_some());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A study folder is used by one process at a time; records without their study.json, or
+/// planned otherwise, are refused.
+#[test]
+fn a_locked_orphaned_or_foreign_folder_is_refused() {
+    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench::TrialResult> { anyhow::bail!("not run") };
+    let config = tiny();
+    let out = tmp("lock");
+    run_study(&config, &out, &opts(1), &runner, "test").unwrap();
+    // Another process holds the lock (here: another handle of this one).
+    let held = std::fs::OpenOptions::new().write(true).open(out.join(".lock")).unwrap();
+    held.try_lock().unwrap();
+    let err = run_study(&config, &out, &opts(1), &runner, "test").unwrap_err().to_string();
+    assert!(err.contains("in use by another vfbench study"), "{err}");
+    drop(held);
+    assert!(run_study(&config, &out, &opts(1), &runner, "test").is_ok(), "free again");
+    // A record planned with another seed.
+    let path = out.join("trials.jsonl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut first: serde_json::Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    first["seed"] = serde_json::json!(12345);
+    std::fs::write(&path, format!("{first}\n")).unwrap();
+    let err = run_study(&config, &out, &opts(1), &runner, "test").unwrap_err().to_string();
+    assert!(err.contains("planned otherwise"), "{err}");
+    // Records without their study.json.
+    std::fs::remove_file(out.join("study.json")).unwrap();
+    let err = run_study(&config, &out, &opts(1), &runner, "test").unwrap_err().to_string();
+    assert!(err.contains("no study.json"), "{err}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 #[test]
 fn a_bad_configuration_is_refused_before_any_work() {
     let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench::TrialResult> { panic!("no trial may run") };
