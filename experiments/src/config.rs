@@ -114,23 +114,30 @@ impl Default for TrialConfig {
 
 impl TrialSettings {
     /// A clear error for values no trial can run with (checked before any work starts).
+    /// Every value within (0, max] (or [0, max] where zero is meaningful). The upper bounds are
+    /// physical or practical limits far above any study's values, low enough that a typo cannot
+    /// allocate gigabytes or run for days.
     pub fn validate(&self) -> Result<(), String> {
-        let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+        let within = |name: &str, v: f64, zero_ok: bool, max: f64, unit: &str| {
+            let low_ok = if zero_ok { v >= 0.0 } else { v > 0.0 };
+            if v.is_finite() && low_ok && v <= max {
                 Ok(())
             } else {
-                Err(format!("{name} must be positive and finite, got {v}"))
+                let low = if zero_ok { "[0" } else { "(0" };
+                Err(format!("{name} must be within {low}, {max}] {unit}, got {v}"))
             }
         };
-        positive("time_limit_s", self.time_limit_s)?;
-        positive("camera_rate_hz", self.camera_rate_hz)?;
-        positive("start_height_m", self.start_height_m)?;
-        positive("gating_length_xy_m", self.gating_length_xy_m)?;
-        positive("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit)?;
-        positive("calibration.align_dwell_s", self.calibration.align_dwell_s)?;
-        if !(self.camera_latency_s.is_finite() && self.camera_latency_s >= 0.0) {
-            return Err(format!("camera_latency_s must be ≥ 0, got {}", self.camera_latency_s));
-        }
+        within("time_limit_s", self.time_limit_s, false, 3600.0, "s")?;
+        within("camera_rate_hz", self.camera_rate_hz, false, 1000.0, "Hz")?;
+        within("camera_latency_s", self.camera_latency_s, true, 10.0, "s")?;
+        within("start_height_m", self.start_height_m, false, 0.5, "m")?;
+        within("start_offset_xy_m[0]", self.start_offset_xy_m[0].abs(), true, 0.2, "m (absolute)")?;
+        within("start_offset_xy_m[1]", self.start_offset_xy_m[1].abs(), true, 0.2, "m (absolute)")?;
+        within("gating_length_xy_m", self.gating_length_xy_m, false, 1.0, "m")?;
+        within("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit, false, 10.0, "s/bit")?;
+        within("calibration.align_dwell_s", self.calibration.align_dwell_s, false, 600.0, "s")?;
+        within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
+        within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
         let [w, h] = self.camera_size_px;
         let [max_w, max_h] = MAX_CAMERA_SIZE_PX;
         if w == 0 || h == 0 || w > max_w || h > max_h {
@@ -146,13 +153,6 @@ impl TrialSettings {
             if !(t.is_finite() && t >= 0.0) {
                 return Err(format!("the switch time must be ≥ 0 s, got {t}"));
             }
-        }
-        if !(self.camera.blur_sigma_px.is_finite()
-            && self.camera.blur_sigma_px >= 0.0
-            && self.camera.noise_sigma.is_finite()
-            && self.camera.noise_sigma >= 0.0)
-        {
-            return Err("camera blur and noise must be ≥ 0".into());
         }
         Ok(())
     }

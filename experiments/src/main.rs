@@ -73,8 +73,8 @@ enum Command {
         #[arg(long = "time-limit-s", visible_alias = "time-limit")]
         time_limit_s: Option<f64>,
         /// Worker threads (default: all cores). The numbers do not depend on it.
-        #[arg(long)]
-        threads: Option<usize>,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
         /// Smoke run: 3 participants, 1 trial per condition, 60 s limit.
         #[arg(long)]
         quick: bool,
@@ -152,7 +152,8 @@ enum Command {
     BenchLoop {
         #[arg(long, value_enum, default_value = "prob-multi-modal")]
         condition: vfbench::Condition,
-        #[arg(long, default_value_t = 3)]
+        /// Trials (seeds 1..=N).
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
         trials: u64,
         #[arg(long, default_value = "results/bench")]
         out: PathBuf,
@@ -176,6 +177,20 @@ enum Command {
     },
 }
 
+/// Writes to stdout; an error (a closed pipe) is returned, not a panic.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($arg)*)?;
+    }};
+}
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*)?;
+    }};
+}
+
 /// "WIDTHxHEIGHT" → [width, height].
 fn parse_size(s: &str) -> Result<[u32; 2], String> {
     let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
@@ -189,11 +204,11 @@ fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
 
 /// Prints a report and writes it as `{name}.md` and `{name}.json` into `out`.
 fn write_report(out: &std::path::Path, name: &str, md: &str, report: &impl serde::Serialize) -> Result<()> {
-    print!("{md}");
+    out!("{md}");
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     std::fs::write(out.join(format!("{name}.json")), serde_json::to_string_pretty(report)?)?;
     std::fs::write(out.join(format!("{name}.md")), md)?;
-    println!("\nwrote {}/{name}.{{json,md}}", out.display());
+    outln!("\nwrote {}/{name}.{{json,md}}", out.display());
     Ok(())
 }
 
@@ -207,9 +222,39 @@ fn init_logging(trace: bool) {
     builder.format_timestamp(None).format_target(false).init();
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     init_logging(matches!(cli.command, Command::Trial { trace: true, .. }));
+    match run(cli) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        // A closed stdout (`vfbench trial | head -c 10`): what was to be written is written or on
+        // disk already; end quietly.
+        Err(e) if is_broken_pipe(&e) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            // One clean chain; the backtrace only when asked for.
+            eprintln!("error: {e:#}");
+            if std::env::var_os("VFBENCH_BACKTRACE").is_some_and(|v| v == "1") {
+                eprintln!("{}", e.backtrace());
+            }
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe))
+}
+
+/// Checks that `dir` can be written before any work: creates it and a probe file.
+fn ensure_writable(dir: &std::path::Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    let probe = dir.join(".vfbench-write-probe");
+    std::fs::write(&probe, b"").with_context(|| format!("cannot write into the output folder {}", dir.display()))?;
+    std::fs::remove_file(&probe).with_context(|| format!("cannot remove {}", probe.display()))?;
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render { camera, width_px, height_px, out, depth_out, scene } => {
             let scene = scene_or_default(scene);
@@ -220,16 +265,17 @@ fn main() -> Result<()> {
             let channels = if depth_out.is_some() { Channels::RgbDepth } else { Channels::Rgb };
             let frame = renderer.render(&mut sim, cam, channels)?;
             image::save_png_rgb(&out, frame.width, frame.height, &frame.rgb)?;
-            println!("wrote {}", out.display());
+            outln!("wrote {}", out.display());
             if let Some(path) = depth_out {
                 image::save_png_depth(&path, frame.width, frame.height, &frame.depth_m)?;
-                println!("wrote {} (depth, 16-bit, 0.1 mm units)", path.display());
+                outln!("wrote {} (depth, 16-bit, 0.1 mm units)", path.display());
             }
             if let Some(k) = frame.intrinsics {
-                println!("intrinsics: fx = fy = {:.2} px, cx = {:.1}, cy = {:.1}", k.fx_px, k.cx_px, k.cy_px);
+                outln!("intrinsics: fx = fy = {:.2} px, cx = {:.1}, cy = {:.1}", k.fx_px, k.cx_px, k.cy_px);
             }
         }
         Command::Bench { out, quick, scene } => {
+            ensure_writable(&out)?;
             let scene = scene_or_default(scene);
             let report = vfbench::bench::run(&scene, quick)?;
             write_report(&out, "sim", &vfbench::bench::markdown(&report), &report)?;
@@ -251,7 +297,11 @@ fn main() -> Result<()> {
             let mut study = match (&config, quick) {
                 (Some(path), _) => {
                     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-                    serde_json::from_str::<vfbench::study::StudyConfig>(&text)
+                    let value: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+                    if !value.is_object() {
+                        bail!("{}: a study configuration is a JSON object (fields of StudyConfig), not {value}", path.display());
+                    }
+                    serde_json::from_value::<vfbench::study::StudyConfig>(value)
                         .with_context(|| format!("{}: not a study configuration", path.display()))?
                 }
                 (None, true) => vfbench::study::StudyConfig::quick(),
@@ -273,8 +323,9 @@ fn main() -> Result<()> {
                 study.trial.time_limit_s = v;
             }
             study.validate().context("bad study configuration")?;
+            ensure_writable(&out)?;
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+            let threads = threads.map(usize::from).unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
             // With a worker per core, llvmpipe's own rasteriser threads only contend with the
             // workers: rasterise in the calling thread (measured: 12 trials on 2 workers 81 s →
             // 69 s; frames identical). Set before the first GL context; the user's value wins.
@@ -292,7 +343,7 @@ fn main() -> Result<()> {
             let manifest: vfbench::study::StudyManifest = serde_json::from_str(&std::fs::read_to_string(out.join("study.json"))?)?;
             let summary = vfbench::report::write_outputs(&out, &manifest, &records, trials_wall, !no_figures)?;
             for s in &summary {
-                println!(
+                outln!(
                     "{:<22} inserted {:>3}/{:<3} time mean {:6.1} s (SD {:5.1}) median {:6.1} s  effort {:6.1} N·s",
                     s.condition.name(),
                     s.inserted,
@@ -303,7 +354,7 @@ fn main() -> Result<()> {
                     s.effort_mean_n_s
                 );
             }
-            println!("wrote {}/report.md ({:.1} min)", out.display(), started.elapsed().as_secs_f64() / 60.0);
+            outln!("wrote {}/report.md ({:.1} min)", out.display(), started.elapsed().as_secs_f64() / 60.0);
         }
         Command::Trial {
             condition,
@@ -347,21 +398,23 @@ fn main() -> Result<()> {
                 map.insert("git_revision".into(), serde_json::Value::String(prov.git_revision));
                 map.insert("git_dirty".into(), serde_json::Value::Bool(prov.git_dirty));
             }
-            println!("{}", serde_json::to_string(&value)?);
+            outln!("{}", serde_json::to_string(&value)?);
         }
         Command::TrainFixture { demos, components } => {
             let root = vfbench_sim::repo_root();
             for (target, seed_base) in [('E', 10_000u64), ('F', 20_000u64)] {
                 let line = vfbench::demos::train(&root, target, demos, components, seed_base)?;
-                println!("{line}");
+                outln!("{line}");
             }
         }
         Command::EvalDetector { out, quick, scene } => {
+            ensure_writable(&out)?;
             let scene = scene_or_default(scene);
             let report = vfbench::detector_eval::run(&scene, quick)?;
             write_report(&out, "eval", &vfbench::detector_eval::markdown(&report), &report)?;
         }
         Command::BenchLoop { condition, trials, out, camera_size_px } => {
+            ensure_writable(&out)?;
             let seeds: Vec<u64> = (1..=trials).collect();
             let report = vfbench::bench::run_loop(condition, &seeds, camera_size_px)?;
             let name = if camera_size_px == [640, 480] {
@@ -373,11 +426,11 @@ fn main() -> Result<()> {
         }
         Command::Compare { reference, new } => {
             let comparison = vfbench::compare::compare_studies(&reference, &new)?;
-            print!("{}", comparison.report(&reference));
+            out!("{}", comparison.report(&reference));
             if !comparison.differences.is_empty() {
                 std::process::exit(1);
             }
-            println!();
+            outln!("");
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();
@@ -391,14 +444,14 @@ fn main() -> Result<()> {
                 stale.push(rel);
                 if !check {
                     std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
-                    println!("wrote {rel}");
+                    outln!("wrote {rel}");
                 }
             }
             if check && !stale.is_empty() {
                 bail!("stale generated files: {stale:?} (run `vfbench gen-models`)");
             }
             if stale.is_empty() {
-                println!("all generated models are up to date");
+                outln!("all generated models are up to date");
             }
         }
     }

@@ -38,6 +38,10 @@ pub struct StudyConfig {
 
 /// The paper's three conditions of Table I.
 pub const TABLE_I: [Condition; 3] = [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal];
+/// Bounds of a study's size: far above any study of the field (the paper's had 15 × 3), low
+/// enough that a typo cannot plan millions of trials.
+pub const MAX_PARTICIPANTS: usize = 1000;
+pub const MAX_TRIALS_PER_CONDITION: usize = 100;
 /// At most this many conditions: counterbalancing enumerates their orders (6! = 720).
 pub const MAX_CONDITIONS: usize = 6;
 
@@ -57,11 +61,11 @@ impl StudyConfig {
     }
 
     pub fn validate(&self) -> Result<()> {
-        if self.participants == 0 {
-            bail!("the study needs at least one participant");
+        if self.participants == 0 || self.participants > MAX_PARTICIPANTS {
+            bail!("participants must be within 1..={MAX_PARTICIPANTS}, got {}", self.participants);
         }
-        if self.trials_per_condition == 0 {
-            bail!("the study needs at least one trial per condition");
+        if self.trials_per_condition == 0 || self.trials_per_condition > MAX_TRIALS_PER_CONDITION {
+            bail!("trials per condition must be within 1..={MAX_TRIALS_PER_CONDITION}, got {}", self.trials_per_condition);
         }
         if self.conditions.is_empty() {
             bail!("the study needs at least one condition");
