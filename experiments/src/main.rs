@@ -343,15 +343,16 @@ fn run(cli: Cli) -> Result<()> {
             let manifest: vfbench::study::StudyManifest = serde_json::from_str(&std::fs::read_to_string(out.join("study.json"))?)?;
             let summary = vfbench::report::write_outputs(&out, &manifest, &records, trials_wall, !no_figures)?;
             for s in &summary {
+                let f = vfbench::report::fmt;
                 outln!(
-                    "{:<22} inserted {:>3}/{:<3} time mean {:6.1} s (SD {:5.1}) median {:6.1} s  effort {:6.1} N·s",
+                    "{:<22} inserted {:>3}/{:<3} time mean {:>6} s (SD {:>5}) median {:>6} s  effort {:>6} N·s",
                     s.condition.name(),
                     s.inserted,
                     s.trials,
-                    s.time_mean_s,
-                    s.time_sd_s,
-                    s.time_median_s,
-                    s.effort_mean_n_s
+                    f(s.time_mean_s, 1),
+                    f(s.time_sd_s, 1),
+                    f(s.time_median_s, 1),
+                    f(s.effort_mean_n_s, 1)
                 );
             }
             outln!("wrote {}/report.md ({:.1} min)", out.display(), started.elapsed().as_secs_f64() / 60.0);

@@ -200,6 +200,16 @@ pub fn infer(config: &StudyConfig, records: &[TrialRecord], variable: &str, metr
     Inference { variable: variable.into(), participants_used: y.len(), excluded, anova, anova_error, friedman: fr, wilcoxon: pairs }
 }
 
+/// A number for people: `decimals` digits, "–" where there is no value (NaN: e.g. the mean
+/// time of a condition without insertions).
+pub fn fmt(v: f64, decimals: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.decimals$}")
+    } else {
+        "–".into()
+    }
+}
+
 fn p_text(p: f64) -> String {
     if !p.is_finite() {
         "–".into()
@@ -223,17 +233,17 @@ fn inference_md(s: &mut String, inf: &Inference) {
         for r in rows {
             let _ = writeln!(
                 s,
-                "| {} | {:.0} | {:.0} | {:.4} | {} | {:.3} | {:.2} | {:.2} | {} | {:.4} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 r.source,
-                r.df1,
-                r.df2,
-                r.f,
+                fmt(r.df1, 0),
+                fmt(r.df2, 0),
+                fmt(r.f, 4),
                 p_text(r.p_unc),
-                r.epsilon_gg,
-                r.df1 * r.epsilon_gg,
-                r.df2 * r.epsilon_gg,
+                fmt(r.epsilon_gg, 3),
+                fmt(r.df1 * r.epsilon_gg, 2),
+                fmt(r.df2 * r.epsilon_gg, 2),
                 p_text(r.p_gg),
-                r.partial_eta_sq
+                fmt(r.partial_eta_sq, 4)
             );
         }
     } else if let Some(e) = &inf.anova_error {
@@ -294,18 +304,18 @@ pub fn markdown(
         let paper = PAPER_TABLE_I.iter().find(|p| p.condition == row.condition);
         let _ = writeln!(
             s,
-            "| {} | {} | {}/{} | {:.1} ({:.1}) [{:.1}] | {:.1} | {:.1} ({:.1}) | {:.2} | {} | {} | {} |",
+            "| {} | {} | {}/{} | {} ({}) [{}] | {} | {} ({}) | {} | {} | {} | {} |",
             row.condition.name(),
             paper.map(|p| p.flexibility).unwrap_or("–"),
             row.inserted,
             row.trials,
-            row.time_mean_s,
-            row.time_variance_s2,
-            row.time_sd_s,
-            row.time_median_s,
-            row.effort_mean_n_s,
-            row.effort_sd_n_s,
-            row.jams_per_trial,
+            fmt(row.time_mean_s, 1),
+            fmt(row.time_variance_s2, 1),
+            fmt(row.time_sd_s, 1),
+            fmt(row.time_median_s, 1),
+            fmt(row.effort_mean_n_s, 1),
+            fmt(row.effort_sd_n_s, 1),
+            fmt(row.jams_per_trial, 2),
             paper.map(|p| format!("{} ({})", p.time_s.0, p.time_s.1)).unwrap_or("–".into()),
             paper.map(|p| format!("{} ({})", p.tlx.0, p.tlx.1)).unwrap_or("–".into()),
             paper.map(|p| format!("{} ({})", p.sus.0, p.sus.1)).unwrap_or("–".into()),
@@ -321,10 +331,10 @@ pub fn markdown(
     for row in summary {
         let _ = writeln!(
             s,
-            "| {} | {:.2} | {:.1} | {} | {} |",
+            "| {} | {} | {} | {} | {} |",
             row.condition.name(),
-            row.final_error_median_mm,
-            row.peak_contact_median_n,
+            fmt(row.final_error_median_mm, 2),
+            fmt(row.peak_contact_median_n, 1),
             row.trajectory_force_at_target_mean_n.map(|v| format!("{v:.4}")).unwrap_or("–".into()),
             row.first_detection_median_s.map(|v| format!("{v:.2}")).unwrap_or("–".into()),
         );

@@ -356,3 +356,45 @@ fn committed_study_configurations_parse() {
     }
     assert!(n >= 2, "{n} configurations in {}", dir.display());
 }
+
+/// A condition without an insertion shows "–" where its times would be, never "NaN".
+#[test]
+fn a_condition_without_insertions_reads_as_a_dash() {
+    let config = StudyConfig {
+        participants: 2,
+        trials_per_condition: 1,
+        conditions: vec![Condition::MultiModal, Condition::NoFixture],
+        ..Default::default()
+    };
+    let records: Vec<TrialRecord> = config
+        .plan()
+        .iter()
+        .map(|p| {
+            let inserted = p.condition == Condition::MultiModal;
+            let metrics = Metrics {
+                success: inserted,
+                reason: if inserted { "inserted".into() } else { "timeout".into() },
+                manipulation_time_s: inserted.then_some(20.0 + p.participant as f64),
+                effort_n_s: 10.0,
+                ..Metrics::default()
+            };
+            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0 }
+        })
+        .collect();
+    let out = tmp("dash");
+    std::fs::create_dir_all(&out).unwrap();
+    let manifest = vfbench::study::StudyManifest {
+        format: vfbench::study::RECORD_FORMAT,
+        config: config.clone(),
+        git_revision: "test".into(),
+        git_dirty: false,
+        started_utc: "now".into(),
+        command: "test".into(),
+        plan: config.plan(),
+    };
+    vfbench::report::write_outputs(&out, &manifest, &records, 1.0, false).unwrap();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    assert!(!md.contains("NaN"), "{md}");
+    assert!(md.contains("| no-fixture | – | 0/2 | – (–) [–] | – |"), "{md}");
+}
