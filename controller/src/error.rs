@@ -13,6 +13,8 @@ pub enum ControllerError {
     NotConverged { iterations: usize, last_step: f64 },
     #[error("too many experts: {got} > capacity {capacity}")]
     TooManyExperts { got: usize, capacity: usize },
+    #[error("{what} is not a unit quaternion: ‖q‖ = {norm} (tolerance {})", crate::fixture::UNIT_QUATERNION_TOLERANCE)]
+    NotUnitQuaternion { what: &'static str, norm: f64 },
     #[error("invalid parameter {name}: {reason}")]
     InvalidParameter { name: &'static str, reason: String },
     #[error("GMM fit failed: {0}")]

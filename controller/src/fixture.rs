@@ -81,6 +81,19 @@ pub fn tangent_wrench_to_world(x_ee: &Pose, w: &Vector6<f64>) -> Vector6<f64> {
     Vector6::new(w[0], w[1], w[2], t.x, t.y, t.z)
 }
 
+/// How far ‖q‖ may be from 1 before a quaternion is refused as a rotation: far above the
+/// rounding of normalised quaternions (≈ 1e-15), far below a meaningful error.
+pub const UNIT_QUATERNION_TOLERANCE: f64 = 1e-6;
+
+fn check_unit(q: &crate::manifold::Quat, what: &'static str) -> Result<(), ControllerError> {
+    let norm = q.norm();
+    if (norm - 1.0).abs() <= UNIT_QUATERNION_TOLERANCE {
+        Ok(())
+    } else {
+        Err(ControllerError::NotUnitQuaternion { what, norm })
+    }
+}
+
 /// Scales force and torque parts down to their bounds; returns whether it did.
 pub fn bound_wrench(w: &mut Vector6<f64>, max_force_n: f64, max_torque_nm: f64) -> bool {
     let mut cut = false;
@@ -127,6 +140,13 @@ impl VirtualFixtureController {
     ) -> Result<FixtureOutput, ControllerError> {
         if !x_ee.is_finite() {
             return Err(ControllerError::NonFinite("end-effector pose"));
+        }
+        check_unit(&x_ee.rotation, "the end-effector rotation")?;
+        if let Some(t) = x_target {
+            check_unit(&t.rotation, "the expected target's rotation")?;
+        }
+        for e in experts.iter().filter(|e| e.is_finite()) {
+            check_unit(&e.mean.rotation, "an expert's mean rotation")?;
         }
         let mut product = InformationSum::default();
         let mut out = FixtureOutput {

@@ -75,6 +75,10 @@ impl Quat {
     pub fn is_finite(&self) -> bool {
         self.w.is_finite() && self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
+    /// ‖q‖ (1 for a rotation).
+    pub fn norm(&self) -> f64 {
+        (self.w * self.w + self.x * self.x + self.y * self.y + self.z * self.z).sqrt()
+    }
     /// Q(q): the matrix of left multiplication, q ⊗ p = Q(q) p.
     pub fn left_matrix(&self) -> Matrix4<f64> {
         let (w, x, y, z) = (self.w, self.x, self.y, self.z);

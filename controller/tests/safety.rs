@@ -88,6 +88,27 @@ fn a_nan_end_effector_is_an_error() {
     assert!(ctl.tick(&nan, &[], None, None).is_err());
 }
 
+/// Zero or non-unit quaternions are refused with a typed error, not turned into a wrong wrench.
+#[test]
+fn non_unit_quaternions_are_typed_errors() {
+    use vfbench_controller::ControllerError;
+    let ctl = VirtualFixtureController::new(ControllerParams::default()).unwrap();
+    let good = down_pose(0.0, 0.0, 0.0, 0.0);
+    let expert = Gaussian::new(down_pose(0.01, 0.0, 0.0, 0.0), Cov6::identity() * 1e-6);
+    assert!(ctl.tick(&good, &[expert], None, None).is_ok());
+    for q in [Quat { w: 0.0, x: 0.0, y: 0.0, z: 0.0 }, Quat { w: 2.0, x: 0.0, y: 0.0, z: 0.0 }, Quat { w: 0.99, x: 0.0, y: 0.0, z: 0.0 }] {
+        let bad = Pose::new(good.position, q);
+        let r = ctl.tick(&bad, &[expert], None, None);
+        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { .. })), "ee {q:?}: {r:?}");
+        let mut bad_expert = expert;
+        bad_expert.mean.rotation = q;
+        let r = ctl.tick(&good, &[bad_expert], None, None);
+        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { .. })), "expert {q:?}: {r:?}");
+        let r = ctl.tick(&good, &[expert], Some(&bad), None);
+        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { .. })), "target {q:?}: {r:?}");
+    }
+}
+
 #[test]
 fn the_bound_caps_a_far_stiff_attractor() {
     let params = ControllerParams { max_force_n: 5.0, ..Default::default() };

@@ -188,6 +188,14 @@ pub fn detect(
     method: PoseMethod,
     params: &DetectorParams,
 ) -> Result<Vec<Detection>, DetectorError> {
+    let k = intrinsics;
+    let positive = k.fx_px.is_finite() && k.fy_px.is_finite() && k.fx_px > 0.0 && k.fy_px > 0.0;
+    if !(positive && k.cx_px.is_finite() && k.cy_px.is_finite()) {
+        return Err(DetectorError::InvalidParams(format!(
+            "intrinsics must have finite positive focal lengths and a finite principal point, got fx {} fy {} cx {} cy {}",
+            k.fx_px, k.fy_px, k.cx_px, k.cy_px
+        )));
+    }
     let thresholds = params.thresholds();
     if params.min_samples == 0 || params.min_samples > thresholds.len() {
         return Err(DetectorError::InvalidParams(format!("min_samples {} with {} thresholds", params.min_samples, thresholds.len())));

@@ -208,4 +208,12 @@ fn unusable_images_give_empty_results_or_errors() {
         detect(&GrayImage { width: W, height: H, data: &black }, &k, &m, plane(), &bad),
         Err(DetectorError::InvalidParams(_))
     ));
+    // Intrinsics no camera has: an error, not nonsense poses.
+    for (fx, fy, cx) in
+        [(f64::INFINITY, k.fy_px, k.cx_px), (-k.fx_px, k.fy_px, k.cx_px), (k.fx_px, 0.0, k.cx_px), (k.fx_px, k.fy_px, f64::NAN)]
+    {
+        let bad_k = Intrinsics { fx_px: fx, fy_px: fy, cx_px: cx, cy_px: k.cy_px };
+        let r = detect(&GrayImage { width: W, height: H, data: &black }, &bad_k, &m, plane(), &p);
+        assert!(matches!(r, Err(DetectorError::InvalidParams(ref s)) if s.contains("intrinsics")), "{fx} {fy} {cx}: {r:?}");
+    }
 }

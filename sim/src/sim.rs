@@ -212,7 +212,18 @@ impl Sim {
             }
         };
         // SAFETY: model is a valid, non-null mjModel from vf_load_xml.
-        let nv = unsafe { model.as_ref().nv } as usize;
+        let (nv, timestep) = unsafe { (model.as_ref().nv as usize, model.as_ref().opt.timestep) };
+        if !(timestep.is_finite() && timestep > 0.0) {
+            // SAFETY: data and model came from this load and are freed once, here.
+            unsafe {
+                sys::mj_deleteData(data.as_ptr());
+                sys::mj_deleteModel(model.as_ptr());
+            }
+            return Err(SimError::Load {
+                path: path.to_path_buf(),
+                message: format!("the timestep must be positive and finite, got {timestep}"),
+            });
+        }
         let mut sim = Sim {
             model,
             data,

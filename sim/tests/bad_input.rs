@@ -27,6 +27,18 @@ fn malformed_xml_carries_mujocos_message() {
 }
 
 #[test]
+fn a_timestep_that_is_not_positive_is_refused() {
+    for (name, dt) in [("zero", "0"), ("negative", "-0.001"), ("nan", "nan")] {
+        let path = temp_scene(&format!("timestep_{name}.xml"), &format!(r#"<mujoco><option timestep="{dt}"/><worldbody/></mujoco>"#));
+        match Sim::load(&path) {
+            Err(SimError::Load { message, .. }) => assert!(message.contains("timestep"), "{name}: {message}"),
+            Ok(sim) => panic!("{name}: loaded with timestep {}", sim.timestep_secs()),
+            Err(other) => assert!(other.to_string().contains("timestep"), "{name}: {other}"),
+        }
+    }
+}
+
+#[test]
 fn attribute_rejected_by_mujoco_2_2_is_an_error() {
     // `implicitfast` is MuJoCo 3; 2.2.2 rejects it (DESIGN.md).
     let path = temp_scene("implicitfast.xml", r#"<mujoco><option integrator="implicitfast"/><worldbody/></mujoco>"#);
