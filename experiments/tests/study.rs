@@ -26,6 +26,19 @@ fn tmp(name: &str) -> std::path::PathBuf {
     d
 }
 
+/// The manifest a study of `config` would write (for the report's tests).
+fn manifest(config: &StudyConfig) -> vfbench::study::StudyManifest {
+    vfbench::study::StudyManifest {
+        format: vfbench::study::RECORD_FORMAT,
+        config: config.clone(),
+        git_revision: "test".into(),
+        git_dirty: false,
+        started_utc: "now".into(),
+        command: "test".into(),
+        plan: config.plan(),
+    }
+}
+
 fn opts(threads: usize) -> RunOptions {
     RunOptions { threads, ..Default::default() }
 }
@@ -283,16 +296,7 @@ fn the_report_summarises_known_records() {
         .collect();
     let out = tmp("report");
     std::fs::create_dir_all(&out).unwrap();
-    let manifest = vfbench::study::StudyManifest {
-        format: vfbench::study::RECORD_FORMAT,
-        config: config.clone(),
-        git_revision: "test".into(),
-        git_dirty: false,
-        started_utc: "now".into(),
-        command: "test".into(),
-        plan: plan.clone(),
-    };
-    let summary = vfbench::report::write_outputs(&out, &manifest, &records, 60.0, false).unwrap();
+    let summary = vfbench::report::write_outputs(&out, &manifest(&config), &records, 60.0, false).unwrap();
     // prob-multi-modal: times 10 + p + r for p in 1..=4, r in 1..=2, mean and sample variance by hand.
     let t: Vec<f64> = (1..=4).flat_map(|p| (1..=2).map(move |r| 10.0 + p as f64 + r as f64)).collect();
     let mean = t.iter().sum::<f64>() / 8.0;
@@ -383,16 +387,7 @@ fn a_condition_without_insertions_reads_as_a_dash() {
         .collect();
     let out = tmp("dash");
     std::fs::create_dir_all(&out).unwrap();
-    let manifest = vfbench::study::StudyManifest {
-        format: vfbench::study::RECORD_FORMAT,
-        config: config.clone(),
-        git_revision: "test".into(),
-        git_dirty: false,
-        started_utc: "now".into(),
-        command: "test".into(),
-        plan: config.plan(),
-    };
-    vfbench::report::write_outputs(&out, &manifest, &records, 1.0, false).unwrap();
+    vfbench::report::write_outputs(&out, &manifest(&config), &records, 1.0, false).unwrap();
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let _ = std::fs::remove_dir_all(&out);
     assert!(!md.contains("NaN"), "{md}");
