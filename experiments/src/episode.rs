@@ -101,7 +101,6 @@ pub struct Episode<'f> {
     teleop: TeleopParams,
     frames: FrameMap,
     task: Task,
-    sockets: Vec<(char, Pose)>,
     judge: Judge,
     metrics: Metrics,
     running: Running,
@@ -130,7 +129,8 @@ impl<'f> Episode<'f> {
         for s in &cubesat::SOCKETS {
             sockets.push((s.label, to_pose(&sim.site_pose(sim.site(&format!("socket_{}", s.label))?))));
         }
-        let target_site = site_of(&sockets, settings.target)?;
+        let judge = Judge::new(sockets);
+        let target_site = site_of(&judge, settings.target)?;
         let b = cubesat::BACKPLANE_POS_M;
         let task = Task {
             target: settings.target,
@@ -167,8 +167,7 @@ impl<'f> Episode<'f> {
             teleop: TeleopParams::default(),
             frames,
             task,
-            judge: Judge::new(sockets.clone()),
-            sockets,
+            judge,
             metrics: Metrics::default(),
             running: Running::new(),
             costs: StageCosts::default(),
@@ -230,7 +229,7 @@ impl<'f> Episode<'f> {
             if t >= t_switch {
                 self.task.switch_to = None;
                 self.task.target = label;
-                self.task.target_site = site_of(&self.sockets, label)?;
+                self.task.target_site = site_of(&self.judge, label)?;
                 self.operator.switch_target();
             }
         }
@@ -332,7 +331,7 @@ impl<'f> Episode<'f> {
     // What is kept and shown; none of it changes the numbers.
 
     fn keep_path(&mut self, t: f64, obs: &Observation) {
-        if self.outputs.record_path && on_grid(t, KEEP_EVERY_MS) && self.operator.phase == Phase::Approach {
+        if self.outputs.record_path && crate::trace::on_grid(t, KEEP_EVERY_MS) && self.operator.phase == Phase::Approach {
             self.path.push((t, obs.x_ee));
         }
     }
@@ -358,7 +357,7 @@ impl<'f> Episode<'f> {
                 },
             )?;
         }
-        if self.outputs.record_forces && on_grid(t, KEEP_EVERY_MS) {
+        if self.outputs.record_forces && crate::trace::on_grid(t, KEEP_EVERY_MS) {
             let finite = |v: f64| v.is_finite().then_some(v);
             self.forces.push(ForceSample {
                 t_s: t,
@@ -390,13 +389,8 @@ impl<'f> Episode<'f> {
     }
 }
 
-/// Is `t_s` on the grid of `every_ms` milliseconds?
-fn on_grid(t_s: f64, every_ms: u64) -> bool {
-    ((t_s * 1000.0).round() as u64).is_multiple_of(every_ms)
-}
-
-fn site_of(sockets: &[(char, Pose)], label: char) -> Result<Pose> {
-    sockets.iter().find(|(l, _)| *l == label).map(|(_, p)| *p).with_context(|| format!("no socket {label:?} on the board"))
+fn site_of(judge: &Judge, label: char) -> Result<Pose> {
+    judge.site(label).with_context(|| format!("no socket {label:?} on the board"))
 }
 
 /// Both arms at the start: the plug `height_m` above the board centre (plus an offset), the

@@ -57,6 +57,11 @@ impl Judge {
         Judge { sockets, inserted_since_s: None }
     }
 
+    /// The insertion pose of the socket `label`.
+    pub fn site(&self, label: char) -> Option<Pose> {
+        self.sockets.iter().find(|(l, _)| *l == label).map(|(_, p)| *p)
+    }
+
     /// After a step: has the trial ended? `x_ee` is the tip before the step at `t_s`.
     pub fn judge(&mut self, t_s: f64, x_ee: &Pose, target: char, target_site: &Pose, phase: Phase, jams: u32) -> Option<End> {
         let s = insertion_state(x_ee, target_site);

@@ -128,11 +128,10 @@ impl Perception {
     pub fn deliver(
         &mut self,
         t_s: f64,
-        recorder: Option<&mut Recorder>,
+        mut recorder: Option<&mut Recorder>,
         trace_target: Option<&Pose>,
         costs: &mut StageCosts,
     ) -> Result<()> {
-        let mut recorder = recorder;
         while self.pending.front().is_some_and(|(f, _)| f.time_secs + self.latency_s <= t_s + TIME_EPS_S) {
             let Some((frame, ee_at_capture)) = self.pending.pop_front() else { break };
             let c0 = Instant::now();
@@ -182,7 +181,7 @@ impl Perception {
             }
         }
         let hidden = ToolMask::new(frame, ee_at_capture, TOOL_HIDDEN_MARGIN_PX);
-        let visible = Visibility { frame, hidden: &hidden };
+        let visible = Visibility::new(frame, &hidden);
         self.tracker.update_with_visibility(&measurements, |g| visible.in_view(g));
         if self.first_detection_s.is_none() && !self.tracker.tracks().is_empty() {
             self.first_detection_s = Some(t_s);
@@ -226,25 +225,38 @@ impl Perception {
 /// tool is not missing (its track is kept up to `max_unseen`); one that left the field of view
 /// counts as missed, so the fixtures of connectors no longer seen disappear (Section IV-A).
 struct Visibility<'a> {
-    frame: &'a Frame,
     hidden: &'a ToolMask,
+    cam_from_world: Isometry3<f64>,
+    intrinsics: Option<vfbench_sim::PinholeIntrinsics>,
+    /// Housing outline corners 0, 1 and 3 (socket frame) and insertion pose → socket frame.
+    corners: [nalgebra::Vector3<f64>; 3],
+    socket_from_insertion: Pose,
 }
 
-impl Visibility<'_> {
+impl<'a> Visibility<'a> {
+    /// What every query of one frame shares, computed once.
+    fn new(frame: &Frame, hidden: &'a ToolMask) -> Visibility<'a> {
+        let outline = connector_model().outline_m;
+        Visibility {
+            hidden,
+            cam_from_world: frame.world_from_camera.inverse(),
+            intrinsics: frame.intrinsics,
+            corners: [outline[0], outline[1], outline[3]],
+            socket_from_insertion: insertion_offset().inverse(),
+        }
+    }
+
     /// A 5 × 3 grid over the housing outline (corners, edges, slot): the tool hides a connector
     /// if it covers any of them.
     fn in_view(&self, g: &Gaussian) -> bool {
-        let cam_from_world = self.frame.world_from_camera.inverse();
-        let k = self.frame.intrinsics;
-        let outline = connector_model().outline_m;
-        let socket = g.mean.compose(&insertion_offset().inverse());
-        let (c0, c1, c3) = (outline[0], outline[1], outline[3]);
+        let socket = g.mean.compose(&self.socket_from_insertion);
+        let [c0, c1, c3] = self.corners;
         let hidden_by_tool = (0..5).any(|i| {
             (0..3).any(|j| {
                 let local = c0 + (c1 - c0) * (i as f64 / 4.0) + (c3 - c0) * (j as f64 / 2.0);
                 let world = socket.position + socket.rotation.rotate(&local);
-                let p = cam_from_world * nalgebra::Point3::from(world);
-                p.z > 0.0 && k.and_then(|k| k.project(&p.coords)).is_some_and(|(u, v)| self.hidden.covers(u, v))
+                let p = self.cam_from_world * nalgebra::Point3::from(world);
+                p.z > 0.0 && self.intrinsics.and_then(|k| k.project(&p.coords)).is_some_and(|(u, v)| self.hidden.covers(u, v))
             })
         });
         !hidden_by_tool

@@ -118,7 +118,10 @@ impl StudyConfig {
 
     /// The trials whose forces the report plots: participant 1's first trial of each condition.
     pub fn force_figure_trials(&self) -> Vec<String> {
-        self.conditions.iter().map(|c| format!("p01-{}-r1", c.name())).collect()
+        let mut firsts: Vec<PlannedTrial> = self.plan().into_iter().filter(|p| p.participant == 1 && p.run == 1).collect();
+        // In the order of the conditions, not of participant 1's blocks.
+        firsts.sort_by_key(|p| self.conditions.iter().position(|c| *c == p.condition));
+        firsts.into_iter().map(|p| p.id).collect()
     }
 }
 
@@ -278,7 +281,8 @@ impl StudyLock {
         }
         file.set_len(0)?;
         let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
-        write!(file, "pid {} on {}, since {}", std::process::id(), host.trim(), crate::provenance::Provenance::collect().date_utc)?;
+        let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+        write!(file, "pid {} on {}, since Unix time {since} s", std::process::id(), host.trim())?;
         Ok(StudyLock { _file: file })
     }
 }

@@ -15,7 +15,12 @@ pub const TARGET: &str = "vfbench::trace";
 
 /// Is `t_s` a multiple of [`PERIOD_S`] (on the 1 ms grid)?
 pub fn due(t_s: f64) -> bool {
-    ((t_s * 1000.0).round() as u64).is_multiple_of((PERIOD_S * 1000.0) as u64)
+    on_grid(t_s, (PERIOD_S * 1000.0) as u64)
+}
+
+/// Is `t_s` on the grid of `every_ms` milliseconds?
+pub fn on_grid(t_s: f64, every_ms: u64) -> bool {
+    ((t_s * 1000.0).round() as u64).is_multiple_of(every_ms)
 }
 
 /// What the state lines show.
