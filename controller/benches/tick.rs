@@ -11,7 +11,7 @@ use vfbench_controller::fixture::{ControllerParams, VirtualFixtureController};
 use vfbench_controller::gaussian::Gaussian;
 use vfbench_controller::manifold::{Cov6, Pose, Quat};
 use vfbench_controller::moe::{MoeParams, VisualServoingMoe};
-use vfbench_controller::poe::{product_of_experts, WrenchExpert};
+use vfbench_controller::poe::{product_of_experts, WrenchExpert, POE_EPSILON};
 use vfbench_controller::stiffness::{variable_stiffness, StiffnessParams};
 use vfbench_controller::trajectory::TrajectoryFixture;
 
@@ -62,13 +62,13 @@ fn benches(c: &mut Criterion) {
     c.bench_function("stage: trajectory expert, D = 100", |b| b.iter(|| traj.expert(black_box(&x)).unwrap()));
     let cov = Cov6::identity() * 1e-6;
     c.bench_function("stage: variable stiffness (11)", |b| {
-        b.iter(|| variable_stiffness(black_box(&cov), &StiffnessParams::default()).unwrap())
+        b.iter(|| variable_stiffness(black_box(&cov), &StiffnessParams::default(), POE_EPSILON).unwrap())
     });
     let we = [
         WrenchExpert { wrench: nalgebra::Vector6::repeat(1.0), cov },
         WrenchExpert { wrench: nalgebra::Vector6::repeat(-1.0), cov: cov * 1e4 },
     ];
-    c.bench_function("stage: PoE (16), 2 experts", |b| b.iter(|| product_of_experts(black_box(&we)).unwrap()));
+    c.bench_function("stage: PoE (16), 2 experts", |b| b.iter(|| product_of_experts(black_box(&we), POE_EPSILON).unwrap()));
 }
 
 /// Median, 99th percentile and maximum of single ticks (Instant overhead ≈ 20–30 ns included).

@@ -41,6 +41,22 @@ impl Default for BaselineParams {
     }
 }
 
+impl BaselineParams {
+    /// d_near < d_far, both finite and non-negative; stiffnesses finite.
+    pub fn validate(&self) -> Result<(), ControllerError> {
+        if !(self.d_near_m.is_finite() && self.d_far_m.is_finite() && 0.0 <= self.d_near_m && self.d_near_m < self.d_far_m) {
+            return Err(ControllerError::InvalidParameter {
+                name: "d_near_m/d_far_m",
+                reason: format!("need 0 ≤ d_near < d_far, finite (m); got {} and {}", self.d_near_m, self.d_far_m),
+            });
+        }
+        if !self.k_vision.iter().chain(self.k_trajectory.iter()).all(|v| v.is_finite()) {
+            return Err(ControllerError::InvalidParameter { name: "k_vision/k_trajectory", reason: "must be finite".into() });
+        }
+        Ok(())
+    }
+}
+
 /// smoothstep(s) = 3s² − 2s³ clamped to [0, 1].
 pub fn smoothstep(s: f64) -> f64 {
     let s = s.clamp(0.0, 1.0);
@@ -62,6 +78,7 @@ pub fn baseline_wrench(
     if !x_ee.is_finite() {
         return Err(ControllerError::NonFinite("end-effector pose"));
     }
+    p.validate()?;
     let vision = vision_target.filter(|t| t.is_finite());
     let traj = trajectory_target.filter(|t| t.is_finite());
     let w_vs = vision.map(|t| p.k_vision * displacement(x_ee, t));

@@ -15,7 +15,7 @@ use crate::error::ControllerError;
 use crate::gaussian::Gaussian;
 use crate::manifold::{transport_cov, Cov6, Pose, Tangent};
 use crate::moe::{MoeOutput, MoeParams, VisualServoingMoe};
-use crate::poe::{regularized_precision, InformationSum};
+use crate::poe::{regularized_precision, InformationSum, POE_EPSILON};
 use crate::stiffness::{stiffness_from_precision, StiffnessParams};
 use crate::trajectory::TrajectoryFixture;
 
@@ -32,6 +32,11 @@ pub struct ControllerParams {
     /// task needs, within what the LWR and a hand on the input device tolerate.
     pub max_force_n: f64,
     pub max_torque_nm: f64,
+    /// ε: the variance added to a covariance's diagonal before it is inverted, for the
+    /// stiffness (11) and the product (16) alike. Default [`POE_EPSILON`] = 1e-14, far below the
+    /// MLE's variance floor (1e-8 m², 1e-6 rad²): it changes no regular covariance beyond
+    /// rounding and lets a singular one give full stiffness in its certain directions.
+    pub covariance_epsilon: f64,
 }
 
 impl Default for ControllerParams {
@@ -42,8 +47,65 @@ impl Default for ControllerParams {
             k_trajectory: Matrix6::from_diagonal(&Vector6::new(300.0, 300.0, 300.0, 5.0, 5.0, 5.0)),
             max_force_n: 40.0,
             max_torque_nm: 4.0,
+            covariance_epsilon: POE_EPSILON,
         }
     }
+}
+
+/// Largest ε accepted: above it the regularisation would change the covariances the MLE
+/// produces (variance floor 1e-8 m²) by more than 1 %.
+pub const MAX_COVARIANCE_EPSILON: f64 = 1e-10;
+
+fn invalid(name: &'static str, reason: &str) -> ControllerError {
+    ControllerError::InvalidParameter { name, reason: reason.into() }
+}
+
+impl ControllerParams {
+    /// Checks every parameter; [`VirtualFixtureController::new`] calls it.
+    pub fn validate(&self) -> Result<(), ControllerError> {
+        self.moe.validate()?;
+        let s = &self.stiffness;
+        if !s.k_full.iter().all(|v| v.is_finite()) || (0..6).any(|i| s.k_full[(i, i)] < 0.0) {
+            return Err(invalid("stiffness.k_full", "must be finite with a non-negative diagonal (N/m, N·m/rad)"));
+        }
+        if !s.kappa.is_finite() {
+            return Err(invalid("stiffness.kappa", "must be finite (a precision, 1/m² or 1/rad²)"));
+        }
+        if !(s.eta.is_finite() && s.eta >= 0.0) {
+            return Err(invalid("stiffness.eta", "must be non-negative and finite"));
+        }
+        if !self.k_trajectory.iter().all(|v| v.is_finite()) || (0..6).any(|i| self.k_trajectory[(i, i)] < 0.0) {
+            return Err(invalid("k_trajectory", "must be finite with a non-negative diagonal (N/m, N·m/rad)"));
+        }
+        if !(self.max_force_n.is_finite() && self.max_force_n >= 0.0 && self.max_torque_nm.is_finite() && self.max_torque_nm >= 0.0) {
+            return Err(invalid("max_force_n/max_torque_nm", "must be non-negative and finite"));
+        }
+        if !(self.covariance_epsilon.is_finite() && (0.0..=MAX_COVARIANCE_EPSILON).contains(&self.covariance_epsilon)) {
+            return Err(invalid("covariance_epsilon", "must lie in [0, 1e-10] (a variance)"));
+        }
+        Ok(())
+    }
+}
+
+/// How far a covariance may be from symmetric, relative to its largest entry: far above the
+/// rounding of the transports and sums that make one (≈ 1e-15), far below a real asymmetry.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
+
+/// A covariance the tick may use: finite, symmetric within [`SYMMETRY_TOLERANCE`] and
+/// positive definite (its Cholesky factor exists). The same rule for every covariance.
+pub fn check_covariance(cov: &Cov6, what: &'static str) -> Result<(), ControllerError> {
+    if !cov.iter().all(|v| v.is_finite()) {
+        return Err(ControllerError::NonFinite(what));
+    }
+    let scale = cov.amax();
+    let asymmetry = (cov - cov.transpose()).amax();
+    if asymmetry > SYMMETRY_TOLERANCE * scale {
+        return Err(ControllerError::NotSymmetric { what, asymmetry });
+    }
+    if cov.cholesky().is_none() {
+        return Err(ControllerError::NotPositiveDefinite(what));
+    }
+    Ok(())
 }
 
 /// Everything a tick computed.
@@ -85,7 +147,7 @@ pub fn tangent_wrench_to_world(x_ee: &Pose, w: &Vector6<f64>) -> Vector6<f64> {
 /// rounding of normalised quaternions (≈ 1e-15), far below a meaningful error.
 pub const UNIT_QUATERNION_TOLERANCE: f64 = 1e-6;
 
-fn check_unit(q: &crate::manifold::Quat, what: &'static str) -> Result<(), ControllerError> {
+pub fn check_unit(q: &crate::manifold::Quat, what: &'static str) -> Result<(), ControllerError> {
     let norm = q.norm();
     if (norm - 1.0).abs() <= UNIT_QUATERNION_TOLERANCE {
         Ok(())
@@ -118,13 +180,7 @@ pub struct VirtualFixtureController {
 
 impl VirtualFixtureController {
     pub fn new(params: ControllerParams) -> Result<Self, ControllerError> {
-        if !(params.max_force_n.is_finite() && params.max_force_n >= 0.0 && params.max_torque_nm.is_finite() && params.max_torque_nm >= 0.0)
-        {
-            return Err(ControllerError::InvalidParameter {
-                name: "max_force_n/max_torque_nm",
-                reason: "must be non-negative and finite".into(),
-            });
-        }
+        params.validate()?;
         Ok(VirtualFixtureController { params, moe: VisualServoingMoe::new(params.moe)? })
     }
 
@@ -147,7 +203,9 @@ impl VirtualFixtureController {
         }
         for e in experts.iter().filter(|e| e.is_finite()) {
             check_unit(&e.mean.rotation, "an expert's mean rotation")?;
+            check_covariance(&e.cov, "an expert's covariance")?;
         }
+        let eps = self.params.covariance_epsilon;
         let mut product = InformationSum::default();
         let mut out = FixtureOutput {
             wrench_world: Vector6::zeros(),
@@ -162,13 +220,13 @@ impl VirtualFixtureController {
         if let Some(moe) = self.moe.evaluate(x_ee, experts, x_target)? {
             let cov_at_ee = transport_cov(&moe.gaussian.mean, x_ee, &moe.gaussian.cov);
             // One precision serves both the stiffness (11) and the product (16).
-            let precision = regularized_precision(&cov_at_ee).ok_or(ControllerError::NotPositiveDefinite("Σ_VS"))?;
+            let precision = regularized_precision(&cov_at_ee, eps).ok_or(ControllerError::NotPositiveDefinite("Σ_VS"))?;
             let k_vs = stiffness_from_precision(&precision, &self.params.stiffness);
             let w = fixture_wrench_tangent(x_ee, &moe.gaussian.mean, &k_vs);
             out.stiffness_vs = k_vs;
             out.wrench_vs_world = tangent_wrench_to_world(x_ee, &w);
             out.moe = Some(moe);
-            product.add(&w, &precision);
+            product.add_with_cov(&w, &precision, &cov_at_ee);
         }
         if let Some(traj) = trajectory {
             let g = traj.expert(x_ee)?;
@@ -176,9 +234,9 @@ impl VirtualFixtureController {
             let w = fixture_wrench_tangent(x_ee, &g.mean, &self.params.k_trajectory);
             out.wrench_pb_world = tangent_wrench_to_world(x_ee, &w);
             out.trajectory_expert = Some(g);
-            if let Some(precision) = regularized_precision(&cov_at_ee) {
-                product.add(&w, &precision);
-            }
+            let precision =
+                regularized_precision(&cov_at_ee, eps).ok_or(ControllerError::NotPositiveDefinite("the trajectory expert's covariance"))?;
+            product.add_with_cov(&w, &precision, &cov_at_ee);
         }
         if let Some(fused) = product.fuse()? {
             let mut w = tangent_wrench_to_world(x_ee, &fused.wrench);

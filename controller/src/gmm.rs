@@ -109,11 +109,17 @@ impl Gmm {
 
     /// Fits K components by EM on the manifold.
     pub fn fit(data: &[TimedPose], k: usize, settings: &EmSettings) -> Result<(Gmm, EmReport), ControllerError> {
-        if k == 0 || data.len() < 2 * k {
+        if k == 0 {
+            return Err(ControllerError::GmmFit("the number of components must be at least 1".into()));
+        }
+        if data.len() < 2 * k {
             return Err(ControllerError::GmmFit(format!("need at least {} points for {k} components, got {}", 2 * k, data.len())));
         }
         if data.iter().any(|x| !(x.t.is_finite() && x.pose.is_finite())) {
             return Err(ControllerError::NonFinite("GMM data"));
+        }
+        for x in data {
+            crate::fixture::check_unit(&x.pose.rotation, "a demonstration sample's rotation")?;
         }
         let (t_min, t_max) = data.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x.t), hi.max(x.t)));
         let span = (t_max - t_min).max(1e-12);
@@ -257,8 +263,26 @@ impl Gmm {
             }
             let v: Result<Vec<f64>, _> = line.split_whitespace().map(str::parse::<f64>).collect();
             let v = v.map_err(|e| ControllerError::GmmFit(format!("line {}: {e}", n + 1)))?;
-            if v.len() != 9 + 49 || v.iter().any(|x| !x.is_finite()) {
-                return Err(ControllerError::GmmFit(format!("line {}: expected 58 finite numbers, got {}", n + 1, v.len())));
+            if v.len() != 9 + 49 {
+                return Err(ControllerError::GmmFit(format!(
+                    "line {}: expected 58 numbers (prior, t, 3 position, 4 quaternion, 49 covariance), found {}",
+                    n + 1,
+                    v.len()
+                )));
+            }
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(ControllerError::GmmFit(format!("line {}: number {} is not finite ({})", n + 1, i + 1, v[i])));
+            }
+            let q_norm = (v[5] * v[5] + v[6] * v[6] + v[7] * v[7] + v[8] * v[8]).sqrt();
+            if (q_norm - 1.0).abs() > crate::fixture::UNIT_QUATERNION_TOLERANCE {
+                return Err(ControllerError::GmmFit(format!(
+                    "line {}: the quaternion (numbers 6-9) has norm {q_norm}, not 1 (tolerance {})",
+                    n + 1,
+                    crate::fixture::UNIT_QUATERNION_TOLERANCE
+                )));
+            }
+            if !(v[0] > 0.0) {
+                return Err(ControllerError::GmmFit(format!("line {}: the prior (number 1) must be positive, found {}", n + 1, v[0])));
             }
             let pose = Pose::new(nalgebra::Vector3::new(v[2], v[3], v[4]), crate::manifold::Quat::new(v[5], v[6], v[7], v[8]));
             let cov = Cov7::from_row_slice(&v[9..]);

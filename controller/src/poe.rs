@@ -4,8 +4,20 @@
 //!
 //! the minimiser of (15), with Σ_VF,j = Σ_j (the fixture covariances, all expressed in the
 //! tangent space at the end effector).
+//!
+//! Accuracy. With one expert (16) is the identity: ŵ = w_1 and Σ̂ = Σ_1, returned exactly (no
+//! solve). With more, the information sum Λ = Σ_j Σ_j⁻¹ is first scaled symmetrically to unit
+//! diagonal (Jacobi equilibration, D = diag(Λ)^(-1/2)), then solved by Cholesky: the error is
+//! then governed by the condition number of DΛD, not of Λ, so covariances that differ in units
+//! (metres against radians) or in scale by many orders (a zero-stiffness axis, a variance
+//! floor of 1e-8 m²) cost no accuracy. Stated bound, checked in tests/fusion_accuracy.rs
+//! against the per-axis product in the experts' shared eigenbasis (relative to max_j ‖w_j‖):
+//! axis-aligned covariances up to cond 1e14, ≤ 1e-12 (measured 3.5e-16); covariances in any
+//! basis up to cond 1e8, the most the pipeline produces (the MLE's variance floor 1e-8 against
+//! the initialization expert's 1), ≤ 1e-6 (measured 4.4e-8). Beyond that the loss grows like
+//! cond · 1e-16, as for any solver of the rounded inputs.
 
-use nalgebra::Vector6;
+use nalgebra::{Matrix6, Vector6};
 
 use crate::error::ControllerError;
 use crate::manifold::Cov6;
@@ -24,61 +36,105 @@ pub struct FusedWrench {
     pub cov: Cov6,
 }
 
-/// Regularisation added to each Σ_j before inversion (see [`product_of_experts`]).
+/// Default ε: the variance added to each Σ_j before inversion (see [`regularized_precision`]),
+/// far below the 1e-8 variance floor of the MLE, so that it changes no regular covariance
+/// beyond rounding and lets a singular one act as a very confident expert instead of failing.
 pub const POE_EPSILON: f64 = 1e-14;
 
-/// (16) for any number of experts. Each Σ_j gets εI (ε = [`POE_EPSILON`] = 1e-14, far below the 1e-8 variance floor of the MLE) so that a singular
-/// covariance acts as a very confident expert instead of failing. Experts with non-finite values
-/// are skipped. No experts: `Ok(None)`.
-pub fn product_of_experts(experts: &[WrenchExpert]) -> Result<Option<FusedWrench>, ControllerError> {
+/// (16) for any number of experts, each Σ_j regularised by `epsilon` I. Experts with
+/// non-finite values are skipped. No experts: `Ok(None)`.
+pub fn product_of_experts(experts: &[WrenchExpert], epsilon: f64) -> Result<Option<FusedWrench>, ControllerError> {
     let mut acc = InformationSum::default();
     for e in experts {
-        if let Some(precision) = regularized_precision(&e.cov) {
-            acc.add(&e.wrench, &precision);
+        if let Some(precision) = regularized_precision(&e.cov, epsilon) {
+            acc.add_with_cov(&e.wrench, &precision, &e.cov);
         }
     }
     acc.fuse()
 }
 
-/// (Σ + εI)⁻¹ of a symmetric part, None if not finite or not positive definite.
-pub fn regularized_precision(cov: &Cov6) -> Option<Cov6> {
+/// (Σ + εI)⁻¹ of the symmetric part of Σ, None if not finite or not positive definite.
+pub fn regularized_precision(cov: &Cov6, epsilon: f64) -> Option<Cov6> {
     if !cov.iter().all(|v| v.is_finite()) {
         return None;
     }
-    let sym = 0.5 * (cov + cov.transpose()) + Cov6::identity() * POE_EPSILON;
+    let sym = 0.5 * (cov + cov.transpose()) + Cov6::identity() * epsilon;
     sym.cholesky().map(|c| c.inverse())
 }
 
 /// Running sums Σ_j Σ_j⁻¹ and Σ_j Σ_j⁻¹ w_j of (16), for callers that already hold precisions.
+/// The first expert is kept as given, so that a product of one is exact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InformationSum {
     info: Cov6,
     info_w: Vector6<f64>,
     used: usize,
+    first: Option<(Vector6<f64>, Option<Cov6>)>,
 }
 
 impl Default for InformationSum {
     fn default() -> Self {
-        InformationSum { info: Cov6::zeros(), info_w: Vector6::zeros(), used: 0 }
+        InformationSum { info: Cov6::zeros(), info_w: Vector6::zeros(), used: 0, first: None }
     }
 }
 
 impl InformationSum {
     /// Adds one expert given its precision Σ_j⁻¹; non-finite experts are skipped.
     pub fn add(&mut self, wrench: &Vector6<f64>, precision: &Cov6) {
+        self.push(wrench, precision, None);
+    }
+
+    /// Adds one expert given its precision and the covariance it came from (returned as Σ̂
+    /// unchanged if this expert stays alone).
+    pub fn add_with_cov(&mut self, wrench: &Vector6<f64>, precision: &Cov6, cov: &Cov6) {
+        self.push(wrench, precision, Some(*cov));
+    }
+
+    fn push(&mut self, wrench: &Vector6<f64>, precision: &Cov6, cov: Option<Cov6>) {
         if wrench.iter().chain(precision.iter()).all(|v| v.is_finite()) {
             self.info += precision;
             self.info_w += precision * wrench;
+            if self.used == 0 {
+                self.first = Some((*wrench, cov));
+            }
             self.used += 1;
         }
     }
-    /// ŵ = Σ̂ Σ_j Σ_j⁻¹ w_j, Σ̂ = (Σ_j Σ_j⁻¹)⁻¹; None without experts.
+
+    /// Number of experts in the sum.
+    pub fn len(&self) -> usize {
+        self.used
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.used == 0
+    }
+
+    /// ŵ = Σ̂ Σ_j Σ_j⁻¹ w_j, Σ̂ = (Σ_j Σ_j⁻¹)⁻¹; None without experts; exact for one expert.
     pub fn fuse(&self) -> Result<Option<FusedWrench>, ControllerError> {
-        if self.used == 0 {
-            return Ok(None);
+        let Some((first_wrench, first_cov)) = self.first else { return Ok(None) };
+        if self.used == 1 {
+            let cov = match first_cov {
+                Some(c) => c,
+                None => self.info.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?.inverse(),
+            };
+            return Ok(Some(FusedWrench { wrench: first_wrench, cov }));
         }
-        let chol = self.info.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?;
-        let wrench = chol.solve(&self.info_w);
-        Ok(Some(FusedWrench { wrench, cov: chol.inverse() }))
+        // Jacobi equilibration: Λ = D⁻¹ (DΛD) D⁻¹ with D = diag(Λ)^(-1/2).
+        let mut d = Vector6::zeros();
+        for i in 0..6 {
+            let a = self.info[(i, i)];
+            if !(a > 0.0 && a.is_finite()) {
+                return Err(ControllerError::NotPositiveDefinite("PoE information"));
+            }
+            d[i] = 1.0 / a.sqrt();
+        }
+        let scaled = Matrix6::from_fn(|i, j| d[i] * self.info[(i, j)] * d[j]);
+        let chol = scaled.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?;
+        let y = chol.solve(&self.info_w.component_mul(&d));
+        let wrench = y.component_mul(&d);
+        let inv_scaled = chol.inverse();
+        let cov = Matrix6::from_fn(|i, j| d[i] * inv_scaled[(i, j)] * d[j]);
+        Ok(Some(FusedWrench { wrench, cov }))
     }
 }

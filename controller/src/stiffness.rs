@@ -42,11 +42,11 @@ pub fn stiffness_scale(precision: f64, kappa: f64, eta: f64) -> f64 {
     (eta * (precision - kappa)).clamp(0.0, 1.0)
 }
 
-/// K_VS from a covariance: P = (Σ + εI)⁻¹ with ε = 1e-14 so a singular Σ gives full stiffness in
-/// its certain directions rather than a failure; then (11) and the zero row.
-pub fn variable_stiffness(cov: &Cov6, params: &StiffnessParams) -> Result<Matrix6<f64>, ControllerError> {
-    let reg = cov + Cov6::identity() * 1e-14;
-    let precision = reg.cholesky().ok_or(ControllerError::NotPositiveDefinite("stiffness covariance"))?.inverse();
+/// K_VS from a covariance: P = (Σ + εI)⁻¹ (ε: `ControllerParams::covariance_epsilon`, default
+/// [`crate::poe::POE_EPSILON`]) so a singular Σ gives full stiffness in its certain directions
+/// rather than a failure; then (11) and the zero row.
+pub fn variable_stiffness(cov: &Cov6, params: &StiffnessParams, epsilon: f64) -> Result<Matrix6<f64>, ControllerError> {
+    let precision = crate::poe::regularized_precision(cov, epsilon).ok_or(ControllerError::NotPositiveDefinite("stiffness covariance"))?;
     Ok(stiffness_from_precision(&precision, params))
 }
 

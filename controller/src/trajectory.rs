@@ -27,13 +27,18 @@ impl TrajectoryFixture {
         }
         let (t0, t1) = t_range;
         let samples = (0..d).map(|i| gmm.condition(t0 + (t1 - t0) * i as f64 / (d - 1) as f64, settings)).collect::<Result<Vec<_>, _>>()?;
-        Ok(TrajectoryFixture { samples })
+        TrajectoryFixture::from_samples(samples)
     }
 
-    /// A fixture from given Gaussians (e.g. for tests).
+    /// A fixture from given Gaussians (e.g. for tests): at least 2, each finite, with a unit
+    /// quaternion and a symmetric positive definite covariance.
     pub fn from_samples(samples: Vec<Gaussian>) -> Result<Self, ControllerError> {
         if samples.len() < 2 || samples.iter().any(|g| !g.is_finite()) {
             return Err(ControllerError::InvalidParameter { name: "samples", reason: "need at least 2 finite Gaussians".into() });
+        }
+        for g in &samples {
+            crate::fixture::check_unit(&g.mean.rotation, "a trajectory sample's rotation")?;
+            crate::fixture::check_covariance(&g.cov, "a trajectory sample's covariance")?;
         }
         Ok(TrajectoryFixture { samples })
     }

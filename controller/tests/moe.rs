@@ -10,6 +10,7 @@ use vfbench_controller::fixture::{ControllerParams, VirtualFixtureController};
 use vfbench_controller::gaussian::Gaussian;
 use vfbench_controller::manifold::Cov6;
 use vfbench_controller::moe::{gate, MoeParams, VisualServoingMoe};
+use vfbench_controller::poe::POE_EPSILON;
 use vfbench_controller::stiffness::{variable_stiffness, StiffnessParams};
 
 const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
@@ -58,7 +59,7 @@ fn close_to_one_connector_the_moe_is_that_connector_and_stiff() {
     assert!((out.gaussian.mean.position - a.mean.position).norm() < 1e-12);
     let sharp = Gaussian::new(a.mean, Cov6::identity() * 1e-8);
     let out = moe.evaluate(&x_ee, &[sharp], Some(&target)).unwrap().unwrap();
-    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default()).unwrap();
+    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default(), POE_EPSILON).unwrap();
     let full = StiffnessParams::default().k_full;
     for i in [0, 1, 3, 4, 5] {
         assert!((k[(i, i)] - full[(i, i)]).abs() < 1e-9, "axis {i}: {} of {}", k[(i, i)], full[(i, i)]);
@@ -75,7 +76,7 @@ fn with_the_papers_gating_lengths_neighbours_in_view_soften_the_fixture() {
     let x_ee = down_pose(-0.03 + 0.002, 0.024, 0.01, HALF_PI);
     let out = moe_without_init().evaluate(&x_ee, &ex, None).unwrap().unwrap();
     assert!(out.weights()[idx('A')] < 0.5, "weights {:?}", out.weights());
-    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default()).unwrap();
+    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default(), POE_EPSILON).unwrap();
     assert!(k[(0, 0)] < 1.0 && k[(1, 1)] < 1.0, "{k}");
     // Gating lengths scaled to the spacing (l = 5 mm) separate them again, all six in view.
     let scaled =
@@ -96,7 +97,7 @@ fn between_two_connectors_the_attractor_is_between_and_soft_along_their_line() {
     let out = moe_without_init().evaluate(&x_ee, &ex, None).unwrap().unwrap();
     let p = out.gaussian.mean.position;
     assert!((p.y).abs() < 1e-3 && (p.x + 0.03).abs() < 1e-3, "attractor at {p:?}");
-    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default()).unwrap();
+    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default(), POE_EPSILON).unwrap();
     // Along y (the joining line) the variance is ≈ (24 mm)², precision ≈ 1.7e3 < κ: no stiffness.
     assert!(k[(1, 1)] < 1e-6 * 1500.0, "k_yy = {}", k[(1, 1)]);
     // Across (x) the experts agree: full stiffness.
@@ -110,7 +111,7 @@ fn far_from_the_board_rotation_about_z_is_free() {
     let x_ee = down_pose(0.0, 0.0, 0.3, HALF_PI);
     let target = down_pose(0.0, 0.0, 0.0, HALF_PI);
     let out = VisualServoingMoe::new(MoeParams::default()).unwrap().evaluate(&x_ee, &experts(), Some(&target)).unwrap().unwrap();
-    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default()).unwrap();
+    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default(), POE_EPSILON).unwrap();
     assert!(k[(5, 5)] < 1e-3 * 20.0, "k about z = {}", k[(5, 5)]);
     // Without it, the detected experts alone level out only where γ dominates (8): beyond about
     // 0.6 m every weight is γ and the 0°/180° experts mix, so rotation about z is free.
@@ -118,7 +119,7 @@ fn far_from_the_board_rotation_about_z_is_free() {
     for w in out.weights() {
         assert!((w - 1.0 / 6.0).abs() < 1e-6, "weights {:?}", out.weights());
     }
-    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default()).unwrap();
+    let k = variable_stiffness(&out.gaussian.cov, &StiffnessParams::default(), POE_EPSILON).unwrap();
     assert!(k[(5, 5)] < 1e-6, "k about z = {}", k[(5, 5)]);
 }
 
@@ -184,7 +185,7 @@ fn the_initialization_expert_fades_near_the_board_and_softens_far_away() {
     // Far (40 cm): it dominates and the result is uncertain (no stiffness).
     let far = moe.evaluate(&down_pose(0.0, 0.0, 0.4, HALF_PI), &one, Some(&target)).unwrap().unwrap();
     assert!(far.init_weight > 0.5, "init weight {}", far.init_weight);
-    let k = variable_stiffness(&far.gaussian.cov, &StiffnessParams::default()).unwrap();
+    let k = variable_stiffness(&far.gaussian.cov, &StiffnessParams::default(), POE_EPSILON).unwrap();
     assert!(k.norm() < 1e-6, "{k}");
     // No detections and inside the dead zone: nothing to follow.
     assert!(moe.evaluate(&down_pose(0.0, 0.0, 0.05, HALF_PI), &[], Some(&target)).unwrap().is_none());
@@ -194,7 +195,7 @@ fn the_initialization_expert_fades_near_the_board_and_softens_far_away() {
 fn stiffness_ramp_matches_equation_11() {
     // Σ = diag(σ²): P = 1/σ². κ = 3e3, η = 1e-6: full at P ≥ κ + 1e6.
     for (var, expected) in [(1.0 / 2e3, 0.0), (1.0 / (3e3 + 5e5), 0.5), (1.0 / (3e3 + 1e6), 1.0), (1e-9, 1.0)] {
-        let k = variable_stiffness(&(Cov6::identity() * var), &StiffnessParams::default()).unwrap();
+        let k = variable_stiffness(&(Cov6::identity() * var), &StiffnessParams::default(), POE_EPSILON).unwrap();
         assert!((k[(0, 0)] / 1500.0 - expected).abs() < 1e-5, "var {var}: {}", k[(0, 0)] / 1500.0);
     }
 }

@@ -14,14 +14,14 @@ use vfbench_controller::gmm::{EmSettings, Gmm, TimedPose};
 use vfbench_controller::manifold::{Cov6, Pose, Quat};
 use vfbench_controller::mixture::MeanSettings;
 use vfbench_controller::moe::MoeParams;
-use vfbench_controller::poe::{product_of_experts, WrenchExpert};
+use vfbench_controller::poe::{product_of_experts, WrenchExpert, POE_EPSILON};
 use vfbench_controller::trajectory::TrajectoryFixture;
 
 #[test]
 fn two_identical_experts_give_the_same_wrench_with_half_the_covariance() {
     let w = Vector6::new(1.0, -2.0, 0.5, 0.1, 0.0, -0.2);
     let cov = Cov6::from_diagonal(&Vector6::new(1e-4, 2e-4, 3e-4, 1e-2, 1e-2, 2e-2));
-    let fused = product_of_experts(&[WrenchExpert { wrench: w, cov }, WrenchExpert { wrench: w, cov }]).unwrap().unwrap();
+    let fused = product_of_experts(&[WrenchExpert { wrench: w, cov }, WrenchExpert { wrench: w, cov }], POE_EPSILON).unwrap().unwrap();
     assert!((fused.wrench - w).norm() < 1e-9);
     assert!((fused.cov - cov / 2.0).norm() < 1e-9 * cov.norm());
 }
@@ -30,12 +30,12 @@ fn two_identical_experts_give_the_same_wrench_with_half_the_covariance() {
 fn a_wide_expert_barely_moves_a_narrow_one() {
     let narrow = WrenchExpert { wrench: Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0), cov: Cov6::identity() * 1e-6 };
     let wide = WrenchExpert { wrench: Vector6::new(-5.0, 3.0, 0.0, 0.0, 0.0, 1.0), cov: Cov6::identity() * 1e-2 };
-    let fused = product_of_experts(&[narrow, wide]).unwrap().unwrap();
+    let fused = product_of_experts(&[narrow, wide], POE_EPSILON).unwrap().unwrap();
     // Exactly (Σn⁻¹ wn + Σw⁻¹ ww)/(Σn⁻¹ + Σw⁻¹) per axis: a shift of 1e-4 of the difference.
     let expected = (narrow.wrench * 1e6 + wide.wrench * 1e2) / (1e6 + 1e2);
     assert!((fused.wrench - expected).norm() < 1e-7);
     assert!((fused.wrench - narrow.wrench).norm() < 1e-3);
-    assert!(product_of_experts(&[]).unwrap().is_none());
+    assert!(product_of_experts(&[], POE_EPSILON).unwrap().is_none());
 }
 
 /// Section VI-D: at the precisely detected target (< 1 mm), a trajectory fixture 3 cm off with a
