@@ -281,7 +281,7 @@ impl Gmm {
                     crate::fixture::UNIT_QUATERNION_TOLERANCE
                 )));
             }
-            if !(v[0] > 0.0) {
+            if v[0] <= 0.0 {
                 return Err(ControllerError::GmmFit(format!("line {}: the prior (number 1) must be positive, found {}", n + 1, v[0])));
             }
             let pose = Pose::new(nalgebra::Vector3::new(v[2], v[3], v[4]), crate::manifold::Quat::new(v[5], v[6], v[7], v[8]));

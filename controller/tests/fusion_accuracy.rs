@@ -129,7 +129,8 @@ fn every_covariance_obeys_one_rule() {
 
 #[test]
 fn bad_parameters_are_refused_by_name() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut ControllerParams)>)> = vec![
+    type Spoil = Box<dyn Fn(&mut ControllerParams)>;
+    let cases: Vec<(&str, Spoil)> = vec![
         ("stiffness.kappa", Box::new(|p| p.stiffness.kappa = f64::NAN)),
         ("stiffness.eta", Box::new(|p| p.stiffness.eta = -1.0)),
         ("stiffness.k_full", Box::new(|p| p.stiffness.k_full[(0, 0)] = f64::INFINITY)),
@@ -147,8 +148,7 @@ fn bad_parameters_are_refused_by_name() {
             other => panic!("{name}: expected InvalidParameter, got {other:?}"),
         }
     }
-    let mut b = vfbench_controller::baseline::BaselineParams::default();
-    b.d_near_m = 0.2;
+    let b = vfbench_controller::baseline::BaselineParams { d_near_m: 0.2, ..Default::default() };
     let x = down_pose(0.0, 0.0, 0.0, 0.0);
     assert!(matches!(vfbench_controller::baseline::baseline_wrench(&x, Some(&x), None, &b), Err(ControllerError::InvalidParameter { .. })));
 }

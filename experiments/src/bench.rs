@@ -48,7 +48,7 @@ fn physics_free(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
         let t = Instant::now();
         for _ in 0..steps {
             for arm in &arms {
-                let s = sim.arm_state(arm);
+                let s = sim.arm_state(arm)?;
                 sim.set_arm_torque(arm, &s.bias_torque)?;
             }
             sim.step()?;
@@ -65,7 +65,7 @@ fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
     let remote = sim.arm("remote_")?;
     let input = sim.arm("input_")?;
     let socket = sim.site("socket_F")?;
-    let target: Isometry3<f64> = sim.site_pose(socket);
+    let target: Isometry3<f64> = sim.site_pose(socket)?;
     let q = crate::ik::solve(&mut sim, &remote, &target).context("placing the plug in socket F")?;
     let push = Vector6::new(0.0, 0.0, -5.0, 0.0, 0.0, 0.0);
     let mut samples = Vec::new();
@@ -77,10 +77,10 @@ fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
         contacts = 0;
         let t = Instant::now();
         for _ in 0..steps {
-            let s = sim.arm_state(&remote);
+            let s = sim.arm_state(&remote)?;
             let tau = s.bias_torque + s.jacobian_ee.transpose() * push;
             sim.set_arm_torque(&remote, &tau)?;
-            let si = sim.arm_state(&input);
+            let si = sim.arm_state(&input)?;
             sim.set_arm_torque(&input, &si.bias_torque)?;
             sim.step()?;
             contacts += sim.ncon();
@@ -233,7 +233,7 @@ fn loop_limit(camera_size_px: [u32; 2], camera_rate_hz: f64, steps_per_sim_s: f6
     let real_time_factor = 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / render.median);
     let sim = Sim::load(&scene)?;
     let above_f = {
-        let site = sim.site_pose(sim.site("socket_F")?);
+        let site = sim.site_pose(sim.site("socket_F")?)?;
         let lift = Isometry3::translation(0.0, 0.0, 0.015);
         lift * site
     };

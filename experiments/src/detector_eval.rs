@@ -53,13 +53,14 @@ impl Lights {
     pub fn of(sim: &Sim) -> Result<Lights> {
         let key = sim.light("key")?;
         let fill = sim.light("fill")?;
-        Ok(Lights { key: (key, sim.light_color(key)), fill: (fill, sim.light_color(fill)), head: sim.headlight_color() })
+        Ok(Lights { key: (key, sim.light_color(key)?), fill: (fill, sim.light_color(fill)?), head: sim.headlight_color() })
     }
-    pub fn apply(&self, sim: &mut Sim, lighting: Lighting) {
+    pub fn apply(&self, sim: &mut Sim, lighting: Lighting) -> Result<()> {
         let (k, f, h) = lighting.factors();
-        sim.set_light_color(self.key.0, &scaled(&self.key.1, k));
-        sim.set_light_color(self.fill.0, &scaled(&self.fill.1, f));
+        sim.set_light_color(self.key.0, &scaled(&self.key.1, k))?;
+        sim.set_light_color(self.fill.0, &scaled(&self.fill.1, f))?;
         sim.set_headlight_color(&scaled(&self.head, h));
+        Ok(())
     }
 }
 
@@ -135,19 +136,19 @@ pub fn evaluate_view(
     lighting: Lighting,
 ) -> Result<ViewResult> {
     place(sim, arm, view)?;
-    lights.apply(sim, lighting);
+    lights.apply(sim, lighting)?;
     let cam = sim.camera("cam1")?;
     let frame = renderer.render(sim, cam, Channels::Rgb)?;
-    lights.apply(sim, Lighting::Nominal);
+    lights.apply(sim, Lighting::Nominal)?;
     let t = std::time::Instant::now();
     let mut rng = crate::seeds::rng(seed, crate::seeds::Stream::DetectorEval);
-    let ee = sim.site_pose(arm.ee_site());
+    let ee = sim.site_pose(arm.ee_site())?;
     let mask = ToolMask::new(&frame, &ee, 2.0);
     let mut sensor = crate::camera::Sensor::new(*camera);
     let dets = detect_in_world(&frame, &mut sensor, &mut Vec::new(), &mut rng, params, housing_top_z_m(), Some(&mask))?;
     let detect_ms = t.elapsed().as_secs_f64() * 1e3;
     let truths: Vec<(char, Isometry3<f64>)> =
-        cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)))).collect::<Result<_>>()?;
+        cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)?))).collect::<Result<_>>()?;
     let cam_pos = frame.world_from_camera.translation.vector;
     let mut connectors = Vec::new();
     let mut false_detections = 0;

@@ -123,11 +123,11 @@ impl<'f> Episode<'f> {
         let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
         let remote = sim.arm("remote_")?;
         let input = sim.arm("input_")?;
-        let contact = sim.watch_contacts(sim.body("remote_plug")?, sim.body("backplane")?);
+        let contact = sim.watch_contacts(sim.body("remote_plug")?, sim.body("backplane")?)?;
         place_start(&mut sim, &remote, &input, settings.start_height_m, settings.start_offset_xy_m)?;
         let mut sockets = Vec::with_capacity(cubesat::SOCKETS.len());
         for s in &cubesat::SOCKETS {
-            sockets.push((s.label, to_pose(&sim.site_pose(sim.site(&format!("socket_{}", s.label))?))));
+            sockets.push((s.label, to_pose(&sim.site_pose(sim.site(&format!("socket_{}", s.label))?)?)));
         }
         let judge = Judge::new(sockets);
         let target_site = site_of(&judge, settings.target)?;
@@ -196,14 +196,14 @@ impl<'f> Episode<'f> {
     pub fn tick(&mut self) -> Result<Option<End>> {
         let t = self.sim.time_secs();
         self.switch_target_if_due(t)?;
-        let obs = self.observe();
+        let obs = self.observe()?;
         self.keep_path(t, &obs);
         self.perception.capture(&mut self.sim, t, &mut self.costs)?;
         let trace_target = self.outputs.trace.then_some(&self.task.target_site);
         self.perception.deliver(t, self.recorder.as_mut(), trace_target, &mut self.costs)?;
         let fixture = self.fixtures(&obs)?;
         let coupling = couple(&self.teleop, &self.frames, &obs.x_ee, &obs.v_ee, &obs.x_in, &obs.v_in, &fixture.wrench_world)?;
-        self.trace(t, &obs, &fixture, &coupling);
+        self.trace(t, &obs, &fixture, &coupling)?;
         let w_hand = self.operator.act(&Senses {
             time_secs: t,
             target_truth: &self.task.target_site,
@@ -220,7 +220,7 @@ impl<'f> Episode<'f> {
             return Ok(Some(End::Simulation(e.to_string())));
         }
         self.costs.physics.add(c0.elapsed());
-        Ok(self.score(t, &obs, &fixture, &w_hand))
+        self.score(t, &obs, &fixture, &w_hand)
     }
 
     /// The operator changes their mind (the paper's flexibility: users switched targets).
@@ -236,17 +236,17 @@ impl<'f> Episode<'f> {
         Ok(())
     }
 
-    fn observe(&mut self) -> Observation {
-        let remote = self.sim.arm_state(&self.remote);
-        let input = self.sim.arm_state(&self.input);
-        Observation {
+    fn observe(&mut self) -> Result<Observation> {
+        let remote = self.sim.arm_state(&self.remote)?;
+        let input = self.sim.arm_state(&self.input)?;
+        Ok(Observation {
             x_ee: to_pose(&remote.world_from_ee),
             x_in: to_pose(&input.world_from_ee),
             v_ee: remote.jacobian_ee * remote.qd,
             v_in: input.jacobian_ee * input.qd,
             remote,
             input,
-        }
+        })
     }
 
     /// The condition's fixture wrench (`condition.rs`).
@@ -277,7 +277,7 @@ impl<'f> Episode<'f> {
 
     /// The step's metrics, and whether the trial has ended (ground truth, never seen by the
     /// operator).
-    fn score(&mut self, t: f64, obs: &Observation, fixture: &FixtureForces, w_hand: &Vector6<f64>) -> Option<End> {
+    fn score(&mut self, t: f64, obs: &Observation, fixture: &FixtureForces, w_hand: &Vector6<f64>) -> Result<Option<End>> {
         let warnings = self.sim.take_warnings();
         for w in &warnings {
             log::warn!("t {:.3} s: MuJoCo warning: {}", w.time_secs, w.message);
@@ -291,7 +291,7 @@ impl<'f> Episode<'f> {
                 height_above_board_m: obs.x_ee.position.z - cubesat::BOARD_TOP_Z_M,
                 fixture,
                 hand_force_n: w_hand.fixed_rows::<3>(0).norm(),
-                contact_n: self.sim.contact(self.contact).net_force_n,
+                contact_n: self.sim.contact(self.contact)?.net_force_n,
                 sim_warnings: warnings.len(),
                 phase: self.operator.phase,
             },
@@ -301,14 +301,14 @@ impl<'f> Episode<'f> {
         if end == Some(End::Inserted) {
             self.metrics.manipulation_time_s = self.metrics.manipulation_start_s.map(|t0| t - t0);
         }
-        end
+        Ok(end)
     }
 
     fn finish(mut self, end: End) -> Result<TrialResult> {
         if let Some(rec) = self.recorder.take() {
             rec.finish()?;
         }
-        let remote = self.sim.arm_state(&self.remote);
+        let remote = self.sim.arm_state(&self.remote)?;
         let tip = remote.world_from_ee.translation.vector;
         let at_end = insertion_state(&to_pose(&remote.world_from_ee), &self.task.target_site);
         self.metrics.success = end == End::Inserted;
@@ -337,7 +337,7 @@ impl<'f> Episode<'f> {
     }
 
     fn keep_state(&mut self, t: f64, obs: &Observation, fixture: &FixtureForces, w_hand: &Vector6<f64>) -> Result<()> {
-        let contact_n = self.sim.contact(self.contact).net_force_n;
+        let contact_n = self.sim.contact(self.contact)?.net_force_n;
         let hand_n = w_hand.fixed_rows::<3>(0).norm();
         if let Some(rec) = self.recorder.as_mut().filter(|r| r.wants_state(t)) {
             let out = self.last_output.as_ref();
@@ -372,7 +372,7 @@ impl<'f> Episode<'f> {
         Ok(())
     }
 
-    fn trace(&self, t: f64, obs: &Observation, fixture: &FixtureForces, coupling: &CouplingWrenches) {
+    fn trace(&self, t: f64, obs: &Observation, fixture: &FixtureForces, coupling: &CouplingWrenches) -> Result<()> {
         if self.outputs.trace && crate::trace::due(t) {
             crate::trace::state(&crate::trace::TraceState {
                 t_s: t,
@@ -382,10 +382,11 @@ impl<'f> Episode<'f> {
                 tracks: self.perception.tracker().tracks(),
                 fixture_wrench: &fixture.wrench_world,
                 coupling_wrench: &coupling.coupling,
-                contact_n: self.sim.contact(self.contact).net_force_n,
+                contact_n: self.sim.contact(self.contact)?.net_force_n,
                 operator: &self.operator,
             });
         }
+        Ok(())
     }
 }
 

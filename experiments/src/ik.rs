@@ -16,12 +16,12 @@ pub enum IkError {
 /// from its current configuration. Residual: position (m) and rotation vector (rad) stacked.
 pub fn solve(sim: &mut Sim, arm: &ArmId, target: &Isometry3<f64>) -> Result<ArmVector, IkError> {
     let max_iterations = 200;
-    let mut q = sim.arm_state(arm).q;
+    let mut q = sim.arm_state(arm)?.q;
     let mut residual = f64::INFINITY;
     for _ in 0..max_iterations {
         sim.set_arm_state(arm, &q, &ArmVector::zeros())?;
         sim.refresh()?;
-        let s = sim.arm_state(arm);
+        let s = sim.arm_state(arm)?;
         let ep = target.translation.vector - s.world_from_ee.translation.vector;
         let er = (target.rotation * s.world_from_ee.rotation.inverse()).scaled_axis();
         let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);

@@ -119,7 +119,7 @@ impl Perception {
             frame.rgb.iter_mut().for_each(|v| *v = 0);
         }
         costs.render.add(c0.elapsed());
-        self.pending.push_back((frame, sim.site_pose(self.ee_site)));
+        self.pending.push_back((frame, sim.site_pose(self.ee_site)?));
         Ok(())
     }
 

@@ -102,7 +102,7 @@ impl Recorder {
         let hz = cubesat::housing_height_m();
         for s in cubesat::SOCKETS.iter() {
             let body = sim.body(&format!("socket_{}", s.label))?;
-            let pose = sim.body_pose(body);
+            let pose = sim.body_pose(body)?;
             let centre = pose * nalgebra::Point3::new(0.5 * (x0 + x1), 0.0, 0.5 * hz);
             centers.push(v3(&centre.coords));
             halves.push([(0.5 * (x1 - x0)) as f32, hw as f32, (0.5 * hz) as f32]);
@@ -144,7 +144,7 @@ impl Recorder {
         let rec = &self.rec;
         rec.set_duration_secs(TIMELINE, s.t_s);
         for (path, bodies) in &self.arms {
-            let points: Vec<[f32; 3]> = bodies.iter().map(|&b| v3(&sim.body_pose(b).translation.vector)).collect();
+            let points: Vec<[f32; 3]> = bodies.iter().map(|&b| Ok(v3(&sim.body_pose(b)?.translation.vector))).collect::<Result<_>>()?;
             rec.log(
                 path.as_str(),
                 &rerun::LineStrips3D::new([points]).with_colors([rerun::Color::from_rgb(150, 150, 150)]).with_radii([0.01f32]),

@@ -96,7 +96,7 @@ fn a_covered_lens_leaves_no_visual_fixture_and_the_trial_ends_cleanly() {
 #[test]
 fn the_probabilistic_fixtures_let_the_operator_switch_connectors_and_the_baseline_does_not() {
     let sim = vfbench_sim::Sim::load(vfbench_sim::default_scene_path()).unwrap();
-    let site = |l: &str| sim.site_pose(sim.site(l).unwrap()).translation.vector.xy();
+    let site = |l: &str| sim.site_pose(sim.site(l).unwrap()).unwrap().translation.vector.xy();
     let (a, f) = (site("socket_A"), site("socket_F"));
     let switched = |condition| {
         let mut c = config(condition, 2);

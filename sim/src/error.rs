@@ -45,12 +45,14 @@ pub enum SimError {
     NotAOneDofJoint { name: String },
     #[error("actuator '{name}' does not drive joint '{joint}' directly")]
     ActuatorMismatch { name: String, joint: String },
-    #[error("simulation became unstable at t = {time_secs} s ({warning}); MuJoCo reset the state")]
+    #[error("simulation became unstable at t = {time_secs} s ({warning}); MuJoCo reset the state, call reset() to go on")]
     Unstable { time_secs: f64, warning: String },
     #[error("a previous MuJoCo error left the simulation unusable; call reset() first")]
     Poisoned,
     #[error("non-finite value given for {what}")]
     NonFinite { what: &'static str },
+    #[error("this {kind} id was resolved from another model; resolve it from this Sim")]
+    ForeignId { kind: &'static str },
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -63,6 +65,8 @@ pub enum RenderError {
     ZeroSize { width: u32, height: u32 },
     #[error("MuJoCo rendering error: {0}")]
     MuJoCo(String),
+    #[error("this renderer was made for another model; make one from this Sim")]
+    ForeignModel,
     #[error(transparent)]
     Sim(#[from] SimError),
 }

@@ -22,7 +22,7 @@ pub mod sim;
 pub use error::{ElementKind, ImageError, RenderError, SimError};
 pub use render::{Channels, Frame, PinholeIntrinsics, Renderer};
 pub use sim::{
-    ActuatorId, ArmId, ArmState, ArmVector, BodyId, CameraId, ContactPairId, ContactReading, JointId, LightColor, LightId, Sim, SimWarning,
+    ActuatorId, ArmId, ArmState, ArmVector, BodyId, CameraId, ContactPairId, ContactReading, JointId, LightColor, LightId, ModelKey, Sim, SimWarning,
     SiteId, ARM_DOF,
 };
 

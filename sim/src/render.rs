@@ -124,6 +124,8 @@ pub struct Renderer {
     height: u32,
     raw_rgb: Vec<u8>,
     raw_depth: Vec<f32>,
+    /// The model whose meshes and textures the context holds.
+    model: crate::sim::ModelKey,
 }
 
 // SAFETY: the context is owned by this value, used by one thread at a time (&mut self) and made
@@ -190,7 +192,7 @@ impl Renderer {
             return Err(RenderError::MuJoCo(msg));
         }
         let n = (width * height) as usize;
-        Ok(Renderer { ctx, _tiny: tiny, scene, context, option, camera, width, height, raw_rgb: vec![0; 3 * n], raw_depth: vec![0.0; n] })
+        Ok(Renderer { ctx, _tiny: tiny, scene, context, option, camera, width, height, raw_rgb: vec![0; 3 * n], raw_depth: vec![0.0; n], model: sim.model_key() })
     }
 
     pub fn size(&self) -> (u32, u32) {
@@ -199,6 +201,10 @@ impl Renderer {
 
     /// Renders a fixed camera into `frame` (buffers reused across calls).
     pub fn render_into(&mut self, sim: &mut Sim, cam: CameraId, channels: Channels, frame: &mut Frame) -> Result<(), RenderError> {
+        if sim.model_key() != self.model {
+            return Err(RenderError::ForeignModel);
+        }
+        sim.own(&cam)?;
         let (w, h) = (self.width, self.height);
         self.camera.type_ = sys::mjCAMERA_FIXED as i32;
         self.camera.fixedcamid = cam.0 as i32;
@@ -248,8 +254,8 @@ impl Renderer {
         } else {
             frame.depth_m.clear();
         }
-        frame.intrinsics = Some(PinholeIntrinsics::from_fovy(sim.camera_fovy_deg(cam), w, h));
-        frame.world_from_camera = optical_from_mujoco(sim.camera_pose_mujoco(cam));
+        frame.intrinsics = Some(PinholeIntrinsics::from_fovy(sim.camera_fovy_deg(cam)?, w, h));
+        frame.world_from_camera = optical_from_mujoco(sim.camera_pose_mujoco(cam)?);
         frame.time_secs = sim.time_secs();
         Ok(())
     }

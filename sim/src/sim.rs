@@ -77,21 +77,82 @@ impl ArmId {
     }
 }
 
+/// Which model an id belongs to: a fingerprint of the model's sizes and names, taken at load.
+/// Ids resolved from one load of a scene serve every load of the same scene; an id used on a
+/// `Sim` of another model is refused ([`SimError::ForeignId`]) instead of indexing its arrays.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct SiteId(pub(crate) usize);
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct BodyId(pub(crate) usize);
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct CameraId(pub(crate) usize);
+pub struct ModelKey(u64);
+
+/// An id resolved from a model, with the key of that model.
+pub(crate) trait Branded {
+    const KIND: &'static str;
+    fn model_key(&self) -> ModelKey;
+}
+
+macro_rules! index_id {
+    ($(#[$doc:meta])* $name:ident, $kind:literal) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        pub struct $name(pub(crate) usize, pub(crate) ModelKey);
+        impl Branded for $name {
+            const KIND: &'static str = $kind;
+            fn model_key(&self) -> ModelKey {
+                self.1
+            }
+        }
+    };
+}
+
+index_id!(
+    /// A site of one model.
+    SiteId,
+    "site"
+);
+index_id!(
+    /// A body of one model.
+    BodyId,
+    "body"
+);
+index_id!(
+    /// A camera of one model.
+    CameraId,
+    "camera"
+);
+index_id!(
+    /// An actuator of one model.
+    ActuatorId,
+    "actuator"
+);
+index_id!(
+    /// A light of one model.
+    LightId,
+    "light"
+);
+index_id!(
+    /// A watched pair of bodies (each with its subtree) whose contact forces every step records.
+    ContactPairId,
+    "contact pair"
+);
+
+/// A one-degree-of-freedom joint of one model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct JointId {
     qpos_adr: usize,
     dof_adr: usize,
+    model: ModelKey,
 }
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct ActuatorId(pub(crate) usize);
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct LightId(pub(crate) usize);
+impl Branded for JointId {
+    const KIND: &'static str = "joint";
+    fn model_key(&self) -> ModelKey {
+        self.model
+    }
+}
+impl Branded for ArmId {
+    const KIND: &'static str = "arm";
+    fn model_key(&self) -> ModelKey {
+        self.ee_site.1
+    }
+}
 
 /// Colour terms of a light (linear RGB, 0…1).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,9 +161,6 @@ pub struct LightColor {
     pub diffuse: [f32; 3],
     pub specular: [f32; 3],
 }
-/// A watched pair of bodies (each with its subtree) whose contact forces every step records.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct ContactPairId(usize);
 
 /// One arm's state, all in the world frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,6 +199,7 @@ struct WatchedPair {
 /// A MuJoCo model with its data.
 pub struct Sim {
     model: NonNull<sys::mjModel>,
+    key: ModelKey,
     data: NonNull<sys::mjData>,
     poisoned: bool,
     warnings_seen: [i32; sys::mjNWARNING as usize],
@@ -224,8 +283,11 @@ impl Sim {
                 message: format!("the timestep must be positive and finite, got {timestep}"),
             });
         }
+        // SAFETY: model is a valid, non-null mjModel from vf_load_xml.
+        let key = model_key(unsafe { model.as_ref() });
         let mut sim = Sim {
             model,
+            key,
             data,
             poisoned: false,
             warnings_seen: [0; sys::mjNWARNING as usize],
@@ -276,29 +338,48 @@ impl Sim {
     }
 
     pub fn body(&self, name: &str) -> Result<BodyId, SimError> {
-        self.id_of(ElementKind::Body, name).map(BodyId)
+        self.id_of(ElementKind::Body, name).map(|i| BodyId(i, self.key))
     }
     pub fn site(&self, name: &str) -> Result<SiteId, SimError> {
-        self.id_of(ElementKind::Site, name).map(SiteId)
+        self.id_of(ElementKind::Site, name).map(|i| SiteId(i, self.key))
     }
     pub fn camera(&self, name: &str) -> Result<CameraId, SimError> {
-        self.id_of(ElementKind::Camera, name).map(CameraId)
+        self.id_of(ElementKind::Camera, name).map(|i| CameraId(i, self.key))
     }
     pub fn actuator(&self, name: &str) -> Result<ActuatorId, SimError> {
-        self.id_of(ElementKind::Actuator, name).map(ActuatorId)
+        self.id_of(ElementKind::Actuator, name).map(|i| ActuatorId(i, self.key))
     }
     pub fn light(&self, name: &str) -> Result<LightId, SimError> {
-        self.id_of(ElementKind::Light, name).map(LightId)
+        self.id_of(ElementKind::Light, name).map(|i| LightId(i, self.key))
+    }
+
+    /// The key of this model: ids carry it, and every call that takes an id checks it.
+    pub fn model_key(&self) -> ModelKey {
+        self.key
+    }
+
+    /// Refuses an id resolved from another model.
+    pub(crate) fn own(&self, id: &impl Branded) -> Result<(), SimError> {
+        fn kind_of<T: Branded>(_: &T) -> &'static str {
+            T::KIND
+        }
+        if id.model_key() == self.key {
+            Ok(())
+        } else {
+            Err(SimError::ForeignId { kind: kind_of(id) })
+        }
     }
 
     /// A light's colours (the renderer reads them at every frame).
-    pub fn light_color(&self, light: LightId) -> LightColor {
+    pub fn light_color(&self, light: LightId) -> Result<LightColor, SimError> {
+        self.own(&light)?;
         let m = self.m();
         // SAFETY: light.0 < nlight (resolved from this model); each colour array holds 3 floats per light.
         let get = |p: *mut f32| unsafe { [*p.add(3 * light.0), *p.add(3 * light.0 + 1), *p.add(3 * light.0 + 2)] };
-        LightColor { ambient: get(m.light_ambient), diffuse: get(m.light_diffuse), specular: get(m.light_specular) }
+        Ok(LightColor { ambient: get(m.light_ambient), diffuse: get(m.light_diffuse), specular: get(m.light_specular) })
     }
-    pub fn set_light_color(&mut self, light: LightId, color: &LightColor) {
+    pub fn set_light_color(&mut self, light: LightId, color: &LightColor) -> Result<(), SimError> {
+        self.own(&light)?;
         let m = self.model.as_ptr();
         // SAFETY: light.0 < nlight; each colour array of the model holds 3 floats per light; &mut self gives exclusive access.
         unsafe {
@@ -308,6 +389,7 @@ impl Sim {
                 *(*m).light_specular.add(3 * light.0 + i) = color.specular[i];
             }
         }
+        Ok(())
     }
     /// The headlight (a light at the camera) of the model's `<visual>`.
     pub fn headlight_color(&self) -> LightColor {
@@ -335,7 +417,7 @@ impl Sim {
         }
         // SAFETY: id < njnt (resolved by name from this model).
         let (qpos_adr, dof_adr) = unsafe { (*m.jnt_qposadr.add(id) as usize, *m.jnt_dofadr.add(id) as usize) };
-        Ok(JointId { qpos_adr, dof_adr })
+        Ok(JointId { qpos_adr, dof_adr, model: self.key })
     }
 
     /// Resolves the arm whose elements carry `prefix` (see [`ArmId`]).
@@ -369,7 +451,9 @@ impl Sim {
     }
 
     /// Watches contacts between the subtrees of two bodies; readings are updated every step.
-    pub fn watch_contacts(&mut self, a: BodyId, b: BodyId) -> ContactPairId {
+    pub fn watch_contacts(&mut self, a: BodyId, b: BodyId) -> Result<ContactPairId, SimError> {
+        self.own(&a)?;
+        self.own(&b)?;
         let m = self.m();
         let nbody = m.nbody as usize;
         let ngeom = m.ngeom as usize;
@@ -395,12 +479,13 @@ impl Sim {
         let pair =
             WatchedPair { in_a: in_subtree(a.0), in_b: in_subtree(b.0), last: ContactReading::default(), net_world_n: Vector3::zeros() };
         self.pairs.push(pair);
-        ContactPairId(self.pairs.len() - 1)
+        Ok(ContactPairId(self.pairs.len() - 1, self.key))
     }
 
     /// Contacts of a watched pair during the last step.
-    pub fn contact(&self, pair: ContactPairId) -> ContactReading {
-        self.pairs.get(pair.0).map(|p| p.last).unwrap_or_default()
+    pub fn contact(&self, pair: ContactPairId) -> Result<ContactReading, SimError> {
+        self.own(&pair)?;
+        self.pairs.get(pair.0).map(|p| p.last).ok_or(SimError::ForeignId { kind: ContactPairId::KIND })
     }
 
     fn check_guard(&mut self, rc: i32) -> Result<(), SimError> {
@@ -427,10 +512,17 @@ impl Sim {
         if self.poisoned {
             return Err(SimError::Poisoned);
         }
+        let time_before = self.time_secs();
         // SAFETY: model and data are valid and belong together; the guard turns MuJoCo errors into rc.
         let rc = unsafe { sys::guard::vf_step2(self.raw_model(), self.raw_data()) };
         self.check_guard(rc)?;
         self.collect_warnings()?;
+        // MuJoCo's own reset (after a bad acceleration) also clears the warning counters, so a
+        // second instability can leave them as they were; the time going back gives it away.
+        if self.time_secs() < time_before {
+            self.poisoned = true;
+            return Err(SimError::Unstable { time_secs: time_before, warning: "MuJoCo reset the state (time went back)".into() });
+        }
         self.read_contacts();
         // SAFETY: model and data are valid and belong together; the guard turns MuJoCo errors into rc.
         let rc = unsafe { sys::guard::vf_step1(self.raw_model(), self.raw_data()) };
@@ -494,7 +586,12 @@ impl Sim {
             }
         }
         match unstable {
-            Some(warning) => Err(SimError::Unstable { time_secs, warning }),
+            Some(warning) => {
+                // The state MuJoCo left is its reset, not this trajectory's: nothing may go on
+                // from it unnoticed.
+                self.poisoned = true;
+                Err(SimError::Unstable { time_secs, warning })
+            }
             None => Ok(()),
         }
     }
@@ -544,7 +641,8 @@ impl Sim {
     }
 
     /// The state of one arm (reads only; no allocation).
-    pub fn arm_state(&mut self, arm: &ArmId) -> ArmState {
+    pub fn arm_state(&mut self, arm: &ArmId) -> Result<ArmState, SimError> {
+        self.own(arm)?;
         let mut q = ArmVector::zeros();
         let mut qd = ArmVector::zeros();
         let mut bias = ArmVector::zeros();
@@ -559,13 +657,15 @@ impl Sim {
                 }
             }
         }
-        let world_from_ee = self.site_pose(arm.ee_site);
-        let jacobian_ee = self.arm_jacobian(arm, arm.ee_site);
-        ArmState { q, qd, world_from_ee, jacobian_ee, bias_torque: bias }
+        let world_from_ee = self.site_pose(arm.ee_site)?;
+        let jacobian_ee = self.arm_jacobian(arm, arm.ee_site)?;
+        Ok(ArmState { q, qd, world_from_ee, jacobian_ee, bias_torque: bias })
     }
 
     /// Geometric Jacobian (linear; angular, world frame) of a site with respect to one arm's joints.
-    pub fn arm_jacobian(&mut self, arm: &ArmId, site: SiteId) -> Matrix6x7<f64> {
+    pub fn arm_jacobian(&mut self, arm: &ArmId, site: SiteId) -> Result<Matrix6x7<f64>, SimError> {
+        self.own(arm)?;
+        self.own(&site)?;
         let nv = self.nv();
         let (m, d) = (self.model.as_ptr(), self.data.as_ptr());
         // SAFETY: the scratch buffers hold 3*nv values; site is a valid id.
@@ -577,12 +677,13 @@ impl Sim {
                 jac[(row + 3, col)] = self.jac_rot[row * nv + dof];
             }
         }
-        jac
+        Ok(jac)
     }
 
     /// Commands joint torques (Nm) through the arm's motors; MuJoCo clamps them to the motors'
     /// ctrlrange (the published torque limits).
     pub fn set_arm_torque(&mut self, arm: &ArmId, torque_nm: &ArmVector) -> Result<(), SimError> {
+        self.own(arm)?;
         if torque_nm.iter().any(|t| !t.is_finite()) {
             return Err(SimError::NonFinite { what: "arm torque" });
         }
@@ -596,6 +697,7 @@ impl Sim {
 
     /// Sets an arm's joint positions and velocities (then call [`Sim::refresh`]).
     pub fn set_arm_state(&mut self, arm: &ArmId, q: &ArmVector, qd: &ArmVector) -> Result<(), SimError> {
+        self.own(arm)?;
         if q.iter().chain(qd.iter()).any(|v| !v.is_finite()) {
             return Err(SimError::NonFinite { what: "arm state" });
         }
@@ -611,25 +713,29 @@ impl Sim {
     }
 
     /// Control range (min, max) of one arm's motors.
-    pub fn arm_torque_limits(&self, arm: &ArmId) -> [(f64, f64); ARM_DOF] {
+    pub fn arm_torque_limits(&self, arm: &ArmId) -> Result<[(f64, f64); ARM_DOF], SimError> {
+        self.own(arm)?;
         let m = self.m();
         let mut out = [(0.0, 0.0); ARM_DOF];
         for (i, &a) in arm.actuator.iter().enumerate() {
             // SAFETY: a < nu; actuator_ctrlrange holds 2 values per actuator.
             unsafe { out[i] = (*m.actuator_ctrlrange.add(2 * a), *m.actuator_ctrlrange.add(2 * a + 1)) };
         }
-        out
+        Ok(out)
     }
 
-    pub fn joint_position(&self, joint: JointId) -> f64 {
-        // SAFETY: qpos_adr < nq (resolved from this model).
-        unsafe { *self.d().qpos.add(joint.qpos_adr) }
+    pub fn joint_position(&self, joint: JointId) -> Result<f64, SimError> {
+        self.own(&joint)?;
+        // SAFETY: qpos_adr < nq (resolved from this model, checked above).
+        Ok(unsafe { *self.d().qpos.add(joint.qpos_adr) })
     }
-    pub fn joint_velocity(&self, joint: JointId) -> f64 {
-        // SAFETY: dof_adr < nv (resolved from this model).
-        unsafe { *self.d().qvel.add(joint.dof_adr) }
+    pub fn joint_velocity(&self, joint: JointId) -> Result<f64, SimError> {
+        self.own(&joint)?;
+        // SAFETY: dof_adr < nv (resolved from this model, checked above).
+        Ok(unsafe { *self.d().qvel.add(joint.dof_adr) })
     }
     pub fn set_joint_position(&mut self, joint: JointId, value: f64) -> Result<(), SimError> {
+        self.own(&joint)?;
         if !value.is_finite() {
             return Err(SimError::NonFinite { what: "joint position" });
         }
@@ -639,6 +745,7 @@ impl Sim {
         Ok(())
     }
     pub fn set_ctrl(&mut self, actuator: ActuatorId, value: f64) -> Result<(), SimError> {
+        self.own(&actuator)?;
         if !value.is_finite() {
             return Err(SimError::NonFinite { what: "actuator control" });
         }
@@ -678,6 +785,7 @@ impl Sim {
     /// Applies an external force (N) and torque (Nm), world frame, at a body's centre of mass
     /// (`xfrc_applied`); it stays until changed.
     pub fn apply_body_wrench(&mut self, body: BodyId, force_n: Vector3<f64>, torque_nm: Vector3<f64>) -> Result<(), SimError> {
+        self.own(&body)?;
         if force_n.iter().chain(torque_nm.iter()).any(|v| !v.is_finite()) {
             return Err(SimError::NonFinite { what: "body wrench" });
         }
@@ -692,26 +800,30 @@ impl Sim {
         Ok(())
     }
 
-    pub fn site_pose(&self, site: SiteId) -> Isometry3<f64> {
+    pub fn site_pose(&self, site: SiteId) -> Result<Isometry3<f64>, SimError> {
+        self.own(&site)?;
         let d = self.d();
-        // SAFETY: site.0 < nsite; site_xpos holds 3 and site_xmat 9 values per site.
-        unsafe { pose_from(d.site_xpos.add(3 * site.0), d.site_xmat.add(9 * site.0)) }
+        // SAFETY: site.0 < nsite (resolved from this model, checked above); site_xpos holds 3 and site_xmat 9 values per site.
+        Ok(unsafe { pose_from(d.site_xpos.add(3 * site.0), d.site_xmat.add(9 * site.0)) })
     }
-    pub fn body_pose(&self, body: BodyId) -> Isometry3<f64> {
+    pub fn body_pose(&self, body: BodyId) -> Result<Isometry3<f64>, SimError> {
+        self.own(&body)?;
         let d = self.d();
-        // SAFETY: body.0 < nbody; xpos holds 3 and xmat 9 values per body.
-        unsafe { pose_from(d.xpos.add(3 * body.0), d.xmat.add(9 * body.0)) }
+        // SAFETY: body.0 < nbody (checked above); xpos holds 3 and xmat 9 values per body.
+        Ok(unsafe { pose_from(d.xpos.add(3 * body.0), d.xmat.add(9 * body.0)) })
     }
     /// Pose of a camera in MuJoCo's convention (looks along −z, y up in the image).
-    pub fn camera_pose_mujoco(&self, cam: CameraId) -> Isometry3<f64> {
+    pub fn camera_pose_mujoco(&self, cam: CameraId) -> Result<Isometry3<f64>, SimError> {
+        self.own(&cam)?;
         let d = self.d();
-        // SAFETY: cam.0 < ncam; cam_xpos holds 3 and cam_xmat 9 values per camera.
-        unsafe { pose_from(d.cam_xpos.add(3 * cam.0), d.cam_xmat.add(9 * cam.0)) }
+        // SAFETY: cam.0 < ncam (checked above); cam_xpos holds 3 and cam_xmat 9 values per camera.
+        Ok(unsafe { pose_from(d.cam_xpos.add(3 * cam.0), d.cam_xmat.add(9 * cam.0)) })
     }
     /// Vertical field of view of a camera (degrees).
-    pub fn camera_fovy_deg(&self, cam: CameraId) -> f64 {
-        // SAFETY: cam.0 < ncam; cam_fovy holds one value per camera.
-        unsafe { *self.m().cam_fovy.add(cam.0) }
+    pub fn camera_fovy_deg(&self, cam: CameraId) -> Result<f64, SimError> {
+        self.own(&cam)?;
+        // SAFETY: cam.0 < ncam (checked above); cam_fovy holds one value per camera.
+        Ok(unsafe { *self.m().cam_fovy.add(cam.0) })
     }
     /// Model extent and clip planes used for depth linearisation: (extent, znear, zfar).
     pub(crate) fn depth_params(&self) -> (f64, f64, f64) {
@@ -722,6 +834,26 @@ impl Sim {
         let g = &self.m().vis.global;
         (g.offwidth.max(0) as u32, g.offheight.max(0) as u32)
     }
+}
+
+/// FNV-1a over the model's sizes and its names buffer: equal for loads of one scene, different
+/// (with overwhelming probability) for any two models whose elements differ.
+fn model_key(m: &sys::mjModel) -> ModelKey {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for n in [m.nq, m.nv, m.nu, m.nbody, m.njnt, m.ngeom, m.nsite, m.ncam, m.nlight, m.nkey, m.nmesh, m.nnames] {
+        eat(&n.to_le_bytes());
+    }
+    if !m.names.is_null() && m.nnames > 0 {
+        // SAFETY: names holds nnames bytes (MuJoCo's names buffer of the model).
+        eat(unsafe { std::slice::from_raw_parts(m.names as *const u8, m.nnames as usize) });
+    }
+    ModelKey(h)
 }
 
 /// # Safety

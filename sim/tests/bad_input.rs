@@ -131,3 +131,71 @@ fn mujoco_warnings_are_surfaced() {
     assert!(warnings.iter().any(|w| w.message.contains("contacts")), "{warnings:?}");
     assert!(sim.take_warnings().is_empty(), "taken once");
 }
+
+/// Ids carry their model: one resolved from another model is refused by every call that takes
+/// it (before, a site id of the default scene indexed past the small model's arrays), while a
+/// second load of the same scene accepts the first load's ids.
+#[test]
+fn ids_of_another_model_are_refused() {
+    let mut big = Sim::load(vfbench_sim::default_scene_path()).unwrap();
+    let xml = r#"<mujoco><worldbody><body name="b"><freejoint/><geom type="box" size=".1 .1 .1"/>
+        <site name="s"/><camera name="c"/></body><light name="l"/></worldbody></mujoco>"#;
+    let mut small = Sim::load(temp_scene("small_model.xml", xml)).unwrap();
+    let arm = big.arm("remote_").unwrap();
+    let site = big.site("socket_F").unwrap();
+    let body = big.body("backplane").unwrap();
+    let cam = big.camera("cam1").unwrap();
+    let light = big.light("key").unwrap();
+    let pair = big.watch_contacts(big.body("remote_plug").unwrap(), body).unwrap();
+    let foreign = |r: Result<(), SimError>| matches!(r, Err(SimError::ForeignId { .. }));
+    assert!(foreign(small.site_pose(site).map(|_| ())));
+    assert!(foreign(small.body_pose(body).map(|_| ())));
+    assert!(foreign(small.camera_pose_mujoco(cam).map(|_| ())));
+    assert!(foreign(small.camera_fovy_deg(cam).map(|_| ())));
+    assert!(foreign(small.light_color(light).map(|_| ())));
+    assert!(foreign(small.arm_state(&arm).map(|_| ())));
+    assert!(foreign(small.set_arm_torque(&arm, &vfbench_sim::ArmVector::zeros())));
+    assert!(foreign(small.apply_body_wrench(body, Default::default(), Default::default())));
+    assert!(foreign(small.contact(pair).map(|_| ())));
+    let small_body = small.body("b").unwrap();
+    assert!(foreign(big.watch_contacts(small_body, body).map(|_| ())));
+    // The renderer is tied to its model too.
+    let mut renderer = Renderer::new(&big, 64, 48).unwrap();
+    let small_cam = small.camera("c").unwrap();
+    assert!(matches!(renderer.render(&mut small, small_cam, vfbench_sim::Channels::Rgb), Err(RenderError::ForeignModel)));
+    assert!(matches!(renderer.render(&mut big, small_cam, vfbench_sim::Channels::Rgb), Err(RenderError::Sim(SimError::ForeignId { .. }))));
+    // Another load of the same scene shares the key.
+    let again = Sim::load(vfbench_sim::default_scene_path()).unwrap();
+    assert_eq!(again.model_key(), big.model_key());
+    assert_ne!(small.model_key(), big.model_key());
+    assert!(again.site_pose(site).is_ok());
+}
+
+/// An instability poisons the simulation: MuJoCo resets the state and clears its warning
+/// counters, so without this a second blow-up went by as an ordinary step.
+#[test]
+fn every_instability_is_an_error_until_reset() {
+    // A hinge with an absurd spring and a coarse step: the explicit integrator diverges within
+    // a few steps, MuJoCo warns "bad qacc" and resets.
+    let xml = r#"<mujoco><option timestep="0.01" integrator="Euler"/><worldbody>
+        <body><joint name="j" type="hinge" stiffness="1e14" ref="1"/><geom type="capsule" size=".01" fromto="0 0 0 .1 0 0" mass=".001"/></body>
+        </worldbody></mujoco>"#;
+    let mut sim = Sim::load(temp_scene("unstable.xml", xml)).unwrap();
+    let mut unstable = 0;
+    for round in 0..2 {
+        let mut hit = None;
+        for _ in 0..10_000 {
+            if let Err(e) = sim.step() {
+                hit = Some(e);
+                break;
+            }
+        }
+        match hit {
+            Some(SimError::Unstable { .. }) => unstable += 1,
+            other => panic!("round {round}: expected an instability, got {other:?}"),
+        }
+        assert!(matches!(sim.step(), Err(SimError::Poisoned)), "round {round}: stepping on after the reset is refused");
+        sim.reset().unwrap();
+    }
+    assert_eq!(unstable, 2);
+}

@@ -39,11 +39,11 @@ fn push_plug(offset_y_m: f64, yaw_deg: f64, push_n: f64, secs: f64) -> Outcome {
     let mut min_z = f64::INFINITY;
     for _ in 0..steps {
         sim.step().expect("step");
-        min_z = min_z.min(sim.joint_position(jz));
+        min_z = min_z.min(sim.joint_position(jz).unwrap());
     }
     let warnings = sim.take_warnings();
     assert!(warnings.is_empty(), "MuJoCo warnings: {warnings:?}");
-    let z = sim.joint_position(jz);
+    let z = sim.joint_position(jz).unwrap();
     Outcome { final_depth_m: CAVITY_DEPTH_M - z, max_penetration_z_m: -min_z }
 }
 
@@ -113,7 +113,7 @@ fn contact_force_between_plug_and_backplane_balances_the_push() {
     let mut sim = Sim::load(vfbench_sim::repo_root().join("scenes/plug_socket_probe.xml")).unwrap();
     let plug = sim.body("probe_plug").unwrap();
     let board = sim.body("backplane").unwrap();
-    let pair = sim.watch_contacts(plug, board);
+    let pair = sim.watch_contacts(plug, board).unwrap();
     let jz = sim.joint("probe_z").unwrap();
     sim.set_joint_position(jz, 0.001).unwrap();
     let push = sim.actuator("probe_push").unwrap();
@@ -122,7 +122,7 @@ fn contact_force_between_plug_and_backplane_balances_the_push() {
     for _ in 0..500 {
         sim.step().unwrap();
     }
-    let reading = sim.contact(pair);
+    let reading = sim.contact(pair).unwrap();
     // At rest on the floor: the contacts carry the 5 N push plus the plug's weight (0.05 kg).
     let expected = 5.0 + 0.05 * 9.81;
     assert!(reading.count > 0);
@@ -130,9 +130,9 @@ fn contact_force_between_plug_and_backplane_balances_the_push() {
     // The plug sits in socket F: a pair with socket A reads nothing, one with F all of it.
     let socket_a = sim.body("socket_A").unwrap();
     let socket_f = sim.body("socket_F").unwrap();
-    let pair_a = sim.watch_contacts(plug, socket_a);
-    let pair_f = sim.watch_contacts(plug, socket_f);
+    let pair_a = sim.watch_contacts(plug, socket_a).unwrap();
+    let pair_f = sim.watch_contacts(plug, socket_f).unwrap();
     sim.step().unwrap();
-    assert_eq!(sim.contact(pair_a).count, 0);
-    assert!((sim.contact(pair_f).net_force_n - sim.contact(pair).net_force_n).abs() < 1e-9);
+    assert_eq!(sim.contact(pair_a).unwrap().count, 0);
+    assert!((sim.contact(pair_f).unwrap().net_force_n - sim.contact(pair).unwrap().net_force_n).abs() < 1e-9);
 }

@@ -87,7 +87,7 @@ fn home() -> Sim {
 
 /// Pixel bounding box of the plug (from its known geometry at the `remote_ee` site).
 fn plug_box_px(sim: &Sim, frame: &Frame) -> ((f64, f64), (f64, f64)) {
-    let ee = sim.site_pose(sim.site("remote_ee").unwrap());
+    let ee = sim.site_pose(sim.site("remote_ee").unwrap()).unwrap();
     let [hx, hy, hz] = cubesat::PLUG_HALF_M;
     let mut lo = (f64::INFINITY, f64::INFINITY);
     let mut hi = (f64::NEG_INFINITY, f64::NEG_INFINITY);
@@ -126,7 +126,7 @@ fn cam1_above_the_board_shows_every_connector_as_a_light_rectangle() {
         let mut used = vec![false; comps.len()];
         for s in cubesat::SOCKETS.iter().filter(|s| threshold < 100 || !s.damaged) {
             let site = sim.site(&format!("socket_{}", s.label)).unwrap();
-            let (u, v) = project(&frame, sim.site_pose(site).translation.vector);
+            let (u, v) = project(&frame, sim.site_pose(site).unwrap().translation.vector);
             let hit = comps.iter().position(|c| u >= c.min.0 as f64 && u <= c.max.0 as f64 && v >= c.min.1 as f64 && v <= c.max.1 as f64);
             let k = hit.unwrap_or_else(|| panic!("socket {} at ({u:.0}, {v:.0}) not inside a light component", s.label));
             assert!(!used[k], "two sockets in one component");
@@ -141,7 +141,7 @@ fn cam1_above_the_board_shows_every_connector_as_a_light_rectangle() {
 fn depth_at_the_image_centre_is_the_true_distance_to_the_board() {
     let mut sim = home();
     let arm = sim.arm("remote_").unwrap();
-    let home_q = sim.arm_state(&arm).q;
+    let home_q = sim.arm_state(&arm).unwrap().q;
     let mut renderer = Renderer::new(&sim, 640, 480).unwrap();
     let cam = sim.camera("cam1").unwrap();
     let mut checked = 0;
@@ -189,7 +189,7 @@ fn rendering_does_not_disturb_the_physics() {
         let mut renderer = Renderer::new(&sim, 320, 240).unwrap();
         let mut frame = Frame::default();
         for k in 0..300 {
-            let s = sim.arm_state(&arm);
+            let s = sim.arm_state(&arm).unwrap();
             let mut tau = s.bias_torque;
             tau[0] += 2.0;
             sim.set_arm_torque(&arm, &tau).unwrap();
@@ -198,7 +198,7 @@ fn rendering_does_not_disturb_the_physics() {
             }
             sim.step().unwrap();
         }
-        let s = sim.arm_state(&arm);
+        let s = sim.arm_state(&arm).unwrap();
         (s.q, s.qd)
     };
     assert_eq!(run(false), run(true), "rendering changed the trajectory");
@@ -228,7 +228,7 @@ fn renderers_on_two_threads_give_the_frames_of_one() {
         let mut renderer = Renderer::new(&sim, 320, 240).unwrap();
         let mut out = Vec::new();
         for k in 0..500 {
-            let s = sim.arm_state(&arm);
+            let s = sim.arm_state(&arm).unwrap();
             let mut tau = s.bias_torque;
             tau[0] += torque_nm;
             sim.set_arm_torque(&arm, &tau).unwrap();

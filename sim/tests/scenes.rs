@@ -60,14 +60,14 @@ fn gravity_compensation_holds_each_flange_within_a_millimetre_for_two_seconds() 
     for prefix in ["remote_", "input_"] {
         let mut sim = study_scene();
         let arm = sim.arm(prefix).unwrap();
-        let start = sim.site_pose(arm.flange_site()).translation.vector;
+        let start = sim.site_pose(arm.flange_site()).unwrap().translation.vector;
         let steps = (2.0 / sim.timestep_secs()).round() as usize;
         let mut worst = 0.0f64;
         for _ in 0..steps {
-            let s = sim.arm_state(&arm);
+            let s = sim.arm_state(&arm).unwrap();
             sim.set_arm_torque(&arm, &s.bias_torque).unwrap();
             sim.step().unwrap();
-            worst = worst.max((sim.site_pose(arm.flange_site()).translation.vector - start).norm());
+            worst = worst.max((sim.site_pose(arm.flange_site()).unwrap().translation.vector - start).norm());
         }
         assert!(worst < 1e-3, "{prefix} flange drifted {:.3} mm", worst * 1e3);
     }
@@ -78,12 +78,12 @@ fn without_compensation_the_arm_falls() {
     // The drift test above can fail: with zero torque the remote flange sags by centimetres.
     let mut sim = study_scene();
     let arm = sim.arm("remote_").unwrap();
-    let start = sim.site_pose(arm.flange_site()).translation.vector;
+    let start = sim.site_pose(arm.flange_site()).unwrap().translation.vector;
     for _ in 0..500 {
         sim.set_arm_torque(&arm, &ArmVector::zeros()).unwrap();
         sim.step().unwrap();
     }
-    let drop = (sim.site_pose(arm.flange_site()).translation.vector - start).norm();
+    let drop = (sim.site_pose(arm.flange_site()).unwrap().translation.vector - start).norm();
     assert!(drop > 0.01, "fell only {:.3} mm", drop * 1e3);
 }
 
@@ -105,7 +105,7 @@ fn jacobian_matches_finite_differences_of_the_ee_pose() {
             let q0 = ArmVector::from_fn(|i, _| rng.random_range(-1.0..1.0) * [1.5, 1.0, 1.5, 1.0, 1.5, 1.0, 1.5][i]);
             sim.set_arm_state(&arm, &q0, &ArmVector::zeros()).unwrap();
             sim.refresh().unwrap();
-            let s0 = sim.arm_state(&arm);
+            let s0 = sim.arm_state(&arm).unwrap();
             let h = 1e-6;
             for j in 0..7 {
                 let mut qp = q0;
@@ -114,10 +114,10 @@ fn jacobian_matches_finite_differences_of_the_ee_pose() {
                 qm[j] -= h;
                 sim.set_arm_state(&arm, &qp, &ArmVector::zeros()).unwrap();
                 sim.refresh().unwrap();
-                let pp = sim.site_pose(arm.ee_site());
+                let pp = sim.site_pose(arm.ee_site()).unwrap();
                 sim.set_arm_state(&arm, &qm, &ArmVector::zeros()).unwrap();
                 sim.refresh().unwrap();
-                let pm = sim.site_pose(arm.ee_site());
+                let pm = sim.site_pose(arm.ee_site()).unwrap();
                 let fd = pose_delta(&pm, &pp) / (2.0 * h);
                 let col = s0.jacobian_ee.column(j).into_owned();
                 assert_relative_eq!(col, fd, epsilon = 1e-6);
