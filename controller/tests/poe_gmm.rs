@@ -134,8 +134,24 @@ fn gmr_recovers_the_demonstrated_trajectory() {
     let a = gmm.condition(0.37, &MeanSettings::default()).unwrap();
     let b = again.condition(0.37, &MeanSettings::default()).unwrap();
     assert!((a.mean.position - b.mean.position).norm() < 1e-9);
-    assert!(Gmm::from_text("0 1 2").is_err());
     assert!(Gmm::from_text("").is_err());
+    // Each malformed line is refused with what is wrong and where.
+    let good = gmm.to_text().lines().nth(1).unwrap().to_string();
+    let fields: Vec<&str> = good.split_whitespace().collect();
+    let with = |i: usize, v: &str| {
+        let mut f = fields.clone();
+        f[i] = v;
+        format!("{}\n", f.join(" "))
+    };
+    let message = |text: &str| match Gmm::from_text(text) {
+        Err(vfbench_controller::error::ControllerError::GmmFit(m)) => m,
+        other => panic!("expected a GmmFit error, got {other:?}"),
+    };
+    assert!(message("0 1 2").contains("line 1: expected 58 numbers (prior, t, 3 position, 4 quaternion, 49 covariance), found 3"));
+    assert!(message(&with(3, "NaN")).contains("line 1: number 4 is not finite"));
+    assert!(message(&with(5, "5")).contains("the quaternion (numbers 6-9) has norm"));
+    assert!(message(&with(0, "0")).contains("the prior (number 1) must be positive"));
+    assert!(message(&with(9, "-1")).contains("covariance not positive definite"));
 }
 
 #[test]

@@ -132,10 +132,12 @@ enum Command {
     /// Record demonstrations from simulated operators and fit the trajectory fixtures
     /// (models/fixtures/trajectory_towards_{E,F}.gmm).
     TrainFixture {
-        #[arg(long, default_value_t = 100)]
-        demos: usize,
-        #[arg(long, default_value_t = vfbench_controller::gmm::DEFAULT_COMPONENTS)]
-        components: usize,
+        /// Demonstrations per target (each a simulated approach).
+        #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u16).range(1..=10_000))]
+        demos: u16,
+        /// GMM components (needs at least 2 samples per component).
+        #[arg(long, default_value_t = vfbench_controller::gmm::DEFAULT_COMPONENTS as u16, value_parser = clap::value_parser!(u16).range(1..=64))]
+        components: u16,
     },
     /// Evaluate the detector on CAM1 renders against ground truth; write results/detector/eval.{json,md}.
     EvalDetector {
@@ -404,7 +406,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::TrainFixture { demos, components } => {
             let root = vfbench_sim::repo_root();
             for (target, seed_base) in [('E', 10_000u64), ('F', 20_000u64)] {
-                let line = vfbench::demos::train(&root, target, demos, components, seed_base)?;
+                let line = vfbench::demos::train(&root, target, demos.into(), components.into(), seed_base)?;
                 outln!("{line}");
             }
         }

@@ -35,6 +35,8 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["study", "--threads", "0"], "0 is not in 1..=256");
     refused(&["study", "--participants", "100000"], "participants must be within 1..=1000");
     refused(&["bench-loop", "--trials", "0"], "0 is not in 1..=100");
+    refused(&["train-fixture", "--components", "0"], "0 is not in 1..=64");
+    refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=10000");
     let list = tmp("list.json", "[3, 1]");
     refused(&["study", "--config", list.to_str().unwrap()], "is a JSON object");
     let nested = tmp("nested.json", r#"{"trial": {"camera": {"blur": 1.0}}}"#);
