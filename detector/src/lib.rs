@@ -9,6 +9,7 @@
 
 pub mod extract;
 pub mod group;
+pub mod optics;
 pub mod pose;
 
 use nalgebra::{Isometry3, Vector3};

@@ -27,14 +27,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("camera model 640x480 (blur + noise)", |b| {
         b.iter(|| {
             buf.copy_from_slice(&img);
-            sensor.apply(&mut buf, 640, 480, &mut rng);
+            sensor.apply(&mut buf, 640, 480, &mut rng).unwrap();
         })
     });
     let mut blur_only = Sensor::new(CameraModel { noise_sigma: 0.0, ..CameraModel::default() });
     c.bench_function("blur 640x480, sigma 1.2 px", |b| {
         b.iter(|| {
             buf.copy_from_slice(&img);
-            blur_only.apply(&mut buf, 640, 480, &mut rng);
+            blur_only.apply(&mut buf, 640, 480, &mut rng).unwrap();
         })
     });
 }

@@ -2,13 +2,14 @@
 //!
 //! The renderer draws edges one pixel sharp (no multisampling). A real camera's optics blur them
 //! over a few pixels (the soft borders of the paper's Fig. 3) and its sensor adds noise. Both are
-//! modelled: a Gaussian point-spread function of standard deviation `blur_sigma_px` (separable
-//! convolution, clamped borders) and additive Gaussian noise of `noise_sigma` gray levels from a
+//! modelled: a Gaussian point-spread function of standard deviation `blur_sigma_px` (OpenCV's
+//! 8-bit GaussianBlur, `vfbench_detector::optics`, borders replicated) and additive Gaussian noise of `noise_sigma` gray levels from a
 //! seeded generator, so a frame is reproducible from its seed. Assumptions (no camera is
 //! specified in the paper): σ_blur = 1.2 px, a sharp but not perfect lens at 640×480; noise
 //! σ = 2 gray levels, a well-lit industrial sensor.
 
 use rand::Rng;
+use vfbench_detector::DetectorError;
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -28,30 +29,25 @@ impl CameraModel {
 
     /// Applies blur and noise to a grayscale image in place (a one-off [`Sensor`]; a loop keeps
     /// one [`Sensor`] instead).
-    pub fn apply(&self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) {
-        Sensor::new(*self).apply(gray, width, height, rng);
+    pub fn apply(&self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) -> Result<(), DetectorError> {
+        Sensor::new(*self).apply(gray, width, height, rng)
     }
 }
 
-/// The camera model with what every frame needs made once: the blur kernel, the noise table and
-/// the scratch rows, so a frame allocates nothing once the first has set the sizes.
+/// The camera model with what every frame needs made once: the noise table and the blur's
+/// scratch image, so a frame allocates nothing once the first has set the sizes.
 pub struct Sensor {
     model: CameraModel,
-    kernel: Vec<u32>,
+    blur: bool,
     noise: Vec<i16>,
-    scratch: BlurScratch,
+    scratch: Vec<u8>,
 }
 
 impl Sensor {
     pub fn new(model: CameraModel) -> Sensor {
         let blur = model.blur_sigma_px > 0.0 && model.blur_sigma_px.is_finite();
         let noisy = model.noise_sigma > 0.0 && model.noise_sigma.is_finite();
-        Sensor {
-            model,
-            kernel: if blur { kernel(model.blur_sigma_px) } else { Vec::new() },
-            noise: if noisy { noise_table(model.noise_sigma) } else { Vec::new() },
-            scratch: BlurScratch::default(),
-        }
+        Sensor { model, blur, noise: if noisy { noise_table(model.noise_sigma) } else { Vec::new() }, scratch: Vec::new() }
     }
 
     pub fn model(&self) -> &CameraModel {
@@ -64,12 +60,12 @@ impl Sensor {
     /// its 4096 quantiles, 12 random bits per pixel (five pixels per 64-bit draw). Since every
     /// pixel is an integer, round(v + n) = v + round(n): the result is exactly the rounded noisy
     /// value, with the tails cut at the 1/8192 quantile (±3.4σ).
-    pub fn apply(&mut self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) {
+    pub fn apply(&mut self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) -> Result<(), DetectorError> {
         if gray.len() != width * height || width == 0 || height == 0 {
-            return;
+            return Err(DetectorError::WrongSize { got: gray.len(), expected: width * height, width: width as u32, height: height as u32 });
         }
-        if !self.kernel.is_empty() {
-            blur_with(gray, width, height, &self.kernel, &mut self.scratch);
+        if self.blur {
+            vfbench_detector::optics::gaussian_blur(gray, width as u32, height as u32, self.model.blur_sigma_px, &mut self.scratch)?;
         }
         if !self.noise.is_empty() {
             for chunk in gray.chunks_mut(5) {
@@ -81,6 +77,7 @@ impl Sensor {
                 }
             }
         }
+        Ok(())
     }
 }
 
@@ -118,77 +115,13 @@ pub fn inverse_normal_cdf(p: f64) -> f64 {
     }
 }
 
-/// Integer kernel (weights summing to 2^12) of a sampled Gaussian, radius ⌈3σ⌉.
-fn kernel(sigma: f64) -> Vec<u32> {
-    let r = (3.0 * sigma).ceil() as i64;
-    let k: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp()).collect();
-    let s: f64 = k.iter().sum();
-    let mut q: Vec<u32> = k.iter().map(|v| (v / s * 4096.0).round() as u32).collect();
-    // Put the rounding remainder on the centre so the weights sum to exactly 4096.
-    let total: i64 = q.iter().map(|&v| v as i64).sum();
-    let c = q.len() / 2;
-    q[c] = (q[c] as i64 + 4096 - total) as u32;
-    q
-}
-
-/// Rows the blur reuses between frames.
-#[derive(Default)]
-struct BlurScratch {
-    tmp: Vec<u16>,
-    padded: Vec<u32>,
-    acc: Vec<u32>,
-}
-
-/// Separable Gaussian blur in fixed point (12-bit weights), borders clamped.
-#[cfg(test)]
-fn blur(gray: &mut [u8], w: usize, h: usize, sigma: f64) {
-    blur_with(gray, w, h, &kernel(sigma), &mut BlurScratch::default());
-}
-
-/// The blur with a given integer kernel: the vertical pass runs along rows (one accumulator
-/// row), so both passes read memory in order.
-fn blur_with(gray: &mut [u8], w: usize, h: usize, k: &[u32], scratch: &mut BlurScratch) {
-    let r = k.len() / 2;
-    let BlurScratch { tmp, padded, acc } = scratch;
-    tmp.resize(w * h, 0);
-    // Each row is padded with its clamped border values, then accumulated tap by tap.
-    padded.resize(w + 2 * r, 0);
-    acc.resize(w, 0);
-    for y in 0..h {
-        let row = &gray[y * w..(y + 1) * w];
-        for (i, p) in padded.iter_mut().enumerate() {
-            *p = row[(i as i64 - r as i64).clamp(0, w as i64 - 1) as usize] as u32;
-        }
-        acc.iter_mut().for_each(|a| *a = 0);
-        for (i, &kv) in k.iter().enumerate() {
-            for (a, &p) in acc.iter_mut().zip(&padded[i..i + w]) {
-                *a += kv * p;
-            }
-        }
-        // 8 extra bits of precision for the second pass.
-        for (o, &a) in tmp[y * w..(y + 1) * w].iter_mut().zip(acc.iter()) {
-            *o = ((a + 8) >> 4) as u16;
-        }
-    }
-    // Σ 4096 · 65535 < 2^32: a u32 accumulator cannot overflow.
-    for y in 0..h {
-        acc.iter_mut().for_each(|a| *a = 0);
-        for (i, &kv) in k.iter().enumerate() {
-            let yy = (y as i64 + i as i64 - r as i64).clamp(0, h as i64 - 1) as usize;
-            let src = &tmp[yy * w..(yy + 1) * w];
-            for (a, &s) in acc.iter_mut().zip(src) {
-                *a += kv * s as u32;
-            }
-        }
-        for (g, &a) in gray[y * w..(y + 1) * w].iter_mut().zip(acc.iter()) {
-            *g = ((a + (1 << 19)) >> 20).min(255) as u8;
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn blur(gray: &mut [u8], w: usize, h: usize, sigma: f64) {
+        vfbench_detector::optics::gaussian_blur(gray, w as u32, h as u32, sigma, &mut Vec::new()).unwrap();
+    }
 
     #[test]
     fn blur_keeps_a_flat_image_and_spreads_an_edge() {
@@ -212,20 +145,25 @@ mod tests {
         for (k, (w, h)) in [(64usize, 48usize), (37, 29), (64, 48)].into_iter().enumerate() {
             let img: Vec<u8> = (0..w * h).map(|i| ((i * 31 + k * 97) % 256) as u8).collect();
             let (mut a, mut b) = (img.clone(), img);
-            kept.apply(&mut a, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64));
-            model.apply(&mut b, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64));
+            kept.apply(&mut a, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64)).unwrap();
+            model.apply(&mut b, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64)).unwrap();
             assert_eq!(a, b, "frame {k}");
         }
     }
 
-    /// Reference: a direct 2-D convolution in f64 with the same normalised kernel.
+    /// Reference: a direct 2-D convolution in f64 with the sampled Gaussian of radius ⌈3σ⌉,
+    /// normalised (computed here, not by OpenCV).
     #[test]
     fn blur_matches_a_floating_point_convolution() {
         let (w, h) = (37, 29);
         let img: Vec<u8> = (0..w * h).map(|i| ((i * 7919) % 251) as u8).collect();
         let mut fast = img.clone();
         blur(&mut fast, w, h, 1.2);
-        let k: Vec<f64> = kernel(1.2).iter().map(|&v| v as f64 / 4096.0).collect();
+        let sigma = 1.2f64;
+        let r = (3.0 * sigma).ceil() as i64;
+        let raw: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i as f64 / sigma).powi(2)).exp()).collect();
+        let total: f64 = raw.iter().sum();
+        let k: Vec<f64> = raw.iter().map(|v| v / total).collect();
         let r = k.len() as i64 / 2;
         for y in 0..h as i64 {
             for x in 0..w as i64 {
@@ -263,14 +201,14 @@ mod tests {
         let model = CameraModel { blur_sigma_px: 0.0, noise_sigma: 2.0 };
         let (w, h) = (640, 480);
         let mut a = vec![128u8; w * h];
-        model.apply(&mut a, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+        model.apply(&mut a, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7)).unwrap();
         let n = a.len() as f64;
         let mean = a.iter().map(|&v| v as f64 - 128.0).sum::<f64>() / n;
         let var = a.iter().map(|&v| (v as f64 - 128.0 - mean).powi(2)).sum::<f64>() / n;
         assert!(mean.abs() < 0.02, "mean {mean}");
         assert!((var - (4.0 + 1.0 / 12.0)).abs() < 0.05, "variance {var}");
         let mut b = vec![128u8; w * h];
-        model.apply(&mut b, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+        model.apply(&mut b, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7)).unwrap();
         assert_eq!(a, b);
     }
 }

@@ -153,7 +153,7 @@ pub fn detect_in_world(
 ) -> Result<Vec<WorldDetection>, DetectorError> {
     let k = frame.intrinsics.ok_or_else(|| DetectorError::InvalidParams("frame without intrinsics".into()))?;
     frame.gray_into(gray);
-    sensor.apply(gray, frame.width as usize, frame.height as usize, rng);
+    sensor.apply(gray, frame.width as usize, frame.height as usize, rng)?;
     let image = GrayImage { width: frame.width, height: frame.height, data: gray };
     let intrinsics = Intrinsics { fx_px: k.fx_px, fy_px: k.fy_px, cx_px: k.cx_px, cy_px: k.cy_px };
     let plane = horizontal_plane_in_camera(&frame.world_from_camera, top_z_world);

@@ -334,6 +334,8 @@ fn run(cli: Cli) -> Result<()> {
             if threads > 1 && std::env::var_os("LP_NUM_THREADS").is_none() {
                 // SAFETY: no other thread exists yet; nothing reads the environment concurrently.
                 unsafe { std::env::set_var("LP_NUM_THREADS", "0") };
+                // Likewise OpenCV's parallel loops (the camera model's blur): one per worker.
+                vfbench_detector::optics::set_threads(1)?;
             }
             // The command as typed, with the program's name only (no machine path).
             let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
