@@ -39,5 +39,13 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// The renderer's RGB → grey conversion (`Frame::gray_into`), before the camera model.
+fn grey(c: &mut Criterion) {
+    let mut frame = vfbench_sim::Frame { width: 640, height: 480, ..Default::default() };
+    frame.rgb = (0..640 * 480 * 3).map(|i| ((i * 7) % 256) as u8).collect();
+    let mut out = Vec::new();
+    c.bench_function("grey conversion 640x480 (Frame::gray_into)", |b| b.iter(|| frame.gray_into(&mut out)));
+}
+
+criterion_group!(benches, bench, grey);
 criterion_main!(benches);

@@ -93,8 +93,14 @@ impl Frame {
     }
     /// [`Frame::gray`] into a reused buffer.
     pub fn gray_into(&self, out: &mut Vec<u8>) {
-        out.clear();
-        out.extend(self.rgb.chunks_exact(3).map(|p| ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8));
+        out.resize(self.rgb.len() / 3, 0);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above), the only requirement of the call.
+            unsafe { gray_avx2(&self.rgb, out) };
+            return;
+        }
+        gray_portable(&self.rgb, out);
     }
     /// Depth (m) at pixel (u, v), None outside the image or without depth.
     pub fn depth_at(&self, u: u32, v: u32) -> Option<f32> {
@@ -102,6 +108,28 @@ impl Frame {
             return None;
         }
         self.depth_m.get((v * self.width + u) as usize).copied()
+    }
+}
+
+/// Grey value of one RGB pixel: round(0.299 R + 0.587 G + 0.114 B) in integers (ITU-R BT.601).
+#[inline(always)]
+fn gray_of(p: &[u8]) -> u8 {
+    ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8
+}
+
+fn gray_portable(rgb: &[u8], out: &mut [u8]) {
+    for (g, p) in out.iter_mut().zip(rgb.chunks_exact(3)) {
+        *g = gray_of(p);
+    }
+}
+
+/// The same integer arithmetic compiled for AVX2 (the compiler vectorises the loop): the same
+/// bytes, 4× faster on 640×480 (results/bench/camera.md).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn gray_avx2(rgb: &[u8], out: &mut [u8]) {
+    for (g, p) in out.iter_mut().zip(rgb.chunks_exact(3)) {
+        *g = gray_of(p);
     }
 }
 
@@ -285,5 +313,24 @@ impl Drop for Renderer {
             sys::mjv_freeScene(self.scene.as_mut());
             OSMesaDestroyContext(self.ctx);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every RGB triple: the AVX2 path gives the portable path's byte.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn grey_conversion_is_the_same_on_every_path() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let rgb: Vec<u8> = (0u32..1 << 24).flat_map(|v| [(v >> 16) as u8, (v >> 8) as u8, v as u8]).collect();
+        let (mut a, mut b) = (vec![0u8; 1 << 24], vec![0u8; 1 << 24]);
+        super::gray_portable(&rgb, &mut a);
+        // SAFETY: AVX2 is present (checked above).
+        unsafe { super::gray_avx2(&rgb, &mut b) };
+        assert!(a == b, "the paths differ");
+        assert_eq!((a[0], a[(1 << 24) - 1]), (0, 255));
     }
 }
