@@ -57,6 +57,7 @@ pub mod provenance;
 pub mod recording;
 pub mod report;
 pub mod seeds;
+pub mod shard;
 pub mod stats;
 pub mod study;
 pub mod table;

@@ -91,6 +91,11 @@ enum Command {
         /// default they are kept with their reason.
         #[arg(long)]
         retry_failed: bool,
+        /// Run only shard K of N of the plan (every N-th trial) into --out, e.g. one Slurm array
+        /// task per shard (scripts/slurm/); `vfbench merge` combines the shards. No report is
+        /// written for a shard.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<vfbench::shard::Shard>,
     },
     /// Run one trial headlessly and print its metrics as one JSON line.
     Trial {
@@ -170,6 +175,21 @@ enum Command {
         reference: PathBuf,
         /// The study folder to check (e.g. results/latest).
         new: PathBuf,
+    },
+    /// Merge the shard folders of one study (`vfbench study --shard K/N`) into --out, the folder
+    /// a single-machine run writes (records in plan order, report, figures). Refuses shards of
+    /// different configurations, plans, revisions or shard counts; names missing or duplicated
+    /// shards and trials.
+    Merge {
+        /// The merged study folder (new).
+        #[arg(long)]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+        /// The shard folders (all N of them).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
     },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
@@ -295,6 +315,7 @@ fn run(cli: Cli) -> Result<()> {
             no_figures,
             rrd,
             retry_failed,
+            shard,
         } => {
             let mut study = match (&config, quick) {
                 (Some(path), _) => {
@@ -341,9 +362,19 @@ fn run(cli: Cli) -> Result<()> {
             let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
             let started = std::time::Instant::now();
             log::info!("{} trials on {threads} threads into {}", study.plan().len(), out.display());
-            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed };
+            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard };
             let records = vfbench::study::run_study(&study, &out, &options, &vfbench::study::trial_runner(&fixtures), &command)?;
             let trials_wall = started.elapsed().as_secs_f64();
+            if let Some(shard) = shard {
+                let failed = records.iter().filter(|r| r.failure.is_some()).count();
+                outln!(
+                    "shard {shard}: {} trials in {} ({failed} failed) in {:.1} min; merge the shards with `vfbench merge --out RUN SHARD_FOLDERS...`",
+                    records.len(),
+                    out.display(),
+                    trials_wall / 60.0
+                );
+                return Ok(());
+            }
             let manifest: vfbench::study::StudyManifest = serde_json::from_str(&std::fs::read_to_string(out.join("study.json"))?)?;
             let summary = vfbench::report::write_outputs(&out, &manifest, &records, trials_wall, !no_figures)?;
             for s in &summary {
@@ -433,9 +464,19 @@ fn run(cli: Cli) -> Result<()> {
             let comparison = vfbench::compare::compare_studies(&reference, &new)?;
             out!("{}", comparison.report(&reference));
             if !comparison.differences.is_empty() {
+                // Whether the trials' differences move Table I beyond the seed-to-seed spread.
+                let shifts = vfbench::compare::table_i_shifts(&reference, &new, 2000, 1)?;
+                out!("\nTable I, reference → new, with the reference's spread:\n\n{}", vfbench::compare::shifts_markdown(&shifts));
                 std::process::exit(1);
             }
             outln!("");
+        }
+        Command::Merge { out, no_figures, shards } => {
+            let merged = vfbench::shard::collect(&shards)?;
+            ensure_writable(&out)?;
+            vfbench::shard::write_merged(&out, &shards, &merged)?;
+            let summary = vfbench::report::write_outputs(&out, &merged.manifest, &merged.records, merged.trials_wall_s, !no_figures)?;
+            outln!("merged {} shards, {} trials, into {} ({} conditions)", shards.len(), merged.records.len(), out.display(), summary.len());
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

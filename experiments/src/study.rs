@@ -224,7 +224,7 @@ impl TrialRecord {
 pub const RECORD_FORMAT: u32 = 2;
 
 /// What `study.json` holds: enough to reproduce the run and to refuse resuming a different one.
-#[derive(Debug, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StudyManifest {
     /// [`RECORD_FORMAT`] of the run.
     pub format: u32,
@@ -234,6 +234,9 @@ pub struct StudyManifest {
     pub started_utc: String,
     pub command: String,
     pub plan: Vec<PlannedTrial>,
+    /// Set for a shard of a study (`shard.rs`): the folder holds only that shard's trials.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<crate::shard::Shard>,
 }
 
 /// What runs one trial: [`crate::episode::run_trial`] with the trained fixtures in a study;
@@ -257,6 +260,8 @@ pub struct RunOptions {
     /// Run again the trials that failed (an error or a panic); by default they are kept with
     /// their reason.
     pub retry_failed: bool,
+    /// Run only this shard of the plan (`shard.rs`).
+    pub shard: Option<crate::shard::Shard>,
 }
 
 /// A study folder is written by one process at a time: an advisory lock on `OUT/.lock`, which
@@ -382,6 +387,10 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
             );
         }
         let old: StudyManifest = serde_json::from_str(&text).with_context(|| format!("reading {}", manifest_path.display()))?;
+        if old.shard != options.shard {
+            let name = |s: Option<crate::shard::Shard>| s.map(|s| format!("shard {s}")).unwrap_or_else(|| "the whole study".into());
+            bail!("{} holds {}, not {}; choose another --out", out.display(), name(old.shard), name(options.shard));
+        }
         if old.config != *config {
             bail!(
                 "{} holds a study with another configuration; choose another --out or delete it (old: {}, new: {})",
@@ -400,18 +409,25 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
             started_utc: prov.date_utc,
             command: command.into(),
             plan: plan.clone(),
+            shard: options.shard,
         };
         std::fs::write(&manifest_path, serde_json::to_string_pretty(&manifest)?)?;
     }
     let mut done = read_records(&records_path)?;
+    let in_shard = |i: usize| options.shard.is_none_or(|s| s.holds(i));
     for (id, r) in &done {
-        match plan.iter().find(|p| &p.id == id) {
-            Some(p) if *p == r.plan => {}
-            Some(p) => bail!(
+        match plan.iter().position(|p| &p.id == id) {
+            Some(i) if !in_shard(i) => bail!(
+                "{}: {id} is not a trial of shard {}; choose another --out or delete it",
+                records_path.display(),
+                options.shard.map(|s| s.to_string()).unwrap_or_default()
+            ),
+            Some(i) if plan[i] == r.plan => {}
+            Some(i) => bail!(
                 "{}: the record of {id} was planned otherwise (record {:?}, study {:?}); choose another --out or delete it",
                 records_path.display(),
                 r.plan,
-                p
+                plan[i]
             ),
             None => bail!("{}: {id} is not a trial of this study; choose another --out or delete it", records_path.display()),
         }
@@ -437,7 +453,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
         std::fs::rename(&tmp, &records_path).with_context(|| format!("replacing {}", records_path.display()))?;
     }
-    let todo: Vec<&PlannedTrial> = plan.iter().filter(|p| !done.contains_key(&p.id)).collect();
+    let todo: Vec<&PlannedTrial> = plan.iter().enumerate().filter(|(i, p)| in_shard(*i) && !done.contains_key(&p.id)).map(|(_, p)| p).collect();
     if !done.is_empty() {
         log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
     }
@@ -450,7 +466,8 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     if !options.rrd.is_empty() {
         std::fs::create_dir_all(out.join("rrd"))?;
     }
-    let progress = Progress::new(plan.len(), done.len(), options.progress);
+    let planned_here = (0..plan.len()).filter(|&i| in_shard(i)).count();
+    let progress = Progress::new(planned_here, done.len(), options.progress);
     let next = AtomicUsize::new(0);
     let (tx, rx) = std::sync::mpsc::channel::<TrialRecord>();
     let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;

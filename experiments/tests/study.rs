@@ -36,6 +36,7 @@ fn manifest(config: &StudyConfig) -> vfbench::study::StudyManifest {
         started_utc: "now".into(),
         command: "test".into(),
         plan: config.plan(),
+        shard: None,
     }
 }
 
@@ -392,4 +393,58 @@ fn a_condition_without_insertions_reads_as_a_dash() {
     let _ = std::fs::remove_dir_all(&out);
     assert!(!md.contains("NaN"), "{md}");
     assert!(md.contains("| no-fixture | – | 0/2 | – (–) [–] | – |"), "{md}");
+}
+
+/// A study run as 3 shards and merged equals the study run whole (records in plan order, same
+/// metrics); a shard resumes on its own; merges of shards that do not make one study are refused
+/// with the shard or trial named.
+#[test]
+fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
+    use vfbench::shard::{collect, write_merged, Shard};
+    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let config = tiny();
+    let calls = AtomicUsize::new(0);
+    let runner = |t: &TrialConfig, o: &Outputs| {
+        calls.fetch_add(1, Ordering::SeqCst);
+        run_trial(t, &fixtures, o)
+    };
+    let whole = tmp("whole");
+    let expected: Vec<String> = run_study(&config, &whole, &opts(2), &runner, "test").unwrap().iter().map(metrics).collect();
+    calls.store(0, Ordering::SeqCst);
+    let root = tmp("sharded");
+    let dir = |k: usize| root.join(format!("shards/{k}"));
+    for k in 1..=3 {
+        let shard = Some(Shard { index: k, count: 3 });
+        let records = run_study(&config, &dir(k), &RunOptions { shard, ..opts(1) }, &runner, "test").unwrap();
+        assert_eq!(records.len(), [2, 1, 1][k - 1], "shard {k}/3 holds every third trial of 4");
+        // Run again: the shard resumes and recomputes nothing.
+        run_study(&config, &dir(k), &RunOptions { shard, ..opts(1) }, &runner, "test").unwrap();
+    }
+    assert_eq!(calls.load(Ordering::SeqCst), 4, "each trial ran once, in its own shard");
+    let dirs: Vec<_> = (1..=3).map(dir).collect();
+    let merged = collect(&dirs).unwrap();
+    assert_eq!(merged.records.iter().map(metrics).collect::<Vec<_>>(), expected);
+    let out = root.join("merged");
+    write_merged(&out, &dirs, &merged).unwrap();
+    assert!(vfbench::compare::compare_studies(&whole, &out).unwrap().differences.is_empty());
+    // A shard folder refuses to be resumed as another shard or as the whole study.
+    let wrong = run_study(&config, &dir(1), &RunOptions { shard: Some(Shard { index: 2, count: 3 }), ..opts(1) }, &runner, "test");
+    assert!(format!("{:#}", wrong.unwrap_err()).contains("holds shard 1/3, not shard 2/3"));
+    // Missing shard, duplicated shard, a missing trial, another configuration.
+    let message = |dirs: &[std::path::PathBuf]| format!("{:#}", collect(dirs).err().expect("refused"));
+    assert!(message(&dirs[..2]).contains("missing shards: 3/3"));
+    assert!(message(&[dirs[0].clone(), dirs[0].clone(), dirs[1].clone(), dirs[2].clone()]).contains("shard 1/3 given 2 times"));
+    let first = config.plan()[0].id.clone();
+    let lines = std::fs::read_to_string(dirs[0].join("trials.jsonl")).unwrap();
+    std::fs::write(dirs[0].join("trials.jsonl"), lines.lines().filter(|l| !l.contains(&first)).map(|l| format!("{l}\n")).collect::<String>()).unwrap();
+    let m = message(&dirs);
+    assert!(m.contains("1 trials missing") && m.contains(&first), "{m}");
+    let mut other = config.clone();
+    other.seed += 1;
+    let odd = root.join("odd");
+    run_study(&other, &odd, &RunOptions { shard: Some(Shard { index: 3, count: 3 }), ..opts(1) }, &runner, "test").unwrap();
+    assert!(message(&[dirs[0].clone(), dirs[1].clone(), odd]).contains("differs from"));
+    assert!("0/3".parse::<Shard>().is_err() && "4/3".parse::<Shard>().is_err() && "2of3".parse::<Shard>().is_err());
+    let _ = std::fs::remove_dir_all(&root);
+    let _ = std::fs::remove_dir_all(&whole);
 }
