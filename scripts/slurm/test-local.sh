@@ -81,11 +81,11 @@ wait_jobs() { # waits until none of the given jobs is pending or running
   done
   echo "jobs $1 did not finish" >&2; squeue >&2; return 1
 }
-strip_wall() { # trials.csv without its wall-time columns
+strip_wall() { # trials.csv without its wall-clock columns (wall_time_s, the stage costs in µs)
   python3 - "$1" <<'PY'
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1], newline="")))
-keep = [i for i, c in enumerate(rows[0]) if "wall" not in c]
+keep = [i for i, c in enumerate(rows[0]) if "wall" not in c and not c.endswith("_us")]
 w = csv.writer(sys.stdout, lineterminator="\n")
 for r in rows:
     w.writerow([r[i] for i in keep])
