@@ -55,7 +55,17 @@ fn benches(c: &mut Criterion) {
         c.bench_function(&format!("tick: MoE {n} experts + trajectory + PoE (P=2)"), |b| {
             b.iter(|| ctl.tick(black_box(&x), black_box(&ex), Some(&target), Some(&traj)).unwrap())
         });
+        // The trial's path: the experts checked once per camera frame, not per tick.
+        let mut checked = vfbench_controller::fixture::CheckedExperts::new();
+        checked.replace(ex.iter().copied());
+        c.bench_function(&format!("tick_checked: MoE {n} experts + trajectory + PoE (P=2)"), |b| {
+            b.iter(|| ctl.tick_checked(black_box(&x), black_box(&checked), Some(&target), Some(&traj)).unwrap())
+        });
     }
+    let mut checked6 = vfbench_controller::fixture::CheckedExperts::new();
+    c.bench_function("check 6 experts (CheckedExperts::replace, once per camera frame)", |b| {
+        b.iter(|| checked6.replace(black_box(experts(6)).into_iter()))
+    });
     let moe = VisualServoingMoe::new(MoeParams::default()).unwrap();
     let ex6 = experts(6);
     c.bench_function("stage: MoE (7)-(10), 6 experts", |b| b.iter(|| moe.evaluate(black_box(&x), black_box(&ex6), Some(&target)).unwrap()));

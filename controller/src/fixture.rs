@@ -97,15 +97,49 @@ pub fn check_covariance(cov: &Cov6, what: &'static str) -> Result<(), Controller
     if !cov.iter().all(|v| v.is_finite()) {
         return Err(ControllerError::NonFinite(what));
     }
-    let scale = cov.amax();
-    let asymmetry = (cov - cov.transpose()).amax();
+    let (mut scale, mut asymmetry) = (0.0f64, 0.0f64);
+    for i in 0..6 {
+        for j in 0..6 {
+            scale = scale.max(cov[(i, j)].abs());
+            if j > i {
+                asymmetry = asymmetry.max((cov[(i, j)] - cov[(j, i)]).abs());
+            }
+        }
+    }
     if asymmetry > SYMMETRY_TOLERANCE * scale {
         return Err(ControllerError::NotSymmetric { what, asymmetry });
     }
-    if cov.cholesky().is_none() {
+    if !is_positive_definite(cov) {
         return Err(ControllerError::NotPositiveDefinite(what));
     }
     Ok(())
+}
+
+/// Whether the symmetric matrix given by the lower triangle of `m` is positive definite: the
+/// Cholesky factorisation L Lᵀ = M exists with a positive diagonal. Written out for 6×6 on the
+/// stack (the 1 kHz tick checks every expert's covariance; nalgebra's generic factorisation costs
+/// several times more); tests/fusion_accuracy.rs compares it with nalgebra's on random matrices.
+pub fn is_positive_definite(m: &Cov6) -> bool {
+    let mut l = [[0.0f64; 6]; 6];
+    for j in 0..6 {
+        let mut d = m[(j, j)];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let ljj = d.sqrt();
+        l[j][j] = ljj;
+        for i in j + 1..6 {
+            let mut v = m[(i, j)];
+            for k in 0..j {
+                v -= l[i][k] * l[j][k];
+            }
+            l[i][j] = v / ljj;
+        }
+    }
+    true
 }
 
 /// Everything a tick computed.
@@ -172,6 +206,42 @@ pub fn bound_wrench(w: &mut Vector6<f64>, max_force_n: f64, max_torque_nm: f64) 
     cut
 }
 
+/// Experts checked once when they change (at the camera rate) instead of at every tick: each
+/// finite, with a unit quaternion and a symmetric positive definite covariance
+/// ([`check_covariance`]). [`VirtualFixtureController::tick_checked`] takes them without checking
+/// again; [`VirtualFixtureController::tick`] checks a plain slice itself.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CheckedExperts {
+    experts: Vec<Gaussian>,
+}
+
+impl CheckedExperts {
+    pub fn new() -> CheckedExperts {
+        CheckedExperts { experts: Vec::with_capacity(crate::moe::MAX_EXPERTS) }
+    }
+
+    /// Replaces the set with the valid ones of `gaussians` (at most [`crate::moe::MAX_EXPERTS`],
+    /// in order); returns how many were refused, so that the caller can count them. No
+    /// allocation once the capacity is reached.
+    pub fn replace(&mut self, gaussians: impl IntoIterator<Item = Gaussian>) -> usize {
+        self.experts.clear();
+        let mut refused = 0;
+        for g in gaussians {
+            let ok = g.is_finite() && check_unit(&g.mean.rotation, "").is_ok() && check_covariance(&g.cov, "").is_ok();
+            if !ok {
+                refused += 1;
+            } else if self.experts.len() < crate::moe::MAX_EXPERTS {
+                self.experts.push(g);
+            }
+        }
+        refused
+    }
+
+    pub fn as_slice(&self) -> &[Gaussian] {
+        &self.experts
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VirtualFixtureController {
     pub params: ControllerParams,
@@ -205,6 +275,35 @@ impl VirtualFixtureController {
             check_unit(&e.mean.rotation, "an expert's mean rotation")?;
             check_covariance(&e.cov, "an expert's covariance")?;
         }
+        self.tick_unchecked(x_ee, experts, x_target, trajectory)
+    }
+
+    /// [`VirtualFixtureController::tick`] with experts checked when they were made.
+    pub fn tick_checked(
+        &self,
+        x_ee: &Pose,
+        experts: &CheckedExperts,
+        x_target: Option<&Pose>,
+        trajectory: Option<&TrajectoryFixture>,
+    ) -> Result<FixtureOutput, ControllerError> {
+        if !x_ee.is_finite() {
+            return Err(ControllerError::NonFinite("end-effector pose"));
+        }
+        check_unit(&x_ee.rotation, "the end-effector rotation")?;
+        if let Some(t) = x_target {
+            check_unit(&t.rotation, "the expected target's rotation")?;
+        }
+        self.tick_unchecked(x_ee, experts.as_slice(), x_target, trajectory)
+    }
+
+    /// The tick once its inputs are checked.
+    fn tick_unchecked(
+        &self,
+        x_ee: &Pose,
+        experts: &[Gaussian],
+        x_target: Option<&Pose>,
+        trajectory: Option<&TrajectoryFixture>,
+    ) -> Result<FixtureOutput, ControllerError> {
         let eps = self.params.covariance_epsilon;
         let mut product = InformationSum::default();
         let mut out = FixtureOutput {

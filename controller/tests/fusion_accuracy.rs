@@ -205,3 +205,23 @@ fn fuzz_the_tick() {
     println!("{ticks} ticks: {ok} wrenches, {errors} typed errors");
     assert!(ok > ticks / 2, "most random ticks are well-formed: {ok} of {ticks}");
 }
+
+/// The tick's written-out 6×6 positive-definiteness test agrees with nalgebra's Cholesky on
+/// random symmetric matrices, definite, semi-definite and indefinite.
+#[test]
+fn the_definiteness_test_agrees_with_nalgebra() {
+    use vfbench_controller::fixture::is_positive_definite;
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut seen = [0usize; 2];
+    for _ in 0..20_000 {
+        let q = random_rotation(&mut rng);
+        let d = Vector6::from_fn(|_, _| if rng.random_bool(0.15) { -rng.random_range(0.0..1.0) } else { 10f64.powf(-rng.random_range(0.0..10.0)) });
+        let m = cov_in_basis(&q, &d);
+        let ours = is_positive_definite(&m);
+        assert_eq!(ours, m.cholesky().is_some(), "{m}");
+        seen[ours as usize] += 1;
+    }
+    assert!(seen[0] > 1000 && seen[1] > 1000, "{seen:?}");
+    assert!(!is_positive_definite(&Cov6::zeros()));
+    assert!(!is_positive_definite(&(Cov6::identity() * f64::NAN)));
+}

@@ -12,7 +12,6 @@ use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
 use vfbench_controller::baseline::{baseline_wrench, BaselineParams};
 use vfbench_controller::fixture::{bound_wrench, ControllerParams, FixtureOutput, VirtualFixtureController};
-use vfbench_controller::gaussian::Gaussian;
 use vfbench_controller::manifold::Pose;
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
@@ -163,7 +162,7 @@ pub struct Design<'f> {
 pub struct FixtureInput<'a> {
     pub x_ee: &'a Pose,
     /// The tracked connectors' Gaussians (insertion poses), for [`Vision::Tracked`].
-    pub experts: &'a [Gaussian],
+    pub experts: &'a vfbench_controller::fixture::CheckedExperts,
     /// The expected target of (18): the board centre at insertion height.
     pub x_expected: &'a Pose,
     /// ref. [3]'s current vision target, for [`Vision::ProgrammedTarget`].
@@ -205,7 +204,7 @@ impl Design<'_> {
         };
         match &self.arbitration {
             Arbitration::ProductOfExperts { controller, trajectory } => {
-                let out = controller.tick(input.x_ee, input.experts, Some(input.x_expected), *trajectory)?;
+                let out = controller.tick_checked(input.x_ee, input.experts, Some(input.x_expected), *trajectory)?;
                 forces.wrench_world = out.wrench_world;
                 forces.visual_n = out.wrench_vs_world.fixed_rows::<3>(0).norm();
                 if trajectory.is_some() {

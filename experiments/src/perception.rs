@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use anyhow::Result;
 use nalgebra::Isometry3;
+use vfbench_controller::fixture::CheckedExperts;
 use vfbench_controller::gaussian::{Gaussian, MleSettings};
 use vfbench_controller::manifold::Pose;
 use vfbench_controller::moe::MAX_EXPERTS;
@@ -65,7 +66,8 @@ pub struct Perception {
     /// ref. [3]: the target programmed in advance, and the current vision target.
     programmed_target: Pose,
     vision_target: Option<Pose>,
-    experts: Vec<Gaussian>,
+    /// The tracks as the MoE's experts, checked when the tracks change (at delivery).
+    experts: CheckedExperts,
     pub first_detection_s: Option<f64>,
     pub errors: PerceptionErrors,
 }
@@ -100,7 +102,7 @@ impl Perception {
             tracker: Tracker::new(TrackerParams::default()),
             programmed_target,
             vision_target: None,
-            experts: Vec::with_capacity(MAX_EXPERTS),
+            experts: CheckedExperts::new(),
             first_detection_s: None,
             errors: PerceptionErrors::default(),
         })
@@ -183,6 +185,8 @@ impl Perception {
         let hidden = ToolMask::new(frame, ee_at_capture, TOOL_HIDDEN_MARGIN_PX);
         let visible = Visibility::new(frame, &hidden);
         self.tracker.update_with_visibility(&measurements, |g| visible.in_view(g));
+        // A track whose Gaussian the controller could not use counts as a degenerate estimate.
+        self.errors.mle += self.experts.replace(self.tracker.tracks().iter().take(MAX_EXPERTS).map(|tr| tr.gaussian)) as u32;
         if self.first_detection_s.is_none() && !self.tracker.tracks().is_empty() {
             self.first_detection_s = Some(t_s);
         }
@@ -205,10 +209,9 @@ impl Perception {
         }
     }
 
-    /// The tracked connectors as the MoE's experts (at most [`MAX_EXPERTS`]).
-    pub fn experts(&mut self) -> &[Gaussian] {
-        self.experts.clear();
-        self.experts.extend(self.tracker.tracks().iter().take(MAX_EXPERTS).map(|tr| tr.gaussian));
+    /// The tracked connectors as the MoE's experts (at most [`MAX_EXPERTS`]), as of the last
+    /// delivered frame.
+    pub fn experts(&self) -> &CheckedExperts {
         &self.experts
     }
 
