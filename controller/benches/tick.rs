@@ -64,7 +64,7 @@ fn benches(c: &mut Criterion) {
     }
     let mut checked6 = vfbench_controller::fixture::CheckedExperts::new();
     c.bench_function("check 6 experts (CheckedExperts::replace, once per camera frame)", |b| {
-        b.iter(|| checked6.replace(black_box(experts(6)).into_iter()))
+        b.iter(|| checked6.replace(black_box(experts(6))))
     });
     let moe = VisualServoingMoe::new(MoeParams::default()).unwrap();
     let ex6 = experts(6);

@@ -122,20 +122,14 @@ pub fn check_covariance(cov: &Cov6, what: &'static str) -> Result<(), Controller
 pub fn is_positive_definite(m: &Cov6) -> bool {
     let mut l = [[0.0f64; 6]; 6];
     for j in 0..6 {
-        let mut d = m[(j, j)];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
-        }
+        let d = m[(j, j)] - l[j][..j].iter().map(|v| v * v).sum::<f64>();
         if !(d > 0.0 && d.is_finite()) {
             return false;
         }
         let ljj = d.sqrt();
         l[j][j] = ljj;
         for i in j + 1..6 {
-            let mut v = m[(i, j)];
-            for k in 0..j {
-                v -= l[i][k] * l[j][k];
-            }
+            let v = m[(i, j)] - l[i][..j].iter().zip(&l[j][..j]).map(|(a, b)| a * b).sum::<f64>();
             l[i][j] = v / ljj;
         }
     }
