@@ -27,7 +27,8 @@
 //! | every random stream and its seed | – | [`seeds`] |
 //! | poses of the task (insertion pose, plug against socket) | VI-C | [`geometry`] |
 //! | the study: plan, counterbalancing, parallel runner, resume | VI-C | [`study`] |
-//! | two studies compared trial by trial | – | [`compare`] |
+//! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
+//! | a study split into shards (Slurm array tasks) and merged | – | [`shard`] |
 //! | Table I and Table II, the report | Tables I, II | [`report`], [`stats`] |
 //! | figures from recorded data | Figs. 5, 7 | [`figures`] |
 //! | CSV with columns from serde | – | [`table`] |
