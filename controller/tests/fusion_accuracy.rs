@@ -225,3 +225,25 @@ fn the_definiteness_test_agrees_with_nalgebra() {
     assert!(!is_positive_definite(&Cov6::zeros()));
     assert!(!is_positive_definite(&(Cov6::identity() * f64::NAN)));
 }
+
+/// Experts checked once: invalid ones are refused and counted, valid ones kept in order, and the
+/// checked tick gives the plain tick's output bit for bit.
+#[test]
+fn checked_experts_refuse_what_the_tick_would_refuse() {
+    use vfbench_controller::fixture::CheckedExperts;
+    let target = down_pose(0.01, -0.02, 0.0, 0.3);
+    let good = Gaussian::new(target, Cov6::identity() * 1e-6);
+    let other = Gaussian::new(down_pose(-0.02, 0.01, 0.0, 0.0), Cov6::identity() * 2e-6);
+    let mut indefinite = Cov6::identity() * 1e-6;
+    indefinite[(4, 4)] = -1e-9;
+    let bad_cov = Gaussian::new(target, indefinite);
+    let bad_q = Gaussian::new(Pose { position: Vector3::zeros(), rotation: Quat { w: 0.5, x: 0.0, y: 0.0, z: 0.0 } }, Cov6::identity());
+    let mut checked = CheckedExperts::new();
+    assert_eq!(checked.replace([good, bad_cov, other, bad_q]), 2);
+    assert_eq!(checked.as_slice(), &[good, other]);
+    let ctl = VirtualFixtureController::new(ControllerParams::default()).unwrap();
+    let x_ee = Pose::new(target.position + Vector3::new(0.004, -0.003, 0.02), target.rotation);
+    let plain = ctl.tick(&x_ee, &[good, other], Some(&target), None).unwrap();
+    assert_eq!(ctl.tick_checked(&x_ee, &checked, Some(&target), None).unwrap(), plain);
+    assert!(ctl.tick(&x_ee, &[good, bad_cov], None, None).is_err());
+}

@@ -83,6 +83,25 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     assert_eq!(c.differences.len(), 2, "{:?}", c.differences);
     assert!(c.differences.iter().any(|d| d.metric == "effort_n_s" && (d.by.unwrap() - 0.25).abs() < 1e-9), "{:?}", c.differences);
     assert!(c.differences.iter().any(|d| d.metric == "record" && d.new == "missing"), "{:?}", c.differences);
+    // Table I's shift: the edited effort raises its condition's mean, each reference number lies
+    // in its own bootstrap interval, and an effort far beyond anything the participants gave
+    // lies outside it.
+    let cond = |r: &serde_json::Value| r["condition"].as_str().unwrap().to_string();
+    let edited_condition = cond(&lines[1]);
+    let shifts = vfbench::compare::table_i_shifts(&a, &edited, 500, 1).unwrap();
+    assert_eq!(shifts.len(), 12, "6 numbers for each of 2 conditions");
+    for t in &shifts {
+        if t.condition.name() == edited_condition && t.metric == "effort mean N·s" {
+            assert!(t.new > t.reference, "{t:?}");
+        }
+        assert!(t.reference_ci.0 <= t.reference && t.reference <= t.reference_ci.1 || !t.reference.is_finite(), "{t:?}");
+    }
+    lines[1]["metrics"]["effort_n_s"] = serde_json::json!(effort + 1e4);
+    std::fs::write(edited.join("trials.jsonl"), lines.iter().map(|l| l.to_string() + "\n").collect::<String>()).unwrap();
+    let shifts = vfbench::compare::table_i_shifts(&a, &edited, 500, 1).unwrap();
+    let far = shifts.iter().find(|t| t.condition.name() == edited_condition && t.metric == "effort mean N·s").unwrap();
+    assert!(!far.within(), "{far:?}");
+    assert!(vfbench::compare::shifts_markdown(&shifts).contains("**no**"));
     let _ = std::fs::remove_dir_all(&edited);
 
     // Interrupt: drop the last finished trial and tear the line before it.
