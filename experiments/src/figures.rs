@@ -64,45 +64,89 @@ fn condition_colour(c: Condition) -> RGBColor {
     }
 }
 
-/// Box plot (quartiles; whiskers at the 1.5 IQR fences, as plotters draws them) of the successful trials'
-/// manipulation times per condition, every trial as a dot beside its box.
+/// A box plot's numbers (Tukey): quartiles by linear interpolation between order statistics
+/// (numpy's default), whiskers at the most extreme trials within 1.5 IQR of the box, the mean.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxStats {
+    pub whisker_low: f64,
+    pub q1: f64,
+    pub median: f64,
+    pub q3: f64,
+    pub whisker_high: f64,
+    pub mean: f64,
+}
+
+impl BoxStats {
+    /// None for no values; non-finite values are left out.
+    pub fn of(values: &[f64]) -> Option<BoxStats> {
+        let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        if v.is_empty() {
+            return None;
+        }
+        v.sort_by(f64::total_cmp);
+        let quantile = |p: f64| {
+            let h = p * (v.len() - 1) as f64;
+            let (i, f) = (h.floor() as usize, h - h.floor());
+            v[i] + f * (v[(i + 1).min(v.len() - 1)] - v[i])
+        };
+        let (q1, median, q3) = (quantile(0.25), quantile(0.5), quantile(0.75));
+        let iqr = q3 - q1;
+        let whisker_low = v.iter().copied().find(|&x| x >= q1 - 1.5 * iqr).unwrap_or(q1);
+        let whisker_high = v.iter().rev().copied().find(|&x| x <= q3 + 1.5 * iqr).unwrap_or(q3);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        Some(BoxStats { whisker_low, q1, median, q3, whisker_high, mean })
+    }
+}
+
+/// Box plot of the successful trials' manipulation times per condition: box at the quartiles,
+/// median line, whiskers at the most extreme trials within 1.5 IQR (Tukey), the mean as a black
+/// diamond (Table I compares means), every trial as a dot beside its box.
 pub fn manipulation_time_boxplot(path: &Path, groups: &[(Condition, Vec<f64>)]) -> Result<()> {
     let max = groups.iter().flat_map(|(_, v)| v.iter().copied()).fold(10.0f64, f64::max) * 1.1;
     let labels: Vec<String> = groups.iter().map(|(c, v)| format!("{} (n={})", c.name(), v.len())).collect();
-    draw(path, (900, 560), |root| {
+    let n = groups.len().max(1) as f64;
+    draw(path, (900, 580), |root| {
         let mut chart = ChartBuilder::on(&root)
             .caption("Manipulation time per condition (successful trials)", ("sans-serif", 22))
             .margin(15)
-            .x_label_area_size(40)
+            .x_label_area_size(60)
             .y_label_area_size(60)
-            .build_cartesian_2d(labels.as_slice().into_segmented(), 0f32..max as f32)
+            .build_cartesian_2d(-0.5f64..n - 0.5, 0f64..max)
             .map_err(|e| anyhow!("{e}"))?;
         chart
             .configure_mesh()
             .y_desc("manipulation time (s)")
-            .x_labels(labels.len())
-            .x_label_formatter(&|v| match v {
-                SegmentValue::CenterOf(s) | SegmentValue::Exact(s) => s.to_string(),
-                SegmentValue::Last => String::new(),
+            .x_desc("box: quartiles and median · whiskers: furthest trials within 1.5 IQR · ◆ mean · dots: trials")
+            .x_labels(groups.len())
+            .x_label_formatter(&|x| {
+                let i = x.round();
+                if (x - i).abs() < 1e-6 && i >= 0.0 { labels.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
             })
             .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 14))
             .disable_x_mesh()
             .draw()
             .map_err(|e| anyhow!("{e}"))?;
-        for ((c, v), label) in groups.iter().zip(&labels) {
-            if v.is_empty() {
-                continue;
-            }
-            let q = Quartiles::new(v);
+        let e = |r: Result<(), _>| r.map_err(|e: DrawingAreaErrorKind<_>| anyhow!("{e}"));
+        for (i, (c, v)) in groups.iter().enumerate() {
+            let Some(b) = BoxStats::of(v) else { continue };
+            let x = i as f64;
             let colour = condition_colour(*c);
-            chart
-                .draw_series(std::iter::once(
-                    Boxplot::new_vertical(SegmentValue::CenterOf(label), &q).width(60).style(colour.stroke_width(2)),
-                ))
-                .map_err(|e| anyhow!("{e}"))?;
-            chart
-                .draw_series(v.iter().map(|&t| Circle::new((SegmentValue::CenterOf(label), t as f32), 3, colour.mix(0.5).filled())))
-                .map_err(|e| anyhow!("{e}"))?;
+            let style = colour.stroke_width(2);
+            e(chart.draw_series(std::iter::once(Rectangle::new([(x - 0.15, b.q1), (x + 0.15, b.q3)], style))).map(|_| ()))?;
+            e(chart.draw_series(std::iter::once(PathElement::new(vec![(x - 0.15, b.median), (x + 0.15, b.median)], colour.stroke_width(3)))).map(|_| ()))?;
+            for (from, to) in [(b.q1, b.whisker_low), (b.q3, b.whisker_high)] {
+                e(chart.draw_series(std::iter::once(PathElement::new(vec![(x, from), (x, to)], style))).map(|_| ()))?;
+                e(chart.draw_series(std::iter::once(PathElement::new(vec![(x - 0.07, to), (x + 0.07, to)], style))).map(|_| ()))?;
+            }
+            e(chart
+                .draw_series(v.iter().map(|&t| Circle::new((x + 0.25, t), 3, colour.mix(0.5).filled())))
+                .map(|_| ()))?;
+            e(chart.draw_series(std::iter::once(Polygon::new(
+                vec![(x - 0.04, b.mean), (x, b.mean + max * 0.012), (x + 0.04, b.mean), (x, b.mean - max * 0.012)],
+                BLACK.filled(),
+            )))
+            .map(|_| ()))?;
         }
         Ok(())
     })
@@ -139,13 +183,14 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 .map_err(|e| anyhow!("{e}"))?;
             // (name, colour, line width, value). Width 1 for the contact spikes: plotters'
             // polygons for wide, near-vertical segments overshoot far beyond the segment.
+            // The fused wrench broad and underneath, the visual fixture alone thin on top: where
+            // the product follows the visual fixture (P = 1 always) both stay visible.
             let series: [Series; 5] = [
-                ("visual fixture alone", RGBColor(44, 160, 44), 2, |s| s.visual_n.unwrap_or(f64::NAN)),
                 ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), 2, |s| s.trajectory_n.unwrap_or(f64::NAN)),
                 ("hand", RGBColor(31, 119, 180), 2, |s| s.hand_n),
                 ("contact", RGBColor(120, 120, 120), 1, |s| s.contact_n),
-                // Last, on top: what the remote robot gets.
-                ("fused fixture ŵ_VF (on the robot)", RGBColor(148, 103, 189), 2, |s| s.fused_n),
+                ("fused fixture ŵ_VF (on the robot)", RGBColor(197, 176, 213), 5, |s| s.fused_n),
+                ("visual fixture alone", RGBColor(44, 160, 44), 1, |s| s.visual_n.unwrap_or(f64::NAN)),
             ];
             for (name, colour, width, f) in series {
                 if samples.iter().all(|s| !f(s).is_finite()) {
@@ -228,4 +273,22 @@ pub fn gating_map(path: &Path, centre: (f64, f64), extent_m: f64, connectors: &[
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BoxStats;
+
+    /// Reference values by hand (numpy.percentile's linear method gives the same quartiles).
+    #[test]
+    fn whiskers_end_at_the_furthest_data_within_the_fences() {
+        let v = [8.2, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0, 60.0];
+        let b = BoxStats::of(&v).unwrap();
+        assert!((b.q1 - 10.75).abs() < 1e-12 && (b.median - 12.5).abs() < 1e-12 && (b.q3 - 14.25).abs() < 1e-12);
+        // Fences 5.5 and 19.5: the low whisker is the fastest trial (8.2 s), not 5.5 or 0; 60 s is an outlier.
+        assert_eq!((b.whisker_low, b.whisker_high), (8.2, 15.0));
+        assert!((b.mean - 17.9).abs() < 1e-12);
+        assert!(BoxStats::of(&[]).is_none());
+        assert_eq!(BoxStats::of(&[3.0]).map(|b| (b.whisker_low, b.median, b.whisker_high)), Some((3.0, 3.0, 3.0)));
+    }
 }
