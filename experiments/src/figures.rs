@@ -231,10 +231,44 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
 /// Fig. 5: the raw gating weights max_m h_m over the board's xy plane (other distances zero),
 /// one panel per gating length. `connectors` are (label, x, y) in metres, `extent` the half
 /// size of the plotted square around `centre`.
+/// A vertical viridis scale 0…1 with ticks and a label.
+fn colour_bar(area: &DrawingArea<BitMapBackend, plotters::coord::Shift>, label: &str) -> Result<()> {
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(45)
+        .margin_bottom(45)
+        .margin_right(8)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0f64..1.0, 0f64..1.0)
+        .map_err(|e| anyhow!("{e}"))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .disable_y_mesh()
+        .x_labels(0)
+        .y_labels(6)
+        .y_desc(label)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 12))
+        .draw()
+        .map_err(|e| anyhow!("{e}"))?;
+    let steps = 100;
+    chart
+        .draw_series((0..steps).map(|i| {
+            let (lo, hi) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
+            Rectangle::new([(0.0, lo), (1.0, hi)], ViridisRGB::get_color(0.5 * (lo + hi)).filled())
+        }))
+        .map_err(|e| anyhow!("{e}"))?;
+    Ok(())
+}
+
+/// Gating weights over the board (Fig. 5), one panel per setting, with a shared colour bar.
 pub fn gating_map(path: &Path, centre: (f64, f64), extent_m: f64, connectors: &[(char, f64, f64)], panels: &[Panel<'_>]) -> Result<()> {
     let n = panels.len().max(1) as u32;
-    draw(path, (520 * n, 560), |root| {
-        let areas = root.split_evenly((1, n as usize));
+    const BAR_PX: u32 = 110;
+    draw(path, (520 * n + BAR_PX, 560), |root| {
+        let (maps, bar) = root.split_horizontally(520 * n);
+        colour_bar(&bar, "gating weight h_m of (8), unnormalised (max over connectors)")?;
+        let areas = maps.split_evenly((1, n as usize));
         for (area, (title, h)) in areas.iter().zip(panels) {
             let (x0, x1, y0, y1) = (centre.0 - extent_m, centre.0 + extent_m, centre.1 - extent_m, centre.1 + extent_m);
             let mut chart = ChartBuilder::on(area)
