@@ -363,10 +363,26 @@ pub fn markdown(
     if !figures.is_empty() {
         let _ = writeln!(s, "\n## Figures\n");
         for f in figures {
-            let _ = writeln!(s, "![{f}]({f})\n");
+            let _ = writeln!(s, "![{f}]({f})\n\n*{}*\n", figure_caption(f));
         }
     }
     s
+}
+
+/// What a reader should know to read each figure of the report.
+fn figure_caption(file: &str) -> &'static str {
+    match file {
+        "manipulation_time.png" => {
+            "Manipulation time of the successful trials per condition. Box: quartiles and median; whiskers: the furthest trials within 1.5 IQR of the box (Tukey); black diamond: the mean, which Table I compares; dots: every trial."
+        }
+        "forces.png" => {
+            "One trial per condition (the first participant's first run, not chosen as typical): the forces over time, clipped at 16 N. Fused fixture wrench on the robot (broad, light), the visual fixture alone (thin, on top), the trajectory fixture alone before the product (P = 2), the hand's force on the input device, the plug's contact force, and the plug's height above the board (right axis)."
+        }
+        "gating_map.png" => {
+            "Gating weight h_m of (8) over the board, the maximum over the six connectors, unnormalised, at the paper's gating length (left) and the study's (right): with 6 cm the connectors' weights merge, with 1 cm each connector has its own basin."
+        }
+        _ => "",
+    }
 }
 
 /// Everything `vfbench study` writes after the trials: CSVs, figures, report.{md,json}. The
