@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 bash scripts/ensure-deps.sh
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --release --locked --no-fail-fast "$@"
-# Sharded studies on a real one-node Slurm cluster (installs slurm-wlm and munge if missing).
-cargo build --release --locked -p vfbench
+# Sharded studies on a real one-node Slurm cluster (installs slurm-wlm and munge if missing),
+# with the vfbench binary the tests above built (`cargo build -p vfbench` alone would resolve
+# other features and rebuild the rerun SDK).
 bash scripts/slurm/test-local.sh
