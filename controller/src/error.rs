@@ -9,7 +9,10 @@ pub enum ControllerError {
     NonFinite(&'static str),
     #[error("covariance is not positive definite ({0})")]
     NotPositiveDefinite(&'static str),
-    #[error("{what} is not symmetric: max |Σ − Σᵀ| = {asymmetry:e} (tolerance {} of its largest entry)", crate::fixture::SYMMETRY_TOLERANCE)]
+    #[error(
+        "{what} is not symmetric: max |Σ − Σᵀ| = {asymmetry:e} (tolerance {} of its largest entry)",
+        crate::fixture::SYMMETRY_TOLERANCE
+    )]
     NotSymmetric { what: &'static str, asymmetry: f64 },
     #[error("Fréchet mean did not converge in {iterations} iterations (last step {last_step:.3e})")]
     NotConverged { iterations: usize, last_step: f64 },

@@ -61,12 +61,20 @@ fn one_expert_is_returned_exactly_whatever_its_conditioning() {
 #[test]
 fn p1_tick_fuses_to_the_visual_wrench_exactly() {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
-    let params = ControllerParams { moe: MoeParams { init_expert: None, ..Default::default() }, max_force_n: 1e9, max_torque_nm: 1e9, ..Default::default() };
+    let params = ControllerParams {
+        moe: MoeParams { init_expert: None, ..Default::default() },
+        max_force_n: 1e9,
+        max_torque_nm: 1e9,
+        ..Default::default()
+    };
     let ctl = VirtualFixtureController::new(params).unwrap();
     for decades in [4.0, 8.0, 12.0] {
         for _ in 0..100 {
             let target = down_pose(rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05), 0.0, rng.random_range(-1.0..1.0));
-            let x_ee = Pose::new(target.position + Vector3::new(rng.random_range(-0.01..0.01), rng.random_range(-0.01..0.01), 0.02), target.rotation);
+            let x_ee = Pose::new(
+                target.position + Vector3::new(rng.random_range(-0.01..0.01), rng.random_range(-0.01..0.01), 0.02),
+                target.rotation,
+            );
             let q = random_rotation(&mut rng);
             let cov = cov_in_basis(&q, &(spread_variances(&mut rng, decades) * 1e-4));
             let out = ctl.tick(&x_ee, &[Gaussian::new(target, cov)], None, None).unwrap();
@@ -90,7 +98,8 @@ fn two_experts_fuse_accurately_up_to_the_pipelines_conditioning() {
             let q = if rotated { random_rotation(&mut rng) } else { Matrix6::identity() };
             let (d1, d2) = (spread_variances(&mut rng, decades), spread_variances(&mut rng, decades));
             let (w1, w2) = (Vector6::from_fn(|_, _| rng.random_range(-50.0..50.0)), Vector6::from_fn(|_, _| rng.random_range(-50.0..50.0)));
-            let experts = [WrenchExpert { wrench: w1, cov: cov_in_basis(&q, &d1) }, WrenchExpert { wrench: w2, cov: cov_in_basis(&q, &d2) }];
+            let experts =
+                [WrenchExpert { wrench: w1, cov: cov_in_basis(&q, &d1) }, WrenchExpert { wrench: w2, cov: cov_in_basis(&q, &d2) }];
             let fused = product_of_experts(&experts, 0.0).unwrap().unwrap();
             let (a1, a2) = (q.transpose() * w1, q.transpose() * w2);
             let exact_in_basis = Vector6::from_fn(|i, _| (a1[i] / d1[i] + a2[i] / d2[i]) / (1.0 / d1[i] + 1.0 / d2[i]));
@@ -172,7 +181,12 @@ fn fuzz_the_tick() {
         let n = rng.random_range(0..=8);
         let experts: Vec<Gaussian> = (0..n)
             .map(|_| {
-                let mean = down_pose(rng.random_range(-0.1..0.1), rng.random_range(-0.1..0.1), rng.random_range(-0.01..0.01), rng.random_range(-3.2..3.2));
+                let mean = down_pose(
+                    rng.random_range(-0.1..0.1),
+                    rng.random_range(-0.1..0.1),
+                    rng.random_range(-0.01..0.01),
+                    rng.random_range(-3.2..3.2),
+                );
                 let q = random_rotation(&mut rng);
                 let (decades, scale) = (rng.random_range(0.0..12.0), 10f64.powf(-rng.random_range(0.0..6.0)));
                 let mut cov = cov_in_basis(&q, &(spread_variances(&mut rng, decades) * scale));
@@ -187,7 +201,10 @@ fn fuzz_the_tick() {
             .collect();
         let x_ee = Pose::new(
             Vector3::new(rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3), rng.random_range(-0.05..0.4)),
-            Quat::from_axis_angle(&Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)), rng.random_range(0.0..6.3)),
+            Quat::from_axis_angle(
+                &Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)),
+                rng.random_range(0.0..6.3),
+            ),
         );
         let target = down_pose(0.0, 0.0, 0.0, 0.0);
         let with_traj = rng.random_bool(0.5);
@@ -215,7 +232,10 @@ fn the_definiteness_test_agrees_with_nalgebra() {
     let mut seen = [0usize; 2];
     for _ in 0..20_000 {
         let q = random_rotation(&mut rng);
-        let d = Vector6::from_fn(|_, _| if rng.random_bool(0.15) { -rng.random_range(0.0..1.0) } else { 10f64.powf(-rng.random_range(0.0..10.0)) });
+        let d =
+            Vector6::from_fn(
+                |_, _| if rng.random_bool(0.15) { -rng.random_range(0.0..1.0) } else { 10f64.powf(-rng.random_range(0.0..10.0)) },
+            );
         let m = cov_in_basis(&q, &d);
         let ours = is_positive_definite(&m);
         assert_eq!(ours, m.cholesky().is_some(), "{m}");

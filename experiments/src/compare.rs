@@ -149,15 +149,16 @@ pub fn table_i_shifts(reference: &Path, new: &Path, resamples: usize, seed: u64)
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::new();
     for condition in conditions {
-        let of = |recs: &std::collections::BTreeMap<String, TrialRecord>| -> std::collections::BTreeMap<usize, Vec<crate::metrics::Metrics>> {
-            let mut by = std::collections::BTreeMap::new();
-            for r in recs.values().filter(|r| r.plan.condition == condition) {
-                if let Some(m) = &r.metrics {
-                    by.entry(r.plan.participant).or_insert_with(Vec::new).push(m.clone());
+        let of =
+            |recs: &std::collections::BTreeMap<String, TrialRecord>| -> std::collections::BTreeMap<usize, Vec<crate::metrics::Metrics>> {
+                let mut by = std::collections::BTreeMap::new();
+                for r in recs.values().filter(|r| r.plan.condition == condition) {
+                    if let Some(m) = &r.metrics {
+                        by.entry(r.plan.participant).or_insert_with(Vec::new).push(m.clone());
+                    }
                 }
-            }
-            by
-        };
+                by
+            };
         let (ref_by, new_by) = (of(&a), of(&b));
         let (ref_all, new_all): (Vec<_>, Vec<_>) = (ref_by.values().flatten().collect(), new_by.values().flatten().collect());
         let (ref_numbers, new_numbers) = (table_i_numbers(&ref_all), table_i_numbers(&new_all));
@@ -177,7 +178,13 @@ pub fn table_i_shifts(reference: &Path, new: &Path, resamples: usize, seed: u64)
             let mut v: Vec<f64> = draws.iter().map(|d| d[k]).filter(|x| x.is_finite()).collect();
             v.sort_by(f64::total_cmp);
             let at = |q: f64| v.get(((q * (v.len().max(1) - 1) as f64).round()) as usize).copied().unwrap_or(f64::NAN);
-            out.push(TableShift { condition, metric, reference: ref_numbers[k], new: new_numbers[k], reference_ci: (at(0.025), at(0.975)) });
+            out.push(TableShift {
+                condition,
+                metric,
+                reference: ref_numbers[k],
+                new: new_numbers[k],
+                reference_ci: (at(0.025), at(0.975)),
+            });
         }
     }
     Ok(out)
@@ -185,7 +192,9 @@ pub fn table_i_shifts(reference: &Path, new: &Path, resamples: usize, seed: u64)
 
 /// The shifts as a Markdown table, with how many lie within the reference's interval.
 pub fn shifts_markdown(shifts: &[TableShift]) -> String {
-    let mut s = String::from("| condition | metric | reference | new | reference 95 % bootstrap CI (participants) | within |\n|---|---|---:|---:|---:|---|\n");
+    let mut s = String::from(
+        "| condition | metric | reference | new | reference 95 % bootstrap CI (participants) | within |\n|---|---|---:|---:|---:|---|\n",
+    );
     for t in shifts {
         s.push_str(&format!(
             "| {} | {} | {:.3} | {:.3} | [{:.3}, {:.3}] | {} |\n",

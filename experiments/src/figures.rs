@@ -120,7 +120,11 @@ pub fn manipulation_time_boxplot(path: &Path, groups: &[(Condition, Vec<f64>)]) 
             .x_labels(groups.len())
             .x_label_formatter(&|x| {
                 let i = x.round();
-                if (x - i).abs() < 1e-6 && i >= 0.0 { labels.get(i as usize).cloned().unwrap_or_default() } else { String::new() }
+                if (x - i).abs() < 1e-6 && i >= 0.0 {
+                    labels.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
             })
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 14))
@@ -134,19 +138,20 @@ pub fn manipulation_time_boxplot(path: &Path, groups: &[(Condition, Vec<f64>)]) 
             let colour = condition_colour(*c);
             let style = colour.stroke_width(2);
             e(chart.draw_series(std::iter::once(Rectangle::new([(x - 0.15, b.q1), (x + 0.15, b.q3)], style))).map(|_| ()))?;
-            e(chart.draw_series(std::iter::once(PathElement::new(vec![(x - 0.15, b.median), (x + 0.15, b.median)], colour.stroke_width(3)))).map(|_| ()))?;
+            e(chart
+                .draw_series(std::iter::once(PathElement::new(vec![(x - 0.15, b.median), (x + 0.15, b.median)], colour.stroke_width(3))))
+                .map(|_| ()))?;
             for (from, to) in [(b.q1, b.whisker_low), (b.q3, b.whisker_high)] {
                 e(chart.draw_series(std::iter::once(PathElement::new(vec![(x, from), (x, to)], style))).map(|_| ()))?;
                 e(chart.draw_series(std::iter::once(PathElement::new(vec![(x - 0.07, to), (x + 0.07, to)], style))).map(|_| ()))?;
             }
+            e(chart.draw_series(v.iter().map(|&t| Circle::new((x + 0.25, t), 3, colour.mix(0.5).filled()))).map(|_| ()))?;
             e(chart
-                .draw_series(v.iter().map(|&t| Circle::new((x + 0.25, t), 3, colour.mix(0.5).filled())))
+                .draw_series(std::iter::once(Polygon::new(
+                    vec![(x - 0.04, b.mean), (x, b.mean + max * 0.012), (x + 0.04, b.mean), (x, b.mean - max * 0.012)],
+                    BLACK.filled(),
+                )))
                 .map(|_| ()))?;
-            e(chart.draw_series(std::iter::once(Polygon::new(
-                vec![(x - 0.04, b.mean), (x, b.mean + max * 0.012), (x + 0.04, b.mean), (x, b.mean - max * 0.012)],
-                BLACK.filled(),
-            )))
-            .map(|_| ()))?;
         }
         Ok(())
     })

@@ -476,7 +476,13 @@ fn run(cli: Cli) -> Result<()> {
             ensure_writable(&out)?;
             vfbench::shard::write_merged(&out, &shards, &merged)?;
             let summary = vfbench::report::write_outputs(&out, &merged.manifest, &merged.records, merged.trials_wall_s, !no_figures)?;
-            outln!("merged {} shards, {} trials, into {} ({} conditions)", shards.len(), merged.records.len(), out.display(), summary.len());
+            outln!(
+                "merged {} shards, {} trials, into {} ({} conditions)",
+                shards.len(),
+                merged.records.len(),
+                out.display(),
+                summary.len()
+            );
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

@@ -129,7 +129,11 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
             ));
         }
         if shard.count != first_shard.count {
-            problems.push(format!("{} is shard {shard}, {} is shard {first_shard}: different shard counts", dir.display(), first_dir.display()));
+            problems.push(format!(
+                "{} is shard {shard}, {} is shard {first_shard}: different shard counts",
+                dir.display(),
+                first_dir.display()
+            ));
         }
     }
     refuse(&problems)?;
@@ -140,7 +144,11 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
     }
     for (k, dirs) in &seen {
         if dirs.len() > 1 {
-            problems.push(format!("shard {k}/{n} given {} times: {}", dirs.len(), dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")));
+            problems.push(format!(
+                "shard {k}/{n} given {} times: {}",
+                dirs.len(),
+                dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
+            ));
         }
     }
     let absent: Vec<String> = (1..=n).filter(|k| !seen.contains_key(k)).map(|k| format!("{k}/{n}")).collect();

@@ -453,7 +453,8 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
         std::fs::rename(&tmp, &records_path).with_context(|| format!("replacing {}", records_path.display()))?;
     }
-    let todo: Vec<&PlannedTrial> = plan.iter().enumerate().filter(|(i, p)| in_shard(*i) && !done.contains_key(&p.id)).map(|(_, p)| p).collect();
+    let todo: Vec<&PlannedTrial> =
+        plan.iter().enumerate().filter(|(i, p)| in_shard(*i) && !done.contains_key(&p.id)).map(|(_, p)| p).collect();
     if !done.is_empty() {
         log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
     }

@@ -455,7 +455,11 @@ fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
     assert!(message(&[dirs[0].clone(), dirs[0].clone(), dirs[1].clone(), dirs[2].clone()]).contains("shard 1/3 given 2 times"));
     let first = config.plan()[0].id.clone();
     let lines = std::fs::read_to_string(dirs[0].join("trials.jsonl")).unwrap();
-    std::fs::write(dirs[0].join("trials.jsonl"), lines.lines().filter(|l| !l.contains(&first)).map(|l| format!("{l}\n")).collect::<String>()).unwrap();
+    std::fs::write(
+        dirs[0].join("trials.jsonl"),
+        lines.lines().filter(|l| !l.contains(&first)).map(|l| format!("{l}\n")).collect::<String>(),
+    )
+    .unwrap();
     let m = message(&dirs);
     assert!(m.contains("1 trials missing") && m.contains(&first), "{m}");
     let mut other = config.clone();

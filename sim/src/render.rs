@@ -220,7 +220,19 @@ impl Renderer {
             return Err(RenderError::MuJoCo(msg));
         }
         let n = (width * height) as usize;
-        Ok(Renderer { ctx, _tiny: tiny, scene, context, option, camera, width, height, raw_rgb: vec![0; 3 * n], raw_depth: vec![0.0; n], model: sim.model_key() })
+        Ok(Renderer {
+            ctx,
+            _tiny: tiny,
+            scene,
+            context,
+            option,
+            camera,
+            width,
+            height,
+            raw_rgb: vec![0; 3 * n],
+            raw_depth: vec![0.0; n],
+            model: sim.model_key(),
+        })
     }
 
     pub fn size(&self) -> (u32, u32) {
