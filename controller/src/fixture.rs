@@ -200,6 +200,25 @@ pub fn bound_wrench(w: &mut Vector6<f64>, max_force_n: f64, max_torque_nm: f64) 
     cut
 }
 
+/// What the tick requires of the end effector and the expected target: finite, unit quaternions.
+fn check_poses(x_ee: &Pose, x_target: Option<&Pose>) -> Result<(), ControllerError> {
+    if !x_ee.is_finite() {
+        return Err(ControllerError::NonFinite("end-effector pose"));
+    }
+    check_unit(&x_ee.rotation, "the end-effector rotation")?;
+    if let Some(t) = x_target {
+        check_unit(&t.rotation, "the expected target's rotation")?;
+    }
+    Ok(())
+}
+
+/// What the tick requires of a (finite) expert: a unit quaternion and a covariance that passes
+/// [`check_covariance`].
+fn check_expert(g: &Gaussian) -> Result<(), ControllerError> {
+    check_unit(&g.mean.rotation, "an expert's mean rotation")?;
+    check_covariance(&g.cov, "an expert's covariance")
+}
+
 /// Experts checked once when they change (at the camera rate) instead of at every tick: each
 /// finite, with a unit quaternion and a symmetric positive definite covariance
 /// ([`check_covariance`]). [`VirtualFixtureController::tick_checked`] takes them without checking
@@ -221,7 +240,7 @@ impl CheckedExperts {
         self.experts.clear();
         let mut refused = 0;
         for g in gaussians {
-            let ok = g.is_finite() && check_unit(&g.mean.rotation, "").is_ok() && check_covariance(&g.cov, "").is_ok();
+            let ok = g.is_finite() && check_expert(&g).is_ok();
             if !ok {
                 refused += 1;
             } else if self.experts.len() < crate::moe::MAX_EXPERTS {
@@ -258,18 +277,11 @@ impl VirtualFixtureController {
         x_target: Option<&Pose>,
         trajectory: Option<&TrajectoryFixture>,
     ) -> Result<FixtureOutput, ControllerError> {
-        if !x_ee.is_finite() {
-            return Err(ControllerError::NonFinite("end-effector pose"));
-        }
-        check_unit(&x_ee.rotation, "the end-effector rotation")?;
-        if let Some(t) = x_target {
-            check_unit(&t.rotation, "the expected target's rotation")?;
-        }
+        check_poses(x_ee, x_target)?;
         for e in experts.iter().filter(|e| e.is_finite()) {
-            check_unit(&e.mean.rotation, "an expert's mean rotation")?;
-            check_covariance(&e.cov, "an expert's covariance")?;
+            check_expert(e)?;
         }
-        self.tick_unchecked(x_ee, experts, x_target, trajectory)
+        self.tick_with_checked_inputs(x_ee, experts, x_target, trajectory)
     }
 
     /// [`VirtualFixtureController::tick`] with experts checked when they were made.
@@ -280,18 +292,12 @@ impl VirtualFixtureController {
         x_target: Option<&Pose>,
         trajectory: Option<&TrajectoryFixture>,
     ) -> Result<FixtureOutput, ControllerError> {
-        if !x_ee.is_finite() {
-            return Err(ControllerError::NonFinite("end-effector pose"));
-        }
-        check_unit(&x_ee.rotation, "the end-effector rotation")?;
-        if let Some(t) = x_target {
-            check_unit(&t.rotation, "the expected target's rotation")?;
-        }
-        self.tick_unchecked(x_ee, experts.as_slice(), x_target, trajectory)
+        check_poses(x_ee, x_target)?;
+        self.tick_with_checked_inputs(x_ee, experts.as_slice(), x_target, trajectory)
     }
 
-    /// The tick once its inputs are checked.
-    fn tick_unchecked(
+    /// (7)–(16) once every input is checked.
+    fn tick_with_checked_inputs(
         &self,
         x_ee: &Pose,
         experts: &[Gaussian],
@@ -319,7 +325,7 @@ impl VirtualFixtureController {
             out.stiffness_vs = k_vs;
             out.wrench_vs_world = tangent_wrench_to_world(x_ee, &w);
             out.moe = Some(moe);
-            product.add_with_cov(&w, &precision, &cov_at_ee);
+            product.add(&w, &precision, &cov_at_ee);
         }
         if let Some(traj) = trajectory {
             let g = traj.expert(x_ee)?;
@@ -329,7 +335,7 @@ impl VirtualFixtureController {
             out.trajectory_expert = Some(g);
             let precision =
                 regularized_precision(&cov_at_ee, eps).ok_or(ControllerError::NotPositiveDefinite("the trajectory expert's covariance"))?;
-            product.add_with_cov(&w, &precision, &cov_at_ee);
+            product.add(&w, &precision, &cov_at_ee);
         }
         if let Some(fused) = product.fuse()? {
             let mut w = tangent_wrench_to_world(x_ee, &fused.wrench);

@@ -47,7 +47,7 @@ pub fn product_of_experts(experts: &[WrenchExpert], epsilon: f64) -> Result<Opti
     let mut acc = InformationSum::default();
     for e in experts {
         if let Some(precision) = regularized_precision(&e.cov, epsilon) {
-            acc.add_with_cov(&e.wrench, &precision, &e.cov);
+            acc.add(&e.wrench, &precision, &e.cov);
         }
     }
     acc.fuse()
@@ -69,7 +69,7 @@ pub struct InformationSum {
     info: Cov6,
     info_w: Vector6<f64>,
     used: usize,
-    first: Option<(Vector6<f64>, Option<Cov6>)>,
+    first: Option<(Vector6<f64>, Cov6)>,
 }
 
 impl Default for InformationSum {
@@ -79,46 +79,24 @@ impl Default for InformationSum {
 }
 
 impl InformationSum {
-    /// Adds one expert given its precision Σ_j⁻¹; non-finite experts are skipped.
-    pub fn add(&mut self, wrench: &Vector6<f64>, precision: &Cov6) {
-        self.push(wrench, precision, None);
-    }
-
-    /// Adds one expert given its precision and the covariance it came from (returned as Σ̂
-    /// unchanged if this expert stays alone).
-    pub fn add_with_cov(&mut self, wrench: &Vector6<f64>, precision: &Cov6, cov: &Cov6) {
-        self.push(wrench, precision, Some(*cov));
-    }
-
-    fn push(&mut self, wrench: &Vector6<f64>, precision: &Cov6, cov: Option<Cov6>) {
+    /// Adds one expert given its precision Σ_j⁻¹ and the covariance Σ_j it came from (returned
+    /// as Σ̂ unchanged if this expert stays alone); non-finite experts are skipped.
+    pub fn add(&mut self, wrench: &Vector6<f64>, precision: &Cov6, cov: &Cov6) {
         if wrench.iter().chain(precision.iter()).all(|v| v.is_finite()) {
             self.info += precision;
             self.info_w += precision * wrench;
             if self.used == 0 {
-                self.first = Some((*wrench, cov));
+                self.first = Some((*wrench, *cov));
             }
             self.used += 1;
         }
-    }
-
-    /// Number of experts in the sum.
-    pub fn len(&self) -> usize {
-        self.used
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.used == 0
     }
 
     /// ŵ = Σ̂ Σ_j Σ_j⁻¹ w_j, Σ̂ = (Σ_j Σ_j⁻¹)⁻¹; None without experts; exact for one expert.
     pub fn fuse(&self) -> Result<Option<FusedWrench>, ControllerError> {
         let Some((first_wrench, first_cov)) = self.first else { return Ok(None) };
         if self.used == 1 {
-            let cov = match first_cov {
-                Some(c) => c,
-                None => self.info.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?.inverse(),
-            };
-            return Ok(Some(FusedWrench { wrench: first_wrench, cov }));
+            return Ok(Some(FusedWrench { wrench: first_wrench, cov: first_cov }));
         }
         // Jacobi equilibration: Λ = D⁻¹ (DΛD) D⁻¹ with D = diag(Λ)^(-1/2).
         let mut d = Vector6::zeros();

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
-use crate::study::{read_records, PlannedTrial, StudyManifest, TrialRecord, RECORD_FORMAT};
+use crate::study::{read_records, StudyManifest, TrialRecord, RECORD_FORMAT};
 
 /// Shard `index` (1-based) of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -61,11 +61,6 @@ impl Shard {
     /// Whether the trial at `position` (0-based) of the plan belongs to this shard.
     pub fn holds(&self, position: usize) -> bool {
         position % self.count == self.index - 1
-    }
-
-    /// The trials of this shard, in plan order.
-    pub fn select<'a>(&self, plan: &'a [PlannedTrial]) -> Vec<&'a PlannedTrial> {
-        plan.iter().enumerate().filter(|(i, _)| self.holds(*i)).map(|(_, p)| p).collect()
     }
 }
 

@@ -20,6 +20,17 @@ fn tiny() -> StudyConfig {
     c
 }
 
+/// The closed-loop trial, counting its calls in `calls`.
+fn counting_runner<'a>(
+    fixtures: &'a vfbench::Fixtures,
+    calls: &'a AtomicUsize,
+) -> impl Fn(&TrialConfig, &Outputs) -> anyhow::Result<vfbench::TrialResult> + Sync + 'a {
+    move |t, o| {
+        calls.fetch_add(1, Ordering::SeqCst);
+        run_trial(t, fixtures, o)
+    }
+}
+
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("vfbench-study-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -58,10 +69,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let calls = AtomicUsize::new(0);
-    let runner = |t: &TrialConfig, o: &Outputs| {
-        calls.fetch_add(1, Ordering::SeqCst);
-        run_trial(t, &fixtures, o)
-    };
+    let runner = counting_runner(&fixtures, &calls);
     let (a, b) = (tmp("one"), tmp("two"));
     let one: Vec<String> = run_study(&config, &a, &opts(1), &runner, "test").unwrap().iter().map(metrics).collect();
     let two: Vec<String> = run_study(&config, &b, &opts(2), &runner, "test").unwrap().iter().map(metrics).collect();
@@ -173,10 +181,7 @@ fn failed_trials_are_kept_on_resume_unless_retried() {
         }
         run_trial(t, &fixtures, o)
     };
-    let healthy = |t: &TrialConfig, o: &Outputs| {
-        calls.fetch_add(1, Ordering::SeqCst);
-        run_trial(t, &fixtures, o)
-    };
+    let healthy = counting_runner(&fixtures, &calls);
     let out = tmp("retry");
     run_study(&config, &out, &opts(2), &failing, "test").unwrap();
     assert_eq!(calls.swap(0, Ordering::SeqCst), 4);
@@ -423,10 +428,7 @@ fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
     let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let calls = AtomicUsize::new(0);
-    let runner = |t: &TrialConfig, o: &Outputs| {
-        calls.fetch_add(1, Ordering::SeqCst);
-        run_trial(t, &fixtures, o)
-    };
+    let runner = counting_runner(&fixtures, &calls);
     let whole = tmp("whole");
     let expected: Vec<String> = run_study(&config, &whole, &opts(2), &runner, "test").unwrap().iter().map(metrics).collect();
     calls.store(0, Ordering::SeqCst);

@@ -117,20 +117,19 @@ fn gray_of(p: &[u8]) -> u8 {
     ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8
 }
 
+#[inline(always)]
 fn gray_portable(rgb: &[u8], out: &mut [u8]) {
     for (g, p) in out.iter_mut().zip(rgb.chunks_exact(3)) {
         *g = gray_of(p);
     }
 }
 
-/// The same integer arithmetic compiled for AVX2 (the compiler vectorises the loop): the same
-/// bytes, 4× faster on 640×480 (results/bench/camera.md).
+/// The same loop inlined into a function compiled for AVX2 (the compiler vectorises it): the
+/// same bytes, 3× faster on 640×480 (results/bench/camera.md).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn gray_avx2(rgb: &[u8], out: &mut [u8]) {
-    for (g, p) in out.iter_mut().zip(rgb.chunks_exact(3)) {
-        *g = gray_of(p);
-    }
+    gray_portable(rgb, out)
 }
 
 /// What to read back.

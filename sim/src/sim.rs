@@ -359,14 +359,11 @@ impl Sim {
     }
 
     /// Refuses an id resolved from another model.
-    pub(crate) fn own(&self, id: &impl Branded) -> Result<(), SimError> {
-        fn kind_of<T: Branded>(_: &T) -> &'static str {
-            T::KIND
-        }
+    pub(crate) fn own<T: Branded>(&self, id: &T) -> Result<(), SimError> {
         if id.model_key() == self.key {
             Ok(())
         } else {
-            Err(SimError::ForeignId { kind: kind_of(id) })
+            Err(SimError::ForeignId { kind: T::KIND })
         }
     }
 

@@ -3,6 +3,11 @@
 
 use vfbench_sim::{ElementKind, RenderError, Renderer, Sim, SimError};
 
+/// Steps until the first error, at most `steps` times.
+fn first_step_error(sim: &mut Sim, steps: usize) -> Option<SimError> {
+    (0..steps).find_map(|_| sim.step().err())
+}
+
 fn temp_scene(name: &str, xml: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("vfbench-sim-tests-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -80,14 +85,7 @@ fn a_mujoco_error_during_a_step_is_returned_not_fatal() {
         <geom type="plane" size="1 1 .1" pos="0 0 -0.2"/></worldbody></mujoco>"#;
     let path = temp_scene("small_stack.xml", xml);
     let mut sim = Sim::load(&path).expect("loads: the stack suffices at rest");
-    let mut first_error = None;
-    for _ in 0..1000 {
-        if let Err(e) = sim.step() {
-            first_error = Some(e);
-            break;
-        }
-    }
-    match first_error {
+    match first_step_error(&mut sim, 1000) {
         Some(SimError::MuJoCo(msg)) => assert!(msg.to_lowercase().contains("stack"), "{msg}"),
         other => panic!("expected a MuJoCo stack error, got {other:?}"),
     }
@@ -183,14 +181,7 @@ fn every_instability_is_an_error_until_reset() {
     let mut sim = Sim::load(temp_scene("unstable.xml", xml)).unwrap();
     let mut unstable = 0;
     for round in 0..2 {
-        let mut hit = None;
-        for _ in 0..10_000 {
-            if let Err(e) = sim.step() {
-                hit = Some(e);
-                break;
-            }
-        }
-        match hit {
+        match first_step_error(&mut sim, 10_000) {
             Some(SimError::Unstable { .. }) => unstable += 1,
             other => panic!("round {round}: expected an instability, got {other:?}"),
         }
