@@ -19,8 +19,8 @@ pub const MAX_CAMERA_SIZE_PX: [u32; 2] = [640, 480];
 #[serde(deny_unknown_fields)]
 pub struct TrialConfig {
     pub condition: Condition,
-    /// The trial's seed: the operator's moment-to-moment noise (perception draws, tremor
-    /// phases, dwell) and the camera noise (`seeds.rs`).
+    /// The trial's seed: the operator's moment-to-moment noise (the looks' errors, motor
+    /// noise, tremor phases) and the camera noise (`seeds.rs`).
     pub seed: u64,
     /// The participant's seed: the person's parameters (the same person across the trials of a
     /// study). None: drawn from `seed`.
@@ -135,7 +135,6 @@ impl TrialSettings {
         within("start_offset_xy_m[1]", self.start_offset_xy_m[1].abs(), true, 0.2, "m (absolute)")?;
         within("gating_length_xy_m", self.gating_length_xy_m, false, 1.0, "m")?;
         within("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit, false, 10.0, "s/bit")?;
-        within("calibration.align_dwell_s", self.calibration.align_dwell_s, false, 600.0, "s")?;
         within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
         within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
         let [w, h] = self.camera_size_px;

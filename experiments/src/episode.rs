@@ -314,6 +314,7 @@ impl<'f> Episode<'f> {
         self.metrics.success = end == End::Inserted;
         self.metrics.reason = end.to_string();
         self.metrics.jams = self.operator.jams;
+        self.metrics.operator_work = self.operator.work();
         self.metrics.time_to_first_detection_s = self.perception.first_detection_s;
         self.metrics.detector_errors = self.perception.errors.detector;
         self.metrics.mle_errors = self.perception.errors.mle;

@@ -27,6 +27,7 @@
 //! | every random stream and its seed | – | [`seeds`] |
 //! | poses of the task (insertion pose, plug against socket) | VI-C | [`geometry`] |
 //! | the study: plan, counterbalancing, parallel runner, resume | VI-C | [`study`] |
+//! | the operator's calibration on a held-out population | VI-C, Table I | [`calibrate`] |
 //! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
 //! | a study split into shards (Slurm array tasks) and merged | – | [`shard`] |
 //! | Table I and Table II, the report | Tables I, II | [`report`], [`stats`] |
@@ -39,6 +40,7 @@
 //! | inverse kinematics for start poses | – | [`ik`] |
 
 pub mod bench;
+pub mod calibrate;
 pub mod camera;
 pub mod compare;
 pub mod condition;

@@ -120,9 +120,6 @@ enum Command {
         /// Also print the wall-clock costs (they vary between runs; the metrics do not).
         #[arg(long)]
         with_costs: bool,
-        /// Override the operator calibration's mean alignment dwell (s).
-        #[arg(long = "align-dwell-s", visible_alias = "align-dwell")]
-        align_dwell_s: Option<f64>,
         /// Override the operator calibration's Fitts slope (s/bit).
         #[arg(long = "fitts-b-s-per-bit", visible_alias = "fitts-b")]
         fitts_b_s_per_bit: Option<f64>,
@@ -190,6 +187,20 @@ enum Command {
         /// The shard folders (all N of them).
         #[arg(required = true)]
         shards: Vec<PathBuf>,
+    },
+    /// Fit the operator's calibrated parameter (the population's mean Fitts slope b) so that the
+    /// Multi-Modal baseline's mean manipulation time on a calibration population (the study's
+    /// design for that condition under its own seed, disjoint from the study's) equals the
+    /// paper's 22.9 s; writes OUT/calibration.{json,md} and one resumable folder per b tried.
+    Calibrate {
+        #[arg(long, default_value = "results/calibration")]
+        out: PathBuf,
+        /// The first two values of b tried (s/bit).
+        #[arg(long, num_args = 2, value_names = ["B0", "B1"], default_values_t = [1.2, 2.4])]
+        start: Vec<f64>,
+        /// Worker threads (default: all cores).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
     },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
@@ -268,6 +279,27 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
 }
 
 /// Checks that `dir` can be written before any work: creates it and a probe file.
+/// The number of study workers (default: all cores), with the rendering and OpenCV threads set
+/// for them. Call before the first GL context.
+fn workers(threads: Option<u16>) -> Result<usize> {
+    let threads = threads.map(usize::from).unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    // With a worker per core, llvmpipe's own rasteriser threads only contend with the
+    // workers: rasterise in the calling thread (measured: 12 trials on 2 workers 81 s →
+    // 69 s; frames identical). Set before the first GL context; the user's value wins.
+    if threads > 1 && std::env::var_os("LP_NUM_THREADS").is_none() {
+        // SAFETY: no other thread exists yet; nothing reads the environment concurrently.
+        unsafe { std::env::set_var("LP_NUM_THREADS", "0") };
+        // Likewise OpenCV's parallel loops (the camera model's blur): one per worker.
+        vfbench_detector::optics::set_threads(1)?;
+    }
+    Ok(threads)
+}
+
+/// The command as typed, with the program's name only (no machine path).
+fn command_line() -> String {
+    std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ")
+}
+
 fn ensure_writable(dir: &std::path::Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create the output folder {}", dir.display()))?;
     let probe = dir.join(".vfbench-write-probe");
@@ -348,18 +380,8 @@ fn run(cli: Cli) -> Result<()> {
             study.validate().context("bad study configuration")?;
             ensure_writable(&out)?;
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let threads = threads.map(usize::from).unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-            // With a worker per core, llvmpipe's own rasteriser threads only contend with the
-            // workers: rasterise in the calling thread (measured: 12 trials on 2 workers 81 s →
-            // 69 s; frames identical). Set before the first GL context; the user's value wins.
-            if threads > 1 && std::env::var_os("LP_NUM_THREADS").is_none() {
-                // SAFETY: no other thread exists yet; nothing reads the environment concurrently.
-                unsafe { std::env::set_var("LP_NUM_THREADS", "0") };
-                // Likewise OpenCV's parallel loops (the camera model's blur): one per worker.
-                vfbench_detector::optics::set_threads(1)?;
-            }
-            // The command as typed, with the program's name only (no machine path).
-            let command = std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ");
+            let threads = workers(threads)?;
+            let command = command_line();
             let started = std::time::Instant::now();
             log::info!("{} trials on {threads} threads into {}", study.plan().len(), out.display());
             let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard };
@@ -401,7 +423,6 @@ fn run(cli: Cli) -> Result<()> {
             trace,
             time_limit_s,
             with_costs,
-            align_dwell_s,
             fitts_b_s_per_bit,
             rrd,
             participant_seed,
@@ -409,9 +430,6 @@ fn run(cli: Cli) -> Result<()> {
             let mut config = vfbench::TrialConfig::new(condition, seed);
             config.participant_seed = participant_seed;
             let s = &mut config.settings;
-            if let Some(v) = align_dwell_s {
-                s.calibration.align_dwell_s = v;
-            }
             if let Some(v) = fitts_b_s_per_bit {
                 s.calibration.fitts_b_s_per_bit = v;
             }
@@ -483,6 +501,57 @@ fn run(cli: Cli) -> Result<()> {
                 out.display(),
                 summary.len()
             );
+        }
+        Command::Calibrate { out, start, threads } => {
+            use vfbench::calibrate;
+            let (b0, b1) = match start[..] {
+                [b0, b1] if b0 > 0.0 && b1 > 0.0 && b0 != b1 && b0.is_finite() && b1.is_finite() => (b0, b1),
+                _ => bail!("--start takes two different positive slopes (s/bit), got {start:?}"),
+            };
+            ensure_writable(&out)?;
+            let threads = workers(threads)?;
+            let command = command_line();
+            let study = vfbench::study::StudyConfig::default();
+            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+            let runner = vfbench::study::trial_runner(&fixtures);
+            let started = std::time::Instant::now();
+            let target = calibrate::Target::paper();
+            let fit = calibrate::fit(target, b0, b1, |b| {
+                let population = calibrate::population(&study, b);
+                let shared = calibrate::shared_seeds(&study, &population);
+                if !shared.is_empty() {
+                    bail!("the calibration population shares {} seeds with the default study", shared.len());
+                }
+                let folder = out.join(format!("b_{b:.3}"));
+                let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
+                let records = vfbench::study::run_study(&population, &folder, &options, &runner, &command)?;
+                let s = vfbench::report::summarise(&population.conditions, &records).remove(0);
+                let e = calibrate::Evaluation {
+                    fitts_b_s_per_bit: b,
+                    trials: s.trials,
+                    inserted: s.inserted,
+                    time_mean_s: s.time_mean_s,
+                    time_sd_s: s.time_sd_s,
+                    residual_s: s.time_mean_s - target.time_mean_s,
+                };
+                outln!(
+                    "b {b:.3} s/bit: {}/{} inserted, time mean {:.2} s (SD {:.2}), residual {:+.2} s",
+                    e.inserted,
+                    e.trials,
+                    e.time_mean_s,
+                    e.time_sd_s,
+                    e.residual_s
+                );
+                Ok(e)
+            })?;
+            let wall_s = started.elapsed().as_secs_f64();
+            let provenance = vfbench::provenance::Provenance::collect();
+            let md = calibrate::markdown(&fit, &provenance, wall_s);
+            std::fs::write(out.join("calibration.md"), &md)?;
+            let json = serde_json::json!({ "provenance": provenance, "population_seed": study.trial.calibration.population_seed, "wall_time_s": wall_s, "fit": fit });
+            std::fs::write(out.join("calibration.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+            outln!("{md}");
+            outln!("wrote {}/calibration.{{json,md}}", out.display());
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

@@ -68,6 +68,9 @@ pub struct Metrics {
     pub sim_warnings: u32,
     /// Simulated time the operator spent in each phase (s); they sum to `sim_time_s`.
     pub phase_time_s: PhaseTimes,
+    /// The operator's looks, corrective sub-movements and alignments (`operator.rs`).
+    #[serde(default)]
+    pub operator_work: crate::operator::Work,
 }
 
 /// Time per operator phase (s).

@@ -81,6 +81,14 @@ pub struct ConditionSummary {
     pub first_detection_median_s: Option<f64>,
     /// Detector, MLE, trajectory and MuJoCo errors the trials survived, summed.
     pub errors_survived: u64,
+    /// Mean simulated time per operator phase over all trials that ran (s).
+    #[serde(default)]
+    pub phase_mean_s: crate::metrics::PhaseTimes,
+    /// The operator's looks and corrective sub-movements per trial (means over all trials).
+    #[serde(default, deserialize_with = "crate::table::f64_or_nan")]
+    pub looks_per_trial: f64,
+    #[serde(default, deserialize_with = "crate::table::f64_or_nan")]
+    pub submovements_per_trial: f64,
     pub failures: Vec<(String, String)>,
 }
 
@@ -115,6 +123,15 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
                 trajectory_force_at_target_mean_n: if traj.is_empty() { None } else { Some(mean(&traj)) },
                 first_detection_median_s: if det.is_empty() { None } else { Some(median(&det)) },
                 errors_survived: ran.iter().map(|m| (m.detector_errors + m.mle_errors + m.trajectory_errors + m.sim_warnings) as u64).sum(),
+                phase_mean_s: crate::metrics::PhaseTimes {
+                    approach: mean(&over_ran(|m| m.phase_time_s.approach)),
+                    align: mean(&over_ran(|m| m.phase_time_s.align)),
+                    insert: mean(&over_ran(|m| m.phase_time_s.insert)),
+                    back_off: mean(&over_ran(|m| m.phase_time_s.back_off)),
+                    holding: mean(&over_ran(|m| m.phase_time_s.holding)),
+                },
+                looks_per_trial: mean(&over_ran(|m| m.operator_work.looks as f64)),
+                submovements_per_trial: mean(&over_ran(|m| m.operator_work.submovements as f64)),
                 failures: rs.iter().filter(|r| !r.success()).map(|r| (r.plan.id.clone(), r.reason().to_string())).collect(),
             }
         })
@@ -321,6 +338,16 @@ pub fn markdown(
             paper.map(|p| format!("{} ({})", p.sus.0, p.sus.1)).unwrap_or("–".into()),
         );
     }
+    let calibration = &c.trial.calibration;
+    let _ = writeln!(
+        s,
+        "\nFitted or predicted: one number of the operator model was fitted, the population's mean Fitts slope \
+         b = {:.3} s/bit, so that the multi-modal condition's mean time on a *calibration population* (study seed {}, \
+         disjoint from this study's seeds; results/calibration/) equals the paper's 22.9 s. On this study's own \
+         participants every number above is a prediction; the multi-modal mean time is the fit's replication on new \
+         participants, the other conditions' numbers and every SD, median, effort and jam count are predictions.",
+        calibration.fitts_b_s_per_bit, calibration.population_seed
+    );
     let _ = writeln!(
         s,
         "\nNo NASA-TLX or SUS numbers are simulated: they are a person's ratings. What a simulation can give instead is \
@@ -337,6 +364,32 @@ pub fn markdown(
             fmt(row.peak_contact_median_n, 1),
             row.trajectory_force_at_target_mean_n.map(|v| format!("{v:.4}")).unwrap_or("–".into()),
             row.first_detection_median_s.map(|v| format!("{v:.2}")).unwrap_or("–".into()),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n### Where the time goes\n\nMean simulated seconds per operator phase over all trials (from the start, 20 cm above \
+         the board; the manipulation time counts from 10 cm), and the person's work: looks (one from afar per approach, \
+         then each fixation of the alignment), corrective sub-movements, jams. Alignment is looking and correcting until \
+         the person's belief puts the plug within 0.7 mm with their criterion's confidence (experiments/README.md).\n"
+    );
+    let _ = writeln!(
+        s,
+        "| condition | approach s | align s | insert s | back-off s | looks / trial | sub-movements / trial | jams / trial |\n|---|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for row in summary {
+        let p = &row.phase_mean_s;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            row.condition.name(),
+            fmt(p.approach, 1),
+            fmt(p.align, 1),
+            fmt(p.insert, 1),
+            fmt(p.back_off, 1),
+            fmt(row.looks_per_trial, 1),
+            fmt(row.submovements_per_trial, 1),
+            fmt(row.jams_per_trial, 2)
         );
     }
     let failures: Vec<&(String, String)> = summary.iter().flat_map(|r| r.failures.iter()).collect();

@@ -9,10 +9,10 @@
 /// The independent random streams.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stream {
-    /// The participant's parameters (hand stiffness, delays, perception, dwell): seeded by the
+    /// The participant's parameters (hand stiffness, delays, perception, criterion): seeded by the
     /// participant seed.
     Participant,
-    /// The operator's noise in one trial (looks, tremor phases, the trial's dwell factor).
+    /// The operator's noise in one trial (the looks' errors, sub-movement errors, tremor phases).
     Operator,
     /// The camera sensor's noise (`camera.rs`).
     Camera,

@@ -34,6 +34,17 @@ pub struct StudyConfig {
     pub seed: u64,
     /// The settings of every trial (its condition and seeds are set per trial).
     pub trial: TrialSettings,
+    /// What the study is for: a study predicts; a calibration population is what the operator's
+    /// calibration is fitted on (`calibrate.rs`), the only use of its seed.
+    pub purpose: Purpose,
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Purpose {
+    #[default]
+    Study,
+    Calibration,
 }
 
 /// The paper's three conditions of Table I.
@@ -48,7 +59,14 @@ pub const MAX_CONDITIONS: usize = 6;
 impl Default for StudyConfig {
     /// The paper's design: 15 participants, 3 trials per condition, the three conditions.
     fn default() -> Self {
-        StudyConfig { participants: 15, trials_per_condition: 3, conditions: TABLE_I.to_vec(), seed: 1, trial: TrialSettings::default() }
+        StudyConfig {
+            participants: 15,
+            trials_per_condition: 3,
+            conditions: TABLE_I.to_vec(),
+            seed: 1,
+            trial: TrialSettings::default(),
+            purpose: Purpose::Study,
+        }
     }
 }
 
@@ -77,6 +95,13 @@ impl StudyConfig {
         }
         if self.conditions.len() > MAX_CONDITIONS {
             bail!("at most {MAX_CONDITIONS} conditions (counterbalancing enumerates their orders)");
+        }
+        if self.purpose == Purpose::Study && self.seed == self.trial.calibration.population_seed {
+            bail!(
+                "the study seed {} is the calibration population's (trial.calibration.population_seed): its numbers would be \
+                 the fit, not predictions; choose another seed",
+                self.seed
+            );
         }
         self.trial.validate().map_err(|e| anyhow::anyhow!("trial settings: {e}"))
     }

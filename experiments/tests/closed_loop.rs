@@ -3,8 +3,7 @@
 //! leaves no visual fixture and the trial still ends cleanly; the probabilistic fixtures let the
 //! operator switch to another connector while the ref. [3] baseline pulls it back to F.
 //!
-//! The trials here use a short alignment dwell (2 s instead of the calibrated mean) to keep the
-//! suite fast; the dwell only delays the insertion, the loop is the same.
+//! The trials use the calibrated operator with a 45 s limit.
 
 use vfbench::demos::load_fixtures;
 use vfbench::{run_trial, Condition, Fixtures, Metrics, Outputs, TrialConfig};
@@ -16,7 +15,6 @@ fn fixtures() -> Fixtures {
 fn config(condition: Condition, seed: u64) -> TrialConfig {
     let mut config = TrialConfig::new(condition, seed);
     config.settings.time_limit_s = 45.0;
-    config.settings.calibration.align_dwell_s = 2.0;
     config
 }
 

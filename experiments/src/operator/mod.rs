@@ -1,0 +1,447 @@
+//! The simulated operator: a model of a person holding the haptic input device, whose timing
+//! comes from what they perceive and how they move, not from a scripted wait.
+//!
+//! It perceives what a person at the console would (DESIGN.md): the remote tool as seen in the
+//! camera views after a visual delay, the target through estimates whose error grows with the
+//! distance to the board and with the offset judged, and the force on the input handle. It reads
+//! the socket's true pose only inside its looks ([`Operator::looks`] counts them), never the
+//! controller's state.
+//!
+//! **Motor model.** The hand is an impedance (stiffness K_h, damping D_h) around an intended
+//! handle pose. The intention follows minimum-jerk segments (Flash & Hogan 1985),
+//! x(τ) = x0 + (xf − x0)(10τ³ − 15τ⁴ + 6τ⁵), each lasting MT = a + b·log2(D/W + 1) (Fitts),
+//! plus an on-line visual correction of the delayed error between intention and tool (offsets
+//! below the just-noticeable one are left alone), yielding to the felt lateral force (the
+//! fixture's pull reaches the hand through the coupling) and physiological tremor.
+//!
+//! **Phases.**
+//! - *Approach*: one look from the start gives the target's position (σ grows with the height);
+//!   a movement to 15 mm above it.
+//! - *Align*: intermittent looks and corrective sub-movements (the optimized sub-movement model
+//!   of Meyer et al. 1988). A look lasts a fixation and measures the plug's offset from the
+//!   socket with noise σ = floor + slope·h + Weber·‖offset‖; the person accumulates looks in a
+//!   Kalman belief ([`belief`]) that also knows their own movements (efference copy) and lets
+//!   the offset drift between looks. After each look: if P(‖offset‖ < capture range) reaches the
+//!   person's criterion, insert; else, if the believed offset exceeds the hand's tremor, make a
+//!   sub-movement of −offset whose endpoint error is proportional to its amplitude (Harris &
+//!   Wolpert 1998), then look again. A fixture that holds the plug on the socket leaves nothing to
+//!   correct and every look finds it there; one that pulls it elsewhere makes work.
+//! - *Insert*: down the axis at the person's speed; a *jam* (the plug sits at the socket, the
+//!   hand is ahead of it and it does not go down) makes the person *back off* to 15 mm and align
+//!   afresh.
+
+pub mod belief;
+mod min_jerk;
+mod participant;
+
+use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector6};
+use rand::Rng;
+use rand_distr::{Distribution, Normal};
+use serde::Serialize;
+
+use vfbench_controller::manifold::{Pose, Quat};
+
+use belief::AlignmentBelief;
+use min_jerk::MinJerk;
+pub use participant::{Calibration, Participant, DEFAULT_FITTS_B_S_PER_BIT};
+
+/// The capture range the person aims for (m): the paper's position tolerance, 0.7 mm (VI-C),
+/// which the participants were told.
+pub const AIM_TOLERANCE_M: f64 = 0.7e-3;
+/// Height above the target where alignment happens (m). Assumption: high enough to clear the
+/// socket's rim with the plug's 2 mm chamfered tip, low enough to judge the alignment.
+pub const PRE_INSERT_M: f64 = 0.015;
+/// The drift a person allows for between looks (m/√s): tremor, the coupling's give and a
+/// fixture's pull move the plug without their command. Assumption: 0.1 mm/√s (0.1 mm in a
+/// second), of the size of the tremor.
+pub const DRIFT_M_PER_SQRT_S: f64 = 0.1e-3;
+/// A person gives up refining after this many looks in one alignment and inserts anyway.
+/// Assumption: patience of about ten seconds of looking.
+pub const MAX_LOOKS_PER_ALIGNMENT: u32 = 30;
+/// After a jam the person knows they missed: the belief restarts centred with this σ (m).
+/// Assumption: twice the capture range.
+pub const AFTER_JAM_SD_M: f64 = 2.0 * AIM_TOLERANCE_M;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Phase {
+    Approach,
+    Align,
+    Insert,
+    BackOff,
+    Holding,
+}
+
+/// What the operator is doing within an alignment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum AlignStep {
+    /// Looking until this time; the look's estimate arrives then.
+    Fixating { until_s: f64 },
+    /// A corrective sub-movement is under way (the plan's end).
+    Moving,
+}
+
+/// What the operator senses of the world at one instant (built by the episode).
+pub struct Senses<'a> {
+    pub time_secs: f64,
+    /// The true insertion pose of the person's target: read only inside a look, through its
+    /// error model.
+    pub target_truth: &'a Pose,
+    /// Height of the board surface (m): a person sees how far the plug is from the board.
+    pub board_z_m: f64,
+    /// The remote tool pose now (the operator sees it delayed through its history).
+    pub remote_ee: &'a Pose,
+    /// The input handle pose and twist (felt by the hand).
+    pub input_ee: &'a Pose,
+    pub input_twist: &'a Vector6<f64>,
+    /// The wrench the input device exerts on the hand (input world frame): what the hand feels.
+    pub felt_wrench: &'a Vector6<f64>,
+}
+
+/// How much of each kind of work the person did (counts over the trial).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Work {
+    /// Looks taken (the far look of each approach and every close look).
+    pub looks: u32,
+    /// Corrective sub-movements made during alignments.
+    pub submovements: u32,
+    /// Alignments begun (one per approach and one after each back-off).
+    pub alignments: u32,
+}
+
+/// The operator's state.
+pub struct Operator {
+    pub participant: Participant,
+    pub phase: Phase,
+    pub jams: u32,
+    work: Work,
+    last_look_s: Option<f64>,
+    plan: Option<MinJerk>,
+    perceived_target: Pose,
+    /// The yaw of the perceived target against the one looked at: a precision-weighted mean of
+    /// the looks' yaw errors (Σ e/σ², Σ 1/σ²).
+    yaw_evidence: (f64, f64),
+    belief: AlignmentBelief,
+    belief_time_s: f64,
+    looks_this_alignment: u32,
+    align: AlignStep,
+    /// σ of the far look that aimed the approach: the first alignment's prior.
+    approach_sd_m: f64,
+    correction: Vector3<f64>,
+    history: std::collections::VecDeque<(f64, Pose)>,
+    phase_start: f64,
+    stall_since: Option<f64>,
+    tremor_phase: [f64; 3],
+    rng: rand_chacha::ChaCha8Rng,
+    /// remote_world_from_input_world, to express the hand's goal on the input device.
+    input_from_remote: Pose,
+    /// The target changed: re-plan from wherever the tool is.
+    retarget: bool,
+}
+
+fn above(p: &Pose, h: f64) -> Pose {
+    Pose::new(p.position + Vector3::new(0.0, 0.0, h), p.rotation)
+}
+
+fn lateral(v: Vector2<f64>) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, 0.0)
+}
+
+impl Operator {
+    pub fn new(participant: Participant, input_from_remote: Pose, seed: u64) -> Operator {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let tremor_phase = [rng.random_range(0.0..6.3), rng.random_range(0.0..6.3), rng.random_range(0.0..6.3)];
+        Operator {
+            participant,
+            phase: Phase::Approach,
+            jams: 0,
+            work: Work::default(),
+            last_look_s: None,
+            plan: None,
+            perceived_target: Pose::IDENTITY,
+            yaw_evidence: (0.0, 0.0),
+            belief: AlignmentBelief::new(AFTER_JAM_SD_M),
+            belief_time_s: 0.0,
+            looks_this_alignment: 0,
+            align: AlignStep::Moving,
+            approach_sd_m: AFTER_JAM_SD_M,
+            correction: Vector3::zeros(),
+            history: std::collections::VecDeque::with_capacity(512),
+            phase_start: 0.0,
+            stall_since: None,
+            tremor_phase,
+            rng,
+            input_from_remote,
+            retarget: true,
+        }
+    }
+
+    /// The accumulated visual correction and yielding of the intention (m, remote world).
+    pub fn correction(&self) -> Vector3<f64> {
+        self.correction
+    }
+
+    /// The target as this person currently perceives it.
+    pub fn perceived_target(&self) -> &Pose {
+        &self.perceived_target
+    }
+
+    /// The person's belief about the plug's offset from the socket (meaningful while aligning).
+    pub fn belief(&self) -> &AlignmentBelief {
+        &self.belief
+    }
+
+    /// Looks, sub-movements and alignments so far.
+    pub fn work(&self) -> Work {
+        self.work
+    }
+
+    /// When the person last looked at the target (the last time the socket's pose was read).
+    pub fn last_look_s(&self) -> Option<f64> {
+        self.last_look_s
+    }
+
+    /// Tells the operator to go for another connector (the paper's flexibility: users switched
+    /// targets near the board).
+    pub fn switch_target(&mut self) {
+        self.retarget = true;
+    }
+
+    fn gaussian2(&mut self, sd: f64) -> Vector2<f64> {
+        match Normal::new(0.0, sd) {
+            Ok(n) => Vector2::new(n.sample(&mut self.rng), n.sample(&mut self.rng)),
+            Err(_) => Vector2::zeros(),
+        }
+    }
+
+    /// The perception of the target's yaw in one look at `height_m`: updates the perceived
+    /// rotation (the precision-weighted mean of every look's error since the target was chosen).
+    fn look_yaw(&mut self, truth: &Pose, height_m: f64) -> Quat {
+        let sd = self.participant.perception_yaw_floor_rad + 0.05 * height_m.max(0.0);
+        let e = Normal::new(0.0, sd).map(|n| n.sample(&mut self.rng)).unwrap_or(0.0);
+        let w = 1.0 / (sd * sd);
+        self.yaw_evidence.0 += e * w;
+        self.yaw_evidence.1 += w;
+        let yaw = self.yaw_evidence.0 / self.yaw_evidence.1;
+        Quat::from_axis_angle(&Vector3::z(), yaw) * truth.rotation
+    }
+
+    /// A look from afar: the target's position with σ(height), its yaw.
+    fn look_at_target(&mut self, t: f64, truth: &Pose, height_m: f64) -> f64 {
+        let sd = self.participant.look_sd_m(height_m, 0.0);
+        let e = self.gaussian2(sd);
+        let rotation = self.look_yaw(truth, height_m);
+        self.perceived_target = Pose::new(truth.position + lateral(e), rotation);
+        self.work.looks += 1;
+        self.last_look_s = Some(t);
+        sd
+    }
+
+    /// A close look: the offset of the (delayed) plug from the socket, with σ growing with the
+    /// height and the offset, and the socket's depth and yaw. Returns the measured offset and
+    /// the σ the person knows their look has (computed from what they measured).
+    fn look_at_offset(&mut self, t: f64, truth: &Pose, seen: &Pose, height_m: f64) -> (Vector2<f64>, f64) {
+        let offset = (seen.position - truth.position).xy();
+        let e = self.gaussian2(self.participant.look_sd_m(height_m, offset.norm()));
+        let measured = offset + e;
+        self.perceived_target.rotation = self.look_yaw(truth, height_m);
+        // The depth is seen exactly: the plug's height over the board is not what limits a
+        // person here (assumption).
+        self.perceived_target.position.z = truth.position.z;
+        self.work.looks += 1;
+        self.last_look_s = Some(t);
+        (measured, self.participant.look_sd_m(height_m, measured.norm()))
+    }
+
+    fn delayed_remote(&self, now: f64) -> Option<Pose> {
+        self.seen_at(now - self.participant.visual_delay_s)
+    }
+
+    fn seen_at(&self, want: f64) -> Option<Pose> {
+        self.history.iter().rev().find(|(t, _)| *t <= want).map(|(_, p)| *p).or_else(|| self.history.front().map(|(_, p)| *p))
+    }
+
+    fn plan_to(&mut self, from: Pose, to: Pose, t: f64, width_m: f64) {
+        let duration = self.participant.movement_time_s((to.position - from.position).norm(), width_m);
+        self.plan = Some(MinJerk { from, to, t0: t, duration });
+    }
+
+    fn begin_alignment(&mut self, t: f64, prior_sd_m: f64) {
+        self.phase = Phase::Align;
+        self.phase_start = t;
+        self.belief = AlignmentBelief::new(prior_sd_m);
+        self.belief_time_s = t;
+        self.looks_this_alignment = 0;
+        self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
+        self.work.alignments += 1;
+    }
+
+    /// One decision of the alignment at the end of a fixation (see the module docs).
+    fn after_look(&mut self, t: f64, truth: &Pose, seen: &Pose, height_m: f64, cmd: &Pose) {
+        let (measured, sd) = self.look_at_offset(t, truth, seen, height_m);
+        self.looks_this_alignment += 1;
+        self.belief.diffuse(DRIFT_M_PER_SQRT_S * DRIFT_M_PER_SQRT_S, t - self.belief_time_s);
+        self.belief_time_s = t;
+        self.belief.update(measured, sd);
+        // Where the person now believes the socket to be: the plug as seen, less the offset.
+        let believed_socket = seen.position.xy() - self.belief.mean_m();
+        self.perceived_target.position.x = believed_socket.x;
+        self.perceived_target.position.y = believed_socket.y;
+        let offset = self.belief.mean_m();
+        let rotation = self.perceived_target.rotation;
+        let p_in = self.belief.p_within(AIM_TOLERANCE_M);
+        log::debug!(
+            target: crate::trace::TARGET,
+            "t {t:6.2} look {}: offset seen [{:5.2} {:5.2}] measured [{:5.2} {:5.2}] ± {:.2} mm, belief [{:5.2} {:5.2}] ± {:.2} mm, P(in) {p_in:.2}",
+            self.looks_this_alignment,
+            (seen.position - truth.position).x * 1e3,
+            (seen.position - truth.position).y * 1e3,
+            measured.x * 1e3,
+            measured.y * 1e3,
+            sd * 1e3,
+            offset.x * 1e3,
+            offset.y * 1e3,
+            self.belief.sd_m() * 1e3
+        );
+        if p_in >= self.participant.insert_criterion || self.looks_this_alignment >= MAX_LOOKS_PER_ALIGNMENT {
+            // Down the axis from the intention, taking out the offset still believed.
+            let end = Pose::new(
+                Vector3::new(cmd.position.x - offset.x, cmd.position.y - offset.y, self.perceived_target.position.z - 0.001),
+                rotation,
+            );
+            let duration = (cmd.position - end.position).norm() / self.participant.insert_speed_m_per_s;
+            self.plan = Some(MinJerk { from: *cmd, to: end, t0: t, duration });
+            self.phase = Phase::Insert;
+            self.phase_start = t;
+            self.stall_since = None;
+        } else if offset.norm() > (2.0 * self.participant.tremor_rms_m).max(self.belief.sd_m()) {
+            // An offset the person is sure of (larger than their uncertainty about it and than
+            // their tremor): a corrective sub-movement of −offset, endpoint error ∝ amplitude.
+            let amplitude = offset.norm();
+            let motor_sd = self.participant.motor_noise_fraction * amplitude;
+            let error = self.gaussian2(motor_sd);
+            let to = Pose::new(cmd.position - lateral(offset) + lateral(error), rotation);
+            self.plan_to(*cmd, to, t, 2.0 * AIM_TOLERANCE_M);
+            self.belief.predict_move(-offset, motor_sd);
+            self.align = AlignStep::Moving;
+            self.work.submovements += 1;
+        } else {
+            // Nothing worth a movement: look again (the orientation follows the new estimate).
+            self.plan = Some(MinJerk { from: *cmd, to: Pose::new(cmd.position, rotation), t0: t, duration: self.participant.fixation_s });
+            self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
+        }
+    }
+
+    /// The hand's wrench on the input handle (input world frame).
+    pub fn act(&mut self, s: &Senses) -> Vector6<f64> {
+        let t = s.time_secs;
+        self.history.push_back((t, *s.remote_ee));
+        while self.history.len() > 2 && self.history[1].0 < t - self.participant.visual_delay_s - 0.4 {
+            self.history.pop_front();
+        }
+        let seen = self.delayed_remote(t).unwrap_or(*s.remote_ee);
+        let height = seen.position.z - s.board_z_m;
+        if self.retarget {
+            self.retarget = false;
+            self.yaw_evidence = (0.0, 0.0);
+            self.approach_sd_m = self.look_at_target(t, s.target_truth, height);
+            let goal = above(&self.perceived_target, PRE_INSERT_M);
+            let from = self.plan.map(|p| p.at(t)).unwrap_or(seen);
+            self.plan_to(from, goal, t, 0.005);
+            self.phase = Phase::Approach;
+            self.phase_start = t;
+        }
+        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
+        match self.phase {
+            Phase::Approach => {
+                if self.plan.map(|p| p.done(t)).unwrap_or(true) {
+                    self.begin_alignment(t, self.approach_sd_m);
+                }
+            }
+            Phase::BackOff => {
+                if self.plan.map(|p| p.done(t)).unwrap_or(true) {
+                    self.begin_alignment(t, AFTER_JAM_SD_M);
+                }
+            }
+            Phase::Align => match self.align {
+                AlignStep::Fixating { until_s } if t >= until_s => self.after_look(t, s.target_truth, &seen, height, &cmd),
+                AlignStep::Moving if self.plan.map(|p| p.done(t)).unwrap_or(true) => {
+                    self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
+                }
+                _ => {}
+            },
+            Phase::Insert => {
+                // Jam, as a person sees and feels it: the plug sits at the socket (within 2 mm
+                // above its rim or in it), the hand is ahead of it by more than 1.5 mm, and the
+                // plug has not gone down by 0.3 mm in the last 0.3 s — for 0.3 s.
+                let lag = seen.position.z - cmd.position.z;
+                let above_target = seen.position.z - self.perceived_target.position.z;
+                let before = self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen);
+                let descent = before.position.z - seen.position.z;
+                let reached = above_target <= 0.0004;
+                let at_socket = above_target < vfbench_sim::models::cubesat::CAVITY_DEPTH_M + 0.002;
+                if reached {
+                    self.phase = Phase::Holding;
+                } else if lag > 0.0015 && descent < 0.0003 && at_socket {
+                    let since = *self.stall_since.get_or_insert(t);
+                    if t - since > 0.3 {
+                        self.jams += 1;
+                        let back = Pose::new(
+                            Vector3::new(seen.position.x, seen.position.y, self.perceived_target.position.z + PRE_INSERT_M),
+                            cmd.rotation,
+                        );
+                        self.plan_to(seen, back, t, 0.002);
+                        self.phase = Phase::BackOff;
+                        self.phase_start = t;
+                    }
+                } else {
+                    self.stall_since = None;
+                }
+            }
+            Phase::Holding => {}
+        }
+        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
+        // On-line visual correction: integrate the delayed error between intention and tool.
+        let dt = 1e-3;
+        let err = cmd.position - seen.position;
+        // Offsets below the just-noticeable one (taken equal to the perception error σ at this
+        // height) are not corrected: near the target a fixture may pull the tool by less than
+        // that without the person fighting it; a larger pull is resisted by the excess.
+        let xy = Vector3::new(err.x, err.y, 0.0);
+        let jnd = self.participant.look_sd_m(height, 0.0);
+        let excess = if xy.norm() > jnd { xy * (1.0 - jnd / xy.norm()) } else { Vector3::zeros() };
+        // Height is left to the planned motion: a person hovering above a board does not servo
+        // millimetres of height (and a delayed height loop through the soft hand-device chain
+        // was seen to limit-cycle at ≈ 0.7 Hz after back-offs).
+        // Yielding: the intention follows the lateral force felt on the handle (expressed in
+        // the remote world, the frame the person reasons in through the camera views).
+        let felt = self.input_from_remote.rotation.inv().rotate(&Vector3::new(s.felt_wrench[0], s.felt_wrench[1], 0.0));
+        let felt_xy = Vector3::new(felt.x, felt.y, 0.0);
+        self.correction += (self.participant.visual_gain_per_s * excess + self.participant.yield_m_per_n_s * felt_xy) * dt;
+        self.correction = self.correction.map(|c| c.clamp(-0.02, 0.02));
+        // Tremor: three independent sinusoids at the participant's frequency.
+        let amp = self.participant.tremor_rms_m * std::f64::consts::SQRT_2;
+        let w = 2.0 * std::f64::consts::PI * self.participant.tremor_hz;
+        let tremor = Vector3::new(
+            amp * (w * t + self.tremor_phase[0]).sin(),
+            amp * (w * t * 1.07 + self.tremor_phase[1]).sin(),
+            amp * (w * t * 0.93 + self.tremor_phase[2]).sin(),
+        );
+        let mut goal_remote = Pose::new(cmd.position + self.correction + tremor, cmd.rotation);
+        if self.phase == Phase::Holding {
+            // Keep a light push into the socket.
+            goal_remote.position.z = self.perceived_target.position.z - 0.002;
+        }
+        let goal = self.input_from_remote.compose(&goal_remote);
+        // Hand impedance on the handle.
+        let p = &self.participant;
+        let dp = goal.position - s.input_ee.position;
+        let force =
+            dp * p.hand_stiffness_n_per_m - Vector3::new(s.input_twist[0], s.input_twist[1], s.input_twist[2]) * p.hand_damping_n_s_per_m;
+        let dq: UnitQuaternion<f64> = goal.rotation.to_nalgebra() * s.input_ee.rotation.to_nalgebra().inverse();
+        let torque = dq.scaled_axis() * p.hand_stiffness_rot
+            - Vector3::new(s.input_twist[3], s.input_twist[4], s.input_twist[5]) * p.hand_damping_rot;
+        Vector6::new(force.x, force.y, force.z, torque.x, torque.y, torque.z)
+    }
+}
