@@ -37,6 +37,11 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["bench-loop", "--trials", "0"], "0 is not in 1..=100");
     refused(&["train-fixture", "--components", "0"], "0 is not in 1..=64");
     refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=10000");
+    // The calibration population's seed is not a study's: its numbers would be the fit.
+    refused(&["study", "--seed", "20241126", "--out", "results/never"], "is the calibration population's");
+    refused(&["calibrate", "--start", "1", "1"], "two different positive slopes");
+    let dwell = tmp("dwell.json", r#"{"trial": {"calibration": {"fitts_b_s_per_bit": 1.5, "align_dwell_s": 12}}}"#);
+    refused(&["study", "--config", dwell.to_str().unwrap()], "unknown field `align_dwell_s`");
     let list = tmp("list.json", "[3, 1]");
     refused(&["study", "--config", list.to_str().unwrap()], "is a JSON object");
     let nested = tmp("nested.json", r#"{"trial": {"camera": {"blur": 1.0}}}"#);
