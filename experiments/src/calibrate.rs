@@ -74,6 +74,7 @@ pub struct Fit {
 pub fn population(study: &StudyConfig, fitts_b_s_per_bit: f64) -> StudyConfig {
     let mut c = study.clone();
     c.conditions = vec![Condition::MultiModal];
+    c.floor = Vec::new();
     c.seed = study.trial.calibration.population_seed;
     c.purpose = crate::study::Purpose::Calibration;
     c.trial.calibration.fitts_b_s_per_bit = fitts_b_s_per_bit;
@@ -98,7 +99,6 @@ pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Re
     let mut evaluations: Vec<Evaluation> = Vec::new();
     let mut next = Some(b0);
     let mut previous: Option<(f64, f64)> = None;
-    let mut converged = false;
     while let Some(b) = next.take() {
         let e = evaluate(b)?;
         evaluations.push(e);
@@ -106,8 +106,9 @@ pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Re
         if !r.is_finite() {
             bail!("the calibration population gave no mean time at b = {b} s/bit (no trial inserted)");
         }
-        if r.abs() <= TOLERANCE_S {
-            converged = true;
+        // Both starting points are always evaluated: their secant is the local sensitivity of
+        // the mean to b, reported with the fit.
+        if r.abs() <= TOLERANCE_S && evaluations.len() >= 2 {
             break;
         }
         if evaluations.len() >= MAX_EVALUATIONS {
@@ -145,7 +146,7 @@ pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Re
         residual_s: best.residual_s,
         sd_residual_s: best.time_sd_s - target.time_sd_s,
         evaluations,
-        converged,
+        converged: best.residual_s.abs() <= TOLERANCE_S,
     })
 }
 
@@ -229,6 +230,6 @@ mod tests {
         assert_eq!(calibration.plan().len(), 45);
         assert!(shared_seeds(&study, &calibration).is_empty());
         // And the check can fail: a study shares every seed with itself.
-        assert_eq!(shared_seeds(&study, &study).len(), 15 + 135);
+        assert_eq!(shared_seeds(&study, &study).len(), 15 + study.plan().len());
     }
 }

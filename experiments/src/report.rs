@@ -350,6 +350,15 @@ pub fn markdown(
     );
     let _ = writeln!(
         s,
+        "\nTwo settings differ from the paper, on purpose (controller/README.md, Findings): the gating length \
+         l_x = l_y of (8) is {:.0} mm, not 6 cm (our board's same-orientation connectors are 30–48 mm apart; with 6 cm \
+         the mixture never singles one out and a switch of target fails), and the hand feels the coupling force of \
+         the position-computed architecture, not w_ee,remote of (2) read literally (which cancels the fixture at \
+         equilibrium, so the hand would not feel the guidance it yields to).",
+        c.trial.gating_length_xy_m * 1e3
+    );
+    let _ = writeln!(
+        s,
         "\nNo NASA-TLX or SUS numbers are simulated: they are a person's ratings. What a simulation can give instead is \
          physical: the hand's effort, the jams, the contact forces, the time. The effort is a proxy of the physical \
          demand only, not of mental demand or frustration.\n"
@@ -449,7 +458,7 @@ pub fn write_outputs(
 ) -> Result<Vec<ConditionSummary>> {
     let config = &manifest.config;
     crate::study::write_trials_csv(records, &out.join("trials.csv"))?;
-    let summary = summarise(&config.conditions, records);
+    let summary = summarise(&config.all_conditions(), records);
     write_summary_csv(&summary, &out.join("summary.csv"))?;
     let inferences = vec![
         infer(config, records, "Manipulation time (s)", |m| if m.success { m.manipulation_time_s } else { None }),

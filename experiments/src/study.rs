@@ -34,6 +34,13 @@ pub struct StudyConfig {
     pub seed: u64,
     /// The settings of every trial (its condition and seeds are set per trial).
     pub trial: TrialSettings,
+    /// Conditions every participant also performs after the counterbalanced blocks, reported in
+    /// Table I beside the others but left out of Table II's tests: the paper ran no such
+    /// condition and reports insertion "not possible" without fixtures. Default: no fixture.
+    /// One that is also in `conditions` is run once, as one of them. Absent from a
+    /// configuration file: none (so the files of studies made before the floor read as run).
+    #[serde(default)]
+    pub floor: Vec<Condition>,
     /// What the study is for: a study predicts; a calibration population is what the operator's
     /// calibration is fitted on (`calibrate.rs`), the only use of its seed.
     pub purpose: Purpose,
@@ -65,6 +72,7 @@ impl Default for StudyConfig {
             conditions: TABLE_I.to_vec(),
             seed: 1,
             trial: TrialSettings::default(),
+            floor: vec![Condition::NoFixture],
             purpose: Purpose::Study,
         }
     }
@@ -73,7 +81,7 @@ impl Default for StudyConfig {
 impl StudyConfig {
     /// A smoke run: 3 participants, 1 trial each, 60 s limit.
     pub fn quick() -> Self {
-        let mut c = StudyConfig { participants: 3, trials_per_condition: 1, ..Default::default() };
+        let mut c = StudyConfig { participants: 3, trials_per_condition: 1, floor: Vec::new(), ..Default::default() };
         c.trial.time_limit_s = 60.0;
         c
     }
@@ -91,6 +99,11 @@ impl StudyConfig {
         for (i, c) in self.conditions.iter().enumerate() {
             if self.conditions[..i].contains(c) {
                 bail!("condition {} is listed twice", c.name());
+            }
+        }
+        for (i, c) in self.floor.iter().enumerate() {
+            if self.floor[..i].contains(c) {
+                bail!("floor condition {} is listed twice", c.name());
             }
         }
         if self.conditions.len() > MAX_CONDITIONS {
@@ -115,15 +128,28 @@ impl StudyConfig {
         }
     }
 
-    /// Every trial of the study in the order the participants perform them.
+    /// The floor conditions not already among the conditions.
+    pub fn floor_conditions(&self) -> Vec<Condition> {
+        self.floor.iter().copied().filter(|c| !self.conditions.contains(c)).collect()
+    }
+
+    /// Every condition run: the counterbalanced ones, then the floor.
+    pub fn all_conditions(&self) -> Vec<Condition> {
+        self.conditions.iter().copied().chain(self.floor_conditions()).collect()
+    }
+
+    /// Every trial of the study in the order the participants perform them: the counterbalanced
+    /// blocks, then the floor conditions' blocks. A trial's seed depends on the participant, its
+    /// condition and its run only, so adding a floor or reordering blocks changes no other trial.
     pub fn plan(&self) -> Vec<PlannedTrial> {
         let orders = permutations(self.conditions.len());
+        let floor = self.floor_conditions();
         let mut plan = Vec::new();
         for p in 1..=self.participants {
             let order = &orders[(p - 1) % orders.len()];
             let participant_seed = derive_seed(self.seed, &[p as u64]);
-            for (block, &ci) in order.iter().enumerate() {
-                let condition = self.conditions[ci];
+            let blocks = order.iter().map(|&ci| self.conditions[ci]).chain(floor.iter().copied());
+            for (block, condition) in blocks.enumerate() {
                 for run in 1..=self.trials_per_condition {
                     let seed = derive_seed(self.seed, &[p as u64, condition.seed_code(), run as u64]);
                     plan.push(PlannedTrial {
@@ -145,7 +171,8 @@ impl StudyConfig {
     pub fn force_figure_trials(&self) -> Vec<String> {
         let mut firsts: Vec<PlannedTrial> = self.plan().into_iter().filter(|p| p.participant == 1 && p.run == 1).collect();
         // In the order of the conditions, not of participant 1's blocks.
-        firsts.sort_by_key(|p| self.conditions.iter().position(|c| *c == p.condition));
+        let all = self.all_conditions();
+        firsts.sort_by_key(|p| all.iter().position(|c| *c == p.condition));
         firsts.into_iter().map(|p| p.id).collect()
     }
 }
