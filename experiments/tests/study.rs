@@ -262,11 +262,20 @@ fn a_bad_configuration_is_refused_before_any_work() {
 fn the_default_plan_counterbalances_and_seeds_every_trial() {
     let config = StudyConfig::default();
     let plan = config.plan();
-    assert_eq!(plan.len(), 15 * 3 * 3);
+    // The three conditions of Table I, then the no-fixture floor, for everyone.
+    assert_eq!(plan.len(), 15 * 3 * 3 + 15 * 3);
+    assert!(plan.iter().filter(|t| t.condition == Condition::NoFixture).all(|t| t.block == 4));
+    // Adding the floor changes no other trial.
+    let without = StudyConfig { floor: Vec::new(), ..StudyConfig::default() }.plan();
+    assert_eq!(without.len(), 135);
+    assert!(without.iter().all(|t| plan.contains(t)));
     // Each of the 6 orders of 3 conditions is used, the first 12 participants cover each twice.
     let order = |p: usize| -> Vec<Condition> {
-        let mut blocks: Vec<(usize, Condition)> =
-            plan.iter().filter(|t| t.participant == p && t.run == 1).map(|t| (t.block, t.condition)).collect();
+        let mut blocks: Vec<(usize, Condition)> = plan
+            .iter()
+            .filter(|t| t.participant == p && t.run == 1 && t.condition != Condition::NoFixture)
+            .map(|t| (t.block, t.condition))
+            .collect();
         blocks.sort_by_key(|b| b.0);
         blocks.into_iter().map(|b| b.1).collect()
     };
@@ -372,18 +381,35 @@ fn the_report_summarises_known_records() {
 /// The committed study configurations (results/calibration/*.json) still read as studies.
 #[test]
 fn committed_study_configurations_parse() {
-    let dir = vfbench_sim::repo_root().join("results/calibration");
-    let mut n = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
+    // The committed study and every calibration evaluation: their study.json parse, validate,
+    // and plan what their records hold; the calibration populations are calibrations, with
+    // seeds disjoint from the default study's.
+    let root = vfbench_sim::repo_root();
+    let mut folders = vec![root.join("results/study")];
+    for entry in std::fs::read_dir(root.join("results/calibration")).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "json") {
-            let text = std::fs::read_to_string(&path).unwrap();
-            let config: StudyConfig = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            config.validate().unwrap();
-            n += 1;
+        if path.join("study.json").exists() {
+            folders.push(path);
         }
     }
-    assert!(n >= 2, "{n} configurations in {}", dir.display());
+    assert!(folders.len() >= 3, "{folders:?}");
+    for folder in &folders {
+        let m = manifest_of(folder);
+        m.config.validate().unwrap_or_else(|e| panic!("{}: {e:#}", folder.display()));
+        let records = vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap();
+        assert_eq!(records.len(), m.config.plan().len(), "{}", folder.display());
+        if folder.ends_with("study") {
+            assert_eq!(m.config.purpose, vfbench::study::Purpose::Study);
+        } else {
+            assert_eq!(m.config.purpose, vfbench::study::Purpose::Calibration);
+            assert!(vfbench::calibrate::shared_seeds(&StudyConfig::default(), &m.config).is_empty());
+        }
+    }
+}
+
+fn manifest_of(folder: &std::path::Path) -> vfbench::study::StudyManifest {
+    let text = std::fs::read_to_string(folder.join("study.json")).unwrap();
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", folder.display()))
 }
 
 /// A condition without an insertion shows "–" where its times would be, never "NaN".
