@@ -64,7 +64,7 @@ impl AlignmentBelief {
     /// ```
     pub fn update(&mut self, measured_m: Vector2<f64>, measurement_sd_m: f64) {
         let r = measurement_sd_m * measurement_sd_m;
-        if !(r > 0.0) || !r.is_finite() {
+        if r.is_nan() || r <= 0.0 || r.is_infinite() {
             // A perfect look (it cannot be with the sampled parameters): the offset is known.
             self.mean_m = measured_m;
             self.var_m2 = 0.0;
@@ -93,10 +93,10 @@ fn normal_cdf(x: f64) -> f64 {
 /// of the disc within 9 s of the mean (the rest weighs < 1e-18). At μ = 0 it is
 /// 1 − exp(−r²/(2s²)) (tested, and against Monte Carlo).
 pub fn p_within_radius(mean_dist: f64, sd: f64, radius: f64) -> f64 {
-    if !(radius > 0.0) || !mean_dist.is_finite() || !sd.is_finite() || !radius.is_finite() {
+    if radius.is_nan() || radius <= 0.0 || !mean_dist.is_finite() || !sd.is_finite() || !radius.is_finite() {
         return 0.0;
     }
-    if !(sd > radius * 1e-9) {
+    if sd <= radius * 1e-9 {
         return if mean_dist < radius { 1.0 } else { 0.0 };
     }
     let lo = (mean_dist - 9.0 * sd).max(-radius);

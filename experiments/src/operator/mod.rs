@@ -277,8 +277,15 @@ impl Operator {
         self.work.alignments += 1;
     }
 
-    /// One decision of the alignment at the end of a fixation (see the module docs).
+    /// One decision of the alignment at the end of a fixation (see the module docs). Every plan
+    /// made here starts from the plug where the person sees it (a sub-movement is planned from
+    /// the perceived current position, Meyer et al. 1988), and the on-line correction restarts
+    /// from zero: what the hand was holding against (a fixture's pull) is let go at each look,
+    /// and only what the person then sees is corrected.
     fn after_look(&mut self, t: f64, truth: &Pose, seen: &Pose, height_m: f64, cmd: &Pose) {
+        let anchored = Pose::new(Vector3::new(seen.position.x, seen.position.y, cmd.position.z), cmd.rotation);
+        let cmd = &anchored;
+        self.correction = Vector3::zeros();
         let (measured, sd) = self.look_at_offset(t, truth, seen, height_m);
         self.looks_this_alignment += 1;
         self.belief.diffuse(DRIFT_M_PER_SQRT_S * DRIFT_M_PER_SQRT_S, t - self.belief_time_s);
