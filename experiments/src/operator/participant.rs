@@ -87,7 +87,7 @@ impl Default for Calibration {
 }
 
 /// The fitted Fitts slope (results/calibration/README.md).
-pub const DEFAULT_FITTS_B_S_PER_BIT: f64 = 1.45;
+pub const DEFAULT_FITTS_B_S_PER_BIT: f64 = 3.857;
 
 impl Participant {
     /// Draws a participant with the calibrated `calibration`.
