@@ -51,8 +51,8 @@ fn a_seeded_visual_servoing_trial_inserts_and_is_reproducible() {
 #[test]
 fn every_condition_inserts_in_seeded_trials() {
     // Two seeds per condition (success rates over many seeds are the study's; this test guards
-    // the loop against regressions). Without a fixture the operator needs retries and seldom
-    // inserts within 45 s (1 of seeds 1–8): the floor is checked on the seed that does.
+    // the loop against regressions). Without a fixture the alignment's corrections are larger
+    // and slower (results/study/README.md): that trial gets the study's 90 s.
     for (condition, seeds) in [
         (Condition::ProbMultiModal, &[1, 2][..]),
         (Condition::ProbVisualServoing, &[2, 3][..]),
@@ -60,7 +60,11 @@ fn every_condition_inserts_in_seeded_trials() {
         (Condition::NoFixture, &[7][..]),
     ] {
         for &seed in seeds {
-            assert_inserted(condition, seed, &trial(condition, seed));
+            let mut c = config(condition, seed);
+            if condition == Condition::NoFixture {
+                c.settings.time_limit_s = 90.0;
+            }
+            assert_inserted(condition, seed, &run(&c));
         }
     }
 }

@@ -304,7 +304,7 @@ fn the_default_plan_counterbalances_and_seeds_every_trial() {
 /// the hand-computed mean and variance, Table II the ANOVA of the layout, failures are listed.
 #[test]
 fn the_report_summarises_known_records() {
-    let config = StudyConfig { participants: 4, trials_per_condition: 2, ..Default::default() };
+    let config = StudyConfig { participants: 4, trials_per_condition: 2, floor: Vec::new(), ..Default::default() };
     let plan = config.plan();
     let records: Vec<TrialRecord> = plan
         .iter()
