@@ -57,6 +57,20 @@ pub struct Evaluation {
     pub residual_s: f64,
 }
 
+impl Evaluation {
+    /// The evaluation at `b` from the calibration population's summary row.
+    pub fn of(target: Target, b: f64, row: &crate::report::ConditionSummary) -> Evaluation {
+        Evaluation {
+            fitts_b_s_per_bit: b,
+            trials: row.trials,
+            inserted: row.inserted,
+            time_mean_s: row.time_mean_s,
+            time_sd_s: row.time_sd_s,
+            residual_s: row.time_mean_s - target.time_mean_s,
+        }
+    }
+}
+
 /// The calibration's result, written to results/calibration/calibration.json.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fit {

@@ -516,24 +516,17 @@ fn run(cli: Cli) -> Result<()> {
             let runner = vfbench::study::trial_runner(&fixtures);
             let started = std::time::Instant::now();
             let target = calibrate::Target::paper();
+            // The seeds do not depend on b: checked once.
+            let shared = calibrate::shared_seeds(&study, &calibrate::population(&study, b0));
+            if !shared.is_empty() {
+                bail!("the calibration population shares {} seeds with the default study", shared.len());
+            }
             let fit = calibrate::fit(target, b0, b1, |b| {
                 let population = calibrate::population(&study, b);
-                let shared = calibrate::shared_seeds(&study, &population);
-                if !shared.is_empty() {
-                    bail!("the calibration population shares {} seeds with the default study", shared.len());
-                }
                 let folder = out.join(format!("b_{b:.3}"));
                 let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
                 let records = vfbench::study::run_study(&population, &folder, &options, &runner, &command)?;
-                let s = vfbench::report::summarise(&population.conditions, &records).remove(0);
-                let e = calibrate::Evaluation {
-                    fitts_b_s_per_bit: b,
-                    trials: s.trials,
-                    inserted: s.inserted,
-                    time_mean_s: s.time_mean_s,
-                    time_sd_s: s.time_sd_s,
-                    residual_s: s.time_mean_s - target.time_mean_s,
-                };
+                let e = calibrate::Evaluation::of(target, b, &vfbench::report::summarise(&population.conditions, &records)[0]);
                 outln!(
                     "b {b:.3} s/bit: {}/{} inserted, time mean {:.2} s (SD {:.2}), residual {:+.2} s",
                     e.inserted,

@@ -187,11 +187,6 @@ impl Operator {
         &self.perceived_target
     }
 
-    /// The person's belief about the plug's offset from the socket (meaningful while aligning).
-    pub fn belief(&self) -> &AlignmentBelief {
-        &self.belief
-    }
-
     /// Looks, sub-movements and alignments so far.
     pub fn work(&self) -> Work {
         self.work
@@ -282,9 +277,9 @@ impl Operator {
     /// the perceived current position, Meyer et al. 1988), and the on-line correction restarts
     /// from zero: what the hand was holding against (a fixture's pull) is let go at each look,
     /// and only what the person then sees is corrected.
-    fn after_look(&mut self, t: f64, truth: &Pose, seen: &Pose, height_m: f64, cmd: &Pose) {
-        let anchored = Pose::new(Vector3::new(seen.position.x, seen.position.y, cmd.position.z), cmd.rotation);
-        let cmd = &anchored;
+    fn after_look(&mut self, t: f64, truth: &Pose, seen: &Pose, height_m: f64, intended: &Pose) {
+        // The plug as seen, at the planned height and rotation: where every plan below starts.
+        let cmd = &Pose::new(Vector3::new(seen.position.x, seen.position.y, intended.position.z), intended.rotation);
         self.correction = Vector3::zeros();
         let (measured, sd) = self.look_at_offset(t, truth, seen, height_m);
         self.looks_this_alignment += 1;
@@ -292,10 +287,10 @@ impl Operator {
         self.belief_time_s = t;
         self.belief.update(measured, sd);
         // Where the person now believes the socket to be: the plug as seen, less the offset.
-        let believed_socket = seen.position.xy() - self.belief.mean_m();
+        let offset = self.belief.mean_m();
+        let believed_socket = seen.position.xy() - offset;
         self.perceived_target.position.x = believed_socket.x;
         self.perceived_target.position.y = believed_socket.y;
-        let offset = self.belief.mean_m();
         let rotation = self.perceived_target.rotation;
         let p_in = self.belief.p_within(AIM_TOLERANCE_M);
         log::debug!(
