@@ -9,7 +9,7 @@ use vfbench_sim::models::cubesat;
 
 use crate::camera::CameraModel;
 use crate::condition::Condition;
-use crate::operator::Calibration;
+use crate::operator::{Calibration, Population};
 
 /// Upper bound of the camera image (pixels): the models' offscreen buffer.
 pub const MAX_CAMERA_SIZE_PX: [u32; 2] = [640, 480];
@@ -37,8 +37,10 @@ pub struct TrialConfig {
 pub struct TrialSettings {
     /// The operator's target connector (VI-C: the front-left F).
     pub target: char,
-    /// Optionally switch to another connector at a time (s) of the trial.
+    /// Optionally switch to another connector at a time (s) of the trial …
     pub switch_to: Option<(f64, char)>,
+    /// … then, or at the operator's first arrival above their target after it.
+    pub switch_trigger: SwitchTrigger,
     pub camera_rate_hz: f64,
     pub camera_latency_s: f64,
     /// CAM1 image size (pixels, at most [`MAX_CAMERA_SIZE_PX`]).
@@ -56,6 +58,11 @@ pub struct TrialSettings {
     /// Offset of the start pose from above the board centre (m, world x and y).
     pub start_offset_xy_m: [f64; 2],
     pub calibration: Calibration,
+    /// Who the operators are: the ranges their parameters are drawn from (`population.rs`).
+    pub population: Population,
+    /// What the input device feeds back to the hand (controller/src/teleop.rs): the coupling
+    /// force (default) or (2) read literally.
+    pub feedback: CouplingFeedback,
     /// Render and detect at all (demonstrations without fixtures are recorded without camera).
     pub camera_enabled: bool,
 }
@@ -65,6 +72,7 @@ impl Default for TrialSettings {
         TrialSettings {
             target: 'F',
             switch_to: None,
+            switch_trigger: SwitchTrigger::Time,
             camera_rate_hz: 30.0,
             camera_latency_s: 0.033,
             camera_size_px: MAX_CAMERA_SIZE_PX,
@@ -75,7 +83,42 @@ impl Default for TrialSettings {
             start_height_m: 0.2,
             start_offset_xy_m: [0.0, 0.0],
             calibration: Calibration::default(),
+            population: Population::default(),
+            feedback: CouplingFeedback::Coupling,
             camera_enabled: true,
+        }
+    }
+}
+
+/// When a switch of target (`TrialSettings::switch_to`) happens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SwitchTrigger {
+    /// At the switch time.
+    #[default]
+    Time,
+    /// At the first instant at or after the switch time when the operator has arrived above
+    /// their target and begun to align: a change of mind near the board, the switch the
+    /// paper's users made (VI-C).
+    Arrival,
+}
+
+/// What (2) feeds back to the hand (`vfbench_controller::teleop::Feedback`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum CouplingFeedback {
+    /// The position-computed coupling force: the hand feels the fixture (the study's setting).
+    #[default]
+    Coupling,
+    /// −α Ad_ir w_ee,remote with the fixture inside w_ee,remote: (2) read literally.
+    RemoteWrench,
+}
+
+impl CouplingFeedback {
+    pub fn teleop(self) -> vfbench_controller::teleop::Feedback {
+        match self {
+            CouplingFeedback::Coupling => vfbench_controller::teleop::Feedback::Coupling,
+            CouplingFeedback::RemoteWrench => vfbench_controller::teleop::Feedback::RemoteWrench,
         }
     }
 }
@@ -137,6 +180,7 @@ impl TrialSettings {
         within("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit, false, 10.0, "s/bit")?;
         within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
         within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
+        self.population.validate()?;
         let [w, h] = self.camera_size_px;
         let [max_w, max_h] = MAX_CAMERA_SIZE_PX;
         if w == 0 || h == 0 || w > max_w || h > max_h {

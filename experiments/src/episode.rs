@@ -16,7 +16,7 @@ use vfbench_sim::models::{self, cubesat};
 use vfbench_sim::{ArmId, ArmState, ContactPairId, Sim};
 
 use crate::condition::{Design, FixtureForces, FixtureInput, Fixtures};
-use crate::config::{Outputs, TrialConfig};
+use crate::config::{Outputs, SwitchTrigger, TrialConfig};
 use crate::geometry::{insertion_state, to_pose};
 use crate::judge::{End, Judge};
 use crate::metrics::{Metrics, Running, StageCosts, TickSample};
@@ -84,6 +84,7 @@ struct Task {
     target: char,
     target_site: Pose,
     switch_to: Option<(f64, char)>,
+    switch_trigger: SwitchTrigger,
     /// The expected target of (18): the board centre at insertion height, supplied externally.
     x_expected: Pose,
 }
@@ -136,12 +137,17 @@ impl<'f> Episode<'f> {
             target: settings.target,
             target_site,
             switch_to: settings.switch_to,
+            switch_trigger: settings.switch_trigger,
             x_expected: Pose::new(Vector3::new(b[0], b[1], cubesat::BOARD_TOP_Z_M + cubesat::FLOOR_M), target_site.rotation),
         };
         // ref. [3]'s vision target is the target as programmed before the trial.
         let perception =
             Perception::new(&sim, settings, config.seed, design.detector.clone(), design.vision, target_site, remote.ee_site())?;
-        let participant = Participant::sample(&mut seeds::rng(config.participant_seed(), Stream::Participant), &settings.calibration);
+        let participant = Participant::sample(
+            &mut seeds::rng(config.participant_seed(), Stream::Participant),
+            &settings.calibration,
+            &settings.population,
+        );
         let frames = FrameMap {
             remote_from_input: Pose::new(
                 Vector3::from(models::REMOTE_BASE_POS_M) - Vector3::from(models::INPUT_BASE_POS_M),
@@ -164,7 +170,7 @@ impl<'f> Episode<'f> {
             design,
             perception,
             operator,
-            teleop: TeleopParams::default(),
+            teleop: TeleopParams { feedback: settings.feedback.teleop(), ..TeleopParams::default() },
             frames,
             task,
             judge,
@@ -226,8 +232,13 @@ impl<'f> Episode<'f> {
     /// The operator changes their mind (the paper's flexibility: users switched targets).
     fn switch_target_if_due(&mut self, t: f64) -> Result<()> {
         if let Some((t_switch, label)) = self.task.switch_to {
-            if t >= t_switch {
+            let arrived = match self.task.switch_trigger {
+                SwitchTrigger::Time => true,
+                SwitchTrigger::Arrival => self.operator.phase == Phase::Align,
+            };
+            if t >= t_switch && arrived {
                 self.task.switch_to = None;
+                self.metrics.switched_at_s = Some(t);
                 self.task.target = label;
                 self.task.target_site = site_of(&self.judge, label)?;
                 self.operator.switch_target();

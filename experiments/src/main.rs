@@ -96,6 +96,10 @@ enum Command {
         /// written for a shard.
         #[arg(long, value_name = "K/N")]
         shard: Option<vfbench::shard::Shard>,
+        /// The operator population (default, novice, expert, high-tremor, long-delay;
+        /// experiments/src/operator/population.rs); overrides the configuration's.
+        #[arg(long, value_parser = parse_population)]
+        population: Option<vfbench::operator::Population>,
     },
     /// Run one trial headlessly and print its metrics as one JSON line.
     Trial {
@@ -130,6 +134,13 @@ enum Command {
         /// trial of a study with default settings).
         #[arg(long)]
         participant_seed: Option<u64>,
+        /// The operator population the participant is drawn from.
+        #[arg(long, value_parser = parse_population)]
+        population: Option<vfbench::operator::Population>,
+        /// Switch when the operator first arrives above the target at or after --switch-at-s
+        /// (a change of mind near the board) rather than at that time.
+        #[arg(long)]
+        switch_on_arrival: bool,
     },
     /// Record demonstrations from simulated operators and fit the trajectory fixtures
     /// (models/fixtures/trajectory_towards_{E,F}.gmm).
@@ -229,6 +240,13 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
     let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
     let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("{v:?}: {e}"));
     Ok([p(w)?, p(h)?])
+}
+
+/// A named operator population.
+fn parse_population(name: &str) -> Result<vfbench::operator::Population, String> {
+    vfbench::operator::Population::named(name).ok_or_else(|| {
+        format!("unknown population {name:?}; the named ones are {}", vfbench::operator::population::NAMES.join(", "))
+    })
 }
 
 fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
@@ -348,6 +366,7 @@ fn run(cli: Cli) -> Result<()> {
             rrd,
             retry_failed,
             shard,
+            population,
         } => {
             let mut study = match (&config, quick) {
                 (Some(path), _) => {
@@ -376,6 +395,9 @@ fn run(cli: Cli) -> Result<()> {
             }
             if let Some(v) = time_limit_s {
                 study.trial.time_limit_s = v;
+            }
+            if let Some(v) = population {
+                study.trial.population = v;
             }
             study.validate().context("bad study configuration")?;
             ensure_writable(&out)?;
@@ -426,6 +448,8 @@ fn run(cli: Cli) -> Result<()> {
             fitts_b_s_per_bit,
             rrd,
             participant_seed,
+            population,
+            switch_on_arrival,
         } => {
             let mut config = vfbench::TrialConfig::new(condition, seed);
             config.participant_seed = participant_seed;
@@ -436,6 +460,12 @@ fn run(cli: Cli) -> Result<()> {
             s.lens_covered = lens_covered;
             s.time_limit_s = time_limit_s;
             s.switch_to = switch_to.map(|c| (switch_at_s, c.to_ascii_uppercase()));
+            if switch_on_arrival {
+                s.switch_trigger = vfbench::config::SwitchTrigger::Arrival;
+            }
+            if let Some(v) = population {
+                s.population = v;
+            }
             s.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
             let outputs = vfbench::Outputs { trace, rrd_path: rrd, ..Default::default() };
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;

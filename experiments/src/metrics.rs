@@ -71,6 +71,19 @@ pub struct Metrics {
     /// The operator's looks, corrective sub-movements and alignments (`operator.rs`).
     #[serde(default)]
     pub operator_work: crate::operator::Work,
+    /// When the operator switched target (s), if the trial had a switch (`TrialSettings`).
+    #[serde(default)]
+    pub switched_at_s: Option<f64>,
+}
+
+impl Metrics {
+    /// From the switch of target to insertion (s): None without a switch or an insertion.
+    pub fn time_after_switch_s(&self) -> Option<f64> {
+        match (self.success, self.switched_at_s) {
+            (true, Some(t)) => Some(self.sim_time_s - t),
+            _ => None,
+        }
+    }
 }
 
 /// Time per operator phase (s).

@@ -33,6 +33,7 @@
 pub mod belief;
 mod min_jerk;
 mod participant;
+pub mod population;
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector6};
 use rand::Rng;
@@ -44,6 +45,7 @@ use vfbench_controller::manifold::{Pose, Quat};
 use belief::AlignmentBelief;
 use min_jerk::MinJerk;
 pub use participant::{Calibration, Participant, DEFAULT_FITTS_B_S_PER_BIT};
+pub use population::Population;
 
 /// The capture range the person aims for (m): the paper's position tolerance, 0.7 mm (VI-C),
 /// which the participants were told.

@@ -5,6 +5,8 @@ use rand::Rng;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
+use super::population::{draw, Population};
+
 /// One simulated participant's parameters, drawn from documented distributions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Participant {
@@ -90,31 +92,33 @@ impl Default for Calibration {
 pub const DEFAULT_FITTS_B_S_PER_BIT: f64 = 3.857;
 
 impl Participant {
-    /// Draws a participant with the calibrated `calibration`.
-    pub fn sample(rng: &mut impl Rng, calibration: &Calibration) -> Participant {
-        let k = 1.5 * rng.random_range(200.0..800.0);
-        let k_rot = rng.random_range(1.0..3.0);
+    /// Draws a participant of `population` with the calibrated `calibration` (the default
+    /// population's draws are the ranges documented on the fields above).
+    pub fn sample(rng: &mut impl Rng, calibration: &Calibration, population: &Population) -> Participant {
+        let k = 1.5 * draw(rng, population.hand_stiffness_n_per_m);
+        let k_rot = draw(rng, population.hand_stiffness_rot);
         let normal = |rng: &mut dyn rand::RngCore, mean: f64, sd: f64| Normal::new(mean, sd).map(|n| n.sample(rng)).unwrap_or(mean);
+        let [delay_lo, delay_hi] = population.visual_delay_range_s;
         Participant {
             hand_stiffness_n_per_m: k,
             hand_damping_n_s_per_m: 0.05 * k,
             hand_stiffness_rot: k_rot,
             hand_damping_rot: 0.05 * k_rot,
-            tremor_rms_m: rng.random_range(50e-6..200e-6),
-            tremor_hz: rng.random_range(8.0..12.0),
-            visual_delay_s: normal(rng, 0.2, 0.03).clamp(0.12, 0.3),
+            tremor_rms_m: draw(rng, population.tremor_rms_m),
+            tremor_hz: draw(rng, population.tremor_hz),
+            visual_delay_s: normal(rng, population.visual_delay_mean_s, population.visual_delay_sd_s).clamp(delay_lo, delay_hi),
             fitts_a_s: 0.3,
-            fitts_b_s_per_bit: calibration.fitts_b_s_per_bit * rng.random_range(0.7..1.3),
-            perception_floor_m: rng.random_range(0.4e-3..0.9e-3),
-            perception_slope: rng.random_range(0.01..0.03),
-            perception_yaw_floor_rad: rng.random_range(0.3..1.0f64).to_radians(),
-            visual_gain_per_s: rng.random_range(1.0..2.0),
-            insert_speed_m_per_s: rng.random_range(3e-3..8e-3),
-            yield_m_per_n_s: rng.random_range(0.5e-3..2e-3),
-            fixation_s: rng.random_range(0.2..0.4),
-            offset_weber_fraction: rng.random_range(0.05..0.15),
-            motor_noise_fraction: rng.random_range(0.05..0.10),
-            insert_criterion: rng.random_range(0.7..0.9),
+            fitts_b_s_per_bit: calibration.fitts_b_s_per_bit * population.fitts_b_scale * draw(rng, population.fitts_b_spread),
+            perception_floor_m: draw(rng, population.perception_floor_m),
+            perception_slope: draw(rng, population.perception_slope),
+            perception_yaw_floor_rad: draw(rng, population.perception_yaw_floor_deg).to_radians(),
+            visual_gain_per_s: draw(rng, population.visual_gain_per_s),
+            insert_speed_m_per_s: draw(rng, population.insert_speed_m_per_s),
+            yield_m_per_n_s: draw(rng, population.yield_m_per_n_s),
+            fixation_s: draw(rng, population.fixation_s),
+            offset_weber_fraction: draw(rng, population.offset_weber_fraction),
+            motor_noise_fraction: draw(rng, population.motor_noise_fraction),
+            insert_criterion: draw(rng, population.insert_criterion),
         }
     }
 
