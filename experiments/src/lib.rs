@@ -28,6 +28,8 @@
 //! | poses of the task (insertion pose, plug against socket) | VI-C | [`geometry`] |
 //! | the study: plan, counterbalancing, parallel runner, resume | VI-C | [`study`] |
 //! | the operator's calibration on a held-out population | VI-C, Table I | [`calibrate`] |
+//! | the conclusions across operator populations | – | [`sensitivity`], `operator::population` |
+//! | a change of target near the board (flexibility) | VI-C, Table I | [`flexibility`] |
 //! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
 //! | a study split into shards (Slurm array tasks) and merged | – | [`shard`] |
 //! | Table I and Table II, the report | Tables I, II | [`report`], [`stats`] |
@@ -50,6 +52,7 @@ pub mod detection;
 pub mod detector_eval;
 pub mod episode;
 pub mod figures;
+pub mod flexibility;
 pub mod geometry;
 pub mod ik;
 pub mod judge;
@@ -60,6 +63,7 @@ pub mod provenance;
 pub mod recording;
 pub mod report;
 pub mod seeds;
+pub mod sensitivity;
 pub mod shard;
 pub mod stats;
 pub mod study;

@@ -213,6 +213,39 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
         threads: Option<u16>,
     },
+    /// Run the default study design on each operator population and report which conclusions
+    /// hold in all of them; writes OUT/sensitivity.{md,json} and one study folder per population
+    /// (a population whose folder holds its complete study is read, not rerun).
+    Sensitivity {
+        #[arg(long, default_value = "results/sensitivity")]
+        out: PathBuf,
+        /// Comma-separated populations (experiments/src/operator/population.rs).
+        #[arg(long, value_delimiter = ',', default_values_t = vfbench::operator::population::NAMES.map(String::from))]
+        populations: Vec<String>,
+        /// The default population's study folder (the committed default study by default).
+        #[arg(long, default_value = "results/study")]
+        default_study: PathBuf,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
+    },
+    /// The flexibility experiment: every participant sets out for F and switches near the board
+    /// to each of --to, under every condition, with the study's settings and the paper's read
+    /// literally; writes OUT/flexibility.{md,json,csv} and one study folder per variant and
+    /// target (complete ones are read, not rerun).
+    Flexibility {
+        #[arg(long, default_value = "results/flexibility")]
+        out: PathBuf,
+        #[arg(long, default_value_t = 15)]
+        participants: usize,
+        /// The connectors switched to (comma-separated).
+        #[arg(long, value_delimiter = ',', default_values_t = ['A', 'B', 'D'])]
+        to: Vec<char>,
+        /// The settings variants.
+        #[arg(long, value_enum, value_delimiter = ',', default_values_t = [vfbench::flexibility::Variant::Study, vfbench::flexibility::Variant::Literal])]
+        variants: Vec<vfbench::flexibility::Variant>,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
+    },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
         /// Only check that the committed files are up to date (exit 1 if not).
@@ -244,9 +277,8 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
 
 /// A named operator population.
 fn parse_population(name: &str) -> Result<vfbench::operator::Population, String> {
-    vfbench::operator::Population::named(name).ok_or_else(|| {
-        format!("unknown population {name:?}; the named ones are {}", vfbench::operator::population::NAMES.join(", "))
-    })
+    vfbench::operator::Population::named(name)
+        .ok_or_else(|| format!("unknown population {name:?}; the named ones are {}", vfbench::operator::population::NAMES.join(", ")))
 }
 
 fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
@@ -575,6 +607,88 @@ fn run(cli: Cli) -> Result<()> {
             std::fs::write(out.join("calibration.json"), serde_json::to_string_pretty(&json)? + "\n")?;
             outln!("{md}");
             outln!("wrote {}/calibration.{{json,md}}", out.display());
+        }
+        Command::Sensitivity { out, populations, default_study, threads } => {
+            let mut chosen = Vec::new();
+            for name in &populations {
+                let population = parse_population(name).map_err(anyhow::Error::msg)?;
+                let mut study = vfbench::study::StudyConfig::default();
+                study.trial.population = population;
+                study.validate().with_context(|| format!("population {name}"))?;
+                let folder = if *name == "default" { default_study.clone() } else { out.join(name) };
+                chosen.push((name.clone(), study, folder));
+            }
+            if chosen.is_empty() {
+                bail!("--populations: name at least one");
+            }
+            ensure_writable(&out)?;
+            let threads = workers(threads)?;
+            let command = command_line();
+            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+            let runner = vfbench::study::trial_runner(&fixtures);
+            let started = std::time::Instant::now();
+            let mut results = Vec::new();
+            for (name, study, folder) in &chosen {
+                log::info!("population {name}: {}", folder.display());
+                let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
+                let (manifest, records) = vfbench::study::run_or_read(study, folder, &options, &runner, &command)?;
+                results.push(vfbench::sensitivity::analyse(
+                    name,
+                    &folder.display().to_string(),
+                    &manifest.git_revision,
+                    &manifest.config,
+                    &records,
+                ));
+            }
+            let wall_s = started.elapsed().as_secs_f64();
+            let md = vfbench::sensitivity::markdown(&results, &command, wall_s);
+            let json = serde_json::json!({
+                "command": command,
+                "provenance": vfbench::provenance::Provenance::collect(),
+                "wall_time_s": wall_s,
+                "populations": results,
+                "consistency": vfbench::sensitivity::consistency(&results),
+                "claims": vfbench::sensitivity::claims(&results),
+            });
+            std::fs::write(out.join("sensitivity.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+            std::fs::write(out.join("sensitivity.md"), &md)?;
+            outln!("{md}");
+            outln!("wrote {}/sensitivity.{{json,md}}", out.display());
+        }
+        Command::Flexibility { out, participants, to, variants, threads } => {
+            use vfbench::flexibility::{analyse, markdown, Design};
+            let design = Design { participants, to: to.iter().map(|c| c.to_ascii_uppercase()).collect(), variants, ..Design::default() };
+            design.validate().context("bad flexibility design")?;
+            ensure_writable(&out)?;
+            let threads = workers(threads)?;
+            let command = command_line();
+            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+            let runner = vfbench::study::trial_runner(&fixtures);
+            let started = std::time::Instant::now();
+            let (mut rows, mut all_records, mut revisions) = (Vec::new(), Vec::new(), std::collections::BTreeSet::new());
+            for &variant in &design.variants {
+                let mut by_target = Vec::new();
+                for &t in &design.to {
+                    let folder = Design::folder(&out, variant, t);
+                    log::info!("{} settings, switch to {t}: {}", variant.name(), folder.display());
+                    let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
+                    let (manifest, records) = vfbench::study::run_or_read(&design.study(variant, t), &folder, &options, &runner, &command)?;
+                    revisions.insert(format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" }));
+                    all_records.extend(records.iter().map(|r| (variant, t, r.clone())));
+                    by_target.push((t, records));
+                }
+                rows.extend(analyse(variant, design.participants, &by_target));
+            }
+            let wall_s = started.elapsed().as_secs_f64();
+            let revision = revisions.into_iter().collect::<Vec<_>>().join(", ");
+            let md = markdown(&design, &rows, &command, &revision, wall_s);
+            let json =
+                serde_json::json!({ "command": command, "revision": revision, "wall_time_s": wall_s, "design": design, "rows": rows });
+            std::fs::write(out.join("flexibility.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+            std::fs::write(out.join("flexibility.md"), &md)?;
+            vfbench::flexibility::write_trials_csv(&out.join("flexibility.csv"), &all_records)?;
+            outln!("{md}");
+            outln!("wrote {}/flexibility.{{json,md}}", out.display());
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

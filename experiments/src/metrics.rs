@@ -72,7 +72,8 @@ pub struct Metrics {
     #[serde(default)]
     pub operator_work: crate::operator::Work,
     /// When the operator switched target (s), if the trial had a switch (`TrialSettings`).
-    #[serde(default)]
+    /// Absent from the records of trials without a switch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub switched_at_s: Option<f64>,
 }
 

@@ -306,6 +306,14 @@ pub fn markdown(
         wall_s / 60.0,
         records_wall_s / 60.0
     );
+    if c.trial.population != crate::operator::Population::default() {
+        let _ = writeln!(
+            s,
+            "Operator population: `{}` (not the study's default; its ranges are in `study.json`, the named ones in \
+             experiments/src/operator/population.rs).\n",
+            c.trial.population.name
+        );
+    }
     let _ = writeln!(s, "## Table I — simulation beside the paper\n");
     let _ = writeln!(
         s,

@@ -552,6 +552,33 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     Ok(plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect())
 }
 
+/// A study's records: read when `out` holds this very study complete (nothing is rewritten), run
+/// or resumed otherwise ([`run_study`]). Returns the manifest and the records in plan order.
+pub fn run_or_read(
+    config: &StudyConfig,
+    out: &Path,
+    options: &RunOptions,
+    runner: &Runner,
+    command: &str,
+) -> Result<(StudyManifest, Vec<TrialRecord>)> {
+    let manifest_path = out.join("study.json");
+    let read_manifest = || -> Result<StudyManifest> {
+        let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("reading {}", manifest_path.display()))?;
+        serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", manifest_path.display()))
+    };
+    if let Ok(manifest) = read_manifest() {
+        if manifest.format == RECORD_FORMAT && manifest.config == *config && manifest.shard.is_none() {
+            let done = read_records(&out.join("trials.jsonl"))?;
+            let plan = config.plan();
+            if plan.iter().all(|p| done.get(&p.id).is_some_and(|r| r.plan == *p)) {
+                return Ok((manifest, plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect()));
+            }
+        }
+    }
+    let records = run_study(config, out, options, runner, command)?;
+    Ok((read_manifest()?, records))
+}
+
 /// The study's progress: a bar with the ETA on a terminal (indicatif), a log line every 10 %
 /// otherwise. The ETA counts only the trials of this pass.
 struct Progress {
@@ -600,9 +627,15 @@ impl Progress {
 }
 
 /// The per-trial CSV: one row per trial in plan order, every metric, columns from the record's
-/// serde form (`table.rs`).
+/// serde form (`table.rs`); the switch time is a column in studies with a switch of target.
 pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
-    crate::table::write_csv(path, &TrialRecord::template(), records, &["metrics"])
+    let mut template = TrialRecord::template();
+    if records.iter().any(|r| r.metrics.as_ref().is_some_and(|m| m.switched_at_s.is_some())) {
+        if let Some(m) = template.metrics.as_mut() {
+            m.switched_at_s = Some(0.0);
+        }
+    }
+    crate::table::write_csv(path, &template, records, &["metrics"])
 }
 
 /// The output folder of a study by default: results/study.

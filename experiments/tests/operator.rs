@@ -52,7 +52,8 @@ impl Run {
 /// Runs the operator from 8 cm above the board (offset 2 cm) until it holds the plug in the
 /// socket or 40 s pass. `truth_at(t)` is the socket's true pose at time t.
 fn run(seed: u64, fixture: Option<Fixture>, truth_at: impl Fn(f64) -> Pose) -> Run {
-    let participant = Participant::sample(&mut seeds::rng(seed, Stream::Participant), &Calibration::default(), &vfbench::operator::Population::default());
+    let participant =
+        Participant::sample(&mut seeds::rng(seed, Stream::Participant), &Calibration::default(), &vfbench::operator::Population::default());
     let mut operator = Operator::new(participant, Pose::IDENTITY, seeds::stream_seed(seed, Stream::Operator));
     let s0 = socket();
     let mut x = Vector3::new(s0.position.x + 0.02, s0.position.y - 0.01, BOARD_Z_M + 0.08);

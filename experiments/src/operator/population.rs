@@ -87,12 +87,7 @@ impl Population {
         let base = Population { name: name.to_string(), ..Population::default() };
         Some(match name {
             "default" => base,
-            "novice" => Population {
-                fitts_b_scale: 1.4,
-                motor_noise_fraction: [0.08, 0.15],
-                perception_floor_m: [0.6e-3, 1.2e-3],
-                ..base
-            },
+            "novice" => Population { fitts_b_scale: 1.4, motor_noise_fraction: [0.08, 0.15], perception_floor_m: [0.6e-3, 1.2e-3], ..base },
             "expert" => Population {
                 fitts_b_scale: 0.7,
                 motor_noise_fraction: [0.03, 0.06],

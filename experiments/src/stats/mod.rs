@@ -19,13 +19,16 @@
 //! | [`descriptive`] | mean, sample variance, median |
 //! | [`anova`] | the two-way repeated-measures ANOVA, Greenhouse–Geisser ε |
 //! | [`rank_tests`] | ranks, Friedman, Wilcoxon signed-rank, Bonferroni |
+//! | [`bootstrap`] | percentile intervals over participant (cluster) resamples |
 
 pub mod anova;
+pub mod bootstrap;
 pub mod descriptive;
 pub mod distributions;
 pub mod rank_tests;
 
 pub use anova::{gg_epsilon, rm_anova_two_way, AnovaRow};
+pub use bootstrap::{cluster_draws, cluster_interval, percentile_interval};
 pub use descriptive::{mean, median, sample_variance};
 pub use distributions::{chi2_sf, f_sf, normal_sf};
 pub use rank_tests::{bonferroni, friedman, ranks, wilcoxon, TestResult};

@@ -1,0 +1,326 @@
+//! The flexibility experiment (VI-C, Table I's "Flexibility" column): the operator sets out for
+//! the programmed connector F and changes their mind near the board, when they have arrived
+//! above F and begun to align, for another connector. The paper's users switched targets near
+//! the board online, "which is not possible in [3]": ref. [3]'s vision is programmed for F.
+//!
+//! Design: every simulated participant makes one switch per new target (default A, B and D:
+//! 48 mm across the board with F's orientation, 58 mm diagonally and 60 mm along the row, both
+//! turned by 180°) under every condition; success is insertion into the new target within the
+//! trial's 90 s, and the time after the switch runs from the switch to insertion. Each target's
+//! trials are one study (`study.rs`: resumable, shardable, same seeds for the same participant
+//! across targets) in `OUT/VARIANT/to_X/`.
+//!
+//! Two variants of the settings: the study's (gating length 1 cm, the hand feels the coupling
+//! force) and the paper's read literally (l = 6 cm, (2) with w_ee,remote including the fixture),
+//! so that a reader sees what the two deviations buy. Without a fixture the two are the same
+//! trial (no fixture wrench: nothing to gate, nothing different to feed back), so the literal
+//! variant runs the three fixtures only.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::condition::Condition;
+use crate::config::{CouplingFeedback, SwitchTrigger};
+use crate::metrics::Metrics;
+use crate::report::fmt;
+use crate::stats::{cluster_interval, mean, median};
+use crate::study::{StudyConfig, TrialRecord, TABLE_I};
+
+/// The paper's gating length l_x = l_y of (8) (m), VI-C.
+pub const PAPER_GATING_LENGTH_M: f64 = 0.06;
+
+/// Which settings the trials run with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Variant {
+    /// The study's settings (gating 1 cm, coupling feedback).
+    Study,
+    /// The paper read literally (gating 6 cm, feedback (2) with the fixture inside).
+    Literal,
+}
+
+impl Variant {
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Study => "study",
+            Variant::Literal => "literal",
+        }
+    }
+}
+
+/// The experiment's design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Design {
+    pub participants: usize,
+    /// The connector the operator sets out for (ref. [3]'s programmed target).
+    pub from: char,
+    /// The connectors they switch to, one trial per target, participant and condition.
+    pub to: Vec<char>,
+    pub seed: u64,
+    pub variants: Vec<Variant>,
+}
+
+impl Default for Design {
+    fn default() -> Self {
+        Design { participants: 15, from: 'F', to: vec!['A', 'B', 'D'], seed: 1, variants: vec![Variant::Study, Variant::Literal] }
+    }
+}
+
+impl Design {
+    /// The study of one variant and one new target.
+    pub fn study(&self, variant: Variant, to: char) -> StudyConfig {
+        let mut c = StudyConfig {
+            participants: self.participants,
+            trials_per_condition: 1,
+            conditions: TABLE_I.to_vec(),
+            seed: self.seed,
+            floor: match variant {
+                Variant::Study => vec![Condition::NoFixture],
+                Variant::Literal => Vec::new(),
+            },
+            ..StudyConfig::default()
+        };
+        c.trial.target = self.from;
+        c.trial.switch_to = Some((0.0, to));
+        c.trial.switch_trigger = SwitchTrigger::Arrival;
+        if variant == Variant::Literal {
+            c.trial.gating_length_xy_m = PAPER_GATING_LENGTH_M;
+            c.trial.feedback = CouplingFeedback::RemoteWrench;
+        }
+        c
+    }
+
+    pub fn folder(out: &Path, variant: Variant, to: char) -> PathBuf {
+        out.join(variant.name()).join(format!("to_{to}"))
+    }
+
+    /// A clear error for a design no experiment can run.
+    pub fn validate(&self) -> anyhow::Result<()> {
+        if self.to.is_empty() || self.variants.is_empty() {
+            anyhow::bail!("the flexibility experiment needs at least one target to switch to and one variant");
+        }
+        for (i, &t) in self.to.iter().enumerate() {
+            if t == self.from {
+                anyhow::bail!("switching from {} to {t} is no switch", self.from);
+            }
+            if self.to[..i].contains(&t) {
+                anyhow::bail!("target {t} is listed twice");
+            }
+        }
+        for v in &self.variants {
+            for &t in &self.to {
+                self.study(*v, t).validate()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One condition of one variant, over every switch.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    pub variant: Variant,
+    pub condition: Condition,
+    pub trials: usize,
+    pub inserted: usize,
+    /// Inserted fraction and its 95 % bootstrap interval over participants.
+    pub success_rate: f64,
+    pub success_ci: (f64, f64),
+    /// From the switch to insertion (s), over the inserted trials: mean with its interval,
+    /// median.
+    pub time_after_switch_mean_s: f64,
+    pub time_after_switch_ci_s: (f64, f64),
+    pub time_after_switch_median_s: f64,
+    pub jams_per_trial: f64,
+    /// Inserted per new target, in the design's order.
+    pub inserted_by_target: Vec<(char, usize, usize)>,
+    /// How the others ended (reason → count, sorted by reason).
+    pub failures: Vec<(String, usize)>,
+}
+
+fn success_rate(trials: &[&Metrics]) -> f64 {
+    mean(&trials.iter().map(|m| if m.success { 1.0 } else { 0.0 }).collect::<Vec<f64>>())
+}
+
+fn time_after_switch(trials: &[&Metrics]) -> Vec<f64> {
+    trials.iter().filter_map(|m| m.time_after_switch_s()).collect()
+}
+
+/// Resamples per interval and their seed.
+pub const RESAMPLES: usize = 2000;
+pub const BOOTSTRAP_SEED: u64 = 1;
+
+/// The rows of one variant from its targets' records.
+pub fn analyse(variant: Variant, participants: usize, by_target: &[(char, Vec<TrialRecord>)]) -> Vec<Row> {
+    let mut conditions: Vec<Condition> = Vec::new();
+    for (_, records) in by_target {
+        for r in records {
+            if !conditions.contains(&r.plan.condition) {
+                conditions.push(r.plan.condition);
+            }
+        }
+    }
+    conditions.sort_by_key(|c| Condition::ALL.iter().position(|x| x == c));
+    conditions
+        .into_iter()
+        .map(|condition| {
+            let mut clusters: Vec<Vec<Metrics>> = vec![Vec::new(); participants];
+            let mut trials = 0;
+            let mut inserted_by_target = Vec::new();
+            let mut failures = std::collections::BTreeMap::<String, usize>::new();
+            for (to, records) in by_target {
+                let of_condition: Vec<&TrialRecord> = records.iter().filter(|r| r.plan.condition == condition).collect();
+                trials += of_condition.len();
+                inserted_by_target.push((*to, of_condition.iter().filter(|r| r.success()).count(), of_condition.len()));
+                for r in of_condition {
+                    if !r.success() {
+                        *failures.entry(r.reason().to_string()).or_default() += 1;
+                    }
+                    if let (Some(m), Some(c)) = (&r.metrics, clusters.get_mut(r.plan.participant.wrapping_sub(1))) {
+                        c.push(m.clone());
+                    }
+                }
+            }
+            let all: Vec<&Metrics> = clusters.iter().flatten().collect();
+            let times = time_after_switch(&all);
+            Row {
+                variant,
+                condition,
+                trials,
+                inserted: all.iter().filter(|m| m.success).count(),
+                success_rate: success_rate(&all),
+                success_ci: cluster_interval(&clusters, success_rate, RESAMPLES, BOOTSTRAP_SEED),
+                time_after_switch_mean_s: mean(&times),
+                time_after_switch_ci_s: cluster_interval(&clusters, |pick| mean(&time_after_switch(pick)), RESAMPLES, BOOTSTRAP_SEED),
+                time_after_switch_median_s: median(&times),
+                jams_per_trial: mean(&all.iter().map(|m| m.jams as f64).collect::<Vec<f64>>()),
+                inserted_by_target,
+                failures: failures.into_iter().collect(),
+            }
+        })
+        .collect()
+}
+
+/// The experiment's report.
+pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wall_s: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Flexibility: a change of target near the board\n");
+    let targets: Vec<String> = design.to.iter().map(|t| t.to_string()).collect();
+    let _ = writeln!(
+        s,
+        "Command: `{command}` — revision `{revision}` — {:.1} min of wall time in this pass (targets already run are \
+         read, not rerun). {} participants set out for {} and, once above it and aligning, switch to {} (one trial \
+         per target and condition); success is insertion into the new target within 90 s of the trial's start. \
+         Intervals: 95 % percentile bootstrap over participants ({RESAMPLES} resamples). Settings: *study* = gating \
+         length 10 mm and the hand feels the coupling force; *literal* = the paper's gating length 60 mm and (2) \
+         read literally (the fixture inside w_ee,remote). Without a fixture both variants are the same trial; it \
+         runs once, under *study*.\n",
+        wall_s / 60.0,
+        design.participants,
+        design.from,
+        targets.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "| settings | condition | inserted | success 95 % CI | time after switch mean s | 95 % CI | median s | jams / trial | by target | how the others ended |\n|---|---|---:|---:|---:|---:|---:|---:|---|---|"
+    );
+    for r in rows {
+        let by: Vec<String> = r.inserted_by_target.iter().map(|(t, k, n)| format!("{t} {k}/{n}")).collect();
+        let failures: Vec<String> = r.failures.iter().map(|(why, n)| format!("{why} × {n}")).collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}/{} | [{}, {}] | {} | [{}, {}] | {} | {} | {} | {} |",
+            r.variant.name(),
+            r.condition.name(),
+            r.inserted,
+            r.trials,
+            fmt(r.success_ci.0, 2),
+            fmt(r.success_ci.1, 2),
+            fmt(r.time_after_switch_mean_s, 1),
+            fmt(r.time_after_switch_ci_s.0, 1),
+            fmt(r.time_after_switch_ci_s.1, 1),
+            fmt(r.time_after_switch_median_s, 1),
+            fmt(r.jams_per_trial, 2),
+            by.join(", "),
+            if failures.is_empty() { "–".into() } else { failures.join(", ") }
+        );
+    }
+    s
+}
+
+/// One row per trial: the variant, the new target, the trial's plan and what the experiment
+/// reads of it.
+pub fn write_trials_csv(path: &Path, records: &[(Variant, char, TrialRecord)]) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    w.write_record([
+        "variant",
+        "to",
+        "id",
+        "participant",
+        "condition",
+        "seed",
+        "participant_seed",
+        "success",
+        "reason",
+        "switched_at_s",
+        "time_after_switch_s",
+        "jams",
+        "effort_n_s",
+    ])?;
+    let opt = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_default();
+    for (variant, to, r) in records {
+        let m = r.metrics.as_ref();
+        w.write_record([
+            variant.name().to_string(),
+            to.to_string(),
+            r.plan.id.clone(),
+            r.plan.participant.to_string(),
+            r.plan.condition.name().to_string(),
+            r.plan.seed.to_string(),
+            r.plan.participant_seed.to_string(),
+            r.success().to_string(),
+            r.reason().to_string(),
+            opt(m.and_then(|m| m.switched_at_s)),
+            opt(m.and_then(|m| m.time_after_switch_s())),
+            m.map(|m| m.jams.to_string()).unwrap_or_default(),
+            opt(m.map(|m| m.effort_n_s)),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_designs_studies_differ_only_where_they_should() {
+        let d = Design::default();
+        d.validate().expect("default design");
+        let (study, literal) = (d.study(Variant::Study, 'A'), d.study(Variant::Literal, 'A'));
+        assert_eq!(study.trial.switch_to, Some((0.0, 'A')));
+        assert_eq!(study.trial.switch_trigger, SwitchTrigger::Arrival);
+        assert_eq!(study.floor, vec![Condition::NoFixture]);
+        assert!(literal.floor.is_empty());
+        assert_eq!(literal.trial.gating_length_xy_m, PAPER_GATING_LENGTH_M);
+        assert_eq!(literal.trial.feedback, CouplingFeedback::RemoteWrench);
+        // Same participants across targets and variants: the plans' participant seeds agree.
+        let seeds = |c: &StudyConfig| c.plan().into_iter().map(|p| (p.participant, p.participant_seed)).collect::<Vec<_>>();
+        assert_eq!(seeds(&d.study(Variant::Study, 'B'))[..3], seeds(&literal)[..3]);
+        let bad = Design { to: vec!['F'], ..Design::default() };
+        assert!(bad.validate().is_err());
+        let unknown = Design { to: vec!['Q'], ..Design::default() };
+        assert!(unknown.validate().unwrap_err().to_string().contains("unknown connector"));
+    }
+
+    #[test]
+    fn time_after_switch_counts_from_the_switch_and_only_for_insertions() {
+        let m = Metrics { success: true, sim_time_s: 40.0, switched_at_s: Some(25.0), ..Metrics::default() };
+        assert_eq!(m.time_after_switch_s(), Some(15.0));
+        assert_eq!(Metrics { success: false, ..m.clone() }.time_after_switch_s(), None);
+        assert_eq!(Metrics { switched_at_s: None, ..m }.time_after_switch_s(), None);
+    }
+}

@@ -1,0 +1,98 @@
+//! The percentile bootstrap over clusters (Efron & Tibshirani 1993, ch. 13): the participants of
+//! a study are drawn with replacement, n of n, each drawn participant bringing all their trials,
+//! and a statistic of the pooled trials is recomputed per resample. Resampling participants
+//! rather than trials keeps a person's trials together, as the study's design does.
+//!
+//! | quantity | formula | function |
+//! |---|---|---|
+//! | resample b | the trials of participants i₁ … i_n, i_k ~ U{1 … n} | [`cluster_draws`] |
+//! | 95 % interval | the 2.5 % and 97.5 % quantiles of θ*₁ … θ*_B | [`percentile_interval`] |
+
+use rand::{Rng, SeedableRng};
+
+/// The statistic over `resamples` cluster resamples (seeded: the same seed gives the same
+/// draws). Non-finite values (a statistic undefined on a resample, e.g. a mean time without
+/// an insertion) are dropped. No clusters: no draws.
+pub fn cluster_draws<T>(clusters: &[Vec<T>], statistic: impl Fn(&[&T]) -> f64, resamples: usize, seed: u64) -> Vec<f64> {
+    if clusters.is_empty() {
+        return Vec::new();
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut pick: Vec<&T> = Vec::new();
+    let mut draws = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        pick.clear();
+        for _ in 0..clusters.len() {
+            pick.extend(clusters[rng.random_range(0..clusters.len())].iter());
+        }
+        let v = statistic(&pick);
+        if v.is_finite() {
+            draws.push(v);
+        }
+    }
+    draws
+}
+
+/// The (q, 1 − q) quantiles of the draws (nearest rank); (NaN, NaN) without draws.
+pub fn percentile_interval(draws: &[f64], q: f64) -> (f64, f64) {
+    let mut v: Vec<f64> = draws.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    v.sort_by(f64::total_cmp);
+    let at = |q: f64| v[((q * (v.len() - 1) as f64).round() as usize).min(v.len() - 1)];
+    (at(q), at(1.0 - q))
+}
+
+/// The 95 % percentile interval of a statistic over cluster resamples.
+pub fn cluster_interval<T>(clusters: &[Vec<T>], statistic: impl Fn(&[&T]) -> f64, resamples: usize, seed: u64) -> (f64, f64) {
+    percentile_interval(&cluster_draws(clusters, statistic, resamples, seed), 0.025)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stats::{mean, sample_variance};
+    use rand_distr::{Distribution, Normal};
+
+    fn pooled_mean(v: &[&f64]) -> f64 {
+        v.iter().copied().sum::<f64>() / v.len() as f64
+    }
+
+    #[test]
+    fn the_mean_of_normal_clusters_gets_the_normal_theory_interval() {
+        // 200 one-trial clusters of N(10, 2²): the bootstrap interval of the mean is close to
+        // x̄ ± 1.96 s/√n (the reference computed here from the same data by the formula).
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let normal = Normal::new(10.0, 2.0).expect("valid");
+        let x: Vec<f64> = (0..200).map(|_| normal.sample(&mut rng)).collect();
+        let clusters: Vec<Vec<f64>> = x.iter().map(|&v| vec![v]).collect();
+        let (lo, hi) = cluster_interval(&clusters, pooled_mean, 4000, 1);
+        let half = 1.96 * (sample_variance(&x) / x.len() as f64).sqrt();
+        let m = mean(&x);
+        assert!((lo - (m - half)).abs() < 0.1 * half, "lo {lo} vs {}", m - half);
+        assert!((hi - (m + half)).abs() < 0.1 * half, "hi {hi} vs {}", m + half);
+    }
+
+    #[test]
+    fn clusters_move_together() {
+        // Two clusters: one all 0, one all 1. A resample is {0,0}, {0,1} or {1,1} clusters,
+        // so the pooled mean is 0, 0.5 or 1; never anything else (trials were not split).
+        let clusters = vec![vec![0.0; 5], vec![1.0; 5]];
+        let draws = cluster_draws(&clusters, pooled_mean, 500, 3);
+        assert_eq!(draws.len(), 500);
+        assert!(draws.iter().all(|&d| d == 0.0 || d == 0.5 || d == 1.0));
+        assert!(draws.contains(&0.0) && draws.contains(&0.5) && draws.contains(&1.0));
+    }
+
+    #[test]
+    fn constant_data_give_a_point_and_the_seed_fixes_the_draws() {
+        let clusters = vec![vec![3.0, 3.0], vec![3.0]];
+        assert_eq!(cluster_interval(&clusters, pooled_mean, 100, 5), (3.0, 3.0));
+        let data = vec![vec![1.0], vec![2.0], vec![4.0]];
+        assert_eq!(cluster_draws(&data, pooled_mean, 50, 9), cluster_draws(&data, pooled_mean, 50, 9));
+        let none: Vec<Vec<f64>> = Vec::new();
+        assert!(cluster_draws(&none, pooled_mean, 50, 9).is_empty());
+        assert!(percentile_interval(&[], 0.025).0.is_nan());
+    }
+}
