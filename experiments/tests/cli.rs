@@ -49,7 +49,15 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     let huge = tmp("huge.json", r#"{"trial": {"camera": {"blur_sigma_px": 1e9, "noise_sigma": 2}}}"#);
     refused(&["study", "--config", huge.to_str().unwrap()], "camera.blur_sigma_px must be within [0, 20] px");
     refused(&["study", "--config", huge.to_str().unwrap(), "--quick"], "cannot be used with");
-    for p in [list, nested, huge] {
+    // Operator populations: a name that is not one, a hand-written one with an empty range.
+    refused(&["study", "--population", "martian"], "unknown population \"martian\"; the named ones are default, novice");
+    refused(&["sensitivity", "--populations", "expert,martian", "--out", "results/never"], "unknown population");
+    let crowd = tmp("crowd.json", r#"{"trial": {"population": {"name": "custom", "tremor_rms_m": [0.001, 0.0001]}}}"#);
+    refused(&["study", "--config", crowd.to_str().unwrap()], "population \"custom\": tremor_rms_m must be a range");
+    // The flexibility experiment: a switch to the connector one sets out for is no switch.
+    refused(&["flexibility", "--to", "A,F", "--out", "results/never"], "switching from F to F is no switch");
+    refused(&["flexibility", "--to", "Q", "--out", "results/never"], "unknown connector 'Q'");
+    for p in [list, nested, huge, crowd] {
         let _ = std::fs::remove_file(p);
     }
 }

@@ -175,6 +175,28 @@ mod tests {
     }
 
     #[test]
+    fn a_population_changes_only_the_parameters_it_names() {
+        // The same participant seed drawn from two populations: the draws are consumed in the
+        // same order, so what a population leaves alone is the same person's value.
+        use crate::operator::{Calibration, Participant};
+        use crate::seeds::{rng, Stream};
+        let calibration = Calibration::default();
+        for seed in [1u64, 7, 12345] {
+            let sample = |name: &str| {
+                Participant::sample(&mut rng(seed, Stream::Participant), &calibration, &Population::named(name).expect("named"))
+            };
+            let (base, novice, tremor) = (sample("default"), sample("novice"), sample("high-tremor"));
+            assert!((novice.fitts_b_s_per_bit / base.fitts_b_s_per_bit - 1.4).abs() < 1e-12);
+            assert_eq!(novice.hand_stiffness_n_per_m, base.hand_stiffness_n_per_m);
+            assert_eq!(novice.insert_criterion, base.insert_criterion);
+            assert!(novice.motor_noise_fraction >= 0.08 && novice.motor_noise_fraction < 0.15);
+            assert!(tremor.tremor_rms_m >= 0.2e-3 && tremor.tremor_rms_m < 0.5e-3);
+            assert_eq!(tremor.fitts_b_s_per_bit, base.fitts_b_s_per_bit);
+            assert!(base.tremor_rms_m >= 50e-6 && base.tremor_rms_m < 200e-6);
+        }
+    }
+
+    #[test]
     fn bad_ranges_are_refused_with_their_name() {
         let p = Population { tremor_rms_m: [2e-4, 1e-4], ..Population::default() };
         assert!(p.validate().unwrap_err().contains("tremor_rms_m"));
