@@ -3,6 +3,9 @@
 //! K_VS,ij = K_ij · min(max(η (P_ij − κ), 0), 1),  P = Σ_VS⁻¹                 (11)
 //!
 //! and zero stiffness along the insertion axis: K_VS,3j = 0 ∀j.
+//!
+//! [`StiffnessRule::Constant`] replaces (11) by K_VS = K (the same zero row): the ablation that
+//! isolates what the uncertainty-dependent stiffness buys (experiments' `constant-stiffness`).
 
 use nalgebra::Matrix6;
 
@@ -24,6 +27,18 @@ pub struct StiffnessParams {
     pub eta: f64,
     /// Row set to zero (VI-A(a)): 2 = the z axis, the insertion direction. None keeps all rows.
     pub zero_row: Option<usize>,
+    /// (11), or a constant K whatever the precision (the ablation).
+    pub rule: StiffnessRule,
+}
+
+/// How K_VS follows the precision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StiffnessRule {
+    /// K_VS,ij = K_ij · min(max(η (P_ij − κ), 0), 1): the paper's (11).
+    #[default]
+    Precision,
+    /// K_VS = K: no dependence on the uncertainty.
+    Constant,
 }
 
 impl Default for StiffnessParams {
@@ -33,6 +48,7 @@ impl Default for StiffnessParams {
             kappa: 3e3,
             eta: 1e-6,
             zero_row: Some(2),
+            rule: StiffnessRule::Precision,
         }
     }
 }
@@ -53,12 +69,17 @@ pub fn variable_stiffness(cov: &Cov6, params: &StiffnessParams, epsilon: f64) ->
 /// (11) from a precision matrix P directly.
 pub fn stiffness_from_precision(precision: &Cov6, params: &StiffnessParams) -> Matrix6<f64> {
     let mut k = Matrix6::zeros();
-    for i in 0..6 {
-        for j in 0..6 {
-            if params.k_full[(i, j)] != 0.0 {
-                k[(i, j)] = params.k_full[(i, j)] * stiffness_scale(precision[(i, j)], params.kappa, params.eta);
+    match params.rule {
+        StiffnessRule::Precision => {
+            for i in 0..6 {
+                for j in 0..6 {
+                    if params.k_full[(i, j)] != 0.0 {
+                        k[(i, j)] = params.k_full[(i, j)] * stiffness_scale(precision[(i, j)], params.kappa, params.eta);
+                    }
+                }
             }
         }
+        StiffnessRule::Constant => k = params.k_full,
     }
     if let Some(r) = params.zero_row {
         if r < 6 {
@@ -68,4 +89,26 @@ pub fn stiffness_from_precision(precision: &Cov6, params: &StiffnessParams) -> M
         }
     }
     k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constant_stiffness_does_not_change_with_the_covariance_and_eleven_does() {
+        let precise = Cov6::from_diagonal_element(1e-8);
+        let vague = Cov6::from_diagonal_element(1e-2);
+        let paper = StiffnessParams::default();
+        let constant = StiffnessParams { rule: StiffnessRule::Constant, ..paper };
+        let k = |cov: &Cov6, p: &StiffnessParams| variable_stiffness(cov, p, 1e-12).expect("positive definite");
+        assert_eq!(k(&precise, &constant), k(&vague, &constant));
+        // … equal to K with the insertion row zeroed …
+        let mut expected = paper.k_full;
+        expected.row_mut(2).fill(0.0);
+        assert_eq!(k(&vague, &constant), expected);
+        // … while (11) gives full stiffness at high precision and none at low.
+        assert_eq!(k(&precise, &paper), expected);
+        assert_eq!(k(&vague, &paper), Matrix6::zeros());
+    }
 }

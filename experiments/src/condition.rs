@@ -7,15 +7,25 @@
 //! | `prob-visual-servoing` | Algorithm 1, 7 thresholds | every connector tracked, MoE | the MoE alone (P = 1) |
 //! | `multi-modal` (ref. [3]) | one fixed threshold | the detection nearest the programmed F | hand-designed switch between vision and the trajectory fixture towards F |
 //! | `no-fixture` | Algorithm 1 (tracked, for the metrics only) | – | none |
+//! | `constant-stiffness` (ablation) | Algorithm 1, 7 thresholds | every connector tracked, MoE | the MoE alone with K_VS = K, without (11) |
+//! | `likelihood-library` (ref. [2]) | Algorithm 1 (tracked, for the metrics only) | – | the trajectory fixtures towards E and F, weighted by the pose's likelihood |
+//!
+//! Each design's tick is a [`FixtureDesign`] in `designs/`.
 
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
-use vfbench_controller::baseline::{baseline_wrench, BaselineParams};
-use vfbench_controller::fixture::{bound_wrench, ControllerParams, FixtureOutput, VirtualFixtureController};
+use vfbench_controller::baseline::BaselineParams;
+use vfbench_controller::fixture::FixtureOutput;
 use vfbench_controller::manifold::Pose;
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 use vfbench_detector::DetectorParams;
+
+use crate::config::TrialSettings;
+use crate::designs::hand_designed::HandDesigned;
+use crate::designs::likelihood_library::LikelihoodLibrary;
+use crate::designs::probabilistic::Probabilistic;
+use crate::designs::{FixtureDesign, NoFixture};
 
 /// The fixture wrench is bounded at this force (N): a fixture that jumps to a wrong target
 /// must not yank the arm. Assumption: the paper gives no bound; 15 N is several times the
@@ -40,10 +50,22 @@ pub enum Condition {
     MultiModal,
     /// No fixture at all.
     NoFixture,
+    /// Ablation: the paper's visual MoE (P = 1) with a constant stiffness instead of (11).
+    ConstantStiffness,
+    /// ref. [2]: the trajectory fixtures towards E and F as a library, weighted by the pose's
+    /// likelihood under each.
+    LikelihoodLibrary,
 }
 
 impl Condition {
-    pub const ALL: [Condition; 4] = [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal, Condition::NoFixture];
+    pub const ALL: [Condition; 6] = [
+        Condition::ProbMultiModal,
+        Condition::ProbVisualServoing,
+        Condition::MultiModal,
+        Condition::NoFixture,
+        Condition::ConstantStiffness,
+        Condition::LikelihoodLibrary,
+    ];
 
     pub fn name(&self) -> &'static str {
         match self {
@@ -51,6 +73,8 @@ impl Condition {
             Condition::ProbVisualServoing => "prob-visual-servoing",
             Condition::MultiModal => "multi-modal",
             Condition::NoFixture => "no-fixture",
+            Condition::ConstantStiffness => "constant-stiffness",
+            Condition::LikelihoodLibrary => "likelihood-library",
         }
     }
 
@@ -61,6 +85,8 @@ impl Condition {
             Condition::ProbVisualServoing => 2,
             Condition::MultiModal => 3,
             Condition::NoFixture => 4,
+            Condition::ConstantStiffness => 5,
+            Condition::LikelihoodLibrary => 6,
         }
     }
 
@@ -70,34 +96,44 @@ impl Condition {
         match self {
             Condition::ProbMultiModal => Some('E'),
             Condition::MultiModal => Some('F'),
-            Condition::ProbVisualServoing | Condition::NoFixture => None,
+            Condition::ProbVisualServoing | Condition::NoFixture | Condition::ConstantStiffness | Condition::LikelihoodLibrary => None,
         }
     }
 
-    /// What this condition runs. A condition whose trajectory fixture is not trained is an
-    /// error: it would silently become another condition.
-    pub fn design<'f>(&self, fixtures: &'f Fixtures, gating_length_xy_m: f64) -> Result<Design<'f>, DesignError> {
+    /// What this condition runs (`designs/`). A condition whose trajectory fixture is not
+    /// trained is an error: it would silently become another condition.
+    pub fn design<'f>(&self, fixtures: &'f Fixtures, settings: &TrialSettings) -> Result<Design<'f>, DesignError> {
         let trajectory = match self.trajectory_target() {
             Some(target) => Some(fixtures.towards(target).ok_or(DesignError::MissingTrajectory { condition: *self, target })?),
             None => None,
         };
-        let tracked = |arbitration| Design { detector: DetectorParams::default(), vision: Vision::Tracked, arbitration };
+        let gating = settings.gating_length_xy_m;
+        let tracked =
+            |fixture: Box<dyn FixtureDesign + 'f>| Design { detector: DetectorParams::default(), vision: Vision::Tracked, fixture };
         Ok(match self {
-            Condition::ProbMultiModal | Condition::ProbVisualServoing => {
-                let mut params = ControllerParams { max_force_n: MAX_FIXTURE_FORCE_N, ..Default::default() };
-                params.moe.gating_lengths[0] = gating_length_xy_m;
-                params.moe.gating_lengths[1] = gating_length_xy_m;
-                tracked(Arbitration::ProductOfExperts { controller: Box::new(VirtualFixtureController::new(params)?), trajectory })
+            Condition::ProbMultiModal | Condition::ProbVisualServoing => tracked(Box::new(Probabilistic::paper(gating, trajectory)?)),
+            Condition::ConstantStiffness => {
+                tracked(Box::new(Probabilistic::constant_stiffness(gating, &settings.designs.constant_stiffness)?))
             }
             Condition::MultiModal => Design {
                 detector: DetectorParams::single_threshold(DetectorParams::default().nominal_threshold),
                 vision: Vision::ProgrammedTarget { accept_radius_m: BASELINE_ACCEPT_RADIUS_M },
-                arbitration: Arbitration::HandDesigned { params: Box::new(BaselineParams::default()), trajectory },
+                fixture: Box::new(HandDesigned { params: BaselineParams::default(), trajectory }),
             },
-            Condition::NoFixture => tracked(Arbitration::None),
+            Condition::LikelihoodLibrary => {
+                let mut library = Vec::new();
+                for target in LIBRARY_TARGETS {
+                    library.push(fixtures.towards(target).ok_or(DesignError::MissingTrajectory { condition: *self, target })?);
+                }
+                tracked(Box::new(LikelihoodLibrary::new(&library, &settings.designs.likelihood_library)?))
+            }
+            Condition::NoFixture => tracked(Box::new(NoFixture)),
         })
     }
 }
+
+/// The library of ref. [2]'s design: every trained trajectory fixture.
+pub const LIBRARY_TARGETS: [char; 2] = ['E', 'F'];
 
 /// Trained trajectory fixtures (`demos.rs`, models/fixtures/).
 #[derive(Default)]
@@ -136,31 +172,21 @@ pub enum Vision {
     ProgrammedTarget { accept_radius_m: f64 },
 }
 
-/// How a condition arbitrates between its fixtures.
-pub enum Arbitration<'f> {
-    /// The paper's: MoE (7)–(10), stiffness (11), PoE (16) with the trajectory fixture if any.
-    ProductOfExperts {
-        controller: Box<VirtualFixtureController>,
-        trajectory: Option<&'f TrajectoryFixture>,
-    },
-    /// ref. [3]'s hand-designed switch between the vision target and the trajectory fixture.
-    HandDesigned {
-        params: Box<BaselineParams>,
-        trajectory: Option<&'f TrajectoryFixture>,
-    },
-    None,
-}
-
-/// What a condition runs.
+/// What a condition runs: its perception and its fixture design.
 pub struct Design<'f> {
     pub detector: DetectorParams,
     pub vision: Vision,
-    pub arbitration: Arbitration<'f>,
+    pub fixture: Box<dyn FixtureDesign + 'f>,
 }
 
 /// What the fixtures see at one tick.
 pub struct FixtureInput<'a> {
+    /// Simulated time and the loop's period (s).
+    pub t_s: f64,
+    pub dt_s: f64,
     pub x_ee: &'a Pose,
+    /// The end-effector twist (world frame: linear m/s, angular rad/s).
+    pub v_ee: &'a Vector6<f64>,
     /// The tracked connectors' Gaussians (insertion poses), for [`Vision::Tracked`].
     pub experts: &'a vfbench_controller::fixture::CheckedExperts,
     /// The expected target of (18): the board centre at insertion height.
@@ -184,52 +210,14 @@ pub struct FixtureForces {
 }
 
 impl Design<'_> {
-    /// The trajectory fixture, if the condition has one.
+    /// The trajectory fixture the design draws on, if any.
     pub fn trajectory(&self) -> Option<&TrajectoryFixture> {
-        match &self.arbitration {
-            Arbitration::ProductOfExperts { trajectory, .. } | Arbitration::HandDesigned { trajectory, .. } => *trajectory,
-            Arbitration::None => None,
-        }
+        self.fixture.trajectory()
     }
 
-    /// The fixture wrench. `keep` receives the controller's full output when a recording wants
-    /// it (a [`FixtureOutput`] is a kilobyte: not copied otherwise).
-    pub fn wrench(&self, input: &FixtureInput, keep: Option<&mut Option<FixtureOutput>>) -> Result<FixtureForces, ControllerError> {
-        let mut forces = FixtureForces {
-            wrench_world: Vector6::zeros(),
-            visual_n: f64::NAN,
-            trajectory_n: f64::NAN,
-            trajectory_added_n: None,
-            trajectory_error: false,
-        };
-        match &self.arbitration {
-            Arbitration::ProductOfExperts { controller, trajectory } => {
-                let out = controller.tick_checked(input.x_ee, input.experts, Some(input.x_expected), *trajectory)?;
-                forces.wrench_world = out.wrench_world;
-                forces.visual_n = out.wrench_vs_world.fixed_rows::<3>(0).norm();
-                if trajectory.is_some() {
-                    forces.trajectory_n = out.wrench_pb_world.fixed_rows::<3>(0).norm();
-                    forces.trajectory_added_n = Some((out.wrench_world - out.wrench_vs_world).fixed_rows::<3>(0).norm());
-                }
-                if let Some(slot) = keep {
-                    *slot = Some(out);
-                }
-            }
-            Arbitration::HandDesigned { params, trajectory } => {
-                let traj_target = match trajectory.map(|tf| tf.expert(input.x_ee)) {
-                    Some(Ok(g)) => Some(g.mean),
-                    Some(Err(_)) => {
-                        forces.trajectory_error = true;
-                        None
-                    }
-                    None => None,
-                };
-                let mut w = baseline_wrench(input.x_ee, input.vision_target, traj_target.as_ref(), params)?;
-                bound_wrench(&mut w, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM);
-                forces.wrench_world = w;
-            }
-            Arbitration::None => {}
-        }
-        Ok(forces)
+    /// The fixture wrench of one tick. `keep` receives the controller's full output when a
+    /// recording wants it.
+    pub fn wrench(&mut self, input: &FixtureInput, keep: Option<&mut Option<FixtureOutput>>) -> Result<FixtureForces, ControllerError> {
+        self.fixture.tick(input, keep)
     }
 }

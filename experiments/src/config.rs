@@ -63,6 +63,8 @@ pub struct TrialSettings {
     /// What the input device feeds back to the hand (controller/src/teleop.rs): the coupling
     /// force (default) or (2) read literally.
     pub feedback: CouplingFeedback,
+    /// The parameters of the designs that have their own (`designs/`).
+    pub designs: crate::designs::DesignParams,
     /// Render and detect at all (demonstrations without fixtures are recorded without camera).
     pub camera_enabled: bool,
 }
@@ -85,6 +87,7 @@ impl Default for TrialSettings {
             calibration: Calibration::default(),
             population: Population::default(),
             feedback: CouplingFeedback::Coupling,
+            designs: crate::designs::DesignParams::default(),
             camera_enabled: true,
         }
     }
@@ -181,6 +184,7 @@ impl TrialSettings {
         within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
         within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
         self.population.validate()?;
+        self.designs.validate()?;
         let [w, h] = self.camera_size_px;
         let [max_w, max_h] = MAX_CAMERA_SIZE_PX;
         if w == 0 || h == 0 || w > max_w || h > max_h {

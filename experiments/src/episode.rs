@@ -120,7 +120,7 @@ impl<'f> Episode<'f> {
         let wall = Instant::now();
         let settings = &config.settings;
         settings.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
-        let design = config.condition.design(fixtures, settings.gating_length_xy_m)?;
+        let design = config.condition.design(fixtures, settings)?;
         let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
         let remote = sim.arm("remote_")?;
         let input = sim.arm("input_")?;
@@ -265,7 +265,10 @@ impl<'f> Episode<'f> {
         let c0 = Instant::now();
         let vision_target = self.perception.vision_target().copied();
         let input = FixtureInput {
+            t_s: self.sim.time_secs(),
+            dt_s: self.dt_s,
             x_ee: &obs.x_ee,
+            v_ee: &obs.v_ee,
             experts: self.perception.experts(),
             x_expected: &self.task.x_expected,
             vision_target: vision_target.as_ref(),

@@ -61,6 +61,8 @@ fn condition_colour(c: Condition) -> RGBColor {
         Condition::ProbVisualServoing => RGBColor(44, 160, 44),
         Condition::MultiModal => RGBColor(214, 39, 40),
         Condition::NoFixture => RGBColor(127, 127, 127),
+        Condition::ConstantStiffness => RGBColor(148, 103, 189),
+        Condition::LikelihoodLibrary => RGBColor(255, 127, 14),
     }
 }
 

@@ -12,7 +12,7 @@
 //! | CAM1 at the camera rate, delivered after the latency | VI-A | [`perception`] |
 //! | camera model, Algorithm 1, tool mask, world frame | IV-A, Alg. 1 | [`camera`], [`detection`] |
 //! | MLE (5)–(6), insertion pose, tracking; or ref. [3]'s one target | IV-A | [`perception`] |
-//! | the condition's fixtures and arbitration: MoE/PoE (7)–(16), or ref. [3] | IV, V | [`condition`] |
+//! | the condition's fixture design: MoE/PoE (7)–(16), ref. [3], ref. [2], an ablation | IV, V | [`condition`], [`designs`] |
 //! | teleoperation coupling (1)–(2) | III-A | `vfbench_controller::teleop`, called in [`episode`] |
 //! | the operator's hand on the input device | VI-C (simulated) | [`operator`] |
 //! | τ = Jᵀw + gravity compensation, MuJoCo step | III-A | [`episode`] |
@@ -48,6 +48,7 @@ pub mod compare;
 pub mod condition;
 pub mod config;
 pub mod demos;
+pub mod designs;
 pub mod detection;
 pub mod detector_eval;
 pub mod episode;

@@ -407,6 +407,67 @@ fn committed_study_configurations_parse() {
     }
 }
 
+/// The committed sensitivity and flexibility folders hold the studies the code designs for them
+/// (their configuration is the one `vfbench sensitivity` / `vfbench flexibility` would run), and
+/// they are complete.
+#[test]
+fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
+    let root = vfbench_sim::repo_root();
+    let mut checked = 0;
+    if let Ok(entries) = std::fs::read_dir(root.join("results/sensitivity")) {
+        for entry in entries {
+            let folder = entry.unwrap().path();
+            if !folder.join("study.json").exists() {
+                continue;
+            }
+            let name = folder.file_name().unwrap().to_string_lossy().to_string();
+            let mut expected = StudyConfig::default();
+            expected.trial.population = vfbench::operator::Population::named(&name).unwrap_or_else(|| panic!("{name}: no such population"));
+            let m = manifest_of(&folder);
+            assert_eq!(m.config, expected, "{}", folder.display());
+            assert_eq!(vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), expected.plan().len());
+            checked += 1;
+        }
+    }
+    let design = vfbench::flexibility::Design::default();
+    for &variant in &design.variants {
+        for &to in &design.to {
+            let folder = vfbench::flexibility::Design::folder(&root.join("results/flexibility"), variant, to);
+            if !folder.join("study.json").exists() {
+                continue;
+            }
+            let m = manifest_of(&folder);
+            assert_eq!(m.config, design.study(variant, to), "{}", folder.display());
+            assert_eq!(vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), m.config.plan().len());
+            checked += 1;
+        }
+    }
+    assert!(checked >= 8, "only {checked} committed sensitivity and flexibility folders");
+}
+
+/// A committed result is what the code produces: one trial of the default study, of a
+/// sensitivity population and of the flexibility experiment run again from its folder's
+/// configuration and seeds gives the committed record's metrics.
+#[test]
+fn committed_trials_run_again_give_their_records() {
+    let root = vfbench_sim::repo_root();
+    let fixtures = vfbench::demos::load_fixtures(&root).unwrap();
+    let folders = ["results/study", "results/sensitivity/novice", "results/flexibility/study/to_A"];
+    for folder in folders {
+        let folder = root.join(folder);
+        if !folder.join("study.json").exists() {
+            panic!("{} is not committed", folder.display());
+        }
+        let m = manifest_of(&folder);
+        let records = vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap();
+        // Participant 1's visual-servoing trial (P = 1 has no trajectory fixture and is short).
+        let plan = m.config.plan().into_iter().find(|p| p.participant == 1 && p.condition == Condition::ProbVisualServoing).unwrap();
+        let committed = records[&plan.id].metrics.clone().expect("committed metrics");
+        let again = vfbench::run_trial(&m.config.trial_config(&plan), &fixtures, &vfbench::Outputs::default()).unwrap().metrics;
+        assert_eq!(again, committed, "{}: {} differs from its committed record", folder.display(), plan.id);
+    }
+}
+
 fn manifest_of(folder: &std::path::Path) -> vfbench::study::StudyManifest {
     let text = std::fs::read_to_string(folder.join("study.json")).unwrap();
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", folder.display()))

@@ -1,0 +1,82 @@
+//! Fixture designs as plug-ins: what a design receives each tick and what it returns
+//! ([`FixtureDesign`]), one file per design, and the registry that builds a study's condition
+//! into one (`Condition::design` in `condition.rs`).
+//!
+//! | design (condition name) | source | file |
+//! |---|---|---|
+//! | `prob-multi-modal`, `prob-visual-servoing` | the paper: MoE (7)–(10), stiffness (11), PoE (16) | [`probabilistic`] |
+//! | `constant-stiffness` | ablation of the paper's: the MoE with K_VS = K, without (11) | [`probabilistic`] |
+//! | `multi-modal` | ref. [3]: hand-designed switch between vision and trajectory | [`hand_designed`] |
+//! | `likelihood-library` | ref. [2] (Raiola et al. 2018): a library of GMM guiding fixtures weighted by the pose's likelihood | [`likelihood_library`] |
+//! | `no-fixture` | – | this file |
+//!
+//! **Adding a design** (experiments/README.md has a worked example): write `designs/NAME.rs` with
+//! a type that implements [`FixtureDesign`] and a serde parameter struct, add its parameters to
+//! [`DesignParams`], and register it: a `Condition` variant (its name, a new seed code, its
+//! perception) and one arm in `Condition::design` that builds it.
+
+pub mod hand_designed;
+pub mod likelihood_library;
+pub mod probabilistic;
+
+use serde::{Deserialize, Serialize};
+use vfbench_controller::fixture::FixtureOutput;
+use vfbench_controller::trajectory::TrajectoryFixture;
+use vfbench_controller::ControllerError;
+
+use crate::condition::{FixtureForces, FixtureInput};
+
+/// A fixture design: the wrench on the remote robot each tick of the 1 kHz loop.
+///
+/// It receives ([`FixtureInput`]) the tracked connectors' Gaussians (insertion poses with their
+/// covariances), ref. [3]'s programmed vision target if the design asked for it, the expected
+/// target of (18), the end-effector pose and twist and the time; the trajectory fixtures it was
+/// built with are its own. It returns ([`FixtureForces`]) the wrench and what the metrics and
+/// figures read of it, and fills `keep` with the controller's full output when a recording asks
+/// (it is a kilobyte: not copied otherwise). `tick` runs in the loop: no allocation, no look-up
+/// by name.
+pub trait FixtureDesign {
+    fn tick(&mut self, input: &FixtureInput, keep: Option<&mut Option<FixtureOutput>>) -> Result<FixtureForces, ControllerError>;
+
+    /// The trajectory fixture the design draws on, if any (recordings show it).
+    fn trajectory(&self) -> Option<&TrajectoryFixture> {
+        None
+    }
+}
+
+/// The forces of a tick without any fixture.
+pub fn no_forces() -> FixtureForces {
+    FixtureForces {
+        wrench_world: nalgebra::Vector6::zeros(),
+        visual_n: f64::NAN,
+        trajectory_n: f64::NAN,
+        trajectory_added_n: None,
+        trajectory_error: false,
+    }
+}
+
+/// No fixture at all.
+pub struct NoFixture;
+
+impl FixtureDesign for NoFixture {
+    fn tick(&mut self, _: &FixtureInput, _: Option<&mut Option<FixtureOutput>>) -> Result<FixtureForces, ControllerError> {
+        Ok(no_forces())
+    }
+}
+
+/// The parameters of the designs that have their own (serde: `trial.designs` of a
+/// configuration; missing fields take the defaults). The paper's and ref. [3]'s parameters are
+/// the controller's defaults (controller/README.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct DesignParams {
+    pub constant_stiffness: probabilistic::ConstantStiffnessParams,
+    pub likelihood_library: likelihood_library::LibraryParams,
+}
+
+impl DesignParams {
+    pub fn validate(&self) -> Result<(), String> {
+        self.constant_stiffness.validate()?;
+        self.likelihood_library.validate()
+    }
+}
