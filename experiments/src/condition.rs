@@ -9,6 +9,7 @@
 //! | `no-fixture` | Algorithm 1 (tracked, for the metrics only) | – | none |
 //! | `constant-stiffness` (ablation) | Algorithm 1, 7 thresholds | every connector tracked, MoE | the MoE alone with K_VS = K, without (11) |
 //! | `likelihood-library` (ref. [2]) | Algorithm 1 (tracked, for the metrics only) | – | the trajectory fixtures towards E and F, weighted by the pose's likelihood |
+//! | `hard-switch` (ref. [7]) | Algorithm 1, 7 thresholds | every connector tracked | the nearest one's constant-stiffness fixture alone, an energy tank on the switch |
 //!
 //! Each design's tick is a [`FixtureDesign`] in `designs/`.
 
@@ -23,6 +24,7 @@ use vfbench_detector::DetectorParams;
 
 use crate::config::TrialSettings;
 use crate::designs::hand_designed::HandDesigned;
+use crate::designs::hard_switch::HardSwitch;
 use crate::designs::likelihood_library::LikelihoodLibrary;
 use crate::designs::probabilistic::Probabilistic;
 use crate::designs::{FixtureDesign, NoFixture};
@@ -55,16 +57,20 @@ pub enum Condition {
     /// ref. [2]: the trajectory fixtures towards E and F as a library, weighted by the pose's
     /// likelihood under each.
     LikelihoodLibrary,
+    /// ref. [7]: the nearest tracked connector's fixture alone, switched by hard assignment and
+    /// made passive by an energy tank.
+    HardSwitch,
 }
 
 impl Condition {
-    pub const ALL: [Condition; 6] = [
+    pub const ALL: [Condition; 7] = [
         Condition::ProbMultiModal,
         Condition::ProbVisualServoing,
         Condition::MultiModal,
         Condition::NoFixture,
         Condition::ConstantStiffness,
         Condition::LikelihoodLibrary,
+        Condition::HardSwitch,
     ];
 
     pub fn name(&self) -> &'static str {
@@ -75,6 +81,7 @@ impl Condition {
             Condition::NoFixture => "no-fixture",
             Condition::ConstantStiffness => "constant-stiffness",
             Condition::LikelihoodLibrary => "likelihood-library",
+            Condition::HardSwitch => "hard-switch",
         }
     }
 
@@ -87,6 +94,7 @@ impl Condition {
             Condition::NoFixture => 4,
             Condition::ConstantStiffness => 5,
             Condition::LikelihoodLibrary => 6,
+            Condition::HardSwitch => 7,
         }
     }
 
@@ -96,7 +104,11 @@ impl Condition {
         match self {
             Condition::ProbMultiModal => Some('E'),
             Condition::MultiModal => Some('F'),
-            Condition::ProbVisualServoing | Condition::NoFixture | Condition::ConstantStiffness | Condition::LikelihoodLibrary => None,
+            Condition::ProbVisualServoing
+            | Condition::NoFixture
+            | Condition::ConstantStiffness
+            | Condition::LikelihoodLibrary
+            | Condition::HardSwitch => None,
         }
     }
 
@@ -127,6 +139,7 @@ impl Condition {
                 }
                 tracked(Box::new(LikelihoodLibrary::new(&library, &settings.designs.likelihood_library)?))
             }
+            Condition::HardSwitch => tracked(Box::new(HardSwitch::new(&settings.designs.hard_switch)?)),
             Condition::NoFixture => tracked(Box::new(NoFixture)),
         })
     }

@@ -63,6 +63,7 @@ fn condition_colour(c: Condition) -> RGBColor {
         Condition::NoFixture => RGBColor(127, 127, 127),
         Condition::ConstantStiffness => RGBColor(148, 103, 189),
         Condition::LikelihoodLibrary => RGBColor(255, 127, 14),
+        Condition::HardSwitch => RGBColor(140, 86, 75),
     }
 }
 

@@ -7,6 +7,7 @@
 //! | `prob-multi-modal`, `prob-visual-servoing` | the paper: MoE (7)–(10), stiffness (11), PoE (16) | [`probabilistic`] |
 //! | `constant-stiffness` | ablation of the paper's: the MoE with K_VS = K, without (11) | [`probabilistic`] |
 //! | `multi-modal` | ref. [3]: hand-designed switch between vision and trajectory | [`hand_designed`] |
+//! | `hard-switch` | ref. [7] (Selvaggio et al. 2016): the nearest detection's fixture alone, the switch made passive by an energy tank | [`hard_switch`] |
 //! | `likelihood-library` | ref. [2] (Raiola et al. 2018): a library of GMM guiding fixtures weighted by the pose's likelihood | [`likelihood_library`] |
 //! | `no-fixture` | – | this file |
 //!
@@ -16,6 +17,7 @@
 //! perception) and one arm in `Condition::design` that builds it.
 
 pub mod hand_designed;
+pub mod hard_switch;
 pub mod likelihood_library;
 pub mod probabilistic;
 
@@ -72,11 +74,13 @@ impl FixtureDesign for NoFixture {
 pub struct DesignParams {
     pub constant_stiffness: probabilistic::ConstantStiffnessParams,
     pub likelihood_library: likelihood_library::LibraryParams,
+    pub hard_switch: hard_switch::HardSwitchParams,
 }
 
 impl DesignParams {
     pub fn validate(&self) -> Result<(), String> {
         self.constant_stiffness.validate()?;
+        self.hard_switch.validate()?;
         self.likelihood_library.validate()
     }
 }
