@@ -113,24 +113,25 @@ impl FixtureDesign for LikelihoodLibrary<'_> {
         // L_k: the filtered log-likelihood (started at the first tick's values).
         let gain = if self.memory_s > 0.0 { (input.dt_s / self.memory_s).min(1.0) } else { 1.0 };
         let evidence = self.evidence.get_or_insert(loglik);
-        for k in 0..self.count {
-            evidence[k] += gain * (loglik[k] - evidence[k]);
+        for (l, new) in evidence[..self.count].iter_mut().zip(&loglik[..self.count]) {
+            *l += gain * (new - *l);
         }
         // h = softmax(L), shifted by the maximum so that no weight underflows to 0/0.
         let top = evidence[..self.count].iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if !top.is_finite() {
             return Err(ControllerError::NonFinite("the library's log-likelihoods"));
         }
+        let n = self.count;
         let mut total = 0.0;
-        for k in 0..self.count {
-            self.weights[k] = (evidence[k] - top).exp();
-            total += self.weights[k];
+        for (h, l) in self.weights[..n].iter_mut().zip(&evidence[..n]) {
+            *h = (l - top).exp();
+            total += *h;
         }
         let mut w_tangent = nalgebra::Vector6::zeros();
-        for k in 0..self.count {
-            self.weights[k] /= total;
-            if let Some(g) = &experts[k] {
-                w_tangent += self.weights[k] * fixture_wrench_tangent(input.x_ee, &g.mean, &self.k);
+        for (h, expert) in self.weights[..n].iter_mut().zip(&experts[..n]) {
+            *h /= total;
+            if let Some(g) = expert {
+                w_tangent += *h * fixture_wrench_tangent(input.x_ee, &g.mean, &self.k);
             }
         }
         let mut w = tangent_wrench_to_world(input.x_ee, &w_tangent);
