@@ -513,6 +513,7 @@ fn run(cli: Cli) -> Result<()> {
                 let prov = vfbench::provenance::Provenance::collect();
                 map.insert("git_revision".into(), serde_json::Value::String(prov.git_revision));
                 map.insert("git_dirty".into(), serde_json::Value::Bool(prov.git_dirty));
+                map.insert("binary_revision".into(), serde_json::Value::String(prov.binary_revision.into()));
             }
             outln!("{}", serde_json::to_string(&value)?);
         }

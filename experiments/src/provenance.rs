@@ -7,6 +7,10 @@ use serde::Serialize;
 pub struct Provenance {
     pub git_revision: String,
     pub git_dirty: bool,
+    /// The revision the running binary was built from ("+dirty" if its sources differed from
+    /// it). Differs from `git_revision` when the repository moved on after the build: then the
+    /// numbers are this revision's.
+    pub binary_revision: &'static str,
     pub command: String,
     pub date_utc: String,
     pub cpu: String,
@@ -32,9 +36,15 @@ impl Provenance {
             .ok()
             .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
             .unwrap_or_else(|| "unknown".into());
+        let binary_revision = env!("VFBENCH_BUILD_REVISION");
+        let now = format!("{git_revision}{}", if git_dirty { "+dirty" } else { "" });
+        if binary_revision != now {
+            log::warn!("this vfbench binary was built from {binary_revision}; the repository is at {now}: rebuild, or read the results as the binary's");
+        }
         Provenance {
             git_revision,
             git_dirty,
+            binary_revision,
             command: format!("vfbench {}", args.join(" ")),
             date_utc: run("date", &["-u", "+%Y-%m-%dT%H:%M:%SZ"]).unwrap_or_default(),
             cpu,

@@ -123,6 +123,15 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
                 if first.git_dirty { " (uncommitted changes)" } else { "" }
             ));
         }
+        if m.binary_revision != first.binary_revision {
+            problems.push(format!(
+                "{} was run by a binary built from {}, {} by one built from {}",
+                dir.display(),
+                m.binary_revision.as_deref().unwrap_or("an unrecorded revision"),
+                first_dir.display(),
+                first.binary_revision.as_deref().unwrap_or("an unrecorded revision")
+            ));
+        }
         if shard.count != first_shard.count {
             problems.push(format!(
                 "{} is shard {shard}, {} is shard {first_shard}: different shard counts",

@@ -283,6 +283,10 @@ pub struct StudyManifest {
     pub config: StudyConfig,
     pub git_revision: String,
     pub git_dirty: bool,
+    /// The revision the binary that ran the study was built from (`provenance.rs`); absent
+    /// from studies made before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub binary_revision: Option<String>,
     pub started_utc: String,
     pub command: String,
     pub plan: Vec<PlannedTrial>,
@@ -458,6 +462,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
             config: config.clone(),
             git_revision: prov.git_revision,
             git_dirty: prov.git_dirty,
+            binary_revision: Some(prov.binary_revision.to_string()),
             started_utc: prov.date_utc,
             command: command.into(),
             plan: plan.clone(),

@@ -44,6 +44,7 @@ fn manifest(config: &StudyConfig) -> vfbench::study::StudyManifest {
         config: config.clone(),
         git_revision: "test".into(),
         git_dirty: false,
+        binary_revision: None,
         started_utc: "now".into(),
         command: "test".into(),
         plan: config.plan(),
