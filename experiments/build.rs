@@ -21,6 +21,7 @@ fn main() {
         }
     }
     let revision = git(&root, &["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
-    let dirty = git(&root, &["status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results"]).is_some_and(|s| !s.is_empty());
+    let dirty =
+        git(&root, &["status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)results"]).is_some_and(|s| !s.is_empty());
     println!("cargo:rustc-env=VFBENCH_BUILD_REVISION={revision}{}", if dirty { "+dirty" } else { "" });
 }

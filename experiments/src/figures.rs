@@ -334,3 +334,101 @@ mod tests {
         assert_eq!(BoxStats::of(&[3.0]).map(|b| (b.whisker_low, b.median, b.whisker_high)), Some((3.0, 3.0, 3.0)));
     }
 }
+
+/// One series of an interval panel: a name, a colour, filled or hollow markers, and per
+/// category (estimate, 95 % interval low, high); NaN values are not drawn.
+pub struct IntervalSeries {
+    pub name: String,
+    pub colour: RGBColor,
+    pub filled: bool,
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// A panel of estimates with their intervals over categories (the x axis).
+pub struct IntervalPanel {
+    pub title: String,
+    pub y_desc: String,
+    pub y_range: (f64, f64),
+    pub categories: Vec<String>,
+    pub series: Vec<IntervalSeries>,
+    /// The legend in the lower right corner (else the upper left): where the data are not.
+    pub legend_lower_right: bool,
+}
+
+/// Panels side by side of estimates with 95 % intervals (a dot and a bar per series and
+/// category, series offset so that they do not hide each other; the legend names them).
+pub fn interval_panels(path: &Path, panels: &[IntervalPanel]) -> Result<()> {
+    let width = 560 * panels.len().max(1) as u32;
+    draw(path, (width, 520), |root| {
+        let areas = root.split_evenly((1, panels.len().max(1)));
+        for (area, panel) in areas.iter().zip(panels) {
+            let n = panel.categories.len().max(1) as f64;
+            let mut chart = ChartBuilder::on(area)
+                .caption(&panel.title, ("sans-serif", 18))
+                .margin(12)
+                .x_label_area_size(70)
+                .y_label_area_size(55)
+                .build_cartesian_2d(-0.5f64..n - 0.5, panel.y_range.0..panel.y_range.1)
+                .map_err(|e| anyhow!("{e}"))?;
+            let categories = panel.categories.clone();
+            chart
+                .configure_mesh()
+                .y_desc(panel.y_desc.as_str())
+                .x_labels(categories.len())
+                .x_label_formatter(&|x| {
+                    let i = x.round();
+                    if (x - i).abs() < 1e-6 && i >= 0.0 {
+                        categories.get(i as usize).cloned().unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 14))
+                .disable_x_mesh()
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+            let k = panel.series.len().max(1) as f64;
+            for (j, s) in panel.series.iter().enumerate() {
+                let offset = if k > 1.0 { -0.25 + 0.5 * j as f64 / (k - 1.0) } else { 0.0 };
+                let style = s.colour.stroke_width(2);
+                let finite: Vec<(f64, (f64, f64, f64))> =
+                    s.points.iter().enumerate().filter(|(_, p)| p.0.is_finite()).map(|(i, p)| (i as f64 + offset, *p)).collect();
+                chart
+                    .draw_series(
+                        finite
+                            .iter()
+                            .filter(|(_, p)| p.1.is_finite() && p.2.is_finite())
+                            .map(|(x, p)| PathElement::new(vec![(*x, p.1), (*x, p.2)], style)),
+                    )
+                    .map_err(|e| anyhow!("{e}"))?;
+                let (colour, filled) = (s.colour, s.filled);
+                chart
+                    .draw_series(finite.iter().map(move |(x, p)| {
+                        let st = if filled { colour.filled() } else { colour.stroke_width(2) };
+                        Circle::new((*x, p.0), 5, st)
+                    }))
+                    .map_err(|e| anyhow!("{e}"))?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| {
+                        let st = if filled { colour.filled() } else { colour.stroke_width(2) };
+                        Circle::new((x, y), 5, st)
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .position(if panel.legend_lower_right { SeriesLabelPosition::LowerRight } else { SeriesLabelPosition::UpperLeft })
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+        Ok(())
+    })
+}
+
+/// The colour of a condition in every figure.
+pub fn colour_of(c: Condition) -> RGBColor {
+    condition_colour(c)
+}

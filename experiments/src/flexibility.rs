@@ -203,6 +203,64 @@ pub fn analyse(variant: Variant, participants: usize, by_target: &[(char, Vec<Tr
         .collect()
 }
 
+/// The figure: success and time after the switch per condition, one series per variant.
+pub fn figure(path: &Path, rows: &[Row]) -> anyhow::Result<()> {
+    use crate::figures::{interval_panels, IntervalPanel, IntervalSeries};
+    use plotters::style::RGBColor;
+    let mut conditions: Vec<Condition> = Vec::new();
+    for r in rows {
+        if !conditions.contains(&r.condition) {
+            conditions.push(r.condition);
+        }
+    }
+    let mut variants: Vec<Variant> = Vec::new();
+    for r in rows {
+        if !variants.contains(&r.variant) {
+            variants.push(r.variant);
+        }
+    }
+    let series = |f: fn(&Row) -> (f64, f64, f64)| -> Vec<IntervalSeries> {
+        variants
+            .iter()
+            .map(|&v| IntervalSeries {
+                name: format!("{} settings", v.name()),
+                colour: match v {
+                    Variant::Study => RGBColor(31, 119, 180),
+                    Variant::Literal => RGBColor(255, 127, 14),
+                },
+                filled: v == Variant::Study,
+                points: conditions
+                    .iter()
+                    .map(|&c| rows.iter().find(|r| r.variant == v && r.condition == c).map(f).unwrap_or((f64::NAN, f64::NAN, f64::NAN)))
+                    .collect(),
+            })
+            .collect()
+    };
+    let time_max = rows.iter().map(|r| r.time_after_switch_ci_s.1).filter(|v| v.is_finite()).fold(10.0, f64::max);
+    let names: Vec<String> = conditions.iter().map(|c| c.name().to_string()).collect();
+    interval_panels(
+        path,
+        &[
+            IntervalPanel {
+                title: "Inserted into the new target".into(),
+                y_desc: "fraction of switches, 95 % CI over participants".into(),
+                y_range: (0.0, 1.05),
+                categories: names.clone(),
+                series: series(|r| (r.success_rate, r.success_ci.0, r.success_ci.1)),
+                legend_lower_right: true,
+            },
+            IntervalPanel {
+                title: "Time from the switch to insertion".into(),
+                y_desc: "mean s, 95 % CI over participants".into(),
+                y_range: (0.0, time_max * 1.15),
+                categories: names,
+                series: series(|r| (r.time_after_switch_mean_s, r.time_after_switch_ci_s.0, r.time_after_switch_ci_s.1)),
+                legend_lower_right: true,
+            },
+        ],
+    )
+}
+
 /// The experiment's report.
 pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wall_s: f64) -> String {
     let mut s = String::new();
@@ -221,6 +279,10 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
         design.participants,
         design.from,
         targets.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "![flexibility.png](flexibility.png)\n\n*Per condition: the fraction of switches that ended inserted into the new target and the time from the switch to insertion, with 95 % bootstrap intervals over participants; filled: the study's settings, hollow: the paper's read literally.*\n"
     );
     let _ = writeln!(
         s,

@@ -653,6 +653,9 @@ fn run(cli: Cli) -> Result<()> {
             });
             std::fs::write(out.join("sensitivity.json"), serde_json::to_string_pretty(&json)? + "\n")?;
             std::fs::write(out.join("sensitivity.md"), &md)?;
+            if let Err(e) = vfbench::sensitivity::figure(&out.join("sensitivity.png"), &results) {
+                log::warn!("sensitivity figure skipped: {e:#}");
+            }
             outln!("{md}");
             outln!("wrote {}/sensitivity.{{json,md}}", out.display());
         }
@@ -688,6 +691,9 @@ fn run(cli: Cli) -> Result<()> {
             std::fs::write(out.join("flexibility.json"), serde_json::to_string_pretty(&json)? + "\n")?;
             std::fs::write(out.join("flexibility.md"), &md)?;
             vfbench::flexibility::write_trials_csv(&out.join("flexibility.csv"), &all_records)?;
+            if let Err(e) = vfbench::flexibility::figure(&out.join("flexibility.png"), &rows) {
+                log::warn!("flexibility figure skipped: {e:#}");
+            }
             outln!("{md}");
             outln!("wrote {}/flexibility.{{json,md}}", out.display());
         }

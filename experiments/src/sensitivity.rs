@@ -106,6 +106,15 @@ pub struct Difference {
     pub sign: Sign,
 }
 
+/// One condition's measures with their intervals.
+#[derive(Debug, Clone, Serialize)]
+pub struct ConditionEstimate {
+    pub condition: Condition,
+    /// (estimate, 95 % interval low, high).
+    pub time_s: (f64, f64, f64),
+    pub success: (f64, f64, f64),
+}
+
 /// One population's study, analysed.
 #[derive(Debug, Clone, Serialize)]
 pub struct PopulationResult {
@@ -114,6 +123,8 @@ pub struct PopulationResult {
     pub folder: String,
     pub git_revision: String,
     pub summary: Vec<ConditionSummary>,
+    /// Per condition: the mean time and the inserted fraction with their 95 % intervals.
+    pub estimates: Vec<ConditionEstimate>,
     pub differences: Vec<Difference>,
     /// Table II's Fixture effect (Greenhouse–Geisser p) on time and on effort, over the
     /// counterbalanced conditions.
@@ -154,6 +165,14 @@ pub fn analyse(population: &str, folder: &str, git_revision: &str, config: &Stud
         measure.of(&trials.iter().filter(|(k, _)| *k == c).map(|(_, m)| m).collect::<Vec<&Metrics>>())
     };
     let all: Vec<&(Condition, Metrics)> = clusters.iter().flatten().collect();
+    let estimate = |c: Condition, measure: Measure| {
+        let (lo, hi) = cluster_interval(&clusters, |pick| of(pick, c, measure), RESAMPLES, BOOTSTRAP_SEED);
+        (of(&all, c, measure), lo, hi)
+    };
+    let estimates = conditions
+        .iter()
+        .map(|&c| ConditionEstimate { condition: c, time_s: estimate(c, Measure::Time), success: estimate(c, Measure::Success) })
+        .collect();
     let mut differences = Vec::new();
     for (i, &a) in conditions.iter().enumerate() {
         for &b in &conditions[i + 1..] {
@@ -174,6 +193,7 @@ pub fn analyse(population: &str, folder: &str, git_revision: &str, config: &Stud
         folder: folder.to_string(),
         git_revision: git_revision.to_string(),
         summary,
+        estimates,
         differences,
         fixture_time_p: fixture_p(time),
         fixture_effort_p: fixture_p(effort),
@@ -300,6 +320,50 @@ pub fn claims(results: &[PopulationResult]) -> Vec<Claim> {
     ]
 }
 
+/// The figure: per population, each condition's mean time and inserted fraction with their
+/// intervals.
+pub fn figure(path: &std::path::Path, results: &[PopulationResult]) -> anyhow::Result<()> {
+    use crate::figures::{colour_of, interval_panels, IntervalPanel, IntervalSeries};
+    let conditions: Vec<Condition> = results.first().map(|r| r.estimates.iter().map(|e| e.condition).collect()).unwrap_or_default();
+    let series = |f: fn(&ConditionEstimate) -> (f64, f64, f64)| -> Vec<IntervalSeries> {
+        conditions
+            .iter()
+            .map(|&c| IntervalSeries {
+                name: c.name().to_string(),
+                colour: colour_of(c),
+                filled: c != Condition::NoFixture,
+                points: results
+                    .iter()
+                    .map(|r| r.estimates.iter().find(|e| e.condition == c).map(f).unwrap_or((f64::NAN, f64::NAN, f64::NAN)))
+                    .collect(),
+            })
+            .collect()
+    };
+    let time_max = results.iter().flat_map(|r| r.estimates.iter().map(|e| e.time_s.2)).filter(|v| v.is_finite()).fold(10.0, f64::max);
+    let names: Vec<String> = results.iter().map(|r| r.population.clone()).collect();
+    interval_panels(
+        path,
+        &[
+            IntervalPanel {
+                title: "Manipulation time (inserted trials)".into(),
+                y_desc: "mean time s, 95 % CI over participants".into(),
+                y_range: (0.0, time_max * 1.15),
+                categories: names.clone(),
+                series: series(|e| e.time_s),
+                legend_lower_right: false,
+            },
+            IntervalPanel {
+                title: "Inserted fraction".into(),
+                y_desc: "fraction of trials, 95 % CI over participants".into(),
+                y_range: (0.0, 1.05),
+                categories: names,
+                series: series(|e| e.success),
+                legend_lower_right: true,
+            },
+        ],
+    )
+}
+
 fn p_cell(p: Option<f64>) -> String {
     match p {
         Some(p) if p < 0.001 => "< .001".into(),
@@ -321,6 +385,7 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
          bootstrap over participants ({RESAMPLES} resamples, seed {BOOTSTRAP_SEED}).\n",
         wall_s / 60.0
     );
+    let _ = writeln!(s, "![sensitivity.png](sensitivity.png)\n\n*Per population, each condition's mean manipulation time and inserted fraction with 95 % bootstrap intervals over participants (hollow: no fixture).*\n");
     let _ = writeln!(s, "## Table I per population\n");
     let _ = writeln!(
         s,
