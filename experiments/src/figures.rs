@@ -317,24 +317,6 @@ pub fn gating_map(path: &Path, centre: (f64, f64), extent_m: f64, connectors: &[
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::BoxStats;
-
-    /// Reference values by hand (numpy.percentile's linear method gives the same quartiles).
-    #[test]
-    fn whiskers_end_at_the_furthest_data_within_the_fences() {
-        let v = [8.2, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0, 60.0];
-        let b = BoxStats::of(&v).unwrap();
-        assert!((b.q1 - 10.75).abs() < 1e-12 && (b.median - 12.5).abs() < 1e-12 && (b.q3 - 14.25).abs() < 1e-12);
-        // Fences 5.5 and 19.5: the low whisker is the fastest trial (8.2 s), not 5.5 or 0; 60 s is an outlier.
-        assert_eq!((b.whisker_low, b.whisker_high), (8.2, 15.0));
-        assert!((b.mean - 17.9).abs() < 1e-12);
-        assert!(BoxStats::of(&[]).is_none());
-        assert_eq!(BoxStats::of(&[3.0]).map(|b| (b.whisker_low, b.median, b.whisker_high)), Some((3.0, 3.0, 3.0)));
-    }
-}
-
 /// One series of an interval panel: a name, a colour, filled or hollow markers, and per
 /// category (estimate, 95 % interval low, high); NaN values are not drawn.
 pub struct IntervalSeries {
@@ -431,4 +413,22 @@ pub fn interval_panels(path: &Path, panels: &[IntervalPanel]) -> Result<()> {
 /// The colour of a condition in every figure.
 pub fn colour_of(c: Condition) -> RGBColor {
     condition_colour(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BoxStats;
+
+    /// Reference values by hand (numpy.percentile's linear method gives the same quartiles).
+    #[test]
+    fn whiskers_end_at_the_furthest_data_within_the_fences() {
+        let v = [8.2, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0, 60.0];
+        let b = BoxStats::of(&v).unwrap();
+        assert!((b.q1 - 10.75).abs() < 1e-12 && (b.median - 12.5).abs() < 1e-12 && (b.q3 - 14.25).abs() < 1e-12);
+        // Fences 5.5 and 19.5: the low whisker is the fastest trial (8.2 s), not 5.5 or 0; 60 s is an outlier.
+        assert_eq!((b.whisker_low, b.whisker_high), (8.2, 15.0));
+        assert!((b.mean - 17.9).abs() < 1e-12);
+        assert!(BoxStats::of(&[]).is_none());
+        assert_eq!(BoxStats::of(&[3.0]).map(|b| (b.whisker_low, b.median, b.whisker_high)), Some((3.0, 3.0, 3.0)));
+    }
 }
