@@ -123,6 +123,18 @@ fn the_probabilistic_fixture_lets_the_operator_switch_near_the_board_and_the_bas
     assert!(towards_f > 5e-3, "the plug ended {:.1} mm from A towards F", towards_f * 1e3);
 }
 
+/// The literature's designs registered beside the paper's insert in the standard scenario
+/// (target F, 45 s): the constant-stiffness ablation and ref. [7]'s hard switch. (ref. [2]'s
+/// library of trajectory fixtures does not: without vision it pulls towards the demonstrations'
+/// mean path, a millimetre or more off the socket; experiments/README.md.)
+#[test]
+fn the_ablation_and_the_hard_switch_insert() {
+    for condition in [Condition::ConstantStiffness, Condition::HardSwitch] {
+        let r = trial(condition, 2);
+        assert_inserted(condition, 2, &r);
+    }
+}
+
 /// A condition whose trajectory fixture is not trained is refused, not run as another one.
 #[test]
 fn a_missing_trajectory_fixture_is_an_error_not_another_condition() {
