@@ -30,6 +30,7 @@
 //! | the operator's calibration on a held-out population | VI-C, Table I | [`calibrate`] |
 //! | the conclusions across operator populations | – | [`sensitivity`], `operator::population` |
 //! | a change of target near the board (flexibility) | VI-C, Table I | [`flexibility`] |
+//! | a study over a grid of configuration values | – | [`sweep`] |
 //! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
 //! | a study split into shards (Slurm array tasks) and merged | – | [`shard`] |
 //! | Table I and Table II, the report | Tables I, II | [`report`], [`stats`] |
@@ -68,6 +69,7 @@ pub mod sensitivity;
 pub mod shard;
 pub mod stats;
 pub mod study;
+pub mod sweep;
 pub mod table;
 pub mod trace;
 

@@ -246,6 +246,33 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
         threads: Option<u16>,
     },
+    /// Run a study design at every point of a grid over configuration parameters (each point a
+    /// study in OUT/POINT/, resumable; points already complete are read); writes
+    /// OUT/sweep.{md,json}, points.csv, trials.csv and one figure per varied parameter.
+    Sweep {
+        /// PATH=V1,V2,… (a dotted path into the study configuration; repeat for a grid), e.g.
+        /// --vary trial.camera_latency_s=0.033,0.5,1.0 --vary trial.population=default,novice
+        #[arg(long, required = true)]
+        vary: Vec<vfbench::sweep::Vary>,
+        /// The base study configuration (JSON; default: the default study).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long)]
+        participants: Option<usize>,
+        #[arg(long)]
+        trials: Option<usize>,
+        #[arg(long, value_enum, value_delimiter = ',')]
+        conditions: Option<Vec<vfbench::Condition>>,
+        #[arg(long = "time-limit-s", visible_alias = "time-limit")]
+        time_limit_s: Option<f64>,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
         /// Only check that the committed files are up to date (exit 1 if not).
@@ -273,6 +300,16 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
     let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
     let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("{v:?}: {e}"));
     Ok([p(w)?, p(h)?])
+}
+
+/// A study configuration file: a JSON object of StudyConfig's fields.
+fn read_study_config(path: &std::path::Path) -> Result<vfbench::study::StudyConfig> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let value: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+    if !value.is_object() {
+        bail!("{}: a study configuration is a JSON object (fields of StudyConfig), not {value}", path.display());
+    }
+    serde_json::from_value::<vfbench::study::StudyConfig>(value).with_context(|| format!("{}: not a study configuration", path.display()))
 }
 
 /// A named operator population.
@@ -401,15 +438,7 @@ fn run(cli: Cli) -> Result<()> {
             population,
         } => {
             let mut study = match (&config, quick) {
-                (Some(path), _) => {
-                    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-                    let value: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
-                    if !value.is_object() {
-                        bail!("{}: a study configuration is a JSON object (fields of StudyConfig), not {value}", path.display());
-                    }
-                    serde_json::from_value::<vfbench::study::StudyConfig>(value)
-                        .with_context(|| format!("{}: not a study configuration", path.display()))?
-                }
+                (Some(path), _) => read_study_config(path)?,
                 (None, true) => vfbench::study::StudyConfig::quick(),
                 (None, false) => vfbench::study::StudyConfig::default(),
             };
@@ -696,6 +725,54 @@ fn run(cli: Cli) -> Result<()> {
             }
             outln!("{md}");
             outln!("wrote {}/flexibility.{{json,md}}", out.display());
+        }
+        Command::Sweep { vary, config, participants, trials, conditions, time_limit_s, out, threads, no_figures } => {
+            let mut base = match &config {
+                Some(path) => read_study_config(path)?,
+                None => vfbench::study::StudyConfig::default(),
+            };
+            if let Some(v) = participants {
+                base.participants = v;
+            }
+            if let Some(v) = trials {
+                base.trials_per_condition = v;
+            }
+            if let Some(v) = conditions {
+                base.conditions = v;
+            }
+            if let Some(v) = time_limit_s {
+                base.trial.time_limit_s = v;
+            }
+            base.validate().context("bad base configuration")?;
+            // Every point is checked before any runs.
+            let grid = vfbench::sweep::points(&base, &vary)?;
+            ensure_writable(&out)?;
+            let threads = workers(threads)?;
+            let command = command_line();
+            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+            let runner = vfbench::study::trial_runner(&fixtures);
+            let started = std::time::Instant::now();
+            log::info!("{} points × {} trials into {}", grid.len(), base.plan().len(), out.display());
+            let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
+            let done = vfbench::sweep::run(&base, &vary, &out, &options, &runner, &command)?;
+            let rows: Vec<vfbench::sweep::PointRow> = done.iter().flat_map(|(p, r)| vfbench::sweep::analyse(p, r)).collect();
+            let wall_s = started.elapsed().as_secs_f64();
+            let mut md = vfbench::sweep::markdown(&vary, &rows, &command, wall_s);
+            if !no_figures {
+                match vfbench::sweep::figures(&out, &vary, &rows) {
+                    Ok(files) => {
+                        for f in files {
+                            md.push_str(&format!("\n![{f}]({f})\n\n*Each measure against the varied parameter (other parameters at their first value), one series per condition, 95 % bootstrap intervals over participants.*\n"));
+                        }
+                    }
+                    Err(e) => log::warn!("figures skipped: {e:#}"),
+                }
+            }
+            std::fs::write(out.join("sweep.md"), &md)?;
+            vfbench::sweep::write_points_csv(&out.join("points.csv"), &rows)?;
+            vfbench::sweep::write_trials_csv(&out.join("trials.csv"), &done)?;
+            outln!("{md}");
+            outln!("wrote {}/sweep.{{md,json}}, points.csv, trials.csv ({:.1} min)", out.display(), wall_s / 60.0);
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

@@ -561,3 +561,38 @@ fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
     let _ = std::fs::remove_dir_all(&root);
     let _ = std::fs::remove_dir_all(&whole);
 }
+
+/// A sweep point is the plain study of its configuration: the same rows, trial for trial; and
+/// the points differ where the varied parameter matters.
+#[test]
+fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
+    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let runner = vfbench::study::trial_runner(&fixtures);
+    let base = tiny();
+    let varies: Vec<vfbench::sweep::Vary> = vec!["trial.camera_latency_s=0.033,0.5".parse().unwrap()];
+    let out = tmp("sweep");
+    let done = vfbench::sweep::run(&base, &varies, &out, &opts(2), &runner, "test").unwrap();
+    assert_eq!(done.len(), 2);
+    let (point, records) = &done[1];
+    assert_eq!(point.config.trial.camera_latency_s, 0.5);
+    // The point's config.json is what `vfbench study --config` reads.
+    let written: StudyConfig =
+        serde_json::from_str(&std::fs::read_to_string(out.join(&point.folder).join("config.json")).unwrap()).unwrap();
+    assert_eq!(written, point.config);
+    let plain = tmp("sweep-plain");
+    let alone = run_study(&written, &plain, &opts(1), &runner, "test").unwrap();
+    assert_eq!(records.iter().map(metrics).collect::<Vec<_>>(), alone.iter().map(metrics).collect::<Vec<_>>());
+    // Same seeds at both points (common random numbers) …
+    let seeds = |rs: &[TrialRecord]| rs.iter().map(|r| r.plan.seed).collect::<Vec<_>>();
+    assert_eq!(seeds(&done[0].1), seeds(records));
+    // … and the latency reaches the trial: the first detection comes half a second later.
+    let first = |rs: &[TrialRecord]| rs[0].metrics.as_ref().unwrap().time_to_first_detection_s.unwrap();
+    assert!(first(records) - first(&done[0].1) > 0.4, "{} vs {}", first(records), first(&done[0].1));
+    // A second pass reads the points and runs nothing.
+    let calls = AtomicUsize::new(0);
+    let counting = counting_runner(&fixtures, &calls);
+    vfbench::sweep::run(&base, &varies, &out, &opts(2), &counting, "test").unwrap();
+    assert_eq!(calls.load(Ordering::SeqCst), 0);
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&plain);
+}

@@ -1,0 +1,428 @@
+//! Sweeps (`vfbench sweep`): one study design run at every point of a grid over configuration
+//! parameters named by their path in the study configuration (`--vary
+//! trial.camera_latency_s=0.033,0.5,1.0`). Each point is a plain study (`study.rs`: the same
+//! plan, runner, resume and lock) in `OUT/POINT/`, its configuration the base with the point's
+//! values set, so a point equals `vfbench study --config OUT/POINT/config.json` trial for trial
+//! (tested). Every point keeps the base's study seed: its participants and trial seeds are the
+//! same at every point (common random numbers), so what changes between points is the parameter.
+//!
+//! A path is dotted (`trial.camera.blur_sigma_px`); a value is JSON (`0.5`, `true`, `"F"`), or a
+//! bare word taken as a string. `trial.population` takes a population's name.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::condition::Condition;
+use crate::metrics::Metrics;
+use crate::report::fmt;
+use crate::sensitivity::Measure;
+use crate::stats::cluster_interval;
+use crate::study::{StudyConfig, TrialRecord};
+
+/// One varied parameter: its path and its values, in the order given.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Vary {
+    pub path: String,
+    pub values: Vec<Value>,
+}
+
+impl std::str::FromStr for Vary {
+    type Err = String;
+    /// "PATH=V1,V2,…".
+    fn from_str(s: &str) -> Result<Vary, String> {
+        let (path, values) = s.split_once('=').ok_or_else(|| format!("expected PATH=V1,V2,…, got {s:?}"))?;
+        let path = path.trim();
+        if path.is_empty() || path.split('.').any(|k| k.is_empty()) {
+            return Err(format!("{s:?}: the path must be dotted keys of the study configuration, e.g. trial.camera_latency_s"));
+        }
+        let values: Vec<Value> = values
+            .split(',')
+            .map(str::trim)
+            .filter(|v| !v.is_empty())
+            .map(|v| serde_json::from_str(v).unwrap_or_else(|_| Value::String(v.to_string())))
+            .collect();
+        if values.is_empty() {
+            return Err(format!("{s:?}: no values"));
+        }
+        Ok(Vary { path: path.to_string(), values })
+    }
+}
+
+/// A point of the grid: one value per varied path, and the study there.
+#[derive(Debug, Clone, Serialize)]
+pub struct Point {
+    /// "path=value,…": the point's name in tables.
+    pub name: String,
+    /// Its folder under the sweep's.
+    pub folder: String,
+    pub values: Vec<(String, Value)>,
+    pub config: StudyConfig,
+}
+
+fn value_text(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Sets `path` in a configuration's JSON to `value`; `trial.population` by name.
+fn set(config: &mut Value, path: &str, value: &Value) -> Result<()> {
+    let value = if path == "trial.population" {
+        let name = value.as_str().unwrap_or_default();
+        let population = crate::operator::Population::named(name).ok_or_else(|| {
+            anyhow::anyhow!(
+                "trial.population={value}: unknown population; the named ones are {}",
+                crate::operator::population::NAMES.join(", ")
+            )
+        })?;
+        serde_json::to_value(population)?
+    } else {
+        value.clone()
+    };
+    let keys: Vec<&str> = path.split('.').collect();
+    let mut node = config;
+    for (i, key) in keys.iter().enumerate() {
+        let Some(map) = node.as_object_mut() else {
+            bail!("{path}: {} is not an object in the study configuration", keys[..i].join("."));
+        };
+        if !map.contains_key(*key) {
+            let known: Vec<&String> = map.keys().collect();
+            bail!("{path}: the study configuration has no {key:?} here (its keys: {known:?})");
+        }
+        if i + 1 == keys.len() {
+            map.insert(key.to_string(), value.clone());
+            return Ok(());
+        }
+        node = map.get_mut(*key).expect("checked above");
+    }
+    Ok(())
+}
+
+/// Every point of the grid over `varies` (the last path varies fastest), each configuration
+/// validated. Refused: a path that is not in the configuration, a value it cannot take, a path
+/// varied twice, more than [`MAX_POINTS`] points.
+pub fn points(base: &StudyConfig, varies: &[Vary]) -> Result<Vec<Point>> {
+    if varies.is_empty() {
+        bail!("a sweep varies at least one parameter (--vary PATH=V1,V2,…)");
+    }
+    for (i, v) in varies.iter().enumerate() {
+        if varies[..i].iter().any(|u| u.path == v.path) {
+            bail!("{} is varied twice", v.path);
+        }
+    }
+    let count: usize = varies.iter().map(|v| v.values.len()).product();
+    if count > MAX_POINTS {
+        bail!("{count} points: at most {MAX_POINTS} in one sweep");
+    }
+    let base_json = serde_json::to_value(base)?;
+    let mut out = Vec::with_capacity(count);
+    for index in 0..count {
+        let mut rest = index;
+        let mut chosen = Vec::new();
+        for v in varies.iter().rev() {
+            chosen.push((v.path.clone(), v.values[rest % v.values.len()].clone()));
+            rest /= v.values.len();
+        }
+        chosen.reverse();
+        let mut json = base_json.clone();
+        for (path, value) in &chosen {
+            set(&mut json, path, value)?;
+        }
+        let name = chosen.iter().map(|(p, v)| format!("{p}={}", value_text(v))).collect::<Vec<_>>().join(",");
+        let config: StudyConfig = serde_json::from_value(json).with_context(|| format!("sweep point {name}: not a study configuration"))?;
+        config.validate().with_context(|| format!("sweep point {name}"))?;
+        let folder = chosen
+            .iter()
+            .map(|(p, v)| {
+                let leaf = p.rsplit('.').next().unwrap_or(p);
+                let text: String =
+                    value_text(v).chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' }).collect();
+                format!("{leaf}={text}")
+            })
+            .collect::<Vec<_>>()
+            .join(",");
+        out.push(Point { name, folder, values: chosen, config });
+    }
+    Ok(out)
+}
+
+/// At most this many points in one sweep.
+pub const MAX_POINTS: usize = 256;
+
+/// One condition at one point: Table I's numbers with 95 % bootstrap intervals over
+/// participants.
+#[derive(Debug, Clone, Serialize)]
+pub struct PointRow {
+    pub point: String,
+    pub values: Vec<(String, Value)>,
+    pub condition: Condition,
+    pub trials: usize,
+    /// (estimate, low, high) per measure.
+    pub success: (f64, f64, f64),
+    pub time_s: (f64, f64, f64),
+    pub effort_n_s: (f64, f64, f64),
+    pub jams: (f64, f64, f64),
+}
+
+/// The rows of one point's records.
+pub fn analyse(point: &Point, records: &[TrialRecord]) -> Vec<PointRow> {
+    let conditions = point.config.all_conditions();
+    let mut clusters: Vec<Vec<(Condition, Metrics)>> = vec![Vec::new(); point.config.participants];
+    for r in records {
+        if let (Some(m), Some(c)) = (&r.metrics, clusters.get_mut(r.plan.participant.wrapping_sub(1))) {
+            c.push((r.plan.condition, m.clone()));
+        }
+    }
+    let all: Vec<&(Condition, Metrics)> = clusters.iter().flatten().collect();
+    let of = |trials: &[&(Condition, Metrics)], c: Condition, m: Measure| {
+        m.of(&trials.iter().filter(|(k, _)| *k == c).map(|(_, x)| x).collect::<Vec<&Metrics>>())
+    };
+    conditions
+        .into_iter()
+        .map(|c| {
+            let est = |m: Measure| {
+                let (lo, hi) =
+                    cluster_interval(&clusters, |pick| of(pick, c, m), crate::sensitivity::RESAMPLES, crate::sensitivity::BOOTSTRAP_SEED);
+                (of(&all, c, m), lo, hi)
+            };
+            PointRow {
+                point: point.name.clone(),
+                values: point.values.clone(),
+                condition: c,
+                trials: all.iter().filter(|(k, _)| *k == c).count(),
+                success: est(Measure::Success),
+                time_s: est(Measure::Time),
+                effort_n_s: est(Measure::Effort),
+                jams: est(Measure::Jams),
+            }
+        })
+        .collect()
+}
+
+/// The sweep's table: one row per point and condition.
+pub fn markdown(varies: &[Vary], rows: &[PointRow], command: &str, wall_s: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Sweep\n");
+    let _ = writeln!(
+        s,
+        "Command: `{command}` ({:.1} min of wall time in this pass; points already run are read, not rerun). Varied: {}. \
+         Every point is a study with the base's seed (the same participants at every point); intervals are 95 % \
+         percentile bootstrap intervals over participants.\n",
+        wall_s / 60.0,
+        varies
+            .iter()
+            .map(|v| format!("`{}` ∈ {{{}}}", v.path, v.values.iter().map(value_text).collect::<Vec<_>>().join(", ")))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "| point | condition | inserted fraction [CI] | time s [CI] | effort N·s [CI] | jams / trial [CI] |\n|---|---|---:|---:|---:|---:|"
+    );
+    let cell = |(e, lo, hi): (f64, f64, f64), d: usize| format!("{} [{}, {}]", fmt(e, d), fmt(lo, d), fmt(hi, d));
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.point,
+            r.condition.name(),
+            cell(r.success, 2),
+            cell(r.time_s, 1),
+            cell(r.effort_n_s, 1),
+            cell(r.jams, 2)
+        );
+    }
+    s
+}
+
+/// Where each point's study goes.
+pub fn folder(out: &Path, point: &Point) -> PathBuf {
+    out.join(&point.folder)
+}
+
+/// Runs (or reads, or resumes) every point's study into its folder; writes each point's
+/// configuration beside it (`config.json`, what `vfbench study --config` takes) and the sweep's
+/// definition (`OUT/sweep.json`). Returns each point with its records in plan order.
+pub fn run(
+    base: &StudyConfig,
+    varies: &[Vary],
+    out: &Path,
+    options: &crate::study::RunOptions,
+    runner: &crate::study::Runner,
+    command: &str,
+) -> Result<Vec<(Point, Vec<TrialRecord>)>> {
+    let grid = points(base, varies)?;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let definition = serde_json::json!({ "command": command, "base": base, "varies": varies, "points": grid });
+    std::fs::write(out.join("sweep.json"), serde_json::to_string_pretty(&definition)? + "\n")?;
+    let mut done = Vec::with_capacity(grid.len());
+    for (i, point) in grid.into_iter().enumerate() {
+        log::info!("sweep point {}/{}: {}", i + 1, definition["points"].as_array().map(|a| a.len()).unwrap_or(0), point.name);
+        let dir = folder(out, &point);
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        std::fs::write(dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
+        let (_, records) = crate::study::run_or_read(&point.config, &dir, options, runner, command)?;
+        done.push((point, records));
+    }
+    Ok(done)
+}
+
+/// One row per point and condition: each measure's estimate and 95 % interval.
+pub fn write_points_csv(path: &Path, rows: &[PointRow]) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    let mut header = vec!["point".to_string(), "condition".into(), "trials".into()];
+    for m in ["success", "time_s", "effort_n_s", "jams"] {
+        for part in ["", "_ci_low", "_ci_high"] {
+            header.push(format!("{m}{part}"));
+        }
+    }
+    w.write_record(&header)?;
+    for r in rows {
+        let mut cells = vec![r.point.clone(), r.condition.name().to_string(), r.trials.to_string()];
+        for (e, lo, hi) in [r.success, r.time_s, r.effort_n_s, r.jams] {
+            cells.extend([e, lo, hi].iter().map(|v| if v.is_finite() { format!("{v:.4}") } else { String::new() }));
+        }
+        w.write_record(&cells)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// One row per trial of every point: the point, the trial's plan and its main metrics.
+pub fn write_trials_csv(path: &Path, points: &[(Point, Vec<TrialRecord>)]) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    w.write_record([
+        "point",
+        "id",
+        "participant",
+        "condition",
+        "seed",
+        "participant_seed",
+        "success",
+        "reason",
+        "manipulation_time_s",
+        "effort_n_s",
+        "jams",
+    ])?;
+    for (point, records) in points {
+        for r in records {
+            let m = r.metrics.as_ref();
+            w.write_record([
+                point.name.clone(),
+                r.plan.id.clone(),
+                r.plan.participant.to_string(),
+                r.plan.condition.name().to_string(),
+                r.plan.seed.to_string(),
+                r.plan.participant_seed.to_string(),
+                r.success().to_string(),
+                r.reason().to_string(),
+                m.and_then(|m| m.manipulation_time_s).map(|v| format!("{v:.3}")).unwrap_or_default(),
+                m.map(|m| format!("{:.3}", m.effort_n_s)).unwrap_or_default(),
+                m.map(|m| m.jams.to_string()).unwrap_or_default(),
+            ])?;
+        }
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Figures: for each varied parameter, each measure against its values, one series per
+/// condition (other parameters at their first value).
+pub fn figures(out: &Path, varies: &[Vary], rows: &[PointRow]) -> Result<Vec<String>> {
+    use crate::figures::{colour_of, interval_panels, IntervalPanel, IntervalSeries};
+    let mut names = Vec::new();
+    let mut conditions: Vec<Condition> = Vec::new();
+    for r in rows {
+        if !conditions.contains(&r.condition) {
+            conditions.push(r.condition);
+        }
+    }
+    for (k, v) in varies.iter().enumerate() {
+        // The rows along this parameter, the others at their first value.
+        let along = |c: Condition, value: &Value| {
+            rows.iter().find(|r| {
+                r.condition == c
+                    && r.values.iter().enumerate().all(|(j, (_, x))| if j == k { x == value } else { *x == varies[j].values[0] })
+            })
+        };
+        let panel = |title: &str, y: &str, pick: fn(&PointRow) -> (f64, f64, f64), lower: bool, fixed_max: Option<f64>| {
+            let series: Vec<IntervalSeries> = conditions
+                .iter()
+                .map(|&c| IntervalSeries {
+                    name: c.name().to_string(),
+                    colour: colour_of(c),
+                    filled: c != Condition::NoFixture,
+                    points: v.values.iter().map(|x| along(c, x).map(pick).unwrap_or((f64::NAN, f64::NAN, f64::NAN))).collect(),
+                })
+                .collect();
+            let top = series.iter().flat_map(|s| s.points.iter().map(|p| p.2)).filter(|x| x.is_finite()).fold(1.0, f64::max);
+            IntervalPanel {
+                title: title.into(),
+                y_desc: y.into(),
+                y_range: (0.0, fixed_max.unwrap_or(top * 1.15)),
+                categories: v.values.iter().map(value_text).collect(),
+                series,
+                legend_lower_right: lower,
+            }
+        };
+        let file = format!("{}.png", v.path.replace('.', "_"));
+        interval_panels(
+            &out.join(&file),
+            &[
+                panel(&format!("Inserted fraction against {}", v.path), "fraction, 95 % CI", |r| r.success, true, Some(1.05)),
+                panel(&format!("Time against {}", v.path), "mean manipulation time s, 95 % CI", |r| r.time_s, false, None),
+                panel(&format!("Effort against {}", v.path), "mean effort N·s, 95 % CI", |r| r.effort_n_s, false, None),
+            ],
+        )?;
+        names.push(file);
+    }
+    Ok(names)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grid_sets_each_value_where_its_path_says() {
+        let base = StudyConfig::quick();
+        let varies: Vec<Vary> = ["trial.camera_latency_s=0.033,0.5", "trial.population=default,novice", "trial.camera.blur_sigma_px=0"]
+            .iter()
+            .map(|s| s.parse().unwrap())
+            .collect();
+        let points = points(&base, &varies).expect("grid");
+        assert_eq!(points.len(), 4);
+        assert_eq!(points[1].config.trial.camera_latency_s, 0.033);
+        assert_eq!(points[1].config.trial.population.name, "novice");
+        assert_eq!(points[2].config.trial.camera_latency_s, 0.5);
+        assert!(points.iter().all(|p| p.config.trial.camera.blur_sigma_px == 0.0 && p.config.seed == base.seed));
+        assert_eq!(points[3].folder, "camera_latency_s=0.5,population=novice,blur_sigma_px=0");
+        // Everything else is the base's.
+        let mut expected = base.clone();
+        expected.trial.camera_latency_s = 0.5;
+        expected.trial.camera.blur_sigma_px = 0.0;
+        assert_eq!(points[2].config, expected);
+    }
+
+    #[test]
+    fn bad_sweeps_are_refused_by_name() {
+        let base = StudyConfig::quick();
+        let err = |s: &[&str]| {
+            let varies: Vec<Vary> = s.iter().map(|v| v.parse().unwrap()).collect();
+            format!("{:#}", points(&base, &varies).unwrap_err())
+        };
+        assert!(err(&["trial.camera_latncy_s=1"]).contains("no \"camera_latncy_s\""));
+        assert!(err(&["trial.camera_latency_s=-1"]).contains("camera_latency_s must be within"));
+        assert!(err(&["trial.population=martian"]).contains("unknown population"));
+        assert!(err(&["seed=1", "seed=2"]).contains("varied twice"));
+        assert!(err(&["trial.target.x=1"]).contains("is not an object"));
+        assert!("latency".parse::<Vary>().is_err());
+        assert!("a..b=1".parse::<Vary>().is_err());
+        assert!(points(&base, &[]).is_err());
+    }
+}
