@@ -7,10 +7,14 @@
 //! ℓ_k = log N(x_ee | μ_k, Σ_k)                        the pose's log-likelihood under fixture k
 //! L_k ← L_k + (Δt / τ)(ℓ_k − L_k)                     evidence over the recent path (memory τ)
 //! h_k = exp(L_k) / Σ_j exp(L_j)                       the arbitration weights (equal priors)
-//! w = Σ_k h_k K (μ_k ⊟ x_ee)                          each fixture a spring to its expert
+//! w = Σ_k h_k K (μ_k ⊟ x_ee)                          each fixture a spring to its expert,
+//!                                                     K without the insertion axis (z) row
 //!
 //! Ref. [2] scores the observed trajectory so far; the first-order filter of ℓ with memory τ is
-//! our reading of it for an online loop (τ → 0: the current pose alone). No vision: the library
+//! our reading of it for an online loop (τ → 0: the current pose alone). The demonstrations end
+//! 15 mm above the socket, where alignment begins; a spring along z to their last sample would
+//! hold the plug above the socket, so, as the paper does for its visual fixture (VI-A(a)), the
+//! insertion axis is left to the operator. No vision: the library
 //! guides along demonstrated paths only, so it cannot know a connector the demonstrations did not
 //! reach.
 
@@ -88,7 +92,7 @@ impl<'f> LikelihoodLibrary<'f> {
             fixtures: slots,
             count: fixtures.len(),
             memory_s: params.memory_s,
-            k: Matrix6::from_diagonal(&nalgebra::Vector6::new(t, t, t, r, r, r)),
+            k: Matrix6::from_diagonal(&nalgebra::Vector6::new(t, t, 0.0, r, r, r)),
             evidence: None,
             weights: [0.0; MAX_LIBRARY],
         })
@@ -198,7 +202,11 @@ mod tests {
         let x = Pose::new(nalgebra::Vector3::new(0.05, 0.0, 0.1005), Quat::IDENTITY);
         let f = library.tick(&input(&x, &experts, 1e-3), None).expect("tick");
         assert!(library.weights()[0] > 0.99, "{:?}", library.weights());
-        assert!(f.wrench_world[2] < 0.0, "pulls down onto the fixture at 0.10 m: {:?}", f.wrench_world);
+        // It pulls laterally onto the path (x = 5 mm further along, y on it) and leaves z free.
+        assert_eq!(f.wrench_world[2], 0.0, "{:?}", f.wrench_world);
+        let off = Pose::new(nalgebra::Vector3::new(0.05, 0.003, 0.1), Quat::IDENTITY);
+        let f = library.tick(&input(&off, &experts, 1e-3), None).expect("tick");
+        assert!(f.wrench_world[1] < 0.0, "pulls back onto the path: {:?}", f.wrench_world);
     }
 
     #[test]
