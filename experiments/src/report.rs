@@ -347,15 +347,27 @@ pub fn markdown(
         );
     }
     let calibration = &c.trial.calibration;
-    let _ = writeln!(
-        s,
-        "\nFitted or predicted: one number of the operator model was fitted, the population's mean Fitts slope \
-         b = {:.3} s/bit, so that the multi-modal condition's mean time on a *calibration population* (study seed {}, \
-         disjoint from this study's seeds; results/calibration/) equals the paper's 22.9 s. On this study's own \
-         participants every number above is a prediction; the multi-modal mean time is the fit's replication on new \
-         participants, the other conditions' numbers and every SD, median, effort and jam count are predictions.",
-        calibration.fitts_b_s_per_bit, calibration.population_seed
-    );
+    let population = &c.trial.population;
+    if *population == crate::operator::Population::default() {
+        let _ = writeln!(
+            s,
+            "\nFitted or predicted: one number of the operator model was fitted, the population's mean Fitts slope \
+             b = {:.3} s/bit, so that the multi-modal condition's mean time on a *calibration population* (study seed {}, \
+             disjoint from this study's seeds; results/calibration/) equals the paper's 22.9 s. On this study's own \
+             participants every number above is a prediction; the multi-modal mean time is the fit's replication on new \
+             participants, the other conditions' numbers and every SD, median, effort and jam count are predictions.",
+            calibration.fitts_b_s_per_bit, calibration.population_seed
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "\nFitted or predicted: every number above is a prediction. The one fitted number of the operator model, the \
+             default population's mean Fitts slope b = {:.3} s/bit (fitted on the multi-modal condition of a calibration \
+             population, study seed {}; results/calibration/), is scaled here by {} and not refitted, so not even the \
+             multi-modal mean is the fit's replication.",
+            calibration.fitts_b_s_per_bit, calibration.population_seed, population.fitts_b_scale
+        );
+    }
     let _ = writeln!(
         s,
         "\nTwo settings differ from the paper, on purpose (controller/README.md, Findings): the gating length \
