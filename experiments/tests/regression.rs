@@ -28,7 +28,7 @@ fn insertion_success_and_time_do_not_regress() {
     let root = vfbench_sim::repo_root();
     let fixtures = vfbench::demos::load_fixtures(&root).unwrap();
     let mut config = StudyConfig::quick();
-    config.conditions = Condition::ALL.to_vec();
+    config.conditions = Condition::STUDY.to_vec();
     let out = std::env::temp_dir().join(format!("vfbench-regression-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let options = RunOptions { threads: 2, ..Default::default() };
