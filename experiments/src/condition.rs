@@ -64,7 +64,8 @@ pub enum Condition {
 
 impl Condition {
     /// The study's four: the paper's three and no fixture (the regression batch runs these).
-    pub const STUDY: [Condition; 4] = [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal, Condition::NoFixture];
+    pub const STUDY: [Condition; 4] =
+        [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal, Condition::NoFixture];
 
     /// Every registered design, in the order tables list them.
     pub const ALL: [Condition; 7] = [

@@ -84,3 +84,26 @@ impl DesignParams {
         self.likelihood_library.validate()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::condition::Condition;
+
+    #[test]
+    fn every_registered_design_has_its_own_name_and_seed_code() {
+        use clap::ValueEnum;
+        let all = Condition::ALL;
+        assert_eq!(all.len(), Condition::value_variants().len(), "Condition::ALL lists every variant");
+        for (i, a) in all.iter().enumerate() {
+            for b in &all[..i] {
+                assert_ne!(a.name(), b.name());
+                assert_ne!(a.seed_code(), b.seed_code(), "{} and {} share a seed code", a.name(), b.name());
+            }
+            // The CLI and the files spell it the same way.
+            assert_eq!(a.to_possible_value().map(|v| v.get_name().to_string()), Some(a.name().to_string()));
+            assert_eq!(serde_json::to_value(a).ok(), Some(serde_json::Value::String(a.name().into())));
+        }
+        // The paper's codes never change: the committed studies' seeds derive from them.
+        assert_eq!(Condition::STUDY.map(|c| c.seed_code()), [1, 2, 3, 4],);
+    }
+}
