@@ -63,6 +63,8 @@ pub struct TrialSettings {
     /// What the input device feeds back to the hand (controller/src/teleop.rs): the coupling
     /// force (default) or (2) read literally.
     pub feedback: CouplingFeedback,
+    /// Corrupted detections at stated rates (default none).
+    pub corruption: Corruption,
     /// The parameters of the designs that have their own (`designs/`).
     pub designs: crate::designs::DesignParams,
     /// Render and detect at all (demonstrations without fixtures are recorded without camera).
@@ -88,9 +90,23 @@ impl Default for TrialSettings {
             population: Population::default(),
             feedback: CouplingFeedback::Coupling,
             designs: crate::designs::DesignParams::default(),
+            corruption: Corruption::default(),
             camera_enabled: true,
         }
     }
+}
+
+/// Detections corrupted on purpose, to measure what a design does when perception fails (the
+/// sweeps of robustness). Each delivered frame independently: with `missed_frame_rate` the
+/// detector's result is dropped (the frame shows nothing), with `false_positive_rate` a phantom
+/// connector is added, uniform over the board's top (±40 mm × ±35 mm around its centre, where the
+/// six sockets are), with a socket's yaw (±90°) and a sample spread of 0.2 mm. Zero rates draw
+/// nothing: the other streams, and every number, stay as without corruption.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Corruption {
+    pub missed_frame_rate: f64,
+    pub false_positive_rate: f64,
 }
 
 /// When a switch of target (`TrialSettings::switch_to`) happens.
@@ -184,6 +200,8 @@ impl TrialSettings {
         within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
         within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
         self.population.validate()?;
+        within("corruption.missed_frame_rate", self.corruption.missed_frame_rate, true, 1.0, "(a probability)")?;
+        within("corruption.false_positive_rate", self.corruption.false_positive_rate, true, 1.0, "(a probability)")?;
         self.designs.validate()?;
         let [w, h] = self.camera_size_px;
         let [max_w, max_h] = MAX_CAMERA_SIZE_PX;

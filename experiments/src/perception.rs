@@ -60,6 +60,8 @@ pub struct Perception {
     /// Frames delivered, for the next captures (no allocation per frame).
     spare: Vec<Frame>,
     rng: rand_chacha::ChaCha8Rng,
+    corruption: crate::config::Corruption,
+    corruption_rng: rand_chacha::ChaCha8Rng,
     detector: DetectorParams,
     vision: Vision,
     tracker: Tracker,
@@ -97,6 +99,8 @@ impl Perception {
             gray: Vec::new(),
             spare: Vec::new(),
             rng: seeds::rng(seed, Stream::Camera),
+            corruption: settings.corruption,
+            corruption_rng: seeds::rng(seed, Stream::Corruption),
             detector,
             vision,
             tracker: Tracker::new(TrackerParams::default()),
@@ -138,7 +142,7 @@ impl Perception {
             let Some((frame, ee_at_capture)) = self.pending.pop_front() else { break };
             let c0 = Instant::now();
             let reject = ToolMask::new(&frame, &ee_at_capture, TOOL_REJECT_MARGIN_PX);
-            let dets = match detect_in_world(
+            let mut dets = match detect_in_world(
                 &frame,
                 &mut self.sensor,
                 &mut self.gray,
@@ -154,6 +158,7 @@ impl Perception {
                     Vec::new()
                 }
             };
+            self.corrupt(&mut dets);
             if let Some(rec) = recorder.as_deref_mut().filter(|r| r.wants_image(frame.time_secs)) {
                 let rects: Vec<[(f64, f64); 4]> = dets.iter().flat_map(|d| d.detection.rects.iter().map(|r| r.corners_px)).collect();
                 rec.log_image(frame.time_secs, &frame.gray(), [frame.width, frame.height], &rects)?;
@@ -166,6 +171,32 @@ impl Perception {
             costs.detection.add(c0.elapsed());
         }
         Ok(())
+    }
+
+    /// Missed frames and phantom connectors at the configured rates (`config::Corruption`).
+    fn corrupt(&mut self, dets: &mut Vec<WorldDetection>) {
+        use rand::Rng;
+        let c = self.corruption;
+        if c.missed_frame_rate > 0.0 && self.corruption_rng.random::<f64>() < c.missed_frame_rate {
+            dets.clear();
+        }
+        if c.false_positive_rate > 0.0 && self.corruption_rng.random::<f64>() < c.false_positive_rate {
+            let b = vfbench_sim::models::cubesat::BACKPLANE_POS_M;
+            let rng = &mut self.corruption_rng;
+            let (x, y) = (b[0] + rng.random_range(-0.04..0.04), b[1] + rng.random_range(-0.035..0.035));
+            let yaw = if rng.random::<bool>() { 90f64 } else { -90f64 }.to_radians();
+            let samples = (0..1 + 2 * self.detector.threshold_steps.len())
+                .map(|_| {
+                    let (dx, dy) = (rng.random_range(-2e-4..2e-4), rng.random_range(-2e-4..2e-4));
+                    Isometry3::from_parts(
+                        nalgebra::Translation3::new(x + dx, y + dy, housing_top_z_m()),
+                        nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+                    )
+                })
+                .collect();
+            let detection = vfbench_detector::Detection { rects: Vec::new(), samples: Vec::new(), center_px: (f64::NAN, f64::NAN) };
+            dets.push(WorldDetection { samples, center_px: (f64::NAN, f64::NAN), detection });
+        }
     }
 
     /// Section IV-A: an MLE Gaussian per detection, moved to the insertion pose, fused into the

@@ -20,6 +20,9 @@ pub enum Stream {
     DemoStart,
     /// The camera noise of one view of the detector evaluation (`detector_eval.rs`).
     DetectorEval,
+    /// Corrupted detections: missed frames and phantom connectors (`perception.rs`,
+    /// `TrialSettings::corruption`); drawn from only when a rate is above zero.
+    Corruption,
 }
 
 /// The generator seed of `stream` for a trial seed (the participant seed for
@@ -32,6 +35,7 @@ pub fn stream_seed(seed: u64, stream: Stream) -> u64 {
         Stream::Camera => seed ^ 0xC0FFEE,
         Stream::DemoStart => seed ^ 0xDE30,
         Stream::DetectorEval => seed,
+        Stream::Corruption => seed ^ 0x0BAD_F00D,
     }
 }
 

@@ -172,3 +172,25 @@ fn keeping_forces_paths_and_traces_changes_no_number() {
     );
     assert!(kept.forces.iter().all(|f| f.visual_n.is_some() && f.trajectory_n.is_some()));
 }
+
+/// Corrupted detections at stated rates: every frame missed is a covered lens to the fixtures;
+/// a phantom in every frame is seen even through a covered lens; zero rates change no number.
+#[test]
+fn corruption_drops_frames_and_adds_phantoms_at_its_rates_and_zero_changes_nothing() {
+    let short = |corruption: vfbench::config::Corruption, lens_covered: bool| {
+        let mut c = config(Condition::ProbVisualServoing, 4);
+        c.settings.time_limit_s = 1.0;
+        c.settings.lens_covered = lens_covered;
+        c.settings.corruption = corruption;
+        run(&c)
+    };
+    let none = vfbench::config::Corruption::default();
+    let plain = short(none, false);
+    assert!(plain.time_to_first_detection_s.is_some());
+    let explicit_zero = vfbench::config::Corruption { missed_frame_rate: 0.0, false_positive_rate: 0.0 };
+    assert_eq!(short(explicit_zero, false), plain);
+    let all_missed = short(vfbench::config::Corruption { missed_frame_rate: 1.0, ..none }, false);
+    assert_eq!(all_missed.time_to_first_detection_s, None, "{all_missed:?}");
+    let phantoms = short(vfbench::config::Corruption { false_positive_rate: 1.0, ..none }, true);
+    assert!(phantoms.time_to_first_detection_s.is_some_and(|t| t < 0.1), "{phantoms:?}");
+}
