@@ -63,6 +63,9 @@ pub struct TrialSettings {
     /// What the input device feeds back to the hand (controller/src/teleop.rs): the coupling
     /// force (default) or (2) read literally.
     pub feedback: CouplingFeedback,
+    /// What the detector believes of the board's height and of CAM1's pose, against the truth
+    /// (default exact).
+    pub camera_calibration_error: CalibrationError,
     /// Corrupted detections at stated rates (default none).
     pub corruption: Corruption,
     /// The parameters of the designs that have their own (`designs/`).
@@ -91,8 +94,30 @@ impl Default for TrialSettings {
             feedback: CouplingFeedback::Coupling,
             designs: crate::designs::DesignParams::default(),
             corruption: Corruption::default(),
+            camera_calibration_error: CalibrationError::default(),
             camera_enabled: true,
         }
+    }
+}
+
+/// A calibration error of the camera model: the detector intersects its rays with a board top
+/// `board_height_m` higher than the true one, and believes CAM1 at its true pose composed with
+/// this offset (camera frame: position in m, rotation as x-y-z Euler angles in degrees). The
+/// paper's detector takes both as exact; so does the default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct CalibrationError {
+    pub board_height_m: f64,
+    pub camera_position_m: [f64; 3],
+    pub camera_rotation_deg: [f64; 3],
+}
+
+impl CalibrationError {
+    /// true_camera_from_believed_camera.
+    pub fn offset(&self) -> nalgebra::Isometry3<f64> {
+        let [rx, ry, rz] = self.camera_rotation_deg.map(f64::to_radians);
+        let [x, y, z] = self.camera_position_m;
+        nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(x, y, z), nalgebra::UnitQuaternion::from_euler_angles(rx, ry, rz))
     }
 }
 
@@ -200,6 +225,14 @@ impl TrialSettings {
         within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
         within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
         self.population.validate()?;
+        let e = &self.camera_calibration_error;
+        within("camera_calibration_error.board_height_m", e.board_height_m.abs(), true, 0.05, "m (absolute)")?;
+        for (i, v) in e.camera_position_m.iter().enumerate() {
+            within(&format!("camera_calibration_error.camera_position_m[{i}]"), v.abs(), true, 0.05, "m (absolute)")?;
+        }
+        for (i, v) in e.camera_rotation_deg.iter().enumerate() {
+            within(&format!("camera_calibration_error.camera_rotation_deg[{i}]"), v.abs(), true, 10.0, "° (absolute)")?;
+        }
         within("corruption.missed_frame_rate", self.corruption.missed_frame_rate, true, 1.0, "(a probability)")?;
         within("corruption.false_positive_rate", self.corruption.false_positive_rate, true, 1.0, "(a probability)")?;
         self.designs.validate()?;

@@ -151,18 +151,34 @@ pub fn detect_in_world(
     top_z_world: f64,
     mask: Option<&ToolMask>,
 ) -> Result<Vec<WorldDetection>, DetectorError> {
+    detect_in_world_from(frame, &frame.world_from_camera, sensor, gray, rng, params, top_z_world, mask)
+}
+
+/// [`detect_in_world`] with the camera pose the detector believes (`world_from_camera`), which a
+/// calibration error makes differ from the frame's true one.
+#[allow(clippy::too_many_arguments)]
+pub fn detect_in_world_from(
+    frame: &Frame,
+    world_from_camera: &Isometry3<f64>,
+    sensor: &mut Sensor,
+    gray: &mut Vec<u8>,
+    rng: &mut impl rand::Rng,
+    params: &DetectorParams,
+    top_z_world: f64,
+    mask: Option<&ToolMask>,
+) -> Result<Vec<WorldDetection>, DetectorError> {
     let k = frame.intrinsics.ok_or_else(|| DetectorError::InvalidParams("frame without intrinsics".into()))?;
     frame.gray_into(gray);
     sensor.apply(gray, frame.width as usize, frame.height as usize, rng)?;
     let image = GrayImage { width: frame.width, height: frame.height, data: gray };
     let intrinsics = Intrinsics { fx_px: k.fx_px, fy_px: k.fy_px, cx_px: k.cx_px, cy_px: k.cy_px };
-    let plane = horizontal_plane_in_camera(&frame.world_from_camera, top_z_world);
+    let plane = horizontal_plane_in_camera(world_from_camera, top_z_world);
     let dets = detect(&image, &intrinsics, &connector_model(), PoseMethod::Plane(plane), params)?;
     Ok(dets
         .into_iter()
         .filter(|d| mask.map(|m| !m.touches(d)).unwrap_or(true))
         .map(|d| WorldDetection {
-            samples: d.samples.iter().map(|s| frame.world_from_camera * s).collect(),
+            samples: d.samples.iter().map(|s| world_from_camera * s).collect(),
             center_px: d.center_px,
             detection: d,
         })

@@ -18,7 +18,7 @@ use vfbench_sim::{CameraId, Channels, Frame, Renderer, Sim, SiteId};
 
 use crate::condition::Vision;
 use crate::config::TrialSettings;
-use crate::detection::{connector_model, detect_in_world, housing_top_z_m, ToolMask, WorldDetection};
+use crate::detection::{connector_model, detect_in_world_from, housing_top_z_m, ToolMask, WorldDetection};
 use crate::geometry::{insertion_offset, to_pose};
 use crate::metrics::StageCosts;
 use crate::recording::Recorder;
@@ -61,6 +61,9 @@ pub struct Perception {
     spare: Vec<Frame>,
     rng: rand_chacha::ChaCha8Rng,
     corruption: crate::config::Corruption,
+    /// The camera model's calibration error (`config::CalibrationError`).
+    camera_error: Option<Isometry3<f64>>,
+    board_height_error_m: f64,
     corruption_rng: rand_chacha::ChaCha8Rng,
     detector: DetectorParams,
     vision: Vision,
@@ -100,6 +103,9 @@ impl Perception {
             spare: Vec::new(),
             rng: seeds::rng(seed, Stream::Camera),
             corruption: settings.corruption,
+            camera_error: (settings.camera_calibration_error != crate::config::CalibrationError::default())
+                .then(|| settings.camera_calibration_error.offset()),
+            board_height_error_m: settings.camera_calibration_error.board_height_m,
             corruption_rng: seeds::rng(seed, Stream::Corruption),
             detector,
             vision,
@@ -142,13 +148,16 @@ impl Perception {
             let Some((frame, ee_at_capture)) = self.pending.pop_front() else { break };
             let c0 = Instant::now();
             let reject = ToolMask::new(&frame, &ee_at_capture, TOOL_REJECT_MARGIN_PX);
-            let mut dets = match detect_in_world(
+            // Exact calibration: the frame's own pose, untouched.
+            let believed_camera = self.camera_error.map(|e| frame.world_from_camera * e).unwrap_or(frame.world_from_camera);
+            let mut dets = match detect_in_world_from(
                 &frame,
+                &believed_camera,
                 &mut self.sensor,
                 &mut self.gray,
                 &mut self.rng,
                 &self.detector,
-                housing_top_z_m(),
+                housing_top_z_m() + self.board_height_error_m,
                 Some(&reject),
             ) {
                 Ok(d) => d,

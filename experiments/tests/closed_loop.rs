@@ -194,3 +194,20 @@ fn corruption_drops_frames_and_adds_phantoms_at_its_rates_and_zero_changes_nothi
     let phantoms = short(vfbench::config::Corruption { false_positive_rate: 1.0, ..none }, true);
     assert!(phantoms.time_to_first_detection_s.is_some_and(|t| t < 0.1), "{phantoms:?}");
 }
+
+/// A calibration error of the camera model moves what the detector reports: with the board
+/// believed 2 mm higher the tracked connectors' estimates move, and without error nothing changes.
+#[test]
+fn a_camera_calibration_error_moves_the_estimates_and_none_changes_nothing() {
+    let run_for = |error: vfbench::config::CalibrationError| {
+        let mut c = config(Condition::ProbVisualServoing, 5);
+        c.settings.time_limit_s = 12.0;
+        c.settings.camera_calibration_error = error;
+        run(&c)
+    };
+    let exact = run_for(vfbench::config::CalibrationError::default());
+    assert_eq!(run_for(vfbench::config::CalibrationError { board_height_m: 0.0, ..Default::default() }), exact);
+    let off =
+        run_for(vfbench::config::CalibrationError { board_height_m: 0.002, camera_rotation_deg: [0.0, 1.0, 0.0], ..Default::default() });
+    assert_ne!(off, exact, "a 2 mm, 1° calibration error changed nothing");
+}
