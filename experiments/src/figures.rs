@@ -333,8 +333,8 @@ pub struct IntervalPanel {
     pub y_range: (f64, f64),
     pub categories: Vec<String>,
     pub series: Vec<IntervalSeries>,
-    /// The legend in the lower right corner (else the upper left): where the data are not.
-    pub legend_lower_right: bool,
+    /// Where the legend goes: where the data are not.
+    pub legend: SeriesLabelPosition,
 }
 
 /// Panels side by side of estimates with 95 % intervals (a dot and a bar per series and
@@ -399,7 +399,7 @@ pub fn interval_panels(path: &Path, panels: &[IntervalPanel]) -> Result<()> {
             }
             chart
                 .configure_series_labels()
-                .position(if panel.legend_lower_right { SeriesLabelPosition::LowerRight } else { SeriesLabelPosition::UpperLeft })
+                .position(panel.legend.clone())
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 13))

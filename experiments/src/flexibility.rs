@@ -247,7 +247,7 @@ pub fn figure(path: &Path, rows: &[Row]) -> anyhow::Result<()> {
                 y_range: (0.0, 1.05),
                 categories: names.clone(),
                 series: series(|r| (r.success_rate, r.success_ci.0, r.success_ci.1)),
-                legend_lower_right: true,
+                legend: plotters::prelude::SeriesLabelPosition::LowerRight,
             },
             IntervalPanel {
                 title: "Time from the switch to insertion".into(),
@@ -255,7 +255,7 @@ pub fn figure(path: &Path, rows: &[Row]) -> anyhow::Result<()> {
                 y_range: (0.0, time_max * 1.15),
                 categories: names,
                 series: series(|r| (r.time_after_switch_mean_s, r.time_after_switch_ci_s.0, r.time_after_switch_ci_s.1)),
-                legend_lower_right: true,
+                legend: plotters::prelude::SeriesLabelPosition::LowerRight,
             },
         ],
     )

@@ -350,7 +350,7 @@ pub fn figure(path: &std::path::Path, results: &[PopulationResult]) -> anyhow::R
                 y_range: (0.0, time_max * 1.15),
                 categories: names.clone(),
                 series: series(|e| e.time_s),
-                legend_lower_right: false,
+                legend: plotters::prelude::SeriesLabelPosition::UpperRight,
             },
             IntervalPanel {
                 title: "Inserted fraction".into(),
@@ -358,7 +358,7 @@ pub fn figure(path: &std::path::Path, results: &[PopulationResult]) -> anyhow::R
                 y_range: (0.0, 1.05),
                 categories: names,
                 series: series(|e| e.success),
-                legend_lower_right: true,
+                legend: plotters::prelude::SeriesLabelPosition::LowerRight,
             },
         ],
     )

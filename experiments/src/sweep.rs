@@ -367,7 +367,11 @@ pub fn figures(out: &Path, varies: &[Vary], rows: &[PointRow]) -> Result<Vec<Str
                 y_range: (0.0, fixed_max.unwrap_or(top * 1.15)),
                 categories: v.values.iter().map(value_text).collect(),
                 series,
-                legend_lower_right: lower,
+                legend: if lower {
+                    plotters::prelude::SeriesLabelPosition::LowerRight
+                } else {
+                    plotters::prelude::SeriesLabelPosition::UpperLeft
+                },
             }
         };
         let file = format!("{}.png", v.path.replace('.', "_"));
