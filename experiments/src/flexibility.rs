@@ -60,11 +60,22 @@ pub struct Design {
     pub to: Vec<char>,
     pub seed: u64,
     pub variants: Vec<Variant>,
+    /// The targets of the literal variant, if fewer than `to` (its trials are the costliest:
+    /// most time out at 90 s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub literal_to: Option<Vec<char>>,
 }
 
 impl Default for Design {
     fn default() -> Self {
-        Design { participants: 15, from: 'F', to: vec!['A', 'B', 'D'], seed: 1, variants: vec![Variant::Study, Variant::Literal] }
+        Design {
+            participants: 15,
+            from: 'F',
+            to: vec!['A', 'B', 'D'],
+            seed: 1,
+            variants: vec![Variant::Study, Variant::Literal],
+            literal_to: None,
+        }
     }
 }
 
@@ -92,6 +103,14 @@ impl Design {
         c
     }
 
+    /// The targets a variant runs.
+    pub fn targets(&self, variant: Variant) -> &[char] {
+        match (variant, &self.literal_to) {
+            (Variant::Literal, Some(to)) => to,
+            _ => &self.to,
+        }
+    }
+
     pub fn folder(out: &Path, variant: Variant, to: char) -> PathBuf {
         out.join(variant.name()).join(format!("to_{to}"))
     }
@@ -109,8 +128,13 @@ impl Design {
                 anyhow::bail!("target {t} is listed twice");
             }
         }
+        if let Some(literal) = &self.literal_to {
+            if literal.is_empty() || literal.iter().any(|t| !self.to.contains(t)) {
+                anyhow::bail!("the literal variant's targets {literal:?} must be some of the targets {:?}", self.to);
+            }
+        }
         for v in &self.variants {
-            for &t in &self.to {
+            for &t in self.targets(*v) {
                 self.study(*v, t).validate()?;
             }
         }
@@ -280,6 +304,15 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
         design.from,
         targets.join(", ")
     );
+    if let Some(literal) = &design.literal_to {
+        let l: Vec<String> = literal.iter().map(|t| t.to_string()).collect();
+        let _ = writeln!(
+            s,
+            "The literal variant ran the switch to {} only: its trials mostly run to the 90 s limit, and the compute went to \
+             the study's settings first.\n",
+            l.join(", ")
+        );
+    }
     let _ = writeln!(
         s,
         "![flexibility.png](flexibility.png)\n\n*Per condition: the fraction of switches that ended inserted into the new target and the time from the switch to insertion, with 95 % bootstrap intervals over participants; filled: the study's settings, hollow: the paper's read literally.*\n"

@@ -243,6 +243,9 @@ enum Command {
         /// The settings variants.
         #[arg(long, value_enum, value_delimiter = ',', default_values_t = [vfbench::flexibility::Variant::Study, vfbench::flexibility::Variant::Literal])]
         variants: Vec<vfbench::flexibility::Variant>,
+        /// Run the literal variant for these of the targets only (its trials mostly time out).
+        #[arg(long, value_delimiter = ',')]
+        literal_to: Option<Vec<char>>,
         #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
         threads: Option<u16>,
     },
@@ -688,9 +691,11 @@ fn run(cli: Cli) -> Result<()> {
             outln!("{md}");
             outln!("wrote {}/sensitivity.{{json,md}}", out.display());
         }
-        Command::Flexibility { out, participants, to, variants, threads } => {
+        Command::Flexibility { out, participants, to, variants, literal_to, threads } => {
             use vfbench::flexibility::{analyse, markdown, Design};
-            let design = Design { participants, to: to.iter().map(|c| c.to_ascii_uppercase()).collect(), variants, ..Design::default() };
+            let upper = |v: &[char]| v.iter().map(|c| c.to_ascii_uppercase()).collect::<Vec<char>>();
+            let design =
+                Design { participants, to: upper(&to), variants, literal_to: literal_to.as_deref().map(upper), ..Design::default() };
             design.validate().context("bad flexibility design")?;
             ensure_writable(&out)?;
             let threads = workers(threads)?;
@@ -701,7 +706,7 @@ fn run(cli: Cli) -> Result<()> {
             let (mut rows, mut all_records, mut revisions) = (Vec::new(), Vec::new(), std::collections::BTreeSet::new());
             for &variant in &design.variants {
                 let mut by_target = Vec::new();
-                for &t in &design.to {
+                for &t in design.targets(variant) {
                     let folder = Design::folder(&out, variant, t);
                     log::info!("{} settings, switch to {t}: {}", variant.name(), folder.display());
                     let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
