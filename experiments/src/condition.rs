@@ -10,6 +10,7 @@
 //! | `constant-stiffness` (ablation) | Algorithm 1, 7 thresholds | every connector tracked, MoE | the MoE alone with K_VS = K, without (11) |
 //! | `likelihood-library` (ref. [2]) | Algorithm 1 (tracked, for the metrics only) | – | the trajectory fixtures towards E and F, weighted by the pose's likelihood |
 //! | `hard-switch` (ref. [7]) | Algorithm 1, 7 thresholds | every connector tracked | the nearest one's constant-stiffness fixture alone, an energy tank on the switch |
+//! | `scaled-sum` (ref. [15]) | Algorithm 1, 7 thresholds | every connector tracked | every connector's constant-stiffness fixture at once, each scaled by a hand-set factor of its distance |
 //!
 //! Each design's tick is a [`FixtureDesign`] in `designs/`.
 
@@ -27,6 +28,7 @@ use crate::designs::hand_designed::HandDesigned;
 use crate::designs::hard_switch::HardSwitch;
 use crate::designs::likelihood_library::LikelihoodLibrary;
 use crate::designs::probabilistic::Probabilistic;
+use crate::designs::scaled_sum::ScaledSum;
 use crate::designs::{FixtureDesign, NoFixture};
 
 /// The fixture wrench is bounded at this force (N): a fixture that jumps to a wrong target
@@ -60,6 +62,8 @@ pub enum Condition {
     /// ref. [7]: the nearest tracked connector's fixture alone, switched by hard assignment and
     /// made passive by an energy tank.
     HardSwitch,
+    /// ref. [15]: every tracked connector's fixture at once, each scaled by a hand-set factor.
+    ScaledSum,
 }
 
 impl Condition {
@@ -68,7 +72,7 @@ impl Condition {
         [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal, Condition::NoFixture];
 
     /// Every registered design, in the order tables list them.
-    pub const ALL: [Condition; 7] = [
+    pub const ALL: [Condition; 8] = [
         Condition::ProbMultiModal,
         Condition::ProbVisualServoing,
         Condition::MultiModal,
@@ -76,6 +80,7 @@ impl Condition {
         Condition::ConstantStiffness,
         Condition::LikelihoodLibrary,
         Condition::HardSwitch,
+        Condition::ScaledSum,
     ];
 
     pub fn name(&self) -> &'static str {
@@ -87,6 +92,7 @@ impl Condition {
             Condition::ConstantStiffness => "constant-stiffness",
             Condition::LikelihoodLibrary => "likelihood-library",
             Condition::HardSwitch => "hard-switch",
+            Condition::ScaledSum => "scaled-sum",
         }
     }
 
@@ -100,6 +106,7 @@ impl Condition {
             Condition::ConstantStiffness => 5,
             Condition::LikelihoodLibrary => 6,
             Condition::HardSwitch => 7,
+            Condition::ScaledSum => 8,
         }
     }
 
@@ -113,7 +120,8 @@ impl Condition {
             | Condition::NoFixture
             | Condition::ConstantStiffness
             | Condition::LikelihoodLibrary
-            | Condition::HardSwitch => None,
+            | Condition::HardSwitch
+            | Condition::ScaledSum => None,
         }
     }
 
@@ -145,6 +153,7 @@ impl Condition {
                 tracked(Box::new(LikelihoodLibrary::new(&library, &settings.designs.likelihood_library)?))
             }
             Condition::HardSwitch => tracked(Box::new(HardSwitch::new(&settings.designs.hard_switch)?)),
+            Condition::ScaledSum => tracked(Box::new(ScaledSum::new(&settings.designs.scaled_sum)?)),
             Condition::NoFixture => tracked(Box::new(NoFixture)),
         })
     }

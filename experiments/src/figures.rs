@@ -64,6 +64,7 @@ fn condition_colour(c: Condition) -> RGBColor {
         Condition::ConstantStiffness => RGBColor(148, 103, 189),
         Condition::LikelihoodLibrary => RGBColor(255, 127, 14),
         Condition::HardSwitch => RGBColor(140, 86, 75),
+        Condition::ScaledSum => RGBColor(227, 119, 194),
     }
 }
 

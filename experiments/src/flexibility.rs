@@ -59,6 +59,9 @@ pub struct Design {
     /// The connectors they switch to, one trial per target, participant and condition.
     pub to: Vec<char>,
     pub seed: u64,
+    /// The counterbalanced fixture conditions (default: the three of Table I; no fixture is the
+    /// study variant's floor).
+    pub conditions: Vec<Condition>,
     pub variants: Vec<Variant>,
     /// The targets of the literal variant, if fewer than `to` (its trials are the costliest:
     /// most time out at 90 s).
@@ -73,6 +76,7 @@ impl Default for Design {
             from: 'F',
             to: vec!['A', 'B', 'D'],
             seed: 1,
+            conditions: TABLE_I.to_vec(),
             variants: vec![Variant::Study, Variant::Literal],
             literal_to: None,
         }
@@ -85,7 +89,7 @@ impl Design {
         let mut c = StudyConfig {
             participants: self.participants,
             trials_per_condition: 1,
-            conditions: TABLE_I.to_vec(),
+            conditions: self.conditions.clone(),
             seed: self.seed,
             floor: match variant {
                 Variant::Study => vec![Condition::NoFixture],
@@ -343,6 +347,52 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
         );
     }
     s
+}
+
+/// What [`run`] gives: the rows of every variant, every record with its variant and target, and
+/// the revisions the study folders were made at.
+pub struct Run {
+    pub rows: Vec<Row>,
+    pub records: Vec<(Variant, char, TrialRecord)>,
+    pub revision: String,
+}
+
+/// Runs (or reads, where complete) every variant's and target's study folder under `out`.
+pub fn run(
+    design: &Design,
+    out: &Path,
+    options: &crate::study::RunOptions,
+    runner: &crate::study::Runner,
+    command: &str,
+) -> anyhow::Result<Run> {
+    let (mut rows, mut records, mut revisions) = (Vec::new(), Vec::new(), std::collections::BTreeSet::new());
+    for &variant in &design.variants {
+        let mut by_target = Vec::new();
+        for &t in design.targets(variant) {
+            let folder = Design::folder(out, variant, t);
+            log::info!("{} settings, switch to {t}: {}", variant.name(), folder.display());
+            let (manifest, got) = crate::study::run_or_read(&design.study(variant, t), &folder, options, runner, command)?;
+            revisions.insert(format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" }));
+            records.extend(got.iter().map(|r| (variant, t, r.clone())));
+            by_target.push((t, got));
+        }
+        rows.extend(analyse(variant, design.participants, &by_target));
+    }
+    Ok(Run { rows, records, revision: revisions.into_iter().collect::<Vec<_>>().join(", ") })
+}
+
+/// Writes OUT/flexibility.{md,json,csv,png}; returns the markdown.
+pub fn write_outputs(out: &Path, design: &Design, run: &Run, command: &str, wall_s: f64) -> anyhow::Result<String> {
+    let md = markdown(design, &run.rows, command, &run.revision, wall_s);
+    let json =
+        serde_json::json!({ "command": command, "revision": run.revision, "wall_time_s": wall_s, "design": design, "rows": run.rows });
+    std::fs::write(out.join("flexibility.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    std::fs::write(out.join("flexibility.md"), &md)?;
+    write_trials_csv(&out.join("flexibility.csv"), &run.records)?;
+    if let Err(e) = figure(&out.join("flexibility.png"), &run.rows) {
+        log::warn!("flexibility figure skipped: {e:#}");
+    }
+    Ok(md)
 }
 
 /// One row per trial: the variant, the new target, the trial's plan and what the experiment

@@ -46,6 +46,7 @@ pub mod bench;
 pub mod calibrate;
 pub mod camera;
 pub mod compare;
+pub mod comparison;
 pub mod condition;
 pub mod config;
 pub mod demos;

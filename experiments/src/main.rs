@@ -96,6 +96,11 @@ enum Command {
         /// written for a shard.
         #[arg(long, value_name = "K/N")]
         shard: Option<vfbench::shard::Shard>,
+        /// Study folders (comma-separated) whose records stand in for trials of this study with
+        /// the same trial configuration and seeds, instead of running them again; each reused
+        /// record names its source.
+        #[arg(long, value_delimiter = ',')]
+        reuse: Vec<PathBuf>,
         /// The operator population (default, novice, expert, high-tremor, long-delay;
         /// experiments/src/operator/population.rs); overrides the configuration's.
         #[arg(long, value_parser = parse_population)]
@@ -246,6 +251,34 @@ enum Command {
         /// Run the literal variant for these of the targets only (its trials mostly time out).
         #[arg(long, value_delimiter = ',')]
         literal_to: Option<Vec<char>>,
+        /// The fixture conditions (comma-separated; default: the three of Table I). No fixture
+        /// runs once, with the study's settings.
+        #[arg(long, value_enum, value_delimiter = ',')]
+        conditions: Option<Vec<vfbench::Condition>>,
+        /// Study folders whose records stand in for trials with the same configuration and
+        /// seeds (as `vfbench study --reuse`).
+        #[arg(long, value_delimiter = ',')]
+        reuse: Vec<PathBuf>,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
+    },
+    /// Compare every registered fixture design on one simulated study: the default study design
+    /// over all of them (OUT/study/, with its report) and the flexibility experiment
+    /// (OUT/flexibility/); writes OUT/designs.{md,json}. Trials the reused folders already hold
+    /// (same configuration and seeds) are taken from them.
+    Designs {
+        #[arg(long, default_value = "results/designs")]
+        out: PathBuf,
+        /// Study folders whose trials stand in for the study's (default: the committed study).
+        #[arg(long, value_delimiter = ',', default_values_os_t = [PathBuf::from("results/study")])]
+        reuse_study: Vec<PathBuf>,
+        /// Study folders whose trials stand in for the flexibility experiment's (default: the
+        /// committed experiment's, study settings).
+        #[arg(long, value_delimiter = ',', default_values_os_t = ['A', 'B', 'D'].map(|t| PathBuf::from(format!("results/flexibility/study/to_{t}"))))]
+        reuse_flexibility: Vec<PathBuf>,
+        /// Skip the flexibility experiment.
+        #[arg(long)]
+        no_flexibility: bool,
         #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
         threads: Option<u16>,
     },
@@ -303,6 +336,31 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
     let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
     let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("{v:?}: {e}"));
     Ok([p(w)?, p(h)?])
+}
+
+/// The study-size options `study` and `sweep` share, applied over a configuration.
+struct Overrides {
+    participants: Option<usize>,
+    trials: Option<usize>,
+    conditions: Option<Vec<vfbench::Condition>>,
+    time_limit_s: Option<f64>,
+}
+
+impl Overrides {
+    fn apply(self, study: &mut vfbench::study::StudyConfig) {
+        if let Some(v) = self.participants {
+            study.participants = v;
+        }
+        if let Some(v) = self.trials {
+            study.trials_per_condition = v;
+        }
+        if let Some(v) = self.conditions {
+            study.conditions = v;
+        }
+        if let Some(v) = self.time_limit_s {
+            study.trial.time_limit_s = v;
+        }
+    }
 }
 
 /// A study configuration file: a JSON object of StudyConfig's fields.
@@ -439,26 +497,16 @@ fn run(cli: Cli) -> Result<()> {
             retry_failed,
             shard,
             population,
+            reuse,
         } => {
             let mut study = match (&config, quick) {
                 (Some(path), _) => read_study_config(path)?,
                 (None, true) => vfbench::study::StudyConfig::quick(),
                 (None, false) => vfbench::study::StudyConfig::default(),
             };
-            if let Some(v) = participants {
-                study.participants = v;
-            }
-            if let Some(v) = trials {
-                study.trials_per_condition = v;
-            }
-            if let Some(v) = conditions {
-                study.conditions = v;
-            }
+            Overrides { participants, trials, conditions, time_limit_s }.apply(&mut study);
             if let Some(v) = seed {
                 study.seed = v;
-            }
-            if let Some(v) = time_limit_s {
-                study.trial.time_limit_s = v;
             }
             if let Some(v) = population {
                 study.trial.population = v;
@@ -470,7 +518,7 @@ fn run(cli: Cli) -> Result<()> {
             let command = command_line();
             let started = std::time::Instant::now();
             log::info!("{} trials on {threads} threads into {}", study.plan().len(), out.display());
-            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard };
+            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard, reuse };
             let records = vfbench::study::run_study(&study, &out, &options, &vfbench::study::trial_runner(&fixtures), &command)?;
             let trials_wall = started.elapsed().as_secs_f64();
             if let Some(shard) = shard {
@@ -691,11 +739,14 @@ fn run(cli: Cli) -> Result<()> {
             outln!("{md}");
             outln!("wrote {}/sensitivity.{{json,md}}", out.display());
         }
-        Command::Flexibility { out, participants, to, variants, literal_to, threads } => {
-            use vfbench::flexibility::{analyse, markdown, Design};
+        Command::Flexibility { out, participants, to, variants, literal_to, conditions, reuse, threads } => {
+            use vfbench::flexibility::Design;
             let upper = |v: &[char]| v.iter().map(|c| c.to_ascii_uppercase()).collect::<Vec<char>>();
-            let design =
+            let mut design =
                 Design { participants, to: upper(&to), variants, literal_to: literal_to.as_deref().map(upper), ..Design::default() };
+            if let Some(c) = conditions {
+                design.conditions = c;
+            }
             design.validate().context("bad flexibility design")?;
             ensure_writable(&out)?;
             let threads = workers(threads)?;
@@ -703,51 +754,56 @@ fn run(cli: Cli) -> Result<()> {
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
             let runner = vfbench::study::trial_runner(&fixtures);
             let started = std::time::Instant::now();
-            let (mut rows, mut all_records, mut revisions) = (Vec::new(), Vec::new(), std::collections::BTreeSet::new());
-            for &variant in &design.variants {
-                let mut by_target = Vec::new();
-                for &t in design.targets(variant) {
-                    let folder = Design::folder(&out, variant, t);
-                    log::info!("{} settings, switch to {t}: {}", variant.name(), folder.display());
-                    let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
-                    let (manifest, records) = vfbench::study::run_or_read(&design.study(variant, t), &folder, &options, &runner, &command)?;
-                    revisions.insert(format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" }));
-                    all_records.extend(records.iter().map(|r| (variant, t, r.clone())));
-                    by_target.push((t, records));
-                }
-                rows.extend(analyse(variant, design.participants, &by_target));
-            }
-            let wall_s = started.elapsed().as_secs_f64();
-            let revision = revisions.into_iter().collect::<Vec<_>>().join(", ");
-            let md = markdown(&design, &rows, &command, &revision, wall_s);
-            let json =
-                serde_json::json!({ "command": command, "revision": revision, "wall_time_s": wall_s, "design": design, "rows": rows });
-            std::fs::write(out.join("flexibility.json"), serde_json::to_string_pretty(&json)? + "\n")?;
-            std::fs::write(out.join("flexibility.md"), &md)?;
-            vfbench::flexibility::write_trials_csv(&out.join("flexibility.csv"), &all_records)?;
-            if let Err(e) = vfbench::flexibility::figure(&out.join("flexibility.png"), &rows) {
-                log::warn!("flexibility figure skipped: {e:#}");
-            }
+            let options = vfbench::study::RunOptions { threads, progress: true, reuse, ..Default::default() };
+            let run = vfbench::flexibility::run(&design, &out, &options, &runner, &command)?;
+            let md = vfbench::flexibility::write_outputs(&out, &design, &run, &command, started.elapsed().as_secs_f64())?;
             outln!("{md}");
             outln!("wrote {}/flexibility.{{json,md}}", out.display());
+        }
+        Command::Designs { out, reuse_study, reuse_flexibility, no_flexibility, threads } => {
+            ensure_writable(&out)?;
+            let threads = workers(threads)?;
+            let command = command_line();
+            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+            let runner = vfbench::study::trial_runner(&fixtures);
+            let started = std::time::Instant::now();
+            let study = vfbench::comparison::study();
+            let folder = out.join("study");
+            let existing = |dirs: Vec<PathBuf>| dirs.into_iter().filter(|d| d.join("study.json").exists()).collect::<Vec<_>>();
+            let options = vfbench::study::RunOptions { threads, progress: true, reuse: existing(reuse_study), ..Default::default() };
+            log::info!("{} trials of every design into {}", study.plan().len(), folder.display());
+            let (manifest, records) = vfbench::study::run_or_read(&study, &folder, &options, &runner, &command)?;
+            vfbench::report::write_outputs(&folder, &manifest, &records, started.elapsed().as_secs_f64(), true)?;
+            let flexibility = if no_flexibility {
+                Vec::new()
+            } else {
+                let design = vfbench::comparison::flexibility_design();
+                let flex_out = out.join("flexibility");
+                let options =
+                    vfbench::study::RunOptions { threads, progress: true, reuse: existing(reuse_flexibility), ..Default::default() };
+                let run = vfbench::flexibility::run(&design, &flex_out, &options, &runner, &command)?;
+                vfbench::flexibility::write_outputs(&flex_out, &design, &run, &command, started.elapsed().as_secs_f64())?;
+                run.rows
+            };
+            let revision = format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" });
+            let comparison = vfbench::comparison::Comparison {
+                study: vfbench::sensitivity::analyse("designs", &folder.display().to_string(), &revision, &study, &records),
+                flexibility,
+            };
+            let wall_s = started.elapsed().as_secs_f64();
+            let md = vfbench::comparison::markdown(&comparison, &command, wall_s);
+            std::fs::write(out.join("designs.md"), &md)?;
+            let json = serde_json::json!({ "command": command, "wall_time_s": wall_s, "comparison": comparison });
+            std::fs::write(out.join("designs.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+            outln!("{md}");
+            outln!("wrote {}/designs.{{md,json}} ({:.1} min)", out.display(), wall_s / 60.0);
         }
         Command::Sweep { vary, config, participants, trials, conditions, time_limit_s, out, threads, no_figures } => {
             let mut base = match &config {
                 Some(path) => read_study_config(path)?,
                 None => vfbench::study::StudyConfig::default(),
             };
-            if let Some(v) = participants {
-                base.participants = v;
-            }
-            if let Some(v) = trials {
-                base.trials_per_condition = v;
-            }
-            if let Some(v) = conditions {
-                base.conditions = v;
-            }
-            if let Some(v) = time_limit_s {
-                base.trial.time_limit_s = v;
-            }
+            Overrides { participants, trials, conditions, time_limit_s }.apply(&mut base);
             base.validate().context("bad base configuration")?;
             // Every point is checked before any runs.
             let grid = vfbench::sweep::points(&base, &vary)?;

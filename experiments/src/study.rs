@@ -1,6 +1,6 @@
 //! The pilot study of Section VI-C on simulated participants: every participant performs
 //! `trials_per_condition` trials with each condition in one block, the order of the blocks
-//! counterbalanced across participants (all orders in turn), every trial seeded.
+//! counterbalanced across participants (every order in turn for up to three conditions, a Williams design for more), every trial seeded.
 //!
 //! Determinism: a trial is its configuration plus two seeds (the participant's and its own),
 //! derived from the study seed (`seeds.rs`), so the numbers do not depend on the thread count
@@ -60,8 +60,8 @@ pub const TABLE_I: [Condition; 3] = [Condition::ProbMultiModal, Condition::ProbV
 /// enough that a typo cannot plan millions of trials.
 pub const MAX_PARTICIPANTS: usize = 1000;
 pub const MAX_TRIALS_PER_CONDITION: usize = 100;
-/// At most this many conditions: counterbalancing enumerates their orders (6! = 720).
-pub const MAX_CONDITIONS: usize = 6;
+/// At most this many counterbalanced conditions (every registered design fits).
+pub const MAX_CONDITIONS: usize = 12;
 
 impl Default for StudyConfig {
     /// The paper's design: 15 participants, 3 trials per condition, the three conditions.
@@ -107,7 +107,7 @@ impl StudyConfig {
             }
         }
         if self.conditions.len() > MAX_CONDITIONS {
-            bail!("at most {MAX_CONDITIONS} conditions (counterbalancing enumerates their orders)");
+            bail!("at most {MAX_CONDITIONS} counterbalanced conditions, got {}", self.conditions.len());
         }
         if self.purpose == Purpose::Study && self.seed == self.trial.calibration.population_seed {
             bail!(
@@ -142,7 +142,7 @@ impl StudyConfig {
     /// blocks, then the floor conditions' blocks. A trial's seed depends on the participant, its
     /// condition and its run only, so adding a floor or reordering blocks changes no other trial.
     pub fn plan(&self) -> Vec<PlannedTrial> {
-        let orders = permutations(self.conditions.len());
+        let orders = block_orders(self.conditions.len());
         let floor = self.floor_conditions();
         let mut plan = Vec::new();
         for p in 1..=self.participants {
@@ -175,6 +175,42 @@ impl StudyConfig {
         firsts.sort_by_key(|p| all.iter().position(|c| *c == p.condition));
         firsts.into_iter().map(|p| p.id).collect()
     }
+}
+
+/// The block orders participants cycle through: for up to 3 conditions every order
+/// (lexicographic; 3! = 6, the paper's complete counterbalancing), for more a Williams design
+/// ([`williams_orders`]): with k! orders, the first participants would all start alike.
+pub fn block_orders(k: usize) -> Vec<Vec<usize>> {
+    if k <= 3 {
+        permutations(k)
+    } else {
+        williams_orders(k)
+    }
+}
+
+/// A Williams design (Williams 1949, "Experimental designs balanced for the estimation of
+/// residual effects of treatments"): a Latin square whose first row is 0, 1, k−1, 2, k−2, …
+/// and whose row r adds r (mod k), so that every condition appears once in every position and
+/// follows every other exactly once; for odd k the rows reversed are added (2k orders), which
+/// restores the balance of first-order carry-over.
+pub fn williams_orders(k: usize) -> Vec<Vec<usize>> {
+    let mut first = Vec::with_capacity(k);
+    let (mut low, mut high) = (0usize, k);
+    for j in 0..k {
+        if j % 2 == 0 {
+            first.push(low);
+            low += 1;
+        } else {
+            high -= 1;
+            first.push(high);
+        }
+    }
+    let mut rows: Vec<Vec<usize>> = (0..k).map(|r| first.iter().map(|c| (c + r) % k).collect()).collect();
+    if k % 2 == 1 {
+        let reversed: Vec<Vec<usize>> = rows.iter().map(|row| row.iter().rev().copied().collect()).collect();
+        rows.extend(reversed);
+    }
+    rows
 }
 
 /// All orders of 0..k in lexicographic order.
@@ -222,6 +258,10 @@ pub struct TrialRecord {
     /// Wall-clock costs (µs; they vary between runs and machines, the metrics do not).
     pub costs: Option<StageCosts>,
     pub wall_time_s: f64,
+    /// The study folder this record was taken from instead of being run (`RunOptions::reuse`):
+    /// the same trial configuration and seeds there. Absent for a trial run here.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reused_from: Option<String>,
 }
 
 impl TrialRecord {
@@ -244,11 +284,11 @@ impl TrialRecord {
     }
 
     fn from_result(plan: PlannedTrial, r: TrialResult) -> TrialRecord {
-        TrialRecord { plan, metrics: Some(r.metrics), failure: None, costs: Some(r.costs), wall_time_s: r.wall_time_s }
+        TrialRecord { plan, metrics: Some(r.metrics), failure: None, costs: Some(r.costs), wall_time_s: r.wall_time_s, reused_from: None }
     }
 
     fn failed(plan: PlannedTrial, failure: String, wall_time_s: f64) -> TrialRecord {
-        TrialRecord { plan, metrics: None, failure: Some(failure), costs: None, wall_time_s }
+        TrialRecord { plan, metrics: None, failure: Some(failure), costs: None, wall_time_s, reused_from: None }
     }
 
     /// A record with every field present: the columns of trials.csv.
@@ -267,6 +307,7 @@ impl TrialRecord {
             failure: Some(String::new()),
             costs: Some(StageCosts::default()),
             wall_time_s: 0.0,
+            reused_from: None,
         }
     }
 }
@@ -318,6 +359,12 @@ pub struct RunOptions {
     pub retry_failed: bool,
     /// Run only this shard of the plan (`shard.rs`).
     pub shard: Option<crate::shard::Shard>,
+    /// Study folders whose records stand in for trials of this study with the same trial
+    /// configuration (condition, seeds and every trial setting; a trial is its configuration
+    /// and its seeds, so the record is the one this study would compute, which
+    /// `tests/study.rs` checks on committed trials). A reused record says where it came from;
+    /// failed records are not reused.
+    pub reuse: Vec<PathBuf>,
 }
 
 /// A study folder is written by one process at a time: an advisory lock on `OUT/.lock`, which
@@ -516,6 +563,20 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
     }
     let force_trials: BTreeSet<String> = config.force_figure_trials().into_iter().collect();
+    let (reused, todo) = take_reusable(config, todo, &options.reuse, &force_trials, out)?;
+    if !reused.is_empty() {
+        log::info!(
+            "{} trials taken from {}",
+            reused.len(),
+            options.reuse.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        );
+        let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
+        for r in reused {
+            file.write_all((serde_json::to_string(&r)? + "\n").as_bytes())?;
+            done.insert(r.plan.id.clone(), r);
+        }
+        file.flush()?;
+    }
     let outputs_of = |p: &PlannedTrial| Outputs {
         record_forces: force_trials.contains(&p.id),
         rrd_path: options.rrd.contains(&p.id).then(|| out.join("rrd").join(format!("{}.rrd", p.id))),
@@ -555,6 +616,63 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     })?;
     progress.finish();
     Ok(plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect())
+}
+
+/// Splits `todo` into the trials whose records another study folder already holds (same
+/// [`TrialConfig`]: condition, seeds and settings), returned as this study's records with their
+/// source named, and those still to run. A reused figure trial's forces are copied too; one
+/// whose source kept none is run.
+fn take_reusable<'p>(
+    config: &StudyConfig,
+    todo: Vec<&'p PlannedTrial>,
+    sources: &[PathBuf],
+    force_trials: &BTreeSet<String>,
+    out: &Path,
+) -> Result<(Vec<TrialRecord>, Vec<&'p PlannedTrial>)> {
+    if sources.is_empty() {
+        return Ok((Vec::new(), todo));
+    }
+    type Key = (Condition, u64, u64);
+    let mut available: BTreeMap<Key, (TrialRecord, &Path)> = BTreeMap::new();
+    for source in sources {
+        let manifest_path = source.join("study.json");
+        let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("--reuse: reading {}", manifest_path.display()))?;
+        let manifest: StudyManifest =
+            serde_json::from_str(&text).with_context(|| format!("--reuse: {} is not a study manifest", manifest_path.display()))?;
+        if manifest.format != RECORD_FORMAT || manifest.config.trial != config.trial {
+            log::info!("--reuse {}: other trial settings, nothing taken from it", source.display());
+            continue;
+        }
+        for r in read_records(&source.join("trials.jsonl"))?.into_values() {
+            if r.failure.is_none() && r.metrics.is_some() {
+                available.entry((r.plan.condition, r.plan.seed, r.plan.participant_seed)).or_insert((r, source.as_path()));
+            }
+        }
+    }
+    let (mut reused, mut rest) = (Vec::new(), Vec::new());
+    for p in todo {
+        let Some((source_record, source)) = available.get(&(p.condition, p.seed, p.participant_seed)) else {
+            rest.push(p);
+            continue;
+        };
+        if force_trials.contains(&p.id) {
+            let from = forces_path(source, &source_record.plan.id);
+            if !from.exists() {
+                rest.push(p);
+                continue;
+            }
+            let to = forces_path(out, &p.id);
+            if let Some(dir) = to.parent() {
+                std::fs::create_dir_all(dir)?;
+            }
+            std::fs::copy(&from, &to).with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
+        }
+        let mut r = source_record.clone();
+        r.plan = p.clone();
+        r.reused_from = Some(source.display().to_string());
+        reused.push(r);
+    }
+    Ok((reused, rest))
 }
 
 /// A study's records: read when `out` holds this very study complete (nothing is rewritten), run
@@ -632,7 +750,8 @@ impl Progress {
 }
 
 /// The per-trial CSV: one row per trial in plan order, every metric, columns from the record's
-/// serde form (`table.rs`); the switch time is a column in studies with a switch of target.
+/// serde form (`table.rs`); the switch time is a column in studies with a switch of target, the
+/// source of reused records in studies that reused some.
 pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
     let mut template = TrialRecord::template();
     if records.iter().any(|r| r.metrics.as_ref().is_some_and(|m| m.switched_at_s.is_some())) {
@@ -640,10 +759,54 @@ pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
             m.switched_at_s = Some(0.0);
         }
     }
+    if records.iter().any(|r| r.reused_from.is_some()) {
+        template.reused_from = Some(String::new());
+    }
     crate::table::write_csv(path, &template, records, &["metrics"])
 }
 
 /// The output folder of a study by default: results/study.
 pub fn default_out() -> PathBuf {
     PathBuf::from("results/study")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn williams_orders_are_latin_and_balanced_for_carry_over() {
+        for k in 2..=MAX_CONDITIONS {
+            let rows = williams_orders(k);
+            assert_eq!(rows.len(), if k % 2 == 0 { k } else { 2 * k }, "k = {k}");
+            let copies = rows.len() / k;
+            for row in &rows {
+                let mut sorted = row.clone();
+                sorted.sort_unstable();
+                assert_eq!(sorted, (0..k).collect::<Vec<_>>(), "k = {k}: {row:?} is not an order");
+            }
+            // Every condition equally often in every position.
+            for position in 0..k {
+                for c in 0..k {
+                    assert_eq!(rows.iter().filter(|r| r[position] == c).count(), copies, "k = {k}: condition {c} at {position}");
+                }
+            }
+            // Every condition immediately followed by every other equally often.
+            for a in 0..k {
+                for b in (0..k).filter(|&b| b != a) {
+                    let n: usize = rows.iter().map(|r| r.windows(2).filter(|w| w[0] == a && w[1] == b).count()).sum();
+                    assert_eq!(n, copies, "k = {k}: {a} → {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn up_to_three_conditions_run_every_order_as_before() {
+        // The committed studies (three counterbalanced conditions) were planned with every order.
+        assert_eq!(block_orders(3), vec![vec![0, 1, 2], vec![0, 2, 1], vec![1, 0, 2], vec![1, 2, 0], vec![2, 0, 1], vec![2, 1, 0]]);
+        assert_eq!(block_orders(1), vec![vec![0]]);
+        assert_eq!(block_orders(4), williams_orders(4));
+        assert_eq!(williams_orders(4)[0], vec![0, 1, 3, 2]);
+    }
 }

@@ -326,7 +326,7 @@ fn the_report_summarises_known_records() {
                 time_to_first_detection_s: Some(0.033),
                 ..Metrics::default()
             };
-            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0 }
+            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0, reused_from: None }
         })
         .collect();
     let out = tmp("report");
@@ -495,7 +495,7 @@ fn a_condition_without_insertions_reads_as_a_dash() {
                 effort_n_s: 10.0,
                 ..Metrics::default()
             };
-            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0 }
+            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0, reused_from: None }
         })
         .collect();
     let out = tmp("dash");
@@ -595,4 +595,43 @@ fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
     assert_eq!(calls.load(Ordering::SeqCst), 0);
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_dir_all(&plain);
+}
+
+#[test]
+fn a_reused_record_is_the_one_the_trial_would_compute_and_names_its_source() {
+    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let calls = AtomicUsize::new(0);
+    let runner = counting_runner(&fixtures, &calls);
+    let first = tiny();
+    let (a, b, c) = (tmp("reuse-source"), tmp("reuse-target"), tmp("reuse-fresh"));
+    run_study(&first, &a, &opts(2), &runner, "test").unwrap();
+    assert_eq!(calls.swap(0, Ordering::SeqCst), 4);
+    // A larger study with one more condition: only its new trials run.
+    let mut second = tiny();
+    second.conditions.insert(1, Condition::HardSwitch);
+    let reusing = run_study(&second, &b, &RunOptions { reuse: vec![a.clone()], ..opts(2) }, &runner, "test").unwrap();
+    assert_eq!(calls.swap(0, Ordering::SeqCst), 2, "only the hard-switch trials run");
+    let reused: Vec<&TrialRecord> = reusing.iter().filter(|r| r.reused_from.is_some()).collect();
+    assert_eq!(reused.len(), 4);
+    assert!(reused.iter().all(|r| r.reused_from.as_deref() == Some(a.to_str().unwrap())));
+    // The same records as the larger study computed from scratch (blocks differ, numbers not).
+    let fresh = run_study(&second, &c, &opts(2), &runner, "test").unwrap();
+    assert_eq!(calls.swap(0, Ordering::SeqCst), 6);
+    let without_source = |r: &TrialRecord| {
+        let mut r = r.clone();
+        r.reused_from = None;
+        metrics(&r)
+    };
+    assert_eq!(reusing.iter().map(without_source).collect::<Vec<_>>(), fresh.iter().map(without_source).collect::<Vec<_>>());
+    // Other trial settings: nothing is taken.
+    let mut other = second.clone();
+    other.trial.time_limit_s = 1.5;
+    let d = tmp("reuse-other");
+    let none = run_study(&other, &d, &RunOptions { reuse: vec![a.clone()], ..opts(2) }, &runner, "test").unwrap();
+    assert!(none.iter().all(|r| r.reused_from.is_none()));
+    assert_eq!(calls.load(Ordering::SeqCst), 6);
+    vfbench::study::write_trials_csv(&reusing, &b.join("trials.csv")).unwrap();
+    for d in [a, b, c, d] {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }

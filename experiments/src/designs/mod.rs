@@ -9,6 +9,7 @@
 //! | `multi-modal` | ref. [3]: hand-designed switch between vision and trajectory | [`hand_designed`] |
 //! | `hard-switch` | ref. [7] (Selvaggio et al. 2016): the nearest detection's fixture alone, the switch made passive by an energy tank | [`hard_switch`] |
 //! | `likelihood-library` | ref. [2] (Raiola et al. 2018): a library of GMM guiding fixtures weighted by the pose's likelihood | [`likelihood_library`] |
+//! | `scaled-sum` | ref. [15] (Abi-Farraj et al. 2020): every detection's fixture at once, each scaled by a hand-set factor | [`scaled_sum`] |
 //! | `no-fixture` | – | this file |
 //!
 //! **Adding a design** (experiments/README.md has a worked example): write `designs/NAME.rs` with
@@ -20,6 +21,7 @@ pub mod hand_designed;
 pub mod hard_switch;
 pub mod likelihood_library;
 pub mod probabilistic;
+pub mod scaled_sum;
 
 use serde::{Deserialize, Serialize};
 use vfbench_controller::fixture::FixtureOutput;
@@ -75,12 +77,14 @@ pub struct DesignParams {
     pub constant_stiffness: probabilistic::ConstantStiffnessParams,
     pub likelihood_library: likelihood_library::LibraryParams,
     pub hard_switch: hard_switch::HardSwitchParams,
+    pub scaled_sum: scaled_sum::ScaledSumParams,
 }
 
 impl DesignParams {
     pub fn validate(&self) -> Result<(), String> {
         self.constant_stiffness.validate()?;
         self.hard_switch.validate()?;
+        self.scaled_sum.validate()?;
         self.likelihood_library.validate()
     }
 }

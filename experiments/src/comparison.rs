@@ -1,0 +1,190 @@
+//! The comparison of fixture designs (`vfbench designs`, results/designs/): the default study
+//! design with every registered design as a counterbalanced condition, the flexibility
+//! experiment over the same designs, and every design's difference from the paper's two
+//! probabilistic conditions with participant-bootstrap intervals.
+//!
+//! Both parts are plain studies (`study.rs`); trials that results/study and results/flexibility
+//! already hold (same configuration and seeds) are taken from them (`RunOptions::reuse`), so only
+//! the other designs' trials run.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::condition::Condition;
+use crate::flexibility;
+use crate::report::fmt;
+use crate::sensitivity::{Measure, PopulationResult};
+use crate::study::StudyConfig;
+
+/// The designs compared: every registered one with a fixture (no fixture is the floor).
+pub fn designs() -> Vec<Condition> {
+    Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture).collect()
+}
+
+/// The default study design over every design: 15 participants × 3 trials, counterbalanced
+/// (a Williams design over 7 conditions), the no-fixture floor.
+pub fn study() -> StudyConfig {
+    StudyConfig { conditions: designs(), ..StudyConfig::default() }
+}
+
+/// The flexibility experiment over every design, with the study's settings (the literal
+/// variant is the paper's conditions' question, answered in results/flexibility).
+pub fn flexibility_design() -> flexibility::Design {
+    flexibility::Design { conditions: designs(), variants: vec![flexibility::Variant::Study], ..flexibility::Design::default() }
+}
+
+/// The paper's two probabilistic conditions, against which every design is compared.
+pub const REFERENCES: [Condition; 2] = [Condition::ProbMultiModal, Condition::ProbVisualServoing];
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    pub study: PopulationResult,
+    pub flexibility: Vec<flexibility::Row>,
+}
+
+/// What each design trades, in a sentence per design (the page's discussion reads the numbers
+/// against these mechanisms).
+pub fn mechanism(c: Condition) -> &'static str {
+    match c {
+        Condition::ProbMultiModal => {
+            "MoE over every tracked connector, stiffness from its precision (11), fused with the trajectory fixture towards E by (16)"
+        }
+        Condition::ProbVisualServoing => "the MoE alone: stiffness from the precision, no trajectory",
+        Condition::MultiModal => {
+            "one programmed target (F) and a hand-designed switch to a trajectory towards F: cannot follow a change of mind"
+        }
+        Condition::ConstantStiffness => {
+            "the MoE with full stiffness whatever the precision: pulls hard while the detections are still vague"
+        }
+        Condition::LikelihoodLibrary => "demonstrated paths only, no vision: guides where the demonstrations went",
+        Condition::HardSwitch => "the nearest connector's spring alone; a switch is paid for by an energy tank",
+        Condition::ScaledSum => "every connector's spring at once, scaled by distance, not normalised: neighbours pull against each other",
+        Condition::NoFixture => "nothing: the operator's own perception and motor noise",
+    }
+}
+
+pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Fixture designs on one simulated study\n");
+    let _ = writeln!(
+        s,
+        "Command: `{command}` ({:.1} min of wall time in this pass; trials already held by the reused folders are taken \
+         from them). The study: the default design (15 participants × 3 trials) over every registered fixture design, \
+         counterbalanced by a Williams design, then the no-fixture floor; study folder `{}` at revision `{}`. \
+         Intervals: 95 % percentile bootstrap over participants.\n",
+        wall_s / 60.0,
+        c.study.folder,
+        c.study.git_revision
+    );
+    let _ = writeln!(s, "## Table I over the designs\n");
+    let _ = writeln!(
+        s,
+        "| design | what it does | inserted | 95 % CI | time mean (SD) s | 95 % CI | effort mean N·s | jams / trial | peak contact median N |\n|---|---|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for row in &c.study.summary {
+        let e = c.study.estimates.iter().find(|e| e.condition == row.condition);
+        let ci =
+            |v: Option<(f64, f64, f64)>, d: usize| v.map(|(_, lo, hi)| format!("[{}, {}]", fmt(lo, d), fmt(hi, d))).unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}/{} | {} | {} ({}) | {} | {} | {} | {} |",
+            row.condition.name(),
+            mechanism(row.condition),
+            row.inserted,
+            row.trials,
+            ci(e.map(|e| e.success), 2),
+            fmt(row.time_mean_s, 1),
+            fmt(row.time_sd_s, 1),
+            ci(e.map(|e| e.time_s), 1),
+            fmt(row.effort_mean_n_s, 1),
+            fmt(row.jams_per_trial, 2),
+            fmt(row.peak_contact_median_n, 1),
+        );
+    }
+    let p = |v: Option<f64>| v.map(|p| format!("{p:.3}")).unwrap_or_else(|| "–".into());
+    let _ = writeln!(
+        s,
+        "\nTable II's Fixture effect over the designs (repeated-measures ANOVA, Greenhouse–Geisser): time p = {}, effort p = {}.\n",
+        p(c.study.fixture_time_p),
+        p(c.study.fixture_effort_p)
+    );
+    let _ = writeln!(s, "## Each design against the paper's\n");
+    let _ = writeln!(
+        s,
+        "Design − reference, estimate [95 % CI]; **bold** where the interval excludes 0.\n\n| design | reference | time s | effort N·s | jams / trial | inserted fraction |\n|---|---|---:|---:|---:|---:|"
+    );
+    for reference in REFERENCES {
+        for row in &c.study.summary {
+            let d = row.condition;
+            if d == reference || (REFERENCES.contains(&d) && reference == REFERENCES[1]) {
+                continue;
+            }
+            let cells: Vec<String> = Measure::ALL
+                .iter()
+                .map(|&m| {
+                    let (estimate, ci) = match (c.study.difference(d, reference, m), c.study.difference(reference, d, m)) {
+                        (Some(x), _) => (x.estimate, x.ci),
+                        (None, Some(x)) => (-x.estimate, (-x.ci.1, -x.ci.0)),
+                        (None, None) => return "–".into(),
+                    };
+                    let dec = if matches!(m, Measure::Success | Measure::Jams) { 2 } else { 1 };
+                    let text = format!("{} [{}, {}]", fmt(estimate, dec), fmt(ci.0, dec), fmt(ci.1, dec));
+                    if ci.0 > 0.0 || ci.1 < 0.0 {
+                        format!("**{text}**")
+                    } else {
+                        text
+                    }
+                })
+                .collect();
+            let _ = writeln!(s, "| {} | {} | {} |", d.name(), reference.name(), cells.join(" | "));
+        }
+    }
+    let _ = writeln!(s, "\n## Flexibility: a switch of target near the board\n");
+    let _ = writeln!(
+        s,
+        "Every participant sets out for F and, once above it and aligning, switches to A, B or D (one trial per target and \
+         design, the study's settings; `flexibility/`). Success: inserted into the new target within 90 s.\n\n\
+         ![flexibility](flexibility/flexibility.png)\n\n| design | inserted | success 95 % CI | time after switch mean s | 95 % CI | by target | how the others ended |\n|---|---:|---:|---:|---:|---|---|"
+    );
+    for r in &c.flexibility {
+        let by: Vec<String> = r.inserted_by_target.iter().map(|(t, k, n)| format!("{t} {k}/{n}")).collect();
+        let failures: Vec<String> = r.failures.iter().map(|(why, n)| format!("{why} × {n}")).collect();
+        let _ = writeln!(
+            s,
+            "| {} | {}/{} | [{}, {}] | {} | [{}, {}] | {} | {} |",
+            r.condition.name(),
+            r.inserted,
+            r.trials,
+            fmt(r.success_ci.0, 2),
+            fmt(r.success_ci.1, 2),
+            fmt(r.time_after_switch_mean_s, 1),
+            fmt(r.time_after_switch_ci_s.0, 1),
+            fmt(r.time_after_switch_ci_s.1, 1),
+            by.join(", "),
+            if failures.is_empty() { "–".into() } else { failures.join(", ") }
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_comparison_runs_every_design_and_fits_a_study() {
+        let study = study();
+        study.validate().expect("a valid study");
+        assert_eq!(study.conditions.len(), Condition::ALL.len() - 1);
+        assert!(study.all_conditions().contains(&Condition::NoFixture));
+        flexibility_design().validate().expect("a valid flexibility design");
+        // The paper's conditions keep their seeds: their trials are results/study's.
+        let paper = StudyConfig::default().plan();
+        let all = study.plan();
+        for p in &paper {
+            let same = all.iter().find(|q| q.id == p.id).expect("every trial of the default study is planned");
+            assert_eq!((same.seed, same.participant_seed), (p.seed, p.participant_seed));
+        }
+    }
+}
