@@ -195,9 +195,11 @@ pub fn block_orders(k: usize) -> Vec<Vec<usize>> {
 /// restores the balance of first-order carry-over.
 pub fn williams_orders(k: usize) -> Vec<Vec<usize>> {
     let mut first = Vec::with_capacity(k);
-    let (mut low, mut high) = (0usize, k);
+    let (mut low, mut high) = (1usize, k);
     for j in 0..k {
-        if j % 2 == 0 {
+        if j == 0 {
+            first.push(0);
+        } else if j % 2 == 1 {
             first.push(low);
             low += 1;
         } else {

@@ -124,13 +124,11 @@ fn the_probabilistic_fixture_lets_the_operator_switch_near_the_board_and_the_bas
 }
 
 /// The literature's designs registered beside the paper's insert in the standard scenario
-/// (target F, 45 s): the constant-stiffness ablation and ref. [7]'s hard switch. (ref. [2]'s
-/// library of trajectory fixtures does not yet: without vision it holds the plug on the
-/// demonstrations' paths, and in three trials it ended 6.6–8.6 mm from F towards E;
-/// experiments/README.md.)
+/// (target F, 45 s): the constant-stiffness ablation, ref. [7]'s hard switch, ref. [2]'s
+/// library of trajectory fixtures and ref. [15]'s scaled sum (experiments/README.md).
 #[test]
-fn the_ablation_and_the_hard_switch_insert() {
-    for condition in [Condition::ConstantStiffness, Condition::HardSwitch] {
+fn every_registered_design_inserts() {
+    for condition in [Condition::ConstantStiffness, Condition::HardSwitch, Condition::LikelihoodLibrary, Condition::ScaledSum] {
         let r = trial(condition, 2);
         assert_inserted(condition, 2, &r);
     }
