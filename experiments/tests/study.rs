@@ -443,26 +443,50 @@ fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
             checked += 1;
         }
     }
-    assert!(checked >= 8, "only {checked} committed sensitivity and flexibility folders");
+    // The designs comparison: the default study design over every design, and the
+    // flexibility experiment over them.
+    let designs = root.join("results/designs/study");
+    if designs.join("study.json").exists() {
+        assert_eq!(manifest_of(&designs).config, vfbench::comparison::study());
+        assert_eq!(vfbench::study::read_records(&designs.join("trials.jsonl")).unwrap().len(), vfbench::comparison::study().plan().len());
+        checked += 1;
+    }
+    let design = vfbench::comparison::flexibility_design();
+    for &to in &design.to {
+        let folder =
+            vfbench::flexibility::Design::folder(&root.join("results/designs/flexibility"), vfbench::flexibility::Variant::Study, to);
+        if folder.join("study.json").exists() {
+            assert_eq!(manifest_of(&folder).config, design.study(vfbench::flexibility::Variant::Study, to), "{}", folder.display());
+            checked += 1;
+        }
+    }
+    assert!(checked >= 8, "only {checked} committed sensitivity, flexibility and designs folders");
 }
 
 /// A committed result is what the code produces: one trial of the default study, of a
-/// sensitivity population and of the flexibility experiment run again from its folder's
-/// configuration and seeds gives the committed record's metrics.
+/// sensitivity population, of the flexibility experiment and of the designs comparison run again
+/// from its folder's configuration and seeds gives the committed record's metrics.
 #[test]
 fn committed_trials_run_again_give_their_records() {
     let root = vfbench_sim::repo_root();
     let fixtures = vfbench::demos::load_fixtures(&root).unwrap();
-    let folders = ["results/study", "results/sensitivity/novice", "results/flexibility/study/to_A"];
-    for folder in folders {
+    let folders = [
+        ("results/study", Condition::ProbVisualServoing, true),
+        ("results/sensitivity/novice", Condition::ProbVisualServoing, true),
+        ("results/flexibility/study/to_A", Condition::ProbVisualServoing, true),
+        ("results/designs/study", Condition::LikelihoodLibrary, false),
+    ];
+    for (folder, condition, required) in folders {
         let folder = root.join(folder);
         if !folder.join("study.json").exists() {
-            panic!("{} is not committed", folder.display());
+            assert!(!required, "{} is not committed", folder.display());
+            continue;
         }
         let m = manifest_of(&folder);
         let records = vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap();
-        // Participant 1's visual-servoing trial (P = 1 has no trajectory fixture and is short).
-        let plan = m.config.plan().into_iter().find(|p| p.participant == 1 && p.condition == Condition::ProbVisualServoing).unwrap();
+        // Participant 1's trial of the condition (P = 1 has no trajectory fixture and is short;
+        // in the designs study, one of the literature's designs, run there rather than reused).
+        let plan = m.config.plan().into_iter().find(|p| p.participant == 1 && p.condition == condition).unwrap();
         let committed = records[&plan.id].metrics.clone().expect("committed metrics");
         let again = vfbench::run_trial(&m.config.trial_config(&plan), &fixtures, &vfbench::Outputs::default()).unwrap().metrics;
         assert_eq!(again, committed, "{}: {} differs from its committed record", folder.display(), plan.id);
