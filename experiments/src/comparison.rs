@@ -148,8 +148,6 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
          ![flexibility](flexibility/flexibility.png)\n\n| design | inserted | success 95 % CI | time after switch mean s | 95 % CI | by target | how the others ended |\n|---|---:|---:|---:|---:|---|---|"
     );
     for r in &c.flexibility {
-        let by: Vec<String> = r.inserted_by_target.iter().map(|(t, k, n)| format!("{t} {k}/{n}")).collect();
-        let failures: Vec<String> = r.failures.iter().map(|(why, n)| format!("{why} × {n}")).collect();
         let _ = writeln!(
             s,
             "| {} | {}/{} | [{}, {}] | {} | [{}, {}] | {} | {} |",
@@ -161,8 +159,8 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
             fmt(r.time_after_switch_mean_s, 1),
             fmt(r.time_after_switch_ci_s.0, 1),
             fmt(r.time_after_switch_ci_s.1, 1),
-            by.join(", "),
-            if failures.is_empty() { "–".into() } else { failures.join(", ") }
+            r.by_target_cell(),
+            r.failures_cell()
         );
     }
     s

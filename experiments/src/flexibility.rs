@@ -168,6 +168,21 @@ pub struct Row {
     pub failures: Vec<(String, usize)>,
 }
 
+impl Row {
+    /// The table cell of `inserted_by_target`: "A 11/15, B 0/15, …".
+    pub fn by_target_cell(&self) -> String {
+        self.inserted_by_target.iter().map(|(t, k, n)| format!("{t} {k}/{n}")).collect::<Vec<_>>().join(", ")
+    }
+
+    /// The table cell of `failures`: "timeout × 28, …", or "–".
+    pub fn failures_cell(&self) -> String {
+        if self.failures.is_empty() {
+            return "–".into();
+        }
+        self.failures.iter().map(|(why, n)| format!("{why} × {n}")).collect::<Vec<_>>().join(", ")
+    }
+}
+
 fn success_rate(trials: &[&Metrics]) -> f64 {
     mean(&trials.iter().map(|m| if m.success { 1.0 } else { 0.0 }).collect::<Vec<f64>>())
 }
@@ -326,8 +341,6 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
         "| settings | condition | inserted | success 95 % CI | time after switch mean s | 95 % CI | median s | jams / trial | by target | how the others ended |\n|---|---|---:|---:|---:|---:|---:|---:|---|---|"
     );
     for r in rows {
-        let by: Vec<String> = r.inserted_by_target.iter().map(|(t, k, n)| format!("{t} {k}/{n}")).collect();
-        let failures: Vec<String> = r.failures.iter().map(|(why, n)| format!("{why} × {n}")).collect();
         let _ = writeln!(
             s,
             "| {} | {} | {}/{} | [{}, {}] | {} | [{}, {}] | {} | {} | {} | {} |",
@@ -342,8 +355,8 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
             fmt(r.time_after_switch_ci_s.1, 1),
             fmt(r.time_after_switch_median_s, 1),
             fmt(r.jams_per_trial, 2),
-            by.join(", "),
-            if failures.is_empty() { "–".into() } else { failures.join(", ") }
+            r.by_target_cell(),
+            r.failures_cell()
         );
     }
     s
