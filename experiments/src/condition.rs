@@ -136,7 +136,9 @@ impl Condition {
         let tracked =
             |fixture: Box<dyn FixtureDesign + 'f>| Design { detector: DetectorParams::default(), vision: Vision::Tracked, fixture };
         Ok(match self {
-            Condition::ProbMultiModal | Condition::ProbVisualServoing => tracked(Box::new(Probabilistic::paper(gating, trajectory)?)),
+            Condition::ProbMultiModal | Condition::ProbVisualServoing => {
+                tracked(Box::new(Probabilistic::paper(gating, &settings.designs.paper, trajectory)?))
+            }
             Condition::ConstantStiffness => {
                 tracked(Box::new(Probabilistic::constant_stiffness(gating, &settings.designs.constant_stiffness)?))
             }

@@ -72,6 +72,8 @@ pub struct TrialSettings {
     pub designs: crate::designs::DesignParams,
     /// Render and detect at all (demonstrations without fixtures are recorded without camera).
     pub camera_enabled: bool,
+    /// The scene's lights during the trial (`detector_eval::Lighting`; default as written).
+    pub lighting: crate::detector_eval::Lighting,
 }
 
 impl Default for TrialSettings {
@@ -96,6 +98,7 @@ impl Default for TrialSettings {
             corruption: Corruption::default(),
             camera_calibration_error: CalibrationError::default(),
             camera_enabled: true,
+            lighting: crate::detector_eval::Lighting::Nominal,
         }
     }
 }

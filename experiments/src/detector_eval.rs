@@ -15,14 +15,19 @@ use crate::camera::CameraModel;
 use crate::detection::{detect_in_world, housing_top_z_m, ToolMask};
 use crate::stats::mean;
 
-/// Lighting conditions: scale factors on the scene's key, fill and head lights.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// Lighting conditions: scale factors on the scene's key, fill and head lights. Also a trial
+/// setting (`trial.lighting`, read as "nominal", "dim" or "harsh" too).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
 pub enum Lighting {
     /// The scene as written.
+    #[default]
+    #[serde(alias = "nominal")]
     Nominal,
     /// Every light at half intensity (a dim room): the housings fall to gray ≈ 105.
+    #[serde(alias = "dim")]
     Dim,
     /// Key light × 1.6, no fill, little ambient: hard contrast, bright tops near saturation.
+    #[serde(alias = "harsh")]
     Harsh,
 }
 

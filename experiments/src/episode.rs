@@ -122,6 +122,9 @@ impl<'f> Episode<'f> {
         settings.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
         let design = config.condition.design(fixtures, settings)?;
         let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
+        if settings.lighting != crate::detector_eval::Lighting::Nominal {
+            crate::detector_eval::Lights::of(&sim)?.apply(&mut sim, settings.lighting)?;
+        }
         let remote = sim.arm("remote_")?;
         let input = sim.arm("input_")?;
         let contact = sim.watch_contacts(sim.body("remote_plug")?, sim.body("backplane")?)?;

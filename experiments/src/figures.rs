@@ -411,6 +411,65 @@ pub fn interval_panels(path: &Path, panels: &[IntervalPanel]) -> Result<()> {
     })
 }
 
+/// A search's history: each evaluation's objective (dots, the first, the hand-set values, in
+/// red) and the best so far (a line), against the evaluation's index.
+pub fn search_history(path: &Path, objectives: &[f64]) -> Result<()> {
+    let finite: Vec<(f64, f64)> = objectives.iter().enumerate().filter(|(_, v)| v.is_finite()).map(|(i, v)| (i as f64, *v)).collect();
+    let (lo, hi) = finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, v)| (lo.min(*v), hi.max(*v)));
+    let (lo, hi) = if lo.is_finite() { (lo - 0.05 * (hi - lo + 1.0), hi + 0.05 * (hi - lo + 1.0)) } else { (0.0, 1.0) };
+    draw(path, (800, 480), |root| {
+        let mut chart = ChartBuilder::on(&root)
+            .caption("Search history (training population)", ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-0.5f64..objectives.len().max(1) as f64 - 0.5, lo..hi)
+            .map_err(|e| anyhow!("{e}"))?;
+        chart
+            .configure_mesh()
+            .x_desc("evaluation")
+            .y_desc("objective (s)")
+            .label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
+        let blue = RGBColor(31, 119, 180);
+        chart
+            .draw_series(finite.iter().skip_while(|(i, _)| *i == 0.0).map(|p| Circle::new(*p, 4, blue.filled())))
+            .map_err(|e| anyhow!("{e}"))?
+            .label("candidate")
+            .legend(move |(x, y)| Circle::new((x, y), 4, blue.filled()));
+        let red = RGBColor(214, 39, 40);
+        chart
+            .draw_series(finite.iter().take_while(|(i, _)| *i == 0.0).map(|p| Circle::new(*p, 6, red.filled())))
+            .map_err(|e| anyhow!("{e}"))?
+            .label("hand-set")
+            .legend(move |(x, y)| Circle::new((x, y), 6, red.filled()));
+        let mut best = f64::INFINITY;
+        let line: Vec<(f64, f64)> = finite
+            .iter()
+            .map(|(i, v)| {
+                best = best.min(*v);
+                (*i, best)
+            })
+            .collect();
+        chart
+            .draw_series(LineSeries::new(line, BLACK.stroke_width(2)))
+            .map_err(|e| anyhow!("{e}"))?
+            .label("best so far")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .draw()
+            .map_err(|e| anyhow!("{e}"))?;
+        Ok(())
+    })
+}
+
 /// The colour of a condition in every figure.
 pub fn colour_of(c: Condition) -> RGBColor {
     condition_colour(c)

@@ -31,6 +31,7 @@
 //! | the conclusions across operator populations | – | [`sensitivity`], `operator::population` |
 //! | a change of target near the board (flexibility) | VI-C, Table I | [`flexibility`] |
 //! | a study over a grid of configuration values | – | [`sweep`] |
+//! | hyperparameters searched (CMA-ES) on a training population, checked on a held-out one | (8), (11) | [`tune`] |
 //! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
 //! | a study split into shards (Slurm array tasks) and merged | – | [`shard`] |
 //! | Table I and Table II, the report | Tables I, II | [`report`], [`stats`] |
@@ -73,6 +74,7 @@ pub mod study;
 pub mod sweep;
 pub mod table;
 pub mod trace;
+pub mod tune;
 
 pub use condition::{Condition, Fixtures};
 pub use config::{Outputs, TrialConfig, TrialSettings};

@@ -308,6 +308,36 @@ enum Command {
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
+        /// Run only shard K/N of every point (into --out, a folder of its own per shard); the
+        /// table and figures come from the merge.
+        #[arg(long)]
+        shard: Option<vfbench::shard::Shard>,
+        /// Shard folders of this sweep (`--shard K/N` runs) to merge into --out, point by point,
+        /// before reading it.
+        #[arg(long, value_delimiter = ',', conflicts_with = "shard")]
+        merge_shards: Vec<PathBuf>,
+        /// Study folders whose trials stand in for the points' trials with the same
+        /// configuration and seeds (e.g. results/study for the nominal point).
+        #[arg(long, value_delimiter = ',')]
+        reuse: Vec<PathBuf>,
+    },
+    /// Tune named numeric parameters (by path, as a sweep names them) by CMA-ES on a training
+    /// population, then run the best and the hand-set values on a held-out population; writes
+    /// OUT/tune.{md,json}, history.csv, search.png, one resumable study per evaluation
+    /// (OUT/evals/eNNN/) and the held-out studies (OUT/held_out/{hand_set,tuned}/).
+    Tune {
+        /// The tuning (JSON fields of TuneConfig: train, held_out, parameters, objective,
+        /// search; missing fields take the defaults: the paper's l, κ, η for P = 2).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long, default_value = "results/tuning")]
+        out: PathBuf,
+        /// Study folders whose trials stand in for the held-out ones (default: the committed
+        /// study, which holds the hand-set values' held-out trials).
+        #[arg(long, value_delimiter = ',', default_value = "results/study")]
+        reuse: Vec<PathBuf>,
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+        threads: Option<u16>,
     },
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels {
@@ -454,6 +484,25 @@ fn ensure_writable(dir: &std::path::Path) -> Result<()> {
     std::fs::write(&probe, b"").with_context(|| format!("cannot write into the output folder {}", dir.display()))?;
     std::fs::remove_file(&probe).with_context(|| format!("cannot remove {}", probe.display()))?;
     Ok(())
+}
+
+/// What every batch command sets up, in this order: the output folder checked (before any
+/// work), the worker count, the command line the records keep, the trained fixtures, the clock.
+struct Batch {
+    threads: usize,
+    command: String,
+    fixtures: vfbench::Fixtures,
+    started: std::time::Instant,
+}
+
+impl Batch {
+    fn new(out: &std::path::Path, threads: Option<u16>) -> Result<Batch> {
+        ensure_writable(out)?;
+        let threads = workers(threads)?;
+        let command = command_line();
+        let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
+        Ok(Batch { threads, command, fixtures, started: std::time::Instant::now() })
+    }
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -651,13 +700,10 @@ fn run(cli: Cli) -> Result<()> {
                 [b0, b1] if b0 > 0.0 && b1 > 0.0 && b0 != b1 && b0.is_finite() && b1.is_finite() => (b0, b1),
                 _ => bail!("--start takes two different positive slopes (s/bit), got {start:?}"),
             };
-            ensure_writable(&out)?;
-            let threads = workers(threads)?;
-            let command = command_line();
             let study = vfbench::study::StudyConfig::default();
-            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let runner = vfbench::study::trial_runner(&fixtures);
-            let started = std::time::Instant::now();
+            let batch = Batch::new(&out, threads)?;
+            let (threads, command, started) = (batch.threads, batch.command.clone(), batch.started);
+            let runner = vfbench::study::trial_runner(&batch.fixtures);
             let target = calibrate::Target::paper();
             // The seeds do not depend on b: checked once.
             let shared = calibrate::shared_seeds(&study, &calibrate::population(&study, b0));
@@ -702,12 +748,9 @@ fn run(cli: Cli) -> Result<()> {
             if chosen.is_empty() {
                 bail!("--populations: name at least one");
             }
-            ensure_writable(&out)?;
-            let threads = workers(threads)?;
-            let command = command_line();
-            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let runner = vfbench::study::trial_runner(&fixtures);
-            let started = std::time::Instant::now();
+            let batch = Batch::new(&out, threads)?;
+            let (threads, command, started) = (batch.threads, batch.command.clone(), batch.started);
+            let runner = vfbench::study::trial_runner(&batch.fixtures);
             let mut results = Vec::new();
             for (name, study, folder) in &chosen {
                 log::info!("population {name}: {}", folder.display());
@@ -748,12 +791,9 @@ fn run(cli: Cli) -> Result<()> {
                 design.conditions = c;
             }
             design.validate().context("bad flexibility design")?;
-            ensure_writable(&out)?;
-            let threads = workers(threads)?;
-            let command = command_line();
-            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let runner = vfbench::study::trial_runner(&fixtures);
-            let started = std::time::Instant::now();
+            let batch = Batch::new(&out, threads)?;
+            let (threads, command, started) = (batch.threads, batch.command.clone(), batch.started);
+            let runner = vfbench::study::trial_runner(&batch.fixtures);
             let options = vfbench::study::RunOptions { threads, progress: true, reuse, ..Default::default() };
             let run = vfbench::flexibility::run(&design, &out, &options, &runner, &command)?;
             let md = vfbench::flexibility::write_outputs(&out, &design, &run, &command, started.elapsed().as_secs_f64())?;
@@ -761,12 +801,9 @@ fn run(cli: Cli) -> Result<()> {
             outln!("wrote {}/flexibility.{{json,md}}", out.display());
         }
         Command::Designs { out, reuse_study, reuse_flexibility, no_flexibility, threads } => {
-            ensure_writable(&out)?;
-            let threads = workers(threads)?;
-            let command = command_line();
-            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let runner = vfbench::study::trial_runner(&fixtures);
-            let started = std::time::Instant::now();
+            let batch = Batch::new(&out, threads)?;
+            let (threads, command, started) = (batch.threads, batch.command.clone(), batch.started);
+            let runner = vfbench::study::trial_runner(&batch.fixtures);
             let study = vfbench::comparison::study();
             let folder = out.join("study");
             let existing = |dirs: Vec<PathBuf>| dirs.into_iter().filter(|d| d.join("study.json").exists()).collect::<Vec<_>>();
@@ -798,7 +835,20 @@ fn run(cli: Cli) -> Result<()> {
             outln!("{md}");
             outln!("wrote {}/designs.{{md,json}} ({:.1} min)", out.display(), wall_s / 60.0);
         }
-        Command::Sweep { vary, config, participants, trials, conditions, time_limit_s, out, threads, no_figures } => {
+        Command::Sweep {
+            vary,
+            config,
+            participants,
+            trials,
+            conditions,
+            time_limit_s,
+            out,
+            threads,
+            no_figures,
+            shard,
+            merge_shards,
+            reuse,
+        } => {
             let mut base = match &config {
                 Some(path) => read_study_config(path)?,
                 None => vfbench::study::StudyConfig::default(),
@@ -807,15 +857,28 @@ fn run(cli: Cli) -> Result<()> {
             base.validate().context("bad base configuration")?;
             // Every point is checked before any runs.
             let grid = vfbench::sweep::points(&base, &vary)?;
-            ensure_writable(&out)?;
-            let threads = workers(threads)?;
-            let command = command_line();
-            let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
-            let runner = vfbench::study::trial_runner(&fixtures);
-            let started = std::time::Instant::now();
+            let batch = Batch::new(&out, threads)?;
+            let (threads, command, started) = (batch.threads, batch.command.clone(), batch.started);
+            let runner = vfbench::study::trial_runner(&batch.fixtures);
             log::info!("{} points × {} trials into {}", grid.len(), base.plan().len(), out.display());
-            let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
+            if !merge_shards.is_empty() {
+                let merged = vfbench::sweep::merge_shards(&base, &vary, &out, &merge_shards)?;
+                log::info!("merged the shards of {merged} points into {}", out.display());
+            }
+            let reuse = reuse.into_iter().filter(|d| d.join("study.json").exists()).collect();
+            let options = vfbench::study::RunOptions { threads, progress: true, shard, reuse, ..Default::default() };
             let done = vfbench::sweep::run(&base, &vary, &out, &options, &runner, &command)?;
+            if let Some(shard) = shard {
+                let trials: usize = done.iter().map(|(_, r)| r.len()).sum();
+                outln!(
+                    "shard {}/{} of {} points ({trials} trials) in {}; merge with --merge-shards",
+                    shard.index,
+                    shard.count,
+                    done.len(),
+                    out.display()
+                );
+                return Ok(());
+            }
             let rows: Vec<vfbench::sweep::PointRow> = done.iter().flat_map(|(p, r)| vfbench::sweep::analyse(p, r)).collect();
             let wall_s = started.elapsed().as_secs_f64();
             let mut md = vfbench::sweep::markdown(&vary, &rows, &command, wall_s);
@@ -834,6 +897,74 @@ fn run(cli: Cli) -> Result<()> {
             vfbench::sweep::write_trials_csv(&out.join("trials.csv"), &done)?;
             outln!("{md}");
             outln!("wrote {}/sweep.{{md,json}}, points.csv, trials.csv ({:.1} min)", out.display(), wall_s / 60.0);
+        }
+        Command::Tune { config, out, reuse, threads } => {
+            use vfbench::tune;
+            let tuning: tune::TuneConfig = match &config {
+                Some(path) => {
+                    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+                    serde_json::from_str(&text).with_context(|| format!("{}: not a tuning configuration", path.display()))?
+                }
+                None => tune::TuneConfig::default(),
+            };
+            tuning.validate().context("bad tuning configuration")?;
+            let batch = Batch::new(&out, threads)?;
+            let (threads, command, started) = (batch.threads, batch.command.clone(), batch.started);
+            let runner = vfbench::study::trial_runner(&batch.fixtures);
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            std::fs::write(out.join("config.json"), serde_json::to_string_pretty(&tuning)? + "\n")?;
+            let options = vfbench::study::RunOptions { threads, progress: true, ..Default::default() };
+            let history = tune::search(&tuning, |index, study| {
+                let folder = out.join("evals").join(format!("e{index:03}"));
+                std::fs::create_dir_all(&folder).with_context(|| format!("creating {}", folder.display()))?;
+                std::fs::write(folder.join("config.json"), serde_json::to_string_pretty(study)? + "\n")?;
+                let (_, records) = vfbench::study::run_or_read(study, &folder, &options, &runner, &command)?;
+                let objective = tuning.objective.of(&records);
+                outln!(
+                    "evaluation {index}: objective {objective:.2} ({}/{} inserted)",
+                    records.iter().filter(|r| r.success()).count(),
+                    records.len()
+                );
+                Ok(records)
+            })?;
+            let best = tune::best(&history).context("no evaluation")?.clone();
+            // The held-out population: the hand-set values (reused from the committed study) and
+            // the best.
+            let existing: Vec<PathBuf> = reuse.into_iter().filter(|d| d.join("study.json").exists()).collect();
+            let held_options = vfbench::study::RunOptions { threads, progress: true, reuse: existing, ..Default::default() };
+            let hand_study = tuning.at(&history[0].values, &tuning.held_out)?;
+            let (_, hand_records) =
+                vfbench::study::run_or_read(&hand_study, &out.join("held_out/hand_set"), &held_options, &runner, &command)?;
+            let tuned_records = if best.index == 0 {
+                hand_records.clone()
+            } else {
+                let tuned_study = tuning.at(&best.values, &tuning.held_out)?;
+                vfbench::study::run_or_read(&tuned_study, &out.join("held_out/tuned"), &held_options, &runner, &command)?.1
+            };
+            for (dir, records) in [("held_out/hand_set", &hand_records), ("held_out/tuned", &tuned_records)] {
+                if out.join(dir).exists() {
+                    vfbench::study::write_trials_csv(records, &out.join(dir).join("trials.csv"))?;
+                }
+            }
+            let rows = tune::held_out(&tuning.held_out, &hand_records, &tuned_records);
+            let wall_s = started.elapsed().as_secs_f64();
+            let mut md = tune::markdown(&tuning, &history, &rows, &command, wall_s);
+            match vfbench::figures::search_history(&out.join("search.png"), &history.iter().map(|e| e.objective + e.penalty).collect::<Vec<_>>()) {
+                Ok(()) => md.push_str(
+                    "\n![search](search.png)\n\n*The objective of every evaluation on the training population (red: the hand-set values), and the best so far.*\n",
+                ),
+                Err(e) => log::warn!("figure skipped: {e:#}"),
+            }
+            std::fs::write(out.join("tune.md"), &md)?;
+            tune::write_history_csv(&out.join("history.csv"), &tuning, &history)?;
+            let provenance = vfbench::provenance::Provenance::collect();
+            let json = serde_json::json!({
+                "command": command, "provenance": provenance, "wall_time_s": wall_s, "config": tuning,
+                "history": history, "best": best, "held_out": rows,
+            });
+            std::fs::write(out.join("tune.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+            outln!("{md}");
+            outln!("wrote {}/tune.{{md,json}}, history.csv ({:.1} min)", out.display(), wall_s / 60.0);
         }
         Command::GenModels { check } => {
             let root = vfbench_sim::repo_root();

@@ -6,6 +6,10 @@
 //! (tested). Every point keeps the base's study seed: its participants and trial seeds are the
 //! same at every point (common random numbers), so what changes between points is the parameter.
 //!
+//! Sharded like a study: `--shard K/N` runs shard K of every point into `OUT/POINT/` (run each
+//! shard into its own OUT, e.g. `RUN/shards/K`), and `--merge-shards RUN/shards/1,…` merges them
+//! point by point into the sweep's folder before it is read ([`merge_shards`]).
+//!
 //! A path is dotted (`trial.camera.blur_sigma_px`); a value is JSON (`0.5`, `true`, `"F"`), or a
 //! bare word taken as a string. `trial.population` takes a population's name.
 
@@ -39,8 +43,8 @@ impl std::str::FromStr for Vary {
         if path.is_empty() || path.split('.').any(|k| k.is_empty()) {
             return Err(format!("{s:?}: the path must be dotted keys of the study configuration, e.g. trial.camera_latency_s"));
         }
-        let values: Vec<Value> = values
-            .split(',')
+        let values: Vec<Value> = split_top_level(values)
+            .into_iter()
             .map(str::trim)
             .filter(|v| !v.is_empty())
             .map(|v| serde_json::from_str(v).unwrap_or_else(|_| Value::String(v.to_string())))
@@ -50,6 +54,25 @@ impl std::str::FromStr for Vary {
         }
         Ok(Vary { path: path.to_string(), values })
     }
+}
+
+/// Splits at the commas outside brackets and braces, so that a value may be a JSON array
+/// (`trial.camera_calibration_error.camera_rotation_deg=[0,0,0],[0,1,0]`).
+fn split_top_level(s: &str) -> Vec<&str> {
+    let (mut parts, mut depth, mut start) = (Vec::new(), 0i32, 0);
+    for (i, c) in s.char_indices() {
+        match c {
+            '[' | '{' => depth += 1,
+            ']' | '}' => depth -= 1,
+            ',' if depth == 0 => {
+                parts.push(&s[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(&s[start..]);
+    parts
 }
 
 /// A point of the grid: one value per varied path, and the study there.
@@ -71,7 +94,7 @@ fn value_text(v: &Value) -> String {
 }
 
 /// Sets `path` in a configuration's JSON to `value`; `trial.population` by name.
-fn set(config: &mut Value, path: &str, value: &Value) -> Result<()> {
+pub fn set(config: &mut Value, path: &str, value: &Value) -> Result<()> {
     let value = if path == "trial.population" {
         let name = value.as_str().unwrap_or_default();
         let population = crate::operator::Population::named(name).ok_or_else(|| {
@@ -272,6 +295,29 @@ pub fn run(
     Ok(done)
 }
 
+/// Merges shard runs of a sweep (`vfbench sweep --shard K/N --out RUN/shards/K`, each point's
+/// folder there a shard of that point's study) into `out`: every point's shards are checked and
+/// merged as `vfbench merge` does (`shard.rs`) into `out/POINT/`, which then reads as a whole
+/// study. A point already complete in `out` is left as it is.
+pub fn merge_shards(base: &StudyConfig, varies: &[Vary], out: &Path, shard_dirs: &[PathBuf]) -> Result<usize> {
+    let mut merged_points = 0;
+    for point in points(base, varies)? {
+        let dir = folder(out, &point);
+        if dir.join("trials.jsonl").exists() {
+            continue;
+        }
+        let parts: Vec<PathBuf> = shard_dirs.iter().map(|d| folder(d, &point)).collect();
+        let merged = crate::shard::collect(&parts).with_context(|| format!("sweep point {}", point.name))?;
+        if merged.manifest.config != point.config {
+            bail!("sweep point {}: the shards were run with another configuration than this sweep's", point.name);
+        }
+        crate::shard::write_merged(&dir, &parts, &merged)?;
+        std::fs::write(dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
+        merged_points += 1;
+    }
+    Ok(merged_points)
+}
+
 /// One row per point and condition: each measure's estimate and 95 % interval.
 pub fn write_points_csv(path: &Path, rows: &[PointRow]) -> Result<()> {
     let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
@@ -411,6 +457,18 @@ mod tests {
         expected.trial.camera_latency_s = 0.5;
         expected.trial.camera.blur_sigma_px = 0.0;
         assert_eq!(points[2].config, expected);
+    }
+
+    #[test]
+    fn array_values_and_named_lightings_are_single_values() {
+        let base = StudyConfig::quick();
+        let v: Vary = "trial.camera_calibration_error.camera_rotation_deg=[0,0,0], [0,1.5,0]".parse().expect("vary");
+        assert_eq!(v.values.len(), 2);
+        let grid = points(&base, &[v, "trial.lighting=dim,harsh".parse().expect("vary")]).expect("grid");
+        assert_eq!(grid.len(), 4);
+        assert_eq!(grid[2].config.trial.camera_calibration_error.camera_rotation_deg, [0.0, 1.5, 0.0]);
+        assert_eq!(grid[3].config.trial.lighting, crate::detector_eval::Lighting::Harsh);
+        assert_eq!(grid[3].folder, "camera_rotation_deg=_0_1.5_0_,lighting=harsh");
     }
 
     #[test]

@@ -209,3 +209,27 @@ fn a_camera_calibration_error_moves_the_estimates_and_none_changes_nothing() {
         run_for(vfbench::config::CalibrationError { board_height_m: 0.002, camera_rotation_deg: [0.0, 1.0, 0.0], ..Default::default() });
     assert_ne!(off, exact, "a 2 mm, 1° calibration error changed nothing");
 }
+
+/// The trial's lighting reaches the renders: at the start (CAM1 about 25 cm above the board) the
+/// detector finds connectors under the scene's lights within the first second and none with
+/// every light halved (results/detector/eval.md: nothing in dim light from 10 cm up); the
+/// nominal setting written out changes no number.
+#[test]
+fn dim_lighting_hides_the_connectors_from_the_start_height_and_nominal_changes_nothing() {
+    use vfbench::detector_eval::Lighting;
+    let run_in = |lighting: Lighting| {
+        let mut c = config(Condition::ProbVisualServoing, 4);
+        c.settings.time_limit_s = 1.0;
+        c.settings.lighting = lighting;
+        run(&c)
+    };
+    let nominal = run_in(Lighting::Nominal);
+    assert!(nominal.time_to_first_detection_s.is_some(), "{nominal:?}");
+    assert_eq!(run_in(Lighting::Dim).time_to_first_detection_s, None);
+    let parsed: vfbench::config::TrialSettings = serde_json::from_str(r#"{"lighting": "nominal"}"#).expect("settings");
+    assert_eq!(parsed.lighting, Lighting::Nominal);
+    let mut c = config(Condition::ProbVisualServoing, 4);
+    c.settings.time_limit_s = 1.0;
+    c.settings.lighting = parsed.lighting;
+    assert_eq!(run(&c), nominal);
+}

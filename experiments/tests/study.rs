@@ -617,8 +617,25 @@ fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
     let counting = counting_runner(&fixtures, &calls);
     vfbench::sweep::run(&base, &varies, &out, &opts(2), &counting, "test").unwrap();
     assert_eq!(calls.load(Ordering::SeqCst), 0);
-    let _ = std::fs::remove_dir_all(&out);
-    let _ = std::fs::remove_dir_all(&plain);
+    // Sharded like a study: shard K/2 of every point, each shard in its own folder, merged point
+    // by point, reads as the whole sweep (same rows) and runs nothing more.
+    let shards = [tmp("sweep-shard-1"), tmp("sweep-shard-2")];
+    for (k, dir) in shards.iter().enumerate() {
+        let shard = Some(vfbench::shard::Shard { index: k + 1, count: 2 });
+        let part = vfbench::sweep::run(&base, &varies, dir, &RunOptions { shard, ..opts(1) }, &runner, "test").unwrap();
+        assert_eq!(part.iter().map(|(_, r)| r.len()).sum::<usize>(), 4, "half of 2 points × 4 trials");
+    }
+    let merged = tmp("sweep-merged");
+    assert!(vfbench::sweep::merge_shards(&base, &varies, &merged, &shards[..1]).is_err(), "a missing shard is refused");
+    assert_eq!(vfbench::sweep::merge_shards(&base, &varies, &merged, &shards).unwrap(), 2);
+    let from_shards = vfbench::sweep::run(&base, &varies, &merged, &opts(2), &counting, "test").unwrap();
+    assert_eq!(calls.load(Ordering::SeqCst), 0);
+    for ((_, a), (_, b)) in done.iter().zip(&from_shards) {
+        assert_eq!(a.iter().map(metrics).collect::<Vec<_>>(), b.iter().map(metrics).collect::<Vec<_>>());
+    }
+    for d in shards.iter().chain([&merged, &out, &plain]) {
+        let _ = std::fs::remove_dir_all(d);
+    }
 }
 
 #[test]

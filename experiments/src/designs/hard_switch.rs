@@ -54,13 +54,7 @@ impl Default for HardSwitchParams {
 
 impl HardSwitchParams {
     pub fn validate(&self) -> Result<(), String> {
-        let ok = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
-        if !(ok(self.k_translation_n_per_m, 1e5) && ok(self.k_rotation_nm_per_rad, 1e3)) {
-            return Err(format!(
-                "designs.hard_switch: stiffness must be within (0, 1e5] N/m and (0, 1e3] N·m/rad, got {} and {}",
-                self.k_translation_n_per_m, self.k_rotation_nm_per_rad
-            ));
-        }
+        super::validate_stiffness("hard_switch", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)?;
         let j_ok = |v: f64| v.is_finite() && (0.0..=100.0).contains(&v);
         if !(j_ok(self.tank_initial_j) && j_ok(self.tank_max_j) && self.tank_initial_j <= self.tank_max_j) {
             return Err(format!(

@@ -66,20 +66,13 @@ impl Default for LibraryParams {
 
 impl LibraryParams {
     pub fn validate(&self) -> Result<(), String> {
-        let ok = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
         if !(self.memory_s.is_finite() && self.memory_s >= 0.0 && self.memory_s <= 60.0) {
             return Err(format!("designs.likelihood_library.memory_s must be within [0, 60] s, got {}", self.memory_s));
         }
         if !(self.fade_m.is_finite() && (0.0..=0.2).contains(&self.fade_m)) {
             return Err(format!("designs.likelihood_library.fade_m must be within [0, 0.2] m, got {}", self.fade_m));
         }
-        if !(ok(self.k_translation_n_per_m, 1e5) && ok(self.k_rotation_nm_per_rad, 1e3)) {
-            return Err(format!(
-                "designs.likelihood_library: k_translation_n_per_m must be within (0, 1e5] N/m and k_rotation_nm_per_rad within (0, 1e3] N·m/rad, got {} and {}",
-                self.k_translation_n_per_m, self.k_rotation_nm_per_rad
-            ));
-        }
-        Ok(())
+        super::validate_stiffness("likelihood_library", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }
 }
 

@@ -48,6 +48,24 @@ pub trait FixtureDesign {
     }
 }
 
+/// Upper bounds of a design's spring (far above the paper's K of 1500 N/m, 20 N·m/rad).
+pub const MAX_K_TRANSLATION_N_PER_M: f64 = 1e5;
+pub const MAX_K_ROTATION_NM_PER_RAD: f64 = 1e3;
+
+/// The one check of a design's spring constants: positive, finite and below the bounds above;
+/// the error names the design (`designs.NAME`).
+pub fn validate_stiffness(design: &str, k_translation_n_per_m: f64, k_rotation_nm_per_rad: f64) -> Result<(), String> {
+    let ok = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
+    if ok(k_translation_n_per_m, MAX_K_TRANSLATION_N_PER_M) && ok(k_rotation_nm_per_rad, MAX_K_ROTATION_NM_PER_RAD) {
+        Ok(())
+    } else {
+        Err(format!(
+            "designs.{design}: k_translation_n_per_m must be within (0, {MAX_K_TRANSLATION_N_PER_M:e}] N/m and k_rotation_nm_per_rad \
+             within (0, {MAX_K_ROTATION_NM_PER_RAD:e}] N·m/rad, got {k_translation_n_per_m} and {k_rotation_nm_per_rad}"
+        ))
+    }
+}
+
 /// The forces of a tick without any fixture.
 pub fn no_forces() -> FixtureForces {
     FixtureForces {
@@ -74,6 +92,8 @@ impl FixtureDesign for NoFixture {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct DesignParams {
+    /// κ, η of (11) for `prob-multi-modal` and `prob-visual-servoing`.
+    pub paper: probabilistic::PaperParams,
     pub constant_stiffness: probabilistic::ConstantStiffnessParams,
     pub likelihood_library: likelihood_library::LibraryParams,
     pub hard_switch: hard_switch::HardSwitchParams,
@@ -82,6 +102,7 @@ pub struct DesignParams {
 
 impl DesignParams {
     pub fn validate(&self) -> Result<(), String> {
+        self.paper.validate()?;
         self.constant_stiffness.validate()?;
         self.hard_switch.validate()?;
         self.scaled_sum.validate()?;
@@ -92,6 +113,26 @@ impl DesignParams {
 #[cfg(test)]
 mod tests {
     use crate::condition::Condition;
+
+    #[test]
+    fn every_designs_spring_is_checked_by_name() {
+        let mut p = super::DesignParams::default();
+        assert_eq!(p.validate(), Ok(()));
+        p.scaled_sum.k_translation_n_per_m = f64::NAN;
+        assert!(p.validate().is_err_and(|e| e.contains("designs.scaled_sum") && e.contains("NaN")));
+        let mut p = super::DesignParams::default();
+        p.hard_switch.k_rotation_nm_per_rad = 2e3;
+        assert!(p.validate().is_err_and(|e| e.contains("designs.hard_switch")));
+        let mut p = super::DesignParams::default();
+        p.likelihood_library.k_translation_n_per_m = 0.0;
+        assert!(p.validate().is_err_and(|e| e.contains("designs.likelihood_library")));
+        let mut p = super::DesignParams::default();
+        p.constant_stiffness.k_translation_n_per_m = -1.0;
+        assert!(p.validate().is_err_and(|e| e.contains("designs.constant_stiffness")));
+        let mut p = super::DesignParams::default();
+        p.paper.eta = 0.0;
+        assert!(p.validate().is_err_and(|e| e.contains("designs.paper")));
+    }
 
     #[test]
     fn every_registered_design_has_its_own_name_and_seed_code() {

@@ -25,10 +25,13 @@ pub struct Probabilistic<'f> {
 }
 
 impl<'f> Probabilistic<'f> {
-    /// The paper's design with gating length `gating_length_xy_m` in x and y (8) and the
-    /// trajectory fixture if P = 2.
-    pub fn paper(gating_length_xy_m: f64, trajectory: Option<&'f TrajectoryFixture>) -> Result<Self, ControllerError> {
-        Self::with(Self::params(gating_length_xy_m), trajectory)
+    /// The paper's design with gating length `gating_length_xy_m` in x and y (8), κ and η of
+    /// (11) from `p`, and the trajectory fixture if P = 2.
+    pub fn paper(gating_length_xy_m: f64, p: &PaperParams, trajectory: Option<&'f TrajectoryFixture>) -> Result<Self, ControllerError> {
+        let mut params = Self::params(gating_length_xy_m);
+        params.stiffness.kappa = p.kappa;
+        params.stiffness.eta = p.eta;
+        Self::with(params, trajectory)
     }
 
     /// The ablation: P = 1 with a constant stiffness (translation and rotation diagonals).
@@ -73,6 +76,35 @@ impl FixtureDesign for Probabilistic<'_> {
     }
 }
 
+/// κ and η of (11) for the paper's two conditions (`trial.designs.paper`): the paper's
+/// hand-set values by default (κ = 3e3, η = 1e-6; controller/README.md), what `vfbench tune`
+/// searches. κ is a precision (1/m² for the translation entries, 1/rad² for the rotation ones),
+/// η its reciprocal's unit; full stiffness is reached at a precision of κ + 1/η.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PaperParams {
+    pub kappa: f64,
+    pub eta: f64,
+}
+
+impl Default for PaperParams {
+    fn default() -> Self {
+        let s = vfbench_controller::stiffness::StiffnessParams::default();
+        PaperParams { kappa: s.kappa, eta: s.eta }
+    }
+}
+
+impl PaperParams {
+    pub fn validate(&self) -> Result<(), String> {
+        // κ may be zero or negative (every precision above it stiffens); η must ramp upwards.
+        if self.kappa.is_finite() && self.kappa.abs() <= 1e12 && self.eta.is_finite() && self.eta > 0.0 && self.eta <= 1.0 {
+            Ok(())
+        } else {
+            Err(format!("designs.paper: kappa must be finite (|κ| ≤ 1e12) and eta within (0, 1], got {} and {}", self.kappa, self.eta))
+        }
+    }
+}
+
 /// The ablation's stiffness: the paper's full K (the controller's default K of (11), reached
 /// there at high precision), now whatever the precision; the insertion row stays zero.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -91,15 +123,7 @@ impl Default for ConstantStiffnessParams {
 
 impl ConstantStiffnessParams {
     pub fn validate(&self) -> Result<(), String> {
-        let ok = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
-        if ok(self.k_translation_n_per_m, 1e5) && ok(self.k_rotation_nm_per_rad, 1e3) {
-            Ok(())
-        } else {
-            Err(format!(
-                "designs.constant_stiffness: k_translation_n_per_m must be within (0, 1e5] N/m and k_rotation_nm_per_rad within (0, 1e3] N·m/rad, got {} and {}",
-                self.k_translation_n_per_m, self.k_rotation_nm_per_rad
-            ))
-        }
+        super::validate_stiffness("constant_stiffness", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }
 }
 
@@ -130,7 +154,7 @@ mod tests {
         assert!((precise - vague).norm() < 1e-9, "{precise:?} vs {vague:?}");
         // 1500 N/m × 1 mm towards the socket in x.
         assert!((precise[0] + 1.5).abs() < 1e-6, "{precise:?}");
-        let mut paper = Probabilistic::paper(0.01, None).expect("design");
+        let mut paper = Probabilistic::paper(0.01, &PaperParams::default(), None).expect("design");
         let (precise, vague) = (wrench(&mut paper, 1e-8), wrench(&mut paper, 1e-3));
         assert!((precise[0] + 1.5).abs() < 1e-6, "{precise:?}");
         assert!(vague[0].abs() < 1e-9, "(11) gives no stiffness at σ ≈ 3 cm (precision 1e3 < κ): {vague:?}");

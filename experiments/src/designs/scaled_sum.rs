@@ -44,13 +44,7 @@ impl ScaledSumParams {
         if !ok(self.scale_length_m, 1.0) {
             return Err(format!("designs.scaled_sum.scale_length_m must be within (0, 1] m, got {}", self.scale_length_m));
         }
-        if !(ok(self.k_translation_n_per_m, 1e5) && ok(self.k_rotation_nm_per_rad, 1e3)) {
-            return Err(format!(
-                "designs.scaled_sum: stiffness must be within (0, 1e5] N/m and (0, 1e3] N·m/rad, got {} and {}",
-                self.k_translation_n_per_m, self.k_rotation_nm_per_rad
-            ));
-        }
-        Ok(())
+        super::validate_stiffness("scaled_sum", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }
 }
 
