@@ -227,6 +227,11 @@ pub fn fmt(v: f64, decimals: usize) -> String {
     }
 }
 
+/// "estimate [low, high]", each with [`fmt`].
+pub fn fmt_interval((estimate, low, high): (f64, f64, f64), decimals: usize) -> String {
+    format!("{} [{}, {}]", fmt(estimate, decimals), fmt(low, decimals), fmt(high, decimals))
+}
+
 fn p_text(p: f64) -> String {
     if !p.is_finite() {
         "–".into()

@@ -22,7 +22,6 @@ use serde_json::Value;
 
 use crate::condition::Condition;
 use crate::metrics::Metrics;
-use crate::report::fmt;
 use crate::sensitivity::Measure;
 use crate::stats::cluster_interval;
 use crate::study::{StudyConfig, TrialRecord};
@@ -247,7 +246,7 @@ pub fn markdown(varies: &[Vary], rows: &[PointRow], command: &str, wall_s: f64) 
         s,
         "| point | condition | inserted fraction [CI] | time s [CI] | effort N·s [CI] | jams / trial [CI] |\n|---|---|---:|---:|---:|---:|"
     );
-    let cell = |(e, lo, hi): (f64, f64, f64), d: usize| format!("{} [{}, {}]", fmt(e, d), fmt(lo, d), fmt(hi, d));
+    let cell = crate::report::fmt_interval;
     for r in rows {
         let _ = writeln!(
             s,

@@ -38,7 +38,7 @@ use serde_json::Value;
 
 use crate::condition::Condition;
 use crate::metrics::Metrics;
-use crate::report::fmt;
+use crate::report::{fmt, fmt_interval};
 use crate::sensitivity::{Measure, BOOTSTRAP_SEED, RESAMPLES};
 use crate::stats::cluster_interval;
 use crate::study::{StudyConfig, TrialRecord};
@@ -403,10 +403,6 @@ pub fn held_out(config: &StudyConfig, hand_set: &[TrialRecord], tuned: &[TrialRe
     rows
 }
 
-fn ci(v: (f64, f64, f64), digits: usize) -> String {
-    format!("{} [{}, {}]", fmt(v.0, digits), fmt(v.1, digits), fmt(v.2, digits))
-}
-
 fn digits_of(m: Measure) -> usize {
     match m {
         Measure::Success => 2,
@@ -494,9 +490,9 @@ pub fn markdown(config: &TuneConfig, history: &[Evaluation], rows: &[HeldOutRow]
                 "| {} | {} | {} | {} | {} |",
                 r.condition.name(),
                 r.measure.name(),
-                ci(r.hand_set, d),
-                ci(r.tuned, d),
-                ci(r.difference, d)
+                fmt_interval(r.hand_set, d),
+                fmt_interval(r.tuned, d),
+                fmt_interval(r.difference, d)
             );
         }
     }
