@@ -141,8 +141,9 @@ pub fn is_positive_definite(m: &Cov6) -> bool {
 pub struct FixtureOutput {
     /// ŵ_VF in the world frame: [force (N); torque about the end effector (N·m)], bounded.
     pub wrench_world: Vector6<f64>,
-    /// Σ̂_VF of (16), tangent space at x_ee (None if no fixture was active).
-    pub fused_cov: Option<Cov6>,
+    /// The product's information sum (None if no fixture was active): Σ̂_VF of (16) is
+    /// [`FixtureOutput::fused_cov`], computed when asked (the loop needs only the wrench).
+    pub product: Option<InformationSum>,
     /// The MoE's unimodal result and gating (None: no visual expert active).
     pub moe: Option<MoeOutput>,
     /// K_VS of (11).
@@ -154,6 +155,13 @@ pub struct FixtureOutput {
     pub trajectory_expert: Option<Gaussian>,
     /// True if the bound cut the wrench.
     pub saturated: bool,
+}
+
+impl FixtureOutput {
+    /// Σ̂_VF of (16) in the tangent space at x_ee (None if no fixture was active).
+    pub fn fused_cov(&self) -> Option<Cov6> {
+        self.product.as_ref().and_then(|p| p.fuse().ok().flatten()).map(|f| f.cov)
+    }
 }
 
 /// The fixture wrench of (3) in tangent coordinates at x_ee: K (Log with doubled rotation).
@@ -308,7 +316,7 @@ impl VirtualFixtureController {
         let mut product = InformationSum::default();
         let mut out = FixtureOutput {
             wrench_world: Vector6::zeros(),
-            fused_cov: None,
+            product: None,
             moe: None,
             stiffness_vs: Matrix6::zeros(),
             wrench_vs_world: Vector6::zeros(),
@@ -337,14 +345,14 @@ impl VirtualFixtureController {
                 regularized_precision(&cov_at_ee, eps).ok_or(ControllerError::NotPositiveDefinite("the trajectory expert's covariance"))?;
             product.add(&w, &precision, &cov_at_ee);
         }
-        if let Some(fused) = product.fuse()? {
-            let mut w = tangent_wrench_to_world(x_ee, &fused.wrench);
+        if let Some(fused_wrench) = product.fused_wrench()? {
+            let mut w = tangent_wrench_to_world(x_ee, &fused_wrench);
             if w.iter().any(|v| !v.is_finite()) {
                 return Err(ControllerError::NonFinite("fused wrench"));
             }
             out.saturated = bound_wrench(&mut w, self.params.max_force_n, self.params.max_torque_nm);
             out.wrench_world = w;
-            out.fused_cov = Some(fused.cov);
+            out.product = Some(product);
         }
         Ok(out)
     }

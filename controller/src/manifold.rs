@@ -201,7 +201,6 @@ pub fn transport_rotation(g: &Quat, h: &Quat) -> Matrix3<f64> {
     let h = if g.dot(h) < 0.0 { h.neg() } else { *h };
     let log_gh = (g.inv() * h).log();
     let m = log_gh.norm();
-    let e: SMatrix<f64, 4, 3> = SMatrix::<f64, 4, 3>::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
     let qg = g.left_matrix();
     let qh = h.left_matrix();
     let r_par = if m < 1e-12 {
@@ -211,7 +210,10 @@ pub fn transport_rotation(g: &Quat, h: &Quat) -> Matrix3<f64> {
         let gv = g.as_vector();
         Matrix4::identity() - m.sin() * gv * u.transpose() + (m.cos() - 1.0) * u * u.transpose()
     };
-    e.transpose() * qh.transpose() * r_par * qg * e
+    // Eᵀ selects rows 1–3 and E columns 1–3: taken directly rather than multiplied by 0s and 1s
+    // (the same value to the bit, up to the sign of a zero; tested against the product with E).
+    let rows: SMatrix<f64, 3, 4> = qh.transpose().fixed_view::<3, 4>(1, 0).into_owned();
+    (rows * r_par * qg).fixed_view::<3, 3>(0, 1).into_owned()
 }
 
 /// Parallel transport of a pose tangent vector from T_g to T_h (identity on the position part).
@@ -226,11 +228,21 @@ pub fn transport_matrix(g: &Pose, h: &Pose) -> Matrix6<f64> {
     a
 }
 
-/// Moves a covariance from T_g to T_h: A Σ Aᵀ.
+/// Moves a covariance from T_g to T_h: A Σ Aᵀ with A = diag(I₃, A_r), symmetrised.
+///
+/// Computed by blocks, M = A Σ (only its rotation rows change: A_r Σ_r·) and M Aᵀ (only its
+/// rotation columns: M_·r A_rᵀ), a quarter of the full 6×6 products' work. Each entry sums the
+/// same products in the same order as the full product `a * cov * a.transpose()` (whose other
+/// terms are exact zeros and ones), so the result is the same to the bit, up to the sign of a
+/// zero (tested against the full product).
 pub fn transport_cov(g: &Pose, h: &Pose, cov: &Cov6) -> Cov6 {
-    let a = transport_matrix(g, h);
-    let out = a * cov * a.transpose();
-    0.5 * (out + out.transpose())
+    let a_r = transport_rotation(&g.rotation, &h.rotation);
+    let mut m = *cov;
+    let rows_r: SMatrix<f64, 3, 6> = a_r * cov.fixed_view::<3, 6>(3, 0);
+    m.fixed_view_mut::<3, 6>(3, 0).copy_from(&rows_r);
+    let cols_r: SMatrix<f64, 6, 3> = m.fixed_view::<6, 3>(0, 3) * a_r.transpose();
+    m.fixed_view_mut::<6, 3>(0, 3).copy_from(&cols_r);
+    0.5 * (m + m.transpose())
 }
 
 /// On-manifold linear interpolation: Exp_a(s · Log_a(b)).

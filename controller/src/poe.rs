@@ -94,9 +94,30 @@ impl InformationSum {
 
     /// ŵ = Σ̂ Σ_j Σ_j⁻¹ w_j, Σ̂ = (Σ_j Σ_j⁻¹)⁻¹; None without experts; exact for one expert.
     pub fn fuse(&self) -> Result<Option<FusedWrench>, ControllerError> {
+        Ok(match self.solve()? {
+            None => None,
+            Some(Solved::One { wrench, cov }) => Some(FusedWrench { wrench, cov }),
+            Some(Solved::Many { wrench, d, chol }) => {
+                let inv_scaled = chol.inverse();
+                Some(FusedWrench { wrench, cov: Matrix6::from_fn(|i, j| d[i] * inv_scaled[(i, j)] * d[j]) })
+            }
+        })
+    }
+
+    /// ŵ of [`InformationSum::fuse`] without Σ̂ (the 1 kHz loop needs only the wrench; Σ̂ costs
+    /// a 6×6 inverse): the same value to the bit.
+    pub fn fused_wrench(&self) -> Result<Option<Vector6<f64>>, ControllerError> {
+        Ok(self.solve()?.map(|s| match s {
+            Solved::One { wrench, .. } | Solved::Many { wrench, .. } => wrench,
+        }))
+    }
+
+    /// The fused wrench, and what Σ̂ needs: the first expert alone, or the equilibration D and the
+    /// Cholesky factor of DΛD.
+    fn solve(&self) -> Result<Option<Solved>, ControllerError> {
         let Some((first_wrench, first_cov)) = self.first else { return Ok(None) };
         if self.used == 1 {
-            return Ok(Some(FusedWrench { wrench: first_wrench, cov: first_cov }));
+            return Ok(Some(Solved::One { wrench: first_wrench, cov: first_cov }));
         }
         // Jacobi equilibration: Λ = D⁻¹ (DΛD) D⁻¹ with D = diag(Λ)^(-1/2).
         let mut d = Vector6::zeros();
@@ -110,9 +131,11 @@ impl InformationSum {
         let scaled = Matrix6::from_fn(|i, j| d[i] * self.info[(i, j)] * d[j]);
         let chol = scaled.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?;
         let y = chol.solve(&self.info_w.component_mul(&d));
-        let wrench = y.component_mul(&d);
-        let inv_scaled = chol.inverse();
-        let cov = Matrix6::from_fn(|i, j| d[i] * inv_scaled[(i, j)] * d[j]);
-        Ok(Some(FusedWrench { wrench, cov }))
+        Ok(Some(Solved::Many { wrench: y.component_mul(&d), d, chol }))
     }
+}
+
+enum Solved {
+    One { wrench: Vector6<f64>, cov: Cov6 },
+    Many { wrench: Vector6<f64>, d: Vector6<f64>, chol: nalgebra::Cholesky<f64, nalgebra::Const<6>> },
 }

@@ -15,6 +15,8 @@ pub const DEFAULT_SAMPLES: usize = 100;
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectoryFixture {
     samples: Vec<Gaussian>,
+    /// The GMM the samples were drawn from (None for a fixture made from samples).
+    gmm: Option<Gmm>,
 }
 
 impl TrajectoryFixture {
@@ -27,7 +29,9 @@ impl TrajectoryFixture {
         }
         let (t0, t1) = t_range;
         let samples = (0..d).map(|i| gmm.condition(t0 + (t1 - t0) * i as f64 / (d - 1) as f64, settings)).collect::<Result<Vec<_>, _>>()?;
-        TrajectoryFixture::from_samples(samples)
+        let mut fixture = TrajectoryFixture::from_samples(samples)?;
+        fixture.gmm = Some(gmm.clone());
+        Ok(fixture)
     }
 
     /// A fixture from given Gaussians (e.g. for tests): at least 2, each finite, with a unit
@@ -40,11 +44,17 @@ impl TrajectoryFixture {
             crate::fixture::check_unit(&g.mean.rotation, "a trajectory sample's rotation")?;
             crate::fixture::check_covariance(&g.cov, "a trajectory sample's covariance")?;
         }
-        Ok(TrajectoryFixture { samples })
+        Ok(TrajectoryFixture { samples, gmm: None })
     }
 
     pub fn samples(&self) -> &[Gaussian] {
         &self.samples
+    }
+
+    /// The GMM on R¹ × R³ × S³ the samples were conditioned from, if the fixture was made by
+    /// [`TrajectoryFixture::from_gmm`].
+    pub fn gmm(&self) -> Option<&Gmm> {
+        self.gmm.as_ref()
     }
 
     /// The expert at the end effector: the two sample means nearest to x_ee (position),

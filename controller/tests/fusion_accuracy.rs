@@ -113,6 +113,40 @@ fn two_experts_fuse_accurately_up_to_the_pipelines_conditioning() {
     println!("worst relative error: axis-aligned cond 1e14 {:e}; rotated cond 1e8 {:e}", worst[0], worst[1]);
 }
 
+/// The loop's wrench-only product is the full product's wrench to the bit, for one expert and
+/// for several, and the tick's Σ̂ (computed when asked) is the full product's.
+#[test]
+fn the_wrench_alone_is_the_full_products_wrench() {
+    use vfbench_controller::poe::{regularized_precision, InformationSum};
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for n in 1..=3 {
+        for _ in 0..200 {
+            let mut sum = InformationSum::default();
+            for _ in 0..n {
+                let cov = cov_in_basis(&random_rotation(&mut rng), &spread_variances(&mut rng, 8.0));
+                let w = Vector6::from_fn(|_, _| rng.random_range(-50.0..50.0));
+                sum.add(&w, &regularized_precision(&cov, POE_EPSILON).unwrap(), &cov);
+            }
+            let full = sum.fuse().unwrap().unwrap();
+            assert_eq!(sum.fused_wrench().unwrap().unwrap(), full.wrench);
+        }
+    }
+    assert_eq!(InformationSum::default().fused_wrench().unwrap(), None);
+    // In the tick: P = 2 near a connector.
+    let x = down_pose(0.01, 0.0, 0.05, 0.0);
+    let expert = Gaussian { mean: down_pose(0.0, 0.0, 0.0, 0.0), cov: Cov6::identity() * 1e-6 };
+    let trajectory = TrajectoryFixture::from_samples(vec![
+        Gaussian { mean: down_pose(0.0, 0.0, 0.2, 0.0), cov: Cov6::identity() * 1e-4 },
+        Gaussian { mean: down_pose(0.0, 0.0, 0.0, 0.0), cov: Cov6::identity() * 1e-4 },
+    ])
+    .unwrap();
+    let controller = VirtualFixtureController::new(ControllerParams::default()).unwrap();
+    let out = controller.tick(&x, &[expert], None, Some(&trajectory)).unwrap();
+    let full = out.product.unwrap().fuse().unwrap().unwrap();
+    assert_eq!(out.fused_cov(), Some(full.cov));
+    assert!(out.fused_cov().unwrap().cholesky().is_some());
+}
+
 #[test]
 fn every_covariance_obeys_one_rule() {
     let target = down_pose(0.0, 0.0, 0.0, 0.0);

@@ -7,7 +7,7 @@ use common::*;
 use nalgebra::{Matrix6, Vector3, Vector6};
 use proptest::prelude::*;
 use vfbench_controller::gaussian::Gaussian;
-use vfbench_controller::manifold::{transport, transport_cov, transport_rotation, Cov6, Pose, Quat, Tangent};
+use vfbench_controller::manifold::{transport, transport_cov, transport_matrix, transport_rotation, Cov6, Pose, Quat, Tangent};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(500))]
@@ -61,6 +61,40 @@ proptest! {
         prop_assert!((back - cov).norm() < 1e-9 * cov.norm());
         // An isometry: eigenvalues (trace, determinant) are preserved.
         prop_assert!((moved.trace() - cov.trace()).abs() < 1e-9 * cov.trace());
+    }
+
+    #[test]
+    fn transport_by_blocks_equals_the_full_product_to_the_bit(g in pose_strategy(), h in pose_strategy(), seed in 0u64..1000) {
+        // Any matrix (not only covariances), entries of many magnitudes: the block form must sum
+        // the same products in the same order as A Σ Aᵀ with the full 6×6 A.
+        let cov = Matrix6::from_fn(|i, j| {
+            let k = ((i * 13 + j * 5) as u64 + seed * 7919) % 97;
+            (k as f64 / 97.0 - 0.4) * 10f64.powi((k % 9) as i32 - 4)
+        });
+        let a = transport_matrix(&g, &h);
+        let full = a * cov * a.transpose();
+        let full = 0.5 * (full + full.transpose());
+        let blocks = transport_cov(&g, &h, &cov);
+        // `==` on f64: equal values, +0 and −0 alike.
+        prop_assert!(blocks.iter().zip(full.iter()).all(|(x, y)| x == y), "{blocks} vs {full}");
+    }
+
+    #[test]
+    fn transport_rotation_equals_its_formula_with_e_to_the_bit(g in quat_strategy(), h in quat_strategy()) {
+        // A = Eᵀ Q(h)ᵀ R∥ Q(g) E evaluated literally, with the 4×3 selector E.
+        let h = if g.dot(&h) < 0.0 { h.neg() } else { h };
+        let log_gh = (g.inv() * h).log();
+        let m = log_gh.norm();
+        let e = nalgebra::SMatrix::<f64, 4, 3>::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        let r_par = if m < 1e-12 {
+            nalgebra::Matrix4::identity()
+        } else {
+            let u = g.left_matrix() * nalgebra::Vector4::new(0.0, log_gh.x, log_gh.y, log_gh.z) / m;
+            nalgebra::Matrix4::identity() - m.sin() * g.as_vector() * u.transpose() + (m.cos() - 1.0) * u * u.transpose()
+        };
+        let literal = e.transpose() * h.left_matrix().transpose() * r_par * g.left_matrix() * e;
+        let a = transport_rotation(&g, &h);
+        prop_assert!(a.iter().zip(literal.iter()).all(|(x, y)| x == y), "{a} vs {literal}");
     }
 
     #[test]

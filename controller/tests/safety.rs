@@ -78,7 +78,7 @@ fn no_experts_and_no_trajectory_give_zero_wrench() {
     let ctl = VirtualFixtureController::new(ControllerParams::default()).unwrap();
     let out = ctl.tick(&down_pose(0.0, 0.0, 0.1, 0.0), &[], None, None).unwrap();
     assert_eq!(out.wrench_world, nalgebra::Vector6::zeros());
-    assert!(out.fused_cov.is_none() && out.moe.is_none());
+    assert!(out.fused_cov().is_none() && out.product.is_none() && out.moe.is_none());
 }
 
 #[test]

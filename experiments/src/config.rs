@@ -182,6 +182,9 @@ pub struct Outputs {
     pub record_forces: bool,
     /// Write a rerun recording of the trial here (`recording.rs`).
     pub rrd_path: Option<std::path::PathBuf>,
+    /// End the recording at this simulated time (s); the trial runs on. A viewer opened on the
+    /// file shows this moment (the layout follows the data's end).
+    pub rrd_until_s: Option<f64>,
 }
 
 impl TrialConfig {

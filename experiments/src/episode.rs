@@ -159,7 +159,9 @@ impl<'f> Episode<'f> {
         };
         let operator = Operator::new(participant, frames.remote_from_input.inverse(), seeds::stream_seed(config.seed, Stream::Operator));
         let recorder = match &outputs.rrd_path {
-            Some(path) => Some(Recorder::create(path, &sim, design.trajectory(), &serde_json::to_string_pretty(config)?)?),
+            Some(path) => {
+                Some(Recorder::create(path, &sim, design.trajectory(), &serde_json::to_string_pretty(config)?, outputs.rrd_until_s)?)
+            }
             None => None,
         };
         let dt_s = sim.timestep_secs();
@@ -359,7 +361,7 @@ impl<'f> Episode<'f> {
         let hand_n = w_hand.fixed_rows::<3>(0).norm();
         if let Some(rec) = self.recorder.as_mut() {
             rec.observe_contact(contact_n);
-            rec.log_phase(t, self.operator.phase.name())?;
+            rec.log_operator(t, self.operator.phase.name(), self.operator.jams)?;
         }
         if let Some(rec) = self.recorder.as_mut().filter(|r| r.wants_state(t)) {
             let out = self.last_output.as_ref();
@@ -371,11 +373,13 @@ impl<'f> Episode<'f> {
                     tracks: self.perception.tracker().tracks(),
                     moe: out.and_then(|o| o.moe.as_ref()),
                     fused_wrench: &fixture.wrench_world,
-                    fused_cov: out.and_then(|o| o.fused_cov.as_ref()),
+                    fused_cov: out.and_then(|o| o.fused_cov()),
                     visual_n: fixture.visual_n,
                     trajectory_n: fixture.trajectory_n,
                     contact_n,
                     hand_n,
+                    stiffness_vs: out.filter(|o| o.moe.is_some()).map(|o| &o.stiffness_vs),
+                    perceived_target: Some(self.operator.perceived_target()).filter(|p| p.position != nalgebra::Vector3::zeros()),
                 },
             )?;
         }

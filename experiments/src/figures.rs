@@ -411,6 +411,85 @@ pub fn interval_panels(path: &Path, panels: &[IntervalPanel]) -> Result<()> {
     })
 }
 
+/// A panel of measurements against a continuous x: each series' individual values as small
+/// dots and a summary (e.g. the median per x) as a line with markers.
+pub struct ScatterPanel {
+    pub title: String,
+    pub x_desc: String,
+    pub y_desc: String,
+    pub x_range: (f64, f64),
+    /// Values above the top are drawn at it (as open circles), and the y label says so.
+    pub y_range: (f64, f64),
+    pub series: Vec<ScatterSeries>,
+}
+
+pub struct ScatterSeries {
+    pub name: String,
+    pub colour: RGBColor,
+    pub points: Vec<(f64, f64)>,
+    pub line: Vec<(f64, f64)>,
+}
+
+/// Panels in a grid of `columns` of [`ScatterPanel`]s. Each series is offset a little along x
+/// (1 % of the range per series) so that equal values do not hide each other.
+pub fn scatter_panels(path: &Path, columns: usize, panels: &[ScatterPanel]) -> Result<()> {
+    let columns = columns.max(1);
+    let rows = panels.len().div_ceil(columns).max(1);
+    draw(path, (560 * columns as u32, 420 * rows as u32), |root| {
+        let areas = root.split_evenly((rows, columns));
+        for (area, panel) in areas.iter().zip(panels) {
+            let (y0, y1) = panel.y_range;
+            let mut chart = ChartBuilder::on(area)
+                .caption(&panel.title, ("sans-serif", 17))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(panel.x_range.0..panel.x_range.1, y0..y1)
+                .map_err(|e| anyhow!("{e}"))?;
+            chart
+                .configure_mesh()
+                .x_desc(panel.x_desc.as_str())
+                .y_desc(panel.y_desc.as_str())
+                .label_style(("sans-serif", 13))
+                .axis_desc_style(("sans-serif", 14))
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+            let k = panel.series.len().max(1) as f64;
+            let dx = 0.01 * (panel.x_range.1 - panel.x_range.0);
+            for (j, s) in panel.series.iter().enumerate() {
+                let offset = (j as f64 - 0.5 * (k - 1.0)) * dx;
+                let colour = s.colour;
+                let finite = |v: &&(f64, f64)| v.0.is_finite() && v.1.is_finite();
+                chart
+                    .draw_series(s.points.iter().filter(finite).map(move |&(x, y)| {
+                        if y > y1 {
+                            Circle::new((x + offset, y1), 3, colour.stroke_width(1))
+                        } else {
+                            Circle::new((x + offset, y.max(y0)), 2, colour.mix(0.45).filled())
+                        }
+                    }))
+                    .map_err(|e| anyhow!("{e}"))?;
+                let line: Vec<(f64, f64)> = s.line.iter().filter(finite).map(|&(x, y)| (x + offset, y.clamp(y0, y1))).collect();
+                chart
+                    .draw_series(LineSeries::new(line.iter().copied(), colour.stroke_width(2)))
+                    .map_err(|e| anyhow!("{e}"))?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+                chart.draw_series(line.iter().map(move |&p| Circle::new(p, 4, colour.filled()))).map_err(|e| anyhow!("{e}"))?;
+            }
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK.mix(0.3))
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(|e| anyhow!("{e}"))?;
+        }
+        Ok(())
+    })
+}
+
 /// A search's history: each evaluation's objective (dots, the first, the hand-set values, in
 /// red) and the best so far (a line), against the evaluation's index.
 pub fn search_history(path: &Path, objectives: &[f64]) -> Result<()> {

@@ -135,6 +135,10 @@ enum Command {
         /// Record the trial for the rerun viewer (`rerun FILE`).
         #[arg(long)]
         rrd: Option<PathBuf>,
+        /// End the recording at this simulated time (s; the trial runs on): the viewer, which
+        /// follows the data's end, opens at this moment (e.g. for a screenshot).
+        #[arg(long, requires = "rrd", value_parser = parse_positive_secs)]
+        rrd_until_s: Option<f64>,
         /// The participant's seed (a study's trials.csv lists it; with --seed this reruns one
         /// trial of a study with default settings).
         #[arg(long)]
@@ -368,6 +372,15 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
     Ok([p(w)?, p(h)?])
 }
 
+/// A finite, positive number of seconds.
+fn parse_positive_secs(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} s: expected a finite time above 0 s")),
+        Err(e) => Err(format!("{s:?}: {e}")),
+    }
+}
+
 /// The study-size options `study` and `sweep` share, applied over a configuration.
 struct Overrides {
     participants: Option<usize>,
@@ -567,7 +580,7 @@ fn run(cli: Cli) -> Result<()> {
             let command = command_line();
             let started = std::time::Instant::now();
             log::info!("{} trials on {threads} threads into {}", study.plan().len(), out.display());
-            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard, reuse };
+            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard, reuse, keep_forces: true };
             let records = vfbench::study::run_study(&study, &out, &options, &vfbench::study::trial_runner(&fixtures), &command)?;
             let trials_wall = started.elapsed().as_secs_f64();
             if let Some(shard) = shard {
@@ -608,6 +621,7 @@ fn run(cli: Cli) -> Result<()> {
             with_costs,
             fitts_b_s_per_bit,
             rrd,
+            rrd_until_s,
             participant_seed,
             population,
             switch_on_arrival,
@@ -628,7 +642,7 @@ fn run(cli: Cli) -> Result<()> {
                 s.population = v;
             }
             s.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
-            let outputs = vfbench::Outputs { trace, rrd_path: rrd, ..Default::default() };
+            let outputs = vfbench::Outputs { trace, rrd_path: rrd, rrd_until_s, ..Default::default() };
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
             let result = vfbench::run_trial(&config, &fixtures, &outputs)?;
             let mut value = serde_json::to_value(&result)?;
@@ -657,7 +671,10 @@ fn run(cli: Cli) -> Result<()> {
             ensure_writable(&out)?;
             let scene = scene_or_default(scene);
             let report = vfbench::detector_eval::run(&scene, quick)?;
-            write_report(&out, "eval", &vfbench::detector_eval::markdown(&report), &report)?;
+            let caption = vfbench::detector_eval::figures(&report, &out)?;
+            let md =
+                format!("{}\n![detector_accuracy.png](detector_accuracy.png)\n\n*{caption}*\n", vfbench::detector_eval::markdown(&report));
+            write_report(&out, "eval", &md, &report)?;
         }
         Command::BenchLoop { condition, trials, out, camera_size_px } => {
             ensure_writable(&out)?;
@@ -807,7 +824,13 @@ fn run(cli: Cli) -> Result<()> {
             let study = vfbench::comparison::study();
             let folder = out.join("study");
             let existing = |dirs: Vec<PathBuf>| dirs.into_iter().filter(|d| d.join("study.json").exists()).collect::<Vec<_>>();
-            let options = vfbench::study::RunOptions { threads, progress: true, reuse: existing(reuse_study), ..Default::default() };
+            let options = vfbench::study::RunOptions {
+                threads,
+                progress: true,
+                reuse: existing(reuse_study),
+                keep_forces: true,
+                ..Default::default()
+            };
             log::info!("{} trials of every design into {}", study.plan().len(), folder.display());
             let (manifest, records) = vfbench::study::run_or_read(&study, &folder, &options, &runner, &command)?;
             vfbench::report::write_outputs(&folder, &manifest, &records, started.elapsed().as_secs_f64(), true)?;

@@ -10,13 +10,15 @@
 //! | `world/ee`, `world/tool` | the plug tip; the tool's frame (the close-up view follows it) | blue |
 //! | `world/connectors` | tracked connectors: 3σ position ellipsoids drawn [`TRACK_DRAW_SCALE`] × enlarged (at least [`TRACK_MIN_HALF_M`]), labelled "track ID → nearest socket", coloured by the normalised gating weight ĥ_m (grey 0 to yellow 1) | grey–yellow |
 //! | `world/moe` | the MoE's Gaussian N(μ_VS, Σ_VS) (3σ) and its attractor | purple, green |
-//! | `world/trajectory_fixture` | the trajectory fixture: its D sample means as a line (`/path`), every tenth sample's 3σ ellipsoid (static, capped at 2 cm) | orange |
+//! | `world/trajectory_fixture` | the trajectory fixture's GMM (static): each component's 3σ position ellipsoid (capped at 5 cm) labelled with its index, time and prior; its D sample means as a line (`/path`) | orange |
 //! | `world/fused` | ŵ_VF as an arrow (5 mm per N) and Σ̂_VF at the tip (3σ, capped at 5 cm) | purple |
 //! | `world/cam1` | CAM1 as a pinhole (its intrinsics, its pose at each image): the image sits in the 3D view | – |
 //! | `world/cam1/image`, `…/detections` | the image the detector saw (the camera model's blur and noise applied) and one rectangle per detected connector (its middle sample), labelled with its index | image, red |
 //! | `plots/force/*` | forces (N) at each state sample; `contact` is the **maximum over the logging interval** (every physics step counts), so no peak is missed | – |
 //! | `plots/gating/*` | the normalised gating weights ĥ_m | – |
-//! | `operator/phase` | the operator's phase (approach, align, insert, back-off, holding) at each change | text log |
+//! | `plots/stiffness/*` | K_VS of (11): `x`, `y` (N/m; z is zero along the insertion axis) in the layout, `rot_*` (N·m/rad) | – |
+//! | `operator/phase`, `operator/jam` | the operator's phase (approach, align, insert, back-off, holding) at each change; each jam, with its count (a warning) | text log |
+//! | `world/operator/perceived_target` | where the operator believes the target is (after the first look), labelled with the nearest socket | cyan |
 //!
 //! Every recording carries its layout ([`layout`], a rerun blueprint made active and default):
 //! the viewer opens on it, not on one tile per series.
@@ -29,6 +31,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use vfbench_controller::gaussian::Gaussian;
+use vfbench_controller::gmm::Gmm;
 use vfbench_controller::manifold::{Cov6, Pose};
 use vfbench_controller::moe::MoeOutput;
 use vfbench_controller::tracking::Track;
@@ -79,9 +82,20 @@ pub const FORCE_SERIES: &[(&str, [u8; 3])] = &[
     ("hand", [31, 119, 180]),
 ];
 
+/// The stiffness series: K_VS's diagonal entries along x and y (N/m; z, the insertion axis, is
+/// zero by VI-A(a)) and about the three axes (N·m/rad, `rot_*`, not in the layout's plot).
+pub const STIFFNESS_SERIES: [(&str, usize); 5] = [("x", 0), ("y", 1), ("rot_x", 3), ("rot_y", 4), ("rot_z", 5)];
+
 /// The names of the views of the layout every recording carries ([`layout`]).
-pub const LAYOUT_VIEWS: [&str; 6] =
-    ["Scene", "Tool close-up", "CAM1: what the detector saw", "Forces (N)", "Gating weights (normalised)", "Operator"];
+pub const LAYOUT_VIEWS: [&str; 7] = [
+    "Scene",
+    "Tool close-up",
+    "CAM1: what the detector saw",
+    "Forces (N)",
+    "Gating weights (normalised)",
+    "Stiffness K_VS (N/m)",
+    "Operator",
+];
 
 /// The layout sent with every recording (a rerun blueprint, made active and default): the whole
 /// scene and a close-up that follows the tool (`world/tool`) on the left; CAM1's image with its
@@ -93,7 +107,7 @@ pub fn layout() -> rerun::blueprint::Blueprint {
         Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, TextLogView, TimePanel, TimeSeriesView,
         Vertical,
     };
-    let [scene, close, cam, forces, gating, operator] = LAYOUT_VIEWS;
+    let [scene, close, cam, forces, gating, stiffness, operator] = LAYOUT_VIEWS;
     Blueprint::new(
         Horizontal::new([
             Vertical::new([
@@ -110,6 +124,7 @@ pub fn layout() -> rerun::blueprint::Blueprint {
                         "/world/moe/**",
                         "/world/fused/**",
                         "/world/remote_arm/boxes",
+                        "/world/operator/**",
                     ])
                     .into(),
             ])
@@ -119,9 +134,10 @@ pub fn layout() -> rerun::blueprint::Blueprint {
                 Spatial2DView::new(cam).with_origin("/world/cam1/image").into(),
                 TimeSeriesView::new(forces).with_origin("/plots/force").into(),
                 TimeSeriesView::new(gating).with_origin("/plots/gating").into(),
+                TimeSeriesView::new(stiffness).with_contents(["/plots/stiffness/x", "/plots/stiffness/y"]).into(),
                 TextLogView::new(operator).with_origin("/operator").into(),
             ])
-            .with_row_shares([0.35, 0.25, 0.25, 0.15])
+            .with_row_shares([0.3, 0.2, 0.18, 0.17, 0.15])
             .into(),
         ])
         .with_column_shares([0.55, 0.45]),
@@ -140,11 +156,15 @@ pub struct StateSample<'a> {
     pub tracks: &'a [Track],
     pub moe: Option<&'a MoeOutput>,
     pub fused_wrench: &'a nalgebra::Vector6<f64>,
-    pub fused_cov: Option<&'a Cov6>,
+    pub fused_cov: Option<Cov6>,
     pub visual_n: f64,
     pub trajectory_n: f64,
     pub contact_n: f64,
     pub hand_n: f64,
+    /// K_VS of (11), when a probabilistic design computed it.
+    pub stiffness_vs: Option<&'a nalgebra::Matrix6<f64>>,
+    /// Where the operator believes the target socket is (after their first look).
+    pub perceived_target: Option<&'a Pose>,
 }
 
 pub struct Recorder {
@@ -158,12 +178,21 @@ pub struct Recorder {
     /// The largest contact force since the last state sample (N).
     contact_max_n: f64,
     phase: Option<&'static str>,
+    jams: u32,
+    /// Nothing is logged after this simulated time (s).
+    until_s: f64,
 }
 
 impl Recorder {
     /// Opens `path` and logs the static scene: board, sockets, the trajectory fixture and the
     /// trial's configuration.
-    pub fn create(path: &Path, sim: &Sim, trajectory: Option<&TrajectoryFixture>, config_json: &str) -> Result<Recorder> {
+    pub fn create(
+        path: &Path,
+        sim: &Sim,
+        trajectory: Option<&TrajectoryFixture>,
+        config_json: &str,
+        until_s: Option<f64>,
+    ) -> Result<Recorder> {
         let rec = rerun::RecordingStreamBuilder::new("vfbench").save(path).with_context(|| format!("opening {}", path.display()))?;
         layout().send(&rec, rerun::blueprint::BlueprintActivation { make_active: true, make_default: true })?;
         rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
@@ -213,8 +242,14 @@ impl Recorder {
         )?;
         if let Some(tf) = trajectory {
             let orange = rerun::Color::from_rgb(255, 127, 14);
-            let every_tenth: Vec<Gaussian> = tf.samples().iter().step_by(10).copied().collect();
-            log_gaussians(&rec, "world/trajectory_fixture", &every_tenth, orange, 0.02, true)?;
+            match tf.gmm() {
+                Some(gmm) => log_gmm(&rec, "world/trajectory_fixture", gmm, orange)?,
+                // A fixture made from samples has no components: every tenth sample instead.
+                None => {
+                    let every_tenth: Vec<Gaussian> = tf.samples().iter().step_by(10).copied().collect();
+                    log_gaussians(&rec, "world/trajectory_fixture", &every_tenth, orange, 0.02, true)?;
+                }
+            }
             let path: Vec<[f32; 3]> = tf.samples().iter().map(|g| v3(&g.mean.position)).collect();
             rec.log_static(
                 "world/trajectory_fixture/path",
@@ -231,7 +266,17 @@ impl Recorder {
             Ok(sim.geoms_of(&bodies)?)
         };
         let arms = [("world/remote_arm".to_string(), geoms("remote_")?), ("world/input_arm".to_string(), geoms("input_")?)];
-        Ok(Recorder { rec, arms, sockets, next_state_s: 0.0, next_image_s: 0.0, contact_max_n: 0.0, phase: None })
+        Ok(Recorder {
+            rec,
+            arms,
+            sockets,
+            next_state_s: 0.0,
+            next_image_s: 0.0,
+            contact_max_n: 0.0,
+            phase: None,
+            jams: 0,
+            until_s: until_s.unwrap_or(f64::INFINITY),
+        })
     }
 
     /// Called at every physics step: the contact force enters the next state sample's maximum.
@@ -242,11 +287,21 @@ impl Recorder {
     }
 
     /// The operator's phase; logged when it changes.
-    pub fn log_phase(&mut self, t_s: f64, phase: &'static str) -> Result<()> {
+    /// The operator's events: the phase at each change, and each jam (the plug stopped at the
+    /// socket and the person backs off) as a warning with its count.
+    pub fn log_operator(&mut self, t_s: f64, phase: &'static str, jams: u32) -> Result<()> {
+        if t_s > self.until_s + 1e-9 {
+            return Ok(());
+        }
         if self.phase != Some(phase) {
             self.rec.set_duration_secs(TIMELINE, t_s);
             self.rec.log("operator/phase", &rerun::TextLog::new(phase.to_string()))?;
             self.phase = Some(phase);
+        }
+        if jams > self.jams {
+            self.rec.set_duration_secs(TIMELINE, t_s);
+            self.rec.log("operator/jam", &rerun::TextLog::new(format!("jam {jams}")).with_level(rerun::TextLogLevel::WARN))?;
+            self.jams = jams;
         }
         Ok(())
     }
@@ -257,11 +312,11 @@ impl Recorder {
     }
 
     pub fn wants_state(&self, t_s: f64) -> bool {
-        t_s + 1e-9 >= self.next_state_s
+        t_s + 1e-9 >= self.next_state_s && t_s <= self.until_s + 1e-9
     }
 
     pub fn wants_image(&self, t_s: f64) -> bool {
-        t_s + 1e-9 >= self.next_image_s
+        t_s + 1e-9 >= self.next_image_s && t_s <= self.until_s + 1e-9
     }
 
     /// The arms, the end effector, the tracks, the MoE, the fused wrench and the time series.
@@ -324,13 +379,27 @@ impl Recorder {
                 .with_origins([v3(&s.ee.position)])
                 .with_colors([rerun::Color::from_rgb(148, 103, 189)]),
         )?;
-        if let Some(cov) = s.fused_cov {
+        if let Some(cov) = &s.fused_cov {
             let (half, q) = ellipsoid(&position_block(cov), 0.05);
             rec.log(
                 "world/fused/uncertainty",
                 &rerun::Ellipsoids3D::from_centers_and_half_sizes([v3(&s.ee.position)], [half])
                     .with_quaternions([q])
                     .with_colors([rerun::Color::from_unmultiplied_rgba(148, 103, 189, 80)]),
+            )?;
+        }
+        if let Some(k) = s.stiffness_vs {
+            for (name, i) in STIFFNESS_SERIES {
+                rec.log(format!("plots/stiffness/{name}"), &rerun::Scalars::single(k[(i, i)]))?;
+            }
+        }
+        if let Some(target) = s.perceived_target {
+            rec.log(
+                "world/operator/perceived_target",
+                &rerun::Points3D::new([v3(&target.position)])
+                    .with_radii([0.0015f32])
+                    .with_labels([format!("operator's target → {}", self.nearest_socket(&target.position))])
+                    .with_colors([rerun::Color::from_rgb(23, 190, 207)]),
             )?;
         }
         for (name, v) in
@@ -383,9 +452,11 @@ impl Recorder {
     /// Logs the contact maximum since the last state sample (with the contact after the last
     /// step, `final_contact_n`, at the trial's end time) and flushes the file.
     pub fn finish(mut self, t_s: f64, final_contact_n: f64) -> Result<()> {
-        self.observe_contact(final_contact_n);
-        self.rec.set_duration_secs(TIMELINE, t_s);
-        self.rec.log("plots/force/contact", &rerun::Scalars::single(self.contact_max_n))?;
+        if t_s <= self.until_s + 1e-9 {
+            self.observe_contact(final_contact_n);
+            self.rec.set_duration_secs(TIMELINE, t_s);
+            self.rec.log("plots/force/contact", &rerun::Scalars::single(self.contact_max_n))?;
+        }
         self.rec.flush_blocking()?;
         Ok(())
     }
@@ -498,6 +569,29 @@ fn log_gaussians(
     } else {
         rec.log(path, &e)?;
     }
+    Ok(())
+}
+
+/// The GMM's components on R¹ × R³ × S³ (static): each component's mean position and the 3σ
+/// ellipsoid of its position marginal (the [dp] block of its [dt; dp; r] covariance, capped at
+/// 5 cm), labelled with its index, its time t_k and its prior π_k.
+fn log_gmm(rec: &rerun::RecordingStream, path: &str, gmm: &Gmm, colour: rerun::Color) -> Result<()> {
+    let c = colour.to_array();
+    let (mut centers, mut halves, mut rotations, mut labels) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (k, c) in gmm.components.iter().enumerate() {
+        let (h, q) = ellipsoid(&c.cov.fixed_view::<3, 3>(1, 1).into_owned(), 0.05);
+        centers.push(v3(&c.pose.position));
+        halves.push(h);
+        rotations.push(q);
+        labels.push(format!("k {k}: t {:.2}, π {:.2}", c.t, c.prior));
+    }
+    rec.log_static(
+        path,
+        &rerun::Ellipsoids3D::from_centers_and_half_sizes(centers, halves)
+            .with_quaternions(rotations)
+            .with_labels(labels)
+            .with_colors([rerun::Color::from_unmultiplied_rgba(c[0], c[1], c[2], 110)]),
+    )?;
     Ok(())
 }
 

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::condition::Condition;
@@ -463,7 +463,7 @@ fn figure_caption(file: &str) -> &'static str {
             "Manipulation time of the successful trials per condition. Box: quartiles and median; whiskers: the furthest trials within 1.5 IQR of the box (Tukey); black diamond: the mean, which Table I compares; dots: every trial."
         }
         "forces.png" => {
-            "One trial per condition (the first participant's first run, not chosen as typical): the forces over time, clipped at 16 N. Fused fixture wrench on the robot (broad, light), the visual fixture alone (thin, on top), the trajectory fixture alone before the product (P = 2), the hand's force on the input device, the plug's contact force, and the plug's height above the board (right axis)."
+            "One trial per condition, the one of median manipulation time among its inserted trials (each panel's title names it): the forces over time, clipped at 16 N. Fused fixture wrench on the robot (broad, light), the visual fixture alone (thin, on top), the trajectory fixture alone before the product (P = 2), the hand's force on the input device, the plug's contact force, and the plug's height above the board (right axis)."
         }
         "gating_map.png" => {
             "Gating weight h_m of (8) over the board, the maximum over the six connectors, unnormalised, at the paper's gating length (left) and the study's (right): with 6 cm the connectors' weights merge, with 1 cm each connector has its own basin."
@@ -507,6 +507,67 @@ pub fn write_outputs(
     Ok(summary)
 }
 
+/// Why a trial is in the forces figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FigureTrial {
+    /// The median manipulation time of the condition's inserted trials (the lower of the two
+    /// middle ones for an even count; ties by trial id).
+    MedianTime,
+    /// The median trial's forces were not kept (a folder from before every trial kept its
+    /// forces): the first trial in plan order whose forces were.
+    FirstKept,
+}
+
+impl FigureTrial {
+    pub fn describe(self) -> &'static str {
+        match self {
+            FigureTrial::MedianTime => "the median time",
+            FigureTrial::FirstKept => "not the median: the first trial whose forces were kept",
+        }
+    }
+}
+
+/// The trial of each condition (in `conditions`' order) the forces figure shows: the median-time
+/// inserted one if `out/forces/` holds its forces, else the first one that does; a condition
+/// with neither is left out.
+pub fn forces_figure_trials<'r>(out: &Path, conditions: &[Condition], records: &'r [TrialRecord]) -> Vec<(&'r TrialRecord, FigureTrial)> {
+    let kept = |r: &TrialRecord| crate::study::forces_path(out, &r.plan.id).exists();
+    let mut chosen = Vec::new();
+    for &c in conditions {
+        let of_c: Vec<&TrialRecord> = records.iter().filter(|r| r.plan.condition == c).collect();
+        let mut inserted: Vec<(f64, &TrialRecord)> = of_c
+            .iter()
+            .filter_map(|r| r.metrics.as_ref().filter(|m| m.success).and_then(|m| m.manipulation_time_s).map(|t| (t, *r)))
+            .filter(|(t, _)| t.is_finite())
+            .collect();
+        inserted.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.plan.id.cmp(&b.1.plan.id)));
+        match inserted.get(inserted.len().saturating_sub(1) / 2).map(|(_, r)| *r).filter(|r| kept(r)) {
+            Some(median) => chosen.push((median, FigureTrial::MedianTime)),
+            None => {
+                if let Some(first) = of_c.into_iter().find(|r| kept(r)) {
+                    chosen.push((first, FigureTrial::FirstKept));
+                }
+            }
+        }
+    }
+    chosen
+}
+
+/// Removes the kept forces of every trial of `out/forces/` but the figure's (once a study is
+/// complete the others are not read again; 0.5 MB each).
+fn prune_forces(out: &Path, chosen: &[(&TrialRecord, FigureTrial)]) -> Result<()> {
+    let keep: std::collections::BTreeSet<std::path::PathBuf> =
+        chosen.iter().map(|(r, _)| crate::study::forces_path(out, &r.plan.id)).collect();
+    let Ok(entries) = std::fs::read_dir(out.join("forces")) else { return Ok(()) };
+    for e in entries {
+        let path = e?.path();
+        if path.extension().is_some_and(|x| x == "json") && !keep.contains(&path) {
+            std::fs::remove_file(&path).with_context(|| format!("removing {}", path.display()))?;
+        }
+    }
+    Ok(())
+}
+
 fn make_figures(out: &Path, config: &StudyConfig, records: &[TrialRecord], summary: &[ConditionSummary]) -> Result<Vec<String>> {
     use vfbench_controller::manifold::Pose;
     use vfbench_controller::moe::{gate, MoeParams};
@@ -527,16 +588,17 @@ fn make_figures(out: &Path, config: &StudyConfig, records: &[TrialRecord], summa
     crate::figures::manipulation_time_boxplot(&out.join("manipulation_time.png"), &groups)?;
     names.push("manipulation_time.png".to_string());
 
-    // The forces the figure trials kept while they ran (`study.rs`).
+    // The forces the trials kept while they ran (`study.rs`): each condition's median-time trial.
+    let chosen = forces_figure_trials(out, &summary.iter().map(|s| s.condition).collect::<Vec<_>>(), records);
+    prune_forces(out, &chosen)?;
     let mut traces = Vec::new();
-    for id in config.force_figure_trials() {
-        let Some(r) = records.iter().find(|r| r.plan.id == id) else { continue };
-        match crate::study::read_forces(out, &id) {
+    for (r, which) in chosen {
+        match crate::study::read_forces(out, &r.plan.id) {
             Ok(forces) => {
                 let time = r.metric(|m| m.manipulation_time_s).flatten().unwrap_or(f64::NAN);
-                traces.push((r.plan.condition, format!("{id} ({}, {time:.1} s)", r.reason()), forces));
+                traces.push((r.plan.condition, format!("{} ({}, {time:.1} s; {})", r.plan.id, r.reason(), which.describe()), forces));
             }
-            Err(e) => log::warn!("forces figure without {id}: {e:#}"),
+            Err(e) => log::warn!("forces figure without {}: {e:#}", r.plan.id),
         }
     }
     if !traces.is_empty() {

@@ -7,7 +7,7 @@
 //! or on the order in which workers pick trials. Resume: finished trials are appended to
 //! `trials.jsonl` as they end; a restarted study skips the ids found there.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -165,15 +165,6 @@ impl StudyConfig {
             }
         }
         plan
-    }
-
-    /// The trials whose forces the report plots: participant 1's first trial of each condition.
-    pub fn force_figure_trials(&self) -> Vec<String> {
-        let mut firsts: Vec<PlannedTrial> = self.plan().into_iter().filter(|p| p.participant == 1 && p.run == 1).collect();
-        // In the order of the conditions, not of participant 1's blocks.
-        let all = self.all_conditions();
-        firsts.sort_by_key(|p| all.iter().position(|c| *c == p.condition));
-        firsts.into_iter().map(|p| p.id).collect()
     }
 }
 
@@ -367,6 +358,10 @@ pub struct RunOptions {
     /// `tests/study.rs` checks on committed trials). A reused record says where it came from;
     /// failed records are not reused.
     pub reuse: Vec<PathBuf>,
+    /// Keep every trial's forces (`OUT/forces/ID.json`, a sample every 10 ms) for the report's
+    /// forces figure, which shows each condition's median-time trial; the report removes the
+    /// others once the study is complete ([`crate::report::forces_figure_trials`]).
+    pub keep_forces: bool,
 }
 
 /// A study folder is written by one process at a time: an advisory lock on `OUT/.lock`, which
@@ -397,7 +392,7 @@ impl StudyLock {
     }
 }
 
-/// Where a figure trial's forces are kept: `OUT/forces/ID.json`.
+/// Where a trial's forces are kept: `OUT/forces/ID.json`.
 pub fn forces_path(out: &Path, id: &str) -> PathBuf {
     out.join("forces").join(format!("{id}.json"))
 }
@@ -564,8 +559,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     if !done.is_empty() {
         log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
     }
-    let force_trials: BTreeSet<String> = config.force_figure_trials().into_iter().collect();
-    let (reused, todo) = take_reusable(config, todo, &options.reuse, &force_trials, out)?;
+    let (reused, todo) = take_reusable(config, todo, &options.reuse, options.keep_forces, out)?;
     if !reused.is_empty() {
         log::info!(
             "{} trials taken from {}",
@@ -580,7 +574,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         file.flush()?;
     }
     let outputs_of = |p: &PlannedTrial| Outputs {
-        record_forces: force_trials.contains(&p.id),
+        record_forces: options.keep_forces,
         rrd_path: options.rrd.contains(&p.id).then(|| out.join("rrd").join(format!("{}.rrd", p.id))),
         ..Outputs::default()
     };
@@ -622,13 +616,13 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
 
 /// Splits `todo` into the trials whose records another study folder already holds (same
 /// [`TrialConfig`]: condition, seeds and settings), returned as this study's records with their
-/// source named, and those still to run. A reused figure trial's forces are copied too; one
-/// whose source kept none is run.
+/// source named, and those still to run. With `copy_forces` a reused trial's forces are copied
+/// too, where its source kept them.
 fn take_reusable<'p>(
     config: &StudyConfig,
     todo: Vec<&'p PlannedTrial>,
     sources: &[PathBuf],
-    force_trials: &BTreeSet<String>,
+    copy_forces: bool,
     out: &Path,
 ) -> Result<(Vec<TrialRecord>, Vec<&'p PlannedTrial>)> {
     if sources.is_empty() {
@@ -657,12 +651,8 @@ fn take_reusable<'p>(
             rest.push(p);
             continue;
         };
-        if force_trials.contains(&p.id) {
-            let from = forces_path(source, &source_record.plan.id);
-            if !from.exists() {
-                rest.push(p);
-                continue;
-            }
+        let from = forces_path(source, &source_record.plan.id);
+        if copy_forces && from.exists() {
             let to = forces_path(out, &p.id);
             if let Some(dir) = to.parent() {
                 std::fs::create_dir_all(dir)?;

@@ -155,7 +155,9 @@ fn keeping_forces_paths_and_traces_changes_no_number() {
     let mut c = config(Condition::ProbMultiModal, 3);
     c.settings.time_limit_s = 6.0;
     let plain = run_trial(&c, &fixtures(), &Outputs::default()).unwrap();
-    let kept = run_trial(&c, &fixtures(), &Outputs { record_forces: true, record_path: true, trace: true, rrd_path: None }).unwrap();
+    let kept =
+        run_trial(&c, &fixtures(), &Outputs { record_forces: true, record_path: true, trace: true, rrd_path: None, rrd_until_s: None })
+            .unwrap();
     assert_eq!(plain.metrics, kept.metrics);
     assert!(plain.forces.is_empty() && plain.path.is_empty());
     // Forces every 10 ms of the trial; the path every 10 ms of the approach, whose length the

@@ -70,10 +70,20 @@ fn a_recorded_trial_reads_back_with_every_entity() {
         ("/world/cam1/image/detections", "LineStrips2D", (4.0 / IMAGE_PERIOD_S) as usize - 1),
         ("/world/trajectory_fixture/path", "LineStrips3D", 1),
         ("/operator/phase", "TextLog", 1),
+        ("/plots/stiffness/x", "Scalars", 10),
+        ("/plots/stiffness/y", "Scalars", 10),
+        ("/plots/stiffness/rot_z", "Scalars", 10),
+        ("/world/operator/perceived_target", "Points3D", states / 2),
     ] {
         let n = count(entity, archetype);
         assert!(n >= at_least, "{entity} ({archetype}): {n} rows, expected ≥ {at_least}; have {:#?}", rows.keys().collect::<Vec<_>>());
     }
+    // The trajectory fixture as its GMM: one labelled ellipsoid per component of the .gmm file.
+    let gmm_text = std::fs::read_to_string(vfbench::demos::fixture_path(&vfbench_sim::repo_root(), 'E')).unwrap();
+    let k = vfbench_controller::gmm::Gmm::from_text(&gmm_text).unwrap().components.len();
+    let gmm_labels: Vec<&String> = labels.iter().filter(|(e, _)| e == "/world/trajectory_fixture").map(|(_, l)| l).collect();
+    assert_eq!(gmm_labels.len(), k, "one label per GMM component: {gmm_labels:?}");
+    assert!(gmm_labels.iter().all(|l| l.starts_with("k ") && l.contains(" π ")), "{gmm_labels:?}");
     assert!(rows.keys().any(|(e, _)| e.starts_with("/plots/gating/track_")), "gating weights of the tracked connectors");
     assert!(rows.keys().any(|(e, d)| e == "/world/connectors" && d.contains("labels")), "the tracks are labelled");
 }
@@ -88,7 +98,9 @@ fn the_recorded_contact_series_keeps_the_peak() {
     let config = TrialConfig::new(Condition::ProbVisualServoing, 1);
     let result = run_trial(&config, &fixtures, &Outputs { rrd_path: Some(path.clone()), ..Outputs::default() }).unwrap();
     let contact = vfbench::recording::read_scalars(&path, "plots/force/contact").unwrap();
-    let phases = read_back(&path).unwrap().into_iter().filter(|(e, _, _)| e == "/operator/phase").count();
+    let entries = read_back(&path).unwrap();
+    let phases = entries.iter().filter(|(e, _, _)| e == "/operator/phase").count();
+    let jams = vfbench::recording::read_texts(&path, "TextLog:text").unwrap().into_iter().filter(|(e, _)| e == "/operator/jam").count();
     let _ = std::fs::remove_file(&path);
     let peak = result.metrics.peak_contact_force_n;
     assert!(peak > 1.0, "the trial touches the board (peak {peak} N)");
@@ -96,6 +108,22 @@ fn the_recorded_contact_series_keeps_the_peak() {
     let recorded = contact.iter().copied().fold(0.0, f64::max);
     assert!((recorded - peak).abs() <= 1e-6 * peak.max(1.0), "recorded maximum {recorded} N against the trial's peak {peak} N");
     assert!(phases >= 2, "the operator's phases are logged as they change");
+    assert_eq!(jams as u32, result.metrics.jams, "one event per jam");
+}
+
+/// A recording ended early holds nothing after its end, and the trial runs on unchanged.
+#[test]
+fn a_recording_ends_where_asked() {
+    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let path = std::env::temp_dir().join(format!("vfbench-recording-until-{}.rrd", std::process::id()));
+    let mut config = TrialConfig::new(Condition::ProbMultiModal, 2);
+    config.settings.time_limit_s = 3.0;
+    let outputs = Outputs { rrd_path: Some(path.clone()), rrd_until_s: Some(1.0), ..Outputs::default() };
+    let cut = run_trial(&config, &fixtures, &outputs).unwrap();
+    let fused = vfbench::recording::read_scalars(&path, "plots/force/fused").unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(cut.metrics, run_trial(&config, &fixtures, &Outputs::default()).unwrap().metrics);
+    assert_eq!(fused.len(), (1.0 / STATE_PERIOD_S).round() as usize + 1, "state samples at 0, 20, …, 1000 ms");
 }
 
 #[test]

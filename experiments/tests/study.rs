@@ -681,3 +681,55 @@ fn a_reused_record_is_the_one_the_trial_would_compute_and_names_its_source() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// The forces figure shows each condition's median-time inserted trial (computed here by hand),
+/// falls back to a trial whose forces were kept when the median's were not, and the report
+/// removes every other trial's forces.
+#[test]
+fn the_forces_figure_takes_the_median_trial_and_the_rest_is_removed() {
+    use vfbench::report::{forces_figure_trials, FigureTrial};
+    let config = StudyConfig { participants: 3, trials_per_condition: 1, floor: Vec::new(), ..Default::default() };
+    let plan = config.plan();
+    // Times 30 − 7·participant for the first condition (median: participant 2, 16 s); the
+    // second condition's participant 1 fails, so its median of {2, 3} is the lower, participant 3.
+    let records: Vec<TrialRecord> = plan
+        .iter()
+        .map(|p| {
+            let ci = config.conditions.iter().position(|c| *c == p.condition).unwrap();
+            let failed = ci == 1 && p.participant == 1;
+            let time = if ci == 1 { 40.0 - 10.0 * p.participant as f64 } else { 30.0 - 7.0 * p.participant as f64 };
+            let metrics = Metrics {
+                success: !failed,
+                reason: if failed { "timeout".into() } else { "inserted".into() },
+                manipulation_time_s: (!failed).then_some(time),
+                ..Metrics::default()
+            };
+            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0, reused_from: None }
+        })
+        .collect();
+    let out = tmp("forces-median");
+    let id = |ci: usize, participant: usize| {
+        plan.iter().find(|p| p.condition == config.conditions[ci] && p.participant == participant).unwrap().id.clone()
+    };
+    std::fs::create_dir_all(out.join("forces")).unwrap();
+    // Every trial kept its forces but the third condition's median one (participant 2).
+    for p in &plan {
+        if p.id != id(2, 2) {
+            std::fs::write(vfbench::study::forces_path(&out, &p.id), "[]").unwrap();
+        }
+    }
+    let chosen: Vec<(String, FigureTrial)> =
+        forces_figure_trials(&out, &config.conditions, &records).into_iter().map(|(r, w)| (r.plan.id.clone(), w)).collect();
+    assert_eq!(chosen, vec![(id(0, 2), FigureTrial::MedianTime), (id(1, 3), FigureTrial::MedianTime), (id(2, 1), FigureTrial::FirstKept)]);
+    vfbench::report::write_outputs(&out, &manifest(&config), &records, 1.0, true).unwrap();
+    let mut left: Vec<String> = std::fs::read_dir(out.join("forces"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().trim_end_matches(".json").to_string())
+        .collect();
+    left.sort();
+    let mut want: Vec<String> = chosen.into_iter().map(|(id, _)| id).collect();
+    want.sort();
+    assert_eq!(left, want);
+    assert!(out.join("forces.png").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
