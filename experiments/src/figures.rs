@@ -190,16 +190,18 @@ pub fn forces_over_trial(path: &Path, traces: &[(Condition, String, Vec<ForceSam
                 .label_style(("sans-serif", 13))
                 .draw()
                 .map_err(|e| anyhow!("{e}"))?;
-            // (name, colour, line width, value). Width 1 for the contact spikes: plotters'
-            // polygons for wide, near-vertical segments overshoot far beyond the segment.
-            // The fused wrench broad and underneath, the visual fixture alone thin on top: where
-            // the product follows the visual fixture (P = 1 always) both stay visible.
+            // (name, colour, line width, value), drawn in this order. Width 1 for the contact
+            // spikes: plotters' polygons for wide, near-vertical segments overshoot far beyond
+            // the segment. Where series coincide (the hand feels the fixture; with P = 1 the
+            // product is the visual fixture) each stays visible: the fused wrench a broad band
+            // underneath, the visual fixture a narrower one on it, the hand's force (with the
+            // operator's tremor) a thin line on top.
             let series: [Series; 5] = [
+                ("fused fixture ŵ_VF (on the robot)", RGBColor(197, 176, 213), 7, |s| s.fused_n),
+                ("visual fixture alone", RGBColor(44, 160, 44), 3, |s| s.visual_n.unwrap_or(f64::NAN)),
                 ("trajectory fixture alone (before the product)", RGBColor(255, 127, 14), 2, |s| s.trajectory_n.unwrap_or(f64::NAN)),
-                ("hand", RGBColor(31, 119, 180), 2, |s| s.hand_n),
+                ("hand", RGBColor(31, 119, 180), 1, |s| s.hand_n),
                 ("contact", RGBColor(120, 120, 120), 1, |s| s.contact_n),
-                ("fused fixture ŵ_VF (on the robot)", RGBColor(197, 176, 213), 5, |s| s.fused_n),
-                ("visual fixture alone", RGBColor(44, 160, 44), 1, |s| s.visual_n.unwrap_or(f64::NAN)),
             ];
             for (name, colour, width, f) in series {
                 if samples.iter().all(|s| !f(s).is_finite()) {

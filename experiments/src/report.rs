@@ -463,7 +463,7 @@ fn figure_caption(file: &str) -> &'static str {
             "Manipulation time of the successful trials per condition. Box: quartiles and median; whiskers: the furthest trials within 1.5 IQR of the box (Tukey); black diamond: the mean, which Table I compares; dots: every trial."
         }
         "forces.png" => {
-            "One trial per condition, the one of median manipulation time among its inserted trials (each panel's title names it): the forces over time, clipped at 16 N. Fused fixture wrench on the robot (broad, light), the visual fixture alone (thin, on top), the trajectory fixture alone before the product (P = 2), the hand's force on the input device, the plug's contact force, and the plug's height above the board (right axis)."
+            "One trial per condition, the one of median manipulation time among its inserted trials (each panel's title names it): the forces over time, clipped at 16 N. Fused fixture wrench on the robot (broad light-purple band, underneath), the visual fixture alone (narrower green band on it), the trajectory fixture alone before the product (P = 2, orange), the hand's force on the input device (thin blue line with the operator's tremor, on top), the plug's contact force (grey), and the plug's height above the board (right axis): where series coincide each stays visible."
         }
         "gating_map.png" => {
             "Gating weight h_m of (8) over the board, the maximum over the six connectors, unnormalised, at the paper's gating length (left) and the study's (right): with 6 cm the connectors' weights merge, with 1 cm each connector has its own basin."
