@@ -310,21 +310,26 @@ pub fn figures(r: &EvalReport, out: &std::path::Path) -> Result<&'static str> {
         Lighting::Harsh => RGBColor(255, 127, 14),
     };
     let cm = |v: &ViewResult| v.camera_height_m * 100.0;
-    // One series per lighting: every value, and the upper median per camera height.
+    // One series per lighting: every value at its view's camera height, and the upper median
+    // of each grid height (the end effector's; the tilt moves the camera a little) at the
+    // group's mean camera height.
+    let ee_mm = |v: &ViewResult| (v.view.ee_height_m * 1000.0).round() as i64;
     let per_lighting = |value: &dyn Fn(&ViewResult) -> Vec<f64>| -> Vec<ScatterSeries> {
         Lighting::ALL
             .iter()
             .map(|&l| {
                 let vs: Vec<&ViewResult> = r.views.iter().filter(|v| v.lighting == l).collect();
                 let points: Vec<(f64, f64)> = vs.iter().flat_map(|v| value(v).into_iter().map(move |y| (cm(v), y))).collect();
-                let mut heights: Vec<i64> = vs.iter().map(|v| (cm(v) * 10.0).round() as i64).collect();
+                let mut heights: Vec<i64> = vs.iter().map(|v| ee_mm(v)).collect();
                 heights.sort();
                 heights.dedup();
                 let line = heights
                     .iter()
                     .filter_map(|&h| {
-                        let ys: Vec<f64> = points.iter().filter(|p| (p.0 * 10.0).round() as i64 == h).map(|p| p.1).collect();
-                        (!ys.is_empty()).then(|| (h as f64 / 10.0, upper_median(&ys)))
+                        let group: Vec<&&ViewResult> = vs.iter().filter(|v| ee_mm(v) == h).collect();
+                        let ys: Vec<f64> = group.iter().flat_map(|v| value(v)).collect();
+                        let x = mean(&group.iter().map(|v| cm(v)).collect::<Vec<_>>());
+                        (!ys.is_empty()).then(|| (x, upper_median(&ys)))
                     })
                     .collect();
                 ScatterSeries { name: format!("{l:?} lighting"), colour: colour(l), points, line }
