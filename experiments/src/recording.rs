@@ -10,7 +10,7 @@
 //! | `world/ee`, `world/tool` | the plug tip; the tool's frame (the close-up view follows it) | blue |
 //! | `world/connectors` | tracked connectors: 3σ position ellipsoids drawn [`TRACK_DRAW_SCALE`] × enlarged (at least [`TRACK_MIN_HALF_M`]), labelled "track ID → nearest socket", coloured by the normalised gating weight ĥ_m (grey 0 to yellow 1) | grey–yellow |
 //! | `world/moe` | the MoE's Gaussian N(μ_VS, Σ_VS) (3σ) and its attractor | purple, green |
-//! | `world/trajectory_fixture` | the trajectory fixture's GMM (static): each component's 3σ position ellipsoid (capped at 5 cm) labelled with its index, time and prior; its D sample means as a line (`/path`) | orange |
+//! | `world/trajectory_fixture` | the trajectory fixture's GMM (static): each component's 3σ position ellipsoid (capped at 5 cm) labelled with its index (`k0`, …; times and priors in the table `/components`); its D sample means as a line (`/path`) | orange |
 //! | `world/fused` | ŵ_VF as an arrow (5 mm per N) and Σ̂_VF at the tip (3σ, capped at 5 cm) | purple |
 //! | `world/cam1` | CAM1 as a pinhole (its intrinsics, its pose at each image): the image sits in the 3D view | – |
 //! | `world/cam1/image`, `…/detections` | the image the detector saw (the camera model's blur and noise applied) and one rectangle per detected connector (its middle sample), labelled with its index | image, red |
@@ -146,7 +146,8 @@ pub fn layout() -> rerun::blueprint::Blueprint {
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
     // Opens at the end of the run (the outcome); scrub or press play from the start.
-    .with_time_panel(TimePanel::new().with_timeline(TIMELINE).with_play_state(PlayState::Following))
+    // The time panel collapsed to its controls (the stream tree takes a third of the window).
+    .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed).with_timeline(TIMELINE).with_play_state(PlayState::Following))
 }
 
 /// What the episode hands over at a state sample.
@@ -574,7 +575,8 @@ fn log_gaussians(
 
 /// The GMM's components on R¹ × R³ × S³ (static): each component's mean position and the 3σ
 /// ellipsoid of its position marginal (the [dp] block of its [dt; dp; r] covariance, capped at
-/// 5 cm), labelled with its index, its time t_k and its prior π_k.
+/// 5 cm), labelled with its index (short: longer labels of overlapping components clutter the
+/// view); the components' times t_k and priors π_k as a table in `…/components`.
 fn log_gmm(rec: &rerun::RecordingStream, path: &str, gmm: &Gmm, colour: rerun::Color) -> Result<()> {
     let c = colour.to_array();
     let (mut centers, mut halves, mut rotations, mut labels) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
@@ -583,7 +585,7 @@ fn log_gmm(rec: &rerun::RecordingStream, path: &str, gmm: &Gmm, colour: rerun::C
         centers.push(v3(&c.pose.position));
         halves.push(h);
         rotations.push(q);
-        labels.push(format!("k {k}: t {:.2}, π {:.2}", c.t, c.prior));
+        labels.push(format!("k{k}"));
     }
     rec.log_static(
         path,
@@ -592,6 +594,12 @@ fn log_gmm(rec: &rerun::RecordingStream, path: &str, gmm: &Gmm, colour: rerun::C
             .with_labels(labels)
             .with_colors([rerun::Color::from_unmultiplied_rgba(c[0], c[1], c[2], 110)]),
     )?;
+    let mut table = String::from("| k | t_k | π_k | mean position (m) |\n|---|---:|---:|---|\n");
+    for (k, c) in gmm.components.iter().enumerate() {
+        let p = c.pose.position;
+        table.push_str(&format!("| {k} | {:.3} | {:.3} | ({:.4}, {:.4}, {:.4}) |\n", c.t, c.prior, p.x, p.y, p.z));
+    }
+    rec.log_static(format!("{path}/components"), &rerun::TextDocument::from_markdown(table))?;
     Ok(())
 }
 

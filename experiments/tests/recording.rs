@@ -83,7 +83,7 @@ fn a_recorded_trial_reads_back_with_every_entity() {
     let k = vfbench_controller::gmm::Gmm::from_text(&gmm_text).unwrap().components.len();
     let gmm_labels: Vec<&String> = labels.iter().filter(|(e, _)| e == "/world/trajectory_fixture").map(|(_, l)| l).collect();
     assert_eq!(gmm_labels.len(), k, "one label per GMM component: {gmm_labels:?}");
-    assert!(gmm_labels.iter().all(|l| l.starts_with("k ") && l.contains(" π ")), "{gmm_labels:?}");
+    assert!(gmm_labels.iter().enumerate().all(|(i, l)| **l == format!("k{i}")), "{gmm_labels:?}");
     assert!(rows.keys().any(|(e, _)| e.starts_with("/plots/gating/track_")), "gating weights of the tracked connectors");
     assert!(rows.keys().any(|(e, d)| e == "/world/connectors" && d.contains("labels")), "the tracks are labelled");
 }
