@@ -580,7 +580,9 @@ fn run(cli: Cli) -> Result<()> {
             let command = command_line();
             let started = std::time::Instant::now();
             log::info!("{} trials on {threads} threads into {}", study.plan().len(), out.display());
-            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard, reuse, keep_forces: true };
+            // The forces figure's trials are known only once all have run: every trial keeps its forces
+            // until the report (which draws the figure) removes the others; none without figures.
+            let options = vfbench::study::RunOptions { threads, rrd, progress: true, retry_failed, shard, reuse, keep_forces: !no_figures };
             let records = vfbench::study::run_study(&study, &out, &options, &vfbench::study::trial_runner(&fixtures), &command)?;
             let trials_wall = started.elapsed().as_secs_f64();
             if let Some(shard) = shard {
