@@ -158,7 +158,9 @@ pub struct FixtureOutput {
 }
 
 impl FixtureOutput {
-    /// Σ̂_VF of (16) in the tangent space at x_ee (None if no fixture was active).
+    /// Σ̂_VF of (16) in the tangent space at x_ee (None if no fixture was active). The tick
+    /// solved the same information sum for the wrench, so the solve cannot fail here; only the
+    /// inverse is added.
     pub fn fused_cov(&self) -> Option<Cov6> {
         self.product.as_ref().and_then(|p| p.fuse().ok().flatten()).map(|f| f.cov)
     }

@@ -135,6 +135,8 @@ impl InformationSum {
     }
 }
 
+/// A solved product: one expert (returned as given) or several (D and the Cholesky factor of
+/// DΛD, from which Σ̂ = D (DΛD)⁻¹ D).
 enum Solved {
     One { wrench: Vector6<f64>, cov: Cov6 },
     Many { wrench: Vector6<f64>, d: Vector6<f64>, chol: nalgebra::Cholesky<f64, nalgebra::Const<6>> },
