@@ -379,7 +379,8 @@ impl<'f> Episode<'f> {
                     contact_n,
                     hand_n,
                     stiffness_vs: out.filter(|o| o.moe.is_some()).map(|o| &o.stiffness_vs),
-                    perceived_target: Some(self.operator.perceived_target()).filter(|p| p.position != nalgebra::Vector3::zeros()),
+                    // The person has a perceived target from their first look on.
+                    perceived_target: self.operator.last_look_s().map(|_| self.operator.perceived_target()),
                 },
             )?;
         }

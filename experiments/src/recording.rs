@@ -287,11 +287,10 @@ impl Recorder {
         }
     }
 
-    /// The operator's phase; logged when it changes.
     /// The operator's events: the phase at each change, and each jam (the plug stopped at the
     /// socket and the person backs off) as a warning with its count.
     pub fn log_operator(&mut self, t_s: f64, phase: &'static str, jams: u32) -> Result<()> {
-        if t_s > self.until_s + 1e-9 {
+        if !self.records_at(t_s) {
             return Ok(());
         }
         if self.phase != Some(phase) {
@@ -312,12 +311,17 @@ impl Recorder {
         self.sockets.iter().min_by(|a, b| (a.1 - position).norm().total_cmp(&(b.1 - position).norm())).map(|s| s.0).unwrap_or('?')
     }
 
+    /// Whether the recording still runs at `t_s` (it ends at `until_s`).
+    fn records_at(&self, t_s: f64) -> bool {
+        t_s <= self.until_s + 1e-9
+    }
+
     pub fn wants_state(&self, t_s: f64) -> bool {
-        t_s + 1e-9 >= self.next_state_s && t_s <= self.until_s + 1e-9
+        t_s + 1e-9 >= self.next_state_s && self.records_at(t_s)
     }
 
     pub fn wants_image(&self, t_s: f64) -> bool {
-        t_s + 1e-9 >= self.next_image_s && t_s <= self.until_s + 1e-9
+        t_s + 1e-9 >= self.next_image_s && self.records_at(t_s)
     }
 
     /// The arms, the end effector, the tracks, the MoE, the fused wrench and the time series.
@@ -453,7 +457,7 @@ impl Recorder {
     /// Logs the contact maximum since the last state sample (with the contact after the last
     /// step, `final_contact_n`, at the trial's end time) and flushes the file.
     pub fn finish(mut self, t_s: f64, final_contact_n: f64) -> Result<()> {
-        if t_s <= self.until_s + 1e-9 {
+        if self.records_at(t_s) {
             self.observe_contact(final_contact_n);
             self.rec.set_duration_secs(TIMELINE, t_s);
             self.rec.log("plots/force/contact", &rerun::Scalars::single(self.contact_max_n))?;
@@ -578,27 +582,25 @@ fn log_gaussians(
 /// 5 cm), labelled with its index (short: longer labels of overlapping components clutter the
 /// view); the components' times t_k and priors π_k as a table in `…/components`.
 fn log_gmm(rec: &rerun::RecordingStream, path: &str, gmm: &Gmm, colour: rerun::Color) -> Result<()> {
-    let c = colour.to_array();
+    let rgb = colour.to_array();
     let (mut centers, mut halves, mut rotations, mut labels) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut table = String::from("| k | t_k | π_k | mean position (m) |\n|---|---:|---:|---|\n");
     for (k, c) in gmm.components.iter().enumerate() {
         let (h, q) = ellipsoid(&c.cov.fixed_view::<3, 3>(1, 1).into_owned(), 0.05);
-        centers.push(v3(&c.pose.position));
+        let p = c.pose.position;
+        centers.push(v3(&p));
         halves.push(h);
         rotations.push(q);
         labels.push(format!("k{k}"));
+        table.push_str(&format!("| {k} | {:.3} | {:.3} | ({:.4}, {:.4}, {:.4}) |\n", c.t, c.prior, p.x, p.y, p.z));
     }
     rec.log_static(
         path,
         &rerun::Ellipsoids3D::from_centers_and_half_sizes(centers, halves)
             .with_quaternions(rotations)
             .with_labels(labels)
-            .with_colors([rerun::Color::from_unmultiplied_rgba(c[0], c[1], c[2], 110)]),
+            .with_colors([rerun::Color::from_unmultiplied_rgba(rgb[0], rgb[1], rgb[2], 110)]),
     )?;
-    let mut table = String::from("| k | t_k | π_k | mean position (m) |\n|---|---:|---:|---|\n");
-    for (k, c) in gmm.components.iter().enumerate() {
-        let p = c.pose.position;
-        table.push_str(&format!("| {k} | {:.3} | {:.3} | ({:.4}, {:.4}, {:.4}) |\n", c.t, c.prior, p.x, p.y, p.z));
-    }
     rec.log_static(format!("{path}/components"), &rerun::TextDocument::from_markdown(table))?;
     Ok(())
 }
