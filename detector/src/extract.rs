@@ -194,10 +194,15 @@ fn orient(quad: &[P2; 4], image: &GrayImage, threshold: u8, params: &DetectorPar
         quad.iter().map(|p| p.1).fold(f64::INFINITY, f64::min).floor().max(0.0) as u32,
         quad.iter().map(|p| p.1).fold(0.0, f64::max).ceil() as u32,
     );
+    let u1 = u1.min(image.width - 1);
     for v in v0..=v1.min(image.height - 1) {
-        for u in u0..=u1.min(image.width - 1) {
+        // The row's crossings with the outline, as `inside` computes them: a pixel is inside
+        // when an odd number of them lie to its right.
+        let row = RowCrossings::new(quad, v as f64);
+        let pixels = &image.data[(v * image.width) as usize..((v + 1) * image.width) as usize];
+        for u in u0..=u1 {
             let p = (u as f64, v as f64);
-            if image.data[(v * image.width + u) as usize] <= threshold && inside(quad, p) {
+            if pixels[u as usize] <= threshold && row.inside(p.0) {
                 n += 1;
                 sum += dot(sub(p, c), ex);
             }
@@ -234,7 +239,34 @@ fn orient(quad: &[P2; 4], image: &GrayImage, threshold: u8, params: &DetectorPar
     Some(Rect { threshold, corners_px: corners, center_px: c, long_px: long, short_px: short, slot_offset: -offset.abs() })
 }
 
+/// The crossings of one image row y with the quadrilateral's sides, computed once per row: the
+/// same numbers [`inside`] computes for every point of the row (they do not depend on x), so
+/// `RowCrossings::new(q, y).inside(x) == inside(q, (x, y))` for every x, bit for bit.
+struct RowCrossings {
+    x: [f64; 4],
+    n: usize,
+}
+
+impl RowCrossings {
+    fn new(q: &[P2; 4], y: f64) -> RowCrossings {
+        let mut row = RowCrossings { x: [0.0; 4], n: 0 };
+        for k in 0..4 {
+            let (a, b) = (q[k], q[(k + 1) % 4]);
+            if (a.1 > y) != (b.1 > y) {
+                row.x[row.n] = a.0 + (y - a.1) * (b.0 - a.0) / (b.1 - a.1);
+                row.n += 1;
+            }
+        }
+        row
+    }
+
+    fn inside(&self, x: f64) -> bool {
+        self.x[..self.n].iter().filter(|&&c| x < c).count() % 2 == 1
+    }
+}
+
 /// Point in a convex or simple quadrilateral (crossing number).
+#[cfg(test)]
 fn inside(q: &[P2; 4], p: P2) -> bool {
     let mut c = false;
     for k in 0..4 {
@@ -247,4 +279,36 @@ fn inside(q: &[P2; 4], p: P2) -> bool {
         }
     }
     c
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{Rng, SeedableRng};
+
+    /// The per-row crossings decide every pixel as the per-point crossing test does, on random
+    /// quadrilaterals (convex or not, some with horizontal sides and vertices on pixel rows).
+    #[test]
+    fn row_crossings_agree_with_the_point_test_everywhere() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut inside_count = 0;
+        for case in 0..2000 {
+            let mut q = [(0.0, 0.0); 4];
+            for p in q.iter_mut() {
+                *p = if case % 3 == 0 {
+                    (rng.random_range(0..40) as f64, rng.random_range(0..40) as f64)
+                } else {
+                    (rng.random_range(0.0..40.0), rng.random_range(0.0..40.0))
+                };
+            }
+            for v in 0..41 {
+                let row = super::RowCrossings::new(&q, v as f64);
+                for u in 0..41 {
+                    let expected = super::inside(&q, (u as f64, v as f64));
+                    assert_eq!(row.inside(u as f64), expected, "{q:?} at ({u}, {v})");
+                    inside_count += expected as usize;
+                }
+            }
+        }
+        assert!(inside_count > 100_000, "the quadrilaterals cover too little: {inside_count}");
+    }
 }

@@ -156,7 +156,9 @@ impl Condition {
             }
             Condition::HardSwitch => tracked(Box::new(HardSwitch::new(&settings.designs.hard_switch)?)),
             Condition::ScaledSum => tracked(Box::new(ScaledSum::new(&settings.designs.scaled_sum)?)),
-            Condition::NoFixture => tracked(Box::new(NoFixture)),
+            // Nothing of a trial without a fixture reads CAM1 (the simulated person has eyes
+            // of their own, `operator/`): the camera is neither rendered nor run.
+            Condition::NoFixture => Design { detector: DetectorParams::default(), vision: Vision::Unused, fixture: Box::new(NoFixture) },
         })
     }
 }
@@ -199,6 +201,9 @@ pub enum Vision {
     Tracked,
     /// ref. [3]: the one detection nearest the programmed target, if within the radius.
     ProgrammedTarget { accept_radius_m: f64 },
+    /// The design reads no detections: CAM1 is not rendered and the detector not run (the
+    /// trial's detection metrics stay empty).
+    Unused,
 }
 
 /// What a condition runs: its perception and its fixture design.

@@ -92,7 +92,7 @@ impl Perception {
             renderer: Renderer::new(sim, w, h)?,
             cam: sim.camera("cam1")?,
             ee_site,
-            enabled: settings.camera_enabled,
+            enabled: settings.camera_enabled && vision != Vision::Unused,
             lens_covered: settings.lens_covered,
             capture_period_s: 1.0 / settings.camera_rate_hz,
             next_capture_s: 0.0,
@@ -183,6 +183,8 @@ impl Perception {
             match self.vision {
                 Vision::Tracked => self.track(t_s, &frame, &ee_at_capture, &dets),
                 Vision::ProgrammedTarget { accept_radius_m } => self.follow_programmed(t_s, &dets, accept_radius_m, trace_target),
+                // Never captured (`enabled` is false).
+                Vision::Unused => {}
             }
             self.spare.push(frame);
             costs.detection.add(c0.elapsed());

@@ -235,3 +235,22 @@ fn dim_lighting_hides_the_connectors_from_the_start_height_and_nominal_changes_n
     c.settings.lighting = parsed.lighting;
     assert_eq!(run(&c), nominal);
 }
+
+/// A design that reads no detections costs no camera: a second without a fixture renders no
+/// frame and runs no detector, a second of the visual fixture renders CAM1 at its 30 Hz.
+#[test]
+fn a_trial_without_a_fixture_renders_nothing_and_a_visual_one_renders_at_the_camera_rate() {
+    let one_second = |condition: Condition| {
+        let mut c = config(condition, 4);
+        c.settings.time_limit_s = 1.0;
+        run_trial(&c, &fixtures(), &Outputs::default()).unwrap()
+    };
+    let none = one_second(Condition::NoFixture);
+    assert_eq!((none.costs.render.calls, none.costs.detection.calls), (0, 0), "{:?}", none.costs);
+    assert_eq!(none.metrics.time_to_first_detection_s, None);
+    assert!(none.costs.physics.calls >= 999, "{:?}", none.costs);
+    let visual = one_second(Condition::ProbVisualServoing);
+    // Frames at 0, 1/30, …, 29/30 s; each delivered after the latency.
+    assert_eq!(visual.costs.render.calls, 30, "{:?}", visual.costs);
+    assert!(visual.costs.detection.calls >= 28, "{:?}", visual.costs);
+}
