@@ -29,60 +29,123 @@ pub fn validate(image: &GrayImage) -> Result<(), DetectorError> {
     Ok(())
 }
 
-/// The rectangles of one threshold.
+/// The rectangles of one threshold, from the whole image.
 pub fn rectangles(image: &GrayImage, threshold: u8, params: &DetectorParams) -> Result<Vec<Rect>, DetectorError> {
     validate(image)?;
+    let mut out = Vec::new();
+    for contour in outer_contours(image, threshold)?.iter() {
+        out.extend(rect_of(&contour, image, threshold, params)?);
+    }
+    Ok(out)
+}
+
+/// The rectangles of every threshold (given increasing), the same as [`rectangles`] for each
+/// in turn, with the whole image scanned once.
+///
+/// Why the same: the binary images are nested, {I > T} ⊂ {I > T₀} for T > T₀, so every blob of
+/// a higher threshold lies in the filled outline R_c of one outer contour c of the lowest (the
+/// R_c are disjoint; a blob nested in another's hole lies in the same R_c as the blob around
+/// it). Each higher threshold is therefore binarised and traced only inside the bounding box of
+/// each c (one pixel wider, so that no blob of R_c touches the crop's edge inside the image),
+/// and a contour found there is kept if its first pixel lies in R_c (`pointPolygonTest` on c:
+/// exact for pixel coordinates) — the others belong to a neighbour's R_c and are found there.
+/// Boxes smaller than the smallest admissible area hold no admissible blob and are skipped.
+/// The rectangles come in another order than threshold by threshold ([`crate::group`] sorts).
+pub fn rectangles_all(image: &GrayImage, thresholds: &[u8], params: &DetectorParams) -> Result<Vec<Rect>, DetectorError> {
+    validate(image)?;
+    if thresholds.windows(2).any(|t| t[0] >= t[1]) {
+        return Err(DetectorError::InvalidParams(format!("thresholds must increase, got {thresholds:?}")));
+    }
+    let Some((&lowest, higher)) = thresholds.split_first() else { return Ok(Vec::new()) };
     let (w, h) = (image.width as i32, image.height as i32);
-    let src = Mat::new_rows_cols_with_data(h, w, image.data)?;
+    let outer = outer_contours(image, lowest)?;
+    let mut out = Vec::new();
+    let mut boxes = Vec::with_capacity(outer.len());
+    for contour in outer.iter() {
+        out.extend(rect_of(&contour, image, lowest, params)?);
+        let bb = imgproc::bounding_rect(&contour)?;
+        if (bb.width as f64) * (bb.height as f64) >= params.min_area_px {
+            let (x0, y0) = ((bb.x - 1).max(0), (bb.y - 1).max(0));
+            let (x1, y1) = ((bb.x + bb.width + 1).min(w), (bb.y + bb.height + 1).min(h));
+            boxes.push((contour, x0, y0, x1 - x0, y1 - y0));
+        }
+    }
+    let mut crop: Vec<u8> = Vec::new();
+    for &t in higher {
+        for (outline, x0, y0, cw, ch) in &boxes {
+            crop.clear();
+            for y in *y0..y0 + ch {
+                let row = (y * w + x0) as usize;
+                crop.extend(image.data[row..row + *cw as usize].iter().map(|&v| if v > t { 255u8 } else { 0 }));
+            }
+            let binary = Mat::new_rows_cols_with_data(*ch, *cw, crop.as_slice())?;
+            let mut found: Vector<Vector<Point>> = Vector::new();
+            imgproc::find_contours(&binary, &mut found, imgproc::RETR_EXTERNAL, imgproc::CHAIN_APPROX_NONE, Point::new(*x0, *y0))?;
+            for contour in found.iter() {
+                let first = contour.get(0)?;
+                let start = opencv::core::Point2f::new(first.x as f32, first.y as f32);
+                if imgproc::point_polygon_test(outline, start, false)? < 0.0 {
+                    continue;
+                }
+                out.extend(rect_of(&contour, image, t, params)?);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The outer contours of B = I > T over the whole image.
+fn outer_contours(image: &GrayImage, threshold: u8) -> Result<Vector<Vector<Point>>, DetectorError> {
+    let src = Mat::new_rows_cols_with_data(image.height as i32, image.width as i32, image.data)?;
     let mut binary = Mat::default();
     imgproc::threshold(&src, &mut binary, threshold as f64, 255.0, imgproc::THRESH_BINARY)?;
     let mut contours: Vector<Vector<Point>> = Vector::new();
     imgproc::find_contours(&binary, &mut contours, imgproc::RETR_EXTERNAL, imgproc::CHAIN_APPROX_NONE, Point::new(0, 0))?;
+    Ok(contours)
+}
+
+/// One contour's rectangle, if it passes the filters (area, border, aspect, fill, polarity).
+fn rect_of(contour: &Vector<Point>, image: &GrayImage, threshold: u8, params: &DetectorParams) -> Result<Option<Rect>, DetectorError> {
+    let (w, h) = (image.width as i32, image.height as i32);
     let max_area = params.max_area_fraction * (w as f64) * (h as f64);
-    let mut out = Vec::new();
-    for contour in contours.iter() {
-        let area = imgproc::contour_area(&contour, false)?;
-        if area < params.min_area_px || area > max_area {
-            continue;
-        }
-        let bb = imgproc::bounding_rect(&contour)?;
-        let m = params.border_margin_px;
-        if bb.x < m || bb.y < m || bb.x + bb.width > w - m || bb.y + bb.height > h - m {
-            continue;
-        }
-        let rr = imgproc::min_area_rect(&contour)?;
-        let (a, b) = (rr.size.width as f64, rr.size.height as f64);
-        let (long, short) = (a.max(b), a.min(b));
-        if short <= 0.0 {
-            continue;
-        }
-        let aspect = long / short;
-        if aspect < params.min_aspect || aspect > params.max_aspect || area / (long * short) < params.min_fill {
-            continue;
-        }
-        let points: Vec<P2> = contour.iter().map(|p| (p.x as f64, p.y as f64)).collect();
-        let mut approx: Vector<Point> = Vector::new();
-        let perimeter = imgproc::arc_length(&contour, true)?;
-        imgproc::approx_poly_dp(&contour, &mut approx, 0.02 * perimeter, true)?;
-        let quad: [P2; 4] = if approx.len() == 4 {
-            let v: Vec<Point> = approx.iter().collect();
-            [(v[0].x as f64, v[0].y as f64), (v[1].x as f64, v[1].y as f64), (v[2].x as f64, v[2].y as f64), (v[3].x as f64, v[3].y as f64)]
-        } else {
-            let mut pts = [opencv::core::Point2f::default(); 4];
-            rr.points(&mut pts)?;
-            [
-                (pts[0].x as f64, pts[0].y as f64),
-                (pts[1].x as f64, pts[1].y as f64),
-                (pts[2].x as f64, pts[2].y as f64),
-                (pts[3].x as f64, pts[3].y as f64),
-            ]
-        };
-        let quad = refine_corners(&quad, &points).unwrap_or(quad);
-        if let Some(rect) = orient(&quad, image, threshold, params) {
-            out.push(rect);
-        }
+    let area = imgproc::contour_area(contour, false)?;
+    if area < params.min_area_px || area > max_area {
+        return Ok(None);
     }
-    Ok(out)
+    let bb = imgproc::bounding_rect(contour)?;
+    let m = params.border_margin_px;
+    if bb.x < m || bb.y < m || bb.x + bb.width > w - m || bb.y + bb.height > h - m {
+        return Ok(None);
+    }
+    let rr = imgproc::min_area_rect(contour)?;
+    let (a, b) = (rr.size.width as f64, rr.size.height as f64);
+    let (long, short) = (a.max(b), a.min(b));
+    if short <= 0.0 {
+        return Ok(None);
+    }
+    let aspect = long / short;
+    if aspect < params.min_aspect || aspect > params.max_aspect || area / (long * short) < params.min_fill {
+        return Ok(None);
+    }
+    let points: Vec<P2> = contour.iter().map(|p| (p.x as f64, p.y as f64)).collect();
+    let mut approx: Vector<Point> = Vector::new();
+    let perimeter = imgproc::arc_length(contour, true)?;
+    imgproc::approx_poly_dp(contour, &mut approx, 0.02 * perimeter, true)?;
+    let quad: [P2; 4] = if approx.len() == 4 {
+        let v: Vec<Point> = approx.iter().collect();
+        [(v[0].x as f64, v[0].y as f64), (v[1].x as f64, v[1].y as f64), (v[2].x as f64, v[2].y as f64), (v[3].x as f64, v[3].y as f64)]
+    } else {
+        let mut pts = [opencv::core::Point2f::default(); 4];
+        rr.points(&mut pts)?;
+        [
+            (pts[0].x as f64, pts[0].y as f64),
+            (pts[1].x as f64, pts[1].y as f64),
+            (pts[2].x as f64, pts[2].y as f64),
+            (pts[3].x as f64, pts[3].y as f64),
+        ]
+    };
+    let quad = refine_corners(&quad, &points).unwrap_or(quad);
+    Ok(orient(&quad, image, threshold, params))
 }
 
 fn sub(a: P2, b: P2) -> P2 {
@@ -311,4 +374,63 @@ mod tests {
         }
         assert!(inside_count > 100_000, "the quadrilaterals cover too little: {inside_count}");
     }
+
+    /// Random scenes of rotated bright boxes (some with a dark slot, some with bright pins in
+    /// the slot, some touching each other or the image border, some of grey levels between
+    /// the thresholds) under noise: the shared scan gives exactly the rectangles that each
+    /// threshold's own scan of the whole image gives, with filters loose enough that hundreds pass.
+    #[test]
+    fn the_shared_scan_gives_every_thresholds_own_rectangles() {
+        let params = crate::DetectorParams { min_area_px: 20.0, min_aspect: 1.0, max_aspect: 20.0, min_fill: 0.3, min_polarity_offset: 0.0, ..Default::default() };
+        let thresholds = [70u8, 80, 90, 100, 110, 120, 130];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut total = 0;
+        for scene in 0..60 {
+            let (w, h) = (160usize, 120usize);
+            let mut img = vec![35u8; w * h];
+            for _ in 0..rng.random_range(3..12) {
+                let (cx, cy) = (rng.random_range(-5.0..165.0), rng.random_range(-5.0..125.0));
+                let (a, b) = (rng.random_range(3.0..30.0), rng.random_range(2.0..12.0));
+                let (sn, cs) = rng.random_range(0.0..std::f64::consts::PI).sin_cos();
+                let level: u8 = rng.random_range(60..230);
+                let slot = rng.random_bool(0.6);
+                let pins = rng.random_bool(0.4);
+                for y in 0..h {
+                    for x in 0..w {
+                        let (dx, dy) = (x as f64 - cx, y as f64 - cy);
+                        let (u, v) = (cs * dx + sn * dy, -sn * dx + cs * dy);
+                        if u.abs() <= a && v.abs() <= b {
+                            let in_slot = slot && (u - 0.2 * a).abs() < 0.5 * a && v.abs() < 0.5 * b;
+                            img[y * w + x] = if in_slot {
+                                if pins && (u.round() as i64) % 3 == 0 { level } else { 20 }
+                            } else {
+                                level
+                            };
+                        }
+                    }
+                }
+            }
+            for p in img.iter_mut() {
+                *p = (*p as i16 + rng.random_range(-6..=6)).clamp(0, 255) as u8;
+            }
+            let image = crate::GrayImage { width: w as u32, height: h as u32, data: &img };
+            let key = |r: &crate::Rect| (r.threshold, r.corners_px.map(|c| (c.0.to_bits(), c.1.to_bits())), r.slot_offset.to_bits());
+            let mut each: Vec<_> = thresholds.iter().flat_map(|&t| super::rectangles(&image, t, &params).unwrap()).map(|r| key(&r)).collect();
+            let mut shared: Vec<_> = super::rectangles_all(&image, &thresholds, &params).unwrap().iter().map(key).collect();
+            each.sort();
+            shared.sort();
+            assert_eq!(shared, each, "scene {scene}");
+            total += each.len();
+        }
+        assert!(total > 300, "too few rectangles to compare: {total}");
+    }
+
+    #[test]
+    fn thresholds_out_of_order_are_refused() {
+        let img = vec![0u8; 16];
+        let image = crate::GrayImage { width: 4, height: 4, data: &img };
+        assert!(super::rectangles_all(&image, &[100, 90], &crate::DetectorParams::default()).is_err());
+        assert_eq!(super::rectangles_all(&image, &[], &crate::DetectorParams::default()).unwrap(), Vec::new());
+    }
 }
+

@@ -201,10 +201,7 @@ pub fn detect(
     if params.min_samples == 0 || params.min_samples > thresholds.len() {
         return Err(DetectorError::InvalidParams(format!("min_samples {} with {} thresholds", params.min_samples, thresholds.len())));
     }
-    let mut rects = Vec::new();
-    for &t in &thresholds {
-        rects.extend(extract::rectangles(image, t, params)?);
-    }
+    let rects = extract::rectangles_all(image, &thresholds, params)?;
     let groups = group::group_by_xy(&rects, params);
     let mut out = Vec::new();
     for g in groups {
