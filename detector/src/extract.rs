@@ -381,7 +381,14 @@ mod tests {
     /// threshold's own scan of the whole image gives, with filters loose enough that hundreds pass.
     #[test]
     fn the_shared_scan_gives_every_thresholds_own_rectangles() {
-        let params = crate::DetectorParams { min_area_px: 20.0, min_aspect: 1.0, max_aspect: 20.0, min_fill: 0.3, min_polarity_offset: 0.0, ..Default::default() };
+        let params = crate::DetectorParams {
+            min_area_px: 20.0,
+            min_aspect: 1.0,
+            max_aspect: 20.0,
+            min_fill: 0.3,
+            min_polarity_offset: 0.0,
+            ..Default::default()
+        };
         let thresholds = [70u8, 80, 90, 100, 110, 120, 130];
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let mut total = 0;
@@ -402,7 +409,11 @@ mod tests {
                         if u.abs() <= a && v.abs() <= b {
                             let in_slot = slot && (u - 0.2 * a).abs() < 0.5 * a && v.abs() < 0.5 * b;
                             img[y * w + x] = if in_slot {
-                                if pins && (u.round() as i64) % 3 == 0 { level } else { 20 }
+                                if pins && (u.round() as i64) % 3 == 0 {
+                                    level
+                                } else {
+                                    20
+                                }
                             } else {
                                 level
                             };
@@ -415,7 +426,8 @@ mod tests {
             }
             let image = crate::GrayImage { width: w as u32, height: h as u32, data: &img };
             let key = |r: &crate::Rect| (r.threshold, r.corners_px.map(|c| (c.0.to_bits(), c.1.to_bits())), r.slot_offset.to_bits());
-            let mut each: Vec<_> = thresholds.iter().flat_map(|&t| super::rectangles(&image, t, &params).unwrap()).map(|r| key(&r)).collect();
+            let mut each: Vec<_> =
+                thresholds.iter().flat_map(|&t| super::rectangles(&image, t, &params).unwrap()).map(|r| key(&r)).collect();
             let mut shared: Vec<_> = super::rectangles_all(&image, &thresholds, &params).unwrap().iter().map(key).collect();
             each.sort();
             shared.sort();
@@ -433,4 +445,3 @@ mod tests {
         assert_eq!(super::rectangles_all(&image, &[], &crate::DetectorParams::default()).unwrap(), Vec::new());
     }
 }
-

@@ -40,6 +40,14 @@ fn figure(name: &str, unit: &str, mut samples: Vec<f64>, note: String) -> Figure
 /// Steps/s of the study scene with both arms gravity compensated through the per-step API
 /// (arm_state + set_arm_torque + step), i.e. the physics part of the 1 kHz loop.
 fn physics_free(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
+    let (samples, ncon) = physics_free_samples(scene, steps, reps)?;
+    Ok(figure(PHYSICS_FREE, "steps/s", samples, format!("{steps} steps per repetition, ncon = {ncon}")))
+}
+
+const PHYSICS_FREE: &str = "physics, study scene, no contact";
+
+/// The samples of [`physics_free`], and the contacts at the end.
+fn physics_free_samples(scene: &Path, steps: usize, reps: usize) -> Result<(Vec<f64>, usize)> {
     let mut sim = Sim::load(scene)?;
     let arms = [sim.arm("remote_")?, sim.arm("input_")?];
     let mut samples = Vec::new();
@@ -55,7 +63,7 @@ fn physics_free(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
         }
         samples.push(steps as f64 / t.elapsed().as_secs_f64());
     }
-    Ok(figure("physics, study scene, no contact", "steps/s", samples, format!("{steps} steps per repetition, ncon = {}", sim.ncon())))
+    Ok((samples, sim.ncon()))
 }
 
 /// Steps/s with the remote plug pushed into socket F (5 N along the insertion axis).
@@ -110,9 +118,37 @@ fn render_fps_at(
     reps: usize,
     tool_pose: Option<(&str, Isometry3<f64>)>,
 ) -> Result<Figure> {
+    let samples = render_samples(scene, width, height, channels, frames, reps, tool_pose.map(|(_, p)| p))?;
+    Ok(render_figure(width, height, channels, frames, tool_pose.map(|(name, _)| name), samples))
+}
+
+fn render_figure(width: u32, height: u32, channels: Channels, frames: usize, at: Option<&str>, samples: Vec<f64>) -> Figure {
+    let what = match channels {
+        Channels::Rgb => "RGB",
+        Channels::RgbDepth => "RGB + linear depth",
+    };
+    let at = at.map(|name| format!(", {name}")).unwrap_or_default();
+    figure(
+        &format!("render + readback, CAM1 {width}x{height}, {what}{at}"),
+        "frames/s",
+        samples,
+        format!("{frames} frames per repetition; OSMesa llvmpipe, no MSAA, no shadows"),
+    )
+}
+
+/// Frames per second of each repetition of [`render_fps_at`].
+fn render_samples(
+    scene: &Path,
+    width: u32,
+    height: u32,
+    channels: Channels,
+    frames: usize,
+    reps: usize,
+    tool_pose: Option<Isometry3<f64>>,
+) -> Result<Vec<f64>> {
     let mut sim = Sim::load(scene)?;
     sim.reset_to_keyframe("home")?;
-    if let Some((_, pose)) = &tool_pose {
+    if let Some(pose) = &tool_pose {
         let remote = sim.arm("remote_")?;
         let q = crate::ik::solve(&mut sim, &remote, pose).context("placing the tool for the render benchmark")?;
         sim.set_arm_state(&remote, &q, &vfbench_sim::ArmVector::zeros())?;
@@ -130,17 +166,7 @@ fn render_fps_at(
         }
         samples.push(frames as f64 / t.elapsed().as_secs_f64());
     }
-    let what = match channels {
-        Channels::Rgb => "RGB",
-        Channels::RgbDepth => "RGB + linear depth",
-    };
-    let at = tool_pose.map(|(name, _)| format!(", {name}")).unwrap_or_default();
-    Ok(figure(
-        &format!("render + readback, CAM1 {width}x{height}, {what}{at}"),
-        "frames/s",
-        samples,
-        format!("{frames} frames per repetition; OSMesa llvmpipe, no MSAA, no shadows"),
-    ))
+    Ok(samples)
 }
 
 #[derive(Debug, Serialize)]
@@ -212,7 +238,8 @@ pub struct LoopReport {
 
 /// What the loop could reach if it did nothing but step and render: physics steps/s of the study
 /// scene (both arms gravity compensated, no contact) and CAM1 render + readback fps at the loop's
-/// size, each the median of repetitions as `vfbench bench` measures them;
+/// size, each the median of repetitions as `vfbench bench` measures them, taken between the
+/// loop's trials;
 /// RTF_limit = 1 / (1000 / steps_per_s + camera_rate_hz / fps).
 #[derive(Debug, Serialize)]
 pub struct LoopLimit {
@@ -226,21 +253,56 @@ pub struct LoopLimit {
     pub real_time_factor_near_board: f64,
 }
 
-fn loop_limit(camera_size_px: [u32; 2], camera_rate_hz: f64, steps_per_sim_s: f64) -> Result<LoopLimit> {
-    let scene = vfbench_sim::default_scene_path();
-    let physics = physics_free(&scene, 20_000, 5)?;
-    let render = render_fps(&scene, camera_size_px[0], camera_size_px[1], Channels::Rgb, 200, 5)?;
-    let real_time_factor = 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / render.median);
-    let sim = Sim::load(&scene)?;
-    let above_f = {
-        let site = sim.site_pose(sim.site("socket_F")?)?;
-        let lift = Isometry3::translation(0.0, 0.0, 0.015);
-        lift * site
-    };
-    let render_near_board =
-        render_fps_at(&scene, camera_size_px[0], camera_size_px[1], Channels::Rgb, 200, 5, Some(("tool 15 mm above F", above_f)))?;
-    let real_time_factor_near_board = 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / render_near_board.median);
-    Ok(LoopLimit { physics, render, camera_rate_hz, real_time_factor, render_near_board, real_time_factor_near_board })
+/// The limit's measurements, taken in rounds between the loop's trials so that both see the
+/// same machine (a shared VM's speed drifts by tens of per cent within minutes).
+struct LimitSamples {
+    scene: std::path::PathBuf,
+    camera_size_px: [u32; 2],
+    above_f: Isometry3<f64>,
+    physics: Vec<f64>,
+    ncon: usize,
+    render: Vec<f64>,
+    render_near_board: Vec<f64>,
+}
+
+const LIMIT_PHYSICS_STEPS: usize = 20_000;
+const LIMIT_FRAMES: usize = 200;
+
+impl LimitSamples {
+    fn new(camera_size_px: [u32; 2]) -> Result<LimitSamples> {
+        let scene = vfbench_sim::default_scene_path();
+        let sim = Sim::load(&scene)?;
+        let above_f = Isometry3::translation(0.0, 0.0, 0.015) * sim.site_pose(sim.site("socket_F")?)?;
+        Ok(LimitSamples { scene, camera_size_px, above_f, physics: Vec::new(), ncon: 0, render: Vec::new(), render_near_board: Vec::new() })
+    }
+
+    /// One round: two repetitions of the physics and of the render, one near the board.
+    fn round(&mut self) -> Result<()> {
+        let [w, h] = self.camera_size_px;
+        let (physics, ncon) = physics_free_samples(&self.scene, LIMIT_PHYSICS_STEPS, 2)?;
+        self.physics.extend(physics);
+        self.ncon = ncon;
+        self.render.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, None)?);
+        self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, Some(self.above_f))?);
+        Ok(())
+    }
+
+    fn limit(self, camera_rate_hz: f64, steps_per_sim_s: f64) -> LoopLimit {
+        let [w, h] = self.camera_size_px;
+        let physics =
+            figure(PHYSICS_FREE, "steps/s", self.physics, format!("{LIMIT_PHYSICS_STEPS} steps per repetition, ncon = {}", self.ncon));
+        let render = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, None, self.render);
+        let render_near_board = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("tool 15 mm above F"), self.render_near_board);
+        let rtf = |fps: f64| 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / fps);
+        LoopLimit {
+            real_time_factor: rtf(render.median),
+            real_time_factor_near_board: rtf(render_near_board.median),
+            physics,
+            render,
+            camera_rate_hz,
+            render_near_board,
+        }
+    }
 }
 
 pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
@@ -249,7 +311,9 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
     let mut totals = [0.0f64; 4];
     let mut worst = [0.0f64; 4];
     let mut calls = [0u64; 4];
+    let mut limit = LimitSamples::new(camera_size_px)?;
     for &seed in seeds {
+        limit.round()?;
         let mut config = crate::config::TrialConfig::new(condition, seed);
         config.settings.camera_size_px = camera_size_px;
         let r = crate::episode::run_trial(&config, &fixtures, &crate::config::Outputs::default())?;
@@ -262,8 +326,9 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
             calls[i] += cost.calls;
         }
     }
+    limit.round()?;
     let settings = crate::config::TrialSettings::default();
-    let limit = loop_limit(camera_size_px, settings.camera_rate_hz, 1000.0)?;
+    let limit = limit.limit(settings.camera_rate_hz, 1000.0);
     let render = format!("render CAM1 {}x{}", camera_size_px[0], camera_size_px[1]);
     let names = ["physics step", render.as_str(), "camera model + detection + MLE + tracking", "controller tick"];
     Ok(LoopReport {
@@ -288,12 +353,13 @@ pub fn loop_markdown(r: &LoopReport) -> String {
     ));
     s.push_str(&format!(
         "**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}** (one thread), **{:.0} % of this machine's limit** \
-         measured in the same run: {:.0} physics steps/s and {:.0} CAM1 frames/s outside the loop allow {:.2}× with 1000 steps \
-         and {:.0} frames per simulated second.\n\n",
+         measured in the same run, before each trial and after the last (medians of {} repetitions): {:.0} physics steps/s \
+         and {:.0} CAM1 frames/s outside the loop allow {:.2}× with 1000 steps and {:.0} frames per simulated second.\n\n",
         r.sim_time_s,
         r.wall_time_s,
         r.real_time_factor,
         100.0 * r.fraction_of_limit,
+        r.limit.render.repetitions,
         r.limit.physics.median,
         r.limit.render.median,
         r.limit.real_time_factor,
