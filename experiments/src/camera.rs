@@ -41,13 +41,21 @@ pub struct Sensor {
     blur: bool,
     noise: Vec<i16>,
     scratch: Vec<u8>,
+    /// A frame's random words, drawn in one call.
+    bits: Vec<u64>,
 }
 
 impl Sensor {
     pub fn new(model: CameraModel) -> Sensor {
         let blur = model.blur_sigma_px > 0.0 && model.blur_sigma_px.is_finite();
         let noisy = model.noise_sigma > 0.0 && model.noise_sigma.is_finite();
-        Sensor { model, blur, noise: if noisy { noise_table(model.noise_sigma) } else { Vec::new() }, scratch: Vec::new() }
+        Sensor {
+            model,
+            blur,
+            noise: if noisy { noise_table(model.noise_sigma) } else { Vec::new() },
+            scratch: Vec::new(),
+            bits: Vec::new(),
+        }
     }
 
     pub fn model(&self) -> &CameraModel {
@@ -57,7 +65,9 @@ impl Sensor {
     /// Applies blur and noise to a grayscale image in place.
     ///
     /// Noise: the rounded Gaussian round(N(0, σ²)) drawn by inverse transform from a table of
-    /// its 4096 quantiles, 12 random bits per pixel (five pixels per 64-bit draw). Since every
+    /// its 4096 quantiles, 12 random bits per pixel (five pixels per 64-bit word, the frame's
+    /// words drawn with one `fill`: for ChaCha the same words as one `next_u64` per five pixels,
+    /// tested). Since every
     /// pixel is an integer, round(v + n) = v + round(n): the result is exactly the rounded noisy
     /// value, with the tails cut at the 1/8192 quantile (±3.4σ).
     pub fn apply(&mut self, gray: &mut [u8], width: usize, height: usize, rng: &mut impl Rng) -> Result<(), DetectorError> {
@@ -68,8 +78,10 @@ impl Sensor {
             vfbench_detector::optics::gaussian_blur(gray, width as u32, height as u32, self.model.blur_sigma_px, &mut self.scratch)?;
         }
         if !self.noise.is_empty() {
-            for chunk in gray.chunks_mut(5) {
-                let mut bits = rng.next_u64();
+            self.bits.resize(gray.len().div_ceil(5), 0);
+            rng.fill(self.bits.as_mut_slice());
+            for (chunk, &word) in gray.chunks_mut(5).zip(&self.bits) {
+                let mut bits = word;
                 for p in chunk.iter_mut() {
                     let n = self.noise[(bits & 0xFFF) as usize];
                     bits >>= 12;
@@ -148,6 +160,34 @@ mod tests {
             kept.apply(&mut a, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64)).unwrap();
             model.apply(&mut b, w, h, &mut rand_chacha::ChaCha8Rng::seed_from_u64(k as u64)).unwrap();
             assert_eq!(a, b, "frame {k}");
+        }
+    }
+
+    /// The frame's words drawn at once are the words of one `next_u64` per five pixels (the
+    /// noise as it was first written), and leave the generator where those draws leave it, for
+    /// frame sizes that are and are not multiples of five.
+    #[test]
+    fn noise_drawn_at_once_is_the_noise_drawn_per_five_pixels() {
+        use rand::{RngCore, SeedableRng};
+        let model = CameraModel { blur_sigma_px: 0.0, noise_sigma: 2.0 };
+        let table = noise_table(model.noise_sigma);
+        let mut sensor = Sensor::new(model);
+        let mut fast_rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut slow_rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for (w, h) in [(640usize, 480usize), (37, 29), (3, 1), (320, 240)] {
+            let img: Vec<u8> = (0..w * h).map(|i| ((i * 7919) % 256) as u8).collect();
+            let mut fast = img.clone();
+            sensor.apply(&mut fast, w, h, &mut fast_rng).unwrap();
+            let mut slow = img;
+            for chunk in slow.chunks_mut(5) {
+                let mut bits = slow_rng.next_u64();
+                for p in chunk.iter_mut() {
+                    *p = (*p as i16 + table[(bits & 0xFFF) as usize]).clamp(0, 255) as u8;
+                    bits >>= 12;
+                }
+            }
+            assert_eq!(fast, slow, "{w}x{h}");
+            assert_eq!(fast_rng.next_u32(), slow_rng.next_u32(), "the generators part after {w}x{h}");
         }
     }
 
