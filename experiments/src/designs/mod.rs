@@ -15,7 +15,8 @@
 //! **Adding a design** (experiments/README.md has a worked example): write `designs/NAME.rs` with
 //! a type that implements [`FixtureDesign`] and a serde parameter struct, add its parameters to
 //! [`DesignParams`], and register it: a `Condition` variant (its name, a new seed code, its
-//! perception) and one arm in `Condition::design` that builds it.
+//! perception: tracked connectors, ref. [3]'s programmed target, or none, which spares the
+//! camera) and one arm in `Condition::design` that builds it.
 
 pub mod hand_designed;
 pub mod hard_switch;
