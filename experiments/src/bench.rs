@@ -103,23 +103,10 @@ fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
     ))
 }
 
+/// Render fps of CAM1 in the home keyframe.
 fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames: usize, reps: usize) -> Result<Figure> {
-    render_fps_at(scene, width, height, channels, frames, reps, None)
-}
-
-/// Render fps with the remote tool at `tool_pose` (its end-effector site, placed by IK), or in
-/// the home keyframe.
-fn render_fps_at(
-    scene: &Path,
-    width: u32,
-    height: u32,
-    channels: Channels,
-    frames: usize,
-    reps: usize,
-    tool_pose: Option<(&str, Isometry3<f64>)>,
-) -> Result<Figure> {
-    let samples = render_samples(scene, width, height, channels, frames, reps, tool_pose.map(|(_, p)| p))?;
-    Ok(render_figure(width, height, channels, frames, tool_pose.map(|(name, _)| name), samples))
+    let samples = render_samples(scene, width, height, channels, frames, reps, None)?;
+    Ok(render_figure(width, height, channels, frames, None, samples))
 }
 
 fn render_figure(width: u32, height: u32, channels: Channels, frames: usize, at: Option<&str>, samples: Vec<f64>) -> Figure {
@@ -136,7 +123,8 @@ fn render_figure(width: u32, height: u32, channels: Channels, frames: usize, at:
     )
 }
 
-/// Frames per second of each repetition of [`render_fps_at`].
+/// Frames per second of each repetition, with the remote tool at `tool_pose` (its end-effector
+/// site, placed by IK) or in the home keyframe.
 fn render_samples(
     scene: &Path,
     width: u32,
