@@ -105,8 +105,22 @@ fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
 
 /// Render fps of CAM1 in the home keyframe.
 fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames: usize, reps: usize) -> Result<Figure> {
-    let samples = render_samples(scene, width, height, channels, frames, reps, None)?;
+    let samples = render_samples(scene, width, height, channels, frames, reps, View::HOME)?;
     Ok(render_figure(width, height, channels, frames, None, samples))
+}
+
+/// Where CAM1 looks from, and how the planes are drawn.
+#[derive(Debug, Clone, Copy)]
+struct View {
+    /// The remote tool's end-effector site, placed by IK; `None`: the home keyframe.
+    tool_pose: Option<Isometry3<f64>>,
+    /// Planes drawn with MuJoCo's own lists (every quad of the table's grid) instead of the
+    /// quads the camera may see (the same image, `Renderer::set_plane_culling`).
+    mujoco_planes: bool,
+}
+
+impl View {
+    const HOME: View = View { tool_pose: None, mujoco_planes: false };
 }
 
 fn render_figure(width: u32, height: u32, channels: Channels, frames: usize, at: Option<&str>, samples: Vec<f64>) -> Figure {
@@ -123,20 +137,11 @@ fn render_figure(width: u32, height: u32, channels: Channels, frames: usize, at:
     )
 }
 
-/// Frames per second of each repetition, with the remote tool at `tool_pose` (its end-effector
-/// site, placed by IK) or in the home keyframe.
-fn render_samples(
-    scene: &Path,
-    width: u32,
-    height: u32,
-    channels: Channels,
-    frames: usize,
-    reps: usize,
-    tool_pose: Option<Isometry3<f64>>,
-) -> Result<Vec<f64>> {
+/// Frames per second of each repetition, seen from `view`.
+fn render_samples(scene: &Path, width: u32, height: u32, channels: Channels, frames: usize, reps: usize, view: View) -> Result<Vec<f64>> {
     let mut sim = Sim::load(scene)?;
     sim.reset_to_keyframe("home")?;
-    if let Some(pose) = &tool_pose {
+    if let Some(pose) = &view.tool_pose {
         let remote = sim.arm("remote_")?;
         let q = crate::ik::solve(&mut sim, &remote, pose).context("placing the tool for the render benchmark")?;
         sim.set_arm_state(&remote, &q, &vfbench_sim::ArmVector::zeros())?;
@@ -144,6 +149,7 @@ fn render_samples(
     }
     let cam = sim.camera("cam1")?;
     let mut renderer = Renderer::new(&sim, width, height)?;
+    renderer.set_plane_culling(!view.mujoco_planes);
     let mut frame = Frame::default();
     renderer.render_into(&mut sim, cam, channels, &mut frame)?; // warm-up
     let mut samples = Vec::new();
@@ -170,6 +176,14 @@ pub fn run(scene: &Path, quick: bool) -> Result<Report> {
         physics_free(scene, steps, reps)?,
         physics_contact(scene, steps, reps)?,
         render_fps(scene, 640, 480, Channels::Rgb, frames, reps)?,
+        render_figure(
+            640,
+            480,
+            Channels::Rgb,
+            frames,
+            Some("MuJoCo's own plane lists"),
+            render_samples(scene, 640, 480, Channels::Rgb, frames, reps, View { tool_pose: None, mujoco_planes: true })?,
+        ),
         render_fps(scene, 640, 480, Channels::RgbDepth, frames, reps)?,
         render_fps(scene, 320, 240, Channels::Rgb, frames, reps)?,
         render_fps(scene, 320, 240, Channels::RgbDepth, frames, reps)?,
@@ -239,6 +253,11 @@ pub struct LoopLimit {
     /// target F (the board fills more of the image, and llvmpipe's cost grows with covered pixels).
     pub render_near_board: Figure,
     pub real_time_factor_near_board: f64,
+    /// The same with every plane drawn by MuJoCo's own display list, every quad of the table's
+    /// grid on every frame (the renderer before it culled them; the same image): the limit as
+    /// raw MuJoCo + OSMesa sets it.
+    pub render_mujoco_planes: Figure,
+    pub real_time_factor_mujoco_planes: f64,
 }
 
 /// The limit's measurements, taken in rounds between the loop's trials so that both see the
@@ -251,6 +270,7 @@ struct LimitSamples {
     ncon: usize,
     render: Vec<f64>,
     render_near_board: Vec<f64>,
+    render_mujoco_planes: Vec<f64>,
 }
 
 const LIMIT_PHYSICS_STEPS: usize = 20_000;
@@ -261,7 +281,16 @@ impl LimitSamples {
         let scene = vfbench_sim::default_scene_path();
         let sim = Sim::load(&scene)?;
         let above_f = Isometry3::translation(0.0, 0.0, 0.015) * sim.site_pose(sim.site("socket_F")?)?;
-        Ok(LimitSamples { scene, camera_size_px, above_f, physics: Vec::new(), ncon: 0, render: Vec::new(), render_near_board: Vec::new() })
+        Ok(LimitSamples {
+            scene,
+            camera_size_px,
+            above_f,
+            physics: Vec::new(),
+            ncon: 0,
+            render: Vec::new(),
+            render_near_board: Vec::new(),
+            render_mujoco_planes: Vec::new(),
+        })
     }
 
     /// One round: two repetitions of the physics and of the render, one near the board.
@@ -270,8 +299,11 @@ impl LimitSamples {
         let (physics, ncon) = physics_free_samples(&self.scene, LIMIT_PHYSICS_STEPS, 2)?;
         self.physics.extend(physics);
         self.ncon = ncon;
-        self.render.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, None)?);
-        self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, Some(self.above_f))?);
+        self.render.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?);
+        let near_board = View { tool_pose: Some(self.above_f), mujoco_planes: false };
+        self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, near_board)?);
+        let mujoco_planes = View { tool_pose: None, mujoco_planes: true };
+        self.render_mujoco_planes.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, mujoco_planes)?);
         Ok(())
     }
 
@@ -281,10 +313,14 @@ impl LimitSamples {
             figure(PHYSICS_FREE, "steps/s", self.physics, format!("{LIMIT_PHYSICS_STEPS} steps per repetition, ncon = {}", self.ncon));
         let render = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, None, self.render);
         let render_near_board = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("tool 15 mm above F"), self.render_near_board);
+        let render_mujoco_planes =
+            render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("MuJoCo's own plane lists"), self.render_mujoco_planes);
         let rtf = |fps: f64| 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / fps);
         LoopLimit {
             real_time_factor: rtf(render.median),
             real_time_factor_near_board: rtf(render_near_board.median),
+            real_time_factor_mujoco_planes: rtf(render_mujoco_planes.median),
+            render_mujoco_planes,
             physics,
             render,
             camera_rate_hz,
@@ -358,6 +394,14 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         r.limit.render_near_board.median,
         r.limit.real_time_factor_near_board,
         100.0 * r.real_time_factor / r.limit.real_time_factor_near_board
+    ));
+    s.push_str(&format!(
+        "CAM1 as raw MuJoCo + OSMesa draws it (every quad of the table's grid on every frame, the same image: {:.0} frames/s) \
+         allows {:.2}×: the loop runs at {:.2}× that limit ({:.0} %).\n\n",
+        r.limit.render_mujoco_planes.median,
+        r.limit.real_time_factor_mujoco_planes,
+        r.real_time_factor / r.limit.real_time_factor_mujoco_planes,
+        100.0 * r.real_time_factor / r.limit.real_time_factor_mujoco_planes
     ));
     s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) |\n|---|---:|---:|---:|\n");
     for ((n, per), (_, mean, worst)) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()) {

@@ -1,4 +1,5 @@
-//! Links the system MuJoCo 2.2.2 and compiles the error-guard shim (`shim/guard.c`).
+//! Links the system MuJoCo 2.2.2 and compiles the shim: the error guard (`shim/guard.c`) and the
+//! planes drawn where the camera looks (`shim/planes.c`).
 //!
 //! With the `regenerate` feature, also runs bindgen over the system headers and overwrites
 //! `src/bindings.rs` (a deliberate developer action; the file is checked in).
@@ -7,10 +8,13 @@
 const HEADER_DIR: &str = "/usr/include/mujoco";
 
 fn main() {
-    println!("cargo:rerun-if-changed=shim/guard.c");
+    for file in ["shim/guard.c", "shim/planes.c", "shim/planes.h"] {
+        println!("cargo:rerun-if-changed={file}");
+    }
     println!("cargo:rerun-if-changed=build.rs");
     cc::Build::new()
         .file("shim/guard.c")
+        .file("shim/planes.c")
         .include("/usr/include")
         .flag_if_supported("-std=c11")
         .warnings(true)

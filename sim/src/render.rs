@@ -147,6 +147,10 @@ pub struct Renderer {
     context: Box<sys::mjrContext>,
     option: Box<sys::mjvOption>,
     camera: Box<sys::mjvCamera>,
+    /// The planes' grids and display lists (`mujoco-sys/shim/planes.c`), never null.
+    planes: *mut sys::guard::vf_planes,
+    /// Draw only the plane quads the camera may see (the default; the same image).
+    cull_planes: bool,
     width: u32,
     height: u32,
     raw_rgb: Vec<u8>,
@@ -218,6 +222,17 @@ impl Renderer {
             }
             return Err(RenderError::MuJoCo(msg));
         }
+        // SAFETY: the context is current and made for this model.
+        let planes = unsafe { sys::guard::vf_make_planes(sim.raw_model(), context.as_ref()) };
+        if planes.is_null() {
+            // SAFETY: as above; each is freed once, here.
+            unsafe {
+                sys::mjr_freeContext(context.as_mut());
+                sys::mjv_freeScene(scene.as_mut());
+                OSMesaDestroyContext(ctx);
+            }
+            return Err(RenderError::MuJoCo("no memory or display lists for the planes' grids".into()));
+        }
         let n = (width * height) as usize;
         Ok(Renderer {
             ctx,
@@ -226,6 +241,8 @@ impl Renderer {
             context,
             option,
             camera,
+            planes,
+            cull_planes: true,
             width,
             height,
             raw_rgb: vec![0; 3 * n],
@@ -236,6 +253,24 @@ impl Renderer {
 
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)
+    }
+
+    /// Whether planes are drawn only where the camera may see them (default `true`), or with
+    /// MuJoCo's own display lists, every quad of their grid on every frame. The image is the
+    /// same either way, bit for bit (tested); culling saves the software rasteriser the
+    /// transform of the quads it would clip (half of a CAM1 frame over the study's table).
+    pub fn set_plane_culling(&mut self, on: bool) {
+        self.cull_planes = on;
+    }
+
+    /// Plane quads drawn in the last render (all of their grids without culling: then 0 is
+    /// reported, since MuJoCo's lists do not count).
+    pub fn plane_quads_drawn(&self) -> u32 {
+        if !self.cull_planes {
+            return 0;
+        }
+        // SAFETY: planes is live for the renderer's lifetime; the call reads one integer.
+        unsafe { sys::guard::vf_planes_drawn_quads(self.planes) }.max(0) as u32
     }
 
     /// Renders a fixed camera into `frame` (buffers reused across calls).
@@ -262,6 +297,7 @@ impl Renderer {
                     self.camera.as_mut(),
                     self.scene.as_mut(),
                     self.context.as_mut(),
+                    if self.cull_planes { self.planes } else { std::ptr::null_mut() },
                     w as i32,
                     h as i32,
                     self.raw_rgb.as_mut_ptr(),
@@ -320,6 +356,7 @@ impl Drop for Renderer {
         // SAFETY: freeing what new() made, with our context current.
         unsafe {
             OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4);
+            sys::guard::vf_free_planes(self.planes);
             sys::mjr_freeContext(self.context.as_mut());
             sys::mjv_freeScene(self.scene.as_mut());
             OSMesaDestroyContext(self.ctx);

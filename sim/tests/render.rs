@@ -248,3 +248,40 @@ fn renderers_on_two_threads_give_the_frames_of_one() {
     assert_ne!(alone[0], alone[1], "the two runs should see different scenes");
     assert!(alone == together, "frames rendered concurrently differ from those rendered alone");
 }
+
+/// Planes drawn only where the camera may see them give MuJoCo's own image, bit for bit, colour
+/// and depth: CAM1 and CAM2 at 640×480 and 320×240, the remote arm at 40 random joint
+/// configurations around home (some look at the board, some along the table to its edge, some
+/// up). The culled frames of CAM1 draw a small part of the table's 30 400 quads.
+#[test]
+fn culled_planes_give_mujocos_own_frames() {
+    use rand::{Rng, SeedableRng};
+    let mut sim = home();
+    let arm = sim.arm("remote_").unwrap();
+    let home_q = sim.arm_state(&arm).unwrap().q;
+    let cams = [sim.camera("cam1").unwrap(), sim.camera("cam2").unwrap()];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    let (mut most_cam1_quads, mut frames) = (0u32, 0);
+    for (w, h) in [(640, 480), (320, 240)] {
+        let mut culled = Renderer::new(&sim, w, h).unwrap();
+        let mut full = Renderer::new(&sim, w, h).unwrap();
+        full.set_plane_culling(false);
+        for k in 0..40 {
+            let spread = if k < 20 { 0.3 } else { 1.5 };
+            let q = home_q.map(|v| v + spread * rng.random_range(-1.0..1.0));
+            sim.set_arm_state(&arm, &q, &ArmVector::zeros()).unwrap();
+            for (c, &cam) in cams.iter().enumerate() {
+                let a = culled.render(&mut sim, cam, Channels::RgbDepth).unwrap();
+                let b = full.render(&mut sim, cam, Channels::RgbDepth).unwrap();
+                assert!(a.rgb == b.rgb, "colour differs: {w}x{h}, configuration {k}, camera {c}");
+                assert!(a.depth_m == b.depth_m, "depth differs: {w}x{h}, configuration {k}, camera {c}");
+                if c == 0 && k < 20 {
+                    most_cam1_quads = most_cam1_quads.max(culled.plane_quads_drawn());
+                }
+                frames += 1;
+            }
+        }
+    }
+    assert_eq!(frames, 160);
+    assert!(most_cam1_quads > 0 && most_cam1_quads < 3000, "CAM1 near home drew up to {most_cam1_quads} table quads");
+}

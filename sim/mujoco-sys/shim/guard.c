@@ -14,6 +14,8 @@
 #include <string.h>
 #include <mujoco/mujoco.h>
 
+#include "planes.h"
+
 static _Thread_local jmp_buf *vf_jump = NULL;
 static _Thread_local char vf_error[1024];
 static _Thread_local char vf_warning[1024];
@@ -92,14 +94,30 @@ int vf_make_context(const mjModel *m, mjrContext *con, int font_scale) {
 }
 
 /* Updates the abstract scene from (m, d) for camera cam, renders it offscreen and reads back the
- * viewport. rgb (3 bytes per pixel) or depth may be NULL. */
-int vf_render(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn,
-              mjrContext *con, int width, int height, unsigned char *rgb, float *depth) {
+ * viewport. rgb (3 bytes per pixel) or depth may be NULL. With planes (planes.c), the planes are
+ * drawn from lists holding only the quads the camera may see; NULL draws MuJoCo's own. */
+static int render_guarded(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn,
+                          mjrContext *con, vf_planes *planes, int width, int height, unsigned char *rgb,
+                          float *depth) {
   VF_GUARD_BEGIN
   mjrRect viewport = {0, 0, width, height};
   mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
+  if (planes && !scn->enabletransform) {
+    vf_cull_planes(planes, scn, width, height);
+    con->basePlane = vf_planes_base(planes);
+  }
   mjr_setBuffer(mjFB_OFFSCREEN, con);
   mjr_render(viewport, scn, con);
   mjr_readPixels(rgb, depth, viewport, con);
   VF_GUARD_END
+}
+
+int vf_render(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn, mjrContext *con,
+              vf_planes *planes, int width, int height, unsigned char *rgb, float *depth) {
+  /* MuJoCo's own plane lists are the context's again after every render, failed or not (its
+   * mjr_freeContext deletes the range basePlane points at). */
+  unsigned mujoco_planes = con->basePlane;
+  int rc = render_guarded(m, d, opt, cam, scn, con, planes, width, height, rgb, depth);
+  con->basePlane = mujoco_planes;
+  return rc;
 }

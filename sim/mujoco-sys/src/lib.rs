@@ -22,6 +22,12 @@ pub mod guard {
     use super::*;
     use std::os::raw::{c_char, c_int, c_uchar, c_ulong};
 
+    /// Opaque: the planes' grids and display lists (`shim/planes.c`).
+    #[repr(C)]
+    pub struct vf_planes {
+        _private: [u8; 0],
+    }
+
     extern "C" {
         pub fn vf_install_handlers();
         pub fn vf_last_error() -> *const c_char;
@@ -32,6 +38,13 @@ pub mod guard {
         pub fn vf_make_data(m: *const mjModel, out: *mut *mut mjData) -> c_int;
         pub fn vf_step1(m: *const mjModel, d: *mut mjData) -> c_int;
         pub fn vf_step2(m: *const mjModel, d: *mut mjData) -> c_int;
+        /// Planes drawn only where the camera may see them (`shim/planes.c`); the context that
+        /// `con` belongs to must be current. Null when out of memory.
+        pub fn vf_make_planes(m: *const mjModel, con: *const mjrContext) -> *mut vf_planes;
+        /// Frees what [`vf_make_planes`] made, with its context current; null is ignored.
+        pub fn vf_free_planes(p: *mut vf_planes);
+        /// Quads drawn for the planes in the last render that was given `p`.
+        pub fn vf_planes_drawn_quads(p: *const vf_planes) -> c_int;
         pub fn vf_make_context(m: *const mjModel, con: *mut mjrContext, font_scale: c_int) -> c_int;
         pub fn vf_render(
             m: *const mjModel,
@@ -40,6 +53,7 @@ pub mod guard {
             cam: *mut mjvCamera,
             scn: *mut mjvScene,
             con: *mut mjrContext,
+            planes: *mut vf_planes,
             width: c_int,
             height: c_int,
             rgb: *mut c_uchar,
