@@ -263,13 +263,12 @@ fn orient(quad: &[P2; 4], image: &GrayImage, threshold: u8, params: &DetectorPar
         // when an odd number of them lie to its right.
         let row = RowCrossings::new(quad, v as f64);
         let pixels = &image.data[(v * image.width) as usize..((v + 1) * image.width) as usize];
-        for u in u0..=u1 {
-            let p = (u as f64, v as f64);
-            if pixels[u as usize] <= threshold && row.inside(p.0) {
+        row.for_each_inside(u0, u1, |u| {
+            if pixels[u as usize] <= threshold {
                 n += 1;
-                sum += dot(sub(p, c), ex);
+                sum += dot(sub((u as f64, v as f64), c), ex);
             }
-        }
+        });
     }
     if n == 0 {
         return None;
@@ -323,8 +322,39 @@ impl RowCrossings {
         row
     }
 
+    #[cfg(test)]
     fn inside(&self, x: f64) -> bool {
         self.x[..self.n].iter().filter(|&&c| x < c).count() % 2 == 1
+    }
+
+    /// Calls `f(u)` for every integer u in `u0..=u1` with `inside(u)`, in increasing order,
+    /// without testing the others: with the crossings sorted, c₀ ≤ … ≤ c_{n−1}, the count of
+    /// crossings greater than u is n − j on the span ⌈c_{j−1}⌉ ≤ u < ⌈c_j⌉, so the inside spans are
+    /// those with n − j odd. A NaN crossing never counts in `inside` (u < NaN is false) and is
+    /// left out here too.
+    fn for_each_inside(&self, u0: u32, u1: u32, mut f: impl FnMut(u32)) {
+        let mut c = [0.0f64; 4];
+        let mut n = 0;
+        for &x in &self.x[..self.n] {
+            if !x.is_nan() {
+                c[n] = x;
+                n += 1;
+            }
+        }
+        c[..n].sort_unstable_by(f64::total_cmp);
+        // The first integer u ≥ x, clamped to u0..=u1 + 1.
+        let end = u1 as u64 + 1;
+        let first_at_or_after = |x: f64| -> u64 { x.ceil().clamp(u0 as f64, end as f64) as u64 };
+        for j in 0..=n {
+            if (n - j) % 2 == 0 {
+                continue;
+            }
+            let lo = if j == 0 { u0 as u64 } else { first_at_or_after(c[j - 1]) };
+            let hi = if j == n { end } else { first_at_or_after(c[j]) };
+            for u in lo..hi {
+                f(u as u32);
+            }
+        }
     }
 }
 
@@ -373,6 +403,39 @@ mod tests {
             }
         }
         assert!(inside_count > 100_000, "the quadrilaterals cover too little: {inside_count}");
+    }
+
+    /// The inside spans of a row hold exactly the pixels the point test finds inside, in
+    /// increasing order, for random quadrilaterals and random pixel ranges (some starting or
+    /// ending inside the outline, some beyond it), and for crossings that are NaN.
+    #[test]
+    fn inside_spans_are_the_inside_pixels_in_order() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let mut visited = 0;
+        for case in 0..2000 {
+            let mut q = [(0.0, 0.0); 4];
+            for p in q.iter_mut() {
+                *p = if case % 3 == 0 {
+                    (rng.random_range(0..40) as f64, rng.random_range(0..40) as f64)
+                } else {
+                    (rng.random_range(-5.0..45.0), rng.random_range(0.0..40.0))
+                };
+            }
+            let (u0, u1) = (rng.random_range(0..20u32), rng.random_range(20..41u32));
+            for v in 0..41 {
+                let row = super::RowCrossings::new(&q, v as f64);
+                let expected: Vec<u32> = (u0..=u1).filter(|&u| row.inside(u as f64)).collect();
+                let mut got = Vec::new();
+                row.for_each_inside(u0, u1, |u| got.push(u));
+                assert_eq!(got, expected, "{q:?} row {v}, pixels {u0}..={u1}");
+                visited += got.len();
+            }
+        }
+        assert!(visited > 50_000, "the quadrilaterals cover too little: {visited}");
+        let nan_row = super::RowCrossings { x: [3.5, f64::NAN, 9.0, 0.0], n: 3 };
+        let mut got = Vec::new();
+        nan_row.for_each_inside(0, 12, |u| got.push(u));
+        assert_eq!(got, (0..=12).filter(|&u| nan_row.inside(u as f64)).collect::<Vec<_>>());
     }
 
     /// Random scenes of rotated bright boxes (some with a dark slot, some with bright pins in

@@ -149,7 +149,7 @@ fn render_samples(scene: &Path, width: u32, height: u32, channels: Channels, fra
     }
     let cam = sim.camera("cam1")?;
     let mut renderer = Renderer::new(&sim, width, height)?;
-    renderer.set_plane_culling(!view.mujoco_planes);
+    renderer.set_mujoco_reference(view.mujoco_planes);
     let mut frame = Frame::default();
     renderer.render_into(&mut sim, cam, channels, &mut frame)?; // warm-up
     let mut samples = Vec::new();

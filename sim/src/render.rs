@@ -149,11 +149,14 @@ pub struct Renderer {
     camera: Box<sys::mjvCamera>,
     /// The planes' grids and display lists (`mujoco-sys/shim/planes.c`), never null.
     planes: *mut sys::guard::vf_planes,
-    /// Draw only the plane quads the camera may see (the default; the same image).
-    cull_planes: bool,
+    /// Draw and read back with MuJoCo's own calls only (its plane lists, `mjr_readPixels`' RGB)
+    /// instead of the faster paths that give the same image (the default: `false`).
+    mujoco_reference: bool,
     width: u32,
     height: u32,
     raw_rgb: Vec<u8>,
+    /// The colour as Mesa reads it fastest (RGBA), bottom row first.
+    raw_rgba: Vec<u8>,
     raw_depth: Vec<f32>,
     /// The model whose meshes and textures the context holds.
     model: crate::sim::ModelKey,
@@ -242,10 +245,11 @@ impl Renderer {
             option,
             camera,
             planes,
-            cull_planes: true,
+            mujoco_reference: false,
             width,
             height,
             raw_rgb: vec![0; 3 * n],
+            raw_rgba: vec![0; 4 * n],
             raw_depth: vec![0.0; n],
             model: sim.model_key(),
         })
@@ -255,18 +259,21 @@ impl Renderer {
         (self.width, self.height)
     }
 
-    /// Whether planes are drawn only where the camera may see them (default `true`), or with
-    /// MuJoCo's own display lists, every quad of their grid on every frame. The image is the
-    /// same either way, bit for bit (tested); culling saves the software rasteriser the
-    /// transform of the quads it would clip (half of a CAM1 frame over the study's table).
-    pub fn set_plane_culling(&mut self, on: bool) {
-        self.cull_planes = on;
+    /// Whether frames are drawn and read back by MuJoCo's own calls alone (`on`), or, the
+    /// default, by two faster paths that give the same image, bit for bit (tested):
+    /// - planes drawn only where the camera may see them (`mujoco-sys/shim/planes.c`), where
+    ///   MuJoCo's display lists hold every quad of their grid, which the software rasteriser
+    ///   transforms on every frame (half of a CAM1 frame over the study's table);
+    /// - the colour read back as RGBA, which Mesa copies as it is, and its alpha dropped here,
+    ///   where `mjr_readPixels` asks for RGB, which Mesa converts in a scalar loop.
+    pub fn set_mujoco_reference(&mut self, on: bool) {
+        self.mujoco_reference = on;
     }
 
-    /// Plane quads drawn in the last render (all of their grids without culling: then 0 is
-    /// reported, since MuJoCo's lists do not count).
+    /// Plane quads drawn in the last render (0 with [`Renderer::set_mujoco_reference`] on,
+    /// since MuJoCo's lists do not count).
     pub fn plane_quads_drawn(&self) -> u32 {
-        if !self.cull_planes {
+        if self.mujoco_reference {
             return 0;
         }
         // SAFETY: planes is live for the renderer's lifetime; the call reads one integer.
@@ -283,6 +290,7 @@ impl Renderer {
         self.camera.type_ = sys::mjCAMERA_FIXED as i32;
         self.camera.fixedcamid = cam.0 as i32;
         let want_depth = channels == Channels::RgbDepth;
+        let mut rgba_read: std::os::raw::c_int = 0;
         {
             // SAFETY: the context and buffers belong to self; sizes match the viewport.
             unsafe {
@@ -297,10 +305,12 @@ impl Renderer {
                     self.camera.as_mut(),
                     self.scene.as_mut(),
                     self.context.as_mut(),
-                    if self.cull_planes { self.planes } else { std::ptr::null_mut() },
+                    if self.mujoco_reference { std::ptr::null_mut() } else { self.planes },
                     w as i32,
                     h as i32,
                     self.raw_rgb.as_mut_ptr(),
+                    if self.mujoco_reference { std::ptr::null_mut() } else { self.raw_rgba.as_mut_ptr() },
+                    &mut rgba_read,
                     depth_ptr,
                 );
                 if rc != 0 {
@@ -312,9 +322,17 @@ impl Renderer {
         frame.width = w;
         frame.height = h;
         frame.rgb.resize(row * h as usize, 0);
-        for y in 0..h as usize {
-            let src = &self.raw_rgb[(h as usize - 1 - y) * row..(h as usize - y) * row];
-            frame.rgb[y * row..(y + 1) * row].copy_from_slice(src);
+        if rgba_read != 0 {
+            let row4 = 4 * w as usize;
+            for (y, dst) in frame.rgb.chunks_exact_mut(row).enumerate() {
+                let src = &self.raw_rgba[(h as usize - 1 - y) * row4..(h as usize - y) * row4];
+                drop_alpha(src, dst);
+            }
+        } else {
+            for y in 0..h as usize {
+                let src = &self.raw_rgb[(h as usize - 1 - y) * row..(h as usize - y) * row];
+                frame.rgb[y * row..(y + 1) * row].copy_from_slice(src);
+            }
         }
         if want_depth {
             let (extent, znear, zfar) = sim.depth_params();
@@ -343,6 +361,23 @@ impl Renderer {
     }
 }
 
+/// RGBA pixels to RGB: every fourth byte left out. Four pixels at a time as three
+/// little-endian words (R0 G0 B0 R1 | G1 B1 R2 G2 | B2 R3 G3 B3), the rest one by one.
+fn drop_alpha(rgba: &[u8], rgb: &mut [u8]) {
+    let mut src = rgba.chunks_exact(16);
+    let mut dst = rgb.chunks_exact_mut(12);
+    for (d, s) in (&mut dst).zip(&mut src) {
+        let p = |k: usize| u32::from_le_bytes([s[4 * k], s[4 * k + 1], s[4 * k + 2], s[4 * k + 3]]);
+        let (p0, p1, p2, p3) = (p(0), p(1), p(2), p(3));
+        d[0..4].copy_from_slice(&((p0 & 0x00FF_FFFF) | (p1 << 24)).to_le_bytes());
+        d[4..8].copy_from_slice(&(((p1 >> 8) & 0xFFFF) | (p2 << 16)).to_le_bytes());
+        d[8..12].copy_from_slice(&(((p2 >> 16) & 0xFF) | (p3 << 8)).to_le_bytes());
+    }
+    for (d, s) in dst.into_remainder().chunks_exact_mut(3).zip(src.remainder().chunks_exact(4)) {
+        d.copy_from_slice(&s[..3]);
+    }
+}
+
 /// MuJoCo cameras look along −z with y up; the optical frame looks along +z with y down: a
 /// rotation by π about the camera's x axis.
 pub fn optical_from_mujoco(world_from_mj_cam: Isometry3<f64>) -> Isometry3<f64> {
@@ -366,6 +401,19 @@ impl Drop for Renderer {
 
 #[cfg(test)]
 mod tests {
+    /// The word-wise alpha drop is the byte-wise one, for lengths that are and are not
+    /// multiples of four pixels.
+    #[test]
+    fn dropping_alpha_keeps_every_colour_byte_in_order() {
+        for pixels in [0usize, 1, 3, 4, 5, 17, 640] {
+            let rgba: Vec<u8> = (0..4 * pixels).map(|i| (i * 37 % 251) as u8).collect();
+            let mut rgb = vec![0u8; 3 * pixels];
+            super::drop_alpha(&rgba, &mut rgb);
+            let expected: Vec<u8> = rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+            assert_eq!(rgb, expected, "{pixels} pixels");
+        }
+    }
+
     /// Every RGB triple: the AVX2 path gives the portable path's byte.
     #[test]
     #[cfg(target_arch = "x86_64")]

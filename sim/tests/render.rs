@@ -265,7 +265,7 @@ fn culled_planes_give_mujocos_own_frames() {
     for (w, h) in [(640, 480), (320, 240)] {
         let mut culled = Renderer::new(&sim, w, h).unwrap();
         let mut full = Renderer::new(&sim, w, h).unwrap();
-        full.set_plane_culling(false);
+        full.set_mujoco_reference(true);
         for k in 0..40 {
             let spread = if k < 20 { 0.3 } else { 1.5 };
             let q = home_q.map(|v| v + spread * rng.random_range(-1.0..1.0));

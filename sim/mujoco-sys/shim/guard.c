@@ -9,10 +9,13 @@
  *
  * All state is thread-local, so simulations on different threads do not see each other's errors.
  */
+#define GL_GLEXT_PROTOTYPES
 #include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
 #include <mujoco/mujoco.h>
+
+#include <GL/gl.h>
 
 #include "planes.h"
 
@@ -93,12 +96,32 @@ int vf_make_context(const mjModel *m, mjrContext *con, int font_scale) {
   VF_GUARD_END
 }
 
+/* Reads the offscreen viewport as RGBA (4 bytes per pixel), which Mesa copies from its RGBA8
+ * colour buffer as it is, where mjr_readPixels' RGB makes it drop the alpha byte of every pixel
+ * in a scalar loop: the same R, G, B bytes. Only without multisampling (MuJoCo's resolve blit is
+ * not repeated here): returns 0 when it read nothing. Depth as mjr_readPixels reads it. */
+static int read_rgba(mjrRect viewport, const mjrContext *con, unsigned char *rgba, float *depth) {
+  if (con->offSamples) {
+    return 0;
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, con->offFBO);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(viewport.left, viewport.bottom, viewport.width, viewport.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
+  if (depth) {
+    glReadPixels(viewport.left, viewport.bottom, viewport.width, viewport.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth);
+  }
+  mjr_restoreBuffer(con);
+  return 1;
+}
+
 /* Updates the abstract scene from (m, d) for camera cam, renders it offscreen and reads back the
- * viewport. rgb (3 bytes per pixel) or depth may be NULL. With planes (planes.c), the planes are
- * drawn from lists holding only the quads the camera may see; NULL draws MuJoCo's own. */
+ * viewport. With planes (planes.c), the planes are drawn from lists holding only the quads the
+ * camera may see; NULL draws MuJoCo's own. The colour comes back as RGBA into rgba when it is not
+ * NULL and the context has no multisampling (*rgba_read = 1), else as RGB into rgb; rgb or
+ * depth may be NULL. */
 static int render_guarded(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn,
                           mjrContext *con, vf_planes *planes, int width, int height, unsigned char *rgb,
-                          float *depth) {
+                          unsigned char *rgba, int *rgba_read, float *depth) {
   VF_GUARD_BEGIN
   mjrRect viewport = {0, 0, width, height};
   mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
@@ -108,16 +131,20 @@ static int render_guarded(const mjModel *m, mjData *d, const mjvOption *opt, mjv
   }
   mjr_setBuffer(mjFB_OFFSCREEN, con);
   mjr_render(viewport, scn, con);
-  mjr_readPixels(rgb, depth, viewport, con);
+  *rgba_read = rgba ? read_rgba(viewport, con, rgba, depth) : 0;
+  if (!*rgba_read) {
+    mjr_readPixels(rgb, depth, viewport, con);
+  }
   VF_GUARD_END
 }
 
 int vf_render(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn, mjrContext *con,
-              vf_planes *planes, int width, int height, unsigned char *rgb, float *depth) {
+              vf_planes *planes, int width, int height, unsigned char *rgb, unsigned char *rgba, int *rgba_read,
+              float *depth) {
   /* MuJoCo's own plane lists are the context's again after every render, failed or not (its
    * mjr_freeContext deletes the range basePlane points at). */
   unsigned mujoco_planes = con->basePlane;
-  int rc = render_guarded(m, d, opt, cam, scn, con, planes, width, height, rgb, depth);
+  int rc = render_guarded(m, d, opt, cam, scn, con, planes, width, height, rgb, rgba, rgba_read, depth);
   con->basePlane = mujoco_planes;
   return rc;
 }

@@ -57,6 +57,8 @@ pub mod guard {
             width: c_int,
             height: c_int,
             rgb: *mut c_uchar,
+            rgba: *mut c_uchar,
+            rgba_read: *mut c_int,
             depth: *mut f32,
         ) -> c_int;
     }
