@@ -114,13 +114,14 @@ fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames:
 struct View {
     /// The remote tool's end-effector site, placed by IK; `None`: the home keyframe.
     tool_pose: Option<Isometry3<f64>>,
-    /// Planes drawn with MuJoCo's own lists (every quad of the table's grid) instead of the
-    /// quads the camera may see (the same image, `Renderer::set_plane_culling`).
-    mujoco_planes: bool,
+    /// Drawn and read back by MuJoCo's own calls alone (every quad of the table's grid, RGB
+    /// read back by `mjr_readPixels`) instead of the renderer's faster paths (the same image,
+    /// `Renderer::set_mujoco_reference`).
+    mujoco_reference: bool,
 }
 
 impl View {
-    const HOME: View = View { tool_pose: None, mujoco_planes: false };
+    const HOME: View = View { tool_pose: None, mujoco_reference: false };
 }
 
 fn render_figure(width: u32, height: u32, channels: Channels, frames: usize, at: Option<&str>, samples: Vec<f64>) -> Figure {
@@ -149,7 +150,7 @@ fn render_samples(scene: &Path, width: u32, height: u32, channels: Channels, fra
     }
     let cam = sim.camera("cam1")?;
     let mut renderer = Renderer::new(&sim, width, height)?;
-    renderer.set_mujoco_reference(view.mujoco_planes);
+    renderer.set_mujoco_reference(view.mujoco_reference);
     let mut frame = Frame::default();
     renderer.render_into(&mut sim, cam, channels, &mut frame)?; // warm-up
     let mut samples = Vec::new();
@@ -181,8 +182,8 @@ pub fn run(scene: &Path, quick: bool) -> Result<Report> {
             480,
             Channels::Rgb,
             frames,
-            Some("MuJoCo's own plane lists"),
-            render_samples(scene, 640, 480, Channels::Rgb, frames, reps, View { tool_pose: None, mujoco_planes: true })?,
+            Some("MuJoCo's own calls"),
+            render_samples(scene, 640, 480, Channels::Rgb, frames, reps, View { tool_pose: None, mujoco_reference: true })?,
         ),
         render_fps(scene, 640, 480, Channels::RgbDepth, frames, reps)?,
         render_fps(scene, 320, 240, Channels::Rgb, frames, reps)?,
@@ -253,11 +254,11 @@ pub struct LoopLimit {
     /// target F (the board fills more of the image, and llvmpipe's cost grows with covered pixels).
     pub render_near_board: Figure,
     pub real_time_factor_near_board: f64,
-    /// The same with every plane drawn by MuJoCo's own display list, every quad of the table's
-    /// grid on every frame (the renderer before it culled them; the same image): the limit as
-    /// raw MuJoCo + OSMesa sets it.
-    pub render_mujoco_planes: Figure,
-    pub real_time_factor_mujoco_planes: f64,
+    /// The same with CAM1 drawn and read back by MuJoCo's own calls alone, every quad of the
+    /// table's grid on every frame and RGB from `mjr_readPixels` (the renderer before its
+    /// faster paths; the same image): the limit as raw MuJoCo + OSMesa sets it.
+    pub render_mujoco_reference: Figure,
+    pub real_time_factor_mujoco_reference: f64,
 }
 
 /// The limit's measurements, taken in rounds between the loop's trials so that both see the
@@ -270,7 +271,7 @@ struct LimitSamples {
     ncon: usize,
     render: Vec<f64>,
     render_near_board: Vec<f64>,
-    render_mujoco_planes: Vec<f64>,
+    render_mujoco_reference: Vec<f64>,
 }
 
 const LIMIT_PHYSICS_STEPS: usize = 20_000;
@@ -289,7 +290,7 @@ impl LimitSamples {
             ncon: 0,
             render: Vec::new(),
             render_near_board: Vec::new(),
-            render_mujoco_planes: Vec::new(),
+            render_mujoco_reference: Vec::new(),
         })
     }
 
@@ -300,10 +301,10 @@ impl LimitSamples {
         self.physics.extend(physics);
         self.ncon = ncon;
         self.render.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?);
-        let near_board = View { tool_pose: Some(self.above_f), mujoco_planes: false };
+        let near_board = View { tool_pose: Some(self.above_f), mujoco_reference: false };
         self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, near_board)?);
-        let mujoco_planes = View { tool_pose: None, mujoco_planes: true };
-        self.render_mujoco_planes.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, mujoco_planes)?);
+        let mujoco_reference = View { tool_pose: None, mujoco_reference: true };
+        self.render_mujoco_reference.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, mujoco_reference)?);
         Ok(())
     }
 
@@ -313,14 +314,14 @@ impl LimitSamples {
             figure(PHYSICS_FREE, "steps/s", self.physics, format!("{LIMIT_PHYSICS_STEPS} steps per repetition, ncon = {}", self.ncon));
         let render = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, None, self.render);
         let render_near_board = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("tool 15 mm above F"), self.render_near_board);
-        let render_mujoco_planes =
-            render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("MuJoCo's own plane lists"), self.render_mujoco_planes);
+        let render_mujoco_reference =
+            render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("MuJoCo's own calls"), self.render_mujoco_reference);
         let rtf = |fps: f64| 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / fps);
         LoopLimit {
             real_time_factor: rtf(render.median),
             real_time_factor_near_board: rtf(render_near_board.median),
-            real_time_factor_mujoco_planes: rtf(render_mujoco_planes.median),
-            render_mujoco_planes,
+            real_time_factor_mujoco_reference: rtf(render_mujoco_reference.median),
+            render_mujoco_reference,
             physics,
             render,
             camera_rate_hz,
@@ -396,12 +397,12 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         100.0 * r.real_time_factor / r.limit.real_time_factor_near_board
     ));
     s.push_str(&format!(
-        "CAM1 as raw MuJoCo + OSMesa draws it (every quad of the table's grid on every frame, the same image: {:.0} frames/s) \
+        "CAM1 as raw MuJoCo + OSMesa draws and reads it (every quad of the table's grid on every frame, RGB from mjr_readPixels; the same image: {:.0} frames/s) \
          allows {:.2}×: the loop runs at {:.2}× that limit ({:.0} %).\n\n",
-        r.limit.render_mujoco_planes.median,
-        r.limit.real_time_factor_mujoco_planes,
-        r.real_time_factor / r.limit.real_time_factor_mujoco_planes,
-        100.0 * r.real_time_factor / r.limit.real_time_factor_mujoco_planes
+        r.limit.render_mujoco_reference.median,
+        r.limit.real_time_factor_mujoco_reference,
+        r.real_time_factor / r.limit.real_time_factor_mujoco_reference,
+        100.0 * r.real_time_factor / r.limit.real_time_factor_mujoco_reference
     ));
     s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) |\n|---|---:|---:|---:|\n");
     for ((n, per), (_, mean, worst)) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()) {

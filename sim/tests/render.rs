@@ -249,12 +249,12 @@ fn renderers_on_two_threads_give_the_frames_of_one() {
     assert!(alone == together, "frames rendered concurrently differ from those rendered alone");
 }
 
-/// Planes drawn only where the camera may see them give MuJoCo's own image, bit for bit, colour
-/// and depth: CAM1 and CAM2 at 640×480 and 320×240, the remote arm at 40 random joint
+/// The renderer's faster paths (planes drawn only where the camera may see them, colour read back
+/// as RGBA) give the image of MuJoCo's own calls, bit for bit, colour and depth: CAM1 and CAM2 at 640×480 and 320×240, the remote arm at 40 random joint
 /// configurations around home (some look at the board, some along the table to its edge, some
 /// up). The culled frames of CAM1 draw a small part of the table's 30 400 quads.
 #[test]
-fn culled_planes_give_mujocos_own_frames() {
+fn the_fast_paths_give_mujocos_own_frames() {
     use rand::{Rng, SeedableRng};
     let mut sim = home();
     let arm = sim.arm("remote_").unwrap();
