@@ -378,6 +378,20 @@ fn inside(q: &[P2; 4], p: P2) -> bool {
 mod tests {
     use rand::{Rng, SeedableRng};
 
+    /// A random quadrilateral in the 40-pixel square (x in `x_px`): corners on whole pixels when
+    /// `on_pixels` (horizontal sides, vertices on rows), anywhere otherwise.
+    fn random_quad(rng: &mut impl Rng, on_pixels: bool, x_px: std::ops::Range<f64>) -> [super::P2; 4] {
+        let mut q = [(0.0, 0.0); 4];
+        for p in q.iter_mut() {
+            *p = if on_pixels {
+                (rng.random_range(0..40) as f64, rng.random_range(0..40) as f64)
+            } else {
+                (rng.random_range(x_px.clone()), rng.random_range(0.0..40.0))
+            };
+        }
+        q
+    }
+
     /// The per-row crossings decide every pixel as the per-point crossing test does, on random
     /// quadrilaterals (convex or not, some with horizontal sides and vertices on pixel rows).
     #[test]
@@ -385,14 +399,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         let mut inside_count = 0;
         for case in 0..2000 {
-            let mut q = [(0.0, 0.0); 4];
-            for p in q.iter_mut() {
-                *p = if case % 3 == 0 {
-                    (rng.random_range(0..40) as f64, rng.random_range(0..40) as f64)
-                } else {
-                    (rng.random_range(0.0..40.0), rng.random_range(0.0..40.0))
-                };
-            }
+            let q = random_quad(&mut rng, case % 3 == 0, 0.0..40.0);
             for v in 0..41 {
                 let row = super::RowCrossings::new(&q, v as f64);
                 for u in 0..41 {
@@ -413,14 +420,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
         let mut visited = 0;
         for case in 0..2000 {
-            let mut q = [(0.0, 0.0); 4];
-            for p in q.iter_mut() {
-                *p = if case % 3 == 0 {
-                    (rng.random_range(0..40) as f64, rng.random_range(0..40) as f64)
-                } else {
-                    (rng.random_range(-5.0..45.0), rng.random_range(0.0..40.0))
-                };
-            }
+            let q = random_quad(&mut rng, case % 3 == 0, -5.0..45.0);
             let (u0, u1) = (rng.random_range(0..20u32), rng.random_range(20..41u32));
             for v in 0..41 {
                 let row = super::RowCrossings::new(&q, v as f64);

@@ -103,10 +103,10 @@ fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
     ))
 }
 
-/// Render fps of CAM1 in the home keyframe.
-fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames: usize, reps: usize) -> Result<Figure> {
-    let samples = render_samples(scene, width, height, channels, frames, reps, View::HOME)?;
-    Ok(render_figure(width, height, channels, frames, None, samples))
+/// Render fps of CAM1 seen from `view`.
+fn render_fps(scene: &Path, width: u32, height: u32, channels: Channels, frames: usize, reps: usize, view: View) -> Result<Figure> {
+    let samples = render_samples(scene, width, height, channels, frames, reps, view)?;
+    Ok(render_figure(width, height, channels, frames, view.name, samples))
 }
 
 /// Where CAM1 looks from, and how the planes are drawn.
@@ -118,10 +118,13 @@ struct View {
     /// read back by `mjr_readPixels`) instead of the renderer's faster paths (the same image,
     /// `Renderer::set_mujoco_reference`).
     mujoco_reference: bool,
+    /// How the figure names it; `None` for the home keyframe with the faster paths.
+    name: Option<&'static str>,
 }
 
 impl View {
-    const HOME: View = View { tool_pose: None, mujoco_reference: false };
+    const HOME: View = View { tool_pose: None, mujoco_reference: false, name: None };
+    const MUJOCO_REFERENCE: View = View { tool_pose: None, mujoco_reference: true, name: Some("MuJoCo's own calls") };
 }
 
 fn render_figure(width: u32, height: u32, channels: Channels, frames: usize, at: Option<&str>, samples: Vec<f64>) -> Figure {
@@ -176,18 +179,11 @@ pub fn run(scene: &Path, quick: bool) -> Result<Report> {
     let figures = vec![
         physics_free(scene, steps, reps)?,
         physics_contact(scene, steps, reps)?,
-        render_fps(scene, 640, 480, Channels::Rgb, frames, reps)?,
-        render_figure(
-            640,
-            480,
-            Channels::Rgb,
-            frames,
-            Some("MuJoCo's own calls"),
-            render_samples(scene, 640, 480, Channels::Rgb, frames, reps, View { tool_pose: None, mujoco_reference: true })?,
-        ),
-        render_fps(scene, 640, 480, Channels::RgbDepth, frames, reps)?,
-        render_fps(scene, 320, 240, Channels::Rgb, frames, reps)?,
-        render_fps(scene, 320, 240, Channels::RgbDepth, frames, reps)?,
+        render_fps(scene, 640, 480, Channels::Rgb, frames, reps, View::HOME)?,
+        render_fps(scene, 640, 480, Channels::Rgb, frames, reps, View::MUJOCO_REFERENCE)?,
+        render_fps(scene, 640, 480, Channels::RgbDepth, frames, reps, View::HOME)?,
+        render_fps(scene, 320, 240, Channels::Rgb, frames, reps, View::HOME)?,
+        render_fps(scene, 320, 240, Channels::RgbDepth, frames, reps, View::HOME)?,
     ];
     // Relative to the repository root when inside it: no machine path in committed results.
     let root = vfbench_sim::repo_root().canonicalize().ok();
@@ -266,7 +262,7 @@ pub struct LoopLimit {
 struct LimitSamples {
     scene: std::path::PathBuf,
     camera_size_px: [u32; 2],
-    above_f: Isometry3<f64>,
+    near_board: View,
     physics: Vec<f64>,
     ncon: usize,
     render: Vec<f64>,
@@ -282,10 +278,11 @@ impl LimitSamples {
         let scene = vfbench_sim::default_scene_path();
         let sim = Sim::load(&scene)?;
         let above_f = Isometry3::translation(0.0, 0.0, 0.015) * sim.site_pose(sim.site("socket_F")?)?;
+        let near_board = View { tool_pose: Some(above_f), mujoco_reference: false, name: Some("tool 15 mm above F") };
         Ok(LimitSamples {
             scene,
             camera_size_px,
-            above_f,
+            near_board,
             physics: Vec::new(),
             ncon: 0,
             render: Vec::new(),
@@ -301,10 +298,8 @@ impl LimitSamples {
         self.physics.extend(physics);
         self.ncon = ncon;
         self.render.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?);
-        let near_board = View { tool_pose: Some(self.above_f), mujoco_reference: false };
-        self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, near_board)?);
-        let mujoco_reference = View { tool_pose: None, mujoco_reference: true };
-        self.render_mujoco_reference.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, mujoco_reference)?);
+        self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, self.near_board)?);
+        self.render_mujoco_reference.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, View::MUJOCO_REFERENCE)?);
         Ok(())
     }
 
@@ -312,10 +307,10 @@ impl LimitSamples {
         let [w, h] = self.camera_size_px;
         let physics =
             figure(PHYSICS_FREE, "steps/s", self.physics, format!("{LIMIT_PHYSICS_STEPS} steps per repetition, ncon = {}", self.ncon));
-        let render = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, None, self.render);
-        let render_near_board = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("tool 15 mm above F"), self.render_near_board);
+        let render = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::HOME.name, self.render);
+        let render_near_board = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, self.near_board.name, self.render_near_board);
         let render_mujoco_reference =
-            render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some("MuJoCo's own calls"), self.render_mujoco_reference);
+            render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::MUJOCO_REFERENCE.name, self.render_mujoco_reference);
         let rtf = |fps: f64| 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / fps);
         LoopLimit {
             real_time_factor: rtf(render.median),

@@ -25,15 +25,14 @@
 #define TILE 4
 
 typedef struct {
-  int tiled;        /* 0: an infinite plane, drawn with MuJoCo's own list */
   int n[2];         /* cells along x and y */
-  double *line[2];  /* n[k] + 1 grid lines along axis k */
+  double *line[2];  /* n[k] + 1 grid lines along axis k; NULL for an infinite plane, which keeps
+                       MuJoCo's own list */
 } vf_plane;
 
 struct vf_planes {
   int nplane;
   unsigned base;     /* our lists: base + 0 → MuJoCo's default list, base + 1 + k → plane k */
-  unsigned mujoco;   /* MuJoCo's basePlane */
   vf_plane *plane;
   int drawn_quads;   /* quads in the lists of the last render (for tests and benchmarks) */
 };
@@ -93,7 +92,6 @@ vf_planes *vf_make_planes(const mjModel *m, const mjrContext *con) {
     free(p);
     return NULL;
   }
-  p->mujoco = con->basePlane;
   for (int i = 0, k = 0; i < m->ngeom; i++) {
     if (m->geom_type[i] != mjGEOM_PLANE) {
       continue;
@@ -108,7 +106,6 @@ vf_planes *vf_make_planes(const mjModel *m, const mjrContext *con) {
           return NULL;
         }
       }
-      pl->tiled = 1;
     }
   }
   p->base = glGenLists(p->nplane + 1);
@@ -119,7 +116,7 @@ vf_planes *vf_make_planes(const mjModel *m, const mjrContext *con) {
   /* Until a render recompiles them, every list calls MuJoCo's own. */
   for (int k = 0; k <= p->nplane; k++) {
     glNewList(p->base + k, GL_COMPILE);
-    glCallList(p->mujoco + k);
+    glCallList(con->basePlane + k);
     glEndList();
   }
   return p;
@@ -211,7 +208,7 @@ void vf_cull_planes(vf_planes *p, const mjvScene *scn, int width, int height) {
       continue;
     }
     const vf_plane *pl = p->plane + geom->dataid;
-    if (!pl->tiled) {
+    if (!pl->line[0]) {
       continue;
     }
     glNewList(p->base + 1 + geom->dataid, GL_COMPILE);
