@@ -223,7 +223,7 @@ pub struct LoopReport {
     pub seeds: Vec<u64>,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
-    /// Simulated seconds per wall-clock second.
+    /// Simulated seconds per wall-clock second, the detection in its own thread.
     pub real_time_factor: f64,
     /// Wall-clock seconds of each stage per simulated second.
     pub per_sim_second_s: Vec<(String, f64)>,
@@ -233,6 +233,10 @@ pub struct LoopReport {
     pub limit: LoopLimit,
     /// real_time_factor / limit.real_time_factor.
     pub fraction_of_limit: f64,
+    /// The same trials with the detection in the loop's thread, as a study's workers run them.
+    pub real_time_factor_inline: f64,
+    /// Wall-clock seconds of each stage per simulated second, inline.
+    pub per_sim_second_inline_s: Vec<(String, f64)>,
 }
 
 /// What the loop could reach if it did nothing but step and render: physics steps/s of the study
@@ -325,43 +329,80 @@ impl LimitSamples {
     }
 }
 
+/// The loop's stages as bench-loop reports them, in `StageCosts`' order.
+const STAGES: usize = 5;
+
+/// Summed costs of trials of one mode.
+#[derive(Default)]
+struct LoopTotals {
+    sim_s: f64,
+    wall_s: f64,
+    total_s: [f64; STAGES],
+    worst_us: [f64; STAGES],
+    calls: [u64; STAGES],
+}
+
+impl LoopTotals {
+    fn add(&mut self, r: &crate::episode::TrialResult) {
+        self.sim_s += r.metrics.sim_time_s;
+        self.wall_s += r.wall_time_s;
+        let c = &r.costs;
+        for (i, cost) in [c.physics, c.render, c.detection, c.controller, c.detection_wait].iter().enumerate() {
+            self.total_s[i] += cost.total_s();
+            self.worst_us[i] = self.worst_us[i].max(cost.max_us);
+            self.calls[i] += cost.calls;
+        }
+    }
+}
+
+/// bench-loop: the trials of `seeds` with the detection in its own thread (as `vfbench trial`
+/// runs them), each followed by the same trial with the detection inline (as a study's workers
+/// run them), and the machine's limit measured between them.
 pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
     let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
-    let (mut sim_t, mut wall_t) = (0.0, 0.0);
-    let mut totals = [0.0f64; 4];
-    let mut worst = [0.0f64; 4];
-    let mut calls = [0u64; 4];
+    let (mut threaded, mut inline) = (LoopTotals::default(), LoopTotals::default());
     let mut limit = LimitSamples::new(camera_size_px)?;
+    let was_threaded = crate::detection_queue::detection_thread();
     for &seed in seeds {
         limit.round()?;
         let mut config = crate::config::TrialConfig::new(condition, seed);
         config.settings.camera_size_px = camera_size_px;
-        let r = crate::episode::run_trial(&config, &fixtures, &crate::config::Outputs::default())?;
-        sim_t += r.metrics.sim_time_s;
-        wall_t += r.wall_time_s;
-        let c = &r.costs;
-        for (i, cost) in [c.physics, c.render, c.detection, c.controller].iter().enumerate() {
-            totals[i] += cost.total_s();
-            worst[i] = worst[i].max(cost.max_us);
-            calls[i] += cost.calls;
+        for (on, totals) in [(true, &mut threaded), (false, &mut inline)] {
+            crate::detection_queue::set_detection_thread(on);
+            let r = crate::episode::run_trial(&config, &fixtures, &crate::config::Outputs::default());
+            crate::detection_queue::set_detection_thread(was_threaded);
+            totals.add(&r?);
         }
     }
     limit.round()?;
     let settings = crate::config::TrialSettings::default();
     let limit = limit.limit(settings.camera_rate_hz, 1000.0);
     let render = format!("render CAM1 {}x{}", camera_size_px[0], camera_size_px[1]);
-    let names = ["physics step", render.as_str(), "camera model + detection + MLE + tracking", "controller tick"];
+    let names = [
+        "physics step",
+        render.as_str(),
+        "camera model + detection + MLE + tracking",
+        "controller tick",
+        "loop waits for the detection thread",
+    ];
+    let t = &threaded;
     Ok(LoopReport {
         provenance: Provenance::collect(),
         condition: condition.name().into(),
         seeds: seeds.to_vec(),
-        sim_time_s: sim_t,
-        wall_time_s: wall_t,
-        real_time_factor: sim_t / wall_t,
-        fraction_of_limit: sim_t / wall_t / limit.real_time_factor,
+        sim_time_s: t.sim_s,
+        wall_time_s: t.wall_s,
+        real_time_factor: t.sim_s / t.wall_s,
+        fraction_of_limit: t.sim_s / t.wall_s / limit.real_time_factor,
+        real_time_factor_inline: inline.sim_s / inline.wall_s,
         limit,
-        per_sim_second_s: names.iter().zip(totals.iter()).map(|(n, t)| (n.to_string(), t / sim_t)).collect(),
-        per_call_us: names.iter().enumerate().map(|(i, n)| (n.to_string(), totals[i] * 1e6 / calls[i].max(1) as f64, worst[i])).collect(),
+        per_sim_second_s: names.iter().zip(t.total_s.iter()).map(|(n, x)| (n.to_string(), x / t.sim_s)).collect(),
+        per_call_us: names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.to_string(), t.total_s[i] * 1e6 / t.calls[i].max(1) as f64, t.worst_us[i]))
+            .collect(),
+        per_sim_second_inline_s: names.iter().zip(inline.total_s.iter()).take(4).map(|(n, x)| (n.to_string(), x / inline.sim_s)).collect(),
     })
 }
 
@@ -372,7 +413,7 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         r.provenance.command, r.provenance.git_revision, r.provenance.date_utc, r.provenance.cpu, r.provenance.cores, r.condition, r.seeds
     ));
     s.push_str(&format!(
-        "**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}** (one thread), **{:.0} % of this machine's limit** \
+        "**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}**, **{:.0} % of this machine's limit** \
          measured in the same run, before each trial and after the last (medians of {} repetitions): {:.0} physics steps/s \
          and {:.0} CAM1 frames/s outside the loop allow {:.2}× with 1000 steps and {:.0} frames per simulated second.\n\n",
         r.sim_time_s,
@@ -399,9 +440,18 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         r.real_time_factor / r.limit.real_time_factor_mujoco_reference,
         100.0 * r.real_time_factor / r.limit.real_time_factor_mujoco_reference
     ));
-    s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) |\n|---|---:|---:|---:|\n");
-    for ((n, per), (_, mean, worst)) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()) {
-        s.push_str(&format!("| {n} | {per:.3} | {mean:.1} | {worst:.0} |\n"));
+    s.push_str(&format!(
+        "The camera model and Algorithm 1 run in a thread of their own, beside the physics and the next render \
+         (experiments/src/detection_queue.rs; the same detections): their row is that thread's time, the loop's own \
+         cost of them is its wait in the last row. The same trials with the detection in the loop's thread, as a \
+         study's workers run them: **{:.2}×** ({:.0} % of the limit).\n\n",
+        r.real_time_factor_inline,
+        100.0 * r.real_time_factor_inline / r.limit.real_time_factor
+    ));
+    s.push_str("| stage | wall s per simulated s | mean per call (µs) | worst call (µs) | inline: wall s per simulated s |\n|---|---:|---:|---:|---:|\n");
+    for (i, ((n, per), (_, mean, worst))) in r.per_sim_second_s.iter().zip(r.per_call_us.iter()).enumerate() {
+        let inline = r.per_sim_second_inline_s.get(i).map(|(_, x)| format!("{x:.3}")).unwrap_or_else(|| "–".into());
+        s.push_str(&format!("| {n} | {per:.3} | {mean:.1} | {worst:.0} | {inline} |\n"));
     }
     s
 }

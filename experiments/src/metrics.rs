@@ -204,6 +204,11 @@ impl Cost {
 pub struct StageCosts {
     pub physics: Cost,
     pub render: Cost,
+    /// The camera model, Algorithm 1 (in the loop's thread or the detection thread) and the
+    /// tracking, per delivered frame.
     pub detection: Cost,
     pub controller: Cost,
+    /// The loop's wait for the detection thread at delivery (`detection_queue`); none inline.
+    #[serde(default)]
+    pub detection_wait: Cost,
 }

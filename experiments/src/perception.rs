@@ -18,7 +18,8 @@ use vfbench_sim::{CameraId, Channels, Frame, Renderer, Sim, SiteId};
 
 use crate::condition::Vision;
 use crate::config::TrialSettings;
-use crate::detection::{connector_model, detect_in_world_from, housing_top_z_m, ToolMask, WorldDetection};
+use crate::detection::{connector_model, housing_top_z_m, ToolMask, WorldDetection};
+use crate::detection_queue::{Detected, DetectionQueue, FrameDetector, Job};
 use crate::geometry::{insertion_offset, to_pose};
 use crate::metrics::StageCosts;
 use crate::recording::Recorder;
@@ -52,20 +53,17 @@ pub struct Perception {
     capture_period_s: f64,
     next_capture_s: f64,
     latency_s: f64,
-    /// Frames captured and not yet delivered, with the end-effector pose at capture.
-    pending: VecDeque<(Frame, Isometry3<f64>)>,
-    sensor: crate::camera::Sensor,
-    /// The frame's grey image, reused.
-    gray: Vec<u8>,
-    /// Frames delivered, for the next captures (no allocation per frame).
+    /// Capture times of the frames submitted and not yet delivered, oldest first.
+    pending_s: VecDeque<f64>,
+    /// The camera model and Algorithm 1 on each frame, in capture order.
+    queue: DetectionQueue,
+    /// Frames and grey images delivered, for the next captures (no allocation per frame).
     spare: Vec<Frame>,
-    rng: rand_chacha::ChaCha8Rng,
+    spare_gray: Vec<Vec<u8>>,
     corruption: crate::config::Corruption,
-    /// The camera model's calibration error (`config::CalibrationError`).
-    camera_error: Option<Isometry3<f64>>,
-    board_height_error_m: f64,
     corruption_rng: rand_chacha::ChaCha8Rng,
-    detector: DetectorParams,
+    /// The number of thresholds (phantom connectors get a sample for each).
+    threshold_count: usize,
     vision: Vision,
     tracker: Tracker,
     /// ref. [3]: the target programmed in advance, and the current vision target.
@@ -88,6 +86,15 @@ impl Perception {
         ee_site: SiteId,
     ) -> Result<Perception> {
         let [w, h] = settings.camera_size_px;
+        let frame_detector = FrameDetector {
+            sensor: crate::camera::Sensor::new(settings.camera),
+            rng: seeds::rng(seed, Stream::Camera),
+            params: detector,
+            camera_error: (settings.camera_calibration_error != crate::config::CalibrationError::default())
+                .then(|| settings.camera_calibration_error.offset()),
+            board_height_error_m: settings.camera_calibration_error.board_height_m,
+            tool_reject_margin_px: TOOL_REJECT_MARGIN_PX,
+        };
         Ok(Perception {
             renderer: Renderer::new(sim, w, h)?,
             cam: sim.camera("cam1")?,
@@ -97,17 +104,13 @@ impl Perception {
             capture_period_s: 1.0 / settings.camera_rate_hz,
             next_capture_s: 0.0,
             latency_s: settings.camera_latency_s,
-            pending: VecDeque::new(),
-            sensor: crate::camera::Sensor::new(settings.camera),
-            gray: Vec::new(),
+            pending_s: VecDeque::new(),
+            threshold_count: frame_detector.params.threshold_steps.len(),
+            queue: DetectionQueue::new(frame_detector, crate::detection_queue::detection_thread())?,
             spare: Vec::new(),
-            rng: seeds::rng(seed, Stream::Camera),
+            spare_gray: Vec::new(),
             corruption: settings.corruption,
-            camera_error: (settings.camera_calibration_error != crate::config::CalibrationError::default())
-                .then(|| settings.camera_calibration_error.offset()),
-            board_height_error_m: settings.camera_calibration_error.board_height_m,
             corruption_rng: seeds::rng(seed, Stream::Corruption),
-            detector,
             vision,
             tracker: Tracker::new(TrackerParams::default()),
             programmed_target,
@@ -131,8 +134,10 @@ impl Perception {
             frame.rgb.iter_mut().for_each(|v| *v = 0);
         }
         costs.render.add(c0.elapsed());
-        self.pending.push_back((frame, sim.site_pose(self.ee_site)?));
-        Ok(())
+        let world_from_ee_at_capture = sim.site_pose(self.ee_site)?;
+        self.pending_s.push_back(frame.time_secs);
+        let gray = self.spare_gray.pop().unwrap_or_default();
+        self.queue.submit(Job { frame, world_from_ee_at_capture, gray })
     }
 
     /// Delivers every frame whose latency has passed at `t_s`: detection, then tracking or the
@@ -144,29 +149,16 @@ impl Perception {
         trace_target: Option<&Pose>,
         costs: &mut StageCosts,
     ) -> Result<()> {
-        while self.pending.front().is_some_and(|(f, _)| f.time_secs + self.latency_s <= t_s + TIME_EPS_S) {
-            let Some((frame, ee_at_capture)) = self.pending.pop_front() else { break };
+        while self.pending_s.front().is_some_and(|t_capture| t_capture + self.latency_s <= t_s + TIME_EPS_S) {
+            self.pending_s.pop_front();
+            let Some(detected) = self.queue.take(&mut costs.detection_wait)? else { break };
             let c0 = Instant::now();
-            let reject = ToolMask::new(&frame, &ee_at_capture, TOOL_REJECT_MARGIN_PX);
-            // Exact calibration: the frame's own pose, untouched.
-            let believed_camera = self.camera_error.map(|e| frame.world_from_camera * e).unwrap_or(frame.world_from_camera);
-            let mut dets = match detect_in_world_from(
-                &frame,
-                &believed_camera,
-                &mut self.sensor,
-                &mut self.gray,
-                &mut self.rng,
-                &self.detector,
-                housing_top_z_m() + self.board_height_error_m,
-                Some(&reject),
-            ) {
-                Ok(d) => d,
-                Err(e) => {
-                    self.errors.detector += 1;
-                    log::debug!("t {t_s:.3} s: detector error: {e}");
-                    Vec::new()
-                }
-            };
+            let Detected { frame, world_from_ee_at_capture: ee_at_capture, gray, detections, compute } = detected;
+            let mut dets = detections.unwrap_or_else(|e| {
+                self.errors.detector += 1;
+                log::debug!("t {t_s:.3} s: detector error: {e}");
+                Vec::new()
+            });
             self.corrupt(&mut dets);
             if let Some(rec) = recorder.as_deref_mut().filter(|r| r.wants_image(frame.time_secs)) {
                 let connectors: Vec<Vec<[(f64, f64); 4]>> =
@@ -177,8 +169,8 @@ impl Perception {
                     intrinsics: frame.intrinsics,
                     world_from_camera: frame.world_from_camera,
                 };
-                // The image the detector saw: the camera model's output, left in the buffer.
-                rec.log_image(&view, &self.gray, &connectors)?;
+                // The image the detector saw: the camera model's output.
+                rec.log_image(&view, &gray, &connectors)?;
             }
             match self.vision {
                 Vision::Tracked => self.track(t_s, &frame, &ee_at_capture, &dets),
@@ -187,7 +179,9 @@ impl Perception {
                 Vision::Unused => {}
             }
             self.spare.push(frame);
-            costs.detection.add(c0.elapsed());
+            self.spare_gray.push(gray);
+            // The detection itself (wherever it ran) and the tracking here.
+            costs.detection.add(compute + c0.elapsed());
         }
         Ok(())
     }
@@ -204,7 +198,7 @@ impl Perception {
             let rng = &mut self.corruption_rng;
             let (x, y) = (b[0] + rng.random_range(-0.04..0.04), b[1] + rng.random_range(-0.035..0.035));
             let yaw = if rng.random::<bool>() { 90f64 } else { -90f64 }.to_radians();
-            let samples = (0..1 + 2 * self.detector.threshold_steps.len())
+            let samples = (0..1 + 2 * self.threshold_count)
                 .map(|_| {
                     let (dx, dy) = (rng.random_range(-2e-4..2e-4), rng.random_range(-2e-4..2e-4));
                     Isometry3::from_parts(
