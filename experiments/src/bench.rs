@@ -347,7 +347,7 @@ impl LoopTotals {
         self.sim_s += r.metrics.sim_time_s;
         self.wall_s += r.wall_time_s;
         let c = &r.costs;
-        for (i, cost) in [c.physics, c.render, c.detection, c.controller, c.detection_wait].iter().enumerate() {
+        for (i, cost) in [c.physics, c.render, c.detection, c.controller, c.camera_wait].iter().enumerate() {
             self.total_s[i] += cost.total_s();
             self.worst_us[i] = self.worst_us[i].max(cost.max_us);
             self.calls[i] += cost.calls;
@@ -362,15 +362,15 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
     let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
     let (mut threaded, mut inline) = (LoopTotals::default(), LoopTotals::default());
     let mut limit = LimitSamples::new(camera_size_px)?;
-    let was_threaded = crate::detection_queue::detection_thread();
+    let was_threaded = crate::camera_pipeline::threaded();
     for &seed in seeds {
         limit.round()?;
         let mut config = crate::config::TrialConfig::new(condition, seed);
         config.settings.camera_size_px = camera_size_px;
         for (on, totals) in [(true, &mut threaded), (false, &mut inline)] {
-            crate::detection_queue::set_detection_thread(on);
+            crate::camera_pipeline::set_threaded(on);
             let r = crate::episode::run_trial(&config, &fixtures, &crate::config::Outputs::default());
-            crate::detection_queue::set_detection_thread(was_threaded);
+            crate::camera_pipeline::set_threaded(was_threaded);
             totals.add(&r?);
         }
     }
@@ -383,7 +383,7 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
         render.as_str(),
         "camera model + detection + MLE + tracking",
         "controller tick",
-        "loop waits for the detection thread",
+        "loop waits for the camera threads",
     ];
     let t = &threaded;
     Ok(LoopReport {
@@ -442,7 +442,7 @@ pub fn loop_markdown(r: &LoopReport) -> String {
     ));
     s.push_str(&format!(
         "The camera model and Algorithm 1 run in a thread of their own, beside the physics and the next render \
-         (experiments/src/detection_queue.rs; the same detections): their row is that thread's time, the loop's own \
+         (experiments/src/camera_pipeline.rs; the same detections): their row is that thread's time, the loop's own \
          cost of them is its wait in the last row. The same trials with the detection in the loop's thread, as a \
          study's workers run them: **{:.2}×** ({:.0} % of the limit).\n\n",
         r.real_time_factor_inline,

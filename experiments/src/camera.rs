@@ -43,6 +43,8 @@ pub struct Sensor {
     scratch: Vec<u8>,
     /// A frame's random words, drawn in one call.
     bits: Vec<u64>,
+    /// The next frame's noise per pixel, drawn ahead ([`Sensor::prepare_noise`]); empty if not.
+    prepared: Vec<i16>,
 }
 
 impl Sensor {
@@ -55,6 +57,7 @@ impl Sensor {
             noise: if noisy { noise_table(model.noise_sigma) } else { Vec::new() },
             scratch: Vec::new(),
             bits: Vec::new(),
+            prepared: Vec::new(),
         }
     }
 
@@ -77,9 +80,11 @@ impl Sensor {
         if self.blur {
             vfbench_detector::optics::gaussian_blur(gray, width as u32, height as u32, self.model.blur_sigma_px, &mut self.scratch)?;
         }
-        if !self.noise.is_empty() {
-            self.bits.resize(gray.len().div_ceil(5), 0);
-            rng.fill(self.bits.as_mut_slice());
+        if self.noise.is_empty() {
+            return Ok(());
+        }
+        if self.prepared.is_empty() {
+            self.draw_words(gray.len(), rng);
             for (chunk, &word) in gray.chunks_mut(5).zip(&self.bits) {
                 let mut bits = word;
                 for p in chunk.iter_mut() {
@@ -88,8 +93,41 @@ impl Sensor {
                     *p = (*p as i16 + n).clamp(0, 255) as u8;
                 }
             }
+        } else {
+            if self.prepared.len() != gray.len() {
+                return Err(DetectorError::WrongSize { got: gray.len(), expected: self.prepared.len(), width: width as u32, height: height as u32 });
+            }
+            for (p, &n) in gray.iter_mut().zip(&self.prepared) {
+                *p = (*p as i16 + n).clamp(0, 255) as u8;
+            }
+            self.prepared.clear();
         }
         Ok(())
+    }
+
+    /// Draws the noise of the next frame, of `pixels` pixels, now: the words and values
+    /// [`Sensor::apply`] would draw then, in the same order, so that the next `apply` only adds
+    /// them (tested). The detection thread does it while it waits for its next frame. That
+    /// frame must have `pixels` pixels (else `apply` refuses it); no-op without noise.
+    pub fn prepare_noise(&mut self, pixels: usize, rng: &mut impl Rng) {
+        if self.noise.is_empty() || !self.prepared.is_empty() || pixels == 0 {
+            return;
+        }
+        self.draw_words(pixels, rng);
+        self.prepared.resize(pixels, 0);
+        for (chunk, &word) in self.prepared.chunks_mut(5).zip(&self.bits) {
+            let mut bits = word;
+            for n in chunk.iter_mut() {
+                *n = self.noise[(bits & 0xFFF) as usize];
+                bits >>= 12;
+            }
+        }
+    }
+
+    /// One frame's random words: 12 bits per pixel, five pixels per word.
+    fn draw_words(&mut self, pixels: usize, rng: &mut impl Rng) {
+        self.bits.resize(pixels.div_ceil(5), 0);
+        rng.fill(self.bits.as_mut_slice());
     }
 }
 
@@ -188,6 +226,34 @@ mod tests {
             }
             assert_eq!(fast, slow, "{w}x{h}");
             assert_eq!(fast_rng.next_u32(), slow_rng.next_u32(), "the generators part after {w}x{h}");
+        }
+    }
+
+    /// Noise drawn ahead of each frame (the detection thread's order: prepare, then apply) is
+    /// the noise drawn at apply, frame after frame, with the blur on and off; a frame of another
+    /// size than the one prepared for is refused.
+    #[test]
+    fn noise_drawn_ahead_is_the_noise_drawn_at_apply() {
+        use rand::{RngCore, SeedableRng};
+        for model in [CameraModel::default(), CameraModel { blur_sigma_px: 0.0, noise_sigma: 3.5 }] {
+            let (mut at_apply, mut ahead) = (Sensor::new(model), Sensor::new(model));
+            let mut rng_at_apply = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+            let mut rng_ahead = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+            let (w, h) = (83usize, 61usize);
+            for k in 0..4 {
+                let img: Vec<u8> = (0..w * h).map(|i| ((i * 131 + k * 17) % 256) as u8).collect();
+                let (mut a, mut b) = (img.clone(), img);
+                at_apply.apply(&mut a, w, h, &mut rng_at_apply).unwrap();
+                ahead.prepare_noise(w * h, &mut rng_ahead);
+                // A second call before the frame changes nothing.
+                ahead.prepare_noise(w * h, &mut rng_ahead);
+                ahead.apply(&mut b, w, h, &mut rng_ahead).unwrap();
+                assert_eq!(a, b, "{model:?}, frame {k}");
+            }
+            assert_eq!(rng_at_apply.next_u64(), rng_ahead.next_u64(), "the generators part");
+            ahead.prepare_noise(w * h, &mut rng_ahead);
+            let mut other = vec![0u8; 10 * 10];
+            assert!(matches!(ahead.apply(&mut other, 10, 10, &mut rng_ahead), Err(DetectorError::WrongSize { .. })));
         }
     }
 

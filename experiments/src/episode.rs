@@ -324,6 +324,7 @@ impl<'f> Episode<'f> {
     }
 
     fn finish(mut self, end: End) -> Result<TrialResult> {
+        self.perception.finish(&mut self.costs)?;
         if let Some(rec) = self.recorder.take() {
             rec.finish(self.sim.time_secs(), self.sim.contact(self.contact)?.net_force_n)?;
         }

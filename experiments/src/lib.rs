@@ -53,7 +53,7 @@ pub mod config;
 pub mod demos;
 pub mod designs;
 pub mod detection;
-pub mod detection_queue;
+pub mod camera_pipeline;
 pub mod detector_eval;
 pub mod episode;
 pub mod figures;

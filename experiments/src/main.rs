@@ -483,9 +483,10 @@ fn workers(threads: Option<u16>) -> Result<usize> {
         // Likewise OpenCV's parallel loops (the camera model's blur): one per worker.
         vfbench_detector::optics::set_threads(1)?;
     }
-    // And each trial's detection in its own thread (detection_queue): the same numbers.
+    // And each trial's render and detection in the loop's thread (camera_pipeline): the same
+    // numbers.
     if threads > 1 {
-        vfbench::detection_queue::set_detection_thread(false);
+        vfbench::camera_pipeline::set_threaded(false);
     }
     Ok(threads)
 }

@@ -203,12 +203,14 @@ impl Cost {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageCosts {
     pub physics: Cost,
+    /// CAM1's render (snapshot and drawing, in the loop's thread or the render thread), per
+    /// frame captured.
     pub render: Cost,
     /// The camera model, Algorithm 1 (in the loop's thread or the detection thread) and the
     /// tracking, per delivered frame.
     pub detection: Cost,
     pub controller: Cost,
-    /// The loop's wait for the detection thread at delivery (`detection_queue`); none inline.
+    /// The loop's wait for the camera threads at delivery (`camera_pipeline`); none inline.
     #[serde(default)]
-    pub detection_wait: Cost,
+    pub camera_wait: Cost,
 }

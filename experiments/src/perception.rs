@@ -14,12 +14,12 @@ use vfbench_controller::manifold::Pose;
 use vfbench_controller::moe::MAX_EXPERTS;
 use vfbench_controller::tracking::{Tracker, TrackerParams};
 use vfbench_detector::DetectorParams;
-use vfbench_sim::{CameraId, Channels, Frame, Renderer, Sim, SiteId};
+use vfbench_sim::{CameraId, Frame, Renderer, Sim, SiteId};
 
 use crate::condition::Vision;
 use crate::config::TrialSettings;
 use crate::detection::{connector_model, housing_top_z_m, ToolMask, WorldDetection};
-use crate::detection_queue::{Detected, DetectionQueue, FrameDetector, Job};
+use crate::camera_pipeline::{CameraPipeline, Detected, FrameDetector};
 use crate::geometry::{insertion_offset, to_pose};
 use crate::metrics::StageCosts;
 use crate::recording::Recorder;
@@ -45,18 +45,16 @@ pub struct PerceptionErrors {
 }
 
 pub struct Perception {
-    renderer: Renderer,
     cam: CameraId,
     ee_site: SiteId,
     enabled: bool,
-    lens_covered: bool,
     capture_period_s: f64,
     next_capture_s: f64,
     latency_s: f64,
     /// Capture times of the frames submitted and not yet delivered, oldest first.
     pending_s: VecDeque<f64>,
-    /// The camera model and Algorithm 1 on each frame, in capture order.
-    queue: DetectionQueue,
+    /// The render, the camera model and Algorithm 1 of each frame, in capture order.
+    pipeline: CameraPipeline,
     /// Frames and grey images delivered, for the next captures (no allocation per frame).
     spare: Vec<Frame>,
     spare_gray: Vec<Vec<u8>>,
@@ -95,18 +93,17 @@ impl Perception {
             board_height_error_m: settings.camera_calibration_error.board_height_m,
             tool_reject_margin_px: TOOL_REJECT_MARGIN_PX,
         };
+        let renderer = Renderer::new(sim, w, h)?;
         Ok(Perception {
-            renderer: Renderer::new(sim, w, h)?,
             cam: sim.camera("cam1")?,
             ee_site,
             enabled: settings.camera_enabled && vision != Vision::Unused,
-            lens_covered: settings.lens_covered,
             capture_period_s: 1.0 / settings.camera_rate_hz,
             next_capture_s: 0.0,
             latency_s: settings.camera_latency_s,
             pending_s: VecDeque::new(),
             threshold_count: frame_detector.params.threshold_steps.len(),
-            queue: DetectionQueue::new(frame_detector, crate::detection_queue::detection_thread())?,
+            pipeline: CameraPipeline::new(renderer, frame_detector, settings.lens_covered, crate::camera_pipeline::threaded())?,
             spare: Vec::new(),
             spare_gray: Vec::new(),
             corruption: settings.corruption,
@@ -127,17 +124,16 @@ impl Perception {
             return Ok(());
         }
         self.next_capture_s += self.capture_period_s;
-        let c0 = Instant::now();
-        let mut frame = self.spare.pop().unwrap_or_default();
-        self.renderer.render_into(sim, self.cam, Channels::Rgb, &mut frame)?;
-        if self.lens_covered {
-            frame.rgb.iter_mut().for_each(|v| *v = 0);
-        }
-        costs.render.add(c0.elapsed());
         let world_from_ee_at_capture = sim.site_pose(self.ee_site)?;
-        self.pending_s.push_back(frame.time_secs);
+        self.pending_s.push_back(sim.time_secs());
+        let frame = self.spare.pop().unwrap_or_default();
         let gray = self.spare_gray.pop().unwrap_or_default();
-        self.queue.submit(Job { frame, world_from_ee_at_capture, gray })
+        self.pipeline.capture(sim, self.cam, world_from_ee_at_capture, frame, gray, costs)
+    }
+
+    /// At the end of the trial: the frames still on their way (their renders are counted).
+    pub fn finish(&mut self, costs: &mut StageCosts) -> Result<()> {
+        self.pipeline.finish(costs)
     }
 
     /// Delivers every frame whose latency has passed at `t_s`: detection, then tracking or the
@@ -151,9 +147,9 @@ impl Perception {
     ) -> Result<()> {
         while self.pending_s.front().is_some_and(|t_capture| t_capture + self.latency_s <= t_s + TIME_EPS_S) {
             self.pending_s.pop_front();
-            let Some(detected) = self.queue.take(&mut costs.detection_wait)? else { break };
+            let Some(detected) = self.pipeline.take(costs)? else { break };
             let c0 = Instant::now();
-            let Detected { frame, world_from_ee_at_capture: ee_at_capture, gray, detections, compute } = detected;
+            let Detected { frame, world_from_ee_at_capture: ee_at_capture, gray, detections, detect_time, .. } = detected;
             let mut dets = detections.unwrap_or_else(|e| {
                 self.errors.detector += 1;
                 log::debug!("t {t_s:.3} s: detector error: {e}");
@@ -181,7 +177,7 @@ impl Perception {
             self.spare.push(frame);
             self.spare_gray.push(gray);
             // The detection itself (wherever it ran) and the tracking here.
-            costs.detection.add(compute + c0.elapsed());
+            costs.detection.add(detect_time + c0.elapsed());
         }
         Ok(())
     }

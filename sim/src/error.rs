@@ -67,6 +67,8 @@ pub enum RenderError {
     MuJoCo(String),
     #[error("this renderer was made for another model; make one from this Sim")]
     ForeignModel,
+    #[error("this snapshot holds no scene yet: take one before drawing it")]
+    EmptySnapshot,
     #[error(transparent)]
     Sim(#[from] SimError),
 }

@@ -20,7 +20,7 @@ pub mod render;
 pub mod sim;
 
 pub use error::{ElementKind, ImageError, RenderError, SimError};
-pub use render::{Channels, Frame, PinholeIntrinsics, Renderer};
+pub use render::{Channels, Frame, PinholeIntrinsics, Renderer, Snapshot};
 pub use sim::{
     ActuatorId, ArmId, ArmState, ArmVector, BodyId, CameraId, ContactPairId, ContactReading, GeomId, GeomInfo, GeomShape, JointId,
     LightColor, LightId, ModelKey, Sim, SimWarning, SiteId, ARM_DOF,

@@ -5,8 +5,9 @@
 //! back bottom-up; depth is non-linear in [0, 1] and is linearised here as
 //! z = n·f / (f − d·(f − n)), n = znear·extent, f = zfar·extent (distance along the optical axis).
 //!
-//! Every renderer owns its OSMesa context and makes it current on the calling thread before
-//! each frame, so renderers on different threads draw at the same time (Mesa dispatches GL
+//! Every renderer owns its OSMesa context, makes it current on the calling thread for each frame
+//! and releases it after (so a renderer may move between threads), so renderers on different
+//! threads draw at the same time (Mesa dispatches GL
 //! calls through the thread's current context). Only creating and freeing a MuJoCo GL context
 //! is serialised: `mjr_makeContext` loads MuJoCo's process-global GL function pointers. Frames
 //! drawn concurrently equal those drawn alone, bit for bit (tested). Rendering only reads the
@@ -36,6 +37,15 @@ extern "C" {
     ) -> OSMesaContext;
     fn OSMesaMakeCurrent(ctx: OSMesaContext, buffer: *mut c_void, gl_type: c_uint, width: c_int, height: c_int) -> u8;
     fn OSMesaDestroyContext(ctx: OSMesaContext);
+}
+
+/// Leaves the calling thread with no current context. A context is current only while a
+/// renderer uses it: one made current on a thread and destroyed on another would be touched by
+/// that thread's next `OSMesaMakeCurrent` (a crash, seen when a renderer made on the loop's
+/// thread draws in a render thread).
+fn release_current() {
+    // SAFETY: a null context and buffer unbind the calling thread's context; always valid.
+    unsafe { OSMesaMakeCurrent(std::ptr::null_mut(), std::ptr::null_mut(), 0, 0, 0) };
 }
 
 /// Held while a MuJoCo GL context is made or freed (MuJoCo's GL loader is process-global).
@@ -139,14 +149,105 @@ pub enum Channels {
     RgbDepth,
 }
 
+/// The abstract scene (MuJoCo's `mjvScene`) of one fixed camera at one instant, with what its
+/// frame records of that instant: drawn later by a [`Renderer`] ([`Renderer::draw_into`]), on
+/// this thread or another, it gives the frame of that instant whatever the simulation did
+/// meanwhile (tested: `tests/render.rs`). It holds no reference to the model or the data.
+pub struct Snapshot {
+    scene: Box<sys::mjvScene>,
+    option: Box<sys::mjvOption>,
+    camera: Box<sys::mjvCamera>,
+    model: crate::sim::ModelKey,
+    /// Whether [`Snapshot::take`] has filled it.
+    taken: bool,
+    fovy_deg: f64,
+    world_from_camera: Isometry3<f64>,
+    time_secs: f64,
+}
+
+// SAFETY: the scene's buffers are MuJoCo allocations owned by this value alone (freed in Drop),
+// used through &mut self by one thread at a time; nothing in them points into the model or data.
+unsafe impl Send for Snapshot {}
+
+impl Snapshot {
+    /// An empty snapshot for the model of `sim`.
+    pub fn new(sim: &Sim) -> Snapshot {
+        install_handlers();
+        // The three C structs hold plain numbers and pointers, valid when zeroed; MuJoCo's
+        // default functions initialise them next.
+        // SAFETY: see above.
+        let mut scene: Box<sys::mjvScene> = Box::new(unsafe { std::mem::zeroed() });
+        // SAFETY: see above.
+        let mut option: Box<sys::mjvOption> = Box::new(unsafe { std::mem::zeroed() });
+        // SAFETY: see above.
+        let mut camera: Box<sys::mjvCamera> = Box::new(unsafe { std::mem::zeroed() });
+        // SAFETY: the structs are boxed (stable addresses) and the model is valid.
+        unsafe {
+            sys::mjv_defaultScene(scene.as_mut());
+            sys::mjv_defaultOption(option.as_mut());
+            sys::mjv_defaultCamera(camera.as_mut());
+            sys::mjv_makeScene(sim.raw_model(), scene.as_mut(), 2000);
+        }
+        // No skybox, haze or reflections: CAM1 looks down at the board and table, and these
+        // passes cost render time without changing what the detector sees.
+        for flag in [sys::mjRND_SKYBOX, sys::mjRND_HAZE, sys::mjRND_REFLECTION] {
+            scene.flags[flag as usize] = 0;
+        }
+        Snapshot {
+            scene,
+            option,
+            camera,
+            model: sim.model_key(),
+            taken: false,
+            fovy_deg: 0.0,
+            world_from_camera: Isometry3::identity(),
+            time_secs: 0.0,
+        }
+    }
+
+    /// The scene as fixed camera `cam` sees the simulation now (`mjv_updateScene`).
+    pub fn take(&mut self, sim: &mut Sim, cam: CameraId) -> Result<(), RenderError> {
+        if sim.model_key() != self.model {
+            return Err(RenderError::ForeignModel);
+        }
+        sim.own(&cam)?;
+        self.camera.type_ = sys::mjCAMERA_FIXED as i32;
+        self.camera.fixedcamid = cam.0 as i32;
+        self.taken = false;
+        // SAFETY: model and data are valid; the scene was made for this model (checked above).
+        let rc = unsafe {
+            sys::guard::vf_update_scene(sim.raw_model(), sim.raw_data(), self.option.as_ref(), self.camera.as_mut(), self.scene.as_mut())
+        };
+        if rc != 0 {
+            return Err(RenderError::MuJoCo(last_mujoco_error()));
+        }
+        self.fovy_deg = sim.camera_fovy_deg(cam)?;
+        self.world_from_camera = optical_from_mujoco(sim.camera_pose_mujoco(cam)?);
+        self.time_secs = sim.time_secs();
+        self.taken = true;
+        Ok(())
+    }
+
+    /// Simulated time of the instant taken.
+    pub fn time_secs(&self) -> f64 {
+        self.time_secs
+    }
+}
+
+impl Drop for Snapshot {
+    fn drop(&mut self) {
+        // SAFETY: the scene was made in new() and is freed once, here.
+        unsafe { sys::mjv_freeScene(self.scene.as_mut()) };
+    }
+}
+
 /// An offscreen renderer with its own GL context, for one simulation's model.
 pub struct Renderer {
     ctx: OSMesaContext,
     _tiny: Vec<u8>,
-    scene: Box<sys::mjvScene>,
+    /// The scene [`Renderer::render_into`] takes and draws.
+    own: Option<Snapshot>,
     context: Box<sys::mjrContext>,
-    option: Box<sys::mjvOption>,
-    camera: Box<sys::mjvCamera>,
     /// The planes' grids and display lists (`mujoco-sys/shim/planes.c`), never null.
     planes: *mut sys::guard::vf_planes,
     /// Draw and read back with MuJoCo's own calls only (its plane lists, `mjr_readPixels`' RGB)
@@ -158,6 +259,8 @@ pub struct Renderer {
     /// The colour as Mesa reads it fastest (RGBA), bottom row first.
     raw_rgba: Vec<u8>,
     raw_depth: Vec<f32>,
+    /// The model's depth range: (extent, znear, zfar).
+    depth_params: (f64, f64, f64),
     /// The model whose meshes and textures the context holds.
     model: crate::sim::ModelKey,
 }
@@ -191,38 +294,19 @@ impl Renderer {
             unsafe { OSMesaDestroyContext(ctx) };
             return Err(RenderError::NoContext);
         }
-        // The four C structs below hold plain numbers and pointers, valid when zeroed; MuJoCo's
-        // default functions initialise them next.
-        // SAFETY: see above.
-        let mut scene: Box<sys::mjvScene> = Box::new(unsafe { std::mem::zeroed() });
+        // The C struct holds plain numbers and pointers, valid when zeroed; MuJoCo's default
+        // function initialises it next.
         // SAFETY: see above.
         let mut context: Box<sys::mjrContext> = Box::new(unsafe { std::mem::zeroed() });
-        // SAFETY: see above.
-        let mut option: Box<sys::mjvOption> = Box::new(unsafe { std::mem::zeroed() });
-        // SAFETY: see above.
-        let mut camera: Box<sys::mjvCamera> = Box::new(unsafe { std::mem::zeroed() });
-        // SAFETY: the structs are boxed (stable addresses) and the model is valid.
-        unsafe {
-            sys::mjv_defaultScene(scene.as_mut());
-            sys::mjv_defaultOption(option.as_mut());
-            sys::mjv_defaultCamera(camera.as_mut());
-            sys::mjr_defaultContext(context.as_mut());
-            sys::mjv_makeScene(sim.raw_model(), scene.as_mut(), 2000);
-        }
-        // No skybox, haze or reflections: CAM1 looks down at the board and table, and these
-        // passes cost render time without changing what the detector sees.
-        for flag in [sys::mjRND_SKYBOX, sys::mjRND_HAZE, sys::mjRND_REFLECTION] {
-            scene.flags[flag as usize] = 0;
-        }
+        // SAFETY: the struct is boxed (stable address).
+        unsafe { sys::mjr_defaultContext(context.as_mut()) };
         // SAFETY: the model is valid, the OSMesa context is current, context is initialised.
         let rc = unsafe { sys::guard::vf_make_context(sim.raw_model(), context.as_mut(), sys::mjFONTSCALE_100 as i32) };
         if rc != 0 {
             let msg = last_mujoco_error();
-            // SAFETY: scene was made above and ctx is live; both are freed once, here.
-            unsafe {
-                sys::mjv_freeScene(scene.as_mut());
-                OSMesaDestroyContext(ctx);
-            }
+            release_current();
+            // SAFETY: ctx is live and destroyed once, here.
+            unsafe { OSMesaDestroyContext(ctx) };
             return Err(RenderError::MuJoCo(msg));
         }
         // SAFETY: the context is current and made for this model.
@@ -231,19 +315,18 @@ impl Renderer {
             // SAFETY: as above; each is freed once, here.
             unsafe {
                 sys::mjr_freeContext(context.as_mut());
-                sys::mjv_freeScene(scene.as_mut());
+                release_current();
                 OSMesaDestroyContext(ctx);
             }
             return Err(RenderError::MuJoCo("no memory or display lists for the planes' grids".into()));
         }
+        release_current();
         let n = (width * height) as usize;
         Ok(Renderer {
             ctx,
             _tiny: tiny,
-            scene,
+            own: Some(Snapshot::new(sim)),
             context,
-            option,
-            camera,
             planes,
             mujoco_reference: false,
             width,
@@ -251,6 +334,7 @@ impl Renderer {
             raw_rgb: vec![0; 3 * n],
             raw_rgba: vec![0; 4 * n],
             raw_depth: vec![0.0; n],
+            depth_params: sim.depth_params(),
             model: sim.model_key(),
         })
     }
@@ -285,25 +369,34 @@ impl Renderer {
         if sim.model_key() != self.model {
             return Err(RenderError::ForeignModel);
         }
-        sim.own(&cam)?;
+        let mut own = self.own.take().unwrap_or_else(|| Snapshot::new(sim));
+        let drawn = own.take(sim, cam).and_then(|()| self.draw_into(&mut own, channels, frame));
+        self.own = Some(own);
+        drawn
+    }
+
+    /// Draws a snapshot taken of this renderer's model into `frame` (buffers reused across
+    /// calls): the frame of the snapshot's instant.
+    pub fn draw_into(&mut self, snapshot: &mut Snapshot, channels: Channels, frame: &mut Frame) -> Result<(), RenderError> {
+        if snapshot.model != self.model {
+            return Err(RenderError::ForeignModel);
+        }
+        if !snapshot.taken {
+            return Err(RenderError::EmptySnapshot);
+        }
         let (w, h) = (self.width, self.height);
-        self.camera.type_ = sys::mjCAMERA_FIXED as i32;
-        self.camera.fixedcamid = cam.0 as i32;
         let want_depth = channels == Channels::RgbDepth;
         let mut rgba_read: std::os::raw::c_int = 0;
         {
-            // SAFETY: the context and buffers belong to self; sizes match the viewport.
+            // SAFETY: the context and buffers belong to self; sizes match the viewport; the
+            // scene was made and taken for this renderer's model (checked above).
             unsafe {
                 if OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4) == 0 {
                     return Err(RenderError::NoContext);
                 }
                 let depth_ptr = if want_depth { self.raw_depth.as_mut_ptr() } else { std::ptr::null_mut() };
-                let rc = sys::guard::vf_render(
-                    sim.raw_model(),
-                    sim.raw_data(),
-                    self.option.as_ref(),
-                    self.camera.as_mut(),
-                    self.scene.as_mut(),
+                let rc = sys::guard::vf_draw_scene(
+                    snapshot.scene.as_mut(),
                     self.context.as_mut(),
                     if self.mujoco_reference { std::ptr::null_mut() } else { self.planes },
                     w as i32,
@@ -313,6 +406,7 @@ impl Renderer {
                     &mut rgba_read,
                     depth_ptr,
                 );
+                release_current();
                 if rc != 0 {
                     return Err(RenderError::MuJoCo(last_mujoco_error()));
                 }
@@ -335,7 +429,7 @@ impl Renderer {
             }
         }
         if want_depth {
-            let (extent, znear, zfar) = sim.depth_params();
+            let (extent, znear, zfar) = self.depth_params;
             let (n, f) = (znear * extent, zfar * extent);
             frame.depth_m.resize((w * h) as usize, 0.0);
             for y in 0..h as usize {
@@ -347,9 +441,9 @@ impl Renderer {
         } else {
             frame.depth_m.clear();
         }
-        frame.intrinsics = Some(PinholeIntrinsics::from_fovy(sim.camera_fovy_deg(cam)?, w, h));
-        frame.world_from_camera = optical_from_mujoco(sim.camera_pose_mujoco(cam)?);
-        frame.time_secs = sim.time_secs();
+        frame.intrinsics = Some(PinholeIntrinsics::from_fovy(snapshot.fovy_deg, w, h));
+        frame.world_from_camera = snapshot.world_from_camera;
+        frame.time_secs = snapshot.time_secs;
         Ok(())
     }
 
@@ -393,7 +487,7 @@ impl Drop for Renderer {
             OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4);
             sys::guard::vf_free_planes(self.planes);
             sys::mjr_freeContext(self.context.as_mut());
-            sys::mjv_freeScene(self.scene.as_mut());
+            release_current();
             OSMesaDestroyContext(self.ctx);
         }
     }

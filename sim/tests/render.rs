@@ -285,3 +285,80 @@ fn the_fast_paths_give_mujocos_own_frames() {
     assert_eq!(frames, 160);
     assert!(most_cam1_quads > 0 && most_cam1_quads < 3000, "CAM1 near home drew up to {most_cam1_quads} table quads");
 }
+
+/// A snapshot keeps its instant: drawn by a renderer on another thread while the simulation
+/// steps on (the arm moving under a torque), it gives the frame rendered at the instant it was
+/// taken, colour and depth to the bit, with that instant's time and camera pose. Drawing an
+/// empty snapshot or one of another model is an error.
+#[test]
+fn a_snapshot_drawn_on_another_thread_is_the_frame_of_its_instant() {
+    let mut sim = home();
+    let arm = sim.arm("remote_").unwrap();
+    let cam = sim.camera("cam1").unwrap();
+    let mut reference = Renderer::new(&sim, 320, 240).unwrap();
+    let (tx, rx) = std::sync::mpsc::channel::<vfbench_sim::Snapshot>();
+    let (done_tx, done) = std::sync::mpsc::channel::<Frame>();
+    let mut drawer = Renderer::new(&sim, 320, 240).unwrap();
+    let thread = std::thread::spawn(move || {
+        for mut snapshot in rx {
+            let mut frame = Frame::default();
+            drawer.draw_into(&mut snapshot, Channels::RgbDepth, &mut frame).unwrap();
+            done_tx.send(frame).unwrap();
+        }
+    });
+    let mut expected = Vec::new();
+    for k in 0..240 {
+        let s = sim.arm_state(&arm).unwrap();
+        let mut tau = s.bias_torque;
+        tau[0] += 3.0;
+        tau[3] -= 2.0;
+        sim.set_arm_torque(&arm, &tau).unwrap();
+        if k % 40 == 0 {
+            let mut snapshot = vfbench_sim::Snapshot::new(&sim);
+            snapshot.take(&mut sim, cam).unwrap();
+            tx.send(snapshot).unwrap();
+            expected.push(reference.render(&mut sim, cam, Channels::RgbDepth).unwrap());
+        }
+        sim.step().unwrap();
+    }
+    drop(tx);
+    thread.join().unwrap();
+    let drawn: Vec<Frame> = done.iter().collect();
+    assert_eq!(drawn.len(), expected.len());
+    for (i, (a, b)) in drawn.iter().zip(&expected).enumerate() {
+        assert_eq!(a.time_secs, b.time_secs, "frame {i}");
+        assert_eq!(a.world_from_camera, b.world_from_camera, "frame {i}");
+        assert!(a.rgb == b.rgb && a.depth_m == b.depth_m, "frame {i} differs");
+    }
+    // The arm moved between the snapshots: the frames are of different instants.
+    assert!(expected.windows(2).all(|w| w[0].rgb != w[1].rgb), "the views did not change");
+
+    let mut renderer = Renderer::new(&sim, 320, 240).unwrap();
+    let mut frame = Frame::default();
+    let mut empty = vfbench_sim::Snapshot::new(&sim);
+    assert!(matches!(renderer.draw_into(&mut empty, Channels::Rgb, &mut frame), Err(vfbench_sim::RenderError::EmptySnapshot)));
+    let other = Sim::load(vfbench_sim::repo_root().join("scenes/plug_socket_probe.xml")).unwrap();
+    let mut foreign = vfbench_sim::Snapshot::new(&other);
+    assert!(matches!(renderer.draw_into(&mut foreign, Channels::Rgb, &mut frame), Err(vfbench_sim::RenderError::ForeignModel)));
+}
+
+/// A renderer made on one thread may draw and be dropped on another: the thread that made it
+/// holds no context afterwards (it crashed in its next `OSMesaMakeCurrent` when the context was
+/// left current there).
+#[test]
+fn a_renderer_made_here_may_draw_and_die_on_another_thread() {
+    let mut sim = home();
+    let cam = sim.camera("cam1").unwrap();
+    let mut snapshot = vfbench_sim::Snapshot::new(&sim);
+    snapshot.take(&mut sim, cam).unwrap();
+    let mut drawer = Renderer::new(&sim, 320, 240).unwrap();
+    let drawn = std::thread::spawn(move || {
+        let mut frame = Frame::default();
+        drawer.draw_into(&mut snapshot, Channels::Rgb, &mut frame).unwrap();
+        frame
+    })
+    .join()
+    .unwrap();
+    let again = Renderer::new(&sim, 320, 240).unwrap().render(&mut sim, cam, Channels::Rgb).unwrap();
+    assert_eq!(drawn.rgb, again.rgb);
+}

@@ -114,17 +114,22 @@ static int read_rgba(mjrRect viewport, const mjrContext *con, unsigned char *rgb
   return 1;
 }
 
-/* Updates the abstract scene from (m, d) for camera cam, renders it offscreen and reads back the
- * viewport. With planes (planes.c), the planes are drawn from lists holding only the quads the
- * camera may see; NULL draws MuJoCo's own. The colour comes back as RGBA into rgba when it is not
- * NULL and the context has no multisampling (*rgba_read = 1), else as RGB into rgb; rgb or
- * depth may be NULL. */
-static int render_guarded(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn,
-                          mjrContext *con, vf_planes *planes, int width, int height, unsigned char *rgb,
-                          unsigned char *rgba, int *rgba_read, float *depth) {
+/* Updates the abstract scene scn from (m, d) for camera cam. */
+int vf_update_scene(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn) {
+  VF_GUARD_BEGIN
+  mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
+  VF_GUARD_END
+}
+
+/* Renders the abstract scene scn offscreen and reads back the viewport; it reads neither the
+ * model nor the data, so the simulation may step meanwhile. With planes (planes.c), the planes
+ * are drawn from lists holding only the quads the camera may see; NULL draws MuJoCo's own. The
+ * colour comes back as RGBA into rgba when it is not NULL and the context has no multisampling
+ * (*rgba_read = 1), else as RGB into rgb; rgb or depth may be NULL. */
+static int draw_guarded(mjvScene *scn, mjrContext *con, vf_planes *planes, int width, int height, unsigned char *rgb,
+                        unsigned char *rgba, int *rgba_read, float *depth) {
   VF_GUARD_BEGIN
   mjrRect viewport = {0, 0, width, height};
-  mjv_updateScene(m, d, opt, NULL, cam, mjCAT_ALL, scn);
   if (planes && !scn->enabletransform) {
     vf_cull_planes(planes, scn, width, height);
     con->basePlane = vf_planes_base(planes);
@@ -138,13 +143,12 @@ static int render_guarded(const mjModel *m, mjData *d, const mjvOption *opt, mjv
   VF_GUARD_END
 }
 
-int vf_render(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera *cam, mjvScene *scn, mjrContext *con,
-              vf_planes *planes, int width, int height, unsigned char *rgb, unsigned char *rgba, int *rgba_read,
-              float *depth) {
+int vf_draw_scene(mjvScene *scn, mjrContext *con, vf_planes *planes, int width, int height, unsigned char *rgb,
+                  unsigned char *rgba, int *rgba_read, float *depth) {
   /* MuJoCo's own plane lists are the context's again after every render, failed or not (its
    * mjr_freeContext deletes the range basePlane points at). */
   unsigned mujoco_planes = con->basePlane;
-  int rc = render_guarded(m, d, opt, cam, scn, con, planes, width, height, rgb, rgba, rgba_read, depth);
+  int rc = draw_guarded(scn, con, planes, width, height, rgb, rgba, rgba_read, depth);
   con->basePlane = mujoco_planes;
   return rc;
 }

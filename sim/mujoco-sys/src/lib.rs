@@ -46,11 +46,12 @@ pub mod guard {
         /// Quads drawn for the planes in the last render that was given `p`.
         pub fn vf_planes_drawn_quads(p: *const vf_planes) -> c_int;
         pub fn vf_make_context(m: *const mjModel, con: *mut mjrContext, font_scale: c_int) -> c_int;
-        pub fn vf_render(
-            m: *const mjModel,
-            d: *mut mjData,
-            opt: *const mjvOption,
-            cam: *mut mjvCamera,
+        /// Guarded `mjv_updateScene` of every category.
+        pub fn vf_update_scene(m: *const mjModel, d: *mut mjData, opt: *const mjvOption, cam: *mut mjvCamera, scn: *mut mjvScene) -> c_int;
+        /// Guarded `mjr_render` of `scn` into the offscreen buffer and its readback (`shim/guard.c`):
+        /// RGBA into `rgba` when not null and the context has no multisampling (`*rgba_read` = 1),
+        /// else RGB into `rgb`; depth when not null. Reads neither the model nor the data.
+        pub fn vf_draw_scene(
             scn: *mut mjvScene,
             con: *mut mjrContext,
             planes: *mut vf_planes,
