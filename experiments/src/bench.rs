@@ -223,7 +223,7 @@ pub struct LoopReport {
     pub seeds: Vec<u64>,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
-    /// Simulated seconds per wall-clock second, the detection in its own thread.
+    /// Simulated seconds per wall-clock second, the camera pipeline threaded.
     pub real_time_factor: f64,
     /// Wall-clock seconds of each stage per simulated second.
     pub per_sim_second_s: Vec<(String, f64)>,
@@ -233,7 +233,8 @@ pub struct LoopReport {
     pub limit: LoopLimit,
     /// real_time_factor / limit.real_time_factor.
     pub fraction_of_limit: f64,
-    /// The same trials with the detection in the loop's thread, as a study's workers run them.
+    /// The same trials with the render and detection in the loop's thread, as a study's workers
+    /// run them.
     pub real_time_factor_inline: f64,
     /// Wall-clock seconds of each stage per simulated second, inline.
     pub per_sim_second_inline_s: Vec<(String, f64)>,
@@ -355,9 +356,9 @@ impl LoopTotals {
     }
 }
 
-/// bench-loop: the trials of `seeds` with the detection in its own thread (as `vfbench trial`
-/// runs them), each followed by the same trial with the detection inline (as a study's workers
-/// run them), and the machine's limit measured between them.
+/// bench-loop: the trials of `seeds` with the camera pipeline threaded (as `vfbench trial` runs
+/// them), each followed by the same trial inline (as a study's workers run them), and the
+/// machine's limit measured between them.
 pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
     let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
     let (mut threaded, mut inline) = (LoopTotals::default(), LoopTotals::default());
@@ -441,10 +442,11 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         100.0 * r.real_time_factor / r.limit.real_time_factor_mujoco_reference
     ));
     s.push_str(&format!(
-        "The camera model and Algorithm 1 run in a thread of their own, beside the physics and the next render \
-         (experiments/src/camera_pipeline.rs; the same detections): their row is that thread's time, the loop's own \
-         cost of them is its wait in the last row. The same trials with the detection in the loop's thread, as a \
-         study's workers run them: **{:.2}×** ({:.0} % of the limit).\n\n",
+        "At capture the loop only takes MuJoCo's abstract scene; a render thread draws it and a detection thread runs the \
+         camera model and Algorithm 1 on it, beside the physics (experiments/src/camera_pipeline.rs; the same frames and \
+         detections, bit for bit): the render and camera rows are those threads' times, the loop's own cost of them is \
+         its wait in the last row. The same trials with all of it in the loop's thread, as a study's workers run them: \
+         **{:.2}×** ({:.0} % of the limit).\n\n",
         r.real_time_factor_inline,
         100.0 * r.real_time_factor_inline / r.limit.real_time_factor
     ));

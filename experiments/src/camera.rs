@@ -95,7 +95,12 @@ impl Sensor {
             }
         } else {
             if self.prepared.len() != gray.len() {
-                return Err(DetectorError::WrongSize { got: gray.len(), expected: self.prepared.len(), width: width as u32, height: height as u32 });
+                return Err(DetectorError::WrongSize {
+                    got: gray.len(),
+                    expected: self.prepared.len(),
+                    width: width as u32,
+                    height: height as u32,
+                });
             }
             for (p, &n) in gray.iter_mut().zip(&self.prepared) {
                 *p = (*p as i16 + n).clamp(0, 255) as u8;

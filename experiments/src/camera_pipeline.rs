@@ -243,14 +243,8 @@ impl CameraPipeline {
             Mode::Threaded { to_render, in_flight, spare_snapshots, .. } => {
                 let mut snapshot = spare_snapshots.pop().unwrap_or_else(|| Snapshot::new(sim));
                 snapshot.take(sim, cam)?;
-                let job = Job {
-                    snapshot: Some(snapshot),
-                    frame,
-                    world_from_ee_at_capture,
-                    gray,
-                    render_time: c0.elapsed(),
-                    render_error: None,
-                };
+                let job =
+                    Job { snapshot: Some(snapshot), frame, world_from_ee_at_capture, gray, render_time: c0.elapsed(), render_error: None };
                 if to_render.as_ref().is_some_and(|t| t.send(job).is_ok()) {
                     *in_flight += 1;
                     Ok(())

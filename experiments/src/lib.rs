@@ -46,6 +46,7 @@
 pub mod bench;
 pub mod calibrate;
 pub mod camera;
+pub mod camera_pipeline;
 pub mod compare;
 pub mod comparison;
 pub mod condition;
@@ -53,7 +54,6 @@ pub mod config;
 pub mod demos;
 pub mod designs;
 pub mod detection;
-pub mod camera_pipeline;
 pub mod detector_eval;
 pub mod episode;
 pub mod figures;

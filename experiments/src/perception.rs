@@ -16,10 +16,10 @@ use vfbench_controller::tracking::{Tracker, TrackerParams};
 use vfbench_detector::DetectorParams;
 use vfbench_sim::{CameraId, Frame, Renderer, Sim, SiteId};
 
+use crate::camera_pipeline::{CameraPipeline, Detected, FrameDetector};
 use crate::condition::Vision;
 use crate::config::TrialSettings;
 use crate::detection::{connector_model, housing_top_z_m, ToolMask, WorldDetection};
-use crate::camera_pipeline::{CameraPipeline, Detected, FrameDetector};
 use crate::geometry::{insertion_offset, to_pose};
 use crate::metrics::StageCosts;
 use crate::recording::Recorder;

@@ -3,8 +3,8 @@
 //! no latency (delivery in the capture's own tick), the default 33 ms, and a latency of many
 //! frames in flight. Its own file: the switch is process-wide.
 
-use vfbench::demos::load_fixtures;
 use vfbench::camera_pipeline::set_threaded;
+use vfbench::demos::load_fixtures;
 use vfbench::{run_trial, Condition, Outputs, TrialConfig};
 
 #[test]
