@@ -5,9 +5,9 @@
 //! back bottom-up; depth is non-linear in [0, 1] and is linearised here as
 //! z = n·f / (f − d·(f − n)), n = znear·extent, f = zfar·extent (distance along the optical axis).
 //!
-//! Every renderer owns its OSMesa context, makes it current on the calling thread for each frame
-//! and releases it after (so a renderer may move between threads), so renderers on different
-//! threads draw at the same time (Mesa dispatches GL
+//! Every renderer owns its OSMesa context and makes it current on the calling thread for each
+//! frame (a new renderer holds no current context, so it may move to the thread that draws with
+//! it), so renderers on different threads draw at the same time (Mesa dispatches GL
 //! calls through the thread's current context). Only creating and freeing a MuJoCo GL context
 //! is serialised: `mjr_makeContext` loads MuJoCo's process-global GL function pointers. Frames
 //! drawn concurrently equal those drawn alone, bit for bit (tested). Rendering only reads the
@@ -39,10 +39,11 @@ extern "C" {
     fn OSMesaDestroyContext(ctx: OSMesaContext);
 }
 
-/// Leaves the calling thread with no current context. A context is current only while a
-/// renderer uses it: one made current on a thread and destroyed on another would be touched by
-/// that thread's next `OSMesaMakeCurrent` (a crash, seen when a renderer made on the loop's
-/// thread draws in a render thread).
+/// Leaves the calling thread with no current context. A context left current on a thread and
+/// destroyed on another is touched by that thread's next `OSMesaMakeCurrent` (a crash, seen when
+/// a renderer made on the loop's thread drew in a render thread). So a new renderer releases its
+/// context, and a renderer keeps it current only on the thread it draws on (releasing it after
+/// every frame instead made frames slower with `LP_NUM_THREADS=0`).
 fn release_current() {
     // SAFETY: a null context and buffer unbind the calling thread's context; always valid.
     unsafe { OSMesaMakeCurrent(std::ptr::null_mut(), std::ptr::null_mut(), 0, 0, 0) };
@@ -261,6 +262,10 @@ pub struct Renderer {
     raw_depth: Vec<f32>,
     /// The model's depth range: (extent, znear, zfar).
     depth_params: (f64, f64, f64),
+    /// The thread the context was last made current on by a draw (it stays current there).
+    drawn_on: Option<std::thread::ThreadId>,
+    /// Whether draws made it current on more than one thread.
+    drawn_on_several_threads: bool,
     /// The model whose meshes and textures the context holds.
     model: crate::sim::ModelKey,
 }
@@ -335,6 +340,8 @@ impl Renderer {
             raw_rgba: vec![0; 4 * n],
             raw_depth: vec![0.0; n],
             depth_params: sim.depth_params(),
+            drawn_on: None,
+            drawn_on_several_threads: false,
             model: sim.model_key(),
         })
     }
@@ -406,7 +413,9 @@ impl Renderer {
                     &mut rgba_read,
                     depth_ptr,
                 );
-                release_current();
+                let here = std::thread::current().id();
+                self.drawn_on_several_threads |= self.drawn_on.is_some_and(|t| t != here);
+                self.drawn_on = Some(here);
                 if rc != 0 {
                     return Err(RenderError::MuJoCo(last_mujoco_error()));
                 }
@@ -482,13 +491,19 @@ pub fn optical_from_mujoco(world_from_mj_cam: Isometry3<f64>) -> Isometry3<f64> 
 impl Drop for Renderer {
     fn drop(&mut self) {
         let _lock = GL_SETUP_LOCK.lock().unwrap_or_else(|p| p.into_inner());
+        // Another thread may still hold the context current (it drew there, then the renderer
+        // moved): destroying it would crash that thread's next MakeCurrent, so it is left to
+        // the process (a few megabytes; no use of this crate does it).
+        let elsewhere = self.drawn_on_several_threads || self.drawn_on.is_some_and(|t| t != std::thread::current().id());
         // SAFETY: freeing what new() made, with our context current.
         unsafe {
             OSMesaMakeCurrent(self.ctx, self._tiny.as_mut_ptr() as *mut c_void, GL_UNSIGNED_BYTE, 4, 4);
             sys::guard::vf_free_planes(self.planes);
             sys::mjr_freeContext(self.context.as_mut());
             release_current();
-            OSMesaDestroyContext(self.ctx);
+            if !elsewhere {
+                OSMesaDestroyContext(self.ctx);
+            }
         }
     }
 }
