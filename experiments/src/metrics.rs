@@ -210,7 +210,9 @@ pub struct StageCosts {
     /// tracking, per delivered frame.
     pub detection: Cost,
     pub controller: Cost,
-    /// The loop's wait for the camera threads at delivery (`camera_pipeline`); none inline.
+    /// The loop's wait for the camera threads at delivery (`camera_pipeline`); none inline. Like
+    /// every cost it tells how the trial ran, not what it computed: a study with one worker runs
+    /// the camera threads, one with a worker per core does not.
     #[serde(default)]
     pub camera_wait: Cost,
 }
