@@ -96,6 +96,8 @@ pub struct Detected {
     pub render_time: Duration,
     /// The scene it was drawn from (threaded), for the next capture.
     snapshot: Option<Snapshot>,
+    /// Set when the render failed (then nothing was detected): the trial ends with it.
+    render_error: Option<RenderError>,
 }
 
 /// A frame between its stages.
@@ -110,13 +112,13 @@ struct Job {
 }
 
 impl Job {
-    fn detect(mut self, detector: &mut FrameDetector) -> (Detected, Option<RenderError>) {
+    fn detect(mut self, detector: &mut FrameDetector) -> Detected {
         let c0 = Instant::now();
         let detections = match self.render_error {
             None => detector.detect(&self.frame, &self.world_from_ee_at_capture, &mut self.gray),
             Some(_) => Ok(Vec::new()),
         };
-        let detected = Detected {
+        Detected {
             frame: self.frame,
             world_from_ee_at_capture: self.world_from_ee_at_capture,
             gray: self.gray,
@@ -124,13 +126,15 @@ impl Job {
             detect_time: c0.elapsed(),
             render_time: self.render_time,
             snapshot: self.snapshot,
-        };
-        (detected, self.render_error)
+            render_error: self.render_error,
+        }
     }
 }
 
-/// What a delivery gets from the detection thread.
-type Done = (Detected, Option<RenderError>);
+/// A covered lens: the frame black.
+fn cover_lens(frame: &mut Frame) {
+    frame.rgb.iter_mut().for_each(|v| *v = 0);
+}
 
 /// The frames captured and not yet taken, in capture order.
 pub struct CameraPipeline(Mode);
@@ -141,7 +145,7 @@ enum Mode {
     /// Drawn and detected from capture on, in a render thread and a detection thread.
     Threaded {
         to_render: Option<mpsc::Sender<Job>>,
-        done: mpsc::Receiver<Done>,
+        done: mpsc::Receiver<Detected>,
         threads: Vec<JoinHandle<()>>,
         in_flight: usize,
         spare_snapshots: Vec<Snapshot>,
@@ -162,7 +166,7 @@ impl CameraPipeline {
         }
         let (to_render, render_rx) = mpsc::channel::<Job>();
         let (to_detect, detect_rx) = mpsc::channel::<Job>();
-        let (done_tx, done) = mpsc::channel::<Done>();
+        let (done_tx, done) = mpsc::channel::<Detected>();
         let renderer_size = renderer.size();
         let mut renderer = renderer;
         let render = std::thread::Builder::new()
@@ -174,7 +178,7 @@ impl CameraPipeline {
                         job.render_error = renderer.draw_into(snapshot, Channels::Rgb, &mut job.frame).err();
                     }
                     if lens_covered {
-                        job.frame.rgb.iter_mut().for_each(|v| *v = 0);
+                        cover_lens(&mut job.frame);
                     }
                     job.render_time += c0.elapsed();
                     if to_detect.send(job).is_err() {
@@ -227,7 +231,7 @@ impl CameraPipeline {
             Mode::Inline { renderer, captured, lens_covered, .. } => {
                 renderer.render_into(sim, cam, Channels::Rgb, &mut frame)?;
                 if *lens_covered {
-                    frame.rgb.iter_mut().for_each(|v| *v = 0);
+                    cover_lens(&mut frame);
                 }
                 costs.render.add(c0.elapsed());
                 captured.push_back(Job {
@@ -259,18 +263,18 @@ impl CameraPipeline {
     /// wait for it goes into `costs.camera_wait`, its render into `costs.render`.
     pub fn take(&mut self, costs: &mut StageCosts) -> Result<Option<Detected>> {
         match &mut self.0 {
-            Mode::Inline { detector, captured, .. } => Ok(captured.pop_front().map(|job| job.detect(detector).0)),
+            Mode::Inline { detector, captured, .. } => Ok(captured.pop_front().map(|job| job.detect(detector))),
             Mode::Threaded { done, in_flight, spare_snapshots, .. } => {
                 if *in_flight == 0 {
                     return Ok(None);
                 }
                 let c0 = Instant::now();
-                let Ok((mut detected, render_error)) = done.recv() else { return Err(self.thread_failure()) };
+                let Ok(mut detected) = done.recv() else { return Err(self.thread_failure()) };
                 *in_flight -= 1;
                 costs.camera_wait.add(c0.elapsed());
                 costs.render.add(detected.render_time);
                 spare_snapshots.extend(detected.snapshot.take());
-                match render_error {
+                match detected.render_error.take() {
                     Some(e) => Err(e.into()),
                     None => Ok(Some(detected)),
                 }
@@ -284,7 +288,7 @@ impl CameraPipeline {
     pub fn finish(&mut self, costs: &mut StageCosts) -> Result<()> {
         if let Mode::Threaded { done, in_flight, .. } = &mut self.0 {
             while *in_flight > 0 {
-                let Ok((detected, _)) = done.recv() else { return Err(self.thread_failure()) };
+                let Ok(detected) = done.recv() else { return Err(self.thread_failure()) };
                 *in_flight -= 1;
                 costs.render.add(detected.render_time);
             }
