@@ -30,6 +30,14 @@ fn bench(c: &mut Criterion) {
             sensor.apply(&mut buf, 640, 480, &mut rng).unwrap();
         })
     });
+    let mut ahead = Sensor::new(CameraModel::default());
+    c.bench_function("noise drawn ahead 640x480 (Sensor::prepare_noise)", |b| {
+        b.iter(|| {
+            ahead.prepare_noise(640 * 480, &mut rng);
+            buf.copy_from_slice(&img);
+            ahead.apply(&mut buf, 640, 480, &mut rng).unwrap();
+        })
+    });
     let mut blur_only = Sensor::new(CameraModel { noise_sigma: 0.0, ..CameraModel::default() });
     c.bench_function("blur 640x480, sigma 1.2 px", |b| {
         b.iter(|| {

@@ -39,12 +39,30 @@ impl CameraModel {
 pub struct Sensor {
     model: CameraModel,
     blur: bool,
-    noise: Vec<i16>,
+    /// The noise's quantile table; None without noise.
+    noise: Option<Box<NoiseTable>>,
     scratch: Vec<u8>,
     /// A frame's random words, drawn in one call.
     bits: Vec<u64>,
-    /// The next frame's noise per pixel, drawn ahead ([`Sensor::prepare_noise`]); empty if not.
+    /// The next frame's noise per pixel, drawn ahead ([`Sensor::prepare_noise`]), when
+    /// `prepared_ready`; the buffer is kept between frames.
     prepared: Vec<i16>,
+    prepared_ready: bool,
+}
+
+/// round(σ Φ⁻¹((i + ½)/4096)) for i in 0..4096: a 12-bit index is always in it.
+type NoiseTable = [i16; 4096];
+
+/// The noise of five pixels from one 64-bit word: its 12-bit fields, lowest first.
+#[inline(always)]
+fn noise_of_word(table: &NoiseTable, word: u64) -> [i16; 5] {
+    std::array::from_fn(|k| table[((word >> (12 * k)) & 0xFFF) as usize])
+}
+
+/// A pixel plus its noise, clamped to 0…255.
+#[inline(always)]
+fn add_noise(p: u8, n: i16) -> u8 {
+    (p as i16 + n).clamp(0, 255) as u8
 }
 
 impl Sensor {
@@ -54,10 +72,11 @@ impl Sensor {
         Sensor {
             model,
             blur,
-            noise: if noisy { noise_table(model.noise_sigma) } else { Vec::new() },
+            noise: noisy.then(|| noise_table(model.noise_sigma)),
             scratch: Vec::new(),
             bits: Vec::new(),
             prepared: Vec::new(),
+            prepared_ready: false,
         }
     }
 
@@ -80,17 +99,20 @@ impl Sensor {
         if self.blur {
             vfbench_detector::optics::gaussian_blur(gray, width as u32, height as u32, self.model.blur_sigma_px, &mut self.scratch)?;
         }
-        if self.noise.is_empty() {
-            return Ok(());
-        }
-        if self.prepared.is_empty() {
-            self.draw_words(gray.len(), rng);
-            for (chunk, &word) in gray.chunks_mut(5).zip(&self.bits) {
-                let mut bits = word;
-                for p in chunk.iter_mut() {
-                    let n = self.noise[(bits & 0xFFF) as usize];
-                    bits >>= 12;
-                    *p = (*p as i16 + n).clamp(0, 255) as u8;
+        let Some(table) = self.noise.as_deref() else { return Ok(()) };
+        if !self.prepared_ready {
+            draw_words(&mut self.bits, gray.len(), rng);
+            let mut pixels = gray.chunks_exact_mut(5);
+            let mut words = self.bits.iter();
+            for (chunk, &word) in (&mut pixels).zip(&mut words) {
+                let n = noise_of_word(table, word);
+                for (p, n) in chunk.iter_mut().zip(n) {
+                    *p = add_noise(*p, n);
+                }
+            }
+            if let Some(&word) = words.next() {
+                for (p, n) in pixels.into_remainder().iter_mut().zip(noise_of_word(table, word)) {
+                    *p = add_noise(*p, n);
                 }
             }
         } else {
@@ -103,9 +125,9 @@ impl Sensor {
                 });
             }
             for (p, &n) in gray.iter_mut().zip(&self.prepared) {
-                *p = (*p as i16 + n).clamp(0, 255) as u8;
+                *p = add_noise(*p, n);
             }
-            self.prepared.clear();
+            self.prepared_ready = false;
         }
         Ok(())
     }
@@ -115,30 +137,35 @@ impl Sensor {
     /// them (tested). The detection thread does it while it waits for its next frame. That
     /// frame must have `pixels` pixels (else `apply` refuses it); no-op without noise.
     pub fn prepare_noise(&mut self, pixels: usize, rng: &mut impl Rng) {
-        if self.noise.is_empty() || !self.prepared.is_empty() || pixels == 0 {
+        if self.prepared_ready || pixels == 0 {
             return;
         }
-        self.draw_words(pixels, rng);
+        let Some(table) = self.noise.as_deref() else { return };
+        draw_words(&mut self.bits, pixels, rng);
+        // Every value is written below: the buffer is only resized, once per frame size.
         self.prepared.resize(pixels, 0);
-        for (chunk, &word) in self.prepared.chunks_mut(5).zip(&self.bits) {
-            let mut bits = word;
-            for n in chunk.iter_mut() {
-                *n = self.noise[(bits & 0xFFF) as usize];
-                bits >>= 12;
-            }
+        let mut out = self.prepared.chunks_exact_mut(5);
+        let mut words = self.bits.iter();
+        for (chunk, &word) in (&mut out).zip(&mut words) {
+            chunk.copy_from_slice(&noise_of_word(table, word));
         }
-    }
-
-    /// One frame's random words: 12 bits per pixel, five pixels per word.
-    fn draw_words(&mut self, pixels: usize, rng: &mut impl Rng) {
-        self.bits.resize(pixels.div_ceil(5), 0);
-        rng.fill(self.bits.as_mut_slice());
+        if let Some(&word) = words.next() {
+            let rest = out.into_remainder();
+            rest.copy_from_slice(&noise_of_word(table, word)[..rest.len()]);
+        }
+        self.prepared_ready = true;
     }
 }
 
-/// round(σ Φ⁻¹((i + ½)/4096)) for i in 0..4096.
-fn noise_table(sigma: f64) -> Vec<i16> {
-    (0..4096).map(|i| (sigma * inverse_normal_cdf((i as f64 + 0.5) / 4096.0)).round().clamp(-255.0, 255.0) as i16).collect()
+/// One frame's random words: 12 bits per pixel, five pixels per word.
+fn draw_words(bits: &mut Vec<u64>, pixels: usize, rng: &mut impl Rng) {
+    bits.resize(pixels.div_ceil(5), 0);
+    rng.fill(bits.as_mut_slice());
+}
+
+/// The quantile table of round(N(0, σ²)), tails clamped to ±255.
+fn noise_table(sigma: f64) -> Box<NoiseTable> {
+    Box::new(std::array::from_fn(|i| (sigma * inverse_normal_cdf((i as f64 + 0.5) / 4096.0)).round().clamp(-255.0, 255.0) as i16))
 }
 
 /// Φ⁻¹(p) for p in (0, 1): P. J. Acklam's rational approximation (relative error < 1.2e-9),
