@@ -331,7 +331,7 @@ impl LimitSamples {
 }
 
 /// The loop's stages as bench-loop reports them, in `StageCosts`' order.
-const STAGES: usize = 5;
+const STAGES: usize = 8;
 
 /// Summed costs of trials of one mode.
 #[derive(Default)]
@@ -348,7 +348,9 @@ impl LoopTotals {
         self.sim_s += r.metrics.sim_time_s;
         self.wall_s += r.wall_time_s;
         let c = &r.costs;
-        for (i, cost) in [c.physics, c.render, c.detection, c.controller, c.camera_wait].iter().enumerate() {
+        let h = &c.handoffs;
+        let costs = [c.physics, c.render, c.detection, c.controller, c.camera_wait, h.render_wakeup, h.detection_wakeup, h.loop_wakeup];
+        for (i, cost) in costs.iter().enumerate() {
             self.total_s[i] += cost.total_s();
             self.worst_us[i] = self.worst_us[i].max(cost.max_us);
             self.calls[i] += cost.calls;
@@ -385,6 +387,9 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
         "camera model + detection + MLE + tracking",
         "controller tick",
         "loop waits for the camera threads",
+        "wake-up: render thread (frame captured, thread free → drawing)",
+        "wake-up: detection thread (frame drawn, thread free → detecting)",
+        "wake-up: the loop (frame it waits for detected → running)",
     ];
     let t = &threaded;
     Ok(LoopReport {
@@ -445,7 +450,10 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         "At capture the loop only takes MuJoCo's abstract scene; a render thread draws it and a detection thread runs the \
          camera model and Algorithm 1 on it, beside the physics (experiments/src/camera_pipeline.rs; the same frames and \
          detections, bit for bit): the render and camera rows are those threads' times, the loop's own cost of them is \
-         its wait in the last row. The same trials with all of it in the loop's thread, as a study's workers run them: \
+         its wait. The wake-up rows are the time a frame waits for a thread that is free to take it, woken but not \
+         yet on a core (the loop, both camera threads and llvmpipe's rasterisers share the cores): from the later of \
+         the frame's arrival and the thread's end of its previous work to the thread running with it; the loop's \
+         counts only the frames it was already waiting for (experiments/src/metrics.rs, `CameraHandoffs`). The same trials with all of it in the loop's thread, as a study's workers run them: \
          **{:.2}×** ({:.0} % of the limit).\n\n",
         r.real_time_factor_inline,
         100.0 * r.real_time_factor_inline / r.limit.real_time_factor

@@ -94,6 +94,9 @@ pub struct Detected {
     pub detect_time: Duration,
     /// Wall time of the frame's render (snapshot and drawing).
     pub render_time: Duration,
+    /// Threaded: the render and detection threads' wake-ups for the frame
+    /// ([`crate::metrics::CameraHandoffs`]), and when its detections were done.
+    handoffs: Option<(Duration, Duration, Instant)>,
     /// The scene it was drawn from (threaded), for the next capture.
     snapshot: Option<Snapshot>,
     /// Set when the render failed (then nothing was detected): the trial ends with it.
@@ -109,11 +112,18 @@ struct Job {
     render_time: Duration,
     /// Set when the render failed: the trial ends with it at delivery.
     render_error: Option<RenderError>,
+    /// Threaded: when the loop sent it to the render thread, the render thread's wake-up for it,
+    /// and when the drawn frame was sent to the detection thread.
+    captured_at: Option<Instant>,
+    render_wakeup: Duration,
+    drawn_at: Option<Instant>,
 }
 
 impl Job {
-    fn detect(mut self, detector: &mut FrameDetector) -> Detected {
+    /// Detects; `free_since` is when the detecting thread finished its previous work.
+    fn detect(mut self, detector: &mut FrameDetector, free_since: Instant) -> Detected {
         let c0 = Instant::now();
+        let detection_wakeup = self.drawn_at.map(|t| c0.saturating_duration_since(t.max(free_since)));
         let detections = match self.render_error {
             None => detector.detect(&self.frame, &self.world_from_ee_at_capture, &mut self.gray),
             Some(_) => Ok(Vec::new()),
@@ -125,6 +135,7 @@ impl Job {
             detections,
             detect_time: c0.elapsed(),
             render_time: self.render_time,
+            handoffs: detection_wakeup.map(|d| (self.render_wakeup, d, Instant::now())),
             snapshot: self.snapshot,
             render_error: self.render_error,
         }
@@ -172,8 +183,10 @@ impl CameraPipeline {
         let render = std::thread::Builder::new()
             .name("vfbench-render".into())
             .spawn(move || {
+                let mut free_since = Instant::now();
                 for mut job in render_rx {
                     let c0 = Instant::now();
+                    job.render_wakeup = job.captured_at.map(|t| c0.saturating_duration_since(t.max(free_since))).unwrap_or_default();
                     if let Some(snapshot) = job.snapshot.as_mut() {
                         job.render_error = renderer.draw_into(snapshot, Channels::Rgb, &mut job.frame).err();
                     }
@@ -181,9 +194,11 @@ impl CameraPipeline {
                         cover_lens(&mut job.frame);
                     }
                     job.render_time += c0.elapsed();
+                    job.drawn_at = Some(Instant::now());
                     if to_detect.send(job).is_err() {
                         break;
                     }
+                    free_since = Instant::now();
                 }
             })
             .map_err(|e| anyhow!("cannot start the render thread: {e}"))?;
@@ -196,11 +211,13 @@ impl CameraPipeline {
                 // The camera model's noise does not depend on the image: each frame's is drawn
                 // while the thread waits for it, the draws in the same order.
                 detector.sensor.prepare_noise(pixels, &mut detector.rng);
+                let mut free_since = Instant::now();
                 for job in detect_rx {
-                    if done_tx.send(job.detect(&mut detector)).is_err() {
+                    if done_tx.send(job.detect(&mut detector, free_since)).is_err() {
                         break;
                     }
                     detector.sensor.prepare_noise(pixels, &mut detector.rng);
+                    free_since = Instant::now();
                 }
             })
             .map_err(|e| anyhow!("cannot start the detection thread: {e}"))?;
@@ -241,14 +258,26 @@ impl CameraPipeline {
                     gray,
                     render_time: Duration::ZERO,
                     render_error: None,
+                    captured_at: None,
+                    render_wakeup: Duration::ZERO,
+                    drawn_at: None,
                 });
                 Ok(())
             }
             Mode::Threaded { to_render, in_flight, spare_snapshots, .. } => {
                 let mut snapshot = spare_snapshots.pop().unwrap_or_else(|| Snapshot::new(sim));
                 snapshot.take(sim, cam)?;
-                let job =
-                    Job { snapshot: Some(snapshot), frame, world_from_ee_at_capture, gray, render_time: c0.elapsed(), render_error: None };
+                let job = Job {
+                    snapshot: Some(snapshot),
+                    frame,
+                    world_from_ee_at_capture,
+                    gray,
+                    render_time: c0.elapsed(),
+                    render_error: None,
+                    captured_at: Some(Instant::now()),
+                    render_wakeup: Duration::ZERO,
+                    drawn_at: None,
+                };
                 if to_render.as_ref().is_some_and(|t| t.send(job).is_ok()) {
                     *in_flight += 1;
                     Ok(())
@@ -263,16 +292,25 @@ impl CameraPipeline {
     /// wait for it goes into `costs.camera_wait`, its render into `costs.render`.
     pub fn take(&mut self, costs: &mut StageCosts) -> Result<Option<Detected>> {
         match &mut self.0 {
-            Mode::Inline { detector, captured, .. } => Ok(captured.pop_front().map(|job| job.detect(detector))),
+            Mode::Inline { detector, captured, .. } => Ok(captured.pop_front().map(|job| job.detect(detector, Instant::now()))),
             Mode::Threaded { done, in_flight, spare_snapshots, .. } => {
                 if *in_flight == 0 {
                     return Ok(None);
                 }
                 let c0 = Instant::now();
                 let Ok(mut detected) = done.recv() else { return Err(self.thread_failure()) };
+                let c1 = Instant::now();
                 *in_flight -= 1;
-                costs.camera_wait.add(c0.elapsed());
+                costs.camera_wait.add(c1 - c0);
                 costs.render.add(detected.render_time);
+                if let Some((render_wakeup, detection_wakeup, detected_at)) = detected.handoffs {
+                    let h = &mut costs.handoffs;
+                    h.render_wakeup.add(render_wakeup);
+                    h.detection_wakeup.add(detection_wakeup);
+                    if detected_at > c0 {
+                        h.loop_wakeup.add(c1.saturating_duration_since(detected_at));
+                    }
+                }
                 spare_snapshots.extend(detected.snapshot.take());
                 match detected.render_error.take() {
                     Some(e) => Err(e.into()),

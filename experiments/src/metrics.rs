@@ -215,4 +215,23 @@ pub struct StageCosts {
     /// the camera threads, one with a worker per core does not.
     #[serde(default)]
     pub camera_wait: Cost,
+    /// The camera threads' wake-ups (threaded only; not written with the trial, like the wait
+    /// they explain).
+    #[serde(skip)]
+    pub handoffs: CameraHandoffs,
+}
+
+/// How long a frame waits, between the camera threads' stages, for a thread that is free to
+/// take it: from the later of the frame's arrival and the thread's end of its previous work to
+/// the thread running with it (a woken thread waiting for a core: the loop's, the camera
+/// threads and llvmpipe's rasterisers share them). Waits for a thread still busy with an
+/// earlier frame are pipelining, not counted.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CameraHandoffs {
+    /// Captured (render thread free) → drawing starts.
+    pub render_wakeup: Cost,
+    /// Drawn (detection thread free) → detection starts.
+    pub detection_wakeup: Cost,
+    /// Detected → the loop runs again, for the frames the loop was already waiting for.
+    pub loop_wakeup: Cost,
 }
