@@ -233,6 +233,9 @@ pub struct LoopReport {
     pub limit: LoopLimit,
     /// real_time_factor / limit.real_time_factor.
     pub fraction_of_limit: f64,
+    /// Each threaded trial's factor over the mean of the limits measured just before and just
+    /// after it (each from that round's own repetitions): the spread the VM's drift leaves.
+    pub fraction_of_limit_per_trial: Vec<f64>,
     /// The same trials with the render and detection in the loop's thread, as a study's workers
     /// run them.
     pub real_time_factor_inline: f64,
@@ -296,16 +299,20 @@ impl LimitSamples {
         })
     }
 
-    /// One round: two repetitions of the physics and of the render, one near the board.
-    fn round(&mut self) -> Result<()> {
+    /// One round: two repetitions of the physics and of the render, one near the board. Returns
+    /// this round's own means (physics steps/s, render frames/s).
+    fn round(&mut self) -> Result<(f64, f64)> {
         let [w, h] = self.camera_size_px;
         let (physics, ncon) = physics_free_samples(&self.scene, LIMIT_PHYSICS_STEPS, 2)?;
+        let render = render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?;
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let this_round = (mean(&physics), mean(&render));
         self.physics.extend(physics);
         self.ncon = ncon;
-        self.render.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?);
+        self.render.extend(render);
         self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, self.near_board)?);
         self.render_mujoco_reference.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, View::MUJOCO_REFERENCE)?);
-        Ok(())
+        Ok(this_round)
     }
 
     fn limit(self, camera_rate_hz: f64, steps_per_sim_s: f64) -> LoopLimit {
@@ -348,7 +355,7 @@ impl LoopTotals {
         self.sim_s += r.metrics.sim_time_s;
         self.wall_s += r.wall_time_s;
         let c = &r.costs;
-        let h = &c.handoffs;
+        let h = &c.camera_wakeups;
         let costs = [c.physics, c.render, c.detection, c.controller, c.camera_wait, h.render_wakeup, h.detection_wakeup, h.loop_wakeup];
         for (i, cost) in costs.iter().enumerate() {
             self.total_s[i] += cost.total_s();
@@ -366,19 +373,29 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
     let (mut threaded, mut inline) = (LoopTotals::default(), LoopTotals::default());
     let mut limit = LimitSamples::new(camera_size_px)?;
     let was_threaded = crate::camera_pipeline::threaded();
+    // Each round's own limit, and each threaded trial's factor, for the per-trial fractions.
+    let settings = crate::config::TrialSettings::default();
+    let rtf_limit = |(steps_per_s, fps): (f64, f64)| 1.0 / (1000.0 / steps_per_s + settings.camera_rate_hz / fps);
+    let mut round_limits = Vec::new();
+    let mut trial_factors = Vec::new();
     for &seed in seeds {
-        limit.round()?;
+        round_limits.push(rtf_limit(limit.round()?));
         let mut config = crate::config::TrialConfig::new(condition, seed);
         config.settings.camera_size_px = camera_size_px;
         for (on, totals) in [(true, &mut threaded), (false, &mut inline)] {
             crate::camera_pipeline::set_threaded(on);
             let r = crate::episode::run_trial(&config, &fixtures, &crate::config::Outputs::default());
             crate::camera_pipeline::set_threaded(was_threaded);
-            totals.add(&r?);
+            let r = r?;
+            if on {
+                trial_factors.push(r.metrics.sim_time_s / r.wall_time_s);
+            }
+            totals.add(&r);
         }
     }
-    limit.round()?;
-    let settings = crate::config::TrialSettings::default();
+    round_limits.push(rtf_limit(limit.round()?));
+    let fraction_of_limit_per_trial =
+        trial_factors.iter().enumerate().map(|(i, f)| f / (0.5 * (round_limits[i] + round_limits[i + 1]))).collect();
     let limit = limit.limit(settings.camera_rate_hz, 1000.0);
     let render = format!("render CAM1 {}x{}", camera_size_px[0], camera_size_px[1]);
     let names = [
@@ -401,6 +418,7 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
         real_time_factor: t.sim_s / t.wall_s,
         fraction_of_limit: t.sim_s / t.wall_s / limit.real_time_factor,
         real_time_factor_inline: inline.sim_s / inline.wall_s,
+        fraction_of_limit_per_trial,
         limit,
         per_sim_second_s: names.iter().zip(t.total_s.iter()).map(|(n, x)| (n.to_string(), x / t.sim_s)).collect(),
         per_call_us: names
@@ -432,6 +450,12 @@ pub fn loop_markdown(r: &LoopReport) -> String {
         r.limit.real_time_factor,
         r.limit.camera_rate_hz
     ));
+    let per_trial: Vec<String> = r.fraction_of_limit_per_trial.iter().map(|f| format!("{:.0} %", 100.0 * f)).collect();
+    s.push_str(&format!(
+        "Each trial against the limit measured just before and just after it (that round's own repetitions): {}. \
+         This VM's speed drifts by tens of per cent within minutes, so a single run's fraction is good to several points.\n\n",
+        per_trial.join(", ")
+    ));
     s.push_str(&format!(
         "With CAM1 rendered near the board (tool 15 mm above F: {:.0} frames/s) the limit is {:.2}× and the loop reaches {:.0} % of it.\n\n",
         r.limit.render_near_board.median,
@@ -453,7 +477,7 @@ pub fn loop_markdown(r: &LoopReport) -> String {
          its wait. The wake-up rows are the time a frame waits for a thread that is free to take it, woken but not \
          yet on a core (the loop, both camera threads and llvmpipe's rasterisers share the cores): from the later of \
          the frame's arrival and the thread's end of its previous work to the thread running with it; the loop's \
-         counts only the frames it was already waiting for (experiments/src/metrics.rs, `CameraHandoffs`). The same trials with all of it in the loop's thread, as a study's workers run them: \
+         counts only the frames it was already waiting for (experiments/src/metrics.rs, `CameraWakeups`). The same trials with all of it in the loop's thread, as a study's workers run them: \
          **{:.2}×** ({:.0} % of the limit).\n\n",
         r.real_time_factor_inline,
         100.0 * r.real_time_factor_inline / r.limit.real_time_factor

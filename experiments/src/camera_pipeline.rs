@@ -95,8 +95,8 @@ pub struct Detected {
     /// Wall time of the frame's render (snapshot and drawing).
     pub render_time: Duration,
     /// Threaded: the render and detection threads' wake-ups for the frame
-    /// ([`crate::metrics::CameraHandoffs`]), and when its detections were done.
-    handoffs: Option<(Duration, Duration, Instant)>,
+    /// ([`crate::metrics::CameraWakeups`]), and when its detections were done.
+    wakeups: Option<(Duration, Duration, Instant)>,
     /// The scene it was drawn from (threaded), for the next capture.
     snapshot: Option<Snapshot>,
     /// Set when the render failed (then nothing was detected): the trial ends with it.
@@ -135,7 +135,7 @@ impl Job {
             detections,
             detect_time: c0.elapsed(),
             render_time: self.render_time,
-            handoffs: detection_wakeup.map(|d| (self.render_wakeup, d, Instant::now())),
+            wakeups: detection_wakeup.map(|d| (self.render_wakeup, d, Instant::now())),
             snapshot: self.snapshot,
             render_error: self.render_error,
         }
@@ -303,8 +303,8 @@ impl CameraPipeline {
                 *in_flight -= 1;
                 costs.camera_wait.add(c1 - c0);
                 costs.render.add(detected.render_time);
-                if let Some((render_wakeup, detection_wakeup, detected_at)) = detected.handoffs {
-                    let h = &mut costs.handoffs;
+                if let Some((render_wakeup, detection_wakeup, detected_at)) = detected.wakeups {
+                    let h = &mut costs.camera_wakeups;
                     h.render_wakeup.add(render_wakeup);
                     h.detection_wakeup.add(detection_wakeup);
                     if detected_at > c0 {

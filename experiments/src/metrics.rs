@@ -215,10 +215,10 @@ pub struct StageCosts {
     /// the camera threads, one with a worker per core does not.
     #[serde(default)]
     pub camera_wait: Cost,
-    /// The camera threads' wake-ups (threaded only; not written with the trial, like the wait
-    /// they explain).
+    /// The camera threads' wake-ups (threaded only): kept for bench-loop's table, not written
+    /// with the trial's costs.
     #[serde(skip)]
-    pub handoffs: CameraHandoffs,
+    pub camera_wakeups: CameraWakeups,
 }
 
 /// How long a frame waits, between the camera threads' stages, for a thread that is free to
@@ -227,7 +227,7 @@ pub struct StageCosts {
 /// threads and llvmpipe's rasterisers share them). Waits for a thread still busy with an
 /// earlier frame are pipelining, not counted.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct CameraHandoffs {
+pub struct CameraWakeups {
     /// Captured (render thread free) → drawing starts.
     pub render_wakeup: Cost,
     /// Drawn (detection thread free) → detection starts.

@@ -35,12 +35,12 @@ fn the_camera_threads_give_the_inline_trial_bit_for_bit() {
         assert_eq!(inline.costs.camera_wait.calls, 0, "{case}");
         // Every delivered frame's wake-ups are counted threaded, the loop's only for frames it
         // waited for; none inline. A wake-up is a part of the wait, never more than all of it.
-        let h = &threaded.costs.handoffs;
+        let h = &threaded.costs.camera_wakeups;
         assert_eq!(h.render_wakeup.calls, threaded.costs.detection.calls, "{case}");
         assert_eq!(h.detection_wakeup.calls, threaded.costs.detection.calls, "{case}");
         assert!(h.loop_wakeup.calls <= threaded.costs.camera_wait.calls, "{case}");
         assert!(h.loop_wakeup.total_s() <= threaded.costs.camera_wait.total_s(), "{case}");
-        assert_eq!(inline.costs.handoffs, Default::default(), "{case}");
+        assert_eq!(inline.costs.camera_wakeups, Default::default(), "{case}");
         assert!(threaded.metrics.time_to_first_detection_s.is_some(), "{case}: {:?}", threaded.metrics);
         assert_eq!(threaded.metrics, inline.metrics, "{case}");
         assert_eq!(threaded.forces, inline.forces, "{case}");
