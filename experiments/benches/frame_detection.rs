@@ -1,6 +1,6 @@
 //! One CAM1 frame from the study scene through what the detection thread does: grey conversion,
 //! the camera model (blur and noise), Algorithm 1 with the study's seven thresholds and the
-//! poses in the world (`detection::detect_in_world`). The frames are real renders, at the tool
+//! poses in the world (`camera_pipeline::FrameDetector::detect`, with a trial's settings). The frames are real renders, at the tool
 //! heights a trial passes through over the board (25, 12 and 5 cm above the backplane's centre,
 //! where most connectors are in view), each timed in turn.
 //! Run: `cargo bench -p vfbench --bench frame_detection`; figures in results/bench/detector.md.
@@ -8,18 +8,17 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::SeedableRng;
 use vfbench::camera::{CameraModel, Sensor};
-use vfbench::detection::{detect_in_world, housing_top_z_m, ToolMask};
+use vfbench::camera_pipeline::FrameDetector;
 use vfbench::detector_eval::{place, View};
+use vfbench::perception::TOOL_REJECT_MARGIN_PX;
 use vfbench_detector::DetectorParams;
 use vfbench_sim::{Channels, Renderer, Sim};
 
 fn bench(c: &mut Criterion) {
-    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/cubesat_insertion.xml");
-    let mut sim = Sim::load(&scene).expect("the study scene loads");
+    let mut sim = Sim::load(vfbench_sim::default_scene_path()).expect("the study scene loads");
     let arm = sim.arm("remote_").expect("the remote arm");
     let mut renderer = Renderer::new(&sim, 640, 480).expect("a renderer");
     let cam = sim.camera("cam1").expect("CAM1");
-    let params = DetectorParams::default();
     let mut frames = Vec::new();
     for h in [0.25, 0.12, 0.05] {
         place(&mut sim, &arm, &View { x_m: 0.0, y_m: 0.0, ee_height_m: h, yaw_deg: 0.0, tilt_deg: 0.0 }).expect("the tool placed");
@@ -27,18 +26,20 @@ fn bench(c: &mut Criterion) {
         let ee = sim.site_pose(arm.ee_site()).expect("the ee site");
         frames.push((h, frame, ee));
     }
-    let mut sensor = Sensor::new(CameraModel::default());
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let mut detector = FrameDetector {
+        sensor: Sensor::new(CameraModel::default()),
+        rng: rand_chacha::ChaCha8Rng::seed_from_u64(1),
+        params: DetectorParams::default(),
+        camera_error: None,
+        board_height_error_m: 0.0,
+        tool_reject_margin_px: TOOL_REJECT_MARGIN_PX,
+    };
     let mut gray = Vec::new();
     for (h, frame, ee) in &frames {
-        let mask = ToolMask::new(frame, ee, 2.0);
-        let run = |sensor: &mut Sensor, rng: &mut rand_chacha::ChaCha8Rng, gray: &mut Vec<u8>| {
-            detect_in_world(frame, sensor, gray, rng, &params, housing_top_z_m(), Some(&mask)).expect("detection")
-        };
-        let found = run(&mut sensor, &mut rng, &mut gray).len();
+        let found = detector.detect(frame, ee, &mut gray).expect("detection").len();
         c.bench_function(
             &format!("CAM1 frame, tool {:.0} cm above the board ({found} connectors): camera model + Algorithm 1", h * 100.0),
-            |b| b.iter(|| run(&mut sensor, &mut rng, &mut gray)),
+            |b| b.iter(|| detector.detect(frame, ee, &mut gray).expect("detection")),
         );
     }
 }

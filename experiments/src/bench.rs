@@ -323,7 +323,7 @@ impl LimitSamples {
         let render_near_board = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, self.near_board.name, self.render_near_board);
         let render_mujoco_reference =
             render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::MUJOCO_REFERENCE.name, self.render_mujoco_reference);
-        let rtf = |fps: f64| 1.0 / (steps_per_sim_s / physics.median + camera_rate_hz / fps);
+        let rtf = |fps: f64| limit_real_time_factor(steps_per_sim_s, camera_rate_hz, physics.median, fps);
         LoopLimit {
             real_time_factor: rtf(render.median),
             real_time_factor_near_board: rtf(render_near_board.median),
@@ -335,6 +335,15 @@ impl LimitSamples {
             render_near_board,
         }
     }
+}
+
+/// The loop's physics steps per simulated second (1 kHz).
+const STEPS_PER_SIM_S: f64 = 1000.0;
+
+/// RTF_limit = 1 / (steps_per_sim_s / steps_per_s + camera_rate_hz / fps): what a loop that only
+/// stepped and rendered could reach.
+fn limit_real_time_factor(steps_per_sim_s: f64, camera_rate_hz: f64, steps_per_s: f64, fps: f64) -> f64 {
+    1.0 / (steps_per_sim_s / steps_per_s + camera_rate_hz / fps)
 }
 
 /// The loop's stages as bench-loop reports them, in `StageCosts`' order.
@@ -375,7 +384,7 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
     let was_threaded = crate::camera_pipeline::threaded();
     // Each round's own limit, and each threaded trial's factor, for the per-trial fractions.
     let settings = crate::config::TrialSettings::default();
-    let rtf_limit = |(steps_per_s, fps): (f64, f64)| 1.0 / (1000.0 / steps_per_s + settings.camera_rate_hz / fps);
+    let rtf_limit = |(steps_per_s, fps): (f64, f64)| limit_real_time_factor(STEPS_PER_SIM_S, settings.camera_rate_hz, steps_per_s, fps);
     let mut round_limits = Vec::new();
     let mut trial_factors = Vec::new();
     for &seed in seeds {
@@ -396,7 +405,7 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
     round_limits.push(rtf_limit(limit.round()?));
     let fraction_of_limit_per_trial =
         trial_factors.iter().enumerate().map(|(i, f)| f / (0.5 * (round_limits[i] + round_limits[i + 1]))).collect();
-    let limit = limit.limit(settings.camera_rate_hz, 1000.0);
+    let limit = limit.limit(settings.camera_rate_hz, STEPS_PER_SIM_S);
     let render = format!("render CAM1 {}x{}", camera_size_px[0], camera_size_px[1]);
     let names = [
         "physics step",

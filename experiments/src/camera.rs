@@ -59,6 +59,24 @@ fn noise_of_word(table: &NoiseTable, word: u64) -> [i16; 5] {
     std::array::from_fn(|k| table[((word >> (12 * k)) & 0xFFF) as usize])
 }
 
+/// Calls `f` on every element of `out` (a frame's pixels, or their noise) with that pixel's
+/// noise: the five pixels of each word in `words` in turn, the last word's for the rest.
+#[inline(always)]
+fn for_each_noise<T>(table: &NoiseTable, words: &[u64], out: &mut [T], mut f: impl FnMut(&mut T, i16)) {
+    let mut chunks = out.chunks_exact_mut(5);
+    let mut words = words.iter();
+    for (chunk, &word) in (&mut chunks).zip(&mut words) {
+        for (o, n) in chunk.iter_mut().zip(noise_of_word(table, word)) {
+            f(o, n);
+        }
+    }
+    if let Some(&word) = words.next() {
+        for (o, n) in chunks.into_remainder().iter_mut().zip(noise_of_word(table, word)) {
+            f(o, n);
+        }
+    }
+}
+
 /// A pixel plus its noise, clamped to 0…255.
 #[inline(always)]
 fn add_noise(p: u8, n: i16) -> u8 {
@@ -102,19 +120,7 @@ impl Sensor {
         let Some(table) = self.noise.as_deref() else { return Ok(()) };
         if !self.prepared_ready {
             draw_words(&mut self.bits, gray.len(), rng);
-            let mut pixels = gray.chunks_exact_mut(5);
-            let mut words = self.bits.iter();
-            for (chunk, &word) in (&mut pixels).zip(&mut words) {
-                let n = noise_of_word(table, word);
-                for (p, n) in chunk.iter_mut().zip(n) {
-                    *p = add_noise(*p, n);
-                }
-            }
-            if let Some(&word) = words.next() {
-                for (p, n) in pixels.into_remainder().iter_mut().zip(noise_of_word(table, word)) {
-                    *p = add_noise(*p, n);
-                }
-            }
+            for_each_noise(table, &self.bits, gray, |p, n| *p = add_noise(*p, n));
         } else {
             if self.prepared.len() != gray.len() {
                 return Err(DetectorError::WrongSize {
@@ -144,15 +150,7 @@ impl Sensor {
         draw_words(&mut self.bits, pixels, rng);
         // Every value is written below: the buffer is only resized, once per frame size.
         self.prepared.resize(pixels, 0);
-        let mut out = self.prepared.chunks_exact_mut(5);
-        let mut words = self.bits.iter();
-        for (chunk, &word) in (&mut out).zip(&mut words) {
-            chunk.copy_from_slice(&noise_of_word(table, word));
-        }
-        if let Some(&word) = words.next() {
-            let rest = out.into_remainder();
-            rest.copy_from_slice(&noise_of_word(table, word)[..rest.len()]);
-        }
+        for_each_noise(table, &self.bits, &mut self.prepared, |out, n| *out = n);
         self.prepared_ready = true;
     }
 }

@@ -94,13 +94,20 @@ pub struct Detected {
     pub detect_time: Duration,
     /// Wall time of the frame's render (snapshot and drawing).
     pub render_time: Duration,
-    /// Threaded: the render and detection threads' wake-ups for the frame
-    /// ([`crate::metrics::CameraWakeups`]), and when its detections were done.
-    wakeups: Option<(Duration, Duration, Instant)>,
+    /// Threaded: the camera threads' wake-ups for the frame.
+    wakeups: Option<FrameWakeups>,
     /// The scene it was drawn from (threaded), for the next capture.
     snapshot: Option<Snapshot>,
     /// Set when the render failed (then nothing was detected): the trial ends with it.
     render_error: Option<RenderError>,
+}
+
+/// One frame's waits for a free camera thread to run ([`crate::metrics::CameraWakeups`]), and
+/// when its detections were done (for the loop's own wake-up).
+struct FrameWakeups {
+    render: Duration,
+    detection: Duration,
+    detected_at: Instant,
 }
 
 /// A frame between its stages.
@@ -135,7 +142,7 @@ impl Job {
             detections,
             detect_time: c0.elapsed(),
             render_time: self.render_time,
-            wakeups: detection_wakeup.map(|d| (self.render_wakeup, d, Instant::now())),
+            wakeups: detection_wakeup.map(|detection| FrameWakeups { render: self.render_wakeup, detection, detected_at: Instant::now() }),
             snapshot: self.snapshot,
             render_error: self.render_error,
         }
@@ -303,12 +310,12 @@ impl CameraPipeline {
                 *in_flight -= 1;
                 costs.camera_wait.add(c1 - c0);
                 costs.render.add(detected.render_time);
-                if let Some((render_wakeup, detection_wakeup, detected_at)) = detected.wakeups {
+                if let Some(w) = &detected.wakeups {
                     let h = &mut costs.camera_wakeups;
-                    h.render_wakeup.add(render_wakeup);
-                    h.detection_wakeup.add(detection_wakeup);
-                    if detected_at > c0 {
-                        h.loop_wakeup.add(c1.saturating_duration_since(detected_at));
+                    h.render_wakeup.add(w.render);
+                    h.detection_wakeup.add(w.detection);
+                    if w.detected_at > c0 {
+                        h.loop_wakeup.add(c1.saturating_duration_since(w.detected_at));
                     }
                 }
                 spare_snapshots.extend(detected.snapshot.take());
