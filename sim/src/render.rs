@@ -355,10 +355,22 @@ impl Renderer {
     /// - planes drawn only where the camera may see them (`mujoco-sys/shim/planes.c`), where
     ///   MuJoCo's display lists hold every quad of their grid, which the software rasteriser
     ///   transforms on every frame (half of a CAM1 frame over the study's table);
+    /// - the model geoms whose bounding sphere lies outside the camera's frustum left out (the
+    ///   input-device arm and most of the remote arm for CAM1: their capsules' triangles);
     /// - the colour read back as RGBA, which Mesa copies as it is, and its alpha dropped here,
     ///   where `mjr_readPixels` asks for RGB, which Mesa converts in a scalar loop.
     pub fn set_mujoco_reference(&mut self, on: bool) {
         self.mujoco_reference = on;
+    }
+
+    /// Model geoms left out of the last render as wholly out of view (0 with
+    /// [`Renderer::set_mujoco_reference`] on).
+    pub fn geoms_left_out(&self) -> u32 {
+        if self.mujoco_reference {
+            return 0;
+        }
+        // SAFETY: planes is live for the renderer's lifetime; the call reads one integer.
+        unsafe { sys::guard::vf_geoms_left_out(self.planes) }.max(0) as u32
     }
 
     /// Plane quads drawn in the last render (0 with [`Renderer::set_mujoco_reference`] on,

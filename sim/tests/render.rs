@@ -249,10 +249,12 @@ fn renderers_on_two_threads_give_the_frames_of_one() {
     assert!(alone == together, "frames rendered concurrently differ from those rendered alone");
 }
 
-/// The renderer's faster paths (planes drawn only where the camera may see them, colour read back
-/// as RGBA) give the image of MuJoCo's own calls, bit for bit, colour and depth: CAM1 and CAM2 at 640×480 and 320×240, the remote arm at 40 random joint
+/// The renderer's faster paths (planes drawn only where the camera may see them, geoms out of view
+/// left out, colour read back as RGBA) give the image of MuJoCo's own calls, bit for bit, colour
+/// and depth: CAM1 and CAM2 at 640×480 and 320×240, the remote arm at 40 random joint
 /// configurations around home (some look at the board, some along the table to its edge, some
-/// up). The culled frames of CAM1 draw a small part of the table's 30 400 quads.
+/// up). The culled frames of CAM1 draw a small part of the table's 30 400 quads, and frames leave
+/// out different numbers of geoms.
 #[test]
 fn the_fast_paths_give_mujocos_own_frames() {
     use rand::{Rng, SeedableRng};
@@ -261,7 +263,7 @@ fn the_fast_paths_give_mujocos_own_frames() {
     let home_q = sim.arm_state(&arm).unwrap().q;
     let cams = [sim.camera("cam1").unwrap(), sim.camera("cam2").unwrap()];
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
-    let (mut most_cam1_quads, mut frames) = (0u32, 0);
+    let (mut most_cam1_quads, mut frames, mut fewest_left_out, mut most_left_out) = (0u32, 0, u32::MAX, 0u32);
     for (w, h) in [(640, 480), (320, 240)] {
         let mut culled = Renderer::new(&sim, w, h).unwrap();
         let mut full = Renderer::new(&sim, w, h).unwrap();
@@ -278,12 +280,18 @@ fn the_fast_paths_give_mujocos_own_frames() {
                 if c == 0 && k < 20 {
                     most_cam1_quads = most_cam1_quads.max(culled.plane_quads_drawn());
                 }
+                fewest_left_out = fewest_left_out.min(culled.geoms_left_out());
+                most_left_out = most_left_out.max(culled.geoms_left_out());
                 frames += 1;
             }
         }
     }
     assert_eq!(frames, 160);
     assert!(most_cam1_quads > 0 && most_cam1_quads < 3000, "CAM1 near home drew up to {most_cam1_quads} table quads");
+    // The input-device arm's nine geoms are out of CAM1's view near home; CAM2 overlooks the
+    // board from 1 m and sees some of both arms' links.
+    assert!(most_left_out >= 9, "at most {most_left_out} geoms left out of a frame");
+    assert!(fewest_left_out < most_left_out, "every frame left out {fewest_left_out} geoms");
 }
 
 /// A snapshot keeps its instant: drawn by a renderer on another thread while the simulation

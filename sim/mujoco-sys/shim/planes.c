@@ -1,4 +1,7 @@
-/* Planes drawn only where the camera can see them, with the vertices MuJoCo 2.2.2 draws.
+/* What the camera cannot see, left out of a render: the quads of planes (below) and the geoms
+ * whose bounding sphere lies outside the frustum (vf_cull_geoms, at the end).
+ *
+ * Planes drawn only where the camera can see them, with the vertices MuJoCo 2.2.2 draws.
  *
  * MuJoCo draws a finite plane as one display list of quads: cells of side 2·s with
  * s = max(size[2], size[k]/(mjMAXPLANEGRID − 2)), an even number n_k = floor(size[k]/s) of them
@@ -35,6 +38,9 @@ struct vf_planes {
   unsigned base;     /* our lists: base + 0 → MuJoCo's default list, base + 1 + k → plane k */
   vf_plane *plane;
   int drawn_quads;   /* quads in the lists of the last render (for tests and benchmarks) */
+  mjvGeom *kept;     /* the geoms drawn by the last render (vf_cull_geoms), in the scene's order */
+  int kept_capacity;
+  int geoms_left_out; /* model geoms left out of the last render */
 };
 
 /* The grid lines of one finite axis, as MuJoCo's context builder lays them out. */
@@ -76,6 +82,7 @@ void vf_free_planes(vf_planes *p) {
     free(p->plane[k].line[1]);
   }
   free(p->plane);
+  free(p->kept);
   free(p);
 }
 
@@ -237,6 +244,49 @@ void vf_cull_planes(vf_planes *p, const mjvScene *scn, int width, int height) {
     glEndList();
   }
 }
+
+/* Geoms out of view. A model geom (not a plane) whose bounding sphere (centre pos, radius the
+ * model's rbound) lies entirely outside one half-space of the widened frustum above leaves no
+ * fragment: with no shadow-casting light, no reflection and no haze (the renderer's settings),
+ * a geom changes only the pixels it covers. The others are copied, in the scene's order (the
+ * order in which MuJoCo draws opaque geoms, which decides depth ties), into p->kept, and scn is
+ * pointed at that copy; the caller restores scn->geoms and scn->ngeom after the render.
+ * Returns 0, or 1 when out of memory (then scn is unchanged). */
+int vf_cull_geoms(vf_planes *p, mjvScene *scn, int width, int height) {
+  p->geoms_left_out = 0;
+  if (scn->ngeom > p->kept_capacity) {
+    mjvGeom *grown = realloc(p->kept, sizeof(mjvGeom) * scn->ngeom);
+    if (!grown) {
+      return 1;
+    }
+    p->kept = grown;
+    p->kept_capacity = scn->ngeom;
+  }
+  frustum fr;
+  make_frustum(scn, width, height, &fr);
+  int kept = 0;
+  for (int g = 0; g < scn->ngeom; g++) {
+    const mjvGeom *geom = scn->geoms + g;
+    int out = 0;
+    if (geom->objtype == mjOBJ_GEOM && geom->type != mjGEOM_PLANE && geom->modelrbound > 0) {
+      double c[3] = {geom->pos[0] - fr.eye[0], geom->pos[1] - fr.eye[1], geom->pos[2] - fr.eye[2]};
+      for (int h = 0; h < 5 && !out; h++) {
+        /* The sphere's nearest point to the half-space is r · |a| closer in a · (X − eye). */
+        out = dot3(fr.a[h], c) + geom->modelrbound * sqrt(dot3(fr.a[h], fr.a[h])) < fr.b[h];
+      }
+    }
+    if (out) {
+      p->geoms_left_out++;
+    } else {
+      p->kept[kept++] = *geom;
+    }
+  }
+  scn->geoms = p->kept;
+  scn->ngeom = kept;
+  return 0;
+}
+
+int vf_geoms_left_out(const vf_planes *p) { return p->geoms_left_out; }
 
 unsigned vf_planes_base(const vf_planes *p) { return p->base; }
 

@@ -21,4 +21,12 @@ unsigned vf_planes_base(const vf_planes *p);
 
 /* Quads in the planes' lists after the last vf_cull_planes. */
 int vf_planes_drawn_quads(const vf_planes *p);
+
+/* Points scn at a copy of its geoms without the model geoms the camera of scn cannot see in a
+ * width × height viewport (their bounding spheres outside the frustum), in their order; the
+ * caller restores scn->geoms and scn->ngeom. 0, or 1 when out of memory (scn unchanged). */
+int vf_cull_geoms(vf_planes *p, mjvScene *scn, int width, int height);
+
+/* Model geoms the last vf_cull_geoms left out. */
+int vf_geoms_left_out(const vf_planes *p);
 #endif

@@ -45,6 +45,8 @@ pub mod guard {
         pub fn vf_free_planes(p: *mut vf_planes);
         /// Quads drawn for the planes in the last render that was given `p`.
         pub fn vf_planes_drawn_quads(p: *const vf_planes) -> c_int;
+        /// Model geoms left out of the last render that was given `p` (out of view).
+        pub fn vf_geoms_left_out(p: *const vf_planes) -> c_int;
         pub fn vf_make_context(m: *const mjModel, con: *mut mjrContext, font_scale: c_int) -> c_int;
         /// Guarded `mjv_updateScene` of every category.
         pub fn vf_update_scene(m: *const mjModel, d: *mut mjData, opt: *const mjvOption, cam: *mut mjvCamera, scn: *mut mjvScene) -> c_int;
