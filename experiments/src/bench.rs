@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use nalgebra::{Isometry3, Vector6};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use vfbench_sim::{Channels, Frame, Renderer, Sim};
 
 use crate::provenance::Provenance;
@@ -241,17 +241,25 @@ pub struct LoopReport {
     pub real_time_factor_inline: f64,
     /// Wall-clock seconds of each stage per simulated second, inline.
     pub per_sim_second_inline_s: Vec<(String, f64)>,
+    /// How the loop's process rasterised, and the limit's child ([`crate::rasteriser`]).
+    pub rasteriser_loop: String,
+    pub rasteriser_limit_child: String,
 }
 
 /// What the loop could reach if it did nothing but step and render: physics steps/s of the study
 /// scene (both arms gravity compensated, no contact) and CAM1 render + readback fps at the loop's
 /// size, each the median of repetitions as `vfbench bench` measures them, taken between the
-/// loop's trials;
+/// loop's trials, the render at the faster of Mesa's default rasteriser threads and the loop's
+/// setting;
 /// RTF_limit = 1 / (1000 / steps_per_s + camera_rate_hz / fps).
 #[derive(Debug, Serialize)]
 pub struct LoopLimit {
     pub physics: Figure,
+    /// At Mesa's default rasteriser threads (in a child process).
     pub render: Figure,
+    /// Rasterised as the loop's process rasterises ([`crate::rasteriser`]); the limit takes the
+    /// faster of this and `render`.
+    pub render_loop_setting: Figure,
     pub camera_rate_hz: f64,
     pub real_time_factor: f64,
     /// The same with CAM1 rendered where the loop spends most frames: the tool 15 mm above the
@@ -265,53 +273,97 @@ pub struct LoopLimit {
     pub real_time_factor_mujoco_reference: f64,
 }
 
+/// One round of the limit's measurements as a process left at Mesa's default rasteriser
+/// threads takes them (`vfbench bench-limit-round`, run by bench-loop as a child process: the
+/// setting is the whole process's, see [`crate::rasteriser`]): two repetitions of the physics and
+/// of the render, one near the board, one by MuJoCo's own calls.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct LimitRound {
+    /// Physics steps/s of each repetition.
+    pub physics: Vec<f64>,
+    /// Contacts at the end of the physics.
+    pub ncon: usize,
+    /// CAM1 frames/s of each repetition, home keyframe.
+    pub render: Vec<f64>,
+    pub render_near_board: Vec<f64>,
+    pub render_mujoco_reference: Vec<f64>,
+    /// How that process rasterised ([`crate::rasteriser::describe`]).
+    pub rasteriser: String,
+}
+
+/// What `vfbench bench-limit-round` measures, in this process.
+pub fn limit_round(camera_size_px: [u32; 2]) -> Result<LimitRound> {
+    let scene = vfbench_sim::default_scene_path();
+    let [w, h] = camera_size_px;
+    let (physics, ncon) = physics_free_samples(&scene, LIMIT_PHYSICS_STEPS, 2)?;
+    let render = render_samples(&scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?;
+    let render_near_board = render_samples(&scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, near_board(&scene)?)?;
+    let render_mujoco_reference = render_samples(&scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, View::MUJOCO_REFERENCE)?;
+    Ok(LimitRound { physics, ncon, render, render_near_board, render_mujoco_reference, rasteriser: crate::rasteriser::describe() })
+}
+
+const NEAR_BOARD: &str = "tool 15 mm above F";
+
+/// CAM1 where the loop spends most frames: the tool 15 mm above the target F.
+fn near_board(scene: &Path) -> Result<View> {
+    let sim = Sim::load(scene)?;
+    let above_f = Isometry3::translation(0.0, 0.0, 0.015) * sim.site_pose(sim.site("socket_F")?)?;
+    Ok(View { tool_pose: Some(above_f), mujoco_reference: false, name: Some(NEAR_BOARD) })
+}
+
 /// The limit's measurements, taken in rounds between the loop's trials so that both see the
-/// same machine (a shared VM's speed drifts by tens of per cent within minutes).
+/// same machine (a shared VM's speed drifts by tens of per cent within minutes): each round's
+/// [`LimitRound`] from a child process at Mesa's default rasteriser threads, and two repetitions
+/// of the home render in this process, rasterised as the loop rasterises. The limit takes the
+/// faster of the two renders.
 struct LimitSamples {
     scene: std::path::PathBuf,
     camera_size_px: [u32; 2],
-    near_board: View,
     physics: Vec<f64>,
     ncon: usize,
     render: Vec<f64>,
+    render_here: Vec<f64>,
     render_near_board: Vec<f64>,
     render_mujoco_reference: Vec<f64>,
+    rasteriser_child: String,
 }
 
 const LIMIT_PHYSICS_STEPS: usize = 20_000;
 const LIMIT_FRAMES: usize = 200;
 
+/// Measures one [`LimitRound`] at this size (bench-loop's: in a child process).
+pub type LimitProbe<'a> = &'a dyn Fn([u32; 2]) -> Result<LimitRound>;
+
 impl LimitSamples {
-    fn new(camera_size_px: [u32; 2]) -> Result<LimitSamples> {
-        let scene = vfbench_sim::default_scene_path();
-        let sim = Sim::load(&scene)?;
-        let above_f = Isometry3::translation(0.0, 0.0, 0.015) * sim.site_pose(sim.site("socket_F")?)?;
-        let near_board = View { tool_pose: Some(above_f), mujoco_reference: false, name: Some("tool 15 mm above F") };
-        Ok(LimitSamples {
-            scene,
+    fn new(camera_size_px: [u32; 2]) -> LimitSamples {
+        LimitSamples {
+            scene: vfbench_sim::default_scene_path(),
             camera_size_px,
-            near_board,
             physics: Vec::new(),
             ncon: 0,
             render: Vec::new(),
+            render_here: Vec::new(),
             render_near_board: Vec::new(),
             render_mujoco_reference: Vec::new(),
-        })
+            rasteriser_child: String::new(),
+        }
     }
 
-    /// One round: two repetitions of the physics and of the render, one near the board. Returns
-    /// this round's own means (physics steps/s, render frames/s).
-    fn round(&mut self) -> Result<(f64, f64)> {
+    /// One round. Returns this round's own means (physics steps/s, render frames/s of the faster
+    /// rasteriser setting).
+    fn round(&mut self, probe: LimitProbe) -> Result<(f64, f64)> {
         let [w, h] = self.camera_size_px;
-        let (physics, ncon) = physics_free_samples(&self.scene, LIMIT_PHYSICS_STEPS, 2)?;
-        let render = render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?;
+        let child = probe(self.camera_size_px).context("the limit's round in a child process")?;
+        let here = render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?;
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-        let this_round = (mean(&physics), mean(&render));
-        self.physics.extend(physics);
-        self.ncon = ncon;
-        self.render.extend(render);
-        self.render_near_board.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, self.near_board)?);
-        self.render_mujoco_reference.extend(render_samples(&self.scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, View::MUJOCO_REFERENCE)?);
+        let this_round = (mean(&child.physics), mean(&child.render).max(mean(&here)));
+        self.physics.extend(child.physics);
+        self.ncon = child.ncon;
+        self.render.extend(child.render);
+        self.render_here.extend(here);
+        self.render_near_board.extend(child.render_near_board);
+        self.render_mujoco_reference.extend(child.render_mujoco_reference);
+        self.rasteriser_child = child.rasteriser;
         Ok(this_round)
     }
 
@@ -319,18 +371,28 @@ impl LimitSamples {
         let [w, h] = self.camera_size_px;
         let physics =
             figure(PHYSICS_FREE, "steps/s", self.physics, format!("{LIMIT_PHYSICS_STEPS} steps per repetition, ncon = {}", self.ncon));
-        let render = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::HOME.name, self.render);
-        let render_near_board = render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, self.near_board.name, self.render_near_board);
-        let render_mujoco_reference =
-            render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::MUJOCO_REFERENCE.name, self.render_mujoco_reference);
+        let with = |mut f: Figure, how: &str| {
+            f.note = format!("{}; {how}", f.note);
+            f
+        };
+        let render = with(render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::HOME.name, self.render), &self.rasteriser_child);
+        let here = crate::rasteriser::describe();
+        let render_loop_setting = with(render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::HOME.name, self.render_here), &here);
+        let render_near_board =
+            with(render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some(NEAR_BOARD), self.render_near_board), &self.rasteriser_child);
+        let render_mujoco_reference = with(
+            render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::MUJOCO_REFERENCE.name, self.render_mujoco_reference),
+            &self.rasteriser_child,
+        );
         let rtf = |fps: f64| limit_real_time_factor(steps_per_sim_s, camera_rate_hz, physics.median, fps);
         LoopLimit {
-            real_time_factor: rtf(render.median),
+            real_time_factor: rtf(render.median.max(render_loop_setting.median)),
             real_time_factor_near_board: rtf(render_near_board.median),
             real_time_factor_mujoco_reference: rtf(render_mujoco_reference.median),
             render_mujoco_reference,
             physics,
             render,
+            render_loop_setting,
             camera_rate_hz,
             render_near_board,
         }
@@ -377,10 +439,10 @@ impl LoopTotals {
 /// bench-loop: the trials of `seeds` with the camera pipeline threaded (as `vfbench trial` runs
 /// them), each followed by the same trial inline (as a study's workers run them), and the
 /// machine's limit measured between them.
-pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2]) -> Result<LoopReport> {
+pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2], probe: LimitProbe) -> Result<LoopReport> {
     let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
     let (mut threaded, mut inline) = (LoopTotals::default(), LoopTotals::default());
-    let mut limit = LimitSamples::new(camera_size_px)?;
+    let mut limit = LimitSamples::new(camera_size_px);
     let was_threaded = crate::camera_pipeline::threaded();
     // Each round's own limit, and each threaded trial's factor, for the per-trial fractions.
     let settings = crate::config::TrialSettings::default();
@@ -388,7 +450,7 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
     let mut round_limits = Vec::new();
     let mut trial_factors = Vec::new();
     for &seed in seeds {
-        round_limits.push(rtf_limit(limit.round()?));
+        round_limits.push(rtf_limit(limit.round(probe)?));
         let mut config = crate::config::TrialConfig::new(condition, seed);
         config.settings.camera_size_px = camera_size_px;
         for (on, totals) in [(true, &mut threaded), (false, &mut inline)] {
@@ -402,9 +464,10 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
             totals.add(&r);
         }
     }
-    round_limits.push(rtf_limit(limit.round()?));
+    round_limits.push(rtf_limit(limit.round(probe)?));
     let fraction_of_limit_per_trial =
         trial_factors.iter().enumerate().map(|(i, f)| f / (0.5 * (round_limits[i] + round_limits[i + 1]))).collect();
+    let rasteriser_limit_child = limit.rasteriser_child.clone();
     let limit = limit.limit(settings.camera_rate_hz, STEPS_PER_SIM_S);
     let render = format!("render CAM1 {}x{}", camera_size_px[0], camera_size_px[1]);
     let names = [
@@ -436,6 +499,8 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
             .map(|(i, n)| (n.to_string(), t.total_s[i] * 1e6 / t.calls[i].max(1) as f64, t.worst_us[i]))
             .collect(),
         per_sim_second_inline_s: names.iter().zip(inline.total_s.iter()).take(4).map(|(n, x)| (n.to_string(), x / inline.sim_s)).collect(),
+        rasteriser_loop: crate::rasteriser::describe(),
+        rasteriser_limit_child,
     })
 }
 
@@ -448,16 +513,23 @@ pub fn loop_markdown(r: &LoopReport) -> String {
     s.push_str(&format!(
         "**{:.1} simulated s in {:.1} wall s: real-time factor {:.2}**, **{:.0} % of this machine's limit** \
          measured in the same run, before each trial and after the last (medians of {} repetitions): {:.0} physics steps/s \
-         and {:.0} CAM1 frames/s outside the loop allow {:.2}× with 1000 steps and {:.0} frames per simulated second.\n\n",
+         and {:.0} CAM1 frames/s outside the loop allow {:.2}× with 1000 steps and {:.0} frames per simulated second. \
+         The render's figure is the faster of two settings of llvmpipe's rasteriser threads (a setting of the whole \
+         process, experiments/src/rasteriser.rs): {:.0} frames/s in a child process with {}, {:.0} frames/s in this \
+         process, {}, as the loop's render thread draws.\n\n",
         r.sim_time_s,
         r.wall_time_s,
         r.real_time_factor,
         100.0 * r.fraction_of_limit,
         r.limit.render.repetitions,
         r.limit.physics.median,
-        r.limit.render.median,
+        r.limit.render.median.max(r.limit.render_loop_setting.median),
         r.limit.real_time_factor,
-        r.limit.camera_rate_hz
+        r.limit.camera_rate_hz,
+        r.limit.render.median,
+        r.rasteriser_limit_child,
+        r.limit.render_loop_setting.median,
+        r.rasteriser_loop,
     ));
     let per_trial: Vec<String> = r.fraction_of_limit_per_trial.iter().map(|f| format!("{:.0} %", 100.0 * f)).collect();
     s.push_str(&format!(

@@ -65,6 +65,7 @@ pub mod metrics;
 pub mod operator;
 pub mod perception;
 pub mod provenance;
+pub mod rasteriser;
 pub mod recording;
 pub mod report;
 pub mod seeds;

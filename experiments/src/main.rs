@@ -185,6 +185,13 @@ enum Command {
         #[arg(long = "camera-size-px", visible_alias = "camera-size", default_value = "640x480", value_parser = parse_size)]
         camera_size_px: [u32; 2],
     },
+    /// One round of bench-loop's limit (physics steps/s, CAM1 frames/s) as JSON on stdout;
+    /// bench-loop runs it as a child process at Mesa's default rasteriser threads.
+    #[command(hide = true)]
+    BenchLimitRound {
+        #[arg(long = "camera-size-px", default_value = "640x480", value_parser = parse_size)]
+        camera_size_px: [u32; 2],
+    },
     /// Compare the trials of two study folders metric by metric (wall-clock costs aside); exit 1
     /// if any differs.
     Compare {
@@ -476,10 +483,10 @@ fn workers(threads: Option<u16>) -> Result<usize> {
     let threads = threads.map(usize::from).unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     // With a worker per core, llvmpipe's own rasteriser threads only contend with the
     // workers: rasterise in the calling thread (measured: 12 trials on 2 workers 81 s →
-    // 69 s; frames identical). Set before the first GL context; the user's value wins.
-    if threads > 1 && std::env::var_os("LP_NUM_THREADS").is_none() {
-        // SAFETY: no other thread exists yet; nothing reads the environment concurrently.
-        unsafe { std::env::set_var("LP_NUM_THREADS", "0") };
+    // 69 s; frames identical); one worker's render and detection threads likewise
+    // (vfbench::rasteriser). Set before the first GL context; the user's value wins.
+    let user_set_rasteriser = !vfbench::rasteriser::rasterise_in_drawing_thread();
+    if threads > 1 && !user_set_rasteriser {
         // Likewise OpenCV's parallel loops (the camera model's blur): one per worker.
         vfbench_detector::optics::set_threads(1)?;
     }
@@ -489,6 +496,20 @@ fn workers(threads: Option<u16>) -> Result<usize> {
         vfbench::camera_pipeline::set_threaded(false);
     }
     Ok(threads)
+}
+
+/// bench-loop's limit round, measured by this binary in a child process started with the
+/// rasteriser setting the user started with (`vfbench bench-limit-round`).
+fn limit_round_in_child(camera_size_px: [u32; 2]) -> Result<vfbench::bench::LimitRound> {
+    let exe = std::env::current_exe().context("finding this program to measure the limit")?;
+    let mut cmd = std::process::Command::new(exe);
+    cmd.args(["bench-limit-round", "--camera-size-px", &format!("{}x{}", camera_size_px[0], camera_size_px[1])]);
+    vfbench::rasteriser::with_mesa_default(&mut cmd);
+    let out = cmd.stderr(std::process::Stdio::inherit()).output().context("starting `vfbench bench-limit-round`")?;
+    if !out.status.success() {
+        anyhow::bail!("`vfbench bench-limit-round` failed ({})", out.status);
+    }
+    serde_json::from_slice(&out.stdout).context("reading `vfbench bench-limit-round`'s figures")
 }
 
 /// The command as typed, with the program's name only (no machine path).
@@ -649,6 +670,7 @@ fn run(cli: Cli) -> Result<()> {
                 s.population = v;
             }
             s.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
+            vfbench::rasteriser::rasterise_in_drawing_thread();
             let outputs = vfbench::Outputs { trace, rrd_path: rrd, rrd_until_s, ..Default::default() };
             let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root())?;
             let result = vfbench::run_trial(&config, &fixtures, &outputs)?;
@@ -685,14 +707,18 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::BenchLoop { condition, trials, out, camera_size_px } => {
             ensure_writable(&out)?;
+            vfbench::rasteriser::rasterise_in_drawing_thread();
             let seeds: Vec<u64> = (1..=trials).collect();
-            let report = vfbench::bench::run_loop(condition, &seeds, camera_size_px)?;
+            let report = vfbench::bench::run_loop(condition, &seeds, camera_size_px, &limit_round_in_child)?;
             let name = if camera_size_px == [640, 480] {
                 "closed_loop".to_string()
             } else {
                 format!("closed_loop_{}x{}", camera_size_px[0], camera_size_px[1])
             };
             write_report(&out, &name, &vfbench::bench::loop_markdown(&report), &report)?;
+        }
+        Command::BenchLimitRound { camera_size_px } => {
+            outln!("{}", serde_json::to_string(&vfbench::bench::limit_round(camera_size_px)?)?);
         }
         Command::Compare { reference, new } => {
             let comparison = vfbench::compare::compare_studies(&reference, &new)?;

@@ -89,3 +89,31 @@ fn a_closed_stdout_ends_quietly() {
     assert!(out.status.success(), "{:?}: {err}", out.status);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// bench-loop's limit round, the child process it runs: JSON with every figure measured, and the
+/// rasteriser setting it was given (the user's, or Mesa's default when none), never the
+/// `LP_NUM_THREADS=0` that trial-running commands set for themselves.
+#[test]
+fn the_limit_round_reports_its_figures_and_its_rasteriser() {
+    for (setting, expected) in [(None, "default"), (Some("1"), "LP_NUM_THREADS=1")] {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_vfbench"));
+        cmd.args(["bench-limit-round", "--camera-size-px", "160x120"]).current_dir(vfbench_sim::repo_root());
+        match setting {
+            Some(v) => cmd.env("LP_NUM_THREADS", v),
+            None => cmd.env_remove("LP_NUM_THREADS"),
+        };
+        let out = cmd.output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let round: vfbench::bench::LimitRound = serde_json::from_slice(&out.stdout).unwrap();
+        for (what, samples, n) in [
+            ("physics", &round.physics, 2),
+            ("render", &round.render, 2),
+            ("render near the board", &round.render_near_board, 1),
+            ("render by MuJoCo's calls", &round.render_mujoco_reference, 1),
+        ] {
+            assert_eq!(samples.len(), n, "{what}");
+            assert!(samples.iter().all(|x| x.is_finite() && *x > 0.0), "{what}: {samples:?}");
+        }
+        assert!(round.rasteriser.contains(expected), "{setting:?}: {}", round.rasteriser);
+    }
+}
