@@ -4,12 +4,13 @@
 //! Mesa's default is one rasteriser thread per core beside the thread that draws. A frame drawn
 //! alone finishes a little sooner that way, but costs more CPU: on this project's 2-core machine a
 //! CAM1 640×480 frame took 5.5–5.8 ms of CPU with the default against 3.7–4.1 ms rasterised in
-//! the drawing thread (`LP_NUM_THREADS=0`), for 3.0–3.9 against 3.7–4.1 ms of wall time
-//! (results/bench/closed_loop.md). Wherever frames are drawn beside other work — a study's
-//! workers, or a single trial's render and detection threads beside its physics — that CPU is
-//! what the cores lack, so the binary rasterises in the drawing thread for every command that
-//! runs trials. The frames are the same either way (llvmpipe's tiles are independent; the
-//! committed studies are identical under both settings).
+//! the drawing thread (`LP_NUM_THREADS=0`), for 3.0–3.9 against 3.4–4.1 ms of wall time (process
+//! CPU time over 300 frames; experiments/README.md). Wherever frames are drawn beside other work
+//! — a study's workers, or a single trial's render and detection threads beside its physics —
+//! that CPU is what the cores lack, so the binary rasterises in the drawing thread for every
+//! command that runs trials. The frames are the same either way (llvmpipe's tiles are
+//! independent; the `committed` test in tests/study.rs reruns, at Mesa's default, trials that
+//! study workers recorded in the drawing thread).
 //!
 //! A user's own `LP_NUM_THREADS` is never overridden. [`with_mesa_default`] gives a child
 //! process the setting the user started with, so that a benchmark can measure the render as a
