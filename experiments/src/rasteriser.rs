@@ -61,15 +61,6 @@ fn describe_setting(value: Option<&str>) -> String {
     }
 }
 
-/// How a child started by [`with_mesa_default`] rasterises.
-pub fn describe_mesa_default() -> String {
-    match USER_SETTING.get() {
-        Some(Some(value)) => describe_setting(value.to_str()),
-        Some(None) => describe_setting(None),
-        None => describe(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

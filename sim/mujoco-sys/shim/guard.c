@@ -124,18 +124,18 @@ int vf_update_scene(const mjModel *m, mjData *d, const mjvOption *opt, mjvCamera
 /* Renders the abstract scene scn offscreen and reads back the viewport; it reads neither the
  * model nor the data, so the simulation may step meanwhile. With planes (planes.c), the planes
  * are drawn from lists holding only the quads the camera may see and the model geoms wholly out
- * of view are left out; NULL draws MuJoCo's own lists and every geom. The colour comes back as RGBA into rgba when it is not NULL and the context has no multisampling
- * (*rgba_read = 1), else as RGB into rgb; rgb or depth may be NULL. */
+ * of view are left out; NULL draws MuJoCo's own lists and every geom. The colour comes back as
+ * RGBA into rgba when it is not NULL and the context has no multisampling (*rgba_read = 1),
+ * else as RGB into rgb; rgb or depth may be NULL. */
 static int draw_guarded(mjvScene *scn, mjrContext *con, vf_planes *planes, int width, int height, unsigned char *rgb,
                         unsigned char *rgba, int *rgba_read, float *depth) {
   VF_GUARD_BEGIN
   mjrRect viewport = {0, 0, width, height};
   if (planes && !scn->enabletransform) {
-    vf_cull_planes(planes, scn, width, height);
-    con->basePlane = vf_planes_base(planes);
-    if (vf_cull_geoms(planes, scn, width, height)) {
+    if (vf_cull(planes, scn, width, height)) {
       mju_error("no memory for the geoms in view");
     }
+    con->basePlane = vf_planes_base(planes);
   }
   mjr_setBuffer(mjFB_OFFSCREEN, con);
   mjr_render(viewport, scn, con);
@@ -151,7 +151,7 @@ int vf_draw_scene(mjvScene *scn, mjrContext *con, vf_planes *planes, int width, 
   /* MuJoCo's own plane lists are the context's again after every render, failed or not (its
    * mjr_freeContext deletes the range basePlane points at). */
   unsigned mujoco_planes = con->basePlane;
-  /* And the scene its own geoms (vf_cull_geoms draws from a copy of those in view). */
+  /* And the scene its own geoms (vf_cull points it at a copy of those in view). */
   mjvGeom *geoms = scn->geoms;
   int ngeom = scn->ngeom;
   int rc = draw_guarded(scn, con, planes, width, height, rgb, rgba, rgba_read, depth);

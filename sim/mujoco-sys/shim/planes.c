@@ -1,5 +1,5 @@
 /* What the camera cannot see, left out of a render: the quads of planes (below) and the geoms
- * whose bounding sphere lies outside the frustum (vf_cull_geoms, at the end).
+ * whose bounding sphere lies outside the frustum (cull_geoms, at the end); vf_cull does both.
  *
  * Planes drawn only where the camera can see them, with the vertices MuJoCo 2.2.2 draws.
  *
@@ -38,7 +38,7 @@ struct vf_planes {
   unsigned base;     /* our lists: base + 0 → MuJoCo's default list, base + 1 + k → plane k */
   vf_plane *plane;
   int drawn_quads;   /* quads in the lists of the last render (for tests and benchmarks) */
-  mjvGeom *kept;     /* the geoms drawn by the last render (vf_cull_geoms), in the scene's order */
+  mjvGeom *kept;     /* the geoms drawn by the last render (vf_cull), in the scene's order */
   int kept_capacity;
   int geoms_left_out; /* model geoms left out of the last render */
 };
@@ -205,9 +205,8 @@ static int outside(const frustum *fr, const float pos[3], const float mat[9], do
   return 0;
 }
 
-void vf_cull_planes(vf_planes *p, const mjvScene *scn, int width, int height) {
-  frustum fr;
-  make_frustum(scn, width, height, &fr);
+/* Recompiles the list of every tiled plane in scn with the quads inside the frustum fr. */
+static void cull_planes(vf_planes *p, const mjvScene *scn, const frustum *fr) {
   p->drawn_quads = 0;
   for (int g = 0; g < scn->ngeom; g++) {
     const mjvGeom *geom = scn->geoms + g;
@@ -226,7 +225,7 @@ void vf_cull_planes(vf_planes *p, const mjvScene *scn, int width, int height) {
       for (int ty = 0; ty < pl->n[1]; ty += TILE) {
         int ey = ty + TILE < pl->n[1] ? ty + TILE : pl->n[1];
         const double *gx = pl->line[0], *gy = pl->line[1];
-        if (outside(&fr, geom->pos, geom->mat, gx[tx], gx[ex], gy[ty], gy[ey])) {
+        if (outside(fr, geom->pos, geom->mat, gx[tx], gx[ex], gy[ty], gy[ey])) {
           continue;
         }
         for (int x = tx; x < ex; x++) {
@@ -250,9 +249,9 @@ void vf_cull_planes(vf_planes *p, const mjvScene *scn, int width, int height) {
  * fragment: with no shadow-casting light, no reflection and no haze (the renderer's settings),
  * a geom changes only the pixels it covers. The others are copied, in the scene's order (the
  * order in which MuJoCo draws opaque geoms, which decides depth ties), into p->kept, and scn is
- * pointed at that copy; the caller restores scn->geoms and scn->ngeom after the render.
+ * pointed at that copy; the caller of vf_cull restores scn->geoms and scn->ngeom after the render.
  * Returns 0, or 1 when out of memory (then scn is unchanged). */
-int vf_cull_geoms(vf_planes *p, mjvScene *scn, int width, int height) {
+static int cull_geoms(vf_planes *p, mjvScene *scn, const frustum *fr) {
   p->geoms_left_out = 0;
   if (scn->ngeom > p->kept_capacity) {
     mjvGeom *grown = realloc(p->kept, sizeof(mjvGeom) * scn->ngeom);
@@ -262,17 +261,15 @@ int vf_cull_geoms(vf_planes *p, mjvScene *scn, int width, int height) {
     p->kept = grown;
     p->kept_capacity = scn->ngeom;
   }
-  frustum fr;
-  make_frustum(scn, width, height, &fr);
   int kept = 0;
   for (int g = 0; g < scn->ngeom; g++) {
     const mjvGeom *geom = scn->geoms + g;
     int out = 0;
     if (geom->objtype == mjOBJ_GEOM && geom->type != mjGEOM_PLANE && geom->modelrbound > 0) {
-      double c[3] = {geom->pos[0] - fr.eye[0], geom->pos[1] - fr.eye[1], geom->pos[2] - fr.eye[2]};
+      double c[3] = {geom->pos[0] - fr->eye[0], geom->pos[1] - fr->eye[1], geom->pos[2] - fr->eye[2]};
       for (int h = 0; h < 5 && !out; h++) {
         /* The sphere's nearest point to the half-space is r · |a| closer in a · (X − eye). */
-        out = dot3(fr.a[h], c) + geom->modelrbound * sqrt(dot3(fr.a[h], fr.a[h])) < fr.b[h];
+        out = dot3(fr->a[h], c) + geom->modelrbound * sqrt(dot3(fr->a[h], fr->a[h])) < fr->b[h];
       }
     }
     if (out) {
@@ -284,6 +281,13 @@ int vf_cull_geoms(vf_planes *p, mjvScene *scn, int width, int height) {
   scn->geoms = p->kept;
   scn->ngeom = kept;
   return 0;
+}
+
+int vf_cull(vf_planes *p, mjvScene *scn, int width, int height) {
+  frustum fr;
+  make_frustum(scn, width, height, &fr);
+  cull_planes(p, scn, &fr);
+  return cull_geoms(p, scn, &fr);
 }
 
 int vf_geoms_left_out(const vf_planes *p) { return p->geoms_left_out; }

@@ -12,21 +12,19 @@ vf_planes *vf_make_planes(const mjModel *m, const mjrContext *con);
 /* Frees the lists (the context that made them current) and the grids. NULL is ignored. */
 void vf_free_planes(vf_planes *p);
 
-/* Recompiles the list of every tiled plane in scn with the quads the camera of scn may see in a
- * width × height viewport. */
-void vf_cull_planes(vf_planes *p, const mjvScene *scn, int width, int height);
-
 /* The first of the lists that stand in for the context's basePlane during a render. */
 unsigned vf_planes_base(const vf_planes *p);
 
-/* Quads in the planes' lists after the last vf_cull_planes. */
+/* Quads in the planes' lists after the last vf_cull. */
 int vf_planes_drawn_quads(const vf_planes *p);
 
-/* Points scn at a copy of its geoms without the model geoms the camera of scn cannot see in a
- * width × height viewport (their bounding spheres outside the frustum), in their order; the
- * caller restores scn->geoms and scn->ngeom. 0, or 1 when out of memory (scn unchanged). */
-int vf_cull_geoms(vf_planes *p, mjvScene *scn, int width, int height);
+/* Leaves out of the next render what the camera of scn cannot see in a width × height viewport,
+ * with one frustum for both: recompiles the list of every tiled plane in scn with the quads it
+ * may see, and points scn at a copy of its geoms without the model geoms whose bounding spheres
+ * lie outside the frustum, in their order (the caller restores scn->geoms and scn->ngeom).
+ * 0, or 1 when out of memory for that copy (then scn is unchanged). */
+int vf_cull(vf_planes *p, mjvScene *scn, int width, int height);
 
-/* Model geoms the last vf_cull_geoms left out. */
+/* Model geoms the last vf_cull left out. */
 int vf_geoms_left_out(const vf_planes *p);
 #endif
