@@ -366,11 +366,21 @@ pub struct RunOptions {
 
 /// A study folder is written by one process at a time: an advisory lock on `OUT/.lock`, which
 /// names its holder. Released when dropped (or when the process ends, however it ends).
+///
+/// The lock belongs to the open file, and a child process started by any thread while the lock
+/// is held gets a copy of that file until it executes its program (the descriptor is
+/// close-on-exec). So for a moment after a release the folder can still read as locked: in a
+/// process that runs studies and spawns `git` on several threads, as the tests do. `acquire`
+/// therefore retries for [`StudyLock::PATIENCE`] before it calls the folder in use.
 struct StudyLock {
     _file: std::fs::File,
 }
 
 impl StudyLock {
+    /// How long a lock held elsewhere is waited for: far longer than a child takes from its
+    /// start to its program, far shorter than any study.
+    const PATIENCE: std::time::Duration = std::time::Duration::from_secs(2);
+
     fn acquire(out: &Path) -> Result<StudyLock> {
         let path = out.join(".lock");
         let mut file = std::fs::OpenOptions::new()
@@ -380,9 +390,21 @@ impl StudyLock {
             .truncate(false)
             .open(&path)
             .with_context(|| format!("opening {}", path.display()))?;
-        if file.try_lock().is_err() {
-            let holder = std::fs::read_to_string(&path).unwrap_or_default();
-            bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
+        let start = Instant::now();
+        loop {
+            match file.try_lock() {
+                Ok(()) => break,
+                Err(std::fs::TryLockError::WouldBlock) if start.elapsed() < Self::PATIENCE => {
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                Err(std::fs::TryLockError::WouldBlock) => {
+                    let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                    bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
+                }
+                Err(std::fs::TryLockError::Error(e)) => {
+                    return Err(e).with_context(|| format!("locking {}", path.display()));
+                }
+            }
         }
         file.set_len(0)?;
         let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();

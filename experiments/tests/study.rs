@@ -203,9 +203,14 @@ fn a_locked_orphaned_or_foreign_folder_is_refused() {
     let config = tiny();
     let out = tmp("lock");
     run_study(&config, &out, &opts(1), &runner, "test").unwrap();
-    // Another process holds the lock (here: another handle of this one).
+    // Another process holds the lock (here: another handle of this one). A child that another
+    // test's thread is starting may still hold a copy of the study's released lock for a moment.
     let held = std::fs::OpenOptions::new().write(true).open(out.join(".lock")).unwrap();
-    held.try_lock().unwrap();
+    let start = std::time::Instant::now();
+    while let Err(e) = held.try_lock() {
+        assert!(start.elapsed().as_secs() < 2, "the finished study still holds its lock: {e}");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
     let err = run_study(&config, &out, &opts(1), &runner, "test").unwrap_err().to_string();
     assert!(err.contains("in use by another vfbench study"), "{err}");
     drop(held);
@@ -222,6 +227,32 @@ fn a_locked_orphaned_or_foreign_folder_is_refused() {
     std::fs::remove_file(out.join("study.json")).unwrap();
     let err = run_study(&config, &out, &opts(1), &runner, "test").unwrap_err().to_string();
     assert!(err.contains("no study.json"), "{err}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A released lock is free to the next study at once, even while another thread keeps starting
+/// child processes, each of which holds a copy of the lock's file until it runs its program.
+#[test]
+fn a_released_folder_is_free_while_other_threads_start_processes() {
+    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench::TrialResult> { anyhow::bail!("not run") };
+    let config = tiny();
+    let out = tmp("lock-spawn");
+    let done = std::sync::atomic::AtomicBool::new(false);
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            while !done.load(Ordering::SeqCst) {
+                let _ = std::process::Command::new("true").status();
+            }
+        });
+        for round in 0..40 {
+            let run = run_study(&config, &out, &opts(1), &runner, "test");
+            if let Err(e) = &run {
+                done.store(true, Ordering::SeqCst);
+                panic!("round {round}: {e:#}");
+            }
+        }
+        done.store(true, Ordering::SeqCst);
+    });
     let _ = std::fs::remove_dir_all(&out);
 }
 
