@@ -120,7 +120,7 @@ pub fn set(config: &mut Value, path: &str, value: &Value) -> Result<()> {
             map.insert(key.to_string(), value.clone());
             return Ok(());
         }
-        node = map.get_mut(*key).expect("checked above");
+        node = map.get_mut(*key).ok_or_else(|| anyhow::anyhow!("{path}: {key:?} vanished from the configuration"))?;
     }
     Ok(())
 }
