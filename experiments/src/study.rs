@@ -390,27 +390,31 @@ impl StudyLock {
             .truncate(false)
             .open(&path)
             .with_context(|| format!("opening {}", path.display()))?;
-        let start = Instant::now();
-        loop {
-            match file.try_lock() {
-                Ok(()) => break,
-                Err(std::fs::TryLockError::WouldBlock) if start.elapsed() < Self::PATIENCE => {
-                    std::thread::sleep(std::time::Duration::from_millis(10));
-                }
-                Err(std::fs::TryLockError::WouldBlock) => {
-                    let holder = std::fs::read_to_string(&path).unwrap_or_default();
-                    bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
-                }
-                Err(std::fs::TryLockError::Error(e)) => {
-                    return Err(e).with_context(|| format!("locking {}", path.display()));
-                }
-            }
+        if !try_lock_for(&file, Self::PATIENCE).with_context(|| format!("locking {}", path.display()))? {
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
         }
         file.set_len(0)?;
         let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
         let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
         write!(file, "pid {} on {}, since Unix time {since} s", std::process::id(), host.trim())?;
         Ok(StudyLock { _file: file })
+    }
+}
+
+/// Takes `file`'s exclusive advisory lock, retrying every 10 ms for up to `patience`: `true` once
+/// taken, `false` if it is still held elsewhere then. An I/O error is returned as it is.
+pub fn try_lock_for(file: &std::fs::File, patience: std::time::Duration) -> std::io::Result<bool> {
+    let start = Instant::now();
+    loop {
+        match file.try_lock() {
+            Ok(()) => return Ok(true),
+            Err(std::fs::TryLockError::WouldBlock) if start.elapsed() < patience => {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+            }
+            Err(std::fs::TryLockError::WouldBlock) => return Ok(false),
+            Err(std::fs::TryLockError::Error(e)) => return Err(e),
+        }
     }
 }
 

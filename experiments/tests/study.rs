@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use vfbench::study::{read_records, run_study, RunOptions, StudyConfig, TrialRecord};
+use vfbench::study::{read_records, run_study, try_lock_for, RunOptions, StudyConfig, TrialRecord};
 use vfbench::{run_trial, Condition, Metrics, Outputs, TrialConfig};
 
 fn tiny() -> StudyConfig {
@@ -206,11 +206,7 @@ fn a_locked_orphaned_or_foreign_folder_is_refused() {
     // Another process holds the lock (here: another handle of this one). A child that another
     // test's thread is starting may still hold a copy of the study's released lock for a moment.
     let held = std::fs::OpenOptions::new().write(true).open(out.join(".lock")).unwrap();
-    let start = std::time::Instant::now();
-    while let Err(e) = held.try_lock() {
-        assert!(start.elapsed().as_secs() < 2, "the finished study still holds its lock: {e}");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    assert!(try_lock_for(&held, std::time::Duration::from_secs(2)).unwrap(), "the finished study still holds its lock");
     let err = run_study(&config, &out, &opts(1), &runner, "test").unwrap_err().to_string();
     assert!(err.contains("in use by another vfbench study"), "{err}");
     drop(held);
