@@ -1,13 +1,56 @@
 #!/usr/bin/env bash
-# The whole test suite: installs missing system packages, lints the workspace (clippy, every
-# warning an error), then runs every test of the workspace (optimised build: the physics and
-# rendering tests step MuJoCo for simulated seconds), then the Slurm test (scripts/slurm/).
+# The whole test suite, in stages, each timed (a table of the stages' wall times at the end):
+#   deps      the missing system packages installed (scripts/ensure-deps.sh)
+#   format    `cargo fmt --check`
+#   features  the vfbench build and the test build share every dependency (scripts/check-features.sh)
+#   build     every target of the workspace (lib, bins, tests, benches) in release, the
+#             workspace's own crates compiled by clippy-driver with every warning an error: the
+#             lint and the build in one pass over the dependencies (`cargo clippy` would first
+#             check all ~600 of them a second time, in check mode)
+#   tests     every test: cargo-nextest where it is installed (one process per test, both cores
+#             busy across binaries, each test's time; the slowest 20 are printed), else cargo test
+#   doctests  `cargo test --doc`
+#   slurm     sharded studies on a one-node Slurm cluster (scripts/slurm/test-local.sh)
+# Arguments go to the test runner (e.g. a filter). Optimised build: the physics and rendering
+# tests step MuJoCo for simulated seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/ensure-deps.sh
-cargo clippy --workspace --all-targets --locked -- -D warnings
-cargo test --workspace --release --locked --no-fail-fast "$@"
+
+stages=()
+stage() {
+  local name=$1 start=$SECONDS
+  shift
+  echo "=== stage $name: $*" >&2
+  "$@"
+  stages+=("$(printf '%-9s %5d s' "$name" $((SECONDS - start)))")
+  echo "=== stage $name done in $((SECONDS - start)) s" >&2
+}
+report() {
+  echo "=== stage times (wall):" >&2
+  for s in "${stages[@]}"; do echo "    $s" >&2; done
+}
+trap report EXIT
+
+stage deps bash scripts/ensure-deps.sh
+
+# The same environment for every cargo call below, so that none rebuilds what another built.
+export RUSTC_WORKSPACE_WRAPPER
+RUSTC_WORKSPACE_WRAPPER="$(rustc --print sysroot)/bin/clippy-driver"
+export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+
+stage format cargo fmt --all --check
+stage features bash scripts/check-features.sh
+stage build cargo test --workspace --all-targets --release --locked --no-run
+
+if cargo nextest --version >/dev/null 2>&1; then
+  stage tests cargo nextest run --workspace --release --locked --no-fail-fast --profile ci "$@"
+  python3 scripts/slowest-tests.py target/nextest/ci/junit.xml 20 >&2
+else
+  echo "cargo-nextest not found: cargo test instead (no per-test times)" >&2
+  stage tests cargo test --workspace --release --locked --no-fail-fast "$@"
+fi
+stage doctests cargo test --workspace --release --locked --doc
+
 # Sharded studies on a real one-node Slurm cluster (installs slurm-wlm and munge if missing),
-# with the vfbench binary the tests above built (`cargo build -p vfbench` alone would resolve
-# other features and rebuild the rerun SDK).
-bash scripts/slurm/test-local.sh
+# with the vfbench binary the build above made.
+stage slurm bash scripts/slurm/test-local.sh
