@@ -10,6 +10,7 @@ PACKAGES=(
   clang            # the opencv crate's build script and bindgen need libclang
   libclang-dev
   pkg-config
+  lld              # LLVM's linker (.cargo/config.toml): links the large binaries in 2/3 of GNU ld's time
   fonts-dejavu-core  # DejaVu Sans for the labels of the study's figures
 )
 

@@ -516,9 +516,19 @@ fn committed_trials_run_again_give_their_records() {
         }
         let m = manifest_of(&folder);
         let records = vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap();
-        // Participant 1's trial of the condition (P = 1 has no trajectory fixture and is short;
-        // in the designs study, one of the literature's designs, run there rather than reused).
-        let plan = m.config.plan().into_iter().find(|p| p.participant == 1 && p.condition == condition).unwrap();
+        // The folder's shortest inserted trial of the condition (P = 1 has no trajectory fixture;
+        // in the designs study, one of the literature's designs, run there rather than reused):
+        // any trial checks that the code still computes the record, the shortest costs least.
+        let inserted_time = |p: &vfbench::study::PlannedTrial| {
+            records.get(&p.id).and_then(|r| r.metrics.as_ref()).and_then(|m| m.manipulation_time_s).unwrap_or(f64::INFINITY)
+        };
+        let plan = m
+            .config
+            .plan()
+            .into_iter()
+            .filter(|p| p.condition == condition && inserted_time(p).is_finite())
+            .min_by(|a, b| inserted_time(a).total_cmp(&inserted_time(b)))
+            .unwrap();
         let committed = records[&plan.id].metrics.clone().expect("committed metrics");
         let again = vfbench::run_trial(&m.config.trial_config(&plan), &fixtures, &vfbench::Outputs::default()).unwrap().metrics;
         assert_eq!(again, committed, "{}: {} differs from its committed record", folder.display(), plan.id);
