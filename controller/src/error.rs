@@ -11,14 +11,14 @@ pub enum ControllerError {
     NotPositiveDefinite(&'static str),
     #[error(
         "{what} is not symmetric: max |Σ − Σᵀ| = {asymmetry:e} (tolerance {} of its largest entry)",
-        crate::fixture::SYMMETRY_TOLERANCE
+        crate::tolerance::SYMMETRY_TOLERANCE
     )]
     NotSymmetric { what: &'static str, asymmetry: f64 },
     #[error("Fréchet mean did not converge in {iterations} iterations (last step {last_step:.3e})")]
     NotConverged { iterations: usize, last_step: f64 },
     #[error("too many experts: {got} > capacity {capacity}")]
     TooManyExperts { got: usize, capacity: usize },
-    #[error("{what} is not a unit quaternion: ‖q‖ = {norm} (tolerance {})", crate::fixture::UNIT_QUATERNION_TOLERANCE)]
+    #[error("{what} is not a unit quaternion: ‖q‖ = {norm} (tolerance {})", crate::tolerance::UNIT_QUATERNION_TOLERANCE)]
     NotUnitQuaternion { what: &'static str, norm: f64 },
     #[error("invalid parameter {name}: {reason}")]
     InvalidParameter { name: &'static str, reason: String },

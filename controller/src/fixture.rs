@@ -19,6 +19,10 @@ use crate::poe::{regularized_precision, InformationSum, POE_EPSILON};
 use crate::stiffness::{stiffness_from_precision, StiffnessParams};
 use crate::trajectory::TrajectoryFixture;
 
+// The input checks, where the tick and its callers have always found them.
+pub use crate::check::{check_covariance, check_unit, is_positive_definite};
+pub use crate::tolerance::{SYMMETRY_TOLERANCE, UNIT_QUATERNION_TOLERANCE};
+
 /// Parameters of the whole fixture controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerParams {
@@ -87,55 +91,6 @@ impl ControllerParams {
     }
 }
 
-/// How far a covariance may be from symmetric, relative to its largest entry: far above the
-/// rounding of the transports and sums that make one (≈ 1e-15), far below a real asymmetry.
-pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
-
-/// A covariance the tick may use: finite, symmetric within [`SYMMETRY_TOLERANCE`] and
-/// positive definite (its Cholesky factor exists). The same rule for every covariance.
-pub fn check_covariance(cov: &Cov6, what: &'static str) -> Result<(), ControllerError> {
-    if !cov.iter().all(|v| v.is_finite()) {
-        return Err(ControllerError::NonFinite(what));
-    }
-    let (mut scale, mut asymmetry) = (0.0f64, 0.0f64);
-    for i in 0..6 {
-        for j in 0..6 {
-            scale = scale.max(cov[(i, j)].abs());
-            if j > i {
-                asymmetry = asymmetry.max((cov[(i, j)] - cov[(j, i)]).abs());
-            }
-        }
-    }
-    if asymmetry > SYMMETRY_TOLERANCE * scale {
-        return Err(ControllerError::NotSymmetric { what, asymmetry });
-    }
-    if !is_positive_definite(cov) {
-        return Err(ControllerError::NotPositiveDefinite(what));
-    }
-    Ok(())
-}
-
-/// Whether the symmetric matrix given by the lower triangle of `m` is positive definite: the
-/// Cholesky factorisation L Lᵀ = M exists with a positive diagonal. Written out for 6×6 on the
-/// stack (the 1 kHz tick checks every expert's covariance; nalgebra's generic factorisation costs
-/// several times more); tests/fusion_accuracy.rs compares it with nalgebra's on random matrices.
-pub fn is_positive_definite(m: &Cov6) -> bool {
-    let mut l = [[0.0f64; 6]; 6];
-    for j in 0..6 {
-        let d = m[(j, j)] - l[j][..j].iter().map(|v| v * v).sum::<f64>();
-        if !(d > 0.0 && d.is_finite()) {
-            return false;
-        }
-        let ljj = d.sqrt();
-        l[j][j] = ljj;
-        for i in j + 1..6 {
-            let v = m[(i, j)] - l[i][..j].iter().zip(&l[j][..j]).map(|(a, b)| a * b).sum::<f64>();
-            l[i][j] = v / ljj;
-        }
-    }
-    true
-}
-
 /// Everything a tick computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FixtureOutput {
@@ -179,19 +134,6 @@ pub fn fixture_wrench_tangent(x_ee: &Pose, attractor: &Pose, k: &Matrix6<f64>) -
 pub fn tangent_wrench_to_world(x_ee: &Pose, w: &Vector6<f64>) -> Vector6<f64> {
     let t = x_ee.rotation.rotate(&Vector3::new(w[3], w[4], w[5]));
     Vector6::new(w[0], w[1], w[2], t.x, t.y, t.z)
-}
-
-/// How far ‖q‖ may be from 1 before a quaternion is refused as a rotation: far above the
-/// rounding of normalised quaternions (≈ 1e-15), far below a meaningful error.
-pub const UNIT_QUATERNION_TOLERANCE: f64 = 1e-6;
-
-pub fn check_unit(q: &crate::manifold::Quat, what: &'static str) -> Result<(), ControllerError> {
-    let norm = q.norm();
-    if (norm - 1.0).abs() <= UNIT_QUATERNION_TOLERANCE {
-        Ok(())
-    } else {
-        Err(ControllerError::NotUnitQuaternion { what, norm })
-    }
 }
 
 /// Scales force and torque parts down to their bounds; returns whether it did.

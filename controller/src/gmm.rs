@@ -119,7 +119,7 @@ impl Gmm {
             return Err(ControllerError::NonFinite("GMM data"));
         }
         for x in data {
-            crate::fixture::check_unit(&x.pose.rotation, "a demonstration sample's rotation")?;
+            crate::check::check_unit(&x.pose.rotation, "a demonstration sample's rotation")?;
         }
         let (t_min, t_max) = data.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x.t), hi.max(x.t)));
         let span = (t_max - t_min).max(1e-12);
@@ -274,11 +274,11 @@ impl Gmm {
                 return Err(ControllerError::GmmFit(format!("line {}: number {} is not finite ({})", n + 1, i + 1, v[i])));
             }
             let q_norm = (v[5] * v[5] + v[6] * v[6] + v[7] * v[7] + v[8] * v[8]).sqrt();
-            if (q_norm - 1.0).abs() > crate::fixture::UNIT_QUATERNION_TOLERANCE {
+            if (q_norm - 1.0).abs() > crate::tolerance::UNIT_QUATERNION_TOLERANCE {
                 return Err(ControllerError::GmmFit(format!(
                     "line {}: the quaternion (numbers 6-9) has norm {q_norm}, not 1 (tolerance {})",
                     n + 1,
-                    crate::fixture::UNIT_QUATERNION_TOLERANCE
+                    crate::tolerance::UNIT_QUATERNION_TOLERANCE
                 )));
             }
             if v[0] <= 0.0 {

@@ -15,6 +15,7 @@
 //! | fixture wrench (3), PoE (15)–(16), bound | [`fixture`], [`poe`] |
 //! | teleoperation (1)–(2), τ = Jᵀw | [`teleop`] |
 //! | the Multi-Modal baseline of ref. [3] | [`baseline`] |
+//! | input checks: covariances, rotations, their tolerances | [`check`], [`tolerance`] |
 //!
 //! ```
 //! use approx::assert_relative_eq;
@@ -31,6 +32,7 @@
 //! ```
 
 pub mod baseline;
+pub mod check;
 pub mod error;
 pub mod fixture;
 pub mod gaussian;
@@ -41,6 +43,7 @@ pub mod moe;
 pub mod poe;
 pub mod stiffness;
 pub mod teleop;
+pub mod tolerance;
 pub mod tracking;
 pub mod trajectory;
 

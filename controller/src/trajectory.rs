@@ -41,8 +41,8 @@ impl TrajectoryFixture {
             return Err(ControllerError::InvalidParameter { name: "samples", reason: "need at least 2 finite Gaussians".into() });
         }
         for g in &samples {
-            crate::fixture::check_unit(&g.mean.rotation, "a trajectory sample's rotation")?;
-            crate::fixture::check_covariance(&g.cov, "a trajectory sample's covariance")?;
+            crate::check::check_unit(&g.mean.rotation, "a trajectory sample's rotation")?;
+            crate::check::check_covariance(&g.cov, "a trajectory sample's covariance")?;
         }
         Ok(TrajectoryFixture { samples, gmm: None })
     }
