@@ -51,6 +51,7 @@ pub mod compare;
 pub mod comparison;
 pub mod condition;
 pub mod config;
+pub mod console;
 pub mod demos;
 pub mod designs;
 pub mod detection;

@@ -31,9 +31,11 @@
 //!   afresh.
 
 pub mod belief;
+pub mod locate;
 mod min_jerk;
 mod participant;
 pub mod population;
+pub mod vision;
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector6};
 use rand::Rng;
