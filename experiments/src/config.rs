@@ -74,6 +74,9 @@ pub struct TrialSettings {
     pub camera_enabled: bool,
     /// The scene's lights during the trial (`detector_eval::Lighting`; default as written).
     pub lighting: crate::detector_eval::Lighting,
+    /// How the operator perceives: `error-model` (operator v2, every committed result) or
+    /// `console-views` (operator v3 in progress: readings of the console's views).
+    pub operator_perception: crate::operator::PerceptionMode,
 }
 
 impl Default for TrialSettings {
@@ -99,6 +102,7 @@ impl Default for TrialSettings {
             camera_calibration_error: CalibrationError::default(),
             camera_enabled: true,
             lighting: crate::detector_eval::Lighting::Nominal,
+            operator_perception: crate::operator::PerceptionMode::ErrorModel,
         }
     }
 }

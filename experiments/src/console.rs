@@ -8,7 +8,7 @@
 //!
 //! | object | corners (its own frame) | reference point |
 //! |---|---|---|
-//! | the plug's tip | (±PLUG_HALF_x, ±PLUG_HALF_y, 0) in the end-effector frame | the end effector (the tip's centre) |
+//! | the plug | (±PLUG_HALF_x, ±PLUG_HALF_y, 0) (the tip) and (±PLUG_HALF_x, ±PLUG_HALF_y, −2 PLUG_HALF_z) (the top) in the end-effector frame | the end effector (the tip's centre) |
 //! | the socket's opening | (±CAVITY_HALF_x, ±CAVITY_HALF_y, −CAVITY_DEPTH) in the insertion frame | the insertion pose (the cavity floor's centre) |
 //!
 //! Occluders are the tool's three boxes (plug, gripper, subsystem board), placed from the end
@@ -16,11 +16,17 @@
 //! is hidden once it is inside a cavity). Not modelled: the arm's links and CAM1's own housing
 //! (outside CAM1's view; in the scene view they are above the line to the board).
 
+use std::collections::VecDeque;
+
 use nalgebra::{Isometry3, Point3, Vector3};
+use rand_chacha::ChaCha8Rng;
 use vfbench_sim::models::{cubesat, tool};
 use vfbench_sim::{CameraId, PinholeIntrinsics, Sim, SiteId};
 
-use crate::operator::vision::{read_object, Bias, Occluder, Reading, View, Viewer};
+use crate::operator::vision::{
+    plug_corners_ee, read_object, socket_corners_insertion, Bias, Occluder, Reading, View, ViewGeometry, Viewer,
+};
+use crate::operator::{Eyes, Look};
 
 /// The scene camera's name in the scene (`scenes/cubesat_insertion.xml`).
 pub const SCENE_CAMERA: &str = "cam2";
@@ -32,19 +38,6 @@ pub const HAND_CAMERA: &str = "cam1";
 pub enum Object {
     PlugTip = 0,
     Socket = 1,
-}
-
-/// The plug tip's corners in the end-effector frame.
-pub fn plug_tip_corners_ee() -> [Vector3<f64>; 4] {
-    let [a, b, _] = cubesat::PLUG_HALF_M;
-    [Vector3::new(a, b, 0.0), Vector3::new(-a, b, 0.0), Vector3::new(-a, -b, 0.0), Vector3::new(a, -b, 0.0)]
-}
-
-/// The socket opening's corners in the insertion frame (its z points into the cavity).
-pub fn socket_corners_insertion() -> [Vector3<f64>; 4] {
-    let [a, b] = cubesat::CAVITY_HALF_M;
-    let z = -cubesat::CAVITY_DEPTH_M;
-    [Vector3::new(a, b, z), Vector3::new(-a, b, z), Vector3::new(-a, -b, z), Vector3::new(a, -b, z)]
 }
 
 /// The tool's boxes as occluders, from the end effector's pose (the plug, the gripper block, the
@@ -84,75 +77,126 @@ pub fn occluders(world_from_ee: &Isometry3<f64>) -> [Occluder; 9] {
     std::array::from_fn(|i| if i < 3 { tool[i] } else { housings[i - 3] })
 }
 
-/// The console's two views: where they are, how they are shown, and the person's constant
-/// errors in them.
-#[derive(Debug, Clone)]
-pub struct ConsoleViews {
-    /// CAM1's optical frame in the end-effector frame (fixed: the camera is on the tool).
-    ee_from_hand_camera: Isometry3<f64>,
-    /// The scene camera's optical frame in the world (fixed).
-    scene_view: View,
-    hand_intrinsics: PinholeIntrinsics,
-    pub viewer: Viewer,
-    /// The person's constant errors, [object][view] (view 0 CAM1, 1 the scene camera).
-    biases: [[Bias; 2]; 2],
+/// The console's views of the scene loaded in `sim`, at its current kinematics (the end
+/// effector `ee_site`'s pose fixes CAM1's place on the tool), each shown at `image_px`.
+pub fn view_geometry(sim: &Sim, ee_site: SiteId, image_px: [u32; 2], viewer: Viewer) -> Result<ViewGeometry, vfbench_sim::SimError> {
+    let [w, h] = image_px;
+    let view_of = |cam: CameraId| -> Result<View, vfbench_sim::SimError> {
+        Ok(View {
+            world_from_camera: vfbench_sim::render::optical_from_mujoco(sim.camera_pose_mujoco(cam)?),
+            intrinsics: PinholeIntrinsics::from_fovy(sim.camera_fovy_deg(cam)?, w, h),
+        })
+    };
+    let hand = view_of(sim.camera(HAND_CAMERA)?)?;
+    let scene_view = view_of(sim.camera(SCENE_CAMERA)?)?;
+    let ee_from_hand_camera = sim.site_pose(ee_site)?.inverse() * hand.world_from_camera;
+    Ok(ViewGeometry { ee_from_hand_camera, hand_intrinsics: hand.intrinsics, scene_view, viewer })
 }
 
-impl ConsoleViews {
-    /// The views of the scene loaded in `sim` (at its current kinematics: the end effector
-    /// `ee_site`'s pose fixes CAM1's place on the tool), shown at `image_px` each.
-    pub fn new(sim: &Sim, ee_site: SiteId, image_px: [u32; 2], viewer: Viewer) -> Result<ConsoleViews, vfbench_sim::SimError> {
-        let [w, h] = image_px;
-        let view_of = |cam: CameraId| -> Result<View, vfbench_sim::SimError> {
-            Ok(View {
-                world_from_camera: vfbench_sim::render::optical_from_mujoco(sim.camera_pose_mujoco(cam)?),
-                intrinsics: PinholeIntrinsics::from_fovy(sim.camera_fovy_deg(cam)?, w, h),
-            })
-        };
-        let hand = view_of(sim.camera(HAND_CAMERA)?)?;
-        let scene_view = view_of(sim.camera(SCENE_CAMERA)?)?;
-        let ee_from_hand_camera = sim.site_pose(ee_site)?.inverse() * hand.world_from_camera;
-        Ok(ConsoleViews { ee_from_hand_camera, scene_view, hand_intrinsics: hand.intrinsics, viewer, biases: [[Bias::NONE; 2]; 2] })
-    }
+/// How long the stage keeps the scene's past (s): longer than any visual delay a population
+/// draws (at most 2 s, `population.rs`).
+const HISTORY_S: f64 = 2.5;
 
-    /// Draws the person's constant errors for this trial (one per object and view).
-    pub fn draw_biases(&mut self, rng: &mut impl rand::Rng) {
-        let widths = [self.hand_intrinsics.width, self.scene_view.intrinsics.width];
-        for object in &mut self.biases {
-            for (v, bias) in object.iter_mut().enumerate() {
-                *bias = Bias::draw(&self.viewer, widths[v], rng);
-            }
+/// The perception stage of a trial: it keeps the recent past of the end effector (a look shows
+/// the scene as it was a visual delay ago), knows the true socket, and turns a look into the
+/// readings a person takes, with this trial's constant errors.
+#[derive(Debug, Clone)]
+pub struct ConsoleStage {
+    geometry: ViewGeometry,
+    /// The person's constant errors, [object][view] (view 0 CAM1, 1 the scene camera), drawn
+    /// once per trial.
+    biases: [[Bias; 2]; 2],
+    /// The views as this person believes them (`ViewGeometry::misjudged`), drawn once per trial.
+    believed: ViewGeometry,
+    history: VecDeque<(f64, Isometry3<f64>)>,
+    world_from_socket: Isometry3<f64>,
+    rng: ChaCha8Rng,
+    plug: Vec<Reading>,
+    socket: Vec<Reading>,
+}
+
+impl ConsoleStage {
+    /// A stage for the views `geometry`, the target socket's insertion pose, and the trial's
+    /// random stream (`Stream::Eyes`): the biases and the misjudged perspective are its first
+    /// draws.
+    pub fn new(geometry: ViewGeometry, world_from_socket: Isometry3<f64>, mut rng: ChaCha8Rng) -> ConsoleStage {
+        let widths = [geometry.hand_intrinsics.width, geometry.scene_view.intrinsics.width];
+        let biases = [0, 1].map(|_| [0, 1].map(|v| Bias::draw(&geometry.viewer, widths[v], &mut rng)));
+        let believed = geometry.misjudged(&mut rng);
+        ConsoleStage {
+            geometry,
+            biases,
+            believed,
+            history: VecDeque::with_capacity(4096),
+            world_from_socket,
+            rng,
+            plug: Vec::with_capacity(8),
+            socket: Vec::with_capacity(8),
         }
     }
 
-    /// The two views with the end effector at `world_from_ee`: [CAM1, scene camera].
-    pub fn views(&self, world_from_ee: &Isometry3<f64>) -> [View; 2] {
-        [View { world_from_camera: world_from_ee * self.ee_from_hand_camera, intrinsics: self.hand_intrinsics }, self.scene_view]
+    /// The person turns to another socket (a change of target).
+    pub fn set_target(&mut self, world_from_socket: Isometry3<f64>) {
+        self.world_from_socket = world_from_socket;
     }
 
-    /// The SD the person takes a reading in each view to have (px).
-    pub fn reading_sd_px(&self) -> [f64; 2] {
-        [self.viewer.reading_sd_px(self.hand_intrinsics.width), self.viewer.reading_sd_px(self.scene_view.intrinsics.width)]
+    /// The scene at time `t_s`: where the end effector is (every tick).
+    pub fn observe(&mut self, t_s: f64, world_from_ee: Isometry3<f64>) {
+        self.history.push_back((t_s, world_from_ee));
+        while self.history.len() > 2 && self.history[1].0 < t_s - HISTORY_S {
+            self.history.pop_front();
+        }
     }
 
-    /// One look at the scene as it was with the end effector at `world_from_ee` (the delayed
-    /// image) and the socket's insertion pose `world_from_socket`: the readings of the plug's tip
-    /// and of the socket, appended to `plug` and `socket` (cleared first).
-    pub fn look(
-        &self,
-        world_from_ee: &Isometry3<f64>,
-        world_from_socket: &Isometry3<f64>,
-        rng: &mut impl rand::Rng,
-        plug: &mut Vec<Reading>,
-        socket: &mut Vec<Reading>,
-    ) {
-        let views = self.views(world_from_ee);
-        let occluders = occluders(world_from_ee);
-        let plug_world = plug_tip_corners_ee().map(|d| world_from_ee * Point3::from(d));
-        let socket_world = socket_corners_insertion().map(|d| world_from_socket * Point3::from(d));
-        plug.clear();
-        socket.clear();
-        read_object(&views, &plug_world, &occluders, &self.viewer, &self.biases[Object::PlugTip as usize], rng, plug);
-        read_object(&views, &socket_world, &occluders, &self.viewer, &self.biases[Object::Socket as usize], rng, socket);
+    /// The views as they are (the images are made with these).
+    pub fn geometry(&self) -> &ViewGeometry {
+        &self.geometry
+    }
+
+    /// The views as this trial's person believes them: what the operator locates objects with.
+    pub fn believed_geometry(&self) -> ViewGeometry {
+        self.believed
+    }
+}
+
+impl Eyes for ConsoleStage {
+    fn look(&mut self, delay_s: f64) -> Look<'_> {
+        let now = self.history.back().map(|(t, _)| *t).unwrap_or(0.0);
+        let want = now - delay_s;
+        let then = self.history.iter().rev().find(|(t, _)| *t <= want).or(self.history.front()).map(|(_, p)| *p);
+        match then {
+            Some(world_from_ee) => {
+                let views = self.geometry.views(&world_from_ee);
+                let occluders = occluders(&world_from_ee);
+                let plug_world = plug_corners_ee().map(|d| world_from_ee * Point3::from(d));
+                let socket_world = socket_corners_insertion().map(|d| self.world_from_socket * Point3::from(d));
+                self.plug.clear();
+                self.socket.clear();
+                let viewer = self.geometry.viewer;
+                read_object(
+                    &views,
+                    &plug_world,
+                    &occluders,
+                    &viewer,
+                    &self.biases[Object::PlugTip as usize],
+                    &mut self.rng,
+                    &mut self.plug,
+                );
+                read_object(
+                    &views,
+                    &socket_world,
+                    &occluders,
+                    &viewer,
+                    &self.biases[Object::Socket as usize],
+                    &mut self.rng,
+                    &mut self.socket,
+                );
+            }
+            None => {
+                self.plug.clear();
+                self.socket.clear();
+            }
+        }
+        Look { plug: &self.plug, socket: &self.socket }
     }
 }

@@ -17,10 +17,11 @@ use vfbench_sim::{ArmId, ArmState, ContactPairId, Sim};
 
 use crate::condition::{Design, FixtureForces, FixtureInput, Fixtures};
 use crate::config::{Outputs, SwitchTrigger, TrialConfig};
+use crate::console::ConsoleStage;
 use crate::geometry::{insertion_state, to_pose};
 use crate::judge::{End, Judge};
 use crate::metrics::{Metrics, Running, StageCosts, TickSample};
-use crate::operator::{Operator, Participant, Phase, Senses};
+use crate::operator::{Eyes, Operator, Participant, PerceptionMode, Phase, Senses};
 use crate::perception::Perception;
 use crate::recording::{Recorder, StateSample};
 use crate::seeds::{self, Stream};
@@ -83,6 +84,8 @@ struct Observation {
 struct Task {
     target: char,
     target_site: Pose,
+    /// The target's insertion pose as the board's layout gives it (what the person is told).
+    target_layout: Pose,
     switch_to: Option<(f64, char)>,
     switch_trigger: SwitchTrigger,
     /// The expected target of (18): the board centre at insertion height, supplied externally.
@@ -99,6 +102,8 @@ pub struct Episode<'f> {
     design: Design<'f>,
     perception: Perception,
     operator: Operator,
+    /// The console's views, with `PerceptionMode::ConsoleViews`.
+    console: Option<ConsoleStage>,
     teleop: TeleopParams,
     frames: FrameMap,
     task: Task,
@@ -139,6 +144,7 @@ impl<'f> Episode<'f> {
         let task = Task {
             target: settings.target,
             target_site,
+            target_layout: layout_of(settings.target)?,
             switch_to: settings.switch_to,
             switch_trigger: settings.switch_trigger,
             x_expected: Pose::new(Vector3::new(b[0], b[1], cubesat::BOARD_TOP_Z_M + cubesat::FLOOR_M), target_site.rotation),
@@ -158,6 +164,14 @@ impl<'f> Episode<'f> {
             ),
         };
         let operator = Operator::new(participant, frames.remote_from_input.inverse(), seeds::stream_seed(config.seed, Stream::Operator));
+        let (operator, console) = match settings.operator_perception {
+            PerceptionMode::ErrorModel => (operator, None),
+            PerceptionMode::ConsoleViews => {
+                let geometry = crate::console::view_geometry(&sim, remote.ee_site(), settings.camera_size_px, Default::default())?;
+                let stage = ConsoleStage::new(geometry, to_isometry(&target_site), seeds::rng(config.seed, Stream::Eyes));
+                (operator.with_console_views(stage.believed_geometry()), Some(stage))
+            }
+        };
         let recorder = match &outputs.rrd_path {
             Some(path) => {
                 Some(Recorder::create(path, &sim, design.trajectory(), &serde_json::to_string_pretty(config)?, outputs.rrd_until_s)?)
@@ -175,6 +189,7 @@ impl<'f> Episode<'f> {
             design,
             perception,
             operator,
+            console,
             teleop: TeleopParams { feedback: settings.feedback.teleop(), ..TeleopParams::default() },
             frames,
             task,
@@ -215,9 +230,14 @@ impl<'f> Episode<'f> {
         let fixture = self.fixtures(&obs)?;
         let coupling = couple(&self.teleop, &self.frames, &obs.x_ee, &obs.v_ee, &obs.x_in, &obs.v_in, &fixture.wrench_world)?;
         self.trace(t, &obs, &fixture, &coupling)?;
-        let w_hand = self.operator.act(&Senses {
+        if let Some(console) = &mut self.console {
+            console.observe(t, to_isometry(&obs.x_ee));
+        }
+        let w_hand = self.operator.act(&mut Senses {
             time_secs: t,
             target_truth: &self.task.target_site,
+            target_layout: &self.task.target_layout,
+            eyes: self.console.as_mut().map(|c| c as &mut dyn Eyes),
             board_z_m: cubesat::BOARD_TOP_Z_M,
             remote_ee: &obs.x_ee,
             input_ee: &obs.x_in,
@@ -246,6 +266,10 @@ impl<'f> Episode<'f> {
                 self.metrics.switched_at_s = Some(t);
                 self.task.target = label;
                 self.task.target_site = site_of(&self.judge, label)?;
+                self.task.target_layout = layout_of(label)?;
+                if let Some(console) = &mut self.console {
+                    console.set_target(to_isometry(&self.task.target_site));
+                }
                 self.operator.switch_target();
             }
         }
@@ -420,6 +444,16 @@ impl<'f> Episode<'f> {
 
 fn site_of(judge: &Judge, label: char) -> Result<Pose> {
     judge.site(label).with_context(|| format!("no socket {label:?} on the board"))
+}
+
+/// A socket's insertion pose as the board's layout gives it (the model's constants).
+fn layout_of(label: char) -> Result<Pose> {
+    let socket = cubesat::socket(label).with_context(|| format!("no socket {label:?} on the board"))?;
+    Ok(crate::geometry::socket_insertion_pose(&socket))
+}
+
+fn to_isometry(p: &Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(p.position.into(), p.rotation.to_nalgebra())
 }
 
 /// Both arms at the start: the plug `height_m` above the board centre (plus an offset), the

@@ -15,6 +15,7 @@
 //! | the condition's fixture design: MoE/PoE (7)–(16), ref. [3], ref. [2], an ablation | IV, V | [`condition`], [`designs`] |
 //! | teleoperation coupling (1)–(2) | III-A | `vfbench_controller::teleop`, called in [`episode`] |
 //! | the operator's hand on the input device | VI-C (simulated) | [`operator`] |
+//! | what the operator reads from the console's views (operator v3) | VI-C (simulated) | [`console`], `operator::vision` |
 //! | τ = Jᵀw + gravity compensation, MuJoCo step | III-A | [`episode`] |
 //! | metrics, end of the trial | VI-C, Table I | [`metrics`], [`judge`] |
 //! | what is kept: trace, rerun recording | – | [`trace`], [`recording`] |

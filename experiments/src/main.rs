@@ -150,6 +150,10 @@ enum Command {
         /// (a change of mind near the board) rather than at that time.
         #[arg(long)]
         switch_on_arrival: bool,
+        /// How the operator perceives: error-model (operator v2, the default) or console-views
+        /// (operator v3 in progress: readings of the console's views).
+        #[arg(long, value_enum)]
+        operator_perception: Option<vfbench::operator::PerceptionMode>,
     },
     /// Record demonstrations from simulated operators and fit the trajectory fixtures
     /// (models/fixtures/trajectory_towards_{E,F}.gmm).
@@ -653,6 +657,7 @@ fn run(cli: Cli) -> Result<()> {
             participant_seed,
             population,
             switch_on_arrival,
+            operator_perception,
         } => {
             let mut config = vfbench::TrialConfig::new(condition, seed);
             config.participant_seed = participant_seed;
@@ -668,6 +673,9 @@ fn run(cli: Cli) -> Result<()> {
             }
             if let Some(v) = population {
                 s.population = v;
+            }
+            if let Some(v) = operator_perception {
+                s.operator_perception = v;
             }
             s.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
             vfbench::rasteriser::rasterise_in_drawing_thread();

@@ -23,6 +23,9 @@ pub enum Stream {
     /// Corrupted detections: missed frames and phantom connectors (`perception.rs`,
     /// `TrialSettings::corruption`); drawn from only when a rate is above zero.
     Corruption,
+    /// What the person reads from the console's views: the constant errors of a trial, then
+    /// each look's jitter (`console.rs`); drawn from only with `PerceptionMode::ConsoleViews`.
+    Eyes,
 }
 
 /// The generator seed of `stream` for a trial seed (the participant seed for
@@ -36,6 +39,7 @@ pub fn stream_seed(seed: u64, stream: Stream) -> u64 {
         Stream::DemoStart => seed ^ 0xDE30,
         Stream::DetectorEval => seed,
         Stream::Corruption => seed ^ 0x0BAD_F00D,
+        Stream::Eyes => seed ^ 0xE7E5_0FA5,
     }
 }
 
@@ -65,7 +69,8 @@ mod tests {
     #[test]
     fn streams_of_one_seed_differ_and_paths_do_not_collide() {
         let s = 42;
-        let all = [Stream::Participant, Stream::Operator, Stream::Camera, Stream::DemoStart].map(|k| stream_seed(s, k));
+        let all = [Stream::Participant, Stream::Operator, Stream::Camera, Stream::DemoStart, Stream::Corruption, Stream::Eyes]
+            .map(|k| stream_seed(s, k));
         // (DetectorEval shares the identity with Participant: they never meet in one run.)
         for i in 0..all.len() {
             for j in i + 1..all.len() {

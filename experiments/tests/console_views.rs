@@ -3,7 +3,7 @@
 //! tool is what the rendered depth shows in front.
 
 use nalgebra::{Point3, Vector2};
-use vfbench::console::{ConsoleViews, HAND_CAMERA, SCENE_CAMERA};
+use vfbench::console::{view_geometry, HAND_CAMERA, SCENE_CAMERA};
 use vfbench::detector_eval::{place, View as ToolView};
 use vfbench::operator::vision::{is_visible, Viewer};
 use vfbench_sim::models::cubesat;
@@ -20,7 +20,7 @@ fn the_views_are_where_the_renderer_puts_its_cameras() {
     let mut sim = Sim::load(vfbench_sim::default_scene_path()).unwrap();
     let arm = sim.arm("remote_").unwrap();
     place(&mut sim, &arm, &POSES[0]).unwrap();
-    let console = ConsoleViews::new(&sim, arm.ee_site(), [640, 480], Viewer::default()).unwrap();
+    let console = view_geometry(&sim, arm.ee_site(), [640, 480], Viewer::default()).unwrap();
     let mut renderer = Renderer::new(&sim, 640, 480).unwrap();
     for pose in &POSES[1..] {
         place(&mut sim, &arm, pose).unwrap();
@@ -46,7 +46,7 @@ fn what_the_tool_hides_is_what_the_rendered_depth_shows_in_front() {
     let arm = sim.arm("remote_").unwrap();
     let mut renderer = Renderer::new(&sim, 640, 480).unwrap();
     place(&mut sim, &arm, &POSES[0]).unwrap();
-    let console = ConsoleViews::new(&sim, arm.ee_site(), [640, 480], Viewer::default()).unwrap();
+    let console = view_geometry(&sim, arm.ee_site(), [640, 480], Viewer::default()).unwrap();
     let b = cubesat::BACKPLANE_POS_M;
     let mut points = Vec::new();
     let housings = vfbench::console::housing_occluders();

@@ -67,9 +67,11 @@ fn run(seed: u64, fixture: Option<Fixture>, truth_at: impl Fn(f64) -> Pose) -> R
         let twist = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
         let f_fix = fixture.map(|f| f.force(&x)).unwrap_or_else(Vector3::zeros);
         let felt = Vector6::new(f_fix.x, f_fix.y, f_fix.z, 0.0, 0.0, 0.0);
-        let w = operator.act(&Senses {
+        let w = operator.act(&mut Senses {
             time_secs: t,
             target_truth: &truth,
+            target_layout: &s0,
+            eyes: None,
             board_z_m: BOARD_Z_M,
             remote_ee: &tool,
             input_ee: &tool,

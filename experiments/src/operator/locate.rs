@@ -108,7 +108,7 @@ fn normal_equations(
 
 #[cfg(test)]
 mod tests {
-    use super::super::vision::{read_object, Bias, Occluder, Viewer};
+    use crate::operator::vision::{read_object, Bias, Occluder, Viewer};
     use super::*;
     use nalgebra::{Isometry3, UnitQuaternion, Vector2};
     use rand::SeedableRng;
@@ -215,6 +215,34 @@ mod tests {
         read_object(&[view], &socket, &[], &viewer, &[], &mut rng, &mut readings);
         assert_eq!(readings.len(), 4);
         assert!(locate(&[view], &rectangle(), &readings, &[0.2], &prior).sd_along_m(&Vector3::x()) < 0.1 * 2e-3);
+    }
+
+    #[test]
+    fn a_misjudged_view_direction_shifts_objects_by_their_depth_difference() {
+        // The plug's tip 15 mm above the socket's opening, both seen straight down from 10 cm
+        // above the opening, located in a view the person believes turned by 3° about the
+        // camera's x axis. By hand: each object moves by Z tan 3° along the camera's y axis
+        // (world y here), so their offset moves by (0.1 − 0.085) tan 3° = 0.786 mm; looking
+        // again (exact readings, no jitter) gives the same.
+        let view = down_from(0.1);
+        let turn = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 3f64.to_radians());
+        let believed =
+            View { world_from_camera: view.world_from_camera * Isometry3::from_parts(nalgebra::Translation3::identity(), turn), ..view };
+        let shape = rectangle();
+        let at_plug = Vector3::new(0.0, 0.0, 0.015);
+        let sd = [0.144];
+        let locate_at = |at: Vector3<f64>| {
+            let readings = exact_readings(&[view], &shape, at);
+            locate(&[believed], &shape, &readings, &sd, &Gaussian3::isotropic(at, 0.01)).mean_m
+        };
+        let offset_error = (locate_at(at_plug) - locate_at(Vector3::zeros())) - at_plug;
+        let want = 0.015 * 3f64.to_radians().tan();
+        assert!((offset_error.y.abs() / want - 1.0).abs() < 0.05, "{:.4} mm vs {:.4} mm", offset_error.y * 1e3, want * 1e3);
+        assert!(offset_error.x.abs() < 0.02 * want, "no shift across the turn's axis: {:e}", offset_error.x);
+        // The same view believed right: no shift at all.
+        let readings = exact_readings(&[view], &shape, at_plug);
+        let right = locate(&[view], &shape, &readings, &sd, &Gaussian3::isotropic(at_plug, 0.01));
+        assert!((right.mean_m - at_plug).norm() < 1e-7);
     }
 
     #[test]

@@ -1,11 +1,17 @@
 //! The simulated operator: a model of a person holding the haptic input device, whose timing
 //! comes from what they perceive and how they move, not from a scripted wait.
 //!
-//! It perceives what a person at the console would (DESIGN.md): the remote tool as seen in the
-//! camera views after a visual delay, the target through estimates whose error grows with the
-//! distance to the board and with the offset judged, and the force on the input handle. It reads
-//! the socket's true pose only inside its looks ([`Operator::looks`] counts them), never the
-//! controller's state.
+//! It perceives in one of two ways ([`PerceptionMode`]):
+//! - *error model* (operator v2, every committed result): the remote tool as seen in the camera
+//!   views after a visual delay, the target through estimates whose error grows with the distance
+//!   to the board and with the offset judged, and the force on the input handle. It reads the
+//!   socket's true pose only inside its looks ([`Work::looks`] counts them);
+//! - *console views* (operator v3, in progress): a look is the readings of the console's views
+//!   ([`vision`], `console.rs`), from which the person locates the plug's tip and the socket
+//!   ([`locate`]); between looks the plug is known only through the hand and the coupling. The
+//!   socket's yaw still comes through the error model (around the layout's yaw).
+//!
+//! Never the controller's state.
 //!
 //! **Motor model.** The hand is an impedance (stiffness K_h, damping D_h) around an intended
 //! handle pose. The intention follows minimum-jerk segments (Flash & Hogan 1985),
@@ -45,9 +51,11 @@ use serde::Serialize;
 use vfbench_controller::manifold::{Pose, Quat};
 
 use belief::AlignmentBelief;
+use locate::{locate, Gaussian3};
 use min_jerk::MinJerk;
 pub use participant::{Calibration, Participant, DEFAULT_FITTS_B_S_PER_BIT};
 pub use population::Population;
+use vision::{plug_corners_ee, socket_corners_insertion, Reading, ViewGeometry};
 
 /// The capture range the person aims for (m): the paper's position tolerance, 0.7 mm (VI-C),
 /// which the participants were told.
@@ -65,6 +73,41 @@ pub const MAX_LOOKS_PER_ALIGNMENT: u32 = 30;
 /// After a jam the person knows they missed: the belief restarts centred with this σ (m).
 /// Assumption: twice the capture range.
 pub const AFTER_JAM_SD_M: f64 = 2.0 * AIM_TOLERANCE_M;
+/// Before the first look, the person knows where their connector is only from the task and
+/// the board's layout: within about a centimetre (assumption). The prior of the far look.
+pub const LAYOUT_PRIOR_SD_M: f64 = 0.01;
+/// Where the plug is, felt through the hand and the coupling, before a look: within a few
+/// millimetres (the coupling's give under a fixture's pull; assumption). The plug's prior in a look.
+pub const HAND_PRIOR_SD_M: f64 = 0.003;
+/// The socket's prior in a close look, about where the person believes it to be: wide enough
+/// that one look's readings, not the prior, set the estimate (assumption).
+pub const SOCKET_LOOK_PRIOR_SD_M: f64 = 0.005;
+
+/// How the operator perceives the plug and the socket.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum PerceptionMode {
+    /// Operator v2, every committed result: a look reads the socket's true pose and the plug's
+    /// (delayed) true pose through an error model (`Participant::look_sd_m`).
+    #[default]
+    ErrorModel,
+    /// Operator v3 (in progress): a look is the readings of the console's views
+    /// (`vision.rs`, `console.rs`); between looks the person knows the plug only through the
+    /// hand and the coupling. The socket's yaw still comes through the error model.
+    ConsoleViews,
+}
+
+/// One look at the console: the readings of the plug's tip and of the socket's opening in
+/// the images as they were `delay_s` ago.
+pub struct Look<'a> {
+    pub plug: &'a [Reading],
+    pub socket: &'a [Reading],
+}
+
+/// What the person's eyes get from the console (the perception stage, `console::ConsoleStage`).
+pub trait Eyes {
+    fn look(&mut self, delay_s: f64) -> Look<'_>;
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Phase {
@@ -101,11 +144,17 @@ enum AlignStep {
 pub struct Senses<'a> {
     pub time_secs: f64,
     /// The true insertion pose of the person's target: read only inside a look, through its
-    /// error model.
+    /// error model ([`PerceptionMode::ErrorModel`] only).
     pub target_truth: &'a Pose,
+    /// The target's insertion pose as the board's layout gives it (the task's description, not
+    /// the simulator): the prior of the far look ([`PerceptionMode::ConsoleViews`]).
+    pub target_layout: &'a Pose,
+    /// The console's views ([`PerceptionMode::ConsoleViews`]; None with the error model).
+    pub eyes: Option<&'a mut dyn Eyes>,
     /// Height of the board surface (m): a person sees how far the plug is from the board.
     pub board_z_m: f64,
-    /// The remote tool pose now (the operator sees it delayed through its history).
+    /// The remote tool pose now (the operator sees it delayed through its history;
+    /// [`PerceptionMode::ErrorModel`] only).
     pub remote_ee: &'a Pose,
     /// The input handle pose and twist (felt by the hand).
     pub input_ee: &'a Pose,
@@ -154,6 +203,16 @@ pub struct Operator {
     input_from_remote: Pose,
     /// The target changed: re-plan from wherever the tool is.
     retarget: bool,
+    /// The views as the person knows them: Some in [`PerceptionMode::ConsoleViews`].
+    geometry: Option<ViewGeometry>,
+    /// The target as the layout gives it (the far look's prior, the yaw looks' reference).
+    target_layout: Pose,
+    /// The socket's height from the looks: a precision-weighted mean (Σ z/σ², Σ 1/σ²).
+    socket_z_evidence: (f64, f64),
+    /// While inserting through the views: the plug's height in the last looks (time, m), and
+    /// when the next look is due.
+    insert_heights: std::collections::VecDeque<(f64, f64)>,
+    next_insert_look_s: f64,
 }
 
 fn above(p: &Pose, h: f64) -> Pose {
@@ -162,6 +221,36 @@ fn above(p: &Pose, h: f64) -> Pose {
 
 fn lateral(v: Vector2<f64>) -> Vector3<f64> {
     Vector3::new(v.x, v.y, 0.0)
+}
+
+/// What one look through the views gave: the hand's pose when the image was taken, and the
+/// offset plug − socket (m, world) with its covariance.
+struct RelativeLook {
+    hand: Pose,
+    offset_m: Vector3<f64>,
+    cov_m2: nalgebra::Matrix3<f64>,
+}
+
+/// The readings of one view (at most 8 corners per object and view), without allocating.
+fn of_view(readings: &[Reading], view: usize) -> ([Reading; 16], usize) {
+    let mut out = [Reading { view: 0, corner: 0, uv_px: Vector2::zeros() }; 16];
+    let mut n = 0;
+    for r in readings.iter().filter(|r| r.view == view) {
+        if n < out.len() {
+            out[n] = *r;
+            n += 1;
+        }
+    }
+    (out, n)
+}
+
+/// The larger lateral SD of a position covariance (m): √max(σ_x², σ_y²).
+fn lateral_sd_m(cov: &nalgebra::Matrix3<f64>) -> f64 {
+    cov[(0, 0)].max(cov[(1, 1)]).max(0.0).sqrt()
+}
+
+fn to_isometry(p: &Pose) -> nalgebra::Isometry3<f64> {
+    nalgebra::Isometry3::from_parts(p.position.into(), p.rotation.to_nalgebra())
 }
 
 impl Operator {
@@ -191,6 +280,27 @@ impl Operator {
             rng,
             input_from_remote,
             retarget: true,
+            geometry: None,
+            target_layout: Pose::IDENTITY,
+            socket_z_evidence: (0.0, 0.0),
+            insert_heights: std::collections::VecDeque::with_capacity(16),
+            next_insert_look_s: 0.0,
+        }
+    }
+
+    /// The operator v3's perception: looks through the console's views `geometry`, the plug
+    /// known between looks through the hand (the episode passes [`Senses::eyes`]).
+    pub fn with_console_views(mut self, geometry: ViewGeometry) -> Operator {
+        self.geometry = Some(geometry);
+        self
+    }
+
+    /// How this operator perceives.
+    pub fn perception_mode(&self) -> PerceptionMode {
+        if self.geometry.is_some() {
+            PerceptionMode::ConsoleViews
+        } else {
+            PerceptionMode::ErrorModel
         }
     }
 
@@ -266,6 +376,112 @@ impl Operator {
         (measured, self.participant.look_sd_m(height_m, measured.norm()))
     }
 
+    /// One look through the views: in each view on its own, the plug (around where the hand put
+    /// it) and the socket (around `socket_prior`) located from that view's readings, and their
+    /// offset plug − socket; the views' offsets fused by their information. Judged within one
+    /// view, a misjudged direction of that view moves both objects alike and leaves their offset
+    /// wrong only by their depth difference times its tangent. A view that does not show both
+    /// objects says nothing.
+    fn look_relative(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes, socket_prior: &Gaussian3) -> RelativeLook {
+        let delay = self.participant.visual_delay_s;
+        let hand = self.seen_at(t - delay).unwrap_or(self.perceived_target);
+        let look = eyes.look(delay);
+        let views = geometry.views(&to_isometry(&hand));
+        let sd = geometry.reading_sd_px();
+        let plug_shape = plug_corners_ee().map(|d| hand.rotation.rotate(&d));
+        let socket_shape = socket_corners_insertion().map(|d| self.perceived_target.rotation.rotate(&d));
+        let plug_prior = Gaussian3::isotropic(hand.position, HAND_PRIOR_SD_M);
+        let (mut information, mut weighted) = (nalgebra::Matrix3::zeros(), Vector3::zeros());
+        for v in 0..views.len() {
+            let (plug_readings, n_plug) = of_view(look.plug, v);
+            let (socket_readings, n_socket) = of_view(look.socket, v);
+            // An offset is judged within an image: a view that shows only one of the two says
+            // nothing of it (its absolute place would carry the whole misjudged direction).
+            if n_plug == 0 || n_socket == 0 {
+                continue;
+            }
+            let plug = locate(&views, &plug_shape, &plug_readings[..n_plug], &sd, &plug_prior);
+            let socket = locate(&views, &socket_shape, &socket_readings[..n_socket], &sd, socket_prior);
+            if let Some(w) = (plug.cov_m2 + socket.cov_m2).try_inverse() {
+                information += w;
+                weighted += w * (plug.mean_m - socket.mean_m);
+            }
+        }
+        self.work.looks += 1;
+        self.last_look_s = Some(t);
+        // No view showed either object: the priors' offset. (With two views the priors count
+        // twice; against readings they weigh little.)
+        let prior = (hand.position - socket_prior.mean_m, plug_prior.cov_m2 + socket_prior.cov_m2);
+        let (offset, cov) = match information.try_inverse() {
+            Some(cov) if information.norm() > 0.0 => (cov * weighted, cov),
+            _ => prior,
+        };
+        RelativeLook { hand, offset_m: offset, cov_m2: cov }
+    }
+
+    /// A far look through the views ([`PerceptionMode::ConsoleViews`]): the socket where the
+    /// look puts it against the plug, around the layout's pose. Returns the lateral SD.
+    fn look_at_target_views(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes, board_z_m: f64) -> f64 {
+        let layout = self.target_layout;
+        let height = self.seen_at(t - self.participant.visual_delay_s).map_or(0.0, |h| h.position.z - board_z_m);
+        self.perceived_target = Pose::new(layout.position, self.look_yaw(&layout, height));
+        let look = self.look_relative(t, geometry, eyes, &Gaussian3::isotropic(layout.position, LAYOUT_PRIOR_SD_M));
+        let socket = look.hand.position - look.offset_m;
+        self.socket_z_evidence = (0.0, 0.0);
+        self.add_socket_z(socket.z, look.cov_m2[(2, 2)]);
+        self.perceived_target.position = Vector3::new(socket.x, socket.y, self.socket_z());
+        lateral_sd_m(&look.cov_m2)
+    }
+
+    /// A close look through the views: the lateral offset of the plug from the socket and its
+    /// SD, and the socket's height from the plug's. A hidden object leaves its prior, so a look
+    /// that sees no socket says little.
+    fn look_at_offset_views(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes, board_z_m: f64) -> (Vector2<f64>, f64) {
+        let layout = self.target_layout;
+        let height = self.seen_at(t - self.participant.visual_delay_s).map_or(0.0, |h| h.position.z - board_z_m);
+        self.perceived_target.rotation = self.look_yaw(&layout, height);
+        let prior = Gaussian3::isotropic(self.perceived_target.position, SOCKET_LOOK_PRIOR_SD_M);
+        let look = self.look_relative(t, geometry, eyes, &prior);
+        self.add_socket_z(look.hand.position.z - look.offset_m.z, look.cov_m2[(2, 2)]);
+        self.perceived_target.position.z = self.socket_z();
+        (look.offset_m.xy(), lateral_sd_m(&look.cov_m2))
+    }
+
+    /// While inserting through the views: a look per fixation, each giving the plug's height
+    /// (the socket's believed height plus the plug's height over it); returns the latest and the
+    /// one about 0.3 s before it.
+    fn watch_descent(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes) -> (f64, f64) {
+        if self.insert_heights.is_empty() || t >= self.next_insert_look_s {
+            let prior = Gaussian3::isotropic(self.perceived_target.position, SOCKET_LOOK_PRIOR_SD_M);
+            let look = self.look_relative(t, geometry, eyes, &prior);
+            self.insert_heights.push_back((t, self.perceived_target.position.z + look.offset_m.z));
+            while self.insert_heights.len() > 8 {
+                self.insert_heights.pop_front();
+            }
+            self.next_insert_look_s = t + self.participant.fixation_s;
+        }
+        let (t_last, z_last) = self.insert_heights.back().copied().unwrap_or((t, self.perceived_target.position.z));
+        let before = self.insert_heights.iter().rev().find(|(ti, _)| *ti <= t_last - 0.3).or(self.insert_heights.front());
+        (z_last, before.map_or(z_last, |(_, z)| *z))
+    }
+
+    /// Adds one look's estimate of the socket's height (m, with its variance) to the evidence.
+    fn add_socket_z(&mut self, z_m: f64, var_m2: f64) {
+        if var_m2.is_finite() && var_m2 > 0.0 && z_m.is_finite() {
+            self.socket_z_evidence.0 += z_m / var_m2;
+            self.socket_z_evidence.1 += 1.0 / var_m2;
+        }
+    }
+
+    /// The socket's height as the looks give it (the layout's before any).
+    fn socket_z(&self) -> f64 {
+        if self.socket_z_evidence.1 > 0.0 {
+            self.socket_z_evidence.0 / self.socket_z_evidence.1
+        } else {
+            self.target_layout.position.z
+        }
+    }
+
     fn delayed_remote(&self, now: f64) -> Option<Pose> {
         self.seen_at(now - self.participant.visual_delay_s)
     }
@@ -294,11 +510,13 @@ impl Operator {
     /// the perceived current position, Meyer et al. 1988), and the on-line correction restarts
     /// from zero: what the hand was holding against (a fixture's pull) is let go at each look,
     /// and only what the person then sees is corrected.
-    fn after_look(&mut self, t: f64, truth: &Pose, seen: &Pose, height_m: f64, intended: &Pose) {
+    /// `look` is the look's measured offset and its SD; `true_offset` (the error model's, for
+    /// the trace) the offset it was measured from.
+    fn after_look(&mut self, t: f64, look: (Vector2<f64>, f64), true_offset: Option<Vector2<f64>>, seen: &Pose, intended: &Pose) {
         // The plug as seen, at the planned height and rotation: where every plan below starts.
         let cmd = &Pose::new(Vector3::new(seen.position.x, seen.position.y, intended.position.z), intended.rotation);
         self.correction = Vector3::zeros();
-        let (measured, sd) = self.look_at_offset(t, truth, seen, height_m);
+        let (measured, sd) = look;
         self.looks_this_alignment += 1;
         self.belief.diffuse(DRIFT_M_PER_SQRT_S * DRIFT_M_PER_SQRT_S, t - self.belief_time_s);
         self.belief_time_s = t;
@@ -314,8 +532,8 @@ impl Operator {
             target: crate::trace::TARGET,
             "t {t:6.2} look {}: offset seen [{:5.2} {:5.2}] measured [{:5.2} {:5.2}] ± {:.2} mm, belief [{:5.2} {:5.2}] ± {:.2} mm, P(in) {p_in:.2}",
             self.looks_this_alignment,
-            (seen.position - truth.position).x * 1e3,
-            (seen.position - truth.position).y * 1e3,
+            true_offset.map_or(f64::NAN, |o| o.x * 1e3),
+            true_offset.map_or(f64::NAN, |o| o.y * 1e3),
             measured.x * 1e3,
             measured.y * 1e3,
             sd * 1e3,
@@ -334,6 +552,7 @@ impl Operator {
             self.phase = Phase::Insert;
             self.phase_start = t;
             self.stall_since = None;
+            self.insert_heights.clear();
         } else if offset.norm() > (2.0 * self.participant.tremor_rms_m).max(self.belief.sd_m()) {
             // An offset the person is sure of (larger than their uncertainty about it and than
             // their tremor): a corrective sub-movement of −offset, endpoint error ∝ amplitude.
@@ -353,18 +572,34 @@ impl Operator {
     }
 
     /// The hand's wrench on the input handle (input world frame).
-    pub fn act(&mut self, s: &Senses) -> Vector6<f64> {
+    ///
+    /// With the error model, the history is of the remote tool (seen after the visual delay);
+    /// with the console's views, of the hand's pose through the coupling (felt now; a look
+    /// places CAM1 where the hand was when its image was taken).
+    pub fn act(&mut self, s: &mut Senses) -> Vector6<f64> {
         let t = s.time_secs;
-        self.history.push_back((t, *s.remote_ee));
+        let geometry = self.geometry;
+        let now = match geometry {
+            Some(_) => self.input_from_remote.inverse().compose(s.input_ee),
+            None => *s.remote_ee,
+        };
+        self.history.push_back((t, now));
         while self.history.len() > 2 && self.history[1].0 < t - self.participant.visual_delay_s - 0.4 {
             self.history.pop_front();
         }
-        let seen = self.delayed_remote(t).unwrap_or(*s.remote_ee);
+        let seen = match geometry {
+            Some(_) => now,
+            None => self.delayed_remote(t).unwrap_or(now),
+        };
         let height = seen.position.z - s.board_z_m;
         if self.retarget {
             self.retarget = false;
             self.yaw_evidence = (0.0, 0.0);
-            self.approach_sd_m = self.look_at_target(t, s.target_truth, height);
+            self.target_layout = *s.target_layout;
+            self.approach_sd_m = match (geometry, s.eyes.as_deref_mut()) {
+                (Some(g), Some(eyes)) => self.look_at_target_views(t, &g, eyes, s.board_z_m),
+                _ => self.look_at_target(t, s.target_truth, height),
+            };
             let goal = above(&self.perceived_target, PRE_INSERT_M);
             let from = self.plan.map(|p| p.at(t)).unwrap_or(seen);
             self.plan_to(from, goal, t, 0.005);
@@ -384,7 +619,16 @@ impl Operator {
                 }
             }
             Phase::Align => match self.align {
-                AlignStep::Fixating { until_s } if t >= until_s => self.after_look(t, s.target_truth, &seen, height, &cmd),
+                AlignStep::Fixating { until_s } if t >= until_s => {
+                    let (look, true_offset) = match (geometry, s.eyes.as_deref_mut()) {
+                        (Some(g), Some(eyes)) => (self.look_at_offset_views(t, &g, eyes, s.board_z_m), None),
+                        _ => {
+                            let true_offset = (seen.position - s.target_truth.position).xy();
+                            (self.look_at_offset(t, s.target_truth, &seen, height), Some(true_offset))
+                        }
+                    };
+                    self.after_look(t, look, true_offset, &seen, &cmd)
+                }
                 AlignStep::Moving if self.plan.map(|p| p.done(t)).unwrap_or(true) => {
                     self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
                 }
@@ -393,16 +637,29 @@ impl Operator {
             Phase::Insert => {
                 // Jam, as a person sees and feels it: the plug sits at the socket (within 2 mm
                 // above its rim or in it), the hand is ahead of it by more than 1.5 mm, and the
-                // plug has not gone down by 0.3 mm in the last 0.3 s — for 0.3 s.
-                let lag = seen.position.z - cmd.position.z;
-                let above_target = seen.position.z - self.perceived_target.position.z;
-                let before = self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen);
-                let descent = before.position.z - seen.position.z;
-                let reached = above_target <= 0.0004;
+                // plug has not gone down by 0.3 mm in the last 0.3 s — for 0.3 s. The plug's
+                // height: with the error model, the delayed true one; through the views, the
+                // socket's believed height plus the plug's height over it in the last look (a
+                // look per fixation while inserting).
+                let (plug_z, plug_z_before) = match (geometry, s.eyes.as_deref_mut()) {
+                    (Some(g), Some(eyes)) => self.watch_descent(t, &g, eyes),
+                    _ => (seen.position.z, self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen).position.z),
+                };
+                let lag = plug_z - cmd.position.z;
+                let above_target = plug_z - self.perceived_target.position.z;
+                let descent = plug_z_before - plug_z;
+                // Through the views the plug's height carries the look's error, which may leave it
+                // between "reached" and "held back": then the person's plan has ended, the plug does
+                // not go further and nothing holds the hand back, and they take it as in.
+                let settled = geometry.is_some() && self.plan.is_none_or(|p| p.done(t)) && descent < 0.0003 && lag <= 0.0015;
+                let reached = above_target <= 0.0004 || settled;
+                // Through the views: the plan has ended, the plug is held up and not going down,
+                // wherever the looks put it (it may sit on a housing's top, off the socket).
+                let settled_elsewhere = geometry.is_some() && self.plan.is_none_or(|p| p.done(t));
                 let at_socket = above_target < vfbench_sim::models::cubesat::CAVITY_DEPTH_M + 0.002;
                 if reached {
                     self.phase = Phase::Holding;
-                } else if lag > 0.0015 && descent < 0.0003 && at_socket {
+                } else if lag > 0.0015 && descent < 0.0003 && (at_socket || settled_elsewhere) {
                     let since = *self.stall_since.get_or_insert(t);
                     if t - since > 0.3 {
                         self.jams += 1;

@@ -15,6 +15,7 @@
 //! | the SD a person takes a reading to have | σ_z = q √(1/12 + 1/4) = q / √3 (quantiser and jitter) | [`Viewer::reading_sd_px`] |
 //! | the personal constant error | b_{v,o} ~ N(0, (k_b q)² I₂), drawn once per trial | [`Bias::draw`] |
 //! | visibility | in front of the camera, inside the image, no occluder on the segment camera → p | [`is_visible`] |
+//! | the misjudged perspective | each view turned about its centre by exp([δ]×), δ ~ N(0, σ_θ² I₃), once per trial | [`ViewGeometry::misjudged`] |
 //! | the lateral footprint of σ_z at depth Z | δ = Z σ_z / f | [`footprint_m`] |
 //!
 //! The jitter ε (fixational eye movements, the tool's tremor in the image) makes successive
@@ -52,6 +53,13 @@ pub struct Viewer {
     /// The personal constant error's SD in units of the resolution q (assumption: 1, a bias of
     /// the order of what one can resolve).
     pub bias_in_quanta: f64,
+    /// How far off the person's idea of each view's direction is (SD per axis, degrees), drawn
+    /// once per trial: the misjudged perspective of a picture. Settings of local surface
+    /// attitude in pictures scatter by several degrees between and within observers (Koenderink,
+    /// van Doorn & Kappers 1992); 3° is an assumption within that. Objects at different depths
+    /// then appear shifted against each other by their depth difference times the error's
+    /// tangent: 15 mm × tan 3° = 0.8 mm for the plug held above the socket.
+    pub view_direction_sd_deg: f64,
 }
 
 impl Default for Viewer {
@@ -63,6 +71,7 @@ impl Default for Viewer {
             position_acuity_rad: 30.0 * ARCSEC_RAD,
             subpixel_fraction: 0.25,
             bias_in_quanta: 1.0,
+            view_direction_sd_deg: 3.0,
         }
     }
 }
@@ -113,6 +122,76 @@ impl View {
     pub fn centre(&self) -> Point3<f64> {
         Point3::from(self.world_from_camera.translation.vector)
     }
+}
+
+/// The console's views as the person knows them: CAM1 fixed on the tool (so it moves with the
+/// hand), the scene camera fixed in the world, and how both are shown. Knowledge of the set-up,
+/// not of the scene: where CAM1 is follows from where the person believes the tool to be.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewGeometry {
+    /// CAM1's optical frame in the end-effector frame.
+    pub ee_from_hand_camera: Isometry3<f64>,
+    pub hand_intrinsics: PinholeIntrinsics,
+    /// The scene camera's optical frame in the world, and its image.
+    pub scene_view: View,
+    pub viewer: Viewer,
+}
+
+impl ViewGeometry {
+    /// The two views with the end effector at `world_from_ee`: [CAM1, scene camera].
+    pub fn views(&self, world_from_ee: &Isometry3<f64>) -> [View; 2] {
+        [View { world_from_camera: world_from_ee * self.ee_from_hand_camera, intrinsics: self.hand_intrinsics }, self.scene_view]
+    }
+
+    /// The views as a person misjudges them: each camera turned about its own centre by a
+    /// rotation vector with components N(0, σ²), σ = `viewer.view_direction_sd_deg`.
+    pub fn misjudged(&self, rng: &mut impl Rng) -> ViewGeometry {
+        let sd_rad = self.viewer.view_direction_sd_deg.to_radians();
+        let mut turn = || {
+            let v = Vector3::new(gaussian(sd_rad, rng), gaussian(sd_rad, rng), gaussian(sd_rad, rng));
+            nalgebra::UnitQuaternion::from_scaled_axis(v)
+        };
+        let hand_turn = turn();
+        let scene_turn = turn();
+        ViewGeometry {
+            ee_from_hand_camera: self.ee_from_hand_camera * Isometry3::from_parts(nalgebra::Translation3::identity(), hand_turn),
+            scene_view: View {
+                world_from_camera: self.scene_view.world_from_camera
+                    * Isometry3::from_parts(nalgebra::Translation3::identity(), scene_turn),
+                ..self.scene_view
+            },
+            ..*self
+        }
+    }
+
+    /// The SD the person takes a reading in each view to have (px), [CAM1, scene camera].
+    pub fn reading_sd_px(&self) -> [f64; 2] {
+        [self.viewer.reading_sd_px(self.hand_intrinsics.width), self.viewer.reading_sd_px(self.scene_view.intrinsics.width)]
+    }
+}
+
+/// The plug tip's corners in the end-effector frame (the end effector is the tip's centre).
+pub fn plug_tip_corners_ee() -> [Vector3<f64>; 4] {
+    let [a, b, _] = vfbench_sim::models::cubesat::PLUG_HALF_M;
+    [Vector3::new(a, b, 0.0), Vector3::new(-a, b, 0.0), Vector3::new(-a, -b, 0.0), Vector3::new(a, -b, 0.0)]
+}
+
+/// The plug's eight corners in the end-effector frame: the tip's four (z = 0) and the top's
+/// (the plug's body reaches up the tool's z by its height); the top stays in sight when the tip
+/// is inside a socket.
+pub fn plug_corners_ee() -> [Vector3<f64>; 8] {
+    let h = 2.0 * vfbench_sim::models::cubesat::PLUG_HALF_M[2];
+    let tip = plug_tip_corners_ee();
+    std::array::from_fn(|i| if i < 4 { tip[i] } else { tip[i - 4] - Vector3::new(0.0, 0.0, h) })
+}
+
+/// The socket opening's corners in the insertion frame (the cavity floor's centre, z into the
+/// cavity).
+pub fn socket_corners_insertion() -> [Vector3<f64>; 4] {
+    use vfbench_sim::models::cubesat;
+    let [a, b] = cubesat::CAVITY_HALF_M;
+    let z = -cubesat::CAVITY_DEPTH_M;
+    [Vector3::new(a, b, z), Vector3::new(-a, b, z), Vector3::new(-a, -b, z), Vector3::new(a, -b, z)]
 }
 
 /// A box in front of which nothing behind can be seen: a part of the tool, the plug.
@@ -174,6 +253,10 @@ impl Bias {
         let sd = viewer.bias_in_quanta * viewer.resolution_px(image_width_px);
         Bias { offset_px: gaussian2(sd, rng) }
     }
+}
+
+fn gaussian(sd: f64, rng: &mut impl Rng) -> f64 {
+    Normal::new(0.0, sd).map(|n| n.sample(rng)).unwrap_or(0.0)
 }
 
 fn gaussian2(sd: f64, rng: &mut impl Rng) -> Vector2<f64> {
