@@ -108,8 +108,8 @@ fn normal_equations(
 
 #[cfg(test)]
 mod tests {
-    use crate::operator::vision::{read_object, Bias, Occluder, Viewer};
     use super::*;
+    use crate::operator::vision::{read_object, Bias, Occluder, Viewer};
     use nalgebra::{Isometry3, UnitQuaternion, Vector2};
     use rand::SeedableRng;
     use vfbench_sim::PinholeIntrinsics;
