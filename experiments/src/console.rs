@@ -20,7 +20,7 @@ use std::collections::VecDeque;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use rand_chacha::ChaCha8Rng;
-use vfbench_sim::models::{cubesat, tool};
+use vfbench_sim::models::cubesat;
 use vfbench_sim::{CameraId, PinholeIntrinsics, Sim, SiteId};
 
 use crate::operator::vision::{
@@ -40,17 +40,10 @@ pub enum Object {
     Socket = 1,
 }
 
-/// The tool's boxes as occluders, from the end effector's pose (the plug, the gripper block, the
-/// subsystem board: `detection::ToolMask`'s boxes).
+/// The tool's boxes as occluders, from the end effector's pose (`detection::tool_boxes_ee`, the
+/// boxes of the detector's tool mask).
 pub fn tool_occluders(world_from_ee: &Isometry3<f64>) -> [Occluder; 3] {
-    let plug = cubesat::PLUG_HALF_M;
-    let ee_z = tool::EE_Z_M;
-    let boxes = [
-        ([0.0, 0.0, -plug[2]], plug),
-        ([0.0, 0.0, 2.0 * tool::GRIPPER_HALF_M[2] + tool::SUBSYSTEM_HALF_M[2] - ee_z], tool::SUBSYSTEM_HALF_M),
-        ([0.0, 0.0, tool::GRIPPER_HALF_M[2] - ee_z], tool::GRIPPER_HALF_M),
-    ];
-    boxes.map(|(c, half)| Occluder {
+    crate::detection::tool_boxes_ee().map(|(c, half)| Occluder {
         world_from_box: world_from_ee * Isometry3::translation(c[0], c[1], c[2]),
         half_m: Vector3::new(half[0], half[1], half[2]),
     })
@@ -146,11 +139,6 @@ impl ConsoleStage {
         while self.history.len() > 2 && self.history[1].0 < t_s - HISTORY_S {
             self.history.pop_front();
         }
-    }
-
-    /// The views as they are (the images are made with these).
-    pub fn geometry(&self) -> &ViewGeometry {
-        &self.geometry
     }
 
     /// The views as this trial's person believes them: what the operator locates objects with.

@@ -54,22 +54,26 @@ pub struct ToolMask {
     margin_px: f64,
 }
 
+/// The tool's boxes relative to the end-effector site (the plug's tip, at tool z = EE_Z_M), as
+/// (centre, half extents) in the end-effector frame: the plug, the subsystem board, the gripper.
+pub fn tool_boxes_ee() -> [([f64; 3], [f64; 3]); 3] {
+    use vfbench_sim::models::tool;
+    let ee_z = tool::EE_Z_M;
+    let plug = cubesat::PLUG_HALF_M;
+    [
+        ([0.0, 0.0, -plug[2]], plug),
+        ([0.0, 0.0, 2.0 * tool::GRIPPER_HALF_M[2] + tool::SUBSYSTEM_HALF_M[2] - ee_z], tool::SUBSYSTEM_HALF_M),
+        ([0.0, 0.0, tool::GRIPPER_HALF_M[2] - ee_z], tool::GRIPPER_HALF_M),
+    ]
+}
+
 impl ToolMask {
     pub fn new(frame: &Frame, world_from_ee: &Isometry3<f64>, margin_px: f64) -> ToolMask {
-        use vfbench_sim::models::tool;
         let (w, h) = (frame.width, frame.height);
         let mut hulls = Vec::new();
         let Some(k) = frame.intrinsics else { return ToolMask { width: w, height: h, hulls, margin_px } };
         let cam_from_world = frame.world_from_camera.inverse();
-        // Boxes in the tool frame relative to the ee site (tip at tool z = EE_Z_M): (centre, half).
-        let ee_z = tool::EE_Z_M;
-        let plug = cubesat::PLUG_HALF_M;
-        let boxes = [
-            ([0.0, 0.0, -plug[2]], plug),
-            ([0.0, 0.0, 2.0 * tool::GRIPPER_HALF_M[2] + tool::SUBSYSTEM_HALF_M[2] - ee_z], tool::SUBSYSTEM_HALF_M),
-            ([0.0, 0.0, tool::GRIPPER_HALF_M[2] - ee_z], tool::GRIPPER_HALF_M),
-        ];
-        for (c, half) in boxes {
+        for (c, half) in tool_boxes_ee() {
             let mut pts: Vec<(f64, f64)> = Vec::new();
             for i in 0..8 {
                 let s = |b: usize| if i & (1 << b) != 0 { 1.0 } else { -1.0 };

@@ -18,7 +18,7 @@ use vfbench_sim::{ArmId, ArmState, ContactPairId, Sim};
 use crate::condition::{Design, FixtureForces, FixtureInput, Fixtures};
 use crate::config::{Outputs, SwitchTrigger, TrialConfig};
 use crate::console::ConsoleStage;
-use crate::geometry::{insertion_state, to_pose};
+use crate::geometry::{insertion_state, to_isometry, to_pose};
 use crate::judge::{End, Judge};
 use crate::metrics::{Metrics, Running, StageCosts, TickSample};
 use crate::operator::{Eyes, Operator, Participant, PerceptionMode, Phase, Senses};
@@ -450,10 +450,6 @@ fn site_of(judge: &Judge, label: char) -> Result<Pose> {
 fn layout_of(label: char) -> Result<Pose> {
     let socket = cubesat::socket(label).with_context(|| format!("no socket {label:?} on the board"))?;
     Ok(crate::geometry::socket_insertion_pose(&socket))
-}
-
-fn to_isometry(p: &Pose) -> Isometry3<f64> {
-    Isometry3::from_parts(p.position.into(), p.rotation.to_nalgebra())
 }
 
 /// Both arms at the start: the plug `height_m` above the board centre (plus an offset), the

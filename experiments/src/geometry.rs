@@ -9,6 +9,11 @@ pub fn to_pose(iso: &Isometry3<f64>) -> Pose {
     Pose::new(iso.translation.vector, Quat::from_nalgebra(&iso.rotation))
 }
 
+/// The inverse of [`to_pose`].
+pub fn to_isometry(p: &Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(p.position.into(), p.rotation.to_nalgebra())
+}
+
 /// Socket body frame → insertion pose of the end effector (the socket site): up by the floor,
 /// turned by 180° about x.
 pub fn insertion_offset() -> Pose {

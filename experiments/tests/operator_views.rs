@@ -7,9 +7,9 @@
 //! - its decisions do not change when the simulator poses outside its senses (the socket's
 //!   true pose, the remote tool's pose) are perturbed, and do change when a reading does.
 
-use nalgebra::{Isometry3, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 use vfbench::console::{view_geometry, ConsoleStage};
-use vfbench::geometry::socket_insertion_pose;
+use vfbench::geometry::{socket_insertion_pose, to_isometry};
 use vfbench::operator::vision::{ViewGeometry, Viewer};
 use vfbench::operator::{Calibration, Operator, Participant, PerceptionMode, Phase, Population, Senses};
 use vfbench::seeds::{self, Stream};
@@ -25,10 +25,6 @@ fn geometry() -> ViewGeometry {
     sim.refresh().unwrap();
     let arm = sim.arm("remote_").unwrap();
     view_geometry(&sim, arm.ee_site(), [640, 480], Viewer::default()).unwrap()
-}
-
-fn iso(p: &Pose) -> Isometry3<f64> {
-    Isometry3::from_parts(p.position.into(), p.rotation.to_nalgebra())
 }
 
 /// What a run is given: the true socket (what the stage renders), and what the senses are
@@ -48,7 +44,7 @@ struct Run {
 fn run(seed: u64, geometry: &ViewGeometry, setup: &Setup) -> Run {
     let layout = socket_insertion_pose(&cubesat::socket('F').unwrap());
     let participant = Participant::sample(&mut seeds::rng(seed, Stream::Participant), &Calibration::default(), &Population::default());
-    let mut stage = ConsoleStage::new(*geometry, iso(&setup.socket_truth), seeds::rng(seed, Stream::Eyes));
+    let mut stage = ConsoleStage::new(*geometry, to_isometry(&setup.socket_truth), seeds::rng(seed, Stream::Eyes));
     let mut operator = Operator::new(participant, Pose::IDENTITY, seeds::stream_seed(seed, Stream::Operator))
         .with_console_views(stage.believed_geometry());
     assert_eq!(operator.perception_mode(), PerceptionMode::ConsoleViews);
@@ -60,7 +56,7 @@ fn run(seed: u64, geometry: &ViewGeometry, setup: &Setup) -> Run {
     for step in 0..60_000 {
         let t = step as f64 * DT_S;
         let tool = Pose::new(x, s0.rotation);
-        stage.observe(t, iso(&tool));
+        stage.observe(t, to_isometry(&tool));
         let decoy_tool = Pose::new(x + setup.remote_ee_offset_m, s0.rotation);
         let twist = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
         let w = operator.act(&mut Senses {

@@ -50,6 +50,7 @@ use serde::Serialize;
 
 use vfbench_controller::manifold::{Pose, Quat};
 
+use crate::geometry::to_isometry;
 use belief::AlignmentBelief;
 use locate::{locate, Gaussian3};
 use min_jerk::MinJerk;
@@ -247,10 +248,6 @@ fn of_view(readings: &[Reading], view: usize) -> ([Reading; 16], usize) {
 /// The larger lateral SD of a position covariance (m): √max(σ_x², σ_y²).
 fn lateral_sd_m(cov: &nalgebra::Matrix3<f64>) -> f64 {
     cov[(0, 0)].max(cov[(1, 1)]).max(0.0).sqrt()
-}
-
-fn to_isometry(p: &Pose) -> nalgebra::Isometry3<f64> {
-    nalgebra::Isometry3::from_parts(p.position.into(), p.rotation.to_nalgebra())
 }
 
 impl Operator {
