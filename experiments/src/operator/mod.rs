@@ -420,7 +420,7 @@ impl Operator {
     /// look puts it against the plug, around the layout's pose. Returns the lateral SD.
     fn look_at_target_views(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes, board_z_m: f64) -> f64 {
         let layout = self.target_layout;
-        let height = self.seen_at(t - self.participant.visual_delay_s).map_or(0.0, |h| h.position.z - board_z_m);
+        let height = self.hand_height_then(t, board_z_m);
         self.perceived_target = Pose::new(layout.position, self.look_yaw(&layout, height));
         let look = self.look_relative(t, geometry, eyes, &Gaussian3::isotropic(layout.position, LAYOUT_PRIOR_SD_M));
         let socket = look.hand.position - look.offset_m;
@@ -435,7 +435,7 @@ impl Operator {
     /// that sees no socket says little.
     fn look_at_offset_views(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes, board_z_m: f64) -> (Vector2<f64>, f64) {
         let layout = self.target_layout;
-        let height = self.seen_at(t - self.participant.visual_delay_s).map_or(0.0, |h| h.position.z - board_z_m);
+        let height = self.hand_height_then(t, board_z_m);
         self.perceived_target.rotation = self.look_yaw(&layout, height);
         let prior = Gaussian3::isotropic(self.perceived_target.position, SOCKET_LOOK_PRIOR_SD_M);
         let look = self.look_relative(t, geometry, eyes, &prior);
@@ -460,6 +460,11 @@ impl Operator {
         let (t_last, z_last) = self.insert_heights.back().copied().unwrap_or((t, self.perceived_target.position.z));
         let before = self.insert_heights.iter().rev().find(|(ti, _)| *ti <= t_last - 0.3).or(self.insert_heights.front());
         (z_last, before.map_or(z_last, |(_, z)| *z))
+    }
+
+    /// How high above the board the hand held the plug when the image now seen was taken.
+    fn hand_height_then(&self, t: f64, board_z_m: f64) -> f64 {
+        self.seen_at(t - self.participant.visual_delay_s).map_or(0.0, |h| h.position.z - board_z_m)
     }
 
     /// Adds one look's estimate of the socket's height (m, with its variance) to the evidence.
@@ -647,16 +652,15 @@ impl Operator {
                 let descent = plug_z_before - plug_z;
                 // Through the views the plug's height carries the look's error, which may leave it
                 // between "reached" and "held back": then the person's plan has ended, the plug does
-                // not go further and nothing holds the hand back, and they take it as in.
-                let settled = geometry.is_some() && self.plan.is_none_or(|p| p.done(t)) && descent < 0.0003 && lag <= 0.0015;
-                let reached = above_target <= 0.0004 || settled;
-                // Through the views: the plan has ended, the plug is held up and not going down,
-                // wherever the looks put it (it may sit on a housing's top, off the socket).
-                let settled_elsewhere = geometry.is_some() && self.plan.is_none_or(|p| p.done(t));
+                // not go further and nothing holds the hand back, and they take it as in. And with
+                // the plan ended and the hand held back, it is a jam wherever the looks put the
+                // plug (it may sit on a housing's top, off the socket).
+                let plan_ended_in_views = geometry.is_some() && self.plan.is_none_or(|p| p.done(t));
+                let reached = above_target <= 0.0004 || (plan_ended_in_views && descent < 0.0003 && lag <= 0.0015);
                 let at_socket = above_target < vfbench_sim::models::cubesat::CAVITY_DEPTH_M + 0.002;
                 if reached {
                     self.phase = Phase::Holding;
-                } else if lag > 0.0015 && descent < 0.0003 && (at_socket || settled_elsewhere) {
+                } else if lag > 0.0015 && descent < 0.0003 && (at_socket || plan_ended_in_views) {
                     let since = *self.stall_since.get_or_insert(t);
                     if t - since > 0.3 {
                         self.jams += 1;
