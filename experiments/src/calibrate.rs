@@ -17,9 +17,7 @@ use crate::condition::Condition;
 use crate::report::PAPER_TABLE_I;
 use crate::study::StudyConfig;
 
-/// The calibration population's study seed. The default study's seed is 1; a study may not use
-/// this one ([`StudyConfig::validate`]).
-pub const CALIBRATION_SEED: u64 = 20_241_126;
+pub use crate::seeds::CALIBRATION_SEED;
 /// The fit stops when the mean time is this close to the paper's (s): a tenth of the baseline's
 /// bootstrap half-width over 15 participants (≈ 4 s in results/study).
 pub const TOLERANCE_S: f64 = 0.4;

@@ -14,29 +14,20 @@
 //!
 //! Each design's tick is a [`FixtureDesign`] in `designs/`.
 
-use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
 use vfbench_controller::baseline::BaselineParams;
 use vfbench_controller::fixture::FixtureOutput;
-use vfbench_controller::manifold::Pose;
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 use vfbench_detector::DetectorParams;
 
-use crate::config::TrialSettings;
 use crate::designs::hand_designed::HandDesigned;
 use crate::designs::hard_switch::HardSwitch;
 use crate::designs::likelihood_library::LikelihoodLibrary;
 use crate::designs::probabilistic::Probabilistic;
 use crate::designs::scaled_sum::ScaledSum;
-use crate::designs::{FixtureDesign, NoFixture};
+use crate::designs::{DesignParams, FixtureDesign, FixtureForces, FixtureInput, NoFixture};
 
-/// The fixture wrench is bounded at this force (N): a fixture that jumps to a wrong target
-/// must not yank the arm. Assumption: the paper gives no bound; 15 N is several times the
-/// guidance forces of Fig. 6 and well under the LWR's payload force.
-pub const MAX_FIXTURE_FORCE_N: f64 = 15.0;
-/// … and this torque (N·m): the controller's default bound.
-pub const MAX_FIXTURE_TORQUE_NM: f64 = 4.0;
 /// ref. [3]'s vision target: the detection nearest the programmed target counts only within
 /// this distance (m). Assumption: half the 30 mm spacing of neighbouring sockets.
 pub const BASELINE_ACCEPT_RADIUS_M: f64 = 0.015;
@@ -127,21 +118,21 @@ impl Condition {
 
     /// What this condition runs (`designs/`). A condition whose trajectory fixture is not
     /// trained is an error: it would silently become another condition.
-    pub fn design<'f>(&self, fixtures: &'f Fixtures, settings: &TrialSettings) -> Result<Design<'f>, DesignError> {
+    /// `gating_length_xy_m` is the MoE's gating length (`trial.gating_length_xy_m`), `params` the
+    /// designs' parameters (`trial.designs`).
+    pub fn design<'f>(&self, fixtures: &'f Fixtures, gating_length_xy_m: f64, params: &DesignParams) -> Result<Design<'f>, DesignError> {
         let trajectory = match self.trajectory_target() {
             Some(target) => Some(fixtures.towards(target).ok_or(DesignError::MissingTrajectory { condition: *self, target })?),
             None => None,
         };
-        let gating = settings.gating_length_xy_m;
+        let gating = gating_length_xy_m;
         let tracked =
             |fixture: Box<dyn FixtureDesign + 'f>| Design { detector: DetectorParams::default(), vision: Vision::Tracked, fixture };
         Ok(match self {
             Condition::ProbMultiModal | Condition::ProbVisualServoing => {
-                tracked(Box::new(Probabilistic::paper(gating, &settings.designs.paper, trajectory)?))
+                tracked(Box::new(Probabilistic::paper(gating, &params.paper, trajectory)?))
             }
-            Condition::ConstantStiffness => {
-                tracked(Box::new(Probabilistic::constant_stiffness(gating, &settings.designs.constant_stiffness)?))
-            }
+            Condition::ConstantStiffness => tracked(Box::new(Probabilistic::constant_stiffness(gating, &params.constant_stiffness)?)),
             Condition::MultiModal => Design {
                 detector: DetectorParams::single_threshold(DetectorParams::default().nominal_threshold),
                 vision: Vision::ProgrammedTarget { accept_radius_m: BASELINE_ACCEPT_RADIUS_M },
@@ -152,10 +143,10 @@ impl Condition {
                 for target in LIBRARY_TARGETS {
                     library.push(fixtures.towards(target).ok_or(DesignError::MissingTrajectory { condition: *self, target })?);
                 }
-                tracked(Box::new(LikelihoodLibrary::new(&library, &settings.designs.likelihood_library)?))
+                tracked(Box::new(LikelihoodLibrary::new(&library, &params.likelihood_library)?))
             }
-            Condition::HardSwitch => tracked(Box::new(HardSwitch::new(&settings.designs.hard_switch)?)),
-            Condition::ScaledSum => tracked(Box::new(ScaledSum::new(&settings.designs.scaled_sum)?)),
+            Condition::HardSwitch => tracked(Box::new(HardSwitch::new(&params.hard_switch)?)),
+            Condition::ScaledSum => tracked(Box::new(ScaledSum::new(&params.scaled_sum)?)),
             // Nothing of a trial without a fixture reads CAM1 (the simulated person has eyes
             // of their own, `operator/`): the camera is neither rendered nor run.
             Condition::NoFixture => Design { detector: DetectorParams::default(), vision: Vision::Unused, fixture: Box::new(NoFixture) },
@@ -213,36 +204,6 @@ pub struct Design<'f> {
     pub fixture: Box<dyn FixtureDesign + 'f>,
 }
 
-/// What the fixtures see at one tick.
-pub struct FixtureInput<'a> {
-    /// Simulated time and the loop's period (s).
-    pub t_s: f64,
-    pub dt_s: f64,
-    pub x_ee: &'a Pose,
-    /// The end-effector twist (world frame: linear m/s, angular rad/s).
-    pub v_ee: &'a Vector6<f64>,
-    /// The tracked connectors' Gaussians (insertion poses), for [`Vision::Tracked`].
-    pub experts: &'a vfbench_controller::fixture::CheckedExperts,
-    /// The expected target of (18): the board centre at insertion height.
-    pub x_expected: &'a Pose,
-    /// ref. [3]'s current vision target, for [`Vision::ProgrammedTarget`].
-    pub vision_target: Option<&'a Pose>,
-}
-
-/// The fixtures' output at one tick.
-#[derive(Debug, Clone, Copy)]
-pub struct FixtureForces {
-    /// ŵ_VF (world frame): what the remote robot gets from the fixtures.
-    pub wrench_world: Vector6<f64>,
-    /// ‖w_VS‖ and ‖w_PB‖ (N), each fixture alone before the product (NaN where there is none).
-    pub visual_n: f64,
-    pub trajectory_n: f64,
-    /// ‖ŵ − w_VS‖ (N): what the trajectory fixture adds to the visual one (P = 2 only).
-    pub trajectory_added_n: Option<f64>,
-    /// The trajectory fixture failed to give an expert this tick (counted in the metrics).
-    pub trajectory_error: bool,
-}
-
 impl Design<'_> {
     /// The trajectory fixture the design draws on, if any.
     pub fn trajectory(&self) -> Option<&TrajectoryFixture> {
@@ -253,5 +214,28 @@ impl Design<'_> {
     /// recording wants it.
     pub fn wrench(&mut self, input: &FixtureInput, keep: Option<&mut Option<FixtureOutput>>) -> Result<FixtureForces, ControllerError> {
         self.fixture.tick(input, keep)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Condition;
+
+    #[test]
+    fn every_registered_design_has_its_own_name_and_seed_code() {
+        use clap::ValueEnum;
+        let all = Condition::ALL;
+        assert_eq!(all.len(), Condition::value_variants().len(), "Condition::ALL lists every variant");
+        for (i, a) in all.iter().enumerate() {
+            for b in &all[..i] {
+                assert_ne!(a.name(), b.name());
+                assert_ne!(a.seed_code(), b.seed_code(), "{} and {} share a seed code", a.name(), b.name());
+            }
+            // The CLI and the files spell it the same way.
+            assert_eq!(a.to_possible_value().map(|v| v.get_name().to_string()), Some(a.name().to_string()));
+            assert_eq!(serde_json::to_value(a).ok(), Some(serde_json::Value::String(a.name().into())));
+        }
+        // The paper's codes never change: the committed studies' seeds derive from them.
+        assert_eq!(Condition::STUDY.map(|c| c.seed_code()), [1, 2, 3, 4],);
     }
 }

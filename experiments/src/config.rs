@@ -73,7 +73,7 @@ pub struct TrialSettings {
     /// Render and detect at all (demonstrations without fixtures are recorded without camera).
     pub camera_enabled: bool,
     /// The scene's lights during the trial (`detector_eval::Lighting`; default as written).
-    pub lighting: crate::detector_eval::Lighting,
+    pub lighting: crate::lighting::Lighting,
     /// How the operator perceives: `error-model` (operator v2, every committed result) or
     /// `console-views` (operator v3 in progress: readings of the console's views).
     pub operator_perception: crate::operator::PerceptionMode,
@@ -101,7 +101,7 @@ impl Default for TrialSettings {
             corruption: Corruption::default(),
             camera_calibration_error: CalibrationError::default(),
             camera_enabled: true,
-            lighting: crate::detector_eval::Lighting::Nominal,
+            lighting: crate::lighting::Lighting::Nominal,
             operator_perception: crate::operator::PerceptionMode::ErrorModel,
         }
     }

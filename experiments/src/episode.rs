@@ -15,12 +15,13 @@ use vfbench_controller::teleop::{couple, joint_torques, CouplingWrenches, FrameM
 use vfbench_sim::models::{self, cubesat};
 use vfbench_sim::{ArmId, ArmState, ContactPairId, Sim};
 
-use crate::condition::{Design, FixtureForces, FixtureInput, Fixtures};
+use crate::condition::{Design, Fixtures};
 use crate::config::{Outputs, SwitchTrigger, TrialConfig};
 use crate::console::ConsoleStage;
+use crate::designs::{FixtureForces, FixtureInput};
 use crate::geometry::{insertion_state, to_isometry, to_pose};
 use crate::judge::{End, Judge};
-use crate::metrics::{Metrics, Running, StageCosts, TickSample};
+use crate::metrics::{ForceSample, Metrics, Running, StageCosts, TickSample};
 use crate::operator::{Eyes, Operator, Participant, PerceptionMode, Phase, Senses};
 use crate::perception::Perception;
 use crate::recording::{Recorder, StateSample};
@@ -31,23 +32,6 @@ use crate::seeds::{self, Stream};
 pub const NULL_SPACE_DAMPING: f64 = 2.0;
 /// Paths and forces are kept every this many milliseconds of simulated time.
 const KEEP_EVERY_MS: u64 = 10;
-
-/// The forces at one instant (N), for figures.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
-pub struct ForceSample {
-    pub t_s: f64,
-    /// Plug tip height above the board (m).
-    pub height_m: f64,
-    /// ‖ŵ_VF‖: what the remote robot gets from the fixtures.
-    pub fused_n: f64,
-    /// ‖w_VS‖ and ‖w_PB‖ of the probabilistic conditions, each fixture alone before the
-    /// product (NaN, written null, otherwise).
-    pub visual_n: Option<f64>,
-    pub trajectory_n: Option<f64>,
-    pub contact_n: f64,
-    /// ‖hand force‖ on the input device.
-    pub hand_n: f64,
-}
 
 /// What a trial gives: its metrics, the person who did it, and what was kept.
 #[derive(Debug, Clone, Serialize)]
@@ -125,10 +109,10 @@ impl<'f> Episode<'f> {
         let wall = Instant::now();
         let settings = &config.settings;
         settings.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
-        let design = config.condition.design(fixtures, settings)?;
+        let design = config.condition.design(fixtures, settings.gating_length_xy_m, &settings.designs)?;
         let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
-        if settings.lighting != crate::detector_eval::Lighting::Nominal {
-            crate::detector_eval::Lights::of(&sim)?.apply(&mut sim, settings.lighting)?;
+        if settings.lighting != crate::lighting::Lighting::Nominal {
+            crate::lighting::Lights::of(&sim)?.apply(&mut sim, settings.lighting)?;
         }
         let remote = sim.arm("remote_")?;
         let input = sim.arm("input_")?;

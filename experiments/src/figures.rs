@@ -9,7 +9,7 @@ use anyhow::{anyhow, Context, Result};
 use plotters::prelude::*;
 
 use crate::condition::Condition;
-use crate::episode::ForceSample;
+use crate::metrics::ForceSample;
 
 /// A line of the forces figure: (name, colour, line width, value of a sample).
 type Series = (&'static str, RGBColor, u32, fn(&ForceSample) -> f64);

@@ -63,6 +63,8 @@ pub mod flexibility;
 pub mod geometry;
 pub mod ik;
 pub mod judge;
+pub mod lighting;
+pub mod merge;
 pub mod metrics;
 pub mod operator;
 pub mod perception;
@@ -84,3 +86,6 @@ pub use condition::{Condition, Fixtures};
 pub use config::{Outputs, TrialConfig, TrialSettings};
 pub use episode::{run_trial, Episode, TrialResult};
 pub use metrics::Metrics;
+
+/// The `log` target of a trial's trace lines (`vfbench trial --trace`, [`trace`]).
+pub const TRACE_TARGET: &str = "vfbench::trace";

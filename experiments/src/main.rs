@@ -452,7 +452,7 @@ fn write_report(out: &std::path::Path, name: &str, md: &str, report: &impl serde
 fn init_logging(trace: bool) {
     let mut builder = env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("info"));
     if trace {
-        builder.filter_module(vfbench::trace::TARGET, log::LevelFilter::Debug);
+        builder.filter_module(vfbench::TRACE_TARGET, log::LevelFilter::Debug);
     }
     builder.format_timestamp(None).format_target(false).init();
 }
@@ -740,9 +740,9 @@ fn run(cli: Cli) -> Result<()> {
             outln!("");
         }
         Command::Merge { out, no_figures, shards } => {
-            let merged = vfbench::shard::collect(&shards)?;
+            let merged = vfbench::merge::collect(&shards)?;
             ensure_writable(&out)?;
-            vfbench::shard::write_merged(&out, &shards, &merged)?;
+            vfbench::merge::write_merged(&out, &shards, &merged)?;
             let summary = vfbench::report::write_outputs(&out, &merged.manifest, &merged.records, merged.trials_wall_s, !no_figures)?;
             outln!(
                 "merged {} shards, {} trials, into {} ({} conditions)",

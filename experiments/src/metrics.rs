@@ -11,9 +11,26 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 use vfbench_controller::manifold::Pose;
 
-use crate::condition::FixtureForces;
+use crate::designs::FixtureForces;
 use crate::geometry::InsertionState;
 use crate::operator::Phase;
+
+/// The forces at one instant (N), for figures.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ForceSample {
+    pub t_s: f64,
+    /// Plug tip height above the board (m).
+    pub height_m: f64,
+    /// ‖ŵ_VF‖: what the remote robot gets from the fixtures.
+    pub fused_n: f64,
+    /// ‖w_VS‖ and ‖w_PB‖ of the probabilistic conditions, each fixture alone before the
+    /// product (NaN, written null, otherwise).
+    pub visual_n: Option<f64>,
+    pub trajectory_n: Option<f64>,
+    pub contact_n: f64,
+    /// ‖hand force‖ on the input device.
+    pub hand_n: f64,
+}
 
 /// Manipulation time starts when the plug first comes this close to the board (m).
 /// Assumption: the paper times "the manipulation"; 10 cm is where the board fills CAM1's view.

@@ -6,6 +6,10 @@
 //! stream gets its generator seed from [`stream_seed`]. The salts below are those every
 //! committed result was computed with: changing one changes every number.
 
+/// The calibration population's study seed (`vfbench calibrate`). The default study's seed is
+/// 1; a study may not use this one (`StudyConfig::validate`).
+pub const CALIBRATION_SEED: u64 = 20_241_126;
+
 /// The independent random streams.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stream {

@@ -18,7 +18,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::condition::Condition;
 use crate::config::{Outputs, TrialConfig, TrialSettings};
-use crate::episode::{ForceSample, TrialResult};
+use crate::episode::TrialResult;
+use crate::metrics::ForceSample;
 use crate::metrics::{Metrics, StageCosts};
 use crate::seeds::derive_seed;
 

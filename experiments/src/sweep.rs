@@ -379,11 +379,11 @@ pub fn merge_shards(base: &StudyConfig, varies: &[Vary], out: &Path, shard_dirs:
             continue;
         }
         let parts: Vec<PathBuf> = shard_dirs.iter().map(|d| folder(d, &point)).collect();
-        let merged = crate::shard::collect(&parts).with_context(|| format!("sweep point {}", point.name))?;
+        let merged = crate::merge::collect(&parts).with_context(|| format!("sweep point {}", point.name))?;
         if merged.manifest.config != point.config {
             bail!("sweep point {}: the shards were run with another configuration than this sweep's", point.name);
         }
-        crate::shard::write_merged(&dir, &parts, &merged)?;
+        crate::merge::write_merged(&dir, &parts, &merged)?;
         std::fs::write(dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
         merged_points += 1;
     }
@@ -539,7 +539,7 @@ mod tests {
         let grid = points(&base, &[v, "trial.lighting=dim,harsh".parse().expect("vary")]).expect("grid");
         assert_eq!(grid.len(), 4);
         assert_eq!(grid[2].config.trial.camera_calibration_error.camera_rotation_deg, [0.0, 1.5, 0.0]);
-        assert_eq!(grid[3].config.trial.lighting, crate::detector_eval::Lighting::Harsh);
+        assert_eq!(grid[3].config.trial.lighting, crate::lighting::Lighting::Harsh);
         assert_eq!(grid[3].folder, "camera_rotation_deg=_0_1.5_0_,lighting=harsh");
     }
 

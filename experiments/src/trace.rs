@@ -11,7 +11,6 @@ use crate::operator::Operator;
 
 /// Simulated time between two state lines (s).
 pub const PERIOD_S: f64 = 0.25;
-pub const TARGET: &str = "vfbench::trace";
 
 /// Is `t_s` a multiple of [`PERIOD_S`] (on the 1 ms grid)?
 pub fn due(t_s: f64) -> bool {
@@ -45,7 +44,7 @@ pub fn state(s: &TraceState) {
     let vision = s.vision_target.map(|v| (v.rotation.inv() * target.rotation).angle().to_degrees()).unwrap_or(f64::NAN);
     let (w, c) = (s.fixture_wrench, s.coupling_wrench);
     log::debug!(
-        target: TARGET,
+        target: crate::TRACE_TARGET,
         "t {:6.2} {:?} ee-target [{:7.2} {:7.2} {:7.2}] mm angle {:6.2} tilt {tilt:5.2} vision {vision:5.2} deg tracks {} \
          w_vf [{:6.2} {:6.2} {:6.2}] coupling [{:6.2} {:6.2} {:6.2}] contact {:.2}",
         s.t_s,
@@ -66,7 +65,7 @@ pub fn state(s: &TraceState) {
     let pt = (s.operator.perceived_target().position - target.position) * 1e3;
     let corr = s.operator.correction() * 1e3;
     log::debug!(
-        target: TARGET,
+        target: crate::TRACE_TARGET,
         "      operator: perceived target [{:6.2} {:6.2}] mm, correction [{:6.2} {:6.2}] mm",
         pt.x,
         pt.y,
@@ -76,7 +75,7 @@ pub fn state(s: &TraceState) {
     for tr in s.tracks {
         let d = (tr.gaussian.mean.position - target.position) * 1e3;
         log::debug!(
-            target: TARGET,
+            target: crate::TRACE_TARGET,
             "      track {} [{:7.2} {:7.2} {:7.2}] mm angle {:6.1} deg hits {} missed {} sd {:.2} mm",
             tr.id,
             d.x,
@@ -94,7 +93,7 @@ pub fn state(s: &TraceState) {
 /// (deg) to the target.
 pub fn baseline_frame(detections: usize, best: Option<&(f64, Pose)>, target_site: &Pose) {
     log::debug!(
-        target: TARGET,
+        target: crate::TRACE_TARGET,
         "      frame: {detections} detections, best {:?} mm",
         best.map(|(d, p)| (d * 1e3, (p.rotation.inv() * target_site.rotation).angle().to_degrees()))
     );

@@ -578,7 +578,8 @@ fn a_condition_without_insertions_reads_as_a_dash() {
 /// with the shard or trial named.
 #[test]
 fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
-    use vfbench::shard::{collect, write_merged, Shard};
+    use vfbench::merge::{collect, write_merged};
+    use vfbench::shard::Shard;
     let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let calls = AtomicUsize::new(0);

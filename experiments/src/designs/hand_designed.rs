@@ -10,8 +10,7 @@ use vfbench_controller::fixture::{bound_wrench, FixtureOutput};
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 
-use super::FixtureDesign;
-use crate::condition::{FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
+use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 
 pub struct HandDesigned<'f> {
     pub params: BaselineParams,

@@ -38,8 +38,7 @@ use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 use vfbench_controller::Gaussian;
 
-use super::FixtureDesign;
-use crate::condition::{FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
+use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 
 /// At most this many fixtures in a library (fixed-size state in the loop).
 pub const MAX_LIBRARY: usize = 4;

@@ -20,6 +20,7 @@
 
 pub mod hand_designed;
 pub mod hard_switch;
+mod interface;
 pub mod likelihood_library;
 pub mod probabilistic;
 pub mod scaled_sum;
@@ -29,7 +30,7 @@ use vfbench_controller::fixture::FixtureOutput;
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 
-use crate::condition::{FixtureForces, FixtureInput};
+pub use interface::{FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 
 /// A fixture design: the wrench on the remote robot each tick of the 1 kHz loop.
 ///
@@ -113,8 +114,6 @@ impl DesignParams {
 
 #[cfg(test)]
 mod tests {
-    use crate::condition::Condition;
-
     #[test]
     fn every_designs_spring_is_checked_by_name() {
         let mut p = super::DesignParams::default();
@@ -133,23 +132,5 @@ mod tests {
         let mut p = super::DesignParams::default();
         p.paper.eta = 0.0;
         assert!(p.validate().is_err_and(|e| e.contains("designs.paper")));
-    }
-
-    #[test]
-    fn every_registered_design_has_its_own_name_and_seed_code() {
-        use clap::ValueEnum;
-        let all = Condition::ALL;
-        assert_eq!(all.len(), Condition::value_variants().len(), "Condition::ALL lists every variant");
-        for (i, a) in all.iter().enumerate() {
-            for b in &all[..i] {
-                assert_ne!(a.name(), b.name());
-                assert_ne!(a.seed_code(), b.seed_code(), "{} and {} share a seed code", a.name(), b.name());
-            }
-            // The CLI and the files spell it the same way.
-            assert_eq!(a.to_possible_value().map(|v| v.get_name().to_string()), Some(a.name().to_string()));
-            assert_eq!(serde_json::to_value(a).ok(), Some(serde_json::Value::String(a.name().into())));
-        }
-        // The paper's codes never change: the committed studies' seeds derive from them.
-        assert_eq!(Condition::STUDY.map(|c| c.seed_code()), [1, 2, 3, 4],);
     }
 }

@@ -15,8 +15,7 @@ use vfbench_controller::stiffness::StiffnessRule;
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 
-use super::FixtureDesign;
-use crate::condition::{FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N};
+use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N};
 
 /// The paper's fixture: the controller crate's MoE/PoE.
 pub struct Probabilistic<'f> {

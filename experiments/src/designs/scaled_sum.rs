@@ -19,8 +19,7 @@ use vfbench_controller::fixture::{bound_wrench, fixture_wrench_tangent, tangent_
 use vfbench_controller::manifold::Pose;
 use vfbench_controller::ControllerError;
 
-use super::FixtureDesign;
-use crate::condition::{FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
+use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -531,7 +531,7 @@ impl Operator {
         let rotation = self.perceived_target.rotation;
         let p_in = self.belief.p_within(AIM_TOLERANCE_M);
         log::debug!(
-            target: crate::trace::TARGET,
+            target: crate::TRACE_TARGET,
             "t {t:6.2} look {}: offset seen [{:5.2} {:5.2}] measured [{:5.2} {:5.2}] ± {:.2} mm, belief [{:5.2} {:5.2}] ± {:.2} mm, P(in) {p_in:.2}",
             self.looks_this_alignment,
             true_offset.map_or(f64::NAN, |o| o.x * 1e3),

@@ -71,20 +71,20 @@ pub struct Calibration {
     /// The population's mean Fitts slope (s/bit); each person's is this × U(0.7, 1.3).
     pub fitts_b_s_per_bit: f64,
     /// The study seed of the calibration population b was fitted on
-    /// ([`crate::calibrate::CALIBRATION_SEED`]): a study under this seed would evaluate the fit
+    /// ([`crate::seeds::CALIBRATION_SEED`]): a study under this seed would evaluate the fit
     /// on the data it was fitted to, and is refused.
     #[serde(default = "default_population_seed")]
     pub population_seed: u64,
 }
 
 fn default_population_seed() -> u64 {
-    crate::calibrate::CALIBRATION_SEED
+    crate::seeds::CALIBRATION_SEED
 }
 
 impl Default for Calibration {
     /// The value results/calibration/ fitted (see its README for the command and the residual).
     fn default() -> Self {
-        Calibration { fitts_b_s_per_bit: DEFAULT_FITTS_B_S_PER_BIT, population_seed: crate::calibrate::CALIBRATION_SEED }
+        Calibration { fitts_b_s_per_bit: DEFAULT_FITTS_B_S_PER_BIT, population_seed: crate::seeds::CALIBRATION_SEED }
     }
 }
 
