@@ -2,7 +2,7 @@
 # Fails when `cargo build -p vfbench` (scripts/run.sh) and `cargo test --workspace`
 # (scripts/test.sh) would compile a shared dependency with different features: cargo would then
 # build it, and everything above it (the rerun SDK), twice. The fix is a feature in
-# experiments/Cargo.toml's feature-unification block. Runs in seconds (cargo tree only).
+# cli/Cargo.toml's feature-unification block. Runs in seconds (cargo tree only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tree() { cargo tree --locked --prefix none -f '{p}|{f}' "$@" | sed 's/ (\*)$//' | sort -u; }

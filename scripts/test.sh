@@ -3,8 +3,8 @@
 #   deps      the missing system packages installed (scripts/ensure-deps.sh)
 #   format    `cargo fmt --check`
 #   features  the vfbench build and the test build share every dependency (scripts/check-features.sh)
-#   imports   no import cycle between the modules of a crate (scripts/import-cycles.py; experiments/
-#             joins once its three cycles are gone, issue "experiments/ in floors")
+#   imports   no import cycle between the modules of any crate of the workspace
+#             (scripts/import-cycles.py; between crates, cargo itself refuses a cycle)
 #   build     every target of the workspace (lib, bins, tests, benches) in release, the
 #             workspace's own crates compiled by clippy-driver with every warning an error: the
 #             lint and the build in one pass over the dependencies (`cargo clippy` would first
@@ -42,7 +42,7 @@ export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
 
 stage format cargo fmt --all --check
 stage features bash scripts/check-features.sh
-stage imports python3 scripts/import-cycles.py sim sim/mujoco-sys controller detector
+stage imports python3 scripts/import-cycles.py
 stage build cargo test --workspace --all-targets --release --locked --no-run
 
 if cargo nextest --version >/dev/null 2>&1; then

@@ -2,7 +2,7 @@
 //! on OpenCV (`GaussianBlur`, 8-bit fixed point, bit-exact whatever the thread count), with the
 //! border replicated and the kernel's radius ⌈3σ⌉ (9 taps at σ = 1.2 px). Here because only this
 //! crate may see OpenCV types; the camera model itself lives with the trial
-//! (`experiments/src/camera.rs`).
+//! (`trial/src/camera.rs`).
 
 use opencv::core::{Mat, Size, BORDER_REPLICATE};
 use opencv::imgproc;

@@ -10,7 +10,7 @@ use nalgebra::{Isometry3, Vector6};
 use serde::{Deserialize, Serialize};
 use vfbench_sim::{Channels, Frame, Renderer, Sim};
 
-use crate::provenance::Provenance;
+use vfbench_study::provenance::Provenance;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct Figure {
@@ -74,7 +74,7 @@ fn physics_contact(scene: &Path, steps: usize, reps: usize) -> Result<Figure> {
     let input = sim.arm("input_")?;
     let socket = sim.site("socket_F")?;
     let target: Isometry3<f64> = sim.site_pose(socket)?;
-    let q = crate::ik::solve(&mut sim, &remote, &target).context("placing the plug in socket F")?;
+    let q = vfbench_trial::ik::solve(&mut sim, &remote, &target).context("placing the plug in socket F")?;
     let push = Vector6::new(0.0, 0.0, -5.0, 0.0, 0.0, 0.0);
     let mut samples = Vec::new();
     let mut contacts = 0usize;
@@ -147,7 +147,7 @@ fn render_samples(scene: &Path, width: u32, height: u32, channels: Channels, fra
     sim.reset_to_keyframe("home")?;
     if let Some(pose) = &view.tool_pose {
         let remote = sim.arm("remote_")?;
-        let q = crate::ik::solve(&mut sim, &remote, pose).context("placing the tool for the render benchmark")?;
+        let q = vfbench_trial::ik::solve(&mut sim, &remote, pose).context("placing the tool for the render benchmark")?;
         sim.set_arm_state(&remote, &q, &vfbench_sim::ArmVector::zeros())?;
         sim.refresh()?;
     }
@@ -241,7 +241,7 @@ pub struct LoopReport {
     pub real_time_factor_inline: f64,
     /// Wall-clock seconds of each stage per simulated second, inline.
     pub per_sim_second_inline_s: Vec<(String, f64)>,
-    /// How the loop's process rasterised, and the limit's child ([`crate::rasteriser`]).
+    /// How the loop's process rasterised, and the limit's child ([`vfbench_trial::rasteriser`]).
     pub rasteriser_loop: String,
     pub rasteriser_limit_child: String,
 }
@@ -257,7 +257,7 @@ pub struct LoopLimit {
     pub physics: Figure,
     /// At Mesa's default rasteriser threads (in a child process).
     pub render: Figure,
-    /// Rasterised as the loop's process rasterises ([`crate::rasteriser`]); the limit takes the
+    /// Rasterised as the loop's process rasterises ([`vfbench_trial::rasteriser`]); the limit takes the
     /// faster of this and `render`.
     pub render_loop_setting: Figure,
     pub camera_rate_hz: f64,
@@ -275,7 +275,7 @@ pub struct LoopLimit {
 
 /// One round of the limit's measurements as a process left at Mesa's default rasteriser
 /// threads takes them (`vfbench bench-limit-round`, run by bench-loop as a child process: the
-/// setting is the whole process's, see [`crate::rasteriser`]): two repetitions of the physics and
+/// setting is the whole process's, see [`vfbench_trial::rasteriser`]): two repetitions of the physics and
 /// of the render, one near the board, one by MuJoCo's own calls.
 #[derive(Debug, Serialize, Deserialize)]
 pub struct LimitRound {
@@ -287,7 +287,7 @@ pub struct LimitRound {
     pub render: Vec<f64>,
     pub render_near_board: Vec<f64>,
     pub render_mujoco_reference: Vec<f64>,
-    /// How that process rasterised ([`crate::rasteriser::describe`]).
+    /// How that process rasterised ([`vfbench_trial::rasteriser::describe`]).
     pub rasteriser: String,
 }
 
@@ -299,7 +299,7 @@ pub fn limit_round(camera_size_px: [u32; 2]) -> Result<LimitRound> {
     let render = render_samples(&scene, w, h, Channels::Rgb, LIMIT_FRAMES, 2, View::HOME)?;
     let render_near_board = render_samples(&scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, near_board(&scene)?)?;
     let render_mujoco_reference = render_samples(&scene, w, h, Channels::Rgb, LIMIT_FRAMES, 1, View::MUJOCO_REFERENCE)?;
-    Ok(LimitRound { physics, ncon, render, render_near_board, render_mujoco_reference, rasteriser: crate::rasteriser::describe() })
+    Ok(LimitRound { physics, ncon, render, render_near_board, render_mujoco_reference, rasteriser: vfbench_trial::rasteriser::describe() })
 }
 
 const NEAR_BOARD: &str = "tool 15 mm above F";
@@ -376,7 +376,7 @@ impl LimitSamples {
             f
         };
         let render = with(render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::HOME.name, self.render), &self.rasteriser_child);
-        let here = crate::rasteriser::describe();
+        let here = vfbench_trial::rasteriser::describe();
         let render_loop_setting = with(render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, View::HOME.name, self.render_here), &here);
         let render_near_board =
             with(render_figure(w, h, Channels::Rgb, LIMIT_FRAMES, Some(NEAR_BOARD), self.render_near_board), &self.rasteriser_child);
@@ -422,7 +422,7 @@ struct LoopTotals {
 }
 
 impl LoopTotals {
-    fn add(&mut self, r: &crate::episode::TrialResult) {
+    fn add(&mut self, r: &vfbench_trial::episode::TrialResult) {
         self.sim_s += r.metrics.sim_time_s;
         self.wall_s += r.wall_time_s;
         let c = &r.costs;
@@ -439,24 +439,29 @@ impl LoopTotals {
 /// bench-loop: the trials of `seeds` with the camera pipeline threaded (as `vfbench trial` runs
 /// them), each followed by the same trial inline (as a study's workers run them), and the
 /// machine's limit measured between them.
-pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_size_px: [u32; 2], probe: LimitProbe) -> Result<LoopReport> {
-    let fixtures = crate::demos::load_fixtures(&vfbench_sim::repo_root())?;
+pub fn run_loop(
+    condition: vfbench_trial::condition::Condition,
+    seeds: &[u64],
+    camera_size_px: [u32; 2],
+    probe: LimitProbe,
+) -> Result<LoopReport> {
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root())?;
     let (mut threaded, mut inline) = (LoopTotals::default(), LoopTotals::default());
     let mut limit = LimitSamples::new(camera_size_px);
-    let was_threaded = crate::camera_pipeline::threaded();
+    let was_threaded = vfbench_trial::camera_pipeline::threaded();
     // Each round's own limit, and each threaded trial's factor, for the per-trial fractions.
-    let settings = crate::config::TrialSettings::default();
+    let settings = vfbench_trial::config::TrialSettings::default();
     let rtf_limit = |(steps_per_s, fps): (f64, f64)| limit_real_time_factor(STEPS_PER_SIM_S, settings.camera_rate_hz, steps_per_s, fps);
     let mut round_limits = Vec::new();
     let mut trial_factors = Vec::new();
     for &seed in seeds {
         round_limits.push(rtf_limit(limit.round(probe)?));
-        let mut config = crate::config::TrialConfig::new(condition, seed);
+        let mut config = vfbench_trial::config::TrialConfig::new(condition, seed);
         config.settings.camera_size_px = camera_size_px;
         for (on, totals) in [(true, &mut threaded), (false, &mut inline)] {
-            crate::camera_pipeline::set_threaded(on);
-            let r = crate::episode::run_trial(&config, &fixtures, &crate::config::Outputs::default());
-            crate::camera_pipeline::set_threaded(was_threaded);
+            vfbench_trial::camera_pipeline::set_threaded(on);
+            let r = vfbench_trial::episode::run_trial(&config, &fixtures, &vfbench_trial::config::Outputs::default());
+            vfbench_trial::camera_pipeline::set_threaded(was_threaded);
             let r = r?;
             if on {
                 trial_factors.push(r.metrics.sim_time_s / r.wall_time_s);
@@ -499,7 +504,7 @@ pub fn run_loop(condition: crate::condition::Condition, seeds: &[u64], camera_si
             .map(|(i, n)| (n.to_string(), t.total_s[i] * 1e6 / t.calls[i].max(1) as f64, t.worst_us[i]))
             .collect(),
         per_sim_second_inline_s: names.iter().zip(inline.total_s.iter()).take(4).map(|(n, x)| (n.to_string(), x / inline.sim_s)).collect(),
-        rasteriser_loop: crate::rasteriser::describe(),
+        rasteriser_loop: vfbench_trial::rasteriser::describe(),
         rasteriser_limit_child,
     })
 }
@@ -515,7 +520,7 @@ pub fn loop_markdown(r: &LoopReport) -> String {
          measured in the same run, before each trial and after the last (medians of {} repetitions): {:.0} physics steps/s \
          and {:.0} CAM1 frames/s outside the loop allow {:.2}× with 1000 steps and {:.0} frames per simulated second. \
          The render's figure is the faster of two settings of llvmpipe's rasteriser threads (a setting of the whole \
-         process, experiments/src/rasteriser.rs): {:.0} frames/s in a child process with {}, {:.0} frames/s in this \
+         process, trial/src/rasteriser.rs): {:.0} frames/s in a child process with {}, {:.0} frames/s in this \
          process, {}, as the loop's render thread draws.\n\n",
         r.sim_time_s,
         r.wall_time_s,
@@ -553,12 +558,12 @@ pub fn loop_markdown(r: &LoopReport) -> String {
     ));
     s.push_str(&format!(
         "At capture the loop only takes MuJoCo's abstract scene; a render thread draws it and a detection thread runs the \
-         camera model and Algorithm 1 on it, beside the physics (experiments/src/camera_pipeline.rs; the same frames and \
+         camera model and Algorithm 1 on it, beside the physics (trial/src/camera_pipeline.rs; the same frames and \
          detections, bit for bit): the render and camera rows are those threads' times, the loop's own cost of them is \
          its wait. The wake-up rows are the time a frame waits for a thread that is free to take it, woken but not \
          yet on a core (the loop, both camera threads and llvmpipe's rasterisers share the cores): from the later of \
          the frame's arrival and the thread's end of its previous work to the thread running with it; the loop's \
-         counts only the frames it was already waiting for (experiments/src/metrics.rs, `CameraWakeups`). The same trials with all of it in the loop's thread, as a study's workers run them: \
+         counts only the frames it was already waiting for (trial/src/metrics.rs, `CameraWakeups`). The same trials with all of it in the loop's thread, as a study's workers run them: \
          **{:.2}×** ({:.0} % of the limit).\n\n",
         r.real_time_factor_inline,
         100.0 * r.real_time_factor_inline / r.limit.real_time_factor

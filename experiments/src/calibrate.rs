@@ -13,11 +13,11 @@
 use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 
-use crate::condition::Condition;
-use crate::report::PAPER_TABLE_I;
-use crate::study::StudyConfig;
+use vfbench_report::report::PAPER_TABLE_I;
+use vfbench_study::study::StudyConfig;
+use vfbench_trial::condition::Condition;
 
-pub use crate::seeds::CALIBRATION_SEED;
+pub use vfbench_trial::seeds::CALIBRATION_SEED;
 /// The fit stops when the mean time is this close to the paper's (s): a tenth of the baseline's
 /// bootstrap half-width over 15 participants (≈ 4 s in results/study).
 pub const TOLERANCE_S: f64 = 0.4;
@@ -57,7 +57,7 @@ pub struct Evaluation {
 
 impl Evaluation {
     /// The evaluation at `b` from the calibration population's summary row.
-    pub fn of(target: Target, b: f64, row: &crate::report::ConditionSummary) -> Evaluation {
+    pub fn of(target: Target, b: f64, row: &vfbench_report::report::ConditionSummary) -> Evaluation {
         Evaluation {
             fitts_b_s_per_bit: b,
             trials: row.trials,
@@ -88,7 +88,7 @@ pub fn population(study: &StudyConfig, fitts_b_s_per_bit: f64) -> StudyConfig {
     c.conditions = vec![Condition::MultiModal];
     c.floor = Vec::new();
     c.seed = study.trial.calibration.population_seed;
-    c.purpose = crate::study::Purpose::Calibration;
+    c.purpose = vfbench_study::study::Purpose::Calibration;
     c.trial.calibration.fitts_b_s_per_bit = fitts_b_s_per_bit;
     c
 }
@@ -163,7 +163,7 @@ pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Re
 }
 
 /// calibration.md: the command, the fit, every evaluation and the residuals.
-pub fn markdown(fit: &Fit, provenance: &crate::provenance::Provenance, wall_s: f64) -> String {
+pub fn markdown(fit: &Fit, provenance: &vfbench_study::provenance::Provenance, wall_s: f64) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let t = fit.target;

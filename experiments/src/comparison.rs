@@ -11,11 +11,11 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::condition::Condition;
 use crate::flexibility;
-use crate::report::fmt;
 use crate::sensitivity::{Measure, PopulationResult};
-use crate::study::StudyConfig;
+use vfbench_report::report::fmt;
+use vfbench_study::study::StudyConfig;
+use vfbench_trial::condition::Condition;
 
 /// The designs compared: every registered one with a fixture (no fixture is the floor).
 pub fn designs() -> Vec<Condition> {

@@ -2,8 +2,8 @@
 //! heights, yaw, tilt and lighting (`vfbench eval-detector`, tests in
 //! experiments/tests/detector_on_renders.rs).
 
-use anyhow::{Context, Result};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use anyhow::Result;
+use nalgebra::Isometry3;
 use serde::Serialize;
 use vfbench_controller::gaussian::{Gaussian, MleSettings};
 use vfbench_controller::manifold::{Pose, Quat};
@@ -11,38 +11,11 @@ use vfbench_detector::DetectorParams;
 use vfbench_sim::models::cubesat;
 use vfbench_sim::{ArmId, Channels, Renderer, Sim};
 
-use crate::camera::CameraModel;
-use crate::detection::{detect_in_world, housing_top_z_m, ToolMask};
-pub use crate::lighting::{Lighting, Lights};
-use crate::stats::mean;
-
-/// Where the tool is put for a view: the end effector (plug tip) `ee_height_m` above the board
-/// point (x, y) (board frame), turned by `yaw_deg` about the vertical from the home orientation
-/// (0: polarity end along +y, the sockets' 0°) and tilted by `tilt_deg` about the tool's x axis.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct View {
-    pub x_m: f64,
-    pub y_m: f64,
-    pub ee_height_m: f64,
-    pub yaw_deg: f64,
-    pub tilt_deg: f64,
-}
-
-pub fn tool_pose(view: &View) -> Isometry3<f64> {
-    let b = cubesat::BACKPLANE_POS_M;
-    let p = Vector3::new(b[0] + view.x_m, b[1] + view.y_m, cubesat::BOARD_TOP_Z_M + view.ee_height_m);
-    let down = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), (90.0 + view.yaw_deg).to_radians())
-        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
-    let rot = down * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), view.tilt_deg.to_radians());
-    Isometry3::from_parts(Translation3::from(p), rot)
-}
-
-/// Moves the remote arm so that its end effector is at the view's pose (IK from home).
-pub fn place(sim: &mut Sim, arm: &ArmId, view: &View) -> Result<()> {
-    sim.reset_to_keyframe("home")?;
-    crate::ik::solve(sim, arm, &tool_pose(view)).with_context(|| format!("placing the tool for {view:?}"))?;
-    Ok(())
-}
+use vfbench_report::stats::mean;
+use vfbench_trial::camera::CameraModel;
+use vfbench_trial::detection::{detect_in_world, housing_top_z_m, ToolMask};
+pub use vfbench_trial::lighting::{Lighting, Lights};
+pub use vfbench_trial::placement::{place, tool_pose, View};
 
 /// One detected connector compared with the truth.
 #[derive(Debug, Clone, Serialize)]
@@ -93,10 +66,10 @@ pub fn evaluate_view(
     let frame = renderer.render(sim, cam, Channels::Rgb)?;
     lights.apply(sim, Lighting::Nominal)?;
     let t = std::time::Instant::now();
-    let mut rng = crate::seeds::rng(seed, crate::seeds::Stream::DetectorEval);
+    let mut rng = vfbench_trial::seeds::rng(seed, vfbench_trial::seeds::Stream::DetectorEval);
     let ee = sim.site_pose(arm.ee_site())?;
     let mask = ToolMask::new(&frame, &ee, 2.0);
-    let mut sensor = crate::camera::Sensor::new(*camera);
+    let mut sensor = vfbench_trial::camera::Sensor::new(*camera);
     let dets = detect_in_world(&frame, &mut sensor, &mut Vec::new(), &mut rng, params, housing_top_z_m(), Some(&mask))?;
     let detect_ms = t.elapsed().as_secs_f64() * 1e3;
     let truths: Vec<(char, Isometry3<f64>)> =
@@ -154,7 +127,7 @@ pub fn grid(quick: bool) -> Vec<(View, Lighting)> {
 
 #[derive(Debug, Serialize)]
 pub struct EvalReport {
-    pub provenance: crate::provenance::Provenance,
+    pub provenance: vfbench_study::provenance::Provenance,
     pub views: Vec<ViewResult>,
     pub tilt_sweep: Vec<ViewResult>,
 }
@@ -186,7 +159,7 @@ pub fn run(scene: &std::path::Path, quick: bool) -> Result<EvalReport> {
             Lighting::Nominal,
         )?);
     }
-    Ok(EvalReport { provenance: crate::provenance::Provenance::collect(), views, tilt_sweep })
+    Ok(EvalReport { provenance: vfbench_study::provenance::Provenance::collect(), views, tilt_sweep })
 }
 
 /// The upper median: for an even count the upper of the middle two (NaN for an empty list). The
@@ -249,8 +222,8 @@ pub fn markdown(r: &EvalReport) -> String {
 /// detected connector against the camera's height per lighting (dots; line: the upper median per
 /// height), connectors found per view, and the tilt sweep's errors. Returns its caption.
 pub fn figures(r: &EvalReport, out: &std::path::Path) -> Result<&'static str> {
-    use crate::figures::{scatter_panels, ScatterPanel, ScatterSeries};
     use plotters::style::RGBColor;
+    use vfbench_report::figures::{scatter_panels, ScatterPanel, ScatterSeries};
     let colour = |l: Lighting| match l {
         Lighting::Nominal => RGBColor(31, 119, 180),
         Lighting::Dim => RGBColor(127, 127, 127),

@@ -21,12 +21,12 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::condition::Condition;
-use crate::config::{CouplingFeedback, SwitchTrigger};
-use crate::metrics::Metrics;
-use crate::report::fmt;
-use crate::stats::{cluster_interval, mean, median};
-use crate::study::{StudyConfig, TrialRecord, TABLE_I};
+use vfbench_report::report::fmt;
+use vfbench_report::stats::{cluster_interval, mean, median};
+use vfbench_study::study::{StudyConfig, TrialRecord, TABLE_I};
+use vfbench_trial::condition::Condition;
+use vfbench_trial::config::{CouplingFeedback, SwitchTrigger};
+use vfbench_trial::metrics::Metrics;
 
 /// The paper's gating length l_x = l_y of (8) (m), VI-C.
 pub const PAPER_GATING_LENGTH_M: f64 = 0.06;
@@ -248,8 +248,8 @@ pub fn analyse(variant: Variant, participants: usize, by_target: &[(char, Vec<Tr
 
 /// The figure: success and time after the switch per condition, one series per variant.
 pub fn figure(path: &Path, rows: &[Row]) -> anyhow::Result<()> {
-    use crate::figures::{interval_panels, IntervalPanel, IntervalSeries};
     use plotters::style::RGBColor;
+    use vfbench_report::figures::{interval_panels, IntervalPanel, IntervalSeries};
     let mut conditions: Vec<Condition> = Vec::new();
     for r in rows {
         if !conditions.contains(&r.condition) {
@@ -374,8 +374,8 @@ pub struct Run {
 pub fn run(
     design: &Design,
     out: &Path,
-    options: &crate::study::RunOptions,
-    runner: &crate::study::Runner,
+    options: &vfbench_study::study::RunOptions,
+    runner: &vfbench_study::study::Runner,
     command: &str,
 ) -> anyhow::Result<Run> {
     let (mut rows, mut records, mut revisions) = (Vec::new(), Vec::new(), std::collections::BTreeSet::new());
@@ -384,7 +384,7 @@ pub fn run(
         for &t in design.targets(variant) {
             let folder = Design::folder(out, variant, t);
             log::info!("{} settings, switch to {t}: {}", variant.name(), folder.display());
-            let (manifest, got) = crate::study::run_or_read(&design.study(variant, t), &folder, options, runner, command)?;
+            let (manifest, got) = vfbench_study::study::run_or_read(&design.study(variant, t), &folder, options, runner, command)?;
             revisions.insert(format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" }));
             records.extend(got.iter().map(|r| (variant, t, r.clone())));
             by_target.push((t, got));

@@ -14,11 +14,11 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::condition::Condition;
-use crate::metrics::Metrics;
-use crate::report::{fmt, infer, summarise, ConditionSummary};
-use crate::stats::{cluster_interval, mean};
-use crate::study::{StudyConfig, TrialRecord};
+use vfbench_report::report::{fmt, infer, summarise, ConditionSummary};
+use vfbench_report::stats::{cluster_interval, mean};
+use vfbench_study::study::{StudyConfig, TrialRecord};
+use vfbench_trial::condition::Condition;
+use vfbench_trial::metrics::Metrics;
 
 /// Participant resamples per interval, and their seed (intervals are reproducible).
 pub const RESAMPLES: usize = 2000;
@@ -183,7 +183,7 @@ pub fn analyse(population: &str, folder: &str, git_revision: &str, config: &Stud
             }
         }
     }
-    let fixture_p = |inference: crate::report::Inference| {
+    let fixture_p = |inference: vfbench_report::report::Inference| {
         inference.anova.and_then(|rows| rows.into_iter().find(|r| r.source == "Fixture").map(|r| r.p_gg))
     };
     let time = infer(config, records, "time", |m| if m.success { m.manipulation_time_s } else { None });
@@ -323,7 +323,7 @@ pub fn claims(results: &[PopulationResult]) -> Vec<Claim> {
 /// The figure: per population, each condition's mean time and inserted fraction with their
 /// intervals.
 pub fn figure(path: &std::path::Path, results: &[PopulationResult]) -> anyhow::Result<()> {
-    use crate::figures::{colour_of, interval_panels, IntervalPanel, IntervalSeries};
+    use vfbench_report::figures::{colour_of, interval_panels, IntervalPanel, IntervalSeries};
     let conditions: Vec<Condition> = results.first().map(|r| r.estimates.iter().map(|e| e.condition).collect()).unwrap_or_default();
     let series = |f: fn(&ConditionEstimate) -> (f64, f64, f64)| -> Vec<IntervalSeries> {
         conditions
@@ -381,7 +381,7 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
         "Command: `{command}` ({:.1} min of wall time in this pass; a population already run is read, not rerun). Each \
          population ran the default study design (15 participants × 3 trials × the three conditions, counterbalanced, \
          and the no-fixture floor) under the same study seed, so its participants have the same seeds and differ only \
-         in the ranges they are drawn from (experiments/src/operator/population.rs). Intervals: 95 % percentile \
+         in the ranges they are drawn from (trial/src/operator/population.rs). Intervals: 95 % percentile \
          bootstrap over participants ({RESAMPLES} resamples, seed {BOOTSTRAP_SEED}).\n",
         wall_s / 60.0
     );

@@ -20,11 +20,11 @@ use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::condition::Condition;
-use crate::metrics::Metrics;
 use crate::sensitivity::Measure;
-use crate::stats::cluster_interval;
-use crate::study::{StudyConfig, TrialRecord};
+use vfbench_report::stats::cluster_interval;
+use vfbench_study::study::{StudyConfig, TrialRecord};
+use vfbench_trial::condition::Condition;
+use vfbench_trial::metrics::Metrics;
 
 /// One varied parameter: its path and its values, in the order given.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -96,10 +96,10 @@ fn value_text(v: &Value) -> String {
 pub fn set(config: &mut Value, path: &str, value: &Value) -> Result<()> {
     let value = if path == "trial.population" {
         let name = value.as_str().unwrap_or_default();
-        let population = crate::operator::Population::named(name).ok_or_else(|| {
+        let population = vfbench_trial::operator::Population::named(name).ok_or_else(|| {
             anyhow::anyhow!(
                 "trial.population={value}: unknown population; the named ones are {}",
-                crate::operator::population::NAMES.join(", ")
+                vfbench_trial::operator::population::NAMES.join(", ")
             )
         })?;
         serde_json::to_value(population)?
@@ -246,7 +246,7 @@ pub fn markdown(varies: &[Vary], rows: &[PointRow], command: &str, wall_s: f64) 
         s,
         "| point | condition | inserted fraction [CI] | time s [CI] | effort N·s [CI] | jams / trial [CI] |\n|---|---|---:|---:|---:|---:|"
     );
-    let cell = crate::report::fmt_interval;
+    let cell = vfbench_report::report::fmt_interval;
     for r in rows {
         let _ = writeln!(
             s,
@@ -347,8 +347,8 @@ pub fn run(
     base: &StudyConfig,
     varies: &[Vary],
     out: &Path,
-    options: &crate::study::RunOptions,
-    runner: &crate::study::Runner,
+    options: &vfbench_study::study::RunOptions,
+    runner: &vfbench_study::study::Runner,
     command: &str,
 ) -> Result<Vec<(Point, Vec<TrialRecord>)>> {
     let grid = points(base, varies)?;
@@ -361,7 +361,7 @@ pub fn run(
         let dir = folder(out, &point);
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
         std::fs::write(dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
-        let (_, records) = crate::study::run_or_read(&point.config, &dir, options, runner, command)?;
+        let (_, records) = vfbench_study::study::run_or_read(&point.config, &dir, options, runner, command)?;
         done.push((point, records));
     }
     Ok(done)
@@ -379,11 +379,11 @@ pub fn merge_shards(base: &StudyConfig, varies: &[Vary], out: &Path, shard_dirs:
             continue;
         }
         let parts: Vec<PathBuf> = shard_dirs.iter().map(|d| folder(d, &point)).collect();
-        let merged = crate::merge::collect(&parts).with_context(|| format!("sweep point {}", point.name))?;
+        let merged = vfbench_study::merge::collect(&parts).with_context(|| format!("sweep point {}", point.name))?;
         if merged.manifest.config != point.config {
             bail!("sweep point {}: the shards were run with another configuration than this sweep's", point.name);
         }
-        crate::merge::write_merged(&dir, &parts, &merged)?;
+        vfbench_study::merge::write_merged(&dir, &parts, &merged)?;
         std::fs::write(dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
         merged_points += 1;
     }
@@ -452,7 +452,7 @@ pub fn write_trials_csv(path: &Path, points: &[(Point, Vec<TrialRecord>)]) -> Re
 /// Figures: for each varied parameter, each measure against its values, one series per
 /// condition (other parameters at their first value).
 pub fn figures(out: &Path, varies: &[Vary], rows: &[PointRow]) -> Result<Vec<String>> {
-    use crate::figures::{colour_of, interval_panels, IntervalPanel, IntervalSeries};
+    use vfbench_report::figures::{colour_of, interval_panels, IntervalPanel, IntervalSeries};
     let mut names = Vec::new();
     let mut conditions: Vec<Condition> = Vec::new();
     for r in rows {
@@ -539,7 +539,7 @@ mod tests {
         let grid = points(&base, &[v, "trial.lighting=dim,harsh".parse().expect("vary")]).expect("grid");
         assert_eq!(grid.len(), 4);
         assert_eq!(grid[2].config.trial.camera_calibration_error.camera_rotation_deg, [0.0, 1.5, 0.0]);
-        assert_eq!(grid[3].config.trial.lighting, crate::lighting::Lighting::Harsh);
+        assert_eq!(grid[3].config.trial.lighting, vfbench_trial::lighting::Lighting::Harsh);
         assert_eq!(grid[3].folder, "camera_rotation_deg=_0_1.5_0_,lighting=harsh");
     }
 

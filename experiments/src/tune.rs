@@ -36,12 +36,12 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::condition::Condition;
-use crate::metrics::Metrics;
-use crate::report::{fmt, fmt_interval};
 use crate::sensitivity::{Measure, BOOTSTRAP_SEED, RESAMPLES};
-use crate::stats::cluster_interval;
-use crate::study::{StudyConfig, TrialRecord};
+use vfbench_report::report::{fmt, fmt_interval};
+use vfbench_report::stats::cluster_interval;
+use vfbench_study::study::{StudyConfig, TrialRecord};
+use vfbench_trial::condition::Condition;
+use vfbench_trial::metrics::Metrics;
 
 /// The training population's study seed (not the study's 1, nor the calibration's).
 pub const TRAIN_SEED: u64 = 20_261_216;
@@ -570,7 +570,7 @@ mod tests {
         // The held-out trials of the hand-set values are the default study's P = 2 trials.
         let study = StudyConfig::default();
         let p2: Vec<_> = study.plan().into_iter().filter(|p| p.condition == Condition::ProbMultiModal).collect();
-        assert_eq!(c.held_out.plan(), p2.iter().map(|p| crate::study::PlannedTrial { block: 1, ..p.clone() }).collect::<Vec<_>>());
+        assert_eq!(c.held_out.plan(), p2.iter().map(|p| vfbench_study::study::PlannedTrial { block: 1, ..p.clone() }).collect::<Vec<_>>());
     }
 
     #[test]

@@ -2,10 +2,10 @@
 //! accuracy at 10 cm, spread growing with distance, polarity never confused, graceful degradation
 //! with tilt. (The full table: `vfbench eval-detector`, detector/README.md.)
 
-use vfbench::camera::CameraModel;
-use vfbench::detector_eval::{evaluate_view, upper_median as median, Lighting, Lights, View, ViewResult};
 use vfbench_detector::DetectorParams;
+use vfbench_experiments::detector_eval::{evaluate_view, upper_median as median, Lighting, Lights, View, ViewResult};
 use vfbench_sim::{Renderer, Sim};
+use vfbench_trial::camera::CameraModel;
 
 struct Bench {
     sim: Sim,

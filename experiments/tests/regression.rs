@@ -12,9 +12,9 @@
 //! `VFBENCH_BLESS=1 cargo test --release -p vfbench --test regression` rewrites the baseline.
 
 use serde::{Deserialize, Serialize};
-use vfbench::report::{summarise, ConditionSummary};
-use vfbench::study::{run_study, RunOptions, StudyConfig};
-use vfbench::Condition;
+use vfbench_report::report::{summarise, ConditionSummary};
+use vfbench_study::study::{run_study, RunOptions, StudyConfig};
+use vfbench_trial::Condition;
 
 #[derive(Serialize, Deserialize)]
 struct Baseline {
@@ -26,18 +26,18 @@ struct Baseline {
 #[test]
 fn insertion_success_and_time_do_not_regress() {
     let root = vfbench_sim::repo_root();
-    let fixtures = vfbench::demos::load_fixtures(&root).unwrap();
+    let fixtures = vfbench_trial::demos::load_fixtures(&root).unwrap();
     let mut config = StudyConfig::quick();
     config.conditions = Condition::STUDY.to_vec();
     let out = std::env::temp_dir().join(format!("vfbench-regression-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let options = RunOptions { threads: 2, ..Default::default() };
-    let records = run_study(&config, &out, &options, &vfbench::study::trial_runner(&fixtures), "regression test").unwrap();
+    let records = run_study(&config, &out, &options, &vfbench_study::study::trial_runner(&fixtures), "regression test").unwrap();
     let _ = std::fs::remove_dir_all(&out);
     let now = summarise(&config.conditions, &records);
     let path = root.join("results/regression/baseline.json");
     if std::env::var("VFBENCH_BLESS").is_ok() {
-        let doc = Baseline { git_revision: vfbench::provenance::Provenance::collect().git_revision, config, conditions: now };
+        let doc = Baseline { git_revision: vfbench_study::provenance::Provenance::collect().git_revision, config, conditions: now };
         std::fs::write(&path, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
         return;
     }

@@ -5,8 +5,8 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use vfbench::study::{read_records, run_study, try_lock_for, RunOptions, StudyConfig, TrialRecord};
-use vfbench::{run_trial, Condition, Metrics, Outputs, TrialConfig};
+use vfbench_study::study::{read_records, run_study, try_lock_for, RunOptions, StudyConfig, TrialRecord};
+use vfbench_trial::{run_trial, Condition, Metrics, Outputs, TrialConfig};
 
 fn tiny() -> StudyConfig {
     let mut c = StudyConfig {
@@ -22,9 +22,9 @@ fn tiny() -> StudyConfig {
 
 /// The closed-loop trial, counting its calls in `calls`.
 fn counting_runner<'a>(
-    fixtures: &'a vfbench::Fixtures,
+    fixtures: &'a vfbench_trial::Fixtures,
     calls: &'a AtomicUsize,
-) -> impl Fn(&TrialConfig, &Outputs) -> anyhow::Result<vfbench::TrialResult> + Sync + 'a {
+) -> impl Fn(&TrialConfig, &Outputs) -> anyhow::Result<vfbench_trial::TrialResult> + Sync + 'a {
     move |t, o| {
         calls.fetch_add(1, Ordering::SeqCst);
         run_trial(t, fixtures, o)
@@ -38,9 +38,9 @@ fn tmp(name: &str) -> std::path::PathBuf {
 }
 
 /// The manifest a study of `config` would write (for the report's tests).
-fn manifest(config: &StudyConfig) -> vfbench::study::StudyManifest {
-    vfbench::study::StudyManifest {
-        format: vfbench::study::RECORD_FORMAT,
+fn manifest(config: &StudyConfig) -> vfbench_study::study::StudyManifest {
+    vfbench_study::study::StudyManifest {
+        format: vfbench_study::study::RECORD_FORMAT,
         config: config.clone(),
         git_revision: "test".into(),
         git_dirty: false,
@@ -67,7 +67,7 @@ fn metrics(r: &TrialRecord) -> String {
 
 #[test]
 fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
-    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let calls = AtomicUsize::new(0);
     let runner = counting_runner(&fixtures, &calls);
@@ -78,7 +78,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     assert_eq!(one, two);
     assert_eq!(calls.load(Ordering::SeqCst), 8);
     // `vfbench compare`: the two runs match; an edited metric is found with its size.
-    assert!(vfbench::compare::compare_studies(&a, &b).unwrap().differences.is_empty());
+    assert!(vfbench_report::compare::compare_studies(&a, &b).unwrap().differences.is_empty());
     let edited = tmp("edited");
     std::fs::create_dir_all(&edited).unwrap();
     let text = std::fs::read_to_string(b.join("trials.jsonl")).unwrap();
@@ -87,7 +87,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     lines[1]["metrics"]["effort_n_s"] = serde_json::json!(effort + 0.25);
     lines.pop();
     std::fs::write(edited.join("trials.jsonl"), lines.iter().map(|l| l.to_string() + "\n").collect::<String>()).unwrap();
-    let c = vfbench::compare::compare_studies(&a, &edited).unwrap();
+    let c = vfbench_report::compare::compare_studies(&a, &edited).unwrap();
     assert_eq!(c.compared, 3);
     assert_eq!(c.differences.len(), 2, "{:?}", c.differences);
     assert!(c.differences.iter().any(|d| d.metric == "effort_n_s" && (d.by.unwrap() - 0.25).abs() < 1e-9), "{:?}", c.differences);
@@ -97,7 +97,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     // lies outside it.
     let cond = |r: &serde_json::Value| r["condition"].as_str().unwrap().to_string();
     let edited_condition = cond(&lines[1]);
-    let shifts = vfbench::compare::table_i_shifts(&a, &edited, 500, 1).unwrap();
+    let shifts = vfbench_report::compare::table_i_shifts(&a, &edited, 500, 1).unwrap();
     assert_eq!(shifts.len(), 12, "6 numbers for each of 2 conditions");
     for t in &shifts {
         if t.condition.name() == edited_condition && t.metric == "effort mean N·s" {
@@ -107,10 +107,10 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     }
     lines[1]["metrics"]["effort_n_s"] = serde_json::json!(effort + 1e4);
     std::fs::write(edited.join("trials.jsonl"), lines.iter().map(|l| l.to_string() + "\n").collect::<String>()).unwrap();
-    let shifts = vfbench::compare::table_i_shifts(&a, &edited, 500, 1).unwrap();
+    let shifts = vfbench_report::compare::table_i_shifts(&a, &edited, 500, 1).unwrap();
     let far = shifts.iter().find(|t| t.condition.name() == edited_condition && t.metric == "effort mean N·s").unwrap();
     assert!(!far.within(), "{far:?}");
-    assert!(vfbench::compare::shifts_markdown(&shifts).contains("**no**"));
+    assert!(vfbench_report::compare::shifts_markdown(&shifts).contains("**no**"));
     let _ = std::fs::remove_dir_all(&edited);
 
     // Interrupt: drop the last finished trial and tear the line before it.
@@ -145,7 +145,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
 
 #[test]
 fn a_panicking_or_failing_trial_is_recorded_and_the_study_goes_on() {
-    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let plan = config.plan();
     let (bad_panic, bad_error) = (plan[0].seed, plan[1].seed);
@@ -171,7 +171,7 @@ fn a_panicking_or_failing_trial_is_recorded_and_the_study_goes_on() {
 /// A failed trial keeps its reason across a resume and is not run again unless asked.
 #[test]
 fn failed_trials_are_kept_on_resume_unless_retried() {
-    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let bad = config.plan()[0].seed;
     let calls = AtomicUsize::new(0);
@@ -199,7 +199,7 @@ fn failed_trials_are_kept_on_resume_unless_retried() {
 /// planned otherwise, are refused.
 #[test]
 fn a_locked_orphaned_or_foreign_folder_is_refused() {
-    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench::TrialResult> { anyhow::bail!("not run") };
+    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench_trial::TrialResult> { anyhow::bail!("not run") };
     let config = tiny();
     let out = tmp("lock");
     run_study(&config, &out, &opts(1), &runner, "test").unwrap();
@@ -230,7 +230,7 @@ fn a_locked_orphaned_or_foreign_folder_is_refused() {
 /// child processes, each of which holds a copy of the lock's file until it runs its program.
 #[test]
 fn a_released_folder_is_free_while_other_threads_start_processes() {
-    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench::TrialResult> { anyhow::bail!("not run") };
+    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench_trial::TrialResult> { anyhow::bail!("not run") };
     let config = tiny();
     let out = tmp("lock-spawn");
     let done = std::sync::atomic::AtomicBool::new(false);
@@ -254,7 +254,7 @@ fn a_released_folder_is_free_while_other_threads_start_processes() {
 
 #[test]
 fn a_bad_configuration_is_refused_before_any_work() {
-    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench::TrialResult> { panic!("no trial may run") };
+    let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench_trial::TrialResult> { panic!("no trial may run") };
     let bad = [
         StudyConfig { participants: 0, ..Default::default() },
         StudyConfig { conditions: vec![], ..Default::default() },
@@ -358,7 +358,7 @@ fn the_report_summarises_known_records() {
         .collect();
     let out = tmp("report");
     std::fs::create_dir_all(&out).unwrap();
-    let summary = vfbench::report::write_outputs(&out, &manifest(&config), &records, 60.0, false).unwrap();
+    let summary = vfbench_report::report::write_outputs(&out, &manifest(&config), &records, 60.0, false).unwrap();
     // prob-multi-modal: times 10 + p + r for p in 1..=4, r in 1..=2, mean and sample variance by hand.
     let t: Vec<f64> = (1..=4).flat_map(|p| (1..=2).map(move |r| 10.0 + p as f64 + r as f64)).collect();
     let mean = t.iter().sum::<f64>() / 8.0;
@@ -424,13 +424,13 @@ fn committed_study_configurations_parse() {
     for folder in &folders {
         let m = manifest_of(folder);
         m.config.validate().unwrap_or_else(|e| panic!("{}: {e:#}", folder.display()));
-        let records = vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap();
+        let records = vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap();
         assert_eq!(records.len(), m.config.plan().len(), "{}", folder.display());
         if folder.ends_with("study") {
-            assert_eq!(m.config.purpose, vfbench::study::Purpose::Study);
+            assert_eq!(m.config.purpose, vfbench_study::study::Purpose::Study);
         } else {
-            assert_eq!(m.config.purpose, vfbench::study::Purpose::Calibration);
-            assert!(vfbench::calibrate::shared_seeds(&StudyConfig::default(), &m.config).is_empty());
+            assert_eq!(m.config.purpose, vfbench_study::study::Purpose::Calibration);
+            assert!(vfbench_experiments::calibrate::shared_seeds(&StudyConfig::default(), &m.config).is_empty());
         }
     }
 }
@@ -450,23 +450,24 @@ fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
             }
             let name = folder.file_name().unwrap().to_string_lossy().to_string();
             let mut expected = StudyConfig::default();
-            expected.trial.population = vfbench::operator::Population::named(&name).unwrap_or_else(|| panic!("{name}: no such population"));
+            expected.trial.population =
+                vfbench_trial::operator::Population::named(&name).unwrap_or_else(|| panic!("{name}: no such population"));
             let m = manifest_of(&folder);
             assert_eq!(m.config, expected, "{}", folder.display());
-            assert_eq!(vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), expected.plan().len());
+            assert_eq!(vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), expected.plan().len());
             checked += 1;
         }
     }
-    let design = vfbench::flexibility::Design::default();
+    let design = vfbench_experiments::flexibility::Design::default();
     for &variant in &design.variants {
         for &to in &design.to {
-            let folder = vfbench::flexibility::Design::folder(&root.join("results/flexibility"), variant, to);
+            let folder = vfbench_experiments::flexibility::Design::folder(&root.join("results/flexibility"), variant, to);
             if !folder.join("study.json").exists() {
                 continue;
             }
             let m = manifest_of(&folder);
             assert_eq!(m.config, design.study(variant, to), "{}", folder.display());
-            assert_eq!(vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), m.config.plan().len());
+            assert_eq!(vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), m.config.plan().len());
             checked += 1;
         }
     }
@@ -474,16 +475,27 @@ fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
     // flexibility experiment over them.
     let designs = root.join("results/designs/study");
     if designs.join("study.json").exists() {
-        assert_eq!(manifest_of(&designs).config, vfbench::comparison::study());
-        assert_eq!(vfbench::study::read_records(&designs.join("trials.jsonl")).unwrap().len(), vfbench::comparison::study().plan().len());
+        assert_eq!(manifest_of(&designs).config, vfbench_experiments::comparison::study());
+        assert_eq!(
+            vfbench_study::study::read_records(&designs.join("trials.jsonl")).unwrap().len(),
+            vfbench_experiments::comparison::study().plan().len()
+        );
         checked += 1;
     }
-    let design = vfbench::comparison::flexibility_design();
+    let design = vfbench_experiments::comparison::flexibility_design();
     for &to in &design.to {
-        let folder =
-            vfbench::flexibility::Design::folder(&root.join("results/designs/flexibility"), vfbench::flexibility::Variant::Study, to);
+        let folder = vfbench_experiments::flexibility::Design::folder(
+            &root.join("results/designs/flexibility"),
+            vfbench_experiments::flexibility::Variant::Study,
+            to,
+        );
         if folder.join("study.json").exists() {
-            assert_eq!(manifest_of(&folder).config, design.study(vfbench::flexibility::Variant::Study, to), "{}", folder.display());
+            assert_eq!(
+                manifest_of(&folder).config,
+                design.study(vfbench_experiments::flexibility::Variant::Study, to),
+                "{}",
+                folder.display()
+            );
             checked += 1;
         }
     }
@@ -497,7 +509,7 @@ fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
 #[test]
 fn committed_trials_run_again_give_their_records() {
     let root = vfbench_sim::repo_root();
-    let fixtures = vfbench::demos::load_fixtures(&root).unwrap();
+    let fixtures = vfbench_trial::demos::load_fixtures(&root).unwrap();
     let folders = [
         ("results/study", Condition::ProbVisualServoing, true),
         ("results/sensitivity/novice", Condition::ProbVisualServoing, true),
@@ -515,11 +527,11 @@ fn committed_trials_run_again_give_their_records() {
             continue;
         }
         let m = manifest_of(&folder);
-        let records = vfbench::study::read_records(&folder.join("trials.jsonl")).unwrap();
+        let records = vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap();
         // The folder's shortest inserted trial of the condition (P = 1 has no trajectory fixture;
         // in the designs study, one of the literature's designs, run there rather than reused):
         // any trial checks that the code still computes the record, the shortest costs least.
-        let inserted_time = |p: &vfbench::study::PlannedTrial| {
+        let inserted_time = |p: &vfbench_study::study::PlannedTrial| {
             records.get(&p.id).and_then(|r| r.metrics.as_ref()).and_then(|m| m.manipulation_time_s).unwrap_or(f64::INFINITY)
         };
         let plan = m
@@ -530,12 +542,12 @@ fn committed_trials_run_again_give_their_records() {
             .min_by(|a, b| inserted_time(a).total_cmp(&inserted_time(b)))
             .unwrap();
         let committed = records[&plan.id].metrics.clone().expect("committed metrics");
-        let again = vfbench::run_trial(&m.config.trial_config(&plan), &fixtures, &vfbench::Outputs::default()).unwrap().metrics;
+        let again = vfbench_trial::run_trial(&m.config.trial_config(&plan), &fixtures, &vfbench_trial::Outputs::default()).unwrap().metrics;
         assert_eq!(again, committed, "{}: {} differs from its committed record", folder.display(), plan.id);
     }
 }
 
-fn manifest_of(folder: &std::path::Path) -> vfbench::study::StudyManifest {
+fn manifest_of(folder: &std::path::Path) -> vfbench_study::study::StudyManifest {
     let text = std::fs::read_to_string(folder.join("study.json")).unwrap();
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", folder.display()))
 }
@@ -566,7 +578,7 @@ fn a_condition_without_insertions_reads_as_a_dash() {
         .collect();
     let out = tmp("dash");
     std::fs::create_dir_all(&out).unwrap();
-    vfbench::report::write_outputs(&out, &manifest(&config), &records, 1.0, false).unwrap();
+    vfbench_report::report::write_outputs(&out, &manifest(&config), &records, 1.0, false).unwrap();
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let _ = std::fs::remove_dir_all(&out);
     assert!(!md.contains("NaN"), "{md}");
@@ -578,9 +590,9 @@ fn a_condition_without_insertions_reads_as_a_dash() {
 /// with the shard or trial named.
 #[test]
 fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
-    use vfbench::merge::{collect, write_merged};
-    use vfbench::shard::Shard;
-    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    use vfbench_study::merge::{collect, write_merged};
+    use vfbench_study::shard::Shard;
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let config = tiny();
     let calls = AtomicUsize::new(0);
     let runner = counting_runner(&fixtures, &calls);
@@ -602,7 +614,7 @@ fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
     assert_eq!(merged.records.iter().map(metrics).collect::<Vec<_>>(), expected);
     let out = root.join("merged");
     write_merged(&out, &dirs, &merged).unwrap();
-    assert!(vfbench::compare::compare_studies(&whole, &out).unwrap().differences.is_empty());
+    assert!(vfbench_report::compare::compare_studies(&whole, &out).unwrap().differences.is_empty());
     // A shard folder refuses to be resumed as another shard or as the whole study.
     let wrong = run_study(&config, &dir(1), &RunOptions { shard: Some(Shard { index: 2, count: 3 }), ..opts(1) }, &runner, "test");
     assert!(format!("{:#}", wrong.unwrap_err()).contains("holds shard 1/3, not shard 2/3"));
@@ -633,12 +645,12 @@ fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
 /// the points differ where the varied parameter matters.
 #[test]
 fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
-    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
-    let runner = vfbench::study::trial_runner(&fixtures);
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let runner = vfbench_study::study::trial_runner(&fixtures);
     let base = tiny();
-    let varies: Vec<vfbench::sweep::Vary> = vec!["trial.camera_latency_s=0.033,0.5".parse().unwrap()];
+    let varies: Vec<vfbench_experiments::sweep::Vary> = vec!["trial.camera_latency_s=0.033,0.5".parse().unwrap()];
     let out = tmp("sweep");
-    let done = vfbench::sweep::run(&base, &varies, &out, &opts(2), &runner, "test").unwrap();
+    let done = vfbench_experiments::sweep::run(&base, &varies, &out, &opts(2), &runner, "test").unwrap();
     assert_eq!(done.len(), 2);
     let (point, records) = &done[1];
     assert_eq!(point.config.trial.camera_latency_s, 0.5);
@@ -658,20 +670,20 @@ fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
     // A second pass reads the points and runs nothing.
     let calls = AtomicUsize::new(0);
     let counting = counting_runner(&fixtures, &calls);
-    vfbench::sweep::run(&base, &varies, &out, &opts(2), &counting, "test").unwrap();
+    vfbench_experiments::sweep::run(&base, &varies, &out, &opts(2), &counting, "test").unwrap();
     assert_eq!(calls.load(Ordering::SeqCst), 0);
     // Sharded like a study: shard K/2 of every point, each shard in its own folder, merged point
     // by point, reads as the whole sweep (same rows) and runs nothing more.
     let shards = [tmp("sweep-shard-1"), tmp("sweep-shard-2")];
     for (k, dir) in shards.iter().enumerate() {
-        let shard = Some(vfbench::shard::Shard { index: k + 1, count: 2 });
-        let part = vfbench::sweep::run(&base, &varies, dir, &RunOptions { shard, ..opts(1) }, &runner, "test").unwrap();
+        let shard = Some(vfbench_study::shard::Shard { index: k + 1, count: 2 });
+        let part = vfbench_experiments::sweep::run(&base, &varies, dir, &RunOptions { shard, ..opts(1) }, &runner, "test").unwrap();
         assert_eq!(part.iter().map(|(_, r)| r.len()).sum::<usize>(), 4, "half of 2 points × 4 trials");
     }
     let merged = tmp("sweep-merged");
-    assert!(vfbench::sweep::merge_shards(&base, &varies, &merged, &shards[..1]).is_err(), "a missing shard is refused");
-    assert_eq!(vfbench::sweep::merge_shards(&base, &varies, &merged, &shards).unwrap(), 2);
-    let from_shards = vfbench::sweep::run(&base, &varies, &merged, &opts(2), &counting, "test").unwrap();
+    assert!(vfbench_experiments::sweep::merge_shards(&base, &varies, &merged, &shards[..1]).is_err(), "a missing shard is refused");
+    assert_eq!(vfbench_experiments::sweep::merge_shards(&base, &varies, &merged, &shards).unwrap(), 2);
+    let from_shards = vfbench_experiments::sweep::run(&base, &varies, &merged, &opts(2), &counting, "test").unwrap();
     assert_eq!(calls.load(Ordering::SeqCst), 0);
     for ((_, a), (_, b)) in done.iter().zip(&from_shards) {
         assert_eq!(a.iter().map(metrics).collect::<Vec<_>>(), b.iter().map(metrics).collect::<Vec<_>>());
@@ -683,7 +695,7 @@ fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
 
 #[test]
 fn a_reused_record_is_the_one_the_trial_would_compute_and_names_its_source() {
-    let fixtures = vfbench::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let calls = AtomicUsize::new(0);
     let runner = counting_runner(&fixtures, &calls);
     let first = tiny();
@@ -714,7 +726,7 @@ fn a_reused_record_is_the_one_the_trial_would_compute_and_names_its_source() {
     let none = run_study(&other, &d, &RunOptions { reuse: vec![a.clone()], ..opts(2) }, &runner, "test").unwrap();
     assert!(none.iter().all(|r| r.reused_from.is_none()));
     assert_eq!(calls.load(Ordering::SeqCst), 6);
-    vfbench::study::write_trials_csv(&reusing, &b.join("trials.csv")).unwrap();
+    vfbench_study::study::write_trials_csv(&reusing, &b.join("trials.csv")).unwrap();
     for d in [a, b, c, d] {
         let _ = std::fs::remove_dir_all(d);
     }
@@ -725,7 +737,7 @@ fn a_reused_record_is_the_one_the_trial_would_compute_and_names_its_source() {
 /// removes every other trial's forces.
 #[test]
 fn the_forces_figure_takes_the_median_trial_and_the_rest_is_removed() {
-    use vfbench::report::{forces_figure_trials, FigureTrial};
+    use vfbench_report::report::{forces_figure_trials, FigureTrial};
     let config = StudyConfig { participants: 3, trials_per_condition: 1, floor: Vec::new(), ..Default::default() };
     let plan = config.plan();
     // Times 30 − 7·participant for the first condition (median: participant 2, 16 s); the
@@ -753,13 +765,13 @@ fn the_forces_figure_takes_the_median_trial_and_the_rest_is_removed() {
     // Every trial kept its forces but the third condition's median one (participant 2).
     for p in &plan {
         if p.id != id(2, 2) {
-            std::fs::write(vfbench::study::forces_path(&out, &p.id), "[]").unwrap();
+            std::fs::write(vfbench_study::study::forces_path(&out, &p.id), "[]").unwrap();
         }
     }
     let chosen: Vec<(String, FigureTrial)> =
         forces_figure_trials(&out, &config.conditions, &records).into_iter().map(|(r, w)| (r.plan.id.clone(), w)).collect();
     assert_eq!(chosen, vec![(id(0, 2), FigureTrial::MedianTime), (id(1, 3), FigureTrial::MedianTime), (id(2, 1), FigureTrial::FirstKept)]);
-    vfbench::report::write_outputs(&out, &manifest(&config), &records, 1.0, true).unwrap();
+    vfbench_report::report::write_outputs(&out, &manifest(&config), &records, 1.0, true).unwrap();
     let mut left: Vec<String> = std::fs::read_dir(out.join("forces"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().trim_end_matches(".json").to_string())

@@ -1,9 +1,9 @@
-"""Reference values for vfbench's statistics (experiments/src/stats.rs), computed with pingouin
+"""Reference values for vfbench's statistics (report/src/stats.rs), computed with pingouin
 (two-way repeated-measures ANOVA, Greenhouse-Geisser) and scipy (Friedman, Wilcoxon).
 
 Run from the repository root:  python3 results/reference/stats_reference.py
 Writes results/reference/stats_input.csv and results/reference/stats_reference.json, which
-experiments/tests/stats_reference.rs reads. Versions used are recorded in the JSON.
+report/tests/stats_reference.rs reads. Versions used are recorded in the JSON.
 """
 import json
 

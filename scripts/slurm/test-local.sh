@@ -83,7 +83,7 @@ wait_jobs() { # waits until none of the given jobs is pending or running
 }
 strip_wall() { # trials.csv without its wall-clock columns (wall_time_s, the stage costs in µs, and
   # the loop's waits for the camera threads, which a one-worker shard runs and a two-worker study
-  # does not: experiments/src/camera_pipeline.rs)
+  # does not: trial/src/camera_pipeline.rs)
   python3 - "$1" <<'PY'
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1], newline="")))

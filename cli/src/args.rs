@@ -1,0 +1,497 @@
+//! The command line: every subcommand and its options (clap), the parsers of option values, and
+//! the reading of configuration files. Nothing here runs a trial.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "vfbench",
+    version,
+    about = "Simulated reproduction of probabilistic multi-modal virtual fixtures (Mühlbauer et al., RA-L 2024)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Render a camera of the scene in its home pose to PNG.
+    Render(RenderArgs),
+    /// Measure physics steps/s and render frames/s; write results/bench/sim.{json,md}.
+    Bench(BenchArgs),
+    /// Run the simulated pilot study (Section VI-C): 15 participants × the conditions × 3 trials,
+    /// counterbalanced, in parallel; writes results/study/ (trials.csv, summary.csv, report.md,
+    /// figures). Interrupted studies resume where they stopped.
+    Study(StudyArgs),
+    /// Run one trial headlessly and print its metrics as one JSON line.
+    Trial(TrialArgs),
+    /// Record demonstrations from simulated operators and fit the trajectory fixtures
+    /// (models/fixtures/trajectory_towards_{E,F}.gmm).
+    TrainFixture(TrainFixtureArgs),
+    /// Evaluate the detector on CAM1 renders against ground truth; write results/detector/eval.{json,md}.
+    EvalDetector(EvalDetectorArgs),
+    /// Real-time factor of closed-loop trials with its breakdown per stage; writes
+    /// results/bench/closed_loop.{json,md}.
+    BenchLoop(BenchLoopArgs),
+    /// One round of bench-loop's limit (physics steps/s, CAM1 frames/s) as JSON on stdout;
+    /// bench-loop runs it as a child process at Mesa's default rasteriser threads.
+    #[command(hide = true)]
+    BenchLimitRound(BenchLimitRoundArgs),
+    /// Compare the trials of two study folders metric by metric (wall-clock costs aside); exit 1
+    /// if any differs.
+    Compare(CompareArgs),
+    /// Merge the shard folders of one study (`vfbench study --shard K/N`) into --out, the folder
+    /// a single-machine run writes (records in plan order, report, figures). Refuses shards of
+    /// different configurations, plans, revisions or shard counts; names missing or duplicated
+    /// shards and trials.
+    Merge(MergeArgs),
+    /// Fit the operator's calibrated parameter (the population's mean Fitts slope b) so that the
+    /// Multi-Modal baseline's mean manipulation time on a calibration population (the study's
+    /// design for that condition under its own seed, disjoint from the study's) equals the
+    /// paper's 22.9 s; writes OUT/calibration.{json,md} and one resumable folder per b tried.
+    Calibrate(CalibrateArgs),
+    /// Run the default study design on each operator population and report which conclusions
+    /// hold in all of them; writes OUT/sensitivity.{md,json} and one study folder per population
+    /// (a population whose folder holds its complete study is read, not rerun).
+    Sensitivity(SensitivityArgs),
+    /// The flexibility experiment: every participant sets out for F and switches near the board
+    /// to each of --to, under every condition, with the study's settings and the paper's read
+    /// literally; writes OUT/flexibility.{md,json,csv} and one study folder per variant and
+    /// target (complete ones are read, not rerun).
+    Flexibility(FlexibilityArgs),
+    /// Compare every registered fixture design on one simulated study: the default study design
+    /// over all of them (OUT/study/, with its report) and the flexibility experiment
+    /// (OUT/flexibility/); writes OUT/designs.{md,json}. Trials the reused folders already hold
+    /// (same configuration and seeds) are taken from them.
+    Designs(DesignsArgs),
+    /// Run a study design at every point of a grid over configuration parameters (each point a
+    /// study in OUT/POINT/, resumable; points already complete are read); writes
+    /// OUT/sweep.{md,json}, points.csv, trials.csv and one figure per varied parameter.
+    Sweep(SweepArgs),
+    /// Tune named numeric parameters (by path, as a sweep names them) by CMA-ES on a training
+    /// population, then run the best and the hand-set values on a held-out population; writes
+    /// OUT/tune.{md,json}, history.csv, search.png, one resumable study per evaluation
+    /// (OUT/evals/eNNN/) and the held-out studies (OUT/held_out/{hand_set,tuned}/).
+    Tune(TuneArgs),
+    /// Regenerate the MJCF files that sim/src/models.rs describes.
+    GenModels(GenModelsArgs),
+}
+
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    /// Camera name in the scene (cam1: in-hand, cam2: overview).
+    #[arg(long, default_value = "cam1")]
+    pub camera: String,
+    /// Image width (pixels).
+    #[arg(long = "width-px", visible_alias = "width", default_value_t = 640)]
+    pub width_px: u32,
+    /// Image height (pixels).
+    #[arg(long = "height-px", visible_alias = "height", default_value_t = 480)]
+    pub height_px: u32,
+    /// Output RGB PNG.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Optional depth PNG (16 bit, 0.1 mm per unit).
+    #[arg(long)]
+    pub depth_out: Option<PathBuf>,
+    /// Scene file (default: scenes/cubesat_insertion.xml).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// Output folder.
+    #[arg(long, default_value = "results/bench")]
+    pub out: PathBuf,
+    /// Fewer repetitions (smoke run; figures are noisier).
+    #[arg(long)]
+    pub quick: bool,
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct StudyArgs {
+    /// A JSON study configuration (fields of StudyConfig; missing ones take the defaults).
+    #[arg(long, conflicts_with = "quick")]
+    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub size: StudySize,
+    /// The study seed.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores). The numbers do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+    /// Smoke run: 3 participants, 1 trial per condition, 60 s limit.
+    #[arg(long)]
+    pub quick: bool,
+    #[arg(long, default_value = "results/study")]
+    pub out: PathBuf,
+    /// Skip the figures.
+    #[arg(long)]
+    pub no_figures: bool,
+    /// Record these trials (comma-separated ids such as p01-multi-modal-r1) for the rerun
+    /// viewer into OUT/rrd/ID.rrd.
+    #[arg(long, value_delimiter = ',')]
+    pub rrd: Vec<String>,
+    /// Run again the trials a previous pass recorded as failed (an error or a panic); by
+    /// default they are kept with their reason.
+    #[arg(long)]
+    pub retry_failed: bool,
+    /// Run only shard K of N of the plan (every N-th trial) into --out, e.g. one Slurm array
+    /// task per shard (scripts/slurm/); `vfbench merge` combines the shards. No report is
+    /// written for a shard.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<vfbench_study::shard::Shard>,
+    /// Study folders (comma-separated) whose records stand in for trials of this study with
+    /// the same trial configuration and seeds, instead of running them again; each reused
+    /// record names its source.
+    #[arg(long, value_delimiter = ',')]
+    pub reuse: Vec<PathBuf>,
+    /// The operator population (default, novice, expert, high-tremor, long-delay;
+    /// trial/src/operator/population.rs); overrides the configuration's.
+    #[arg(long, value_parser = parse_population)]
+    pub population: Option<vfbench_trial::operator::Population>,
+}
+
+#[derive(clap::Args)]
+pub struct TrialArgs {
+    #[arg(long, value_enum)]
+    pub condition: vfbench_trial::Condition,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Cover the lens (every frame black).
+    #[arg(long)]
+    pub lens_covered: bool,
+    /// Switch the operator's target to this connector at --switch-at-s seconds.
+    #[arg(long)]
+    pub switch_to: Option<char>,
+    #[arg(long = "switch-at-s", visible_alias = "switch-at", default_value_t = 8.0)]
+    pub switch_at_s: f64,
+    /// Log the state every 0.25 s of simulated time to stderr.
+    #[arg(long)]
+    pub trace: bool,
+    /// End the trial after this many simulated seconds.
+    #[arg(long = "time-limit-s", visible_alias = "time-limit", default_value_t = 90.0)]
+    pub time_limit_s: f64,
+    /// Also print the wall-clock costs (they vary between runs; the metrics do not).
+    #[arg(long)]
+    pub with_costs: bool,
+    /// Override the operator calibration's Fitts slope (s/bit).
+    #[arg(long = "fitts-b-s-per-bit", visible_alias = "fitts-b")]
+    pub fitts_b_s_per_bit: Option<f64>,
+    /// Record the trial for the rerun viewer (`rerun FILE`).
+    #[arg(long)]
+    pub rrd: Option<PathBuf>,
+    /// End the recording at this simulated time (s; the trial runs on): the viewer, which
+    /// follows the data's end, opens at this moment (e.g. for a screenshot).
+    #[arg(long, requires = "rrd", value_parser = parse_positive_secs)]
+    pub rrd_until_s: Option<f64>,
+    /// The participant's seed (a study's trials.csv lists it; with --seed this reruns one
+    /// trial of a study with default settings).
+    #[arg(long)]
+    pub participant_seed: Option<u64>,
+    /// The operator population the participant is drawn from.
+    #[arg(long, value_parser = parse_population)]
+    pub population: Option<vfbench_trial::operator::Population>,
+    /// Switch when the operator first arrives above the target at or after --switch-at-s
+    /// (a change of mind near the board) rather than at that time.
+    #[arg(long)]
+    pub switch_on_arrival: bool,
+    /// How the operator perceives: error-model (operator v2, the default) or console-views
+    /// (operator v3 in progress: readings of the console's views).
+    #[arg(long, value_enum)]
+    pub operator_perception: Option<vfbench_trial::operator::PerceptionMode>,
+}
+
+#[derive(clap::Args)]
+pub struct TrainFixtureArgs {
+    /// Demonstrations per target (each a simulated approach).
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u16).range(1..=10_000))]
+    pub demos: u16,
+    /// GMM components (needs at least 2 samples per component).
+    #[arg(long, default_value_t = vfbench_controller::gmm::DEFAULT_COMPONENTS as u16, value_parser = clap::value_parser!(u16).range(1..=64))]
+    pub components: u16,
+}
+
+#[derive(clap::Args)]
+pub struct EvalDetectorArgs {
+    #[arg(long, default_value = "results/detector")]
+    pub out: PathBuf,
+    /// A smaller grid (smoke run).
+    #[arg(long)]
+    pub quick: bool,
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct BenchLoopArgs {
+    #[arg(long, value_enum, default_value = "prob-multi-modal")]
+    pub condition: vfbench_trial::Condition,
+    /// Trials (seeds 1..=N).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
+    pub trials: u64,
+    #[arg(long, default_value = "results/bench")]
+    pub out: PathBuf,
+    /// CAM1 image size in pixels, e.g. 320x240 (at most 640x480).
+    #[arg(long = "camera-size-px", visible_alias = "camera-size", default_value = "640x480", value_parser = parse_size)]
+    pub camera_size_px: [u32; 2],
+}
+
+#[derive(clap::Args)]
+pub struct BenchLimitRoundArgs {
+    #[arg(long = "camera-size-px", default_value = "640x480", value_parser = parse_size)]
+    pub camera_size_px: [u32; 2],
+}
+
+#[derive(clap::Args)]
+pub struct CompareArgs {
+    /// The reference study folder (e.g. results/study).
+    pub reference: PathBuf,
+    /// The study folder to check (e.g. results/latest).
+    pub new: PathBuf,
+}
+
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// The merged study folder (new).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Skip the figures.
+    #[arg(long)]
+    pub no_figures: bool,
+    /// The shard folders (all N of them).
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct CalibrateArgs {
+    #[arg(long, default_value = "results/calibration")]
+    pub out: PathBuf,
+    /// The first two values of b tried (s/bit).
+    #[arg(long, num_args = 2, value_names = ["B0", "B1"], default_values_t = [1.2, 2.4])]
+    pub start: Vec<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+}
+
+#[derive(clap::Args)]
+pub struct SensitivityArgs {
+    #[arg(long, default_value = "results/sensitivity")]
+    pub out: PathBuf,
+    /// Comma-separated populations (trial/src/operator/population.rs).
+    #[arg(long, value_delimiter = ',', default_values_t = vfbench_trial::operator::population::NAMES.map(String::from))]
+    pub populations: Vec<String>,
+    /// The default population's study folder (the committed default study by default).
+    #[arg(long, default_value = "results/study")]
+    pub default_study: PathBuf,
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+}
+
+#[derive(clap::Args)]
+pub struct FlexibilityArgs {
+    #[arg(long, default_value = "results/flexibility")]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = 15)]
+    pub participants: usize,
+    /// The connectors switched to (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = ['A', 'B', 'D'])]
+    pub to: Vec<char>,
+    /// The settings variants.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [vfbench_experiments::flexibility::Variant::Study, vfbench_experiments::flexibility::Variant::Literal])]
+    pub variants: Vec<vfbench_experiments::flexibility::Variant>,
+    /// Run the literal variant for these of the targets only (its trials mostly time out).
+    #[arg(long, value_delimiter = ',')]
+    pub literal_to: Option<Vec<char>>,
+    /// The fixture conditions (comma-separated; default: the three of Table I). No fixture
+    /// runs once, with the study's settings.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub conditions: Option<Vec<vfbench_trial::Condition>>,
+    /// Study folders whose records stand in for trials with the same configuration and
+    /// seeds (as `vfbench study --reuse`).
+    #[arg(long, value_delimiter = ',')]
+    pub reuse: Vec<PathBuf>,
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+}
+
+#[derive(clap::Args)]
+pub struct DesignsArgs {
+    #[arg(long, default_value = "results/designs")]
+    pub out: PathBuf,
+    /// Study folders whose trials stand in for the study's (default: the committed study).
+    #[arg(long, value_delimiter = ',', default_values_os_t = [PathBuf::from("results/study")])]
+    pub reuse_study: Vec<PathBuf>,
+    /// Study folders whose trials stand in for the flexibility experiment's (default: the
+    /// committed experiment's, study settings).
+    #[arg(long, value_delimiter = ',', default_values_os_t = ['A', 'B', 'D'].map(|t| PathBuf::from(format!("results/flexibility/study/to_{t}"))))]
+    pub reuse_flexibility: Vec<PathBuf>,
+    /// Skip the flexibility experiment.
+    #[arg(long)]
+    pub no_flexibility: bool,
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+}
+
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    /// PATH=V1,V2,… (a dotted path into the study configuration; repeat for a grid), e.g.
+    /// --vary trial.camera_latency_s=0.033,0.5,1.0 --vary trial.population=default,novice
+    #[arg(long, required = true)]
+    pub vary: Vec<vfbench_experiments::sweep::Vary>,
+    /// The base study configuration (JSON; default: the default study).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub size: StudySize,
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+    /// Skip the figures.
+    #[arg(long)]
+    pub no_figures: bool,
+    /// Run only shard K/N of every point (into --out, a folder of its own per shard); the
+    /// table and figures come from the merge.
+    #[arg(long)]
+    pub shard: Option<vfbench_study::shard::Shard>,
+    /// Shard folders of this sweep (`--shard K/N` runs) to merge into --out, point by point,
+    /// before reading it.
+    #[arg(long, value_delimiter = ',', conflicts_with = "shard")]
+    pub merge_shards: Vec<PathBuf>,
+    /// Study folders whose trials stand in for the points' trials with the same
+    /// configuration and seeds (e.g. results/study for the nominal point).
+    #[arg(long, value_delimiter = ',')]
+    pub reuse: Vec<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct TuneArgs {
+    /// The tuning (JSON fields of TuneConfig: train, held_out, parameters, objective,
+    /// search; missing fields take the defaults: the paper's l, κ, η for P = 2).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    #[arg(long, default_value = "results/tuning")]
+    pub out: PathBuf,
+    /// Study folders whose trials stand in for the held-out ones (default: the committed
+    /// study, which holds the hand-set values' held-out trials).
+    #[arg(long, value_delimiter = ',', default_value = "results/study")]
+    pub reuse: Vec<PathBuf>,
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: Option<u16>,
+}
+
+#[derive(clap::Args)]
+pub struct GenModelsArgs {
+    /// Only check that the committed files are up to date (exit 1 if not).
+    #[arg(long)]
+    pub check: bool,
+}
+
+/// "WIDTHxHEIGHT" → [width, height].
+pub fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
+    let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("{v:?}: {e}"));
+    Ok([p(w)?, p(h)?])
+}
+
+/// A finite, positive number of seconds.
+pub fn parse_positive_secs(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} s: expected a finite time above 0 s")),
+        Err(e) => Err(format!("{s:?}: {e}")),
+    }
+}
+
+/// The study-size options `study` and `sweep` share, applied over a configuration.
+#[derive(clap::Args)]
+pub struct StudySize {
+    #[arg(long)]
+    pub participants: Option<usize>,
+    /// Trials per condition and participant.
+    #[arg(long)]
+    pub trials: Option<usize>,
+    /// Comma-separated conditions (default: the three of Table I).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub conditions: Option<Vec<vfbench_trial::Condition>>,
+    /// Simulated seconds before a trial ends as a failure.
+    #[arg(long = "time-limit-s", visible_alias = "time-limit")]
+    pub time_limit_s: Option<f64>,
+}
+
+impl StudySize {
+    pub fn apply(self, study: &mut vfbench_study::study::StudyConfig) {
+        if let Some(v) = self.participants {
+            study.participants = v;
+        }
+        if let Some(v) = self.trials {
+            study.trials_per_condition = v;
+        }
+        if let Some(v) = self.conditions {
+            study.conditions = v;
+        }
+        if let Some(v) = self.time_limit_s {
+            study.trial.time_limit_s = v;
+        }
+    }
+}
+
+/// A study configuration file: a JSON object of StudyConfig's fields.
+pub fn read_study_config(path: &std::path::Path) -> Result<vfbench_study::study::StudyConfig> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let value: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
+    if !value.is_object() {
+        bail!("{}: a study configuration is a JSON object (fields of StudyConfig), not {value}", path.display());
+    }
+    serde_json::from_value::<vfbench_study::study::StudyConfig>(value)
+        .with_context(|| format!("{}: not a study configuration", path.display()))
+}
+
+/// A named operator population.
+pub fn parse_population(name: &str) -> Result<vfbench_trial::operator::Population, String> {
+    vfbench_trial::operator::Population::named(name)
+        .ok_or_else(|| format!("unknown population {name:?}; the named ones are {}", vfbench_trial::operator::population::NAMES.join(", ")))
+}
+
+impl TrialArgs {
+    /// The trial's configuration, what is kept of it, and whether the record shows the stage
+    /// costs.
+    pub fn config(self) -> (vfbench_trial::TrialConfig, vfbench_trial::Outputs, bool) {
+        let mut config = vfbench_trial::TrialConfig::new(self.condition, self.seed);
+        config.participant_seed = self.participant_seed;
+        let s = &mut config.settings;
+        if let Some(v) = self.fitts_b_s_per_bit {
+            s.calibration.fitts_b_s_per_bit = v;
+        }
+        s.lens_covered = self.lens_covered;
+        s.time_limit_s = self.time_limit_s;
+        s.switch_to = self.switch_to.map(|c| (self.switch_at_s, c.to_ascii_uppercase()));
+        if self.switch_on_arrival {
+            s.switch_trigger = vfbench_trial::config::SwitchTrigger::Arrival;
+        }
+        if let Some(v) = self.population {
+            s.population = v;
+        }
+        s.operator_perception = self.operator_perception.unwrap_or(s.operator_perception);
+        let outputs = vfbench_trial::Outputs { trace: self.trace, rrd_path: self.rrd, rrd_until_s: self.rrd_until_s, ..Default::default() };
+        (config, outputs, self.with_costs)
+    }
+}
+
+/// A tuning configuration file (`vfbench tune --config`), or the default search.
+pub fn read_tune_config(path: Option<&std::path::Path>) -> Result<vfbench_experiments::tune::TuneConfig> {
+    let Some(path) = path else { return Ok(vfbench_experiments::tune::TuneConfig::default()) };
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not a tuning configuration", path.display()))
+}

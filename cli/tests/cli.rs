@@ -1,0 +1,119 @@
+//! The `vfbench` binary on bad input: every case exits with a clear one-line error chain (no
+//! backtrace, even with RUST_BACKTRACE=1) before doing any work, and a closed stdout ends quietly.
+
+use std::process::{Command, Stdio};
+
+fn vfbench(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vfbench"))
+        .args(args)
+        .env("RUST_BACKTRACE", "1")
+        .current_dir(vfbench_sim::repo_root())
+        .output()
+        .expect("the vfbench binary runs");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+fn tmp(name: &str, text: &str) -> std::path::PathBuf {
+    let path = std::env::temp_dir().join(format!("vfbench-cli-{}-{name}", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[track_caller]
+fn refused(args: &[&str], expect: &str) {
+    let (code, _, err) = vfbench(args);
+    assert_ne!(code, 0, "{args:?} was accepted");
+    assert!(err.contains(expect), "{args:?}: expected {expect:?} in {err}");
+    assert!(!err.contains("stack backtrace") && !err.contains("panicked"), "{args:?}: {err}");
+}
+
+#[test]
+fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
+    refused(&["trial", "--condition", "no-fixture", "--time-limit-s", "0"], "time_limit_s must be within (0, 3600] s, got 0");
+    refused(&["trial", "--condition", "no-fixture", "--time-limit", "NaN"], "time_limit_s must be within");
+    refused(&["trial", "--condition", "no-fixture", "--fitts-b-s-per-bit=-1"], "fitts_b_s_per_bit must be within");
+    refused(&["study", "--threads", "0"], "0 is not in 1..=256");
+    refused(&["study", "--participants", "100000"], "participants must be within 1..=1000");
+    refused(&["bench-loop", "--trials", "0"], "0 is not in 1..=100");
+    refused(&["train-fixture", "--components", "0"], "0 is not in 1..=64");
+    refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=10000");
+    // The calibration population's seed is not a study's: its numbers would be the fit.
+    refused(&["study", "--seed", "20241126", "--out", "results/never"], "is the calibration population's");
+    refused(&["calibrate", "--start", "1", "1"], "two different positive slopes");
+    let dwell = tmp("dwell.json", r#"{"trial": {"calibration": {"fitts_b_s_per_bit": 1.5, "align_dwell_s": 12}}}"#);
+    refused(&["study", "--config", dwell.to_str().unwrap()], "unknown field `align_dwell_s`");
+    let list = tmp("list.json", "[3, 1]");
+    refused(&["study", "--config", list.to_str().unwrap()], "is a JSON object");
+    let nested = tmp("nested.json", r#"{"trial": {"camera": {"blur": 1.0}}}"#);
+    refused(&["study", "--config", nested.to_str().unwrap()], "unknown field `blur`");
+    let huge = tmp("huge.json", r#"{"trial": {"camera": {"blur_sigma_px": 1e9, "noise_sigma": 2}}}"#);
+    refused(&["study", "--config", huge.to_str().unwrap()], "camera.blur_sigma_px must be within [0, 20] px");
+    refused(&["study", "--config", huge.to_str().unwrap(), "--quick"], "cannot be used with");
+    // Operator populations: a name that is not one, a hand-written one with an empty range.
+    refused(&["study", "--population", "martian"], "unknown population \"martian\"; the named ones are default, novice");
+    refused(&["sensitivity", "--populations", "expert,martian", "--out", "results/never"], "unknown population");
+    let crowd = tmp("crowd.json", r#"{"trial": {"population": {"name": "custom", "tremor_rms_m": [0.001, 0.0001]}}}"#);
+    refused(&["study", "--config", crowd.to_str().unwrap()], "population \"custom\": tremor_rms_m must be a range");
+    // The flexibility experiment: a switch to the connector one sets out for is no switch.
+    refused(&["flexibility", "--to", "A,F", "--out", "results/never"], "switching from F to F is no switch");
+    refused(&["flexibility", "--to", "Q", "--out", "results/never"], "unknown connector 'Q'");
+    for p in [list, nested, huge, crowd] {
+        let _ = std::fs::remove_file(p);
+    }
+}
+
+#[test]
+fn an_unwritable_output_folder_is_refused_before_any_work() {
+    let file = tmp("not-a-folder", "");
+    let out = file.join("sub");
+    for cmd in ["bench", "bench-loop", "eval-detector"] {
+        let started = std::time::Instant::now();
+        refused(&[cmd, "--out", out.to_str().unwrap()], "cannot create the output folder");
+        assert!(started.elapsed().as_secs_f64() < 5.0, "{cmd} computed before checking --out");
+    }
+    let _ = std::fs::remove_file(file);
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vfbench"))
+        .args(["trial", "--condition", "no-fixture", "--time-limit-s", "0.05"])
+        .current_dir(vfbench_sim::repo_root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{:?}: {err}", out.status);
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// bench-loop's limit round, the child process it runs: JSON with every figure measured, and the
+/// rasteriser setting it was given (the user's, or Mesa's default when none), never the
+/// `LP_NUM_THREADS=0` that trial-running commands set for themselves.
+#[test]
+fn the_limit_round_reports_its_figures_and_its_rasteriser() {
+    for (setting, expected) in [(None, "default"), (Some("1"), "LP_NUM_THREADS=1")] {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_vfbench"));
+        cmd.args(["bench-limit-round", "--camera-size-px", "160x120"]).current_dir(vfbench_sim::repo_root());
+        match setting {
+            Some(v) => cmd.env("LP_NUM_THREADS", v),
+            None => cmd.env_remove("LP_NUM_THREADS"),
+        };
+        let out = cmd.output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let round: vfbench_experiments::bench::LimitRound = serde_json::from_slice(&out.stdout).unwrap();
+        for (what, samples, n) in [
+            ("physics", &round.physics, 2),
+            ("render", &round.render, 2),
+            ("render near the board", &round.render_near_board, 1),
+            ("render by MuJoCo's calls", &round.render_mujoco_reference, 1),
+        ] {
+            assert_eq!(samples.len(), n, "{what}");
+            assert!(samples.iter().all(|x| x.is_finite() && *x > 0.0), "{what}: {samples:?}");
+        }
+        assert!(round.rasteriser.contains(expected), "{setting:?}: {}", round.rasteriser);
+    }
+}

@@ -1,0 +1,88 @@
+//! What every batch command sets up once: the worker count (with the rendering and OpenCV
+//! threads set for it), the command line the records keep, the trained trajectory fixtures and
+//! the clock. Every study kind takes a [`Batch`], checks its own input, then the output folder
+//! ([`ensure_writable`]), before any work; a test builds a batch with [`Batch::with`].
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use vfbench_study::study::{trial_runner, RunOptions};
+use vfbench_trial::{Fixtures, Outputs, TrialConfig, TrialResult};
+
+pub struct Batch {
+    /// Worker threads (at least 1).
+    pub threads: usize,
+    /// The command as typed (`vfbench …`), kept by every record and report.
+    pub command: String,
+    pub fixtures: Fixtures,
+    pub started: Instant,
+}
+
+impl Batch {
+    /// The set-up of a command: `threads` workers (default: every core) and the committed
+    /// fixtures (models/fixtures/).
+    pub fn new(threads: Option<u16>, command: String) -> Result<Batch> {
+        let threads = workers(threads)?;
+        let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root())?;
+        Ok(Batch::with(fixtures, threads, command))
+    }
+
+    /// A batch from parts (tests): nothing is checked or set.
+    pub fn with(fixtures: Fixtures, threads: usize, command: String) -> Batch {
+        Batch { threads: threads.max(1), command, fixtures, started: Instant::now() }
+    }
+
+    /// The function that runs one trial of a study.
+    pub fn runner(&self) -> impl Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + '_ {
+        trial_runner(&self.fixtures)
+    }
+
+    /// The study runner's options for this batch: its workers, a progress bar, nothing else.
+    pub fn options(&self) -> RunOptions {
+        RunOptions { threads: self.threads, progress: true, ..Default::default() }
+    }
+
+    /// Wall time since the batch was set up (s).
+    pub fn wall_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+}
+
+/// The number of study workers (default: all cores), with the rendering and OpenCV threads set
+/// for them. Call before the first GL context.
+pub fn workers(threads: Option<u16>) -> Result<usize> {
+    let threads = threads.map(usize::from).unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    // With a worker per core, llvmpipe's own rasteriser threads only contend with the workers:
+    // rasterise in the calling thread (measured: 12 trials on 2 workers 81 s → 69 s; frames
+    // identical); one worker's render and detection threads likewise
+    // (vfbench_trial::rasteriser). Set before the first GL context; the user's value wins.
+    let user_set_rasteriser = !vfbench_trial::rasteriser::rasterise_in_drawing_thread();
+    if threads > 1 && !user_set_rasteriser {
+        // Likewise OpenCV's parallel loops (the camera model's blur): one per worker.
+        vfbench_detector::optics::set_threads(1)?;
+    }
+    // And each trial's render and detection in the loop's thread (camera_pipeline): the same
+    // numbers.
+    if threads > 1 {
+        vfbench_trial::camera_pipeline::set_threaded(false);
+    }
+    Ok(threads)
+}
+
+/// Checks that `dir` can be written before any work: creates it and a probe file.
+pub fn ensure_writable(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    let probe = dir.join(".vfbench-write-probe");
+    std::fs::write(&probe, b"").with_context(|| format!("cannot write into the output folder {}", dir.display()))?;
+    std::fs::remove_file(&probe).with_context(|| format!("cannot remove {}", probe.display()))?;
+    Ok(())
+}
+
+/// Writes a report as `{name}.md` and `{name}.json` into `out`.
+pub fn write_report(out: &Path, name: &str, md: &str, report: &impl serde::Serialize) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    std::fs::write(out.join(format!("{name}.json")), serde_json::to_string_pretty(report)?)?;
+    std::fs::write(out.join(format!("{name}.md")), md)?;
+    Ok(())
+}

@@ -1,0 +1,54 @@
+//! `vfbench designs`: every fixture design on the default study and on the flexibility
+//! experiment.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use vfbench_study::study::{run_or_read, RunOptions};
+
+use crate::batch::Batch;
+use crate::comparison::{flexibility_design, markdown, study, Comparison};
+
+/// What `vfbench designs` may reuse and skip.
+pub struct DesignsArgs {
+    /// Study folders whose records stand in for the same trials of the designs' study.
+    pub reuse_study: Vec<PathBuf>,
+    /// … and of the flexibility experiment.
+    pub reuse_flexibility: Vec<PathBuf>,
+    pub no_flexibility: bool,
+}
+
+/// Runs the designs' study (`out/study`) and flexibility experiment (`out/flexibility`) and
+/// writes designs.{md,json}.
+pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
+    crate::batch::ensure_writable(out)?;
+    let runner = batch.runner();
+    let config = study();
+    let folder = out.join("study");
+    let existing = |dirs: Vec<PathBuf>| dirs.into_iter().filter(|d| d.join("study.json").exists()).collect::<Vec<_>>();
+    let options = RunOptions { reuse: existing(args.reuse_study), keep_forces: true, ..batch.options() };
+    log::info!("{} trials of every design into {}", config.plan().len(), folder.display());
+    let (manifest, records) = run_or_read(&config, &folder, &options, &runner, &batch.command)?;
+    vfbench_report::report::write_outputs(&folder, &manifest, &records, batch.wall_s(), true)?;
+    let flexibility = if args.no_flexibility {
+        Vec::new()
+    } else {
+        let design = flexibility_design();
+        let flex_out = out.join("flexibility");
+        let options = RunOptions { reuse: existing(args.reuse_flexibility), ..batch.options() };
+        let run = crate::flexibility::run(&design, &flex_out, &options, &runner, &batch.command)?;
+        crate::flexibility::write_outputs(&flex_out, &design, &run, &batch.command, batch.wall_s())?;
+        run.rows
+    };
+    let revision = format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" });
+    let comparison = Comparison {
+        study: crate::sensitivity::analyse("designs", &folder.display().to_string(), &revision, &config, &records),
+        flexibility,
+    };
+    let wall_s = batch.wall_s();
+    let md = markdown(&comparison, &batch.command, wall_s);
+    std::fs::write(out.join("designs.md"), &md)?;
+    let json = serde_json::json!({ "command": batch.command, "wall_time_s": wall_s, "comparison": comparison });
+    std::fs::write(out.join("designs.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    Ok(format!("{md}\nwrote {}/designs.{{md,json}} ({:.1} min)\n", out.display(), wall_s / 60.0))
+}

@@ -1,0 +1,16 @@
+//! vfbench-report: what a study's records say — statistics, Table I and Table II, the report
+//! pages, figures, and two studies compared trial by trial.
+//!
+//! | what | paper | module |
+//! |---|---|---|
+//! | descriptive statistics, bootstrap, rank tests, ANOVA, distributions | VI-D | [`stats`] |
+//! | Table I and Table II, the report (report.md, report.json, summary.csv, figures) | Tables I, II | [`report`] |
+//! | figures from recorded data | Figs. 5, 7 | [`figures`] |
+//! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
+//!
+//! Below: `vfbench-trial`, `vfbench-study`. Above: `vfbench-experiments`, the binary.
+
+pub mod compare;
+pub mod figures;
+pub mod report;
+pub mod stats;

@@ -1,0 +1,18 @@
+//! vfbench-study: many trials as one study — the plan (participants, counterbalanced blocks,
+//! seeds), the parallel runner with its lock, resume and retry, the records, shards and their
+//! merge, and the provenance written beside every result.
+//!
+//! | what | paper | module |
+//! |---|---|---|
+//! | the study: plan, counterbalancing, parallel runner, resume, records | VI-C | [`study`] |
+//! | a study split into shards (Slurm array tasks) | – | [`shard`] |
+//! | shards merged into one study folder | – | [`merge`] |
+//! | provenance next to every result (revision, machine, command) | – | [`provenance`] |
+//!
+//! Below: `vfbench-trial` (one trial). Above: `vfbench-report` (what a study's records say) and
+//! `vfbench-experiments` (the study kinds built on studies).
+
+pub mod merge;
+pub mod provenance;
+pub mod shard;
+pub mod study;

@@ -1,0 +1,831 @@
+//! The pilot study of Section VI-C on simulated participants: every participant performs
+//! `trials_per_condition` trials with each condition in one block, the order of the blocks
+//! counterbalanced across participants (every order in turn for up to three conditions, a Williams design for more), every trial seeded.
+//!
+//! Determinism: a trial is its configuration plus two seeds (the participant's and its own),
+//! derived from the study seed (`seeds.rs`), so the numbers do not depend on the thread count
+//! or on the order in which workers pick trials. Resume: finished trials are appended to
+//! `trials.jsonl` as they end; a restarted study skips the ids found there.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use serde::{Deserialize, Serialize};
+
+use vfbench_trial::condition::Condition;
+use vfbench_trial::config::{Outputs, TrialConfig, TrialSettings};
+use vfbench_trial::episode::TrialResult;
+use vfbench_trial::metrics::ForceSample;
+use vfbench_trial::metrics::{Metrics, StageCosts};
+use vfbench_trial::seeds::derive_seed;
+
+/// What a study is: its design and the settings of every trial.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct StudyConfig {
+    pub participants: usize,
+    pub trials_per_condition: usize,
+    /// The conditions, in the order that counterbalancing permutes.
+    pub conditions: Vec<Condition>,
+    /// The study seed: every participant's and trial's seed derives from it.
+    pub seed: u64,
+    /// The settings of every trial (its condition and seeds are set per trial).
+    pub trial: TrialSettings,
+    /// Conditions every participant also performs after the counterbalanced blocks, reported in
+    /// Table I beside the others but left out of Table II's tests: the paper ran no such
+    /// condition and reports insertion "not possible" without fixtures. Default: no fixture.
+    /// One that is also in `conditions` is run once, as one of them. Absent from a
+    /// configuration file: none (so the files of studies made before the floor read as run).
+    #[serde(default)]
+    pub floor: Vec<Condition>,
+    /// What the study is for: a study predicts; a calibration population is what the operator's
+    /// calibration is fitted on (`calibrate.rs`), the only use of its seed.
+    pub purpose: Purpose,
+}
+
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Purpose {
+    #[default]
+    Study,
+    Calibration,
+}
+
+/// The paper's three conditions of Table I.
+pub const TABLE_I: [Condition; 3] = [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal];
+/// Bounds of a study's size: far above any study of the field (the paper's had 15 × 3), low
+/// enough that a typo cannot plan millions of trials.
+pub const MAX_PARTICIPANTS: usize = 1000;
+pub const MAX_TRIALS_PER_CONDITION: usize = 100;
+/// At most this many counterbalanced conditions (every registered design fits).
+pub const MAX_CONDITIONS: usize = 12;
+
+impl Default for StudyConfig {
+    /// The paper's design: 15 participants, 3 trials per condition, the three conditions.
+    fn default() -> Self {
+        StudyConfig {
+            participants: 15,
+            trials_per_condition: 3,
+            conditions: TABLE_I.to_vec(),
+            seed: 1,
+            trial: TrialSettings::default(),
+            floor: vec![Condition::NoFixture],
+            purpose: Purpose::Study,
+        }
+    }
+}
+
+impl StudyConfig {
+    /// A smoke run: 3 participants, 1 trial each, 60 s limit.
+    pub fn quick() -> Self {
+        let mut c = StudyConfig { participants: 3, trials_per_condition: 1, floor: Vec::new(), ..Default::default() };
+        c.trial.time_limit_s = 60.0;
+        c
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        if self.participants == 0 || self.participants > MAX_PARTICIPANTS {
+            bail!("participants must be within 1..={MAX_PARTICIPANTS}, got {}", self.participants);
+        }
+        if self.trials_per_condition == 0 || self.trials_per_condition > MAX_TRIALS_PER_CONDITION {
+            bail!("trials per condition must be within 1..={MAX_TRIALS_PER_CONDITION}, got {}", self.trials_per_condition);
+        }
+        if self.conditions.is_empty() {
+            bail!("the study needs at least one condition");
+        }
+        for (i, c) in self.conditions.iter().enumerate() {
+            if self.conditions[..i].contains(c) {
+                bail!("condition {} is listed twice", c.name());
+            }
+        }
+        for (i, c) in self.floor.iter().enumerate() {
+            if self.floor[..i].contains(c) {
+                bail!("floor condition {} is listed twice", c.name());
+            }
+        }
+        if self.conditions.len() > MAX_CONDITIONS {
+            bail!("at most {MAX_CONDITIONS} counterbalanced conditions, got {}", self.conditions.len());
+        }
+        if self.purpose == Purpose::Study && self.seed == self.trial.calibration.population_seed {
+            bail!(
+                "the study seed {} is the calibration population's (trial.calibration.population_seed): its numbers would be \
+                 the fit, not predictions; choose another seed",
+                self.seed
+            );
+        }
+        self.trial.validate().map_err(|e| anyhow::anyhow!("trial settings: {e}"))
+    }
+
+    pub fn trial_config(&self, plan: &PlannedTrial) -> TrialConfig {
+        TrialConfig {
+            condition: plan.condition,
+            seed: plan.seed,
+            participant_seed: Some(plan.participant_seed),
+            settings: self.trial.clone(),
+        }
+    }
+
+    /// The floor conditions not already among the conditions.
+    pub fn floor_conditions(&self) -> Vec<Condition> {
+        self.floor.iter().copied().filter(|c| !self.conditions.contains(c)).collect()
+    }
+
+    /// Every condition run: the counterbalanced ones, then the floor.
+    pub fn all_conditions(&self) -> Vec<Condition> {
+        self.conditions.iter().copied().chain(self.floor_conditions()).collect()
+    }
+
+    /// Every trial of the study in the order the participants perform them: the counterbalanced
+    /// blocks, then the floor conditions' blocks. A trial's seed depends on the participant, its
+    /// condition and its run only, so adding a floor or reordering blocks changes no other trial.
+    pub fn plan(&self) -> Vec<PlannedTrial> {
+        let orders = block_orders(self.conditions.len());
+        let floor = self.floor_conditions();
+        let mut plan = Vec::new();
+        for p in 1..=self.participants {
+            let order = &orders[(p - 1) % orders.len()];
+            let participant_seed = derive_seed(self.seed, &[p as u64]);
+            let blocks = order.iter().map(|&ci| self.conditions[ci]).chain(floor.iter().copied());
+            for (block, condition) in blocks.enumerate() {
+                for run in 1..=self.trials_per_condition {
+                    let seed = derive_seed(self.seed, &[p as u64, condition.seed_code(), run as u64]);
+                    plan.push(PlannedTrial {
+                        id: format!("p{p:02}-{}-r{run}", condition.name()),
+                        participant: p,
+                        condition,
+                        block: block + 1,
+                        run,
+                        participant_seed,
+                        seed,
+                    });
+                }
+            }
+        }
+        plan
+    }
+}
+
+/// The block orders participants cycle through: for up to 3 conditions every order
+/// (lexicographic; 3! = 6, the paper's complete counterbalancing), for more a Williams design
+/// ([`williams_orders`]): with k! orders, the first participants would all start alike.
+pub fn block_orders(k: usize) -> Vec<Vec<usize>> {
+    if k <= 3 {
+        permutations(k)
+    } else {
+        williams_orders(k)
+    }
+}
+
+/// A Williams design (Williams 1949, "Experimental designs balanced for the estimation of
+/// residual effects of treatments"): a Latin square whose first row is 0, 1, k−1, 2, k−2, …
+/// and whose row r adds r (mod k), so that every condition appears once in every position and
+/// follows every other exactly once; for odd k the rows reversed are added (2k orders), which
+/// restores the balance of first-order carry-over.
+pub fn williams_orders(k: usize) -> Vec<Vec<usize>> {
+    let mut first = Vec::with_capacity(k);
+    let (mut low, mut high) = (1usize, k);
+    for j in 0..k {
+        if j == 0 {
+            first.push(0);
+        } else if j % 2 == 1 {
+            first.push(low);
+            low += 1;
+        } else {
+            high -= 1;
+            first.push(high);
+        }
+    }
+    let mut rows: Vec<Vec<usize>> = (0..k).map(|r| first.iter().map(|c| (c + r) % k).collect()).collect();
+    if k % 2 == 1 {
+        let reversed: Vec<Vec<usize>> = rows.iter().map(|row| row.iter().rev().copied().collect()).collect();
+        rows.extend(reversed);
+    }
+    rows
+}
+
+/// All orders of 0..k in lexicographic order.
+pub fn permutations(k: usize) -> Vec<Vec<usize>> {
+    fn rec(prefix: &mut Vec<usize>, rest: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if rest.is_empty() {
+            out.push(prefix.clone());
+            return;
+        }
+        for i in 0..rest.len() {
+            let v = rest.remove(i);
+            prefix.push(v);
+            rec(prefix, rest, out);
+            prefix.pop();
+            rest.insert(i, v);
+        }
+    }
+    let mut out = Vec::new();
+    rec(&mut Vec::new(), &mut (0..k).collect(), &mut out);
+    out
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct PlannedTrial {
+    pub id: String,
+    pub participant: usize,
+    pub condition: Condition,
+    /// Position of the condition's block in this participant's order (1-based).
+    pub block: usize,
+    /// Trial number within the block (the "Run" factor of Table II).
+    pub run: usize,
+    pub participant_seed: u64,
+    pub seed: u64,
+}
+
+/// One finished trial: the plan entry and its metrics, or why it has none.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    #[serde(flatten)]
+    pub plan: PlannedTrial,
+    /// None when the trial could not run to its end (`failure` says why).
+    pub metrics: Option<Metrics>,
+    /// An error or a panic that stopped the trial.
+    pub failure: Option<String>,
+    /// Wall-clock costs (µs; they vary between runs and machines, the metrics do not).
+    pub costs: Option<StageCosts>,
+    pub wall_time_s: f64,
+    /// The study folder this record was taken from instead of being run (`RunOptions::reuse`):
+    /// the same trial configuration and seeds there. Absent for a trial run here.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reused_from: Option<String>,
+}
+
+impl TrialRecord {
+    pub fn success(&self) -> bool {
+        self.metrics.as_ref().is_some_and(|m| m.success)
+    }
+
+    /// Why the trial ended: its end reason, or its failure.
+    pub fn reason(&self) -> &str {
+        match (&self.metrics, &self.failure) {
+            (Some(m), _) => &m.reason,
+            (None, Some(f)) => f,
+            (None, None) => "unknown",
+        }
+    }
+
+    /// A metric of a trial that ran (None for a failed one).
+    pub fn metric<T>(&self, f: impl Fn(&Metrics) -> T) -> Option<T> {
+        self.metrics.as_ref().map(f)
+    }
+
+    fn from_result(plan: PlannedTrial, r: TrialResult) -> TrialRecord {
+        TrialRecord { plan, metrics: Some(r.metrics), failure: None, costs: Some(r.costs), wall_time_s: r.wall_time_s, reused_from: None }
+    }
+
+    fn failed(plan: PlannedTrial, failure: String, wall_time_s: f64) -> TrialRecord {
+        TrialRecord { plan, metrics: None, failure: Some(failure), costs: None, wall_time_s, reused_from: None }
+    }
+
+    /// A record with every field present: the columns of trials.csv.
+    pub fn template() -> TrialRecord {
+        TrialRecord {
+            plan: PlannedTrial {
+                id: String::new(),
+                participant: 0,
+                condition: Condition::NoFixture,
+                block: 0,
+                run: 0,
+                participant_seed: 0,
+                seed: 0,
+            },
+            metrics: Some(Metrics::default()),
+            failure: Some(String::new()),
+            costs: Some(StageCosts::default()),
+            wall_time_s: 0.0,
+            reused_from: None,
+        }
+    }
+}
+
+/// The layout of trials.jsonl and study.json; a folder of another layout is refused, never
+/// misread. 2: records hold `metrics` (or a `failure`), trial settings are `TrialSettings`.
+pub const RECORD_FORMAT: u32 = 2;
+
+/// What `study.json` holds: enough to reproduce the run and to refuse resuming a different one.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct StudyManifest {
+    /// [`RECORD_FORMAT`] of the run.
+    pub format: u32,
+    pub config: StudyConfig,
+    pub git_revision: String,
+    pub git_dirty: bool,
+    /// The revision the binary that ran the study was built from (`provenance.rs`); absent
+    /// from studies made before it was recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub binary_revision: Option<String>,
+    pub started_utc: String,
+    pub command: String,
+    pub plan: Vec<PlannedTrial>,
+    /// Set for a shard of a study (`shard.rs`): the folder holds only that shard's trials.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<crate::shard::Shard>,
+}
+
+/// What runs one trial: [`vfbench_trial::episode::run_trial`] with the trained fixtures in a study;
+/// tests substitute it.
+pub type Runner<'a> = dyn Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + 'a;
+
+/// The study's runner: the closed-loop trial with the trained fixtures.
+pub fn trial_runner(fixtures: &vfbench_trial::condition::Fixtures) -> impl Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + '_ {
+    move |t, o| vfbench_trial::episode::run_trial(t, fixtures, o)
+}
+
+/// How a study runs (none of it changes the numbers).
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Worker threads (at least 1).
+    pub threads: usize,
+    /// Trials to record for the rerun viewer, into `OUT/rrd/ID.rrd`.
+    pub rrd: Vec<String>,
+    /// Show a progress bar on a terminal.
+    pub progress: bool,
+    /// Run again the trials that failed (an error or a panic); by default they are kept with
+    /// their reason.
+    pub retry_failed: bool,
+    /// Run only this shard of the plan (`shard.rs`).
+    pub shard: Option<crate::shard::Shard>,
+    /// Study folders whose records stand in for trials of this study with the same trial
+    /// configuration (condition, seeds and every trial setting; a trial is its configuration
+    /// and its seeds, so the record is the one this study would compute, which
+    /// `tests/study.rs` checks on committed trials). A reused record says where it came from;
+    /// failed records are not reused.
+    pub reuse: Vec<PathBuf>,
+    /// Keep every trial's forces (`OUT/forces/ID.json`, a sample every 10 ms) for the report's
+    /// forces figure, which shows each condition's median-time trial; the report removes the
+    /// others once the study is complete (`vfbench_report::report::forces_figure_trials`).
+    pub keep_forces: bool,
+}
+
+/// A study folder is written by one process at a time: an advisory lock on `OUT/.lock`, which
+/// names its holder. Released when dropped (or when the process ends, however it ends).
+///
+/// The lock belongs to the open file, and a child process started by any thread while the lock
+/// is held gets a copy of that file until it executes its program (the descriptor is
+/// close-on-exec). So for a moment after a release the folder can still read as locked: in a
+/// process that runs studies and spawns `git` on several threads, as the tests do. `acquire`
+/// therefore retries for [`StudyLock::PATIENCE`] before it calls the folder in use.
+struct StudyLock {
+    _file: std::fs::File,
+}
+
+impl StudyLock {
+    /// How long a lock held elsewhere is waited for: far longer than a child takes from its
+    /// start to its program, far shorter than any study.
+    const PATIENCE: std::time::Duration = std::time::Duration::from_secs(2);
+
+    fn acquire(out: &Path) -> Result<StudyLock> {
+        let path = out.join(".lock");
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .with_context(|| format!("opening {}", path.display()))?;
+        if !try_lock_for(&file, Self::PATIENCE).with_context(|| format!("locking {}", path.display()))? {
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
+        }
+        file.set_len(0)?;
+        let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
+        let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
+        write!(file, "pid {} on {}, since Unix time {since} s", std::process::id(), host.trim())?;
+        Ok(StudyLock { _file: file })
+    }
+}
+
+/// Takes `file`'s exclusive advisory lock, retrying every 10 ms for up to `patience`: `true` once
+/// taken, `false` if it is still held elsewhere then. An I/O error is returned as it is.
+pub fn try_lock_for(file: &std::fs::File, patience: std::time::Duration) -> std::io::Result<bool> {
+    let start = Instant::now();
+    loop {
+        match file.try_lock() {
+            Ok(()) => return Ok(true),
+            Err(std::fs::TryLockError::WouldBlock) if start.elapsed() < patience => {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+            }
+            Err(std::fs::TryLockError::WouldBlock) => return Ok(false),
+            Err(std::fs::TryLockError::Error(e)) => return Err(e),
+        }
+    }
+}
+
+/// Where a trial's forces are kept: `OUT/forces/ID.json`.
+pub fn forces_path(out: &Path, id: &str) -> PathBuf {
+    out.join("forces").join(format!("{id}.json"))
+}
+
+/// Runs a trial, turning an error or a panic into a failed record; keeps what `outputs` asks
+/// for beside the results.
+pub fn run_planned(config: &StudyConfig, plan: &PlannedTrial, runner: &Runner, outputs: &Outputs, out: &Path) -> TrialRecord {
+    let wall = Instant::now();
+    let trial = config.trial_config(plan);
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| runner(&trial, outputs)));
+    match outcome {
+        Ok(Ok(r)) => {
+            if outputs.record_forces {
+                if let Err(e) = write_forces(&forces_path(out, &plan.id), &r.forces) {
+                    log::warn!("{}: forces not kept: {e:#}", plan.id);
+                }
+            }
+            TrialRecord::from_result(plan.clone(), r)
+        }
+        Ok(Err(e)) => TrialRecord::failed(plan.clone(), format!("error: {e:#}"), wall.elapsed().as_secs_f64()),
+        Err(panic) => {
+            let msg =
+                panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+            TrialRecord::failed(plan.clone(), format!("panic: {msg}"), wall.elapsed().as_secs_f64())
+        }
+    }
+}
+
+fn write_forces(path: &Path, forces: &[ForceSample]) -> Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(path, serde_json::to_string(forces)?).with_context(|| format!("writing {}", path.display()))
+}
+
+/// The forces a figure trial kept, if they are there.
+pub fn read_forces(out: &Path, id: &str) -> Result<Vec<ForceSample>> {
+    let path = forces_path(out, id);
+    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not a force series", path.display()))
+}
+
+/// Reads the finished trials of `trials.jsonl` (a torn last line from an interruption is
+/// skipped and its trial run again).
+pub fn read_records(path: &Path) -> Result<BTreeMap<String, TrialRecord>> {
+    let mut done = BTreeMap::new();
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(done),
+        Err(e) => return Err(e).with_context(|| format!("reading {}", path.display())),
+    };
+    for (i, line) in text.lines().enumerate() {
+        match serde_json::from_str::<TrialRecord>(line) {
+            Ok(r) if r.metrics.is_none() && r.failure.is_none() => {
+                log::warn!("{}:{}: a record with neither metrics nor a failure skipped, its trial runs again", path.display(), i + 1)
+            }
+            Ok(r) => {
+                done.insert(r.plan.id.clone(), r);
+            }
+            Err(e) => log::warn!("{}:{}: unreadable record skipped, its trial runs again ({e})", path.display(), i + 1),
+        }
+    }
+    Ok(done)
+}
+
+/// Runs (or resumes) a study into `out`; returns every record in plan order.
+pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner: &Runner, command: &str) -> Result<Vec<TrialRecord>> {
+    config.validate()?;
+    let plan = config.plan();
+    for id in &options.rrd {
+        if !plan.iter().any(|p| &p.id == id) {
+            bail!("--rrd {id}: no such trial in this study");
+        }
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let _lock = StudyLock::acquire(out)?;
+    let manifest_path = out.join("study.json");
+    let records_path = out.join("trials.jsonl");
+    if !manifest_path.exists() && records_path.exists() {
+        bail!(
+            "{} has trial records but no study.json: which study they belong to is unknown; choose another --out or delete it",
+            out.display()
+        );
+    }
+    if let Ok(text) = std::fs::read_to_string(&manifest_path) {
+        let format = serde_json::from_str::<serde_json::Value>(&text).ok().and_then(|v| v.get("format").and_then(|f| f.as_u64()));
+        if format != Some(RECORD_FORMAT as u64) {
+            bail!(
+                "{} holds a study of another vfbench record format ({}, this one writes {RECORD_FORMAT}); choose another --out or delete it",
+                out.display(),
+                format.map(|f| f.to_string()).unwrap_or_else(|| "1 or unknown".into())
+            );
+        }
+        let old: StudyManifest = serde_json::from_str(&text).with_context(|| format!("reading {}", manifest_path.display()))?;
+        if old.shard != options.shard {
+            let name = |s: Option<crate::shard::Shard>| s.map(|s| format!("shard {s}")).unwrap_or_else(|| "the whole study".into());
+            bail!("{} holds {}, not {}; choose another --out", out.display(), name(old.shard), name(options.shard));
+        }
+        if old.config != *config {
+            bail!(
+                "{} holds a study with another configuration; choose another --out or delete it (old: {}, new: {})",
+                out.display(),
+                serde_json::to_string(&old.config)?,
+                serde_json::to_string(config)?
+            );
+        }
+    } else {
+        let prov = crate::provenance::Provenance::collect();
+        let manifest = StudyManifest {
+            format: RECORD_FORMAT,
+            config: config.clone(),
+            git_revision: prov.git_revision,
+            git_dirty: prov.git_dirty,
+            binary_revision: Some(prov.binary_revision.to_string()),
+            started_utc: prov.date_utc,
+            command: command.into(),
+            plan: plan.clone(),
+            shard: options.shard,
+        };
+        std::fs::write(&manifest_path, serde_json::to_string_pretty(&manifest)?)?;
+    }
+    let mut done = read_records(&records_path)?;
+    let in_shard = |i: usize| options.shard.is_none_or(|s| s.holds(i));
+    for (id, r) in &done {
+        match plan.iter().position(|p| &p.id == id) {
+            Some(i) if !in_shard(i) => bail!(
+                "{}: {id} is not a trial of shard {}; choose another --out or delete it",
+                records_path.display(),
+                options.shard.map(|s| s.to_string()).unwrap_or_default()
+            ),
+            Some(i) if plan[i] == r.plan => {}
+            Some(i) => bail!(
+                "{}: the record of {id} was planned otherwise (record {:?}, study {:?}); choose another --out or delete it",
+                records_path.display(),
+                r.plan,
+                plan[i]
+            ),
+            None => bail!("{}: {id} is not a trial of this study; choose another --out or delete it", records_path.display()),
+        }
+    }
+    if options.retry_failed {
+        let before = done.len();
+        done.retain(|_, r| r.failure.is_none());
+        if done.len() < before {
+            log::info!("retrying {} failed trials", before - done.len());
+        }
+    }
+    // Rewrite the file without torn lines before appending: into a temporary file, renamed over
+    // the old one, so an interruption leaves either file whole.
+    {
+        let tmp = out.join("trials.jsonl.tmp");
+        let mut text = String::new();
+        for p in &plan {
+            if let Some(r) = done.get(&p.id) {
+                text.push_str(&serde_json::to_string(r)?);
+                text.push('\n');
+            }
+        }
+        std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+        std::fs::rename(&tmp, &records_path).with_context(|| format!("replacing {}", records_path.display()))?;
+    }
+    let todo: Vec<&PlannedTrial> =
+        plan.iter().enumerate().filter(|(i, p)| in_shard(*i) && !done.contains_key(&p.id)).map(|(_, p)| p).collect();
+    if !done.is_empty() {
+        log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
+    }
+    let (reused, todo) = take_reusable(config, todo, &options.reuse, options.keep_forces, out)?;
+    if !reused.is_empty() {
+        log::info!(
+            "{} trials taken from {}",
+            reused.len(),
+            options.reuse.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        );
+        let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
+        for r in reused {
+            file.write_all((serde_json::to_string(&r)? + "\n").as_bytes())?;
+            done.insert(r.plan.id.clone(), r);
+        }
+        file.flush()?;
+    }
+    let outputs_of = |p: &PlannedTrial| Outputs {
+        record_forces: options.keep_forces,
+        rrd_path: options.rrd.contains(&p.id).then(|| out.join("rrd").join(format!("{}.rrd", p.id))),
+        ..Outputs::default()
+    };
+    if !options.rrd.is_empty() {
+        std::fs::create_dir_all(out.join("rrd"))?;
+    }
+    let planned_here = (0..plan.len()).filter(|&i| in_shard(i)).count();
+    let progress = Progress::new(planned_here, done.len(), options.progress);
+    let next = AtomicUsize::new(0);
+    let (tx, rx) = std::sync::mpsc::channel::<TrialRecord>();
+    let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
+    let threads = options.threads.max(1).min(todo.len().max(1));
+    std::thread::scope(|scope| -> Result<()> {
+        for _ in 0..threads {
+            let tx = tx.clone();
+            let (next, todo, outputs_of) = (&next, &todo, &outputs_of);
+            scope.spawn(move || loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(p) = todo.get(i) else { break };
+                if tx.send(run_planned(config, p, runner, &outputs_of(p), out)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(tx);
+        for r in rx {
+            // One write per record: a whole line, never interleaved.
+            let line = serde_json::to_string(&r)? + "\n";
+            file.write_all(line.as_bytes())?;
+            file.flush()?;
+            progress.done(&r);
+            done.insert(r.plan.id.clone(), r);
+        }
+        Ok(())
+    })?;
+    progress.finish();
+    Ok(plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect())
+}
+
+/// Splits `todo` into the trials whose records another study folder already holds (same
+/// [`TrialConfig`]: condition, seeds and settings), returned as this study's records with their
+/// source named, and those still to run. With `copy_forces` a reused trial's forces are copied
+/// too, where its source kept them.
+fn take_reusable<'p>(
+    config: &StudyConfig,
+    todo: Vec<&'p PlannedTrial>,
+    sources: &[PathBuf],
+    copy_forces: bool,
+    out: &Path,
+) -> Result<(Vec<TrialRecord>, Vec<&'p PlannedTrial>)> {
+    if sources.is_empty() {
+        return Ok((Vec::new(), todo));
+    }
+    type Key = (Condition, u64, u64);
+    let mut available: BTreeMap<Key, (TrialRecord, &Path)> = BTreeMap::new();
+    for source in sources {
+        let manifest_path = source.join("study.json");
+        let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("--reuse: reading {}", manifest_path.display()))?;
+        let manifest: StudyManifest =
+            serde_json::from_str(&text).with_context(|| format!("--reuse: {} is not a study manifest", manifest_path.display()))?;
+        if manifest.format != RECORD_FORMAT || manifest.config.trial != config.trial {
+            log::info!("--reuse {}: other trial settings, nothing taken from it", source.display());
+            continue;
+        }
+        for r in read_records(&source.join("trials.jsonl"))?.into_values() {
+            if r.failure.is_none() && r.metrics.is_some() {
+                available.entry((r.plan.condition, r.plan.seed, r.plan.participant_seed)).or_insert((r, source.as_path()));
+            }
+        }
+    }
+    let (mut reused, mut rest) = (Vec::new(), Vec::new());
+    for p in todo {
+        let Some((source_record, source)) = available.get(&(p.condition, p.seed, p.participant_seed)) else {
+            rest.push(p);
+            continue;
+        };
+        let from = forces_path(source, &source_record.plan.id);
+        if copy_forces && from.exists() {
+            let to = forces_path(out, &p.id);
+            if let Some(dir) = to.parent() {
+                std::fs::create_dir_all(dir)?;
+            }
+            std::fs::copy(&from, &to).with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
+        }
+        let mut r = source_record.clone();
+        r.plan = p.clone();
+        r.reused_from = Some(source.display().to_string());
+        reused.push(r);
+    }
+    Ok((reused, rest))
+}
+
+/// A study's records: read when `out` holds this very study complete (nothing is rewritten), run
+/// or resumed otherwise ([`run_study`]). Returns the manifest and the records in plan order.
+pub fn run_or_read(
+    config: &StudyConfig,
+    out: &Path,
+    options: &RunOptions,
+    runner: &Runner,
+    command: &str,
+) -> Result<(StudyManifest, Vec<TrialRecord>)> {
+    let manifest_path = out.join("study.json");
+    let read_manifest = || -> Result<StudyManifest> {
+        let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("reading {}", manifest_path.display()))?;
+        serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", manifest_path.display()))
+    };
+    if let Ok(manifest) = read_manifest() {
+        if manifest.format == RECORD_FORMAT && manifest.config == *config && manifest.shard.is_none() {
+            let done = read_records(&out.join("trials.jsonl"))?;
+            let plan = config.plan();
+            if plan.iter().all(|p| done.get(&p.id).is_some_and(|r| r.plan == *p)) {
+                return Ok((manifest, plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect()));
+            }
+        }
+    }
+    let records = run_study(config, out, options, runner, command)?;
+    Ok((read_manifest()?, records))
+}
+
+/// The study's progress: a bar with the ETA on a terminal (indicatif), a log line every 10 %
+/// otherwise. The ETA counts only the trials of this pass.
+struct Progress {
+    bar: indicatif::ProgressBar,
+    total: usize,
+    already: usize,
+    start: Instant,
+    logged_tenths: std::cell::Cell<usize>,
+}
+
+impl Progress {
+    fn new(total: usize, already: usize, show: bool) -> Progress {
+        let bar = if show && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            let bar = indicatif::ProgressBar::new(total as u64);
+            if let Ok(style) =
+                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} trials  elapsed {elapsed_precise}  ETA {eta_precise}  {msg}")
+            {
+                bar.set_style(style);
+            }
+            bar
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        bar.set_position(already as u64);
+        bar.reset_eta();
+        Progress { bar, total, already, start: Instant::now(), logged_tenths: std::cell::Cell::new(10 * already / total.max(1)) }
+    }
+
+    fn done(&self, r: &TrialRecord) {
+        self.bar.inc(1);
+        self.bar.set_message(format!("last: {} {}", r.plan.id, r.reason()));
+        let done = self.bar.position() as usize;
+        let tenths = 10 * done / self.total.max(1);
+        if self.bar.is_hidden() && tenths > self.logged_tenths.get() {
+            self.logged_tenths.set(tenths);
+            let elapsed_s = self.start.elapsed().as_secs_f64();
+            let fresh = done.saturating_sub(self.already).max(1);
+            let eta_s = elapsed_s / fresh as f64 * (self.total - done) as f64;
+            log::info!("{done}/{} trials, elapsed {elapsed_s:.0} s, ETA {eta_s:.0} s", self.total);
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+/// The per-trial CSV: one row per trial in plan order, every metric, columns from the record's
+/// serde form (`table.rs`); the switch time is a column in studies with a switch of target, the
+/// source of reused records in studies that reused some.
+pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
+    let mut template = TrialRecord::template();
+    if records.iter().any(|r| r.metrics.as_ref().is_some_and(|m| m.switched_at_s.is_some())) {
+        if let Some(m) = template.metrics.as_mut() {
+            m.switched_at_s = Some(0.0);
+        }
+    }
+    if records.iter().any(|r| r.reused_from.is_some()) {
+        template.reused_from = Some(String::new());
+    }
+    vfbench_trial::table::write_csv(path, &template, records, &["metrics"])
+}
+
+/// The output folder of a study by default: results/study.
+pub fn default_out() -> PathBuf {
+    PathBuf::from("results/study")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn williams_orders_are_latin_and_balanced_for_carry_over() {
+        for k in 2..=MAX_CONDITIONS {
+            let rows = williams_orders(k);
+            assert_eq!(rows.len(), if k % 2 == 0 { k } else { 2 * k }, "k = {k}");
+            let copies = rows.len() / k;
+            for row in &rows {
+                let mut sorted = row.clone();
+                sorted.sort_unstable();
+                assert_eq!(sorted, (0..k).collect::<Vec<_>>(), "k = {k}: {row:?} is not an order");
+            }
+            // Every condition equally often in every position.
+            for position in 0..k {
+                for c in 0..k {
+                    assert_eq!(rows.iter().filter(|r| r[position] == c).count(), copies, "k = {k}: condition {c} at {position}");
+                }
+            }
+            // Every condition immediately followed by every other equally often.
+            for a in 0..k {
+                for b in (0..k).filter(|&b| b != a) {
+                    let n: usize = rows.iter().map(|r| r.windows(2).filter(|w| w[0] == a && w[1] == b).count()).sum();
+                    assert_eq!(n, copies, "k = {k}: {a} → {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn up_to_three_conditions_run_every_order_as_before() {
+        // The committed studies (three counterbalanced conditions) were planned with every order.
+        assert_eq!(block_orders(3), vec![vec![0, 1, 2], vec![0, 2, 1], vec![1, 0, 2], vec![1, 2, 0], vec![2, 0, 1], vec![2, 1, 0]]);
+        assert_eq!(block_orders(1), vec![vec![0]]);
+        assert_eq!(block_orders(4), williams_orders(4));
+        assert_eq!(williams_orders(4)[0], vec![0, 1, 3, 2]);
+    }
+}

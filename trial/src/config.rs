@@ -1,0 +1,267 @@
+//! What a trial is: its condition, its two seeds and its settings ([`TrialConfig`]); and what is
+//! observed of it without changing its numbers ([`Outputs`]).
+//!
+//! A study's template of every trial is a [`TrialSettings`]: the study sets the condition and
+//! the seeds per trial and copies nothing else.
+
+use serde::{Deserialize, Serialize};
+use vfbench_sim::models::cubesat;
+
+use crate::camera::CameraModel;
+use crate::condition::Condition;
+use crate::operator::{Calibration, Population};
+
+/// Upper bound of the camera image (pixels): the models' offscreen buffer.
+pub const MAX_CAMERA_SIZE_PX: [u32; 2] = [640, 480];
+
+/// One trial: a condition, the seeds, the settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrialConfig {
+    pub condition: Condition,
+    /// The trial's seed: the operator's moment-to-moment noise (the looks' errors, motor
+    /// noise, tremor phases) and the camera noise (`seeds.rs`).
+    pub seed: u64,
+    /// The participant's seed: the person's parameters (the same person across the trials of a
+    /// study). None: drawn from `seed`.
+    #[serde(default)]
+    pub participant_seed: Option<u64>,
+    #[serde(default)]
+    pub settings: TrialSettings,
+}
+
+/// Everything a trial depends on besides its condition and seeds. Missing fields of a
+/// configuration file take the defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrialSettings {
+    /// The operator's target connector (VI-C: the front-left F).
+    pub target: char,
+    /// Optionally switch to another connector at a time (s) of the trial …
+    pub switch_to: Option<(f64, char)>,
+    /// … then, or at the operator's first arrival above their target after it.
+    pub switch_trigger: SwitchTrigger,
+    pub camera_rate_hz: f64,
+    pub camera_latency_s: f64,
+    /// CAM1 image size (pixels, at most [`MAX_CAMERA_SIZE_PX`]).
+    pub camera_size_px: [u32; 2],
+    pub camera: CameraModel,
+    /// A covered lens: every frame black.
+    pub lens_covered: bool,
+    /// Gating length l_x = l_y of (8) (m). The paper's 0.06 is for its board; ours has
+    /// same-orientation neighbours 30–48 mm apart, and with l = 6 cm the MoE never singles one
+    /// out (controller/README.md). Default 0.01: a neighbour 48 mm away keeps a weight of 1e-4.
+    pub gating_length_xy_m: f64,
+    pub time_limit_s: f64,
+    /// Start: plug this high above the board centre (m).
+    pub start_height_m: f64,
+    /// Offset of the start pose from above the board centre (m, world x and y).
+    pub start_offset_xy_m: [f64; 2],
+    pub calibration: Calibration,
+    /// Who the operators are: the ranges their parameters are drawn from (`population.rs`).
+    pub population: Population,
+    /// What the input device feeds back to the hand (controller/src/teleop.rs): the coupling
+    /// force (default) or (2) read literally.
+    pub feedback: CouplingFeedback,
+    /// What the detector believes of the board's height and of CAM1's pose, against the truth
+    /// (default exact).
+    pub camera_calibration_error: CalibrationError,
+    /// Corrupted detections at stated rates (default none).
+    pub corruption: Corruption,
+    /// The parameters of the designs that have their own (`designs/`).
+    pub designs: crate::designs::DesignParams,
+    /// Render and detect at all (demonstrations without fixtures are recorded without camera).
+    pub camera_enabled: bool,
+    /// The scene's lights during the trial (`detector_eval::Lighting`; default as written).
+    pub lighting: crate::lighting::Lighting,
+    /// How the operator perceives: `error-model` (operator v2, every committed result) or
+    /// `console-views` (operator v3 in progress: readings of the console's views).
+    pub operator_perception: crate::operator::PerceptionMode,
+}
+
+impl Default for TrialSettings {
+    fn default() -> Self {
+        TrialSettings {
+            target: 'F',
+            switch_to: None,
+            switch_trigger: SwitchTrigger::Time,
+            camera_rate_hz: 30.0,
+            camera_latency_s: 0.033,
+            camera_size_px: MAX_CAMERA_SIZE_PX,
+            camera: CameraModel::default(),
+            lens_covered: false,
+            gating_length_xy_m: 0.01,
+            time_limit_s: 90.0,
+            start_height_m: 0.2,
+            start_offset_xy_m: [0.0, 0.0],
+            calibration: Calibration::default(),
+            population: Population::default(),
+            feedback: CouplingFeedback::Coupling,
+            designs: crate::designs::DesignParams::default(),
+            corruption: Corruption::default(),
+            camera_calibration_error: CalibrationError::default(),
+            camera_enabled: true,
+            lighting: crate::lighting::Lighting::Nominal,
+            operator_perception: crate::operator::PerceptionMode::ErrorModel,
+        }
+    }
+}
+
+/// A calibration error of the camera model: the detector intersects its rays with a board top
+/// `board_height_m` higher than the true one, and believes CAM1 at its true pose composed with
+/// this offset (camera frame: position in m, rotation as x-y-z Euler angles in degrees). The
+/// paper's detector takes both as exact; so does the default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct CalibrationError {
+    pub board_height_m: f64,
+    pub camera_position_m: [f64; 3],
+    pub camera_rotation_deg: [f64; 3],
+}
+
+impl CalibrationError {
+    /// true_camera_from_believed_camera.
+    pub fn offset(&self) -> nalgebra::Isometry3<f64> {
+        let [rx, ry, rz] = self.camera_rotation_deg.map(f64::to_radians);
+        let [x, y, z] = self.camera_position_m;
+        nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(x, y, z), nalgebra::UnitQuaternion::from_euler_angles(rx, ry, rz))
+    }
+}
+
+/// Detections corrupted on purpose, to measure what a design does when perception fails (the
+/// sweeps of robustness). Each delivered frame independently: with `missed_frame_rate` the
+/// detector's result is dropped (the frame shows nothing), with `false_positive_rate` a phantom
+/// connector is added, uniform over the board's top (±40 mm × ±35 mm around its centre, where the
+/// six sockets are), with a socket's yaw (±90°) and a sample spread of 0.2 mm. Zero rates draw
+/// nothing: the other streams, and every number, stay as without corruption.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct Corruption {
+    pub missed_frame_rate: f64,
+    pub false_positive_rate: f64,
+}
+
+/// When a switch of target (`TrialSettings::switch_to`) happens.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SwitchTrigger {
+    /// At the switch time.
+    #[default]
+    Time,
+    /// At the first instant at or after the switch time when the operator has arrived above
+    /// their target and begun to align: a change of mind near the board, the switch the
+    /// paper's users made (VI-C).
+    Arrival,
+}
+
+/// What (2) feeds back to the hand (`vfbench_controller::teleop::Feedback`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum CouplingFeedback {
+    /// The position-computed coupling force: the hand feels the fixture (the study's setting).
+    #[default]
+    Coupling,
+    /// −α Ad_ir w_ee,remote with the fixture inside w_ee,remote: (2) read literally.
+    RemoteWrench,
+}
+
+impl CouplingFeedback {
+    pub fn teleop(self) -> vfbench_controller::teleop::Feedback {
+        match self {
+            CouplingFeedback::Coupling => vfbench_controller::teleop::Feedback::Coupling,
+            CouplingFeedback::RemoteWrench => vfbench_controller::teleop::Feedback::RemoteWrench,
+        }
+    }
+}
+
+/// What is observed of a trial. None of it changes the trial's numbers (tested).
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    /// Log a state line every [`crate::trace::PERIOD_S`] of simulated time (target
+    /// `vfbench_trial::trace`, level debug).
+    pub trace: bool,
+    /// Keep the remote end-effector path every 10 ms of the approach (demonstrations).
+    pub record_path: bool,
+    /// Keep the forces every 10 ms (the report's forces figure).
+    pub record_forces: bool,
+    /// Write a rerun recording of the trial here (`recording.rs`).
+    pub rrd_path: Option<std::path::PathBuf>,
+    /// End the recording at this simulated time (s); the trial runs on. A viewer opened on the
+    /// file shows this moment (the layout follows the data's end).
+    pub rrd_until_s: Option<f64>,
+}
+
+impl TrialConfig {
+    /// A trial of `condition` with default settings.
+    pub fn new(condition: Condition, seed: u64) -> TrialConfig {
+        TrialConfig { condition, seed, participant_seed: None, settings: TrialSettings::default() }
+    }
+
+    /// The seed of the participant's parameters.
+    pub fn participant_seed(&self) -> u64 {
+        self.participant_seed.unwrap_or(self.seed)
+    }
+}
+
+impl Default for TrialConfig {
+    fn default() -> Self {
+        TrialConfig::new(Condition::ProbMultiModal, 1)
+    }
+}
+
+impl TrialSettings {
+    /// A clear error for values no trial can run with (checked before any work starts).
+    /// Every value within (0, max] (or [0, max] where zero is meaningful). The upper bounds are
+    /// physical or practical limits far above any study's values, low enough that a typo cannot
+    /// allocate gigabytes or run for days.
+    pub fn validate(&self) -> Result<(), String> {
+        let within = |name: &str, v: f64, zero_ok: bool, max: f64, unit: &str| {
+            let low_ok = if zero_ok { v >= 0.0 } else { v > 0.0 };
+            if v.is_finite() && low_ok && v <= max {
+                Ok(())
+            } else {
+                let low = if zero_ok { "[0" } else { "(0" };
+                Err(format!("{name} must be within {low}, {max}] {unit}, got {v}"))
+            }
+        };
+        within("time_limit_s", self.time_limit_s, false, 3600.0, "s")?;
+        within("camera_rate_hz", self.camera_rate_hz, false, 1000.0, "Hz")?;
+        within("camera_latency_s", self.camera_latency_s, true, 10.0, "s")?;
+        within("start_height_m", self.start_height_m, false, 0.5, "m")?;
+        within("start_offset_xy_m[0]", self.start_offset_xy_m[0].abs(), true, 0.2, "m (absolute)")?;
+        within("start_offset_xy_m[1]", self.start_offset_xy_m[1].abs(), true, 0.2, "m (absolute)")?;
+        within("gating_length_xy_m", self.gating_length_xy_m, false, 1.0, "m")?;
+        within("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit, false, 10.0, "s/bit")?;
+        within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
+        within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
+        self.population.validate()?;
+        let e = &self.camera_calibration_error;
+        within("camera_calibration_error.board_height_m", e.board_height_m.abs(), true, 0.05, "m (absolute)")?;
+        for (i, v) in e.camera_position_m.iter().enumerate() {
+            within(&format!("camera_calibration_error.camera_position_m[{i}]"), v.abs(), true, 0.05, "m (absolute)")?;
+        }
+        for (i, v) in e.camera_rotation_deg.iter().enumerate() {
+            within(&format!("camera_calibration_error.camera_rotation_deg[{i}]"), v.abs(), true, 10.0, "° (absolute)")?;
+        }
+        within("corruption.missed_frame_rate", self.corruption.missed_frame_rate, true, 1.0, "(a probability)")?;
+        within("corruption.false_positive_rate", self.corruption.false_positive_rate, true, 1.0, "(a probability)")?;
+        self.designs.validate()?;
+        let [w, h] = self.camera_size_px;
+        let [max_w, max_h] = MAX_CAMERA_SIZE_PX;
+        if w == 0 || h == 0 || w > max_w || h > max_h {
+            return Err(format!("camera_size_px must be within 1..={max_w} × 1..={max_h} (the models' offscreen buffer), got {w} × {h}"));
+        }
+        let labels: Vec<char> = cubesat::SOCKETS.iter().map(|s| s.label).collect();
+        for label in std::iter::once(self.target).chain(self.switch_to.map(|s| s.1)) {
+            if !labels.contains(&label) {
+                return Err(format!("unknown connector {label:?}: the board has {labels:?}"));
+            }
+        }
+        if let Some((t, _)) = self.switch_to {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(format!("the switch time must be ≥ 0 s, got {t}"));
+            }
+        }
+        Ok(())
+    }
+}

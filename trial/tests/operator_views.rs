@@ -1,0 +1,125 @@
+//! The operator v3's perception ([`PerceptionMode::ConsoleViews`]) on the plant of
+//! `tests/operator.rs` (a 1 kg handle, the tool following it exactly), placed in the study's
+//! scene so that the console's views are the real ones: the person perceives only through the
+//! readings of the perception stage (`console::ConsoleStage`), the hand and the felt force.
+//!
+//! - it aligns and inserts on its readings alone;
+//! - its decisions do not change when the simulator poses outside its senses (the socket's
+//!   true pose, the remote tool's pose) are perturbed, and do change when a reading does.
+
+use nalgebra::{Vector3, Vector6};
+use vfbench_controller::manifold::Pose;
+use vfbench_sim::models::cubesat;
+use vfbench_sim::Sim;
+use vfbench_trial::console::{view_geometry, ConsoleStage};
+use vfbench_trial::geometry::{socket_insertion_pose, to_isometry};
+use vfbench_trial::operator::vision::{ViewGeometry, Viewer};
+use vfbench_trial::operator::{Calibration, Operator, Participant, PerceptionMode, Phase, Population, Senses};
+use vfbench_trial::seeds::{self, Stream};
+
+const DT_S: f64 = 1e-3;
+
+fn geometry() -> ViewGeometry {
+    let mut sim = Sim::load(vfbench_sim::default_scene_path()).unwrap();
+    sim.reset_to_keyframe("home").unwrap();
+    sim.refresh().unwrap();
+    let arm = sim.arm("remote_").unwrap();
+    view_geometry(&sim, arm.ee_site(), [640, 480], Viewer::default()).unwrap()
+}
+
+/// What a run is given: the true socket (what the stage renders), and what the senses are
+/// handed besides the readings (which the person must not use).
+struct Setup {
+    socket_truth: Pose,
+    senses_truth: Pose,
+    remote_ee_offset_m: Vector3<f64>,
+}
+
+struct Run {
+    wrenches: Vec<Vector6<f64>>,
+    operator: Operator,
+    final_tool: Pose,
+}
+
+fn run(seed: u64, geometry: &ViewGeometry, setup: &Setup) -> Run {
+    let layout = socket_insertion_pose(&cubesat::socket('F').unwrap());
+    let participant = Participant::sample(&mut seeds::rng(seed, Stream::Participant), &Calibration::default(), &Population::default());
+    let mut stage = ConsoleStage::new(*geometry, to_isometry(&setup.socket_truth), seeds::rng(seed, Stream::Eyes));
+    let mut operator = Operator::new(participant, Pose::IDENTITY, seeds::stream_seed(seed, Stream::Operator))
+        .with_console_views(stage.believed_geometry());
+    assert_eq!(operator.perception_mode(), PerceptionMode::ConsoleViews);
+    // The plant starts from the same place whatever the stage shows.
+    let s0 = truth();
+    let mut x = Vector3::new(s0.position.x + 0.02, s0.position.y - 0.01, cubesat::BOARD_TOP_Z_M + 0.08);
+    let mut v = Vector3::zeros();
+    let mut wrenches = Vec::new();
+    for step in 0..60_000 {
+        let t = step as f64 * DT_S;
+        let tool = Pose::new(x, s0.rotation);
+        stage.observe(t, to_isometry(&tool));
+        let decoy_tool = Pose::new(x + setup.remote_ee_offset_m, s0.rotation);
+        let twist = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
+        let w = operator.act(&mut Senses {
+            time_secs: t,
+            target_truth: &setup.senses_truth,
+            target_layout: &layout,
+            eyes: Some(&mut stage),
+            board_z_m: cubesat::BOARD_TOP_Z_M,
+            remote_ee: &decoy_tool,
+            input_ee: &tool,
+            input_twist: &twist,
+            felt_wrench: &Vector6::zeros(),
+        });
+        wrenches.push(w);
+        if operator.phase == Phase::Holding {
+            break;
+        }
+        let force = Vector3::new(w[0], w[1], w[2]) - v * 20.0;
+        v += force * DT_S;
+        x += v * DT_S;
+    }
+    Run { wrenches, operator, final_tool: Pose::new(x, s0.rotation) }
+}
+
+fn truth() -> Pose {
+    socket_insertion_pose(&cubesat::socket('F').unwrap())
+}
+
+#[test]
+fn the_operator_inserts_on_the_readings_of_the_views() {
+    let geometry = geometry();
+    for seed in 1..=4 {
+        let setup = Setup { socket_truth: truth(), senses_truth: truth(), remote_ee_offset_m: Vector3::zeros() };
+        let r = run(seed, &geometry, &setup);
+        assert_eq!(r.operator.phase, Phase::Holding, "seed {seed}: {:?} after {} ms", r.operator.phase, r.wrenches.len());
+        let lateral = (r.final_tool.position - truth().position).xy().norm();
+        // The plant has no socket to guide the plug: what is left is the person's own error,
+        // mostly the misjudged perspective (15 mm × tan 3° = 0.8 mm at one SD).
+        assert!(lateral < 3e-3, "seed {seed}: {:.2} mm from the socket's axis", lateral * 1e3);
+        assert!(r.operator.work().looks >= 2, "seed {seed}: {:?}", r.operator.work());
+    }
+}
+
+#[test]
+fn only_the_readings_reach_the_decisions() {
+    let geometry = geometry();
+    for seed in [3, 8] {
+        let plain = run(seed, &geometry, &Setup { socket_truth: truth(), senses_truth: truth(), remote_ee_offset_m: Vector3::zeros() });
+        // The socket's true pose handed to the senses and the remote tool's pose, both wrong by
+        // millimetres: the error model would act on them; the console-views operator must not.
+        let mut moved = truth();
+        moved.position += Vector3::new(0.004, -0.003, 0.002);
+        let decoys = run(
+            seed,
+            &geometry,
+            &Setup { socket_truth: truth(), senses_truth: moved, remote_ee_offset_m: Vector3::new(0.007, 0.002, -0.01) },
+        );
+        assert_eq!(plain.wrenches, decoys.wrenches, "seed {seed}: a pose outside the senses changed what the hand did");
+        // The socket the views show moved by 0.5 mm: the readings change, and so do the acts.
+        let mut shifted = truth();
+        shifted.position.x += 0.0005;
+        let seen_elsewhere =
+            run(seed, &geometry, &Setup { socket_truth: shifted, senses_truth: truth(), remote_ee_offset_m: Vector3::zeros() });
+        assert_ne!(plain.wrenches, seen_elsewhere.wrenches, "seed {seed}: the readings did not reach the decisions");
+    }
+}
