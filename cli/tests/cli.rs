@@ -53,7 +53,10 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["study", "--population", "martian"], "unknown population \"martian\"; the named ones are default, novice");
     refused(&["sensitivity", "--populations", "expert,martian", "--out", "results/never"], "unknown population");
     let crowd = tmp("crowd.json", r#"{"trial": {"population": {"name": "custom", "tremor_rms_m": [0.001, 0.0001]}}}"#);
-    refused(&["study", "--config", crowd.to_str().unwrap()], "population \"custom\": tremor_rms_m must be a range");
+    refused(
+        &["study", "--config", crowd.to_str().unwrap()],
+        "trial.population.tremor_rms_m: must be a range 0 < lo ≤ hi ≤ 0.01, got [0.001, 0.0001] (population \"custom\")",
+    );
     // The flexibility experiment: a switch to the connector one sets out for is no switch.
     refused(&["flexibility", "--to", "A,F", "--out", "results/never"], "switching from F to F is no switch");
     refused(&["flexibility", "--to", "Q", "--out", "results/never"], "unknown connector 'Q'");

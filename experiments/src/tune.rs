@@ -92,6 +92,20 @@ impl Parameter {
         if self.log && self.lower <= 0.0 {
             bail!("parameter {}: a log-scale range needs positive bounds, got [{}, {}]", self.path, self.lower, self.upper);
         }
+        // The box lies within the setting's valid range (the same table the configuration is
+        // checked against), so no candidate is refused mid-search.
+        if let Some(r) = vfbench_trial::ranges::of(&self.path) {
+            if !(r.contains(self.lower) && r.contains(self.upper)) {
+                bail!(
+                    "parameter {}: the search box [{}, {}] leaves the setting's range {} {}",
+                    self.path,
+                    self.lower,
+                    self.upper,
+                    r.interval(),
+                    r.unit
+                );
+            }
+        }
         Ok(())
     }
 }
@@ -587,6 +601,10 @@ mod tests {
         let mut c = TuneConfig::default();
         c.parameters[2].lower = -1.0;
         assert!(format!("{:#}", c.validate().unwrap_err()).contains("positive"));
+        // A box past the setting's range (ranges.rs: η within (0, 1]) is refused before any work.
+        let mut c = TuneConfig::default();
+        c.parameters[2].upper = 2.0;
+        assert!(format!("{:#}", c.validate().unwrap_err()).contains("leaves the setting's range (0, 1]"));
     }
 
     /// The search on a stand-in objective (no trials): a quadratic bowl in u whose minimum is

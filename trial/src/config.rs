@@ -10,6 +10,7 @@ use vfbench_sim::models::cubesat;
 use crate::camera::CameraModel;
 use crate::condition::Condition;
 use crate::operator::{Calibration, Population};
+use crate::ranges::{self, ConfigError};
 
 /// Upper bound of the camera image (pixels): the models' offscreen buffer.
 pub const MAX_CAMERA_SIZE_PX: [u32; 2] = [640, 480];
@@ -210,56 +211,43 @@ impl Default for TrialConfig {
 }
 
 impl TrialSettings {
-    /// A clear error for values no trial can run with (checked before any work starts).
-    /// Every value within (0, max] (or [0, max] where zero is meaningful). The upper bounds are
-    /// physical or practical limits far above any study's values, low enough that a typo cannot
-    /// allocate gigabytes or run for days.
-    pub fn validate(&self) -> Result<(), String> {
-        let within = |name: &str, v: f64, zero_ok: bool, max: f64, unit: &str| {
-            let low_ok = if zero_ok { v >= 0.0 } else { v > 0.0 };
-            if v.is_finite() && low_ok && v <= max {
-                Ok(())
-            } else {
-                let low = if zero_ok { "[0" } else { "(0" };
-                Err(format!("{name} must be within {low}, {max}] {unit}, got {v}"))
-            }
-        };
-        within("time_limit_s", self.time_limit_s, false, 3600.0, "s")?;
-        within("camera_rate_hz", self.camera_rate_hz, false, 1000.0, "Hz")?;
-        within("camera_latency_s", self.camera_latency_s, true, 10.0, "s")?;
-        within("start_height_m", self.start_height_m, false, 0.5, "m")?;
-        within("start_offset_xy_m[0]", self.start_offset_xy_m[0].abs(), true, 0.2, "m (absolute)")?;
-        within("start_offset_xy_m[1]", self.start_offset_xy_m[1].abs(), true, 0.2, "m (absolute)")?;
-        within("gating_length_xy_m", self.gating_length_xy_m, false, 1.0, "m")?;
-        within("calibration.fitts_b_s_per_bit", self.calibration.fitts_b_s_per_bit, false, 10.0, "s/bit")?;
-        within("camera.blur_sigma_px", self.camera.blur_sigma_px, true, 20.0, "px")?;
-        within("camera.noise_sigma", self.camera.noise_sigma, true, 128.0, "grey levels")?;
+    /// A clear error for values no trial can run with (checked before any work starts): every
+    /// number against its range in `ranges.rs`, then what must hold together.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        ranges::TIME_LIMIT_S.check(self.time_limit_s)?;
+        ranges::CAMERA_RATE_HZ.check(self.camera_rate_hz)?;
+        ranges::CAMERA_LATENCY_S.check(self.camera_latency_s)?;
+        ranges::START_HEIGHT_M.check(self.start_height_m)?;
+        ranges::START_OFFSET_XY_M.check_each(&self.start_offset_xy_m)?;
+        ranges::GATING_LENGTH_XY_M.check(self.gating_length_xy_m)?;
+        ranges::FITTS_B_S_PER_BIT.check(self.calibration.fitts_b_s_per_bit)?;
+        ranges::BLUR_SIGMA_PX.check(self.camera.blur_sigma_px)?;
+        ranges::NOISE_SIGMA.check(self.camera.noise_sigma)?;
         self.population.validate()?;
         let e = &self.camera_calibration_error;
-        within("camera_calibration_error.board_height_m", e.board_height_m.abs(), true, 0.05, "m (absolute)")?;
-        for (i, v) in e.camera_position_m.iter().enumerate() {
-            within(&format!("camera_calibration_error.camera_position_m[{i}]"), v.abs(), true, 0.05, "m (absolute)")?;
-        }
-        for (i, v) in e.camera_rotation_deg.iter().enumerate() {
-            within(&format!("camera_calibration_error.camera_rotation_deg[{i}]"), v.abs(), true, 10.0, "° (absolute)")?;
-        }
-        within("corruption.missed_frame_rate", self.corruption.missed_frame_rate, true, 1.0, "(a probability)")?;
-        within("corruption.false_positive_rate", self.corruption.false_positive_rate, true, 1.0, "(a probability)")?;
+        ranges::BOARD_HEIGHT_ERROR_M.check(e.board_height_m)?;
+        ranges::CAMERA_POSITION_ERROR_M.check_each(&e.camera_position_m)?;
+        ranges::CAMERA_ROTATION_ERROR_DEG.check_each(&e.camera_rotation_deg)?;
+        ranges::MISSED_FRAME_RATE.check(self.corruption.missed_frame_rate)?;
+        ranges::FALSE_POSITIVE_RATE.check(self.corruption.false_positive_rate)?;
         self.designs.validate()?;
         let [w, h] = self.camera_size_px;
         let [max_w, max_h] = MAX_CAMERA_SIZE_PX;
         if w == 0 || h == 0 || w > max_w || h > max_h {
-            return Err(format!("camera_size_px must be within 1..={max_w} × 1..={max_h} (the models' offscreen buffer), got {w} × {h}"));
+            return Err(ConfigError::invalid(
+                "trial.camera_size_px",
+                format!("must be within 1..={max_w} × 1..={max_h} px (the models' offscreen buffer), got {w} × {h}"),
+            ));
         }
         let labels: Vec<char> = cubesat::SOCKETS.iter().map(|s| s.label).collect();
-        for label in std::iter::once(self.target).chain(self.switch_to.map(|s| s.1)) {
+        for (path, label) in std::iter::once(("trial.target", self.target)).chain(self.switch_to.map(|s| ("trial.switch_to", s.1))) {
             if !labels.contains(&label) {
-                return Err(format!("unknown connector {label:?}: the board has {labels:?}"));
+                return Err(ConfigError::invalid(path, format!("unknown connector {label:?}: the board has {labels:?}")));
             }
         }
         if let Some((t, _)) = self.switch_to {
             if !(t.is_finite() && t >= 0.0) {
-                return Err(format!("the switch time must be ≥ 0 s, got {t}"));
+                return Err(ConfigError::invalid("trial.switch_to", format!("the switch time must be ≥ 0 s, got {t}")));
             }
         }
         Ok(())

@@ -28,6 +28,7 @@
 //! | what | paper | module |
 //! |---|---|---|
 //! | a trial's configuration; what is observed of it | – | [`config`] |
+//! | the valid range of every numeric setting, the one configuration error | – | [`ranges`] |
 //! | the scene's lighting as a setting | – | [`lighting`] |
 //! | every random stream and its seed | – | [`seeds`] |
 //! | poses of the task (insertion pose, plug against socket) | VI-C | [`geometry`] |
@@ -53,6 +54,7 @@ pub mod metrics;
 pub mod operator;
 pub mod perception;
 pub mod placement;
+pub mod ranges;
 pub mod rasteriser;
 pub mod recording;
 pub mod seeds;

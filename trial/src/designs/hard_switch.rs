@@ -24,6 +24,7 @@ use vfbench_controller::fixture::{bound_wrench, fixture_wrench_tangent, tangent_
 use vfbench_controller::ControllerError;
 
 use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
+use crate::ranges::{self, ConfigError};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -52,19 +53,17 @@ impl Default for HardSwitchParams {
 }
 
 impl HardSwitchParams {
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         super::validate_stiffness("hard_switch", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)?;
-        let j_ok = |v: f64| v.is_finite() && (0.0..=100.0).contains(&v);
-        if !(j_ok(self.tank_initial_j) && j_ok(self.tank_max_j) && self.tank_initial_j <= self.tank_max_j) {
-            return Err(format!(
-                "designs.hard_switch: need 0 ≤ tank_initial_j ≤ tank_max_j ≤ 100 J, got {} and {}",
-                self.tank_initial_j, self.tank_max_j
+        ranges::TANK_J.check(self.tank_max_j)?;
+        ranges::TANK_J.check_at("trial.designs.hard_switch.tank_initial_j", self.tank_initial_j)?;
+        if self.tank_initial_j > self.tank_max_j {
+            return Err(ConfigError::invalid(
+                "trial.designs.hard_switch.tank_initial_j",
+                format!("must not exceed tank_max_j ({} J), got {} J", self.tank_max_j, self.tank_initial_j),
             ));
         }
-        if !(self.hysteresis_m.is_finite() && (0.0..=0.1).contains(&self.hysteresis_m)) {
-            return Err(format!("designs.hard_switch.hysteresis_m must be within [0, 0.1] m, got {}", self.hysteresis_m));
-        }
-        Ok(())
+        ranges::HYSTERESIS_M.check(self.hysteresis_m)
     }
 }
 
@@ -82,7 +81,7 @@ pub struct HardSwitch {
 
 impl HardSwitch {
     pub fn new(p: &HardSwitchParams) -> Result<Self, ControllerError> {
-        p.validate().map_err(|reason| ControllerError::InvalidParameter { name: "hard_switch", reason })?;
+        p.validate().map_err(|e| ControllerError::InvalidParameter { name: "hard_switch", reason: e.to_string() })?;
         let (t, r) = (p.k_translation_n_per_m, p.k_rotation_nm_per_rad);
         Ok(HardSwitch {
             k: Matrix6::from_diagonal(&nalgebra::Vector6::new(t, t, 0.0, r, r, r)),

@@ -39,6 +39,7 @@ use vfbench_controller::ControllerError;
 use vfbench_controller::Gaussian;
 
 use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
+use crate::ranges::{self, ConfigError};
 
 /// At most this many fixtures in a library (fixed-size state in the loop).
 pub const MAX_LIBRARY: usize = 4;
@@ -64,13 +65,9 @@ impl Default for LibraryParams {
 }
 
 impl LibraryParams {
-    pub fn validate(&self) -> Result<(), String> {
-        if !(self.memory_s.is_finite() && self.memory_s >= 0.0 && self.memory_s <= 60.0) {
-            return Err(format!("designs.likelihood_library.memory_s must be within [0, 60] s, got {}", self.memory_s));
-        }
-        if !(self.fade_m.is_finite() && (0.0..=0.2).contains(&self.fade_m)) {
-            return Err(format!("designs.likelihood_library.fade_m must be within [0, 0.2] m, got {}", self.fade_m));
-        }
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        ranges::MEMORY_S.check(self.memory_s)?;
+        ranges::FADE_M.check(self.fade_m)?;
         super::validate_stiffness("likelihood_library", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }
 }
@@ -139,7 +136,7 @@ impl<'f> LikelihoodLibrary<'f> {
                 reason: format!("needs 1 to {MAX_LIBRARY} fixtures, got {}", fixtures.len()),
             });
         }
-        params.validate().map_err(|reason| ControllerError::InvalidParameter { name: "likelihood_library", reason })?;
+        params.validate().map_err(|e| ControllerError::InvalidParameter { name: "likelihood_library", reason: e.to_string() })?;
         let mut slots = [None; MAX_LIBRARY];
         let mut ends = [(nalgebra::Vector3::zeros(), -nalgebra::Vector3::z()); MAX_LIBRARY];
         for ((slot, end), f) in slots.iter_mut().zip(ends.iter_mut()).zip(fixtures) {

@@ -30,6 +30,7 @@ use vfbench_controller::fixture::FixtureOutput;
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 
+use crate::ranges::{self, ConfigError};
 pub use interface::{FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 
 /// A fixture design: the wrench on the remote robot each tick of the 1 kHz loop.
@@ -50,22 +51,14 @@ pub trait FixtureDesign {
     }
 }
 
-/// Upper bounds of a design's spring (far above the paper's K of 1500 N/m, 20 N·m/rad).
-pub const MAX_K_TRANSLATION_N_PER_M: f64 = 1e5;
-pub const MAX_K_ROTATION_NM_PER_RAD: f64 = 1e3;
-
-/// The one check of a design's spring constants: positive, finite and below the bounds above;
-/// the error names the design (`designs.NAME`).
-pub fn validate_stiffness(design: &str, k_translation_n_per_m: f64, k_rotation_nm_per_rad: f64) -> Result<(), String> {
-    let ok = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
-    if ok(k_translation_n_per_m, MAX_K_TRANSLATION_N_PER_M) && ok(k_rotation_nm_per_rad, MAX_K_ROTATION_NM_PER_RAD) {
-        Ok(())
-    } else {
-        Err(format!(
-            "designs.{design}: k_translation_n_per_m must be within (0, {MAX_K_TRANSLATION_N_PER_M:e}] N/m and k_rotation_nm_per_rad \
-             within (0, {MAX_K_ROTATION_NM_PER_RAD:e}] N·m/rad, got {k_translation_n_per_m} and {k_rotation_nm_per_rad}"
-        ))
-    }
+/// The one check of a design's spring constants: positive, finite and below the bounds of
+/// `ranges.rs`; the error names the design's path (`trial.designs.NAME.…`).
+pub fn validate_stiffness(design: &'static str, k_translation_n_per_m: f64, k_rotation_nm_per_rad: f64) -> Result<(), ConfigError> {
+    let Some([t, r]) = ranges::stiffness_ranges(design) else {
+        return Err(ConfigError::invalid(format!("trial.designs.{design}"), "not a design with a spring"));
+    };
+    t.check(k_translation_n_per_m)?;
+    r.check(k_rotation_nm_per_rad)
 }
 
 /// The forces of a tick without any fixture.
@@ -103,7 +96,7 @@ pub struct DesignParams {
 }
 
 impl DesignParams {
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         self.paper.validate()?;
         self.constant_stiffness.validate()?;
         self.hard_switch.validate()?;
@@ -119,18 +112,18 @@ mod tests {
         let mut p = super::DesignParams::default();
         assert_eq!(p.validate(), Ok(()));
         p.scaled_sum.k_translation_n_per_m = f64::NAN;
-        assert!(p.validate().is_err_and(|e| e.contains("designs.scaled_sum") && e.contains("NaN")));
+        assert!(p.validate().is_err_and(|e| e.to_string().contains("designs.scaled_sum") && e.to_string().contains("NaN")));
         let mut p = super::DesignParams::default();
         p.hard_switch.k_rotation_nm_per_rad = 2e3;
-        assert!(p.validate().is_err_and(|e| e.contains("designs.hard_switch")));
+        assert!(p.validate().is_err_and(|e| e.to_string().contains("designs.hard_switch")));
         let mut p = super::DesignParams::default();
         p.likelihood_library.k_translation_n_per_m = 0.0;
-        assert!(p.validate().is_err_and(|e| e.contains("designs.likelihood_library")));
+        assert!(p.validate().is_err_and(|e| e.to_string().contains("designs.likelihood_library")));
         let mut p = super::DesignParams::default();
         p.constant_stiffness.k_translation_n_per_m = -1.0;
-        assert!(p.validate().is_err_and(|e| e.contains("designs.constant_stiffness")));
+        assert!(p.validate().is_err_and(|e| e.to_string().contains("designs.constant_stiffness")));
         let mut p = super::DesignParams::default();
         p.paper.eta = 0.0;
-        assert!(p.validate().is_err_and(|e| e.contains("designs.paper")));
+        assert!(p.validate().is_err_and(|e| e.to_string().contains("designs.paper")));
     }
 }

@@ -16,6 +16,7 @@ use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 
 use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N};
+use crate::ranges::{self, ConfigError};
 
 /// The paper's fixture: the controller crate's MoE/PoE.
 pub struct Probabilistic<'f> {
@@ -94,13 +95,9 @@ impl Default for PaperParams {
 }
 
 impl PaperParams {
-    pub fn validate(&self) -> Result<(), String> {
-        // κ may be zero or negative (every precision above it stiffens); η must ramp upwards.
-        if self.kappa.is_finite() && self.kappa.abs() <= 1e12 && self.eta.is_finite() && self.eta > 0.0 && self.eta <= 1.0 {
-            Ok(())
-        } else {
-            Err(format!("designs.paper: kappa must be finite (|κ| ≤ 1e12) and eta within (0, 1], got {} and {}", self.kappa, self.eta))
-        }
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        ranges::KAPPA.check(self.kappa)?;
+        ranges::ETA.check(self.eta)
     }
 }
 
@@ -121,7 +118,7 @@ impl Default for ConstantStiffnessParams {
 }
 
 impl ConstantStiffnessParams {
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         super::validate_stiffness("constant_stiffness", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }
 }

@@ -20,6 +20,7 @@ use vfbench_controller::manifold::Pose;
 use vfbench_controller::ControllerError;
 
 use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
+use crate::ranges::{self, ConfigError};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -38,11 +39,8 @@ impl Default for ScaledSumParams {
 }
 
 impl ScaledSumParams {
-    pub fn validate(&self) -> Result<(), String> {
-        let ok = |v: f64, max: f64| v.is_finite() && v > 0.0 && v <= max;
-        if !ok(self.scale_length_m, 1.0) {
-            return Err(format!("designs.scaled_sum.scale_length_m must be within (0, 1] m, got {}", self.scale_length_m));
-        }
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        ranges::SCALE_LENGTH_M.check(self.scale_length_m)?;
         super::validate_stiffness("scaled_sum", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }
 }
@@ -54,7 +52,7 @@ pub struct ScaledSum {
 
 impl ScaledSum {
     pub fn new(p: &ScaledSumParams) -> Result<Self, ControllerError> {
-        p.validate().map_err(|reason| ControllerError::InvalidParameter { name: "scaled_sum", reason })?;
+        p.validate().map_err(|e| ControllerError::InvalidParameter { name: "scaled_sum", reason: e.to_string() })?;
         let (t, r) = (p.k_translation_n_per_m, p.k_rotation_nm_per_rad);
         Ok(ScaledSum { k: Matrix6::from_diagonal(&nalgebra::Vector6::new(t, t, 0.0, r, r, r)), scale_length_m: p.scale_length_m })
     }

@@ -16,6 +16,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::ranges::ConfigError;
+
 /// The ranges of one population. A range `[lo, hi]` is a uniform draw; the visual delay is a
 /// normal draw clamped to its range. Missing fields of a configuration take the default's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -108,7 +110,7 @@ impl Population {
     }
 
     /// A clear error for ranges no person can be drawn from.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         let ranges: [(&str, [f64; 2], f64); 16] = [
             ("hand_stiffness_n_per_m", self.hand_stiffness_n_per_m, 1e4),
             ("hand_stiffness_rot", self.hand_stiffness_rot, 100.0),
@@ -130,22 +132,34 @@ impl Population {
         for (name, [lo, hi], max) in ranges {
             // A range may be a point (lo = hi); a draw from it is that value.
             if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi && hi <= max) {
-                return Err(format!("population {:?}: {name} must be a range 0 < lo ≤ hi ≤ {max}, got [{lo}, {hi}]", self.name));
+                return Err(ConfigError::invalid(
+                    format!("trial.population.{name}"),
+                    format!("must be a range 0 < lo ≤ hi ≤ {max}, got [{lo}, {hi}] (population {:?})", self.name),
+                ));
             }
         }
         if self.insert_criterion[1] >= 1.0 {
-            return Err(format!("population {:?}: insert_criterion must stay below 1 (certainty is never reached)", self.name));
+            return Err(ConfigError::invalid(
+                "trial.population.insert_criterion",
+                format!("must stay below 1 (certainty is never reached) (population {:?})", self.name),
+            ));
         }
         let [dlo, dhi] = self.visual_delay_range_s;
         let ok = |v: f64| v.is_finite() && v >= 0.0;
         if !(ok(self.visual_delay_mean_s) && ok(self.visual_delay_sd_s) && (dlo..=dhi).contains(&self.visual_delay_mean_s)) {
-            return Err(format!(
-                "population {:?}: visual_delay_mean_s ({}) must lie within visual_delay_range_s [{dlo}, {dhi}] and its SD ({}) be ≥ 0",
-                self.name, self.visual_delay_mean_s, self.visual_delay_sd_s
+            return Err(ConfigError::invalid(
+                "trial.population.visual_delay_mean_s",
+                format!(
+                    "({} s) must lie within visual_delay_range_s [{dlo}, {dhi}] s and its SD ({} s) be ≥ 0 (population {:?})",
+                    self.visual_delay_mean_s, self.visual_delay_sd_s, self.name
+                ),
             ));
         }
         if !(self.fitts_b_scale.is_finite() && self.fitts_b_scale > 0.0 && self.fitts_b_scale <= 10.0) {
-            return Err(format!("population {:?}: fitts_b_scale must be within (0, 10], got {}", self.name, self.fitts_b_scale));
+            return Err(ConfigError::invalid(
+                "trial.population.fitts_b_scale",
+                format!("must be within (0, 10], got {} (population {:?})", self.fitts_b_scale, self.name),
+            ));
         }
         Ok(())
     }
@@ -199,12 +213,12 @@ mod tests {
     #[test]
     fn bad_ranges_are_refused_with_their_name() {
         let p = Population { tremor_rms_m: [2e-4, 1e-4], ..Population::default() };
-        assert!(p.validate().unwrap_err().contains("tremor_rms_m"));
+        assert!(p.validate().unwrap_err().to_string().contains("tremor_rms_m"));
         let p = Population { insert_criterion: [0.9, 1.0], ..Population::default() };
-        assert!(p.validate().unwrap_err().contains("insert_criterion"));
+        assert!(p.validate().unwrap_err().to_string().contains("insert_criterion"));
         let p = Population { visual_delay_mean_s: 0.5, ..Population::default() };
-        assert!(p.validate().unwrap_err().contains("visual_delay_mean_s"));
+        assert!(p.validate().unwrap_err().to_string().contains("visual_delay_mean_s"));
         let p = Population { fitts_b_scale: f64::NAN, ..Population::default() };
-        assert!(p.validate().unwrap_err().contains("fitts_b_scale"));
+        assert!(p.validate().unwrap_err().to_string().contains("fitts_b_scale"));
     }
 }

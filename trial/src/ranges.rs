@@ -1,0 +1,219 @@
+//! The valid range of every numeric trial setting, in one table ([`RANGES`]), and the one error
+//! a bad setting gives ([`ConfigError`]: the setting's path, its bounds and unit, the value).
+//!
+//! A path is the setting's place in a study configuration (`trial.time_limit_s`), the same
+//! path `vfbench sweep --vary` and `vfbench tune` name; an element of a list is `path[i]`. The
+//! bounds are physical or practical limits far above any study's values, low enough that a
+//! typo cannot allocate gigabytes or run for days. `TrialSettings::validate` checks every
+//! setting against its entry; `vfbench tune` refuses a search box outside it.
+
+/// A setting's valid values: `low ≤ v ≤ high` (or `low < v` where `low_open`), of `|v|` where
+/// `absolute` (offsets and errors of either sign).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub path: &'static str,
+    pub low: f64,
+    pub low_open: bool,
+    pub high: f64,
+    pub unit: &'static str,
+    pub absolute: bool,
+}
+
+/// Why a configuration cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// A number outside its range (or not finite).
+    #[error("{path} must be within {interval} {unit}, got {value}")]
+    OutOfRange { path: String, interval: String, unit: &'static str, value: f64 },
+    /// Settings that are each valid but not together, or a value that is not a number.
+    #[error("{path}: {reason}")]
+    Invalid { path: String, reason: String },
+}
+
+impl ConfigError {
+    /// An error of the setting at `path`.
+    pub fn invalid(path: impl Into<String>, reason: impl Into<String>) -> ConfigError {
+        ConfigError::Invalid { path: path.into(), reason: reason.into() }
+    }
+
+    /// The setting's path.
+    pub fn path(&self) -> &str {
+        match self {
+            ConfigError::OutOfRange { path, .. } | ConfigError::Invalid { path, .. } => path,
+        }
+    }
+}
+
+impl Range {
+    const fn open(path: &'static str, high: f64, unit: &'static str) -> Range {
+        Range { path, low: 0.0, low_open: true, high, unit, absolute: false }
+    }
+    const fn closed(path: &'static str, high: f64, unit: &'static str) -> Range {
+        Range { path, low: 0.0, low_open: false, high, unit, absolute: false }
+    }
+    const fn absolute(path: &'static str, high: f64, unit: &'static str) -> Range {
+        Range { path, low: 0.0, low_open: false, high, unit, absolute: true }
+    }
+
+    /// Whether `value` is valid (a NaN or an infinity never is).
+    pub fn contains(&self, value: f64) -> bool {
+        let v = if self.absolute { value.abs() } else { value };
+        let low_ok = if self.low_open { v > self.low } else { v >= self.low };
+        v.is_finite() && low_ok && v <= self.high
+    }
+
+    /// The range as written in errors: `(0, 3600]`, or `|v| ≤ 0.2`.
+    pub fn interval(&self) -> String {
+        if self.absolute {
+            format!("|v| ≤ {}", self.high)
+        } else {
+            format!("{}{}, {}]", if self.low_open { "(" } else { "[" }, self.low, self.high)
+        }
+    }
+
+    /// `Ok` when `value` is valid, else the error naming the path, bounds and unit.
+    pub fn check(&self, value: f64) -> Result<(), ConfigError> {
+        self.check_at(self.path, value)
+    }
+
+    /// [`Range::check`] for the setting at `path` (an element `path[i]`, or a population's
+    /// field under its own name).
+    pub fn check_at(&self, path: &str, value: f64) -> Result<(), ConfigError> {
+        if self.contains(value) {
+            Ok(())
+        } else {
+            Err(ConfigError::OutOfRange { path: path.to_string(), interval: self.interval(), unit: self.unit, value })
+        }
+    }
+
+    /// Every element of `values`, each as `path[i]`.
+    pub fn check_each(&self, values: &[f64]) -> Result<(), ConfigError> {
+        for (i, v) in values.iter().enumerate() {
+            self.check_at(&format!("{}[{i}]", self.path), *v)?;
+        }
+        Ok(())
+    }
+}
+
+pub const TIME_LIMIT_S: Range = Range::open("trial.time_limit_s", 3600.0, "s");
+pub const CAMERA_RATE_HZ: Range = Range::open("trial.camera_rate_hz", 1000.0, "Hz");
+pub const CAMERA_LATENCY_S: Range = Range::closed("trial.camera_latency_s", 10.0, "s");
+pub const START_HEIGHT_M: Range = Range::open("trial.start_height_m", 0.5, "m");
+pub const START_OFFSET_XY_M: Range = Range::absolute("trial.start_offset_xy_m", 0.2, "m");
+pub const GATING_LENGTH_XY_M: Range = Range::open("trial.gating_length_xy_m", 1.0, "m");
+pub const FITTS_B_S_PER_BIT: Range = Range::open("trial.calibration.fitts_b_s_per_bit", 10.0, "s/bit");
+pub const BLUR_SIGMA_PX: Range = Range::closed("trial.camera.blur_sigma_px", 20.0, "px");
+pub const NOISE_SIGMA: Range = Range::closed("trial.camera.noise_sigma", 128.0, "grey levels");
+pub const BOARD_HEIGHT_ERROR_M: Range = Range::absolute("trial.camera_calibration_error.board_height_m", 0.05, "m");
+pub const CAMERA_POSITION_ERROR_M: Range = Range::absolute("trial.camera_calibration_error.camera_position_m", 0.05, "m");
+pub const CAMERA_ROTATION_ERROR_DEG: Range = Range::absolute("trial.camera_calibration_error.camera_rotation_deg", 10.0, "°");
+pub const MISSED_FRAME_RATE: Range = Range::closed("trial.corruption.missed_frame_rate", 1.0, "(a probability)");
+pub const FALSE_POSITIVE_RATE: Range = Range::closed("trial.corruption.false_positive_rate", 1.0, "(a probability)");
+/// κ of (11) may be zero or negative (every precision above it stiffens).
+pub const KAPPA: Range = Range::absolute("trial.designs.paper.kappa", 1e12, "");
+/// η of (11) must ramp upwards.
+pub const ETA: Range = Range::open("trial.designs.paper.eta", 1.0, "");
+/// A design's spring: far above the paper's K of 1500 N/m and 20 N·m/rad.
+pub const K_TRANSLATION_N_PER_M: f64 = 1e5;
+pub const K_ROTATION_NM_PER_RAD: f64 = 1e3;
+pub const SCALE_LENGTH_M: Range = Range::open("trial.designs.scaled_sum.scale_length_m", 1.0, "m");
+pub const TANK_J: Range = Range::closed("trial.designs.hard_switch.tank_max_j", 100.0, "J");
+pub const HYSTERESIS_M: Range = Range::closed("trial.designs.hard_switch.hysteresis_m", 0.1, "m");
+pub const MEMORY_S: Range = Range::closed("trial.designs.likelihood_library.memory_s", 60.0, "s");
+pub const FADE_M: Range = Range::closed("trial.designs.likelihood_library.fade_m", 0.2, "m");
+
+/// The spring constants of the design `design` (`trial.designs.NAME`).
+pub fn stiffness_ranges(design: &'static str) -> Option<[Range; 2]> {
+    let (t, r) = match design {
+        "constant_stiffness" => {
+            ("trial.designs.constant_stiffness.k_translation_n_per_m", "trial.designs.constant_stiffness.k_rotation_nm_per_rad")
+        }
+        "hard_switch" => ("trial.designs.hard_switch.k_translation_n_per_m", "trial.designs.hard_switch.k_rotation_nm_per_rad"),
+        "likelihood_library" => {
+            ("trial.designs.likelihood_library.k_translation_n_per_m", "trial.designs.likelihood_library.k_rotation_nm_per_rad")
+        }
+        "scaled_sum" => ("trial.designs.scaled_sum.k_translation_n_per_m", "trial.designs.scaled_sum.k_rotation_nm_per_rad"),
+        _ => return None,
+    };
+    Some([Range::open(t, K_TRANSLATION_N_PER_M, "N/m"), Range::open(r, K_ROTATION_NM_PER_RAD, "N·m/rad")])
+}
+
+/// Every numeric trial setting with a range (the designs' springs through [`stiffness_ranges`]).
+pub const RANGES: &[Range] = &[
+    TIME_LIMIT_S,
+    CAMERA_RATE_HZ,
+    CAMERA_LATENCY_S,
+    START_HEIGHT_M,
+    START_OFFSET_XY_M,
+    GATING_LENGTH_XY_M,
+    FITTS_B_S_PER_BIT,
+    BLUR_SIGMA_PX,
+    NOISE_SIGMA,
+    BOARD_HEIGHT_ERROR_M,
+    CAMERA_POSITION_ERROR_M,
+    CAMERA_ROTATION_ERROR_DEG,
+    MISSED_FRAME_RATE,
+    FALSE_POSITIVE_RATE,
+    KAPPA,
+    ETA,
+    SCALE_LENGTH_M,
+    TANK_J,
+    HYSTERESIS_M,
+    MEMORY_S,
+    FADE_M,
+];
+
+/// The range of the setting at `path` (an element `path[i]` has its list's range), if the
+/// table has one.
+pub fn of(path: &str) -> Option<Range> {
+    let base = path.split_once('[').map_or(path, |(b, _)| b);
+    RANGES.iter().copied().find(|r| r.path == base).or_else(|| {
+        ["constant_stiffness", "hard_switch", "likelihood_library", "scaled_sum"]
+            .into_iter()
+            .filter_map(stiffness_ranges)
+            .flatten()
+            .find(|r| r.path == base)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn open_closed_and_absolute_bounds_are_as_written() {
+        assert!(!TIME_LIMIT_S.contains(0.0) && TIME_LIMIT_S.contains(1e-9) && TIME_LIMIT_S.contains(3600.0));
+        assert!(!TIME_LIMIT_S.contains(3600.0 + 1e-6) && !TIME_LIMIT_S.contains(f64::NAN) && !TIME_LIMIT_S.contains(f64::INFINITY));
+        assert!(CAMERA_LATENCY_S.contains(0.0) && !CAMERA_LATENCY_S.contains(-1e-12));
+        assert!(START_OFFSET_XY_M.contains(-0.2) && START_OFFSET_XY_M.contains(0.2) && !START_OFFSET_XY_M.contains(-0.21));
+        let e = TIME_LIMIT_S.check(-1.0).unwrap_err();
+        assert_eq!(e.to_string(), "trial.time_limit_s must be within (0, 3600] s, got -1");
+        assert_eq!(START_OFFSET_XY_M.check_each(&[0.0, 0.3]).unwrap_err().path(), "trial.start_offset_xy_m[1]");
+    }
+
+    #[test]
+    fn every_path_is_a_setting_of_the_default_configuration_and_its_default_is_valid() {
+        // The default trial settings as a study configuration's `trial` (serde, not this table).
+        let trial = serde_json::to_value(crate::TrialSettings::default()).unwrap();
+        let mut paths: Vec<Range> = RANGES.to_vec();
+        for d in ["constant_stiffness", "hard_switch", "likelihood_library", "scaled_sum"] {
+            paths.extend(stiffness_ranges(d).unwrap());
+        }
+        for r in paths {
+            let mut node = &trial;
+            for key in r.path.strip_prefix("trial.").unwrap().split('.') {
+                node = node.get(key).unwrap_or_else(|| panic!("{} is not a trial setting", r.path));
+            }
+            let values: Vec<f64> = match node {
+                serde_json::Value::Array(a) => a.iter().map(|v| v.as_f64().unwrap()).collect(),
+                v => vec![v.as_f64().unwrap_or_else(|| panic!("{} is not a number", r.path))],
+            };
+            for v in values {
+                assert!(r.contains(v), "{}: the default {v} is outside {}", r.path, r.interval());
+            }
+            assert_eq!(of(r.path), Some(r));
+        }
+        assert_eq!(of("trial.start_offset_xy_m[1]"), Some(START_OFFSET_XY_M));
+        assert_eq!(of("trial.no_such"), None);
+    }
+}
