@@ -1,6 +1,9 @@
 //! The `vfbench` binary on bad input: every case exits with a clear one-line error chain (no
 //! backtrace, even with RUST_BACKTRACE=1) before doing any work, and a closed stdout ends quietly.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::process::{Command, Stdio};
 
 fn vfbench(args: &[&str]) -> (i32, String, String) {

@@ -2,6 +2,9 @@
 //! Run: `cargo bench -p vfbench-controller --bench tick`. Figures are recorded in
 //! results/bench/controller.md.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -1,4 +1,7 @@
 //! Shared test helpers (included with `mod common;`).
+
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 #![allow(dead_code)]
 
 use nalgebra::Vector3;

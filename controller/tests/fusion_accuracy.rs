@@ -6,6 +6,9 @@
 //! References are computed outside the code under test: in the eigenbasis shared by the
 //! experts' covariances the product is a per-axis weighted mean, evaluated here in scalars.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use common::down_pose;

@@ -1,5 +1,8 @@
 //! MLE (5)–(6) against samples of a known Gaussian; density (4) analytic values.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use nalgebra::{Matrix6, Vector3, Vector6};

@@ -1,5 +1,8 @@
 //! Axioms of the R³ × S³ operations (property tests) and the transport's geometry.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use approx::assert_relative_eq;

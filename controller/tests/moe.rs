@@ -2,6 +2,9 @@
 //! variable stiffness, on the backplane layout of the simulated study (sockets A–F, B and D turned
 //! by 180°).
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use common::down_pose;

@@ -2,6 +2,9 @@
 //! Allocations are counted per thread: the test harness's other threads (output capture, timers)
 //! allocate too, and must not be charged to the tick.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

@@ -1,6 +1,9 @@
 //! Product of experts (16), the Section VI-D check, EM and GMR on R¹ × R³ × S³, and the
 //! trajectory fixture.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use common::down_pose;

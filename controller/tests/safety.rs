@@ -1,5 +1,8 @@
 //! Whatever the input, a tick returns a finite, bounded wrench or a typed error; it never panics.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use common::*;

@@ -1,5 +1,8 @@
 //! Teleoperation coupling (1)–(2), τ = Jᵀw, the ref. [3] baseline, and connector tracking.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 
 use common::down_pose;

@@ -2,6 +2,9 @@
 //! synthetic view of five connectors 10 cm away with 4×4-supersampled edges.
 //! Run: `cargo bench -p vfbench-detector --bench frame`; figures in results/bench/detector.md.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use std::hint::black_box;

@@ -2,6 +2,9 @@
 //! 10 cm away, connectors drawn with 4×4 supersampling (soft, anti-aliased borders), clutter that
 //! must not be detected. Ground truth: the drawn poses.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

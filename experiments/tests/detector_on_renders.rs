@@ -2,6 +2,9 @@
 //! accuracy at 10 cm, spread growing with distance, polarity never confused, graceful degradation
 //! with tilt. (The full table: `vfbench eval-detector`, detector/README.md.)
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use vfbench_detector::DetectorParams;
 use vfbench_experiments::detector_eval::{evaluate_view, upper_median as median, Lighting, Lights, View, ViewResult};
 use vfbench_sim::{Renderer, Sim};

@@ -11,6 +11,9 @@
 //!
 //! `VFBENCH_BLESS=1 cargo test --release -p vfbench --test regression` rewrites the baseline.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use serde::{Deserialize, Serialize};
 use vfbench_report::report::{summarise, ConditionSummary};
 use vfbench_study::study::{run_study, RunOptions, StudyConfig};

@@ -2,6 +2,9 @@
 //! duplicating, a failing or panicking trial recorded and the study going on, a bad
 //! configuration refused before any work, counterbalanced orders.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 

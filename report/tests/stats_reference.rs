@@ -1,6 +1,9 @@
 //! The statistics of Table II against pingouin 0.7 and scipy on a committed dataset:
 //! `results/reference/stats_reference.py` wrote the input CSV and the reference JSON.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use serde_json::Value;
 use vfbench_report::stats::{friedman, rm_anova_two_way, wilcoxon};
 

@@ -1,6 +1,9 @@
 //! Bad input gives typed errors carrying MuJoCo's message; MuJoCo's default handler (which
 //! exits the process) never runs, so each of these tests returning at all is part of the check.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use vfbench_sim::{ElementKind, RenderError, Renderer, Sim, SimError};
 
 /// Steps until the first error, at most `steps` times.

@@ -3,6 +3,9 @@
 //! full depth or stops on the socket rim, depending on its misalignment. Ground truth: the plug's
 //! slide joint (z = 0 is full depth) and the socket geometry in `vfbench_sim::models::cubesat`.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use vfbench_sim::models::cubesat::{CAVITY_DEPTH_M, CHAMFER_M, CLEARANCE_M};
 use vfbench_sim::Sim;
 

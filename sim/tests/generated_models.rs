@@ -2,6 +2,9 @@
 //! Regenerate with `VFBENCH_BLESS=1 cargo test -p vfbench-sim --test generated_models`
 //! (or `vfbench gen-models`).
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 #[test]
 fn committed_models_match_the_generator() {
     let root = vfbench_sim::repo_root();

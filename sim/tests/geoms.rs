@@ -1,6 +1,9 @@
 //! The geoms a recording draws are the model's: shapes and sizes as the MJCF writes them, poses
 //! that move with the arm.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use approx::assert_relative_eq;
 use vfbench_sim::{GeomShape, Sim};
 

@@ -1,6 +1,9 @@
 //! Off-screen rendering against ground truth from the simulator: projected socket positions,
 //! ray–plane distances, and an unchanged physics state.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use nalgebra::{Point3, Vector3};
 use vfbench_sim::models::cubesat;
 use vfbench_sim::{ArmVector, Channels, Frame, Renderer, Sim};

@@ -1,6 +1,9 @@
 //! Every scene in `scenes/` loads and survives 2 s of random controls without a MuJoCo warning
 //! (the Menagerie test). Plus the gravity-compensation and Jacobian checks on the study scene.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use approx::assert_relative_eq;
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use rand::{Rng, SeedableRng};

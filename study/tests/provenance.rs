@@ -2,6 +2,9 @@
 //! another git repository (or from none), the recorded revision is vfbench's.
 //! (One test in its own binary: it changes the process's working directory.)
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 #[test]
 fn the_revision_is_vfbenchs_whatever_the_working_directory() {
     let root = vfbench_sim::repo_root();

@@ -1,6 +1,9 @@
 //! The camera model on one 640 × 480 frame (blur σ = 1.2 px and noise σ = 2 grey levels, the
 //! defaults): `cargo bench -p vfbench --bench camera`.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::SeedableRng;
 use vfbench_trial::camera::{CameraModel, Sensor};

@@ -5,6 +5,9 @@
 //! where most connectors are in view), each timed in turn.
 //! Run: `cargo bench -p vfbench --bench frame_detection`; figures in results/bench/detector.md.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::SeedableRng;
 use vfbench_detector::DetectorParams;

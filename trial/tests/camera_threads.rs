@@ -3,6 +3,9 @@
 //! no latency (delivery in the capture's own tick), the default 33 ms, and a latency of many
 //! frames in flight. Its own file: the switch is process-wide.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use vfbench_trial::camera_pipeline::set_threaded;
 use vfbench_trial::demos::load_fixtures;
 use vfbench_trial::{run_trial, Condition, Outputs, TrialConfig};

@@ -5,6 +5,9 @@
 //!
 //! The trials use the calibrated operator with a 45 s limit.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use vfbench_trial::demos::load_fixtures;
 use vfbench_trial::{run_trial, Condition, Fixtures, Metrics, Outputs, TrialConfig};
 

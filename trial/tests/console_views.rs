@@ -2,6 +2,9 @@
 //! poses and intrinsics are the renderer's, and what the occlusion model calls hidden by the
 //! tool is what the rendered depth shows in front.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use nalgebra::{Point3, Vector2};
 use vfbench_sim::models::cubesat;
 use vfbench_sim::{Channels, Renderer, Sim};

@@ -9,6 +9,9 @@
 //!   away lengthens it;
 //! - every look and sub-movement is counted, and the same seed gives the same person and acts.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use nalgebra::{Vector2, Vector3, Vector6};
 use vfbench_controller::manifold::{Pose, Quat};
 use vfbench_trial::operator::{Calibration, Operator, Participant, Phase, Senses};

@@ -7,6 +7,9 @@
 //! - its decisions do not change when the simulator poses outside its senses (the socket's
 //!   true pose, the remote tool's pose) are perturbed, and do change when a reading does.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use nalgebra::{Vector3, Vector6};
 use vfbench_controller::manifold::Pose;
 use vfbench_sim::models::cubesat;

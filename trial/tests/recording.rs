@@ -1,6 +1,9 @@
 //! A rerun recording of a short trial, read back: every entity the recording promises is there
 //! with the archetype it should have, at the rates of `recording.rs`.
 
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::collections::BTreeMap;
 
 use vfbench_trial::recording::{read_back, IMAGE_PERIOD_S, STATE_PERIOD_S};
