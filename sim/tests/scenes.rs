@@ -1,5 +1,6 @@
-//! Every scene in `scenes/` loads and survives 2 s of random controls without a MuJoCo warning
-//! (the Menagerie test). Plus the gravity-compensation and Jacobian checks on the study scene.
+//! Every scene in `scenes/` and every model folder's `models/NAME/scene.xml` loads and survives
+//! 2 s of random controls without a MuJoCo warning (the Menagerie test); every model folder has
+//! its scene and its picture. Plus the gravity-compensation and Jacobian checks on the study scene.
 
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -10,14 +11,31 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use vfbench_sim::{ArmVector, Sim};
 
-fn scene_files() -> Vec<std::path::PathBuf> {
-    let dir = vfbench_sim::repo_root().join("scenes");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect("scenes/ exists")
+fn xml_files(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().map(|x| x == "xml").unwrap_or(false))
         .collect();
     files.sort();
+    files
+}
+
+/// The model folders: those of models/ that hold MJCF (common/ holds only shared options).
+fn model_folders() -> Vec<std::path::PathBuf> {
+    let dir = vfbench_sim::repo_root().join("models");
+    let mut folders: Vec<_> = std::fs::read_dir(&dir)
+        .expect("models/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir() && p.file_name().is_some_and(|n| n != "common") && !xml_files(p).is_empty())
+        .collect();
+    folders.sort();
+    folders
+}
+
+fn scene_files() -> Vec<std::path::PathBuf> {
+    let mut files = xml_files(&vfbench_sim::repo_root().join("scenes"));
+    files.extend(model_folders().into_iter().map(|f| f.join("scene.xml")));
     files
 }
 
@@ -29,6 +47,23 @@ fn there_are_scenes() {
 }
 
 #[test]
+fn every_model_folder_has_its_scene_readme_and_picture() {
+    let folders = model_folders();
+    let names: Vec<String> = folders.iter().map(|f| f.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, ["cubesat", "lwr"]);
+    for folder in folders {
+        let name = folder.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(folder.join("scene.xml").is_file(), "{name}: no scene.xml");
+        assert!(folder.join("README.md").is_file(), "{name}: no README.md");
+        // The picture: a 640×480 PNG (`vfbench render --scene models/NAME/scene.xml --camera overview`).
+        let png = std::fs::read(folder.join(format!("{name}.png"))).unwrap_or_else(|e| panic!("{name}: no {name}.png: {e}"));
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png is not a PNG");
+        let (w, h) = (u32::from_be_bytes(png[16..20].try_into().unwrap()), u32::from_be_bytes(png[20..24].try_into().unwrap()));
+        assert_eq!((w, h), (640, 480), "{name}.png");
+    }
+}
+
+#[test]
 fn every_scene_steps_two_seconds_under_random_controls_without_warnings() {
     for path in scene_files() {
         let mut sim = Sim::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -36,7 +71,7 @@ fn every_scene_steps_two_seconds_under_random_controls_without_warnings() {
         let ranges = sim.ctrl_ranges();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut ctrl = vec![0.0; ranges.len()];
-        let steps = (2.0 / sim.timestep_secs()).round() as usize;
+        let steps = (2.0 / sim.timestep_s()).round() as usize;
         for k in 0..steps {
             if k % 10 == 0 {
                 for (c, &(lo, hi)) in ctrl.iter_mut().zip(&ranges) {
@@ -64,7 +99,7 @@ fn gravity_compensation_holds_each_flange_within_a_millimetre_for_two_seconds() 
         let mut sim = study_scene();
         let arm = sim.arm(prefix).unwrap();
         let start = sim.site_pose(arm.flange_site()).unwrap().translation.vector;
-        let steps = (2.0 / sim.timestep_secs()).round() as usize;
+        let steps = (2.0 / sim.timestep_s()).round() as usize;
         let mut worst = 0.0f64;
         for _ in 0..steps {
             let s = sim.arm_state(&arm).unwrap();
