@@ -27,6 +27,7 @@ use vfbench_study::study::{StudyConfig, TrialRecord, TABLE_I};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::config::{CouplingFeedback, SwitchTrigger};
 use vfbench_trial::metrics::Metrics;
+use vfbench_trial::table::Decimals3;
 
 /// The paper's gating length l_x = l_y of (8) (m), VI-C.
 pub const PAPER_GATING_LENGTH_M: f64 = 0.06;
@@ -411,43 +412,48 @@ pub fn write_outputs(out: &Path, design: &Design, run: &Run, command: &str, wall
 /// One row per trial: the variant, the new target, the trial's plan and what the experiment
 /// reads of it.
 pub fn write_trials_csv(path: &Path, records: &[(Variant, char, TrialRecord)]) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    w.write_record([
-        "variant",
-        "to",
-        "id",
-        "participant",
-        "condition",
-        "seed",
-        "participant_seed",
-        "success",
-        "reason",
-        "switched_at_s",
-        "time_after_switch_s",
-        "jams",
-        "effort_n_s",
-    ])?;
-    let opt = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_default();
-    for (variant, to, r) in records {
+    let rows: Vec<TrialRow> = records.iter().map(|(variant, to, r)| TrialRow::of(*variant, *to, r)).collect();
+    let template_record = TrialRecord::template();
+    vfbench_trial::table::write_csv(path, &TrialRow::of(Variant::Study, 'A', &template_record), &rows, &[])
+}
+
+/// A row of flexibility.csv; its columns are its fields (`table.rs`).
+#[derive(Serialize)]
+struct TrialRow<'a> {
+    variant: &'static str,
+    to: char,
+    id: &'a str,
+    participant: usize,
+    condition: &'static str,
+    seed: u64,
+    participant_seed: u64,
+    success: bool,
+    reason: String,
+    switched_at_s: Option<Decimals3>,
+    time_after_switch_s: Option<Decimals3>,
+    jams: Option<u32>,
+    effort_n_s: Option<Decimals3>,
+}
+
+impl<'a> TrialRow<'a> {
+    fn of(variant: Variant, to: char, r: &'a TrialRecord) -> TrialRow<'a> {
         let m = r.metrics.as_ref();
-        w.write_record([
-            variant.name().to_string(),
-            to.to_string(),
-            r.plan.id.clone(),
-            r.plan.participant.to_string(),
-            r.plan.condition.name().to_string(),
-            r.plan.seed.to_string(),
-            r.plan.participant_seed.to_string(),
-            r.success().to_string(),
-            r.reason().to_string(),
-            opt(m.and_then(|m| m.switched_at_s)),
-            opt(m.and_then(|m| m.time_after_switch_s())),
-            m.map(|m| m.jams.to_string()).unwrap_or_default(),
-            opt(m.map(|m| m.effort_n_s)),
-        ])?;
+        TrialRow {
+            variant: variant.name(),
+            to,
+            id: &r.plan.id,
+            participant: r.plan.participant,
+            condition: r.plan.condition.name(),
+            seed: r.plan.seed,
+            participant_seed: r.plan.participant_seed,
+            success: r.success(),
+            reason: r.reason().to_string(),
+            switched_at_s: m.and_then(|m| m.switched_at_s).map(Decimals3),
+            time_after_switch_s: m.and_then(|m| m.time_after_switch_s()).map(Decimals3),
+            jams: m.map(|m| m.jams),
+            effort_n_s: m.map(|m| Decimals3(m.effort_n_s)),
+        }
     }
-    w.flush()?;
-    Ok(())
 }
 
 #[cfg(test)]

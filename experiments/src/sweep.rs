@@ -25,6 +25,7 @@ use vfbench_report::stats::cluster_interval;
 use vfbench_study::study::{StudyConfig, TrialRecord};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::metrics::Metrics;
+use vfbench_trial::table::Decimals3;
 
 /// One varied parameter: its path and its values, in the order given.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -413,40 +414,44 @@ pub fn write_points_csv(path: &Path, rows: &[PointRow]) -> Result<()> {
 
 /// One row per trial of every point: the point, the trial's plan and its main metrics.
 pub fn write_trials_csv(path: &Path, points: &[(Point, Vec<TrialRecord>)]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
-    w.write_record([
-        "point",
-        "id",
-        "participant",
-        "condition",
-        "seed",
-        "participant_seed",
-        "success",
-        "reason",
-        "manipulation_time_s",
-        "effort_n_s",
-        "jams",
-    ])?;
-    for (point, records) in points {
-        for r in records {
-            let m = r.metrics.as_ref();
-            w.write_record([
-                point.name.clone(),
-                r.plan.id.clone(),
-                r.plan.participant.to_string(),
-                r.plan.condition.name().to_string(),
-                r.plan.seed.to_string(),
-                r.plan.participant_seed.to_string(),
-                r.success().to_string(),
-                r.reason().to_string(),
-                m.and_then(|m| m.manipulation_time_s).map(|v| format!("{v:.3}")).unwrap_or_default(),
-                m.map(|m| format!("{:.3}", m.effort_n_s)).unwrap_or_default(),
-                m.map(|m| m.jams.to_string()).unwrap_or_default(),
-            ])?;
+    let rows: Vec<TrialRow> = points.iter().flat_map(|(point, records)| records.iter().map(|r| TrialRow::of(&point.name, r))).collect();
+    let template_record = TrialRecord::template();
+    vfbench_trial::table::write_csv(path, &TrialRow::of("", &template_record), &rows, &[])
+}
+
+/// A row of a sweep's trials.csv; its columns are its fields (`table.rs`).
+#[derive(Serialize)]
+struct TrialRow<'a> {
+    point: &'a str,
+    id: &'a str,
+    participant: usize,
+    condition: &'static str,
+    seed: u64,
+    participant_seed: u64,
+    success: bool,
+    reason: String,
+    manipulation_time_s: Option<Decimals3>,
+    effort_n_s: Option<Decimals3>,
+    jams: Option<u32>,
+}
+
+impl<'a> TrialRow<'a> {
+    fn of(point: &'a str, r: &'a TrialRecord) -> TrialRow<'a> {
+        let m = r.metrics.as_ref();
+        TrialRow {
+            point,
+            id: &r.plan.id,
+            participant: r.plan.participant,
+            condition: r.plan.condition.name(),
+            seed: r.plan.seed,
+            participant_seed: r.plan.participant_seed,
+            success: r.success(),
+            reason: r.reason().to_string(),
+            manipulation_time_s: m.and_then(|m| m.manipulation_time_s).map(Decimals3),
+            effort_n_s: m.map(|m| Decimals3(m.effort_n_s)),
+            jams: m.map(|m| m.jams),
         }
     }
-    w.flush()?;
-    Ok(())
 }
 
 /// Figures: for each varied parameter, each measure against its values, one series per

@@ -72,6 +72,17 @@ pub fn write_csv<T: Serialize>(path: &Path, template: &T, rows: &[T], transparen
     Ok(())
 }
 
+/// A number written with three decimals (`27.370`): the per-trial CSVs' cells for seconds,
+/// N·s and the like, a millisecond or a thousandth being far below what a trial resolves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decimals3(pub f64);
+
+impl Serialize for Decimals3 {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&format!("{:.3}", self.0))
+    }
+}
+
 /// Deserialises an f64 that serde_json wrote as null because it was NaN (or ±∞): JSON has no
 /// such numbers, so a NaN mean of no values must read back as NaN, not fail.
 pub fn f64_or_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
