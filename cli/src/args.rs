@@ -191,7 +191,7 @@ pub struct TrialArgs {
     pub rrd: Option<PathBuf>,
     /// End the recording at this simulated time (s; the trial runs on): the viewer, which
     /// follows the data's end, opens at this moment (e.g. for a screenshot).
-    #[arg(long, requires = "rrd", value_parser = parse_positive_secs)]
+    #[arg(long, requires = "rrd", value_parser = parse_positive_s)]
     pub rrd_until_s: Option<f64>,
     /// The participant's seed (a study's trials.csv lists it; with --seed this reruns one
     /// trial of a study with default settings).
@@ -406,7 +406,7 @@ pub fn parse_size(s: &str) -> Result<[u32; 2], String> {
 }
 
 /// A finite, positive number of seconds.
-pub fn parse_positive_secs(s: &str) -> Result<f64, String> {
+pub fn parse_positive_s(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
         Ok(v) => Err(format!("{v} s: expected a finite time above 0 s")),

@@ -13,7 +13,7 @@ use vfbench_sim::{ArmId, Channels, Renderer, Sim};
 
 use vfbench_report::stats::mean;
 use vfbench_trial::camera::CameraModel;
-use vfbench_trial::detection::{detect_in_world, housing_top_z_m, ToolMask};
+use vfbench_trial::detection::{detect_in_world, housing_top_z_m, DetectorSetup, ToolMask};
 pub use vfbench_trial::lighting::{Lighting, Lights};
 pub use vfbench_trial::placement::{place, tool_pose, View};
 
@@ -47,19 +47,36 @@ fn to_pose(iso: &Isometry3<f64>) -> Pose {
     Pose::new(iso.translation.vector, Quat::from_nalgebra(&iso.rotation))
 }
 
+/// What the evaluation renders with: the scene, a 640×480 renderer, the remote arm that holds the
+/// camera and the scene's lights as written.
+pub struct Rig {
+    pub sim: Sim,
+    pub renderer: Renderer,
+    pub arm: ArmId,
+    pub lights: Lights,
+}
+
+impl Rig {
+    pub fn load(scene: &std::path::Path) -> Result<Rig> {
+        let sim = Sim::load(scene)?;
+        let arm = sim.arm("remote_")?;
+        let lights = Lights::of(&sim)?;
+        let renderer = Renderer::new(&sim, 640, 480)?;
+        Ok(Rig { sim, renderer, arm, lights })
+    }
+}
+
 /// Renders CAM1 for a view under a lighting and compares every detection with the sockets.
-#[allow(clippy::too_many_arguments)]
 pub fn evaluate_view(
-    sim: &mut Sim,
-    renderer: &mut Renderer,
-    arm: &ArmId,
-    lights: &Lights,
+    rig: &mut Rig,
     params: &DetectorParams,
     camera: &CameraModel,
     seed: u64,
     view: &View,
     lighting: Lighting,
 ) -> Result<ViewResult> {
+    let Rig { sim, renderer, arm, lights } = rig;
+    let (sim, arm, lights) = (&mut *sim, &*arm, &*lights);
     place(sim, arm, view)?;
     lights.apply(sim, lighting)?;
     let cam = sim.camera("cam1")?;
@@ -70,7 +87,8 @@ pub fn evaluate_view(
     let ee = sim.site_pose(arm.ee_site())?;
     let mask = ToolMask::new(&frame, &ee, 2.0);
     let mut sensor = vfbench_trial::camera::Sensor::new(*camera);
-    let dets = detect_in_world(&frame, &mut sensor, &mut Vec::new(), &mut rng, params, housing_top_z_m(), Some(&mask))?;
+    let setup = DetectorSetup { params, top_z_world: housing_top_z_m(), mask: Some(&mask) };
+    let dets = detect_in_world(&frame, &mut sensor, &mut Vec::new(), &mut rng, setup)?;
     let detect_ms = t.elapsed().as_secs_f64() * 1e3;
     let truths: Vec<(char, Isometry3<f64>)> =
         cubesat::SOCKETS.iter().map(|s| Ok((s.label, sim.body_pose(sim.body(&format!("socket_{}", s.label))?)?))).collect::<Result<_>>()?;
@@ -133,31 +151,18 @@ pub struct EvalReport {
 }
 
 pub fn run(scene: &std::path::Path, quick: bool) -> Result<EvalReport> {
-    let mut sim = Sim::load(scene)?;
-    let arm = sim.arm("remote_")?;
-    let lights = Lights::of(&sim)?;
-    let mut renderer = Renderer::new(&sim, 640, 480)?;
+    let mut rig = Rig::load(scene)?;
     let params = DetectorParams::default();
     let camera = CameraModel::default();
     let mut views = Vec::new();
     for (i, (view, lighting)) in grid(quick).into_iter().enumerate() {
-        views.push(evaluate_view(&mut sim, &mut renderer, &arm, &lights, &params, &camera, i as u64, &view, lighting)?);
+        views.push(evaluate_view(&mut rig, &params, &camera, i as u64, &view, lighting)?);
     }
     let mut tilt_sweep = Vec::new();
     let step = if quick { 20 } else { 5 };
     for tilt in (0..=60).step_by(step) {
         let view = View { x_m: 0.0, y_m: 0.0, ee_height_m: 0.10, yaw_deg: 0.0, tilt_deg: tilt as f64 };
-        tilt_sweep.push(evaluate_view(
-            &mut sim,
-            &mut renderer,
-            &arm,
-            &lights,
-            &params,
-            &camera,
-            1000 + tilt as u64,
-            &view,
-            Lighting::Nominal,
-        )?);
+        tilt_sweep.push(evaluate_view(&mut rig, &params, &camera, 1000 + tilt as u64, &view, Lighting::Nominal)?);
     }
     Ok(EvalReport { provenance: vfbench_study::provenance::Provenance::collect(), views, tilt_sweep })
 }

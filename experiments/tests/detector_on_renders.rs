@@ -6,38 +6,15 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use vfbench_detector::DetectorParams;
-use vfbench_experiments::detector_eval::{evaluate_view, upper_median as median, Lighting, Lights, View, ViewResult};
-use vfbench_sim::{Renderer, Sim};
+use vfbench_experiments::detector_eval::{evaluate_view, upper_median as median, Lighting, Rig, View, ViewResult};
 use vfbench_trial::camera::CameraModel;
 
-struct Bench {
-    sim: Sim,
-    renderer: Renderer,
-    arm: vfbench_sim::ArmId,
-    lights: Lights,
+fn bench() -> Rig {
+    Rig::load(&vfbench_sim::default_scene_path()).unwrap()
 }
 
-fn bench() -> Bench {
-    let sim = Sim::load(vfbench_sim::default_scene_path()).unwrap();
-    let arm = sim.arm("remote_").unwrap();
-    let lights = Lights::of(&sim).unwrap();
-    let renderer = Renderer::new(&sim, 640, 480).unwrap();
-    Bench { sim, renderer, arm, lights }
-}
-
-fn eval(b: &mut Bench, view: View, lighting: Lighting, seed: u64) -> ViewResult {
-    evaluate_view(
-        &mut b.sim,
-        &mut b.renderer,
-        &b.arm,
-        &b.lights,
-        &DetectorParams::default(),
-        &CameraModel::default(),
-        seed,
-        &view,
-        lighting,
-    )
-    .unwrap()
+fn eval(b: &mut Rig, view: View, lighting: Lighting, seed: u64) -> ViewResult {
+    evaluate_view(b, &DetectorParams::default(), &CameraModel::default(), seed, &view, lighting).unwrap()
 }
 
 fn view(ee_height_m: f64, yaw_deg: f64, tilt_deg: f64) -> View {
@@ -69,7 +46,7 @@ fn at_ten_centimetres_every_detection_is_within_a_millimetre_and_a_degree() {
 fn sample_spread_grows_with_distance() {
     // The spread itself (metres), median over connectors and views.
     let mut b = bench();
-    let metric = |b: &mut Bench, h: f64, lighting: Lighting| {
+    let metric = |b: &mut Rig, h: f64, lighting: Lighting| {
         let (mut s, mut a) = (Vec::new(), Vec::new());
         for (i, yaw) in [0.0, 30.0, 180.0, -45.0].into_iter().enumerate() {
             let r = eval(b, view(h, yaw, 0.0), lighting, 200 + i as u64);

@@ -45,8 +45,8 @@ pub enum SimError {
     NotAOneDofJoint { name: String },
     #[error("actuator '{name}' does not drive joint '{joint}' directly")]
     ActuatorMismatch { name: String, joint: String },
-    #[error("simulation became unstable at t = {time_secs} s ({warning}); MuJoCo reset the state, call reset() to go on")]
-    Unstable { time_secs: f64, warning: String },
+    #[error("simulation became unstable at t = {time_s} s ({warning}); MuJoCo reset the state, call reset() to go on")]
+    Unstable { time_s: f64, warning: String },
     #[error("a previous MuJoCo error left the simulation unusable; call reset() first")]
     Poisoned,
     #[error("non-finite value given for {what}")]

@@ -92,7 +92,7 @@ pub struct Frame {
     /// Pose of the optical camera frame (OpenCV: x right, y down, z forward) in the world.
     pub world_from_camera: Isometry3<f64>,
     /// Simulated time at which the frame was taken.
-    pub time_secs: f64,
+    pub time_s: f64,
 }
 
 impl Frame {
@@ -163,7 +163,7 @@ pub struct Snapshot {
     taken: bool,
     fovy_deg: f64,
     world_from_camera: Isometry3<f64>,
-    time_secs: f64,
+    time_s: f64,
 }
 
 // SAFETY: the scene's buffers are MuJoCo allocations owned by this value alone (freed in Drop),
@@ -202,7 +202,7 @@ impl Snapshot {
             taken: false,
             fovy_deg: 0.0,
             world_from_camera: Isometry3::identity(),
-            time_secs: 0.0,
+            time_s: 0.0,
         }
     }
 
@@ -224,14 +224,14 @@ impl Snapshot {
         }
         self.fovy_deg = sim.camera_fovy_deg(cam)?;
         self.world_from_camera = optical_from_mujoco(sim.camera_pose_mujoco(cam)?);
-        self.time_secs = sim.time_secs();
+        self.time_s = sim.time_s();
         self.taken = true;
         Ok(())
     }
 
     /// Simulated time of the instant taken.
-    pub fn time_secs(&self) -> f64 {
-        self.time_secs
+    pub fn time_s(&self) -> f64 {
+        self.time_s
     }
 }
 
@@ -464,7 +464,7 @@ impl Renderer {
         }
         frame.intrinsics = Some(PinholeIntrinsics::from_fovy(snapshot.fovy_deg, w, h));
         frame.world_from_camera = snapshot.world_from_camera;
-        frame.time_secs = snapshot.time_secs;
+        frame.time_s = snapshot.time_s;
         Ok(())
     }
 

@@ -52,7 +52,7 @@ fn last_mujoco_warning() -> String {
 /// A MuJoCo warning raised during a call, with the simulated time it was raised at.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimWarning {
-    pub time_secs: f64,
+    pub time_s: f64,
     pub message: String,
 }
 
@@ -337,7 +337,7 @@ impl Sim {
         // SAFETY: reads a counter of the C shim; no MuJoCo state is touched.
         let warnings_after = unsafe { sys::guard::vf_warning_counter() };
         if warnings_after != warnings_before {
-            sim.warnings.push(SimWarning { time_secs: 0.0, message: last_mujoco_warning() });
+            sim.warnings.push(SimWarning { time_s: 0.0, message: last_mujoco_warning() });
         }
         sim.refresh()?;
         Ok(sim)
@@ -547,16 +547,16 @@ impl Sim {
         if self.poisoned {
             return Err(SimError::Poisoned);
         }
-        let time_before = self.time_secs();
+        let time_before = self.time_s();
         // SAFETY: model and data are valid and belong together; the guard turns MuJoCo errors into rc.
         let rc = unsafe { sys::guard::vf_step2(self.raw_model(), self.raw_data()) };
         self.check_guard(rc)?;
         self.collect_warnings()?;
         // MuJoCo's own reset (after a bad acceleration) also clears the warning counters, so a
         // second instability can leave them as they were; the time going back gives it away.
-        if self.time_secs() < time_before {
+        if self.time_s() < time_before {
             self.poisoned = true;
-            return Err(SimError::Unstable { time_secs: time_before, warning: "MuJoCo reset the state (time went back)".into() });
+            return Err(SimError::Unstable { time_s: time_before, warning: "MuJoCo reset the state (time went back)".into() });
         }
         self.read_contacts();
         // SAFETY: model and data are valid and belong together; the guard turns MuJoCo errors into rc.
@@ -607,7 +607,7 @@ impl Sim {
     }
 
     fn collect_warnings(&mut self) -> Result<(), SimError> {
-        let time_secs = self.time_secs();
+        let time_s = self.time_s();
         let mut unstable = None;
         for i in 0..sys::mjNWARNING as usize {
             let number = self.d().warning[i].number;
@@ -617,7 +617,7 @@ impl Sim {
                 if matches!(i as u32, sys::mjWARN_BADQACC | sys::mjWARN_BADQPOS | sys::mjWARN_BADQVEL) {
                     unstable = Some(message.clone());
                 }
-                self.warnings.push(SimWarning { time_secs, message });
+                self.warnings.push(SimWarning { time_s, message });
             }
         }
         match unstable {
@@ -625,7 +625,7 @@ impl Sim {
                 // The state MuJoCo left is its reset, not this trajectory's: nothing may go on
                 // from it unnoticed.
                 self.poisoned = true;
-                Err(SimError::Unstable { time_secs, warning })
+                Err(SimError::Unstable { time_s, warning })
             }
             None => Ok(()),
         }
@@ -655,10 +655,10 @@ impl Sim {
         self.refresh()
     }
 
-    pub fn time_secs(&self) -> f64 {
+    pub fn time_s(&self) -> f64 {
         self.d().time
     }
-    pub fn timestep_secs(&self) -> f64 {
+    pub fn timestep_s(&self) -> f64 {
         self.m().opt.timestep
     }
     pub fn nq(&self) -> usize {

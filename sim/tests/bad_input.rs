@@ -40,7 +40,7 @@ fn a_timestep_that_is_not_positive_is_refused() {
         let path = temp_scene(&format!("timestep_{name}.xml"), &format!(r#"<mujoco><option timestep="{dt}"/><worldbody/></mujoco>"#));
         match Sim::load(&path) {
             Err(SimError::Load { message, .. }) => assert!(message.contains("timestep"), "{name}: {message}"),
-            Ok(sim) => panic!("{name}: loaded with timestep {}", sim.timestep_secs()),
+            Ok(sim) => panic!("{name}: loaded with timestep {}", sim.timestep_s()),
             Err(other) => assert!(other.to_string().contains("timestep"), "{name}: {other}"),
         }
     }

@@ -38,7 +38,7 @@ fn push_plug(offset_y_m: f64, yaw_deg: f64, push_n: f64, secs: f64) -> Outcome {
     sim.set_ctrl(syaw, yaw).unwrap();
     sim.set_ctrl(push, -push_n).unwrap();
     sim.refresh().unwrap();
-    let steps = (secs / sim.timestep_secs()).round() as usize;
+    let steps = (secs / sim.timestep_s()).round() as usize;
     let mut min_z = f64::INFINITY;
     for _ in 0..steps {
         sim.step().expect("step");

@@ -337,7 +337,7 @@ fn a_snapshot_drawn_on_another_thread_is_the_frame_of_its_instant() {
     let drawn: Vec<Frame> = done.iter().collect();
     assert_eq!(drawn.len(), expected.len());
     for (i, (a, b)) in drawn.iter().zip(&expected).enumerate() {
-        assert_eq!(a.time_secs, b.time_secs, "frame {i}");
+        assert_eq!(a.time_s, b.time_s, "frame {i}");
         assert_eq!(a.world_from_camera, b.world_from_camera, "frame {i}");
         assert!(a.rgb == b.rgb && a.depth_m == b.depth_m, "frame {i} differs");
     }

@@ -29,7 +29,7 @@ use nalgebra::Isometry3;
 use vfbench_detector::{DetectorError, DetectorParams};
 use vfbench_sim::{CameraId, Channels, Frame, RenderError, Renderer, Sim, Snapshot};
 
-use crate::detection::{detect_in_world_from, housing_top_z_m, ToolMask, WorldDetection};
+use crate::detection::{detect_in_world_from, housing_top_z_m, DetectorSetup, ToolMask, WorldDetection};
 use crate::metrics::StageCosts;
 
 static THREADED: AtomicBool = AtomicBool::new(true);
@@ -76,9 +76,7 @@ impl FrameDetector {
             &mut self.sensor,
             gray,
             &mut self.rng,
-            &self.params,
-            housing_top_z_m() + self.board_height_error_m,
-            Some(&reject),
+            DetectorSetup { params: &self.params, top_z_world: housing_top_z_m() + self.board_height_error_m, mask: Some(&reject) },
         )
     }
 }
@@ -240,7 +238,6 @@ impl CameraPipeline {
     /// Captures camera `cam` of `sim` now into `frame` (a reused buffer, as `gray`), with the
     /// end-effector pose of this instant. Inline, the render's cost goes into `costs` now;
     /// threaded, when the frame is taken.
-    #[allow(clippy::too_many_arguments)]
     pub fn capture(
         &mut self,
         sim: &mut Sim,

@@ -144,6 +144,15 @@ fn signed_inside_distance(hull: &[(f64, f64)], p: (f64, f64)) -> f64 {
     inside
 }
 
+/// What the detector is told for a frame: its parameters, the housings' top height in the world
+/// (the plane of Algorithm 1's pose method) and the tool mask, if any.
+#[derive(Clone, Copy)]
+pub struct DetectorSetup<'a> {
+    pub params: &'a DetectorParams,
+    pub top_z_world: f64,
+    pub mask: Option<&'a ToolMask>,
+}
+
 /// Runs the camera model and Algorithm 1 on a frame and expresses the samples in the world.
 /// Detections that touch the tool mask (partly hidden by the tool) are dropped.
 pub fn detect_in_world(
@@ -151,26 +160,22 @@ pub fn detect_in_world(
     sensor: &mut Sensor,
     gray: &mut Vec<u8>,
     rng: &mut impl rand::Rng,
-    params: &DetectorParams,
-    top_z_world: f64,
-    mask: Option<&ToolMask>,
+    setup: DetectorSetup,
 ) -> Result<Vec<WorldDetection>, DetectorError> {
-    detect_in_world_from(frame, &frame.world_from_camera, sensor, gray, rng, params, top_z_world, mask)
+    detect_in_world_from(frame, &frame.world_from_camera, sensor, gray, rng, setup)
 }
 
 /// [`detect_in_world`] with the camera pose the detector believes (`world_from_camera`), which a
 /// calibration error makes differ from the frame's true one.
-#[allow(clippy::too_many_arguments)]
 pub fn detect_in_world_from(
     frame: &Frame,
     world_from_camera: &Isometry3<f64>,
     sensor: &mut Sensor,
     gray: &mut Vec<u8>,
     rng: &mut impl rand::Rng,
-    params: &DetectorParams,
-    top_z_world: f64,
-    mask: Option<&ToolMask>,
+    setup: DetectorSetup,
 ) -> Result<Vec<WorldDetection>, DetectorError> {
+    let DetectorSetup { params, top_z_world, mask } = setup;
     let k = frame.intrinsics.ok_or_else(|| DetectorError::InvalidParams("frame without intrinsics".into()))?;
     frame.gray_into(gray);
     sensor.apply(gray, frame.width as usize, frame.height as usize, rng)?;

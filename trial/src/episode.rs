@@ -162,7 +162,7 @@ impl<'f> Episode<'f> {
             }
             None => None,
         };
-        let dt_s = sim.timestep_secs();
+        let dt_s = sim.timestep_s();
         Ok(Episode {
             steps: (settings.time_limit_s / dt_s).round() as u64,
             dt_s,
@@ -204,7 +204,7 @@ impl<'f> Episode<'f> {
 
     /// One millisecond of the loop. Returns why the trial ended, if it did.
     pub fn tick(&mut self) -> Result<Option<End>> {
-        let t = self.sim.time_secs();
+        let t = self.sim.time_s();
         self.switch_target_if_due(t)?;
         let obs = self.observe()?;
         self.keep_path(t, &obs);
@@ -218,7 +218,8 @@ impl<'f> Episode<'f> {
             console.observe(t, to_isometry(&obs.x_ee));
         }
         let w_hand = self.operator.act(&mut Senses {
-            time_secs: t,
+            time_s: t,
+            dt_s: self.dt_s,
             target_truth: &self.task.target_site,
             target_layout: &self.task.target_layout,
             eyes: self.console.as_mut().map(|c| c as &mut dyn Eyes),
@@ -278,7 +279,7 @@ impl<'f> Episode<'f> {
         let c0 = Instant::now();
         let vision_target = self.perception.vision_target().copied();
         let input = FixtureInput {
-            t_s: self.sim.time_secs(),
+            t_s: self.sim.time_s(),
             dt_s: self.dt_s,
             x_ee: &obs.x_ee,
             v_ee: &obs.v_ee,
@@ -307,7 +308,7 @@ impl<'f> Episode<'f> {
     fn score(&mut self, t: f64, obs: &Observation, fixture: &FixtureForces, w_hand: &Vector6<f64>) -> Result<Option<End>> {
         let warnings = self.sim.take_warnings();
         for w in &warnings {
-            log::warn!("t {:.3} s: MuJoCo warning: {}", w.time_secs, w.message);
+            log::warn!("t {:.3} s: MuJoCo warning: {}", w.time_s, w.message);
         }
         self.metrics.observe(
             &TickSample {
@@ -334,7 +335,7 @@ impl<'f> Episode<'f> {
     fn finish(mut self, end: End) -> Result<TrialResult> {
         self.perception.finish(&mut self.costs)?;
         if let Some(rec) = self.recorder.take() {
-            rec.finish(self.sim.time_secs(), self.sim.contact(self.contact)?.net_force_n)?;
+            rec.finish(self.sim.time_s(), self.sim.contact(self.contact)?.net_force_n)?;
         }
         let remote = self.sim.arm_state(&self.remote)?;
         let tip = remote.world_from_ee.translation.vector;
@@ -346,7 +347,7 @@ impl<'f> Episode<'f> {
         self.metrics.time_to_first_detection_s = self.perception.first_detection_s;
         self.metrics.detector_errors = self.perception.errors.detector;
         self.metrics.mle_errors = self.perception.errors.mle;
-        self.metrics.finish(&self.running, self.sim.time_secs(), [tip.x, tip.y], &at_end);
+        self.metrics.finish(&self.running, self.sim.time_s(), [tip.x, tip.y], &at_end);
         Ok(TrialResult {
             metrics: self.metrics,
             participant: self.operator.participant,

@@ -125,7 +125,7 @@ impl Perception {
         }
         self.next_capture_s += self.capture_period_s;
         let world_from_ee_at_capture = sim.site_pose(self.ee_site)?;
-        self.pending_s.push_back(sim.time_secs());
+        self.pending_s.push_back(sim.time_s());
         let frame = self.spare.pop().unwrap_or_default();
         let gray = self.spare_gray.pop().unwrap_or_default();
         self.pipeline.capture(sim, self.cam, world_from_ee_at_capture, frame, gray, costs)
@@ -156,11 +156,11 @@ impl Perception {
                 Vec::new()
             });
             self.corrupt(&mut dets);
-            if let Some(rec) = recorder.as_deref_mut().filter(|r| r.wants_image(frame.time_secs)) {
+            if let Some(rec) = recorder.as_deref_mut().filter(|r| r.wants_image(frame.time_s)) {
                 let connectors: Vec<Vec<[(f64, f64); 4]>> =
                     dets.iter().map(|d| d.detection.rects.iter().map(|r| r.corners_px).collect()).collect();
                 let view = crate::recording::CameraView {
-                    t_s: frame.time_secs,
+                    t_s: frame.time_s,
                     size_px: [frame.width, frame.height],
                     intrinsics: frame.intrinsics,
                     world_from_camera: frame.world_from_camera,

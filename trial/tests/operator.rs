@@ -74,7 +74,8 @@ fn run(seed: u64, fixture: Option<Fixture>, truth_at: impl Fn(f64) -> Pose) -> R
         let f_fix = fixture.map(|f| f.force(&x)).unwrap_or_else(Vector3::zeros);
         let felt = Vector6::new(f_fix.x, f_fix.y, f_fix.z, 0.0, 0.0, 0.0);
         let w = operator.act(&mut Senses {
-            time_secs: t,
+            time_s: t,
+            dt_s: DT_S,
             target_truth: &truth,
             target_layout: &s0,
             eyes: None,

@@ -63,7 +63,8 @@ fn run(seed: u64, geometry: &ViewGeometry, setup: &Setup) -> Run {
         let decoy_tool = Pose::new(x + setup.remote_ee_offset_m, s0.rotation);
         let twist = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
         let w = operator.act(&mut Senses {
-            time_secs: t,
+            time_s: t,
+            dt_s: DT_S,
             target_truth: &setup.senses_truth,
             target_layout: &layout,
             eyes: Some(&mut stage),

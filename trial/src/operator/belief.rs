@@ -39,8 +39,8 @@ impl AlignmentBelief {
 
     /// Time passes: the offset may have drifted (tremor, the coupling, a fixture's pull),
     /// s² ← s² + q Δt with q in m²/s.
-    pub fn diffuse(&mut self, q_m2_per_s: f64, dt_secs: f64) {
-        self.var_m2 += q_m2_per_s * dt_secs.max(0.0);
+    pub fn diffuse(&mut self, q_m2_per_s: f64, dt_s: f64) {
+        self.var_m2 += q_m2_per_s * dt_s.max(0.0);
     }
 
     /// The person moved the plug by `moved_m` (what they intended, known to them) with motor

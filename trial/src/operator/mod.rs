@@ -68,6 +68,13 @@ pub const PRE_INSERT_M: f64 = 0.015;
 /// fixture's pull move the plug without their command. Assumption: 0.1 mm/√s (0.1 mm in a
 /// second), of the size of the tremor.
 pub const DRIFT_M_PER_SQRT_S: f64 = 0.1e-3;
+/// The on-line correction's bound per axis (m). Assumption: a person servoing through a camera
+/// view corrects what is in the view; 2 cm is two thirds of the sockets' 30 mm spacing, so a
+/// correction never carries the plug to a neighbouring socket by itself.
+pub const MAX_CORRECTION_M: f64 = 0.02;
+/// How much older than the visual delay the kept history of seen poses reaches (s): enough for
+/// a delay drawn anywhere in the populations' ranges plus a look's fixation to find its image.
+pub const HISTORY_MARGIN_S: f64 = 0.4;
 /// A person gives up refining after this many looks in one alignment and inserts anyway.
 /// Assumption: patience of about ten seconds of looking.
 pub const MAX_LOOKS_PER_ALIGNMENT: u32 = 30;
@@ -143,7 +150,9 @@ enum AlignStep {
 
 /// What the operator senses of the world at one instant (built by the episode).
 pub struct Senses<'a> {
-    pub time_secs: f64,
+    pub time_s: f64,
+    /// The loop's period (s): the model's timestep; the on-line correction integrates over it.
+    pub dt_s: f64,
     /// The true insertion pose of the person's target: read only inside a look, through its
     /// error model ([`PerceptionMode::ErrorModel`] only).
     pub target_truth: &'a Pose,
@@ -579,14 +588,14 @@ impl Operator {
     /// with the console's views, of the hand's pose through the coupling (felt now; a look
     /// places CAM1 where the hand was when its image was taken).
     pub fn act(&mut self, s: &mut Senses) -> Vector6<f64> {
-        let t = s.time_secs;
+        let t = s.time_s;
         let geometry = self.geometry;
         let now = match geometry {
             Some(_) => self.input_from_remote.inverse().compose(s.input_ee),
             None => *s.remote_ee,
         };
         self.history.push_back((t, now));
-        while self.history.len() > 2 && self.history[1].0 < t - self.participant.visual_delay_s - 0.4 {
+        while self.history.len() > 2 && self.history[1].0 < t - self.participant.visual_delay_s - HISTORY_MARGIN_S {
             self.history.pop_front();
         }
         let seen = match geometry {
@@ -680,7 +689,6 @@ impl Operator {
         }
         let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
         // On-line visual correction: integrate the delayed error between intention and tool.
-        let dt = 1e-3;
         let err = cmd.position - seen.position;
         // Offsets below the just-noticeable one (taken equal to the perception error σ at this
         // height) are not corrected: near the target a fixture may pull the tool by less than
@@ -695,8 +703,8 @@ impl Operator {
         // the remote world, the frame the person reasons in through the camera views).
         let felt = self.input_from_remote.rotation.inv().rotate(&Vector3::new(s.felt_wrench[0], s.felt_wrench[1], 0.0));
         let felt_xy = Vector3::new(felt.x, felt.y, 0.0);
-        self.correction += (self.participant.visual_gain_per_s * excess + self.participant.yield_m_per_n_s * felt_xy) * dt;
-        self.correction = self.correction.map(|c| c.clamp(-0.02, 0.02));
+        self.correction += (self.participant.visual_gain_per_s * excess + self.participant.yield_m_per_n_s * felt_xy) * s.dt_s;
+        self.correction = self.correction.map(|c| c.clamp(-MAX_CORRECTION_M, MAX_CORRECTION_M));
         // Tremor: three independent sinusoids at the participant's frequency.
         let amp = self.participant.tremor_rms_m * std::f64::consts::SQRT_2;
         let w = 2.0 * std::f64::consts::PI * self.participant.tremor_hz;
