@@ -282,7 +282,8 @@ fn inference_md(s: &mut String, inf: &Inference) {
     }
 }
 
-/// The Markdown report.
+/// The Markdown report: the study's provenance, Table I beside the paper with what was fitted,
+/// the physical measures and where the time goes, Table II, the figures.
 pub fn markdown(
     manifest: &StudyManifest,
     summary: &[ConditionSummary],
@@ -291,8 +292,19 @@ pub fn markdown(
     records_wall_s: f64,
     figures: &[String],
 ) -> String {
-    let c = &manifest.config;
     let mut s = String::new();
+    header_md(&mut s, manifest, wall_s, records_wall_s);
+    table_i_md(&mut s, summary);
+    fitted_and_settings_md(&mut s, &manifest.config);
+    physical_md(&mut s, summary);
+    table_ii_md(&mut s, inferences);
+    figures_md(&mut s, figures);
+    s
+}
+
+/// The command, revision, size and wall times of the study, and its population if not the default.
+fn header_md(s: &mut String, manifest: &StudyManifest, wall_s: f64, records_wall_s: f64) {
+    let c = &manifest.config;
     let _ = writeln!(s, "# Simulated pilot study (Section VI-C)\n");
     let _ = writeln!(
         s,
@@ -319,6 +331,10 @@ pub fn markdown(
             c.trial.population.name
         );
     }
+}
+
+/// Table I: the simulation's rows beside the paper's.
+fn table_i_md(s: &mut String, summary: &[ConditionSummary]) {
     let _ = writeln!(s, "## Table I — simulation beside the paper\n");
     let _ = writeln!(
         s,
@@ -351,6 +367,10 @@ pub fn markdown(
             paper.map(|p| format!("{} ({})", p.sus.0, p.sus.1)).unwrap_or("–".into()),
         );
     }
+}
+
+/// What was fitted and what is predicted, the settings that differ from the paper, and why there is no TLX or SUS.
+fn fitted_and_settings_md(s: &mut String, c: &StudyConfig) {
     let calibration = &c.trial.calibration;
     let population = &c.trial.population;
     if *population == vfbench_trial::operator::Population::default() {
@@ -388,6 +408,10 @@ pub fn markdown(
          physical: the hand's effort, the jams, the contact forces, the time. The effort is a proxy of the physical \
          demand only, not of mental demand or frustration.\n"
     );
+}
+
+/// The physical measures per condition, the phases' times and the person's work, and the trials that did not insert.
+fn physical_md(s: &mut String, summary: &[ConditionSummary]) {
     let _ = writeln!(s, "| condition | final error median mm | peak contact median N | trajectory force at target N | first detection median s |\n|---|---:|---:|---:|---:|");
     for row in summary {
         let _ = writeln!(
@@ -434,6 +458,10 @@ pub fn markdown(
             failures.iter().map(|(id, why)| format!("{id} ({why})")).collect::<Vec<_>>().join(", ")
         );
     }
+}
+
+/// Table II: the paper's and the simulated tests.
+fn table_ii_md(s: &mut String, inferences: &[Inference]) {
     let _ = writeln!(s, "\n## Table II — repeated-measures ANOVA (Fixture × Run)\n");
     let _ = writeln!(s, "The paper's Table II:\n\n| variable | factor | df1 | df2 | F | p |\n|---|---|---|---|---:|---|");
     for r in PAPER_TABLE_II {
@@ -445,15 +473,18 @@ pub fn markdown(
          were on SUS, here they are on the same variables as the ANOVA, over each participant's mean per condition):"
     );
     for inf in inferences {
-        inference_md(&mut s, inf);
+        inference_md(s, inf);
     }
+}
+
+/// The report's figures with their captions.
+fn figures_md(s: &mut String, figures: &[String]) {
     if !figures.is_empty() {
         let _ = writeln!(s, "\n## Figures\n");
         for f in figures {
             let _ = writeln!(s, "![{f}]({f})\n\n*{}*\n", figure_caption(f));
         }
     }
-    s
 }
 
 /// What a reader should know to read each figure of the report.
