@@ -504,6 +504,38 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
             out.display()
         );
     }
+    check_or_write_manifest(config, out, options, &plan, command)?;
+    let in_shard = |i: usize| options.shard.is_none_or(|s| s.holds(i));
+    let mut done = read_own_records(&records_path, &plan, options)?;
+    rewrite_records(out, &records_path, &plan, &done)?;
+    let todo: Vec<&PlannedTrial> =
+        plan.iter().enumerate().filter(|(i, p)| in_shard(*i) && !done.contains_key(&p.id)).map(|(_, p)| p).collect();
+    if !done.is_empty() {
+        log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
+    }
+    let (reused, todo) = take_reusable(config, todo, &options.reuse, options.keep_forces, out)?;
+    if !reused.is_empty() {
+        log::info!(
+            "{} trials taken from {}",
+            reused.len(),
+            options.reuse.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        );
+        let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
+        for r in reused {
+            file.write_all((serde_json::to_string(&r)? + "\n").as_bytes())?;
+            done.insert(r.plan.id.clone(), r);
+        }
+        file.flush()?;
+    }
+    let planned_here = (0..plan.len()).filter(|&i| in_shard(i)).count();
+    run_trials(config, out, options, runner, &todo, planned_here, &mut done)?;
+    Ok(plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect())
+}
+
+/// A new folder gets the study's manifest (configuration, plan, provenance); an existing one
+/// must hold this very study (record format, shard, configuration).
+fn check_or_write_manifest(config: &StudyConfig, out: &Path, options: &RunOptions, plan: &[PlannedTrial], command: &str) -> Result<()> {
+    let manifest_path = out.join("study.json");
     if let Ok(text) = std::fs::read_to_string(&manifest_path) {
         let format = serde_json::from_str::<serde_json::Value>(&text).ok().and_then(|v| v.get("format").and_then(|f| f.as_u64()));
         if format != Some(RECORD_FORMAT as u64) {
@@ -536,13 +568,19 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
             binary_revision: Some(prov.binary_revision.to_string()),
             started_utc: prov.date_utc,
             command: command.into(),
-            plan: plan.clone(),
+            plan: plan.to_vec(),
             shard: options.shard,
         };
         std::fs::write(&manifest_path, serde_json::to_string_pretty(&manifest)?)?;
     }
-    let mut done = read_records(&records_path)?;
+    Ok(())
+}
+
+/// The folder's records, each checked to be a trial of this study (and of this shard) planned
+/// the same way; failed ones dropped when they are to be retried.
+fn read_own_records(records_path: &Path, plan: &[PlannedTrial], options: &RunOptions) -> Result<BTreeMap<String, TrialRecord>> {
     let in_shard = |i: usize| options.shard.is_none_or(|s| s.holds(i));
+    let mut done = read_records(records_path)?;
     for (id, r) in &done {
         match plan.iter().position(|p| &p.id == id) {
             Some(i) if !in_shard(i) => bail!(
@@ -567,39 +605,39 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
             log::info!("retrying {} failed trials", before - done.len());
         }
     }
-    // Rewrite the file without torn lines before appending: into a temporary file, renamed over
-    // the old one, so an interruption leaves either file whole.
+    Ok(done)
+}
+
+/// Rewrites the records file without torn lines before appending: into a temporary file,
+/// renamed over the old one, so an interruption leaves either file whole.
+fn rewrite_records(out: &Path, records_path: &Path, plan: &[PlannedTrial], done: &BTreeMap<String, TrialRecord>) -> Result<()> {
     {
         let tmp = out.join("trials.jsonl.tmp");
         let mut text = String::new();
-        for p in &plan {
+        for p in plan {
             if let Some(r) = done.get(&p.id) {
                 text.push_str(&serde_json::to_string(r)?);
                 text.push('\n');
             }
         }
         std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-        std::fs::rename(&tmp, &records_path).with_context(|| format!("replacing {}", records_path.display()))?;
+        std::fs::rename(&tmp, records_path).with_context(|| format!("replacing {}", records_path.display()))?;
     }
-    let todo: Vec<&PlannedTrial> =
-        plan.iter().enumerate().filter(|(i, p)| in_shard(*i) && !done.contains_key(&p.id)).map(|(_, p)| p).collect();
-    if !done.is_empty() {
-        log::info!("resuming, {} of {} trials already done", done.len(), plan.len());
-    }
-    let (reused, todo) = take_reusable(config, todo, &options.reuse, options.keep_forces, out)?;
-    if !reused.is_empty() {
-        log::info!(
-            "{} trials taken from {}",
-            reused.len(),
-            options.reuse.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
-        );
-        let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
-        for r in reused {
-            file.write_all((serde_json::to_string(&r)? + "\n").as_bytes())?;
-            done.insert(r.plan.id.clone(), r);
-        }
-        file.flush()?;
-    }
+    Ok(())
+}
+
+/// Runs `todo` on the options' workers, appending each record to trials.jsonl as it arrives
+/// (one whole line per write) and to `done`.
+fn run_trials(
+    config: &StudyConfig,
+    out: &Path,
+    options: &RunOptions,
+    runner: &Runner,
+    todo: &[&PlannedTrial],
+    planned_here: usize,
+    done: &mut BTreeMap<String, TrialRecord>,
+) -> Result<()> {
+    let records_path = out.join("trials.jsonl");
     let outputs_of = |p: &PlannedTrial| Outputs {
         record_forces: options.keep_forces,
         rrd_path: options.rrd.contains(&p.id).then(|| out.join("rrd").join(format!("{}.rrd", p.id))),
@@ -608,7 +646,6 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     if !options.rrd.is_empty() {
         std::fs::create_dir_all(out.join("rrd"))?;
     }
-    let planned_here = (0..plan.len()).filter(|&i| in_shard(i)).count();
     let progress = Progress::new(planned_here, done.len(), options.progress);
     let next = AtomicUsize::new(0);
     let (tx, rx) = std::sync::mpsc::channel::<TrialRecord>();
@@ -617,7 +654,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     std::thread::scope(|scope| -> Result<()> {
         for _ in 0..threads {
             let tx = tx.clone();
-            let (next, todo, outputs_of) = (&next, &todo, &outputs_of);
+            let (next, outputs_of) = (&next, &outputs_of);
             scope.spawn(move || loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(p) = todo.get(i) else { break };
@@ -638,7 +675,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         Ok(())
     })?;
     progress.finish();
-    Ok(plan.iter().filter_map(|p| done.get(&p.id).cloned()).collect())
+    Ok(())
 }
 
 /// Splits `todo` into the trials whose records another study folder already holds (same
