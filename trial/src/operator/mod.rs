@@ -589,8 +589,28 @@ impl Operator {
     /// places CAM1 where the hand was when its image was taken).
     pub fn act(&mut self, s: &mut Senses) -> Vector6<f64> {
         let t = s.time_s;
-        let geometry = self.geometry;
-        let now = match geometry {
+        let seen = self.see_the_tool(t, s);
+        let height = seen.position.z - s.board_z_m;
+        if self.retarget {
+            self.retarget = false;
+            self.start_approach(t, s, &seen, height);
+        }
+        self.step_phase(t, s, &seen, height);
+        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
+        self.correct_online(s, &cmd, &seen, height);
+        let mut goal_remote = Pose::new(cmd.position + self.correction + self.tremor_at(t), cmd.rotation);
+        if self.phase == Phase::Holding {
+            // Keep a light push into the socket.
+            goal_remote.position.z = self.perceived_target.position.z - 0.002;
+        }
+        self.hand_wrench(s, &self.input_from_remote.compose(&goal_remote))
+    }
+
+    /// Where the person sees the tool now, kept in the history of seen poses. With the error
+    /// model, the remote tool after the visual delay; with the console's views, the hand's pose
+    /// through the coupling.
+    fn see_the_tool(&mut self, t: f64, s: &Senses) -> Pose {
+        let now = match self.geometry {
             Some(_) => self.input_from_remote.inverse().compose(s.input_ee),
             None => *s.remote_ee,
         };
@@ -598,26 +618,31 @@ impl Operator {
         while self.history.len() > 2 && self.history[1].0 < t - self.participant.visual_delay_s - HISTORY_MARGIN_S {
             self.history.pop_front();
         }
-        let seen = match geometry {
+        match self.geometry {
             Some(_) => now,
             None => self.delayed_remote(t).unwrap_or(now),
-        };
-        let height = seen.position.z - s.board_z_m;
-        if self.retarget {
-            self.retarget = false;
-            self.yaw_evidence = (0.0, 0.0);
-            self.target_layout = *s.target_layout;
-            self.approach_sd_m = match (geometry, s.eyes.as_deref_mut()) {
-                (Some(g), Some(eyes)) => self.look_at_target_views(t, &g, eyes, s.board_z_m),
-                _ => self.look_at_target(t, s.target_truth, height),
-            };
-            let goal = above(&self.perceived_target, PRE_INSERT_M);
-            let from = self.plan.map(|p| p.at(t)).unwrap_or(seen);
-            self.plan_to(from, goal, t, 0.005);
-            self.phase = Phase::Approach;
-            self.phase_start = t;
         }
-        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
+    }
+
+    /// A new target: a look at it from afar, then the approach to above it.
+    fn start_approach(&mut self, t: f64, s: &mut Senses, seen: &Pose, height: f64) {
+        self.yaw_evidence = (0.0, 0.0);
+        self.target_layout = *s.target_layout;
+        self.approach_sd_m = match (self.geometry, s.eyes.as_deref_mut()) {
+            (Some(g), Some(eyes)) => self.look_at_target_views(t, &g, eyes, s.board_z_m),
+            _ => self.look_at_target(t, s.target_truth, height),
+        };
+        let goal = above(&self.perceived_target, PRE_INSERT_M);
+        let from = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
+        self.plan_to(from, goal, t, 0.005);
+        self.phase = Phase::Approach;
+        self.phase_start = t;
+    }
+
+    /// One step of the phases: approach and back-off end in an alignment, the alignment looks
+    /// and corrects, the insertion watches for a jam or the plug's arrival.
+    fn step_phase(&mut self, t: f64, s: &mut Senses, seen: &Pose, height: f64) {
+        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
         match self.phase {
             Phase::Approach => {
                 if self.plan.map(|p| p.done(t)).unwrap_or(true) {
@@ -631,64 +656,72 @@ impl Operator {
             }
             Phase::Align => match self.align {
                 AlignStep::Fixating { until_s } if t >= until_s => {
-                    let (look, true_offset) = match (geometry, s.eyes.as_deref_mut()) {
+                    let (look, true_offset) = match (self.geometry, s.eyes.as_deref_mut()) {
                         (Some(g), Some(eyes)) => (self.look_at_offset_views(t, &g, eyes, s.board_z_m), None),
                         _ => {
                             let true_offset = (seen.position - s.target_truth.position).xy();
-                            (self.look_at_offset(t, s.target_truth, &seen, height), Some(true_offset))
+                            (self.look_at_offset(t, s.target_truth, seen, height), Some(true_offset))
                         }
                     };
-                    self.after_look(t, look, true_offset, &seen, &cmd)
+                    self.after_look(t, look, true_offset, seen, &cmd)
                 }
                 AlignStep::Moving if self.plan.map(|p| p.done(t)).unwrap_or(true) => {
                     self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
                 }
                 _ => {}
             },
-            Phase::Insert => {
-                // Jam, as a person sees and feels it: the plug sits at the socket (within 2 mm
-                // above its rim or in it), the hand is ahead of it by more than 1.5 mm, and the
-                // plug has not gone down by 0.3 mm in the last 0.3 s — for 0.3 s. The plug's
-                // height: with the error model, the delayed true one; through the views, the
-                // socket's believed height plus the plug's height over it in the last look (a
-                // look per fixation while inserting).
-                let (plug_z, plug_z_before) = match (geometry, s.eyes.as_deref_mut()) {
-                    (Some(g), Some(eyes)) => self.watch_descent(t, &g, eyes),
-                    _ => (seen.position.z, self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen).position.z),
-                };
-                let lag = plug_z - cmd.position.z;
-                let above_target = plug_z - self.perceived_target.position.z;
-                let descent = plug_z_before - plug_z;
-                // Through the views the plug's height carries the look's error, which may leave it
-                // between "reached" and "held back": then the person's plan has ended, the plug does
-                // not go further and nothing holds the hand back, and they take it as in. And with
-                // the plan ended and the hand held back, it is a jam wherever the looks put the
-                // plug (it may sit on a housing's top, off the socket).
-                let plan_ended_in_views = geometry.is_some() && self.plan.is_none_or(|p| p.done(t));
-                let reached = above_target <= 0.0004 || (plan_ended_in_views && descent < 0.0003 && lag <= 0.0015);
-                let at_socket = above_target < vfbench_sim::models::cubesat::CAVITY_DEPTH_M + 0.002;
-                if reached {
-                    self.phase = Phase::Holding;
-                } else if lag > 0.0015 && descent < 0.0003 && (at_socket || plan_ended_in_views) {
-                    let since = *self.stall_since.get_or_insert(t);
-                    if t - since > 0.3 {
-                        self.jams += 1;
-                        let back = Pose::new(
-                            Vector3::new(seen.position.x, seen.position.y, self.perceived_target.position.z + PRE_INSERT_M),
-                            cmd.rotation,
-                        );
-                        self.plan_to(seen, back, t, 0.002);
-                        self.phase = Phase::BackOff;
-                        self.phase_start = t;
-                    }
-                } else {
-                    self.stall_since = None;
-                }
-            }
+            Phase::Insert => self.watch_insertion(t, s, seen, &cmd),
             Phase::Holding => {}
         }
-        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
-        // On-line visual correction: integrate the delayed error between intention and tool.
+    }
+
+    /// The insertion, watched: the plug's arrival ends it (holding), a jam backs off.
+    fn watch_insertion(&mut self, t: f64, s: &mut Senses, seen: &Pose, cmd: &Pose) {
+        let seen = *seen;
+        let geometry = self.geometry;
+        // Jam, as a person sees and feels it: the plug sits at the socket (within 2 mm
+        // above its rim or in it), the hand is ahead of it by more than 1.5 mm, and the
+        // plug has not gone down by 0.3 mm in the last 0.3 s — for 0.3 s. The plug's
+        // height: with the error model, the delayed true one; through the views, the
+        // socket's believed height plus the plug's height over it in the last look (a
+        // look per fixation while inserting).
+        let (plug_z, plug_z_before) = match (geometry, s.eyes.as_deref_mut()) {
+            (Some(g), Some(eyes)) => self.watch_descent(t, &g, eyes),
+            _ => (seen.position.z, self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen).position.z),
+        };
+        let lag = plug_z - cmd.position.z;
+        let above_target = plug_z - self.perceived_target.position.z;
+        let descent = plug_z_before - plug_z;
+        // Through the views the plug's height carries the look's error, which may leave it
+        // between "reached" and "held back": then the person's plan has ended, the plug does
+        // not go further and nothing holds the hand back, and they take it as in. And with
+        // the plan ended and the hand held back, it is a jam wherever the looks put the
+        // plug (it may sit on a housing's top, off the socket).
+        let plan_ended_in_views = geometry.is_some() && self.plan.is_none_or(|p| p.done(t));
+        let reached = above_target <= 0.0004 || (plan_ended_in_views && descent < 0.0003 && lag <= 0.0015);
+        let at_socket = above_target < vfbench_sim::models::cubesat::CAVITY_DEPTH_M + 0.002;
+        if reached {
+            self.phase = Phase::Holding;
+        } else if lag > 0.0015 && descent < 0.0003 && (at_socket || plan_ended_in_views) {
+            let since = *self.stall_since.get_or_insert(t);
+            if t - since > 0.3 {
+                self.jams += 1;
+                let back = Pose::new(
+                    Vector3::new(seen.position.x, seen.position.y, self.perceived_target.position.z + PRE_INSERT_M),
+                    cmd.rotation,
+                );
+                self.plan_to(seen, back, t, 0.002);
+                self.phase = Phase::BackOff;
+                self.phase_start = t;
+            }
+        } else {
+            self.stall_since = None;
+        }
+    }
+
+    /// On-line visual correction: integrates the (delayed) lateral error between intention and
+    /// tool beyond the just-noticeable one, and yields to the lateral force felt on the handle.
+    fn correct_online(&mut self, s: &Senses, cmd: &Pose, seen: &Pose, height: f64) {
         let err = cmd.position - seen.position;
         // Offsets below the just-noticeable one (taken equal to the perception error σ at this
         // height) are not corrected: near the target a fixture may pull the tool by less than
@@ -705,21 +738,21 @@ impl Operator {
         let felt_xy = Vector3::new(felt.x, felt.y, 0.0);
         self.correction += (self.participant.visual_gain_per_s * excess + self.participant.yield_m_per_n_s * felt_xy) * s.dt_s;
         self.correction = self.correction.map(|c| c.clamp(-MAX_CORRECTION_M, MAX_CORRECTION_M));
-        // Tremor: three independent sinusoids at the participant's frequency.
+    }
+
+    /// Tremor: three independent sinusoids at the participant's frequency.
+    fn tremor_at(&self, t: f64) -> Vector3<f64> {
         let amp = self.participant.tremor_rms_m * std::f64::consts::SQRT_2;
         let w = 2.0 * std::f64::consts::PI * self.participant.tremor_hz;
-        let tremor = Vector3::new(
+        Vector3::new(
             amp * (w * t + self.tremor_phase[0]).sin(),
             amp * (w * t * 1.07 + self.tremor_phase[1]).sin(),
             amp * (w * t * 0.93 + self.tremor_phase[2]).sin(),
-        );
-        let mut goal_remote = Pose::new(cmd.position + self.correction + tremor, cmd.rotation);
-        if self.phase == Phase::Holding {
-            // Keep a light push into the socket.
-            goal_remote.position.z = self.perceived_target.position.z - 0.002;
-        }
-        let goal = self.input_from_remote.compose(&goal_remote);
-        // Hand impedance on the handle.
+        )
+    }
+
+    /// The hand's impedance on the handle towards `goal` (input world frame).
+    fn hand_wrench(&self, s: &Senses, goal: &Pose) -> Vector6<f64> {
         let p = &self.participant;
         let dp = goal.position - s.input_ee.position;
         let force =
