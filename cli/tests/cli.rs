@@ -37,6 +37,18 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["trial", "--condition", "no-fixture", "--fitts-b-s-per-bit=-1"], "fitts_b_s_per_bit must be within");
     refused(&["study", "--threads", "0"], "0 is not in 1..=256");
     refused(&["study", "--participants", "100000"], "participants must be within 1..=1000");
+    // A --reuse folder that holds no study is refused by name before anything is written.
+    let fresh = std::env::temp_dir().join(format!("vfbench-cli-reuse-{}", std::process::id()));
+    for cmd in ["study", "sweep", "tune"] {
+        let out = fresh.join(cmd);
+        let mut args = vec![cmd, "--reuse", "results/no-such-study", "--out", out.to_str().unwrap()];
+        if cmd == "sweep" {
+            args.extend(["--vary", "trial.camera_latency_s=0.033"]);
+        }
+        refused(&args, "--reuse results/no-such-study: not a study folder");
+        assert!(!out.join("study.json").exists() && !out.join("config.json").exists(), "{cmd} wrote into {}", out.display());
+    }
+    let _ = std::fs::remove_dir_all(&fresh);
     refused(&["bench-loop", "--trials", "0"], "0 is not in 1..=100");
     refused(&["train-fixture", "--components", "0"], "0 is not in 1..=64");
     refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=10000");

@@ -79,10 +79,37 @@ pub fn ensure_writable(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Checks that every `--reuse` folder holds a study (its `study.json`), before any file is
+/// written: a folder that names nothing is refused, never skipped in silence.
+pub fn check_reuse(folders: &[std::path::PathBuf]) -> Result<()> {
+    for folder in folders {
+        if !folder.join("study.json").is_file() {
+            anyhow::bail!("--reuse {}: not a study folder (no study.json there)", folder.display());
+        }
+    }
+    Ok(())
+}
+
 /// Writes a report as `{name}.md` and `{name}.json` into `out`.
 pub fn write_report(out: &Path, name: &str, md: &str, report: &impl serde::Serialize) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     std::fs::write(out.join(format!("{name}.json")), serde_json::to_string_pretty(report)?)?;
     std::fs::write(out.join(format!("{name}.md")), md)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_reuse_folder_that_holds_no_study_is_refused_by_name() {
+        let empty = std::env::temp_dir().join(format!("vfbench-reuse-{}", std::process::id()));
+        std::fs::create_dir_all(&empty).unwrap();
+        let committed = vfbench_sim::repo_root().join("results/study");
+        assert!(super::check_reuse(std::slice::from_ref(&committed)).is_ok());
+        for bad in [empty.clone(), empty.join("missing")] {
+            let e = super::check_reuse(&[committed.clone(), bad.clone()]).unwrap_err().to_string();
+            assert!(e.contains(&bad.display().to_string()) && e.contains("not a study folder"), "{e}");
+        }
+        let _ = std::fs::remove_dir_all(&empty);
+    }
 }

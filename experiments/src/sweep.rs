@@ -137,11 +137,18 @@ pub fn points(base: &StudyConfig, varies: &[Vary]) -> Result<Vec<Point>> {
         if varies[..i].iter().any(|u| u.path == v.path) {
             bail!("{} is varied twice", v.path);
         }
+        // A value listed twice would be one point run (or read) twice and written twice.
+        for (j, value) in v.values.iter().enumerate() {
+            if v.values[..j].contains(value) {
+                bail!("{}: the value {} is listed twice", v.path, value_text(value));
+            }
+        }
     }
-    let count: usize = varies.iter().map(|v| v.values.len()).product();
-    if count > MAX_POINTS {
-        bail!("{count} points: at most {MAX_POINTS} in one sweep");
-    }
+    // The grid's size, checked: a product of user counts must not wrap past the bound.
+    let count = varies
+        .iter()
+        .try_fold(1usize, |n, v| n.checked_mul(v.values.len()).filter(|&n| n <= MAX_POINTS))
+        .ok_or_else(|| anyhow::anyhow!("more than {MAX_POINTS} points: at most {MAX_POINTS} in one sweep"))?;
     let base_json = serde_json::to_value(base)?;
     let mut out = Vec::with_capacity(count);
     for index in 0..count {
@@ -534,6 +541,20 @@ mod tests {
         expected.trial.camera_latency_s = 0.5;
         expected.trial.camera.blur_sigma_px = 0.0;
         assert_eq!(points[2].config, expected);
+    }
+
+    #[test]
+    fn a_value_listed_twice_and_a_grid_past_the_bound_are_refused() {
+        let base = StudyConfig::quick();
+        let twice: Vary = "trial.camera_latency_s=0.1,0.10".parse().unwrap();
+        let e = points(&base, &[twice]).unwrap_err().to_string();
+        assert!(e.contains("trial.camera_latency_s: the value 0.1 is listed twice"), "{e}");
+        // 5 × 5 × … values past MAX_POINTS, whose product is not computed unchecked.
+        let wide: Vec<Vary> = ["trial.camera_latency_s", "trial.camera_rate_hz", "trial.start_height_m", "trial.gating_length_xy_m"]
+            .iter()
+            .map(|p| format!("{p}={}", (1..=9).map(|i| format!("0.0{i}")).collect::<Vec<_>>().join(",")).parse().unwrap())
+            .collect();
+        assert!(points(&base, &wide).unwrap_err().to_string().contains("points: at most"));
     }
 
     #[test]

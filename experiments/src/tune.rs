@@ -236,7 +236,9 @@ impl TuneConfig {
             bail!("the training and held-out populations share {} seeds: choose another train.seed", shared.len());
         }
         let s = &self.search;
-        if s.population_size < 2 || s.generations == 0 || 1 + s.population_size * s.generations > MAX_EVALUATIONS {
+        // The evaluation count, checked: a product of user numbers must not wrap past the bound.
+        let evaluations = s.population_size.checked_mul(s.generations).and_then(|n| n.checked_add(1));
+        if s.population_size < 2 || s.generations == 0 || evaluations.is_none_or(|n| n > MAX_EVALUATIONS) {
             bail!("search: population_size ≥ 2, generations ≥ 1 and at most {MAX_EVALUATIONS} evaluations in all");
         }
         if !(s.initial_step > 0.0 && s.initial_step <= 1.0) {
@@ -601,6 +603,11 @@ mod tests {
         let mut c = TuneConfig::default();
         c.parameters[2].lower = -1.0;
         assert!(format!("{:#}", c.validate().unwrap_err()).contains("positive"));
+        // Counts whose product wraps (2⁶³ × 2 in a 64-bit usize) are refused, not run.
+        let mut c = TuneConfig::default();
+        c.search.population_size = 1 << 63;
+        c.search.generations = 2;
+        assert!(format!("{:#}", c.validate().unwrap_err()).contains("at most 500 evaluations"));
         // A box past the setting's range (ranges.rs: η within (0, 1]) is refused before any work.
         let mut c = TuneConfig::default();
         c.parameters[2].upper = 2.0;

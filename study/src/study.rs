@@ -463,7 +463,9 @@ pub fn read_forces(out: &Path, id: &str) -> Result<Vec<ForceSample>> {
 }
 
 /// Reads the finished trials of `trials.jsonl` (a torn last line from an interruption is
-/// skipped and its trial run again).
+/// skipped and its trial run again). Records are keyed by id: a second record of an id that is
+/// identical to the first is dropped with a note; one that differs is an error naming the id,
+/// the first differing field and both values (resume and merge read through here).
 pub fn read_records(path: &Path) -> Result<BTreeMap<String, TrialRecord>> {
     let mut done = BTreeMap::new();
     let text = match std::fs::read_to_string(path) {
@@ -476,13 +478,47 @@ pub fn read_records(path: &Path) -> Result<BTreeMap<String, TrialRecord>> {
             Ok(r) if r.metrics.is_none() && r.failure.is_none() => {
                 log::warn!("{}:{}: a record with neither metrics nor a failure skipped, its trial runs again", path.display(), i + 1)
             }
-            Ok(r) => {
-                done.insert(r.plan.id.clone(), r);
-            }
+            Ok(r) => match done.get(&r.plan.id) {
+                None => {
+                    done.insert(r.plan.id.clone(), r);
+                }
+                Some(first) => {
+                    let (a, b) = (serde_json::to_value(first)?, serde_json::to_value(&r)?);
+                    match first_difference(&a, &b, "") {
+                        None => log::info!("{}:{}: a second, identical record of {} dropped", path.display(), i + 1, r.plan.id),
+                        Some((field, was, now)) => bail!(
+                            "{}:{}: a second record of {} differs from the first in {field} ({was} there, {now} here): which one \
+                             is the trial's is unknown; delete the wrong line",
+                            path.display(),
+                            i + 1,
+                            r.plan.id
+                        ),
+                    }
+                }
+            },
             Err(e) => log::warn!("{}:{}: unreadable record skipped, its trial runs again ({e})", path.display(), i + 1),
         }
     }
     Ok(done)
+}
+
+/// The first field (a dotted path) where two records' JSON differ, with both values.
+fn first_difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Option<(String, serde_json::Value, serde_json::Value)> {
+    use serde_json::Value;
+    let join = |key: &str| if at.is_empty() { key.to_string() } else { format!("{at}.{key}") };
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            for (key, va) in x {
+                let vb = y.get(key).unwrap_or(&Value::Null);
+                if let Some(d) = first_difference(va, vb, &join(key)) {
+                    return Some(d);
+                }
+            }
+            y.iter().find(|(key, _)| !x.contains_key(*key)).map(|(key, vb)| (join(key), Value::Null, vb.clone()))
+        }
+        _ if a == b => None,
+        _ => Some((if at.is_empty() { "the record".into() } else { at.to_string() }, a.clone(), b.clone())),
+    }
 }
 
 /// Runs (or resumes) a study into `out`; returns every record in plan order.
@@ -829,6 +865,30 @@ pub fn default_out() -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_second_record_of_an_id_is_dropped_when_identical_and_refused_when_it_differs() {
+        let dir = std::env::temp_dir().join(format!("vfbench-records-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("trials.jsonl");
+        let mut r = TrialRecord::template();
+        r.plan.id = "p01-no-fixture-r1".into();
+        r.failure = None;
+        if let Some(m) = r.metrics.as_mut() {
+            m.effort_n_s = 45.0;
+        }
+        let line = serde_json::to_string(&r).unwrap();
+        std::fs::write(&path, format!("{line}\n{line}\n")).unwrap();
+        assert_eq!(read_records(&path).unwrap().len(), 1);
+        if let Some(m) = r.metrics.as_mut() {
+            m.effort_n_s = 999.0;
+        }
+        std::fs::write(&path, format!("{line}\n{}\n", serde_json::to_string(&r).unwrap())).unwrap();
+        let e = read_records(&path).unwrap_err().to_string();
+        let _ = std::fs::remove_dir_all(&dir);
+        assert!(e.contains("trials.jsonl:2: a second record of p01-no-fixture-r1 differs"), "{e}");
+        assert!(e.contains("metrics.effort_n_s (45.0 there, 999.0 here)"), "{e}");
+    }
 
     #[test]
     fn williams_orders_are_latin_and_balanced_for_carry_over() {

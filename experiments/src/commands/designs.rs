@@ -21,12 +21,13 @@ pub struct DesignsArgs {
 /// Runs the designs' study (`out/study`) and flexibility experiment (`out/flexibility`) and
 /// writes designs.{md,json}.
 pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
+    crate::batch::check_reuse(&args.reuse_study)?;
+    crate::batch::check_reuse(&args.reuse_flexibility)?;
     crate::batch::ensure_writable(out)?;
     let runner = batch.runner();
     let config = study();
     let folder = out.join("study");
-    let existing = |dirs: Vec<PathBuf>| dirs.into_iter().filter(|d| d.join("study.json").exists()).collect::<Vec<_>>();
-    let options = RunOptions { reuse: existing(args.reuse_study), keep_forces: true, ..batch.options() };
+    let options = RunOptions { reuse: args.reuse_study, keep_forces: true, ..batch.options() };
     log::info!("{} trials of every design into {}", config.plan().len(), folder.display());
     let (manifest, records) = run_or_read(&config, &folder, &options, &runner, &batch.command)?;
     vfbench_report::report::write_outputs(&folder, &manifest, &records, batch.wall_s(), true)?;
@@ -35,7 +36,7 @@ pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
     } else {
         let design = flexibility_design();
         let flex_out = out.join("flexibility");
-        let options = RunOptions { reuse: existing(args.reuse_flexibility), ..batch.options() };
+        let options = RunOptions { reuse: args.reuse_flexibility, ..batch.options() };
         let run = crate::flexibility::run(&design, &flex_out, &options, &runner, &batch.command)?;
         crate::flexibility::write_outputs(&flex_out, &design, &run, &batch.command, batch.wall_s())?;
         run.rows

@@ -12,6 +12,7 @@ use crate::flexibility::{run, write_outputs, Design};
 /// they are the same trials) and writes flexibility.{md,json}.
 pub fn execute(batch: &Batch, out: &Path, design: &Design, reuse: Vec<PathBuf>) -> Result<String> {
     design.validate().context("bad flexibility design")?;
+    crate::batch::check_reuse(&reuse)?;
     crate::batch::ensure_writable(out)?;
     let options = RunOptions { reuse, ..batch.options() };
     let done = run(design, out, &options, &batch.runner(), &batch.command)?;

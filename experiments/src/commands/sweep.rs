@@ -31,14 +31,14 @@ pub fn execute(batch: &Batch, base: &StudyConfig, out: &Path, args: SweepArgs) -
     base.validate().context("bad base configuration")?;
     // Every point is checked before any runs.
     let grid = points(base, &args.vary)?;
+    crate::batch::check_reuse(&args.reuse)?;
     crate::batch::ensure_writable(out)?;
     log::info!("{} points × {} trials into {}", grid.len(), base.plan().len(), out.display());
     if !args.merge_shards.is_empty() {
         let merged = merge_shards(base, &args.vary, out, &args.merge_shards)?;
         log::info!("merged the shards of {merged} points into {}", out.display());
     }
-    let reuse = args.reuse.into_iter().filter(|d| d.join("study.json").exists()).collect();
-    let options = RunOptions { shard: args.shard, reuse, ..batch.options() };
+    let options = RunOptions { shard: args.shard, reuse: args.reuse, ..batch.options() };
     let done = run(base, &args.vary, out, &options, &batch.runner(), &batch.command)?;
     if let Some(shard) = args.shard {
         let trials: usize = done.iter().map(|(_, r)| r.len()).sum();

@@ -14,6 +14,7 @@ use crate::tune::{best, held_out, markdown, search, write_history_csv, TuneConfi
 /// trials) and writes tune.{md,json}, history.csv and search.png.
 pub fn execute(batch: &Batch, out: &Path, tuning: &TuneConfig, reuse: Vec<PathBuf>) -> Result<String> {
     tuning.validate().context("bad tuning configuration")?;
+    crate::batch::check_reuse(&reuse)?;
     crate::batch::ensure_writable(out)?;
     let runner = batch.runner();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -34,8 +35,7 @@ pub fn execute(batch: &Batch, out: &Path, tuning: &TuneConfig, reuse: Vec<PathBu
     })?;
     let best = best(&history).context("no evaluation")?.clone();
     // The held-out population: the hand-set values (reused from the committed study) and the best.
-    let existing: Vec<PathBuf> = reuse.into_iter().filter(|d| d.join("study.json").exists()).collect();
-    let held_options = RunOptions { reuse: existing, ..batch.options() };
+    let held_options = RunOptions { reuse, ..batch.options() };
     let hand_study = tuning.at(&history[0].values, &tuning.held_out)?;
     let (_, hand_records) = run_or_read(&hand_study, &out.join("held_out/hand_set"), &held_options, &runner, &batch.command)?;
     let tuned_records = if best.index == 0 {
