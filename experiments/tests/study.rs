@@ -133,7 +133,7 @@ fn numbers_do_not_depend_on_threads_and_a_resume_recomputes_nothing() {
     let mut other = config.clone();
     other.seed = 2;
     let err = run_study(&other, &a, &opts(1), &runner, "test").unwrap_err().to_string();
-    assert!(err.contains("another configuration"), "{err}");
+    assert!(err.contains("another configuration (seed is 1 there, 2 here)"), "{err}");
 
     // A folder of the earlier record format is refused, not misread as failed trials.
     let manifest = a.join("study.json");

@@ -587,12 +587,11 @@ fn check_or_write_manifest(config: &StudyConfig, out: &Path, options: &RunOption
             bail!("{} holds {}, not {}; choose another --out", out.display(), name(old.shard), name(options.shard));
         }
         if old.config != *config {
-            bail!(
-                "{} holds a study with another configuration; choose another --out or delete it (old: {}, new: {})",
-                out.display(),
-                serde_json::to_string(&old.config)?,
-                serde_json::to_string(config)?
-            );
+            let (was, now) = (serde_json::to_value(&old.config)?, serde_json::to_value(config)?);
+            let what = first_difference(&was, &now, "")
+                .map(|(field, a, b)| format!("{field} is {a} there, {b} here"))
+                .unwrap_or_else(|| "they differ".into());
+            bail!("{} holds a study with another configuration ({what}); choose another --out or delete it", out.display());
         }
     } else {
         let prov = crate::provenance::Provenance::collect();
