@@ -402,7 +402,13 @@ pub struct GenModelsArgs {
 pub fn parse_size(s: &str) -> Result<[u32; 2], String> {
     let (w, h) = s.split_once('x').ok_or_else(|| format!("expected WIDTHxHEIGHT, got {s:?}"))?;
     let p = |v: &str| v.trim().parse::<u32>().map_err(|e| format!("{v:?}: {e}"));
-    Ok([p(w)?, p(h)?])
+    let [w, h] = [p(w)?, p(h)?];
+    // The models' offscreen buffer bounds every camera image (refused here, not by a child).
+    let [max_w, max_h] = vfbench_trial::config::MAX_CAMERA_SIZE_PX;
+    if w == 0 || h == 0 || w > max_w || h > max_h {
+        return Err(format!("{w}x{h}: must be within 1..={max_w} × 1..={max_h} px (the models' offscreen buffer)"));
+    }
+    Ok([w, h])
 }
 
 /// A finite, positive number of seconds.

@@ -84,6 +84,12 @@ fn batch(threads: Option<u16>) -> Result<Batch> {
 
 /// Renders one camera of the scene in its home pose (`vfbench render`).
 fn render(camera: &str, size_px: [u32; 2], out: &std::path::Path, depth_out: Option<PathBuf>, scene: PathBuf) -> Result<String> {
+    // Both outputs checked before anything is rendered or written.
+    for path in std::iter::once(out).chain(depth_out.as_deref()) {
+        if path.is_dir() {
+            bail!("{}: a folder, not an image file", path.display());
+        }
+    }
     let mut sim = Sim::load(&scene)?;
     sim.reset_to_keyframe("home").context("the scene needs a keyframe named 'home'")?;
     let cam = sim.camera(camera)?;

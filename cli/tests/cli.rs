@@ -37,6 +37,12 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["trial", "--condition", "no-fixture", "--fitts-b-s-per-bit=-1"], "fitts_b_s_per_bit must be within");
     refused(&["study", "--threads", "0"], "0 is not in 1..=256");
     refused(&["study", "--participants", "100000"], "participants must be within 1..=1000");
+    // A camera size past the offscreen buffer is refused by the parser, not by a child process.
+    refused(&["bench-loop", "--camera-size-px", "0x0"], "0x0: must be within 1..=640 × 1..=480 px");
+    // render: a depth output that is a folder is refused before the RGB file is written.
+    let rgb = std::env::temp_dir().join(format!("vfbench-cli-render-{}.png", std::process::id()));
+    refused(&["render", "--out", rgb.to_str().unwrap(), "--depth-out", "results"], "results: a folder, not an image file");
+    assert!(!rgb.exists(), "the RGB file was written before the refusal");
     // A --reuse folder that holds no study is refused by name before anything is written.
     let fresh = std::env::temp_dir().join(format!("vfbench-cli-reuse-{}", std::process::id()));
     for cmd in ["study", "sweep", "tune"] {

@@ -73,7 +73,9 @@ pub fn workers(threads: Option<u16>) -> Result<usize> {
 /// Checks that `dir` can be written before any work: creates it and a probe file.
 pub fn ensure_writable(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create the output folder {}", dir.display()))?;
-    let probe = dir.join(".vfbench-write-probe");
+    // One probe per process: two commands started into one folder at once meet at the
+    // study's lock (which names its holder), not at each other's probe.
+    let probe = dir.join(format!(".vfbench-write-probe-{}", std::process::id()));
     std::fs::write(&probe, b"").with_context(|| format!("cannot write into the output folder {}", dir.display()))?;
     std::fs::remove_file(&probe).with_context(|| format!("cannot remove {}", probe.display()))?;
     Ok(())

@@ -558,7 +558,8 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
         );
         let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
         for r in reused {
-            file.write_all((serde_json::to_string(&r)? + "\n").as_bytes())?;
+            file.write_all((serde_json::to_string(&r)? + "\n").as_bytes())
+                .with_context(|| format!("appending to {}", records_path.display()))?;
             done.insert(r.plan.id.clone(), r);
         }
         file.flush()?;
@@ -679,7 +680,8 @@ fn run_trials(
         ..Outputs::default()
     };
     if !options.rrd.is_empty() {
-        std::fs::create_dir_all(out.join("rrd"))?;
+        let rrd = out.join("rrd");
+        std::fs::create_dir_all(&rrd).with_context(|| format!("creating {} for the recordings", rrd.display()))?;
     }
     let progress = Progress::new(planned_here, done.len(), options.progress);
     let next = AtomicUsize::new(0);
@@ -702,8 +704,8 @@ fn run_trials(
         for r in rx {
             // One write per record: a whole line, never interleaved.
             let line = serde_json::to_string(&r)? + "\n";
-            file.write_all(line.as_bytes())?;
-            file.flush()?;
+            file.write_all(line.as_bytes()).with_context(|| format!("appending to {}", records_path.display()))?;
+            file.flush().with_context(|| format!("appending to {}", records_path.display()))?;
             progress.done(&r);
             done.insert(r.plan.id.clone(), r);
         }
