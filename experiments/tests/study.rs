@@ -283,6 +283,21 @@ fn a_bad_configuration_is_refused_before_any_work() {
         assert!(run_study(&c, &out, &opts(1), &runner, "test").is_err(), "{c:?}");
         assert!(!out.join("study.json").exists(), "nothing written for {c:?}");
     }
+    // A valid range, an impossible start: the plug inside the board (1 nm above it), refused by
+    // name before any trial or file.
+    let mut c = StudyConfig::default();
+    c.trial.start_height_m = 1e-9;
+    let out = tmp("bad-start");
+    let e = format!("{:#}", run_study(&c, &out, &opts(1), &runner, "test").unwrap_err());
+    assert!(e.contains("starts the plug inside a housing"), "{e}");
+    assert!(!out.join("study.json").exists(), "nothing written for a start inside the board");
+    // The reach check itself (every start within the offsets' bounds is reachable today: a start
+    // 1.5 m away is not).
+    let mut far = vfbench_trial::TrialSettings::default();
+    assert!(vfbench_trial::episode::check_start(&far).is_ok());
+    far.start_offset_xy_m = [1.5, 0.0];
+    let e = format!("{:#}", vfbench_trial::episode::check_start(&far).unwrap_err());
+    assert!(e.contains("the remote arm cannot reach this start"), "{e}");
     // Unknown fields of a configuration file are an error, not silently ignored.
     assert!(serde_json::from_str::<StudyConfig>(r#"{"participant": 3}"#).is_err());
     let partial: StudyConfig = serde_json::from_str(r#"{"participants": 4, "trial": {"time_limit_s": 30}}"#).unwrap();

@@ -524,6 +524,8 @@ fn first_difference(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> O
 /// Runs (or resumes) a study into `out`; returns every record in plan order.
 pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner: &Runner, command: &str) -> Result<Vec<TrialRecord>> {
     config.validate()?;
+    // A start no trial can take is refused before any file is written, not 135 failed trials.
+    vfbench_trial::episode::check_start(&config.trial)?;
     let plan = config.plan();
     for id in &options.rrd {
         if !plan.iter().any(|p| &p.id == id) {

@@ -325,6 +325,13 @@ impl<'f> Episode<'f> {
             },
             &mut self.running,
         );
+        let contact_n = self.sim.contact(self.contact)?.net_force_n;
+        if contact_n > crate::judge::MAX_PLAUSIBLE_CONTACT_N {
+            return Ok(Some(End::Implausible(format!(
+                "a contact force of {contact_n:.3e} N between plug and board (the bound is {:.0e} N)",
+                crate::judge::MAX_PLAUSIBLE_CONTACT_N
+            ))));
+        }
         let end = self.judge.judge(t, &obs.x_ee, self.task.target, &self.task.target_site, self.operator.phase, self.operator.jams);
         if end == Some(End::Inserted) {
             self.metrics.manipulation_time_s = self.metrics.manipulation_start_s.map(|t0| t - t0);
@@ -435,6 +442,33 @@ fn site_of(judge: &Judge, label: char) -> Result<Pose> {
 fn layout_of(label: char) -> Result<Pose> {
     let socket = cubesat::socket(label).with_context(|| format!("no socket {label:?} on the board"))?;
     Ok(crate::geometry::socket_insertion_pose(&socket))
+}
+
+/// The plug's tip starts at least this far above the housings' tops (m): a start inside a
+/// housing or the board is a collision at t = 0, not a trial.
+pub const MIN_START_CLEARANCE_M: f64 = 0.005;
+
+/// Whether a trial can start with these settings, checked against the scene before any trial
+/// runs: the plug above the housings, and the start pose reachable by the remote arm (inverse
+/// kinematics from the home pose, as every trial does).
+pub fn check_start(settings: &crate::TrialSettings) -> Result<()> {
+    let min_m = cubesat::housing_height_m() + MIN_START_CLEARANCE_M;
+    if settings.start_height_m < min_m {
+        anyhow::bail!(
+            "trial.start_height_m = {} m starts the plug inside a housing or the board: at least {min_m:.3} m (the housings' \
+             {:.3} m plus {MIN_START_CLEARANCE_M} m)",
+            settings.start_height_m,
+            cubesat::housing_height_m()
+        );
+    }
+    let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
+    let (remote, input) = (sim.arm("remote_")?, sim.arm("input_")?);
+    place_start(&mut sim, &remote, &input, settings.start_height_m, settings.start_offset_xy_m).with_context(|| {
+        format!(
+            "trial.start_height_m = {} m, trial.start_offset_xy_m = {:?} m: the remote arm cannot reach this start",
+            settings.start_height_m, settings.start_offset_xy_m
+        )
+    })
 }
 
 /// Both arms at the start: the plug `height_m` above the board centre (plus an offset), the

@@ -32,7 +32,14 @@ pub enum End {
     Timeout,
     /// MuJoCo refused a step (its message).
     Simulation(String),
+    /// The simulation went past a physical bound no real trial reaches (what and how far).
+    Implausible(String),
 }
+
+/// A contact force between plug and board past which a trial is not physics any more (N):
+/// the LWR 4+ carries 7 kg (≈ 70 N); the committed trials' largest peak is 1.4 kN (stiff
+/// contacts for a millisecond); 100 kN is two orders of magnitude past both.
+pub const MAX_PLAUSIBLE_CONTACT_N: f64 = 1e5;
 
 impl std::fmt::Display for End {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -42,6 +49,7 @@ impl std::fmt::Display for End {
             End::GaveUp => write!(f, "gave up after {MAX_JAMS} jams"),
             End::Timeout => write!(f, "timeout"),
             End::Simulation(e) => write!(f, "simulation: {e}"),
+            End::Implausible(e) => write!(f, "implausible: {e}"),
         }
     }
 }
