@@ -34,7 +34,31 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
     if shard_dirs.is_empty() {
         bail!("no shard folders given");
     }
-    let mut shards: Vec<(PathBuf, StudyManifest, Shard, BTreeMap<String, TrialRecord>)> = Vec::new();
+    let mut shards = read_shards(shard_dirs)?;
+    shards.sort_by_key(|s| s.2.index);
+    let (first, first_shard) = (&shards[0].1, shards[0].2);
+    refuse(&manifest_differences(&shards))?;
+    refuse(&shard_set_problems(&shards, first_shard.count))?;
+    let plan = &first.plan;
+    let mut problems = Vec::new();
+    let mut merged = merge_records(&shards, plan, &mut problems);
+    let missing: Vec<&str> = plan.iter().filter(|p| !merged.contains_key(&p.id)).map(|p| p.id.as_str()).collect();
+    if !missing.is_empty() {
+        problems.push(format!("{} trials missing (resume their shards): {}", missing.len(), missing.join(", ")));
+    }
+    refuse(&problems)?;
+    let records: Vec<TrialRecord> = plan.iter().filter_map(|p| merged.remove(&p.id)).collect();
+    let trials_wall_s = records.iter().map(|r| r.wall_time_s).filter(|v| v.is_finite()).sum();
+    let manifest = StudyManifest { shard: None, ..first.clone() };
+    Ok(Merged { manifest, records, trials_wall_s })
+}
+
+/// One shard folder as read: its path, manifest, shard and records.
+type ShardFolder = (PathBuf, StudyManifest, Shard, BTreeMap<String, TrialRecord>);
+
+/// Reads each folder's manifest (of this record format, and a shard's) and records.
+fn read_shards(shard_dirs: &[PathBuf]) -> Result<Vec<ShardFolder>> {
+    let mut shards: Vec<ShardFolder> = Vec::new();
     for dir in shard_dirs {
         let path = dir.join("study.json");
         let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
@@ -48,7 +72,12 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
         let records = read_records(&dir.join("trials.jsonl"))?;
         shards.push((dir.clone(), manifest, shard, records));
     }
-    shards.sort_by_key(|s| s.2.index);
+    Ok(shards)
+}
+
+/// What differs between the first shard's manifest and the others': configuration, plan,
+/// revisions, shard count.
+fn manifest_differences(shards: &[ShardFolder]) -> Vec<String> {
     let (first_dir, first, first_shard) = (&shards[0].0, &shards[0].1, shards[0].2);
     let mut problems = Vec::new();
     for (dir, m, shard, _) in &shards[1..] {
@@ -87,10 +116,14 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
             ));
         }
     }
-    refuse(&problems)?;
-    let n = first_shard.count;
+    problems
+}
+
+/// Every shard of `n` given once.
+fn shard_set_problems(shards: &[ShardFolder], n: usize) -> Vec<String> {
+    let mut problems = Vec::new();
     let mut seen: BTreeMap<usize, Vec<&Path>> = BTreeMap::new();
-    for (dir, _, shard, _) in &shards {
+    for (dir, _, shard, _) in shards {
         seen.entry(shard.index).or_default().push(dir);
     }
     for (k, dirs) in &seen {
@@ -106,11 +139,15 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
     if !absent.is_empty() {
         problems.push(format!("missing shards: {}", absent.join(", ")));
     }
-    refuse(&problems)?;
-    let plan = &first.plan;
+    problems
+}
+
+/// The shards' records in one map; a trial outside its shard or the plan, or in two shards, is a
+/// problem.
+fn merge_records(shards: &[ShardFolder], plan: &[crate::study::PlannedTrial], problems: &mut Vec<String>) -> BTreeMap<String, TrialRecord> {
     let mut merged: BTreeMap<String, TrialRecord> = BTreeMap::new();
     let mut duplicated = Vec::new();
-    for (dir, _, shard, records) in &shards {
+    for (dir, _, shard, records) in shards {
         for (id, r) in records {
             let position = plan.iter().position(|p| &p.id == id);
             match position {
@@ -126,15 +163,7 @@ pub fn collect(shard_dirs: &[PathBuf]) -> Result<Merged> {
     if !duplicated.is_empty() {
         problems.push(format!("trials in more than one shard: {}", duplicated.join(", ")));
     }
-    let missing: Vec<&str> = plan.iter().filter(|p| !merged.contains_key(&p.id)).map(|p| p.id.as_str()).collect();
-    if !missing.is_empty() {
-        problems.push(format!("{} trials missing (resume their shards): {}", missing.len(), missing.join(", ")));
-    }
-    refuse(&problems)?;
-    let records: Vec<TrialRecord> = plan.iter().filter_map(|p| merged.remove(&p.id)).collect();
-    let trials_wall_s = records.iter().map(|r| r.wall_time_s).filter(|v| v.is_finite()).sum();
-    let manifest = StudyManifest { shard: None, ..first.clone() };
-    Ok(Merged { manifest, records, trials_wall_s })
+    merged
 }
 
 /// Writes the merged study into `out` as a single-machine run would: study.json, trials.jsonl

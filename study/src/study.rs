@@ -448,11 +448,15 @@ pub fn run_planned(config: &StudyConfig, plan: &PlannedTrial, runner: &Runner, o
     }
 }
 
+/// Writes a trial's forces through a temporary file renamed over the final one, so a failed
+/// write (a full disk) leaves no truncated file; every error names its path.
 fn write_forces(path: &Path, forces: &[ForceSample]) -> Result<()> {
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
-    std::fs::write(path, serde_json::to_string(forces)?).with_context(|| format!("writing {}", path.display()))
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, serde_json::to_string(forces)?).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
 }
 
 /// The forces a figure trial kept, if they are there.
