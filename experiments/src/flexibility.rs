@@ -23,7 +23,7 @@ use serde::Serialize;
 
 use vfbench_report::report::fmt;
 use vfbench_report::stats::{cluster_interval, mean, median};
-use vfbench_study::study::{StudyConfig, TrialRecord, TABLE_I};
+use vfbench_study::study::{StudyConfig, TrialColumns, TrialRecord, TABLE_I};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::config::{CouplingFeedback, SwitchTrigger};
 use vfbench_trial::metrics::Metrics;
@@ -422,13 +422,8 @@ pub fn write_trials_csv(path: &Path, records: &[(Variant, char, TrialRecord)]) -
 struct TrialRow<'a> {
     variant: &'static str,
     to: char,
-    id: &'a str,
-    participant: usize,
-    condition: &'static str,
-    seed: u64,
-    participant_seed: u64,
-    success: bool,
-    reason: String,
+    #[serde(flatten)]
+    trial: TrialColumns<'a>,
     switched_at_s: Option<Decimals3>,
     time_after_switch_s: Option<Decimals3>,
     jams: Option<u32>,
@@ -441,13 +436,7 @@ impl<'a> TrialRow<'a> {
         TrialRow {
             variant: variant.name(),
             to,
-            id: &r.plan.id,
-            participant: r.plan.participant,
-            condition: r.plan.condition.name(),
-            seed: r.plan.seed,
-            participant_seed: r.plan.participant_seed,
-            success: r.success(),
-            reason: r.reason().to_string(),
+            trial: TrialColumns::of(r),
             switched_at_s: m.and_then(|m| m.switched_at_s).map(Decimals3),
             time_after_switch_s: m.and_then(|m| m.time_after_switch_s()).map(Decimals3),
             jams: m.map(|m| m.jams),

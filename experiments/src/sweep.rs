@@ -22,7 +22,7 @@ use serde_json::Value;
 
 use crate::sensitivity::Measure;
 use vfbench_report::stats::cluster_interval;
-use vfbench_study::study::{StudyConfig, TrialRecord};
+use vfbench_study::study::{StudyConfig, TrialColumns, TrialRecord};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::metrics::Metrics;
 use vfbench_trial::table::Decimals3;
@@ -430,13 +430,8 @@ pub fn write_trials_csv(path: &Path, points: &[(Point, Vec<TrialRecord>)]) -> Re
 #[derive(Serialize)]
 struct TrialRow<'a> {
     point: &'a str,
-    id: &'a str,
-    participant: usize,
-    condition: &'static str,
-    seed: u64,
-    participant_seed: u64,
-    success: bool,
-    reason: String,
+    #[serde(flatten)]
+    trial: TrialColumns<'a>,
     manipulation_time_s: Option<Decimals3>,
     effort_n_s: Option<Decimals3>,
     jams: Option<u32>,
@@ -447,13 +442,7 @@ impl<'a> TrialRow<'a> {
         let m = r.metrics.as_ref();
         TrialRow {
             point,
-            id: &r.plan.id,
-            participant: r.plan.participant,
-            condition: r.plan.condition.name(),
-            seed: r.plan.seed,
-            participant_seed: r.plan.participant_seed,
-            success: r.success(),
-            reason: r.reason().to_string(),
+            trial: TrialColumns::of(r),
             manipulation_time_s: m.and_then(|m| m.manipulation_time_s).map(Decimals3),
             effort_n_s: m.map(|m| Decimals3(m.effort_n_s)),
             jams: m.map(|m| m.jams),

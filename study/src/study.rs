@@ -864,6 +864,33 @@ pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
     vfbench_trial::table::write_csv(path, &template, records, &["metrics"])
 }
 
+/// The columns every per-trial CSV starts its trial with: the plan and the outcome (flattened
+/// into a row with `#[serde(flatten)]`, `table.rs` names the columns).
+#[derive(Serialize)]
+pub struct TrialColumns<'a> {
+    pub id: &'a str,
+    pub participant: usize,
+    pub condition: &'static str,
+    pub seed: u64,
+    pub participant_seed: u64,
+    pub success: bool,
+    pub reason: &'a str,
+}
+
+impl<'a> TrialColumns<'a> {
+    pub fn of(r: &'a TrialRecord) -> TrialColumns<'a> {
+        TrialColumns {
+            id: &r.plan.id,
+            participant: r.plan.participant,
+            condition: r.plan.condition.name(),
+            seed: r.plan.seed,
+            participant_seed: r.plan.participant_seed,
+            success: r.success(),
+            reason: r.reason(),
+        }
+    }
+}
+
 /// The output folder of a study by default: results/study.
 pub fn default_out() -> PathBuf {
     PathBuf::from("results/study")

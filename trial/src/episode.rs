@@ -310,6 +310,7 @@ impl<'f> Episode<'f> {
         for w in &warnings {
             log::warn!("t {:.3} s: MuJoCo warning: {}", w.time_s, w.message);
         }
+        let contact_n = self.sim.contact(self.contact)?.net_force_n;
         self.metrics.observe(
             &TickSample {
                 t_s: t,
@@ -319,13 +320,12 @@ impl<'f> Episode<'f> {
                 height_above_board_m: obs.x_ee.position.z - cubesat::BOARD_TOP_Z_M,
                 fixture,
                 hand_force_n: w_hand.fixed_rows::<3>(0).norm(),
-                contact_n: self.sim.contact(self.contact)?.net_force_n,
+                contact_n,
                 sim_warnings: warnings.len(),
                 phase: self.operator.phase,
             },
             &mut self.running,
         );
-        let contact_n = self.sim.contact(self.contact)?.net_force_n;
         if contact_n > crate::judge::MAX_PLAUSIBLE_CONTACT_N {
             return Ok(Some(End::Implausible(format!(
                 "a contact force of {contact_n:.3e} N between plug and board (the bound is {:.0e} N)",
