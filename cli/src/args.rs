@@ -208,6 +208,14 @@ pub struct TrialArgs {
     /// (operator v3 in progress: readings of the console's views).
     #[arg(long, value_enum)]
     pub operator_perception: Option<vfbench_trial::operator::PerceptionMode>,
+    /// Which Fitts' law the operator moves by: fitted-fitts (operator v2, the default: the
+    /// calibrated slope) or literature (MacKenzie & Ware 1993 with the console's lag).
+    #[arg(long, value_enum)]
+    pub operator_motor: Option<vfbench_trial::operator::MotorModel>,
+    /// Randomised start: the start moved by a point drawn uniformly in a disc of this radius
+    /// (m; from the trial seed).
+    #[arg(long)]
+    pub start_spread_m: Option<f64>,
 }
 
 #[derive(clap::Args)]
@@ -490,6 +498,8 @@ impl TrialArgs {
             s.population = v;
         }
         s.operator_perception = self.operator_perception.unwrap_or(s.operator_perception);
+        s.operator_motor = self.operator_motor.unwrap_or(s.operator_motor);
+        s.start_spread_m = self.start_spread_m.unwrap_or(s.start_spread_m);
         let outputs = vfbench_trial::Outputs { trace: self.trace, rrd_path: self.rrd, rrd_until_s: self.rrd_until_s, ..Default::default() };
         (config, outputs, self.with_costs)
     }

@@ -297,7 +297,18 @@ fn a_bad_configuration_is_refused_before_any_work() {
     assert!(vfbench_trial::episode::check_start(&far).is_ok());
     far.start_offset_xy_m = [1.5, 0.0];
     let e = format!("{:#}", vfbench_trial::episode::check_start(&far).unwrap_err());
-    assert!(e.contains("the remote arm cannot reach this start"), "{e}");
+    assert!(e.contains("the remote arm cannot reach"), "{e}");
+    // A randomised start is checked over its disc: a centre within reach whose disc reaches 1 m
+    // out is refused, naming the spread.
+    let mut spread = vfbench_trial::TrialSettings { start_spread_m: 0.05, ..Default::default() };
+    assert!(vfbench_trial::episode::check_start(&spread).is_ok());
+    spread.start_offset_xy_m = [0.0, 0.0];
+    spread.start_spread_m = 0.2;
+    spread.start_height_m = 0.5;
+    let near = vfbench_trial::TrialSettings { start_height_m: 0.5, ..Default::default() };
+    assert!(vfbench_trial::episode::check_start(&near).is_ok(), "the centre alone is reachable");
+    let e = format!("{:#}", vfbench_trial::episode::check_start(&spread).unwrap_err());
+    assert!(e.contains("trial.start_spread_m = 0.2 m"), "{e}");
     // Unknown fields of a configuration file are an error, not silently ignored.
     assert!(serde_json::from_str::<StudyConfig>(r#"{"participant": 3}"#).is_err());
     let partial: StudyConfig = serde_json::from_str(r#"{"participants": 4, "trial": {"time_limit_s": 30}}"#).unwrap();

@@ -373,7 +373,19 @@ fn table_i_md(s: &mut String, summary: &[ConditionSummary]) {
 fn fitted_and_settings_md(s: &mut String, c: &StudyConfig) {
     let calibration = &c.trial.calibration;
     let population = &c.trial.population;
-    if *population == vfbench_trial::operator::Population::default() {
+    if !c.trial.operator_motor.is_fitted() {
+        let _ = writeln!(
+            s,
+            "\nFitted or predicted: nothing was fitted; every number above is a prediction. The operator moves by a \
+             Fitts' law from measurements of people (trial/src/operator/motor.rs: a teleoperator's 2.88 bit/s with \
+             MacKenzie & Ware's intercept and lag term) and perceives {}; no number of it was set on the paper's times.",
+            match c.trial.operator_perception {
+                vfbench_trial::operator::PerceptionMode::ConsoleViews =>
+                    "through the console's views (operator v3, trial/src/operator/README.md)",
+                vfbench_trial::operator::PerceptionMode::ErrorModel => "through the error model (operator v2)",
+            }
+        );
+    } else if *population == vfbench_trial::operator::Population::default() {
         let _ = writeln!(
             s,
             "\nFitted or predicted: one number of the operator model was fitted, the population's mean Fitts slope \

@@ -58,6 +58,10 @@ pub struct TrialSettings {
     pub start_height_m: f64,
     /// Offset of the start pose from above the board centre (m, world x and y).
     pub start_offset_xy_m: [f64; 2],
+    /// Randomised starts: each trial's start is moved from `start_offset_xy_m` by a point drawn
+    /// uniformly in a disc of this radius (m; `seeds::Stream::Start` of the trial seed). 0 (the
+    /// default, operator v2): every trial starts at the same pose.
+    pub start_spread_m: f64,
     pub calibration: Calibration,
     /// Who the operators are: the ranges their parameters are drawn from (`population.rs`).
     pub population: Population,
@@ -78,6 +82,9 @@ pub struct TrialSettings {
     /// How the operator perceives: `error-model` (operator v2, every committed result) or
     /// `console-views` (operator v3 in progress: readings of the console's views).
     pub operator_perception: crate::operator::PerceptionMode,
+    /// Which Fitts' law the operators move by (`operator/motor.rs`): `fitted-fitts` (operator
+    /// v2: the calibrated slope) or `literature` (MacKenzie & Ware 1993 with the console's lag).
+    pub operator_motor: crate::operator::MotorModel,
 }
 
 impl Default for TrialSettings {
@@ -95,6 +102,7 @@ impl Default for TrialSettings {
             time_limit_s: 90.0,
             start_height_m: 0.2,
             start_offset_xy_m: [0.0, 0.0],
+            start_spread_m: 0.0,
             calibration: Calibration::default(),
             population: Population::default(),
             feedback: CouplingFeedback::Coupling,
@@ -104,6 +112,7 @@ impl Default for TrialSettings {
             camera_enabled: true,
             lighting: crate::lighting::Lighting::Nominal,
             operator_perception: crate::operator::PerceptionMode::ErrorModel,
+            operator_motor: crate::operator::MotorModel::FittedFitts,
         }
     }
 }
@@ -219,6 +228,7 @@ impl TrialSettings {
         ranges::CAMERA_LATENCY_S.check(self.camera_latency_s)?;
         ranges::START_HEIGHT_M.check(self.start_height_m)?;
         ranges::START_OFFSET_XY_M.check_each(&self.start_offset_xy_m)?;
+        ranges::START_SPREAD_M.check(self.start_spread_m)?;
         ranges::GATING_LENGTH_XY_M.check(self.gating_length_xy_m)?;
         ranges::FITTS_B_S_PER_BIT.check(self.calibration.fitts_b_s_per_bit)?;
         ranges::BLUR_SIGMA_PX.check(self.camera.blur_sigma_px)?;

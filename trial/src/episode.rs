@@ -117,7 +117,15 @@ impl<'f> Episode<'f> {
         let remote = sim.arm("remote_")?;
         let input = sim.arm("input_")?;
         let contact = sim.watch_contacts(sim.body("remote_plug")?, sim.body("backplane")?)?;
-        place_start(&mut sim, &remote, &input, settings.start_height_m, settings.start_offset_xy_m)?;
+        let start_offset_xy_m = start_offset_of(settings, config.seed);
+        place_start(&mut sim, &remote, &input, settings.start_height_m, start_offset_xy_m)?;
+        log::debug!(
+            target: crate::TRACE_TARGET,
+            "start: {:.1} mm above the board centre, offset [{:.1} {:.1}] mm",
+            settings.start_height_m * 1e3,
+            start_offset_xy_m[0] * 1e3,
+            start_offset_xy_m[1] * 1e3
+        );
         let mut sockets = Vec::with_capacity(cubesat::SOCKETS.len());
         for s in &cubesat::SOCKETS {
             sockets.push((s.label, to_pose(&sim.site_pose(sim.site(&format!("socket_{}", s.label))?)?)));
@@ -136,11 +144,10 @@ impl<'f> Episode<'f> {
         // ref. [3]'s vision target is the target as programmed before the trial.
         let perception =
             Perception::new(&sim, settings, config.seed, design.detector.clone(), design.vision, target_site, remote.ee_site())?;
-        let participant = Participant::sample(
-            &mut seeds::rng(config.participant_seed(), Stream::Participant),
-            &settings.calibration,
-            &settings.population,
-        );
+        let console_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s);
+        let fitts = settings.operator_motor.law(settings.calibration.fitts_b_s_per_bit, console_lag_s);
+        let participant =
+            Participant::sample(&mut seeds::rng(config.participant_seed(), Stream::Participant), &fitts, &settings.population);
         let frames = FrameMap {
             remote_from_input: Pose::new(
                 Vector3::from(models::REMOTE_BASE_POS_M) - Vector3::from(models::INPUT_BASE_POS_M),
@@ -153,7 +160,7 @@ impl<'f> Episode<'f> {
             PerceptionMode::ConsoleViews => {
                 let geometry = crate::console::view_geometry(&sim, remote.ee_site(), settings.camera_size_px, Default::default())?;
                 let stage = ConsoleStage::new(geometry, to_isometry(&target_site), seeds::rng(config.seed, Stream::Eyes));
-                (operator.with_console_views(stage.believed_geometry()), Some(stage))
+                (operator.with_console_views(stage.believed_geometry(), console_lag_s), Some(stage))
             }
         };
         let recorder = match &outputs.rrd_path {
@@ -463,12 +470,35 @@ pub fn check_start(settings: &crate::TrialSettings) -> Result<()> {
     }
     let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
     let (remote, input) = (sim.arm("remote_")?, sim.arm("input_")?);
-    place_start(&mut sim, &remote, &input, settings.start_height_m, settings.start_offset_xy_m).with_context(|| {
-        format!(
-            "trial.start_height_m = {} m, trial.start_offset_xy_m = {:?} m: the remote arm cannot reach this start",
-            settings.start_height_m, settings.start_offset_xy_m
-        )
-    })
+    // A randomised start may be anywhere in its disc: the centre and eight points of its rim.
+    let r = settings.start_spread_m;
+    let [x0, y0] = settings.start_offset_xy_m;
+    let rim = (0..8).map(|k| f64::from(k) * std::f64::consts::FRAC_PI_4).map(|a| [x0 + r * a.cos(), y0 + r * a.sin()]);
+    let points: Vec<[f64; 2]> = if r > 0.0 { std::iter::once([x0, y0]).chain(rim).collect() } else { vec![[x0, y0]] };
+    for offset in points {
+        place_start(&mut sim, &remote, &input, settings.start_height_m, offset).with_context(|| {
+            format!(
+                "trial.start_height_m = {} m, trial.start_offset_xy_m = {:?} m, trial.start_spread_m = {r} m: the remote arm cannot \
+                 reach the start offset [{:.3}, {:.3}] m",
+                settings.start_height_m, settings.start_offset_xy_m, offset[0], offset[1]
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// The trial's start offset (m, world x and y): `start_offset_xy_m`, moved by a point drawn
+/// uniformly in the disc of radius `start_spread_m` (r = R√u, θ uniform) when it is above zero.
+pub fn start_offset_of(settings: &crate::TrialSettings, seed: u64) -> [f64; 2] {
+    use rand::Rng;
+    let [x0, y0] = settings.start_offset_xy_m;
+    if settings.start_spread_m <= 0.0 {
+        return [x0, y0];
+    }
+    let mut rng = seeds::rng(seed, Stream::Start);
+    let r = settings.start_spread_m * rng.random::<f64>().sqrt();
+    let angle = rng.random_range(0.0..std::f64::consts::TAU);
+    [x0 + r * angle.cos(), y0 + r * angle.sin()]
 }
 
 /// Both arms at the start: the plug `height_m` above the board centre (plus an offset), the
@@ -486,4 +516,28 @@ fn place_start(sim: &mut Sim, remote: &ArmId, input: &ArmId, height_m: f64, offs
     sim.set_arm_state(input, &q, &vfbench_sim::ArmVector::zeros())?;
     sim.refresh()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn randomised_starts_fill_their_disc_uniformly_and_repeat_per_seed() {
+        let settings = crate::TrialSettings { start_offset_xy_m: [0.01, -0.02], start_spread_m: 0.05, ..Default::default() };
+        let offsets: Vec<[f64; 2]> = (0..4000u64).map(|seed| start_offset_of(&settings, seed)).collect();
+        let r2: Vec<f64> = offsets.iter().map(|[x, y]| (x - 0.01).powi(2) + (y + 0.02).powi(2)).collect();
+        assert!(r2.iter().all(|&v| v <= 0.05f64.powi(2) + 1e-15));
+        // Uniform over the disc: E[r²] = R²/2 and a quarter of the points within R/2 (SE of the
+        // mean of r² over 4000 draws: R²/√12/√4000 ≈ 1.1e-5 against R²/2 = 1.25e-3).
+        let mean_r2 = r2.iter().sum::<f64>() / r2.len() as f64;
+        assert!((mean_r2 - 1.25e-3).abs() < 6e-5, "{mean_r2}");
+        let inner = r2.iter().filter(|&&v| v < 0.025f64.powi(2)).count() as f64 / r2.len() as f64;
+        assert!((inner - 0.25).abs() < 0.03, "{inner}");
+        // The same seed, the same start; no spread, the offset itself.
+        assert_eq!(start_offset_of(&settings, 17), start_offset_of(&settings, 17));
+        assert_ne!(start_offset_of(&settings, 17), start_offset_of(&settings, 18));
+        let fixed = crate::TrialSettings { start_offset_xy_m: [0.01, -0.02], ..Default::default() };
+        assert_eq!(start_offset_of(&fixed, 17), [0.01, -0.02]);
+    }
 }

@@ -100,6 +100,8 @@ pub const CAMERA_RATE_HZ: Range = Range::open("trial.camera_rate_hz", 1000.0, "H
 pub const CAMERA_LATENCY_S: Range = Range::closed("trial.camera_latency_s", 10.0, "s");
 pub const START_HEIGHT_M: Range = Range::open("trial.start_height_m", 0.5, "m");
 pub const START_OFFSET_XY_M: Range = Range::absolute("trial.start_offset_xy_m", 0.2, "m");
+/// The radius of randomised starts: at most the offsets' own bound.
+pub const START_SPREAD_M: Range = Range::closed("trial.start_spread_m", 0.2, "m");
 pub const GATING_LENGTH_XY_M: Range = Range::open("trial.gating_length_xy_m", 1.0, "m");
 pub const FITTS_B_S_PER_BIT: Range = Range::open("trial.calibration.fitts_b_s_per_bit", 10.0, "s/bit");
 pub const BLUR_SIGMA_PX: Range = Range::closed("trial.camera.blur_sigma_px", 20.0, "px");
@@ -145,6 +147,7 @@ pub const RANGES: &[Range] = &[
     CAMERA_LATENCY_S,
     START_HEIGHT_M,
     START_OFFSET_XY_M,
+    START_SPREAD_M,
     GATING_LENGTH_XY_M,
     FITTS_B_S_PER_BIT,
     BLUR_SIGMA_PX,

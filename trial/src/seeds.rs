@@ -30,6 +30,9 @@ pub enum Stream {
     /// What the person reads from the console's views: the constant errors of a trial, then
     /// each look's jitter (`console.rs`); drawn from only with `PerceptionMode::ConsoleViews`.
     Eyes,
+    /// A randomised start's offset (`TrialSettings::start_spread_m`); drawn from only when the
+    /// spread is above zero.
+    Start,
 }
 
 /// The generator seed of `stream` for a trial seed (the participant seed for
@@ -44,6 +47,7 @@ pub fn stream_seed(seed: u64, stream: Stream) -> u64 {
         Stream::DetectorEval => seed,
         Stream::Corruption => seed ^ 0x0BAD_F00D,
         Stream::Eyes => seed ^ 0xE7E5_0FA5,
+        Stream::Start => seed ^ 0x57A2_7000,
     }
 }
 
@@ -73,8 +77,9 @@ mod tests {
     #[test]
     fn streams_of_one_seed_differ_and_paths_do_not_collide() {
         let s = 42;
-        let all = [Stream::Participant, Stream::Operator, Stream::Camera, Stream::DemoStart, Stream::Corruption, Stream::Eyes]
-            .map(|k| stream_seed(s, k));
+        let all =
+            [Stream::Participant, Stream::Operator, Stream::Camera, Stream::DemoStart, Stream::Corruption, Stream::Eyes, Stream::Start]
+                .map(|k| stream_seed(s, k));
         // (DetectorEval shares the identity with Participant: they never meet in one run.)
         for i in 0..all.len() {
             for j in i + 1..all.len() {

@@ -14,7 +14,7 @@
 
 use nalgebra::{Vector2, Vector3, Vector6};
 use vfbench_controller::manifold::{Pose, Quat};
-use vfbench_trial::operator::{Calibration, Operator, Participant, Phase, Senses};
+use vfbench_trial::operator::{Calibration, MotorModel, Operator, Participant, Phase, Senses};
 use vfbench_trial::seeds::{self, Stream};
 
 const DT_S: f64 = 1e-3;
@@ -57,7 +57,7 @@ impl Run {
 fn run(seed: u64, fixture: Option<Fixture>, truth_at: impl Fn(f64) -> Pose) -> Run {
     let participant = Participant::sample(
         &mut seeds::rng(seed, Stream::Participant),
-        &Calibration::default(),
+        &MotorModel::FittedFitts.law(Calibration::default().fitts_b_s_per_bit, 0.0),
         &vfbench_trial::operator::Population::default(),
     );
     let mut operator = Operator::new(participant, Pose::IDENTITY, seeds::stream_seed(seed, Stream::Operator));

@@ -17,7 +17,7 @@ use vfbench_sim::Sim;
 use vfbench_trial::console::{view_geometry, ConsoleStage};
 use vfbench_trial::geometry::{socket_insertion_pose, to_isometry};
 use vfbench_trial::operator::vision::{ViewGeometry, Viewer};
-use vfbench_trial::operator::{Calibration, Operator, Participant, PerceptionMode, Phase, Population, Senses};
+use vfbench_trial::operator::{Calibration, MotorModel, Operator, Participant, PerceptionMode, Phase, Population, Senses};
 use vfbench_trial::seeds::{self, Stream};
 
 const DT_S: f64 = 1e-3;
@@ -46,10 +46,14 @@ struct Run {
 
 fn run(seed: u64, geometry: &ViewGeometry, setup: &Setup) -> Run {
     let layout = socket_insertion_pose(&cubesat::socket('F').unwrap());
-    let participant = Participant::sample(&mut seeds::rng(seed, Stream::Participant), &Calibration::default(), &Population::default());
+    let participant = Participant::sample(
+        &mut seeds::rng(seed, Stream::Participant),
+        &MotorModel::FittedFitts.law(Calibration::default().fitts_b_s_per_bit, 0.0),
+        &Population::default(),
+    );
     let mut stage = ConsoleStage::new(*geometry, to_isometry(&setup.socket_truth), seeds::rng(seed, Stream::Eyes));
     let mut operator = Operator::new(participant, Pose::IDENTITY, seeds::stream_seed(seed, Stream::Operator))
-        .with_console_views(stage.believed_geometry());
+        .with_console_views(stage.believed_geometry(), 0.0);
     assert_eq!(operator.perception_mode(), PerceptionMode::ConsoleViews);
     // The plant starts from the same place whatever the stage shows.
     let s0 = truth();

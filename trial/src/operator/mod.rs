@@ -35,12 +35,19 @@
 //! - *Insert*: down the axis at the person's speed; a *jam* (the plug sits at the socket, the
 //!   hand is ahead of it and it does not go down) makes the person *back off* to 15 mm and align
 //!   afresh.
+//!
+//! Through the console's views the phases gain what a person at a console does (README.md):
+//! a search for the target among the connectors before the far look ([`search`]), an approach
+//! aimed short and completed by a second movement ([`APPROACH_UNDERSHOOT_FRACTION`]), and
+//! corrections on the way down, moving and waiting ([`DESCENT_CORRECTION_MAX_M`]).
 
 pub mod belief;
 pub mod locate;
 mod min_jerk;
+pub mod motor;
 mod participant;
 pub mod population;
+pub mod search;
 pub mod vision;
 
 use nalgebra::{UnitQuaternion, Vector2, Vector3, Vector6};
@@ -54,6 +61,7 @@ use crate::geometry::to_isometry;
 use belief::AlignmentBelief;
 use locate::{locate, Gaussian3};
 use min_jerk::MinJerk;
+pub use motor::{FittsLaw, MotorModel};
 pub use participant::{Calibration, Participant, DEFAULT_FITTS_B_S_PER_BIT};
 pub use population::Population;
 use vision::{plug_corners_ee, socket_corners_insertion, Reading, ViewGeometry};
@@ -75,6 +83,17 @@ pub const MAX_CORRECTION_M: f64 = 0.02;
 /// How much older than the visual delay the kept history of seen poses reaches (s): enough for
 /// a delay drawn anywhere in the populations' ranges plus a look's fixation to find its image.
 pub const HISTORY_MARGIN_S: f64 = 0.4;
+/// Through the console's views, the approach's primary movement aims short of its goal by this
+/// fraction of the distance, and a second movement takes the plug the rest of the way. Aimed
+/// movements undershoot when overshooting costs more than a second movement (Elliott, Helsen &
+/// Chua 2001, the two-component model a century after Woodworth): here an overshoot drives the
+/// plug into the board. The fraction is an assumption: 15 % keeps the primary's overshoot of
+/// the heavy input device (≈ 10 mm from 20 cm) above the housings.
+pub const APPROACH_UNDERSHOOT_FRACTION: f64 = 0.15;
+/// The largest offset a person corrects while going down (m): beyond it they stop and align
+/// afresh. Assumption: the socket's chamfer and capture (2 × the 0.7 mm tolerance) is what a
+/// correction on the way down can still make good.
+pub const DESCENT_CORRECTION_MAX_M: f64 = 2.0 * AIM_TOLERANCE_M;
 /// A person gives up refining after this many looks in one alignment and inserts anyway.
 /// Assumption: patience of about ten seconds of looking.
 pub const MAX_LOOKS_PER_ALIGNMENT: u32 = 30;
@@ -177,7 +196,8 @@ pub struct Senses<'a> {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Work {
-    /// Looks taken (the far look of each approach and every close look).
+    /// Looks taken: the far look of each approach, every close look and, through the console's
+    /// views, each connector inspected while searching for the target.
     pub looks: u32,
     /// Corrective sub-movements made during alignments.
     pub submovements: u32,
@@ -223,6 +243,16 @@ pub struct Operator {
     /// when the next look is due.
     insert_heights: std::collections::VecDeque<(f64, f64)>,
     next_insert_look_s: f64,
+    /// The console's lag (s): the images a look reads are this much older than the person's own
+    /// visual delay (0 with the error model, whose looks are of the simulator).
+    console_lag_s: f64,
+    /// While searching the views for a new target ([`PerceptionMode::ConsoleViews`]): when the
+    /// target is found and the far look is taken.
+    searching_until_s: Option<f64>,
+    /// The approach's goal while its primary movement, aimed short, is under way.
+    approach_goal: Option<Pose>,
+    /// While inserting through the views: no correction before this time (move and wait).
+    next_descent_correction_s: f64,
 }
 
 fn above(p: &Pose, h: f64) -> Pose {
@@ -291,14 +321,26 @@ impl Operator {
             socket_z_evidence: (0.0, 0.0),
             insert_heights: std::collections::VecDeque::with_capacity(16),
             next_insert_look_s: 0.0,
+            console_lag_s: 0.0,
+            searching_until_s: None,
+            approach_goal: None,
+            next_descent_correction_s: 0.0,
         }
     }
 
-    /// The operator v3's perception: looks through the console's views `geometry`, the plug
-    /// known between looks through the hand (the episode passes [`Senses::eyes`]).
-    pub fn with_console_views(mut self, geometry: ViewGeometry) -> Operator {
+    /// The operator v3's perception: looks through the console's views `geometry`, shown
+    /// `console_lag_s` after the scene, the plug known between looks through the hand (the
+    /// episode passes [`Senses::eyes`]); each new target is searched for among the board's
+    /// connectors before the far look ([`search`]).
+    pub fn with_console_views(mut self, geometry: ViewGeometry, console_lag_s: f64) -> Operator {
         self.geometry = Some(geometry);
+        self.console_lag_s = console_lag_s.max(0.0);
         self
+    }
+
+    /// How old the image a look reads is (s): the person's visual delay plus the console's lag.
+    fn image_age_s(&self) -> f64 {
+        self.participant.visual_delay_s + self.console_lag_s
     }
 
     /// How this operator perceives.
@@ -389,7 +431,7 @@ impl Operator {
     /// wrong only by their depth difference times its tangent. A view that does not show both
     /// objects says nothing.
     fn look_relative(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes, socket_prior: &Gaussian3) -> RelativeLook {
-        let delay = self.participant.visual_delay_s;
+        let delay = self.image_age_s();
         let hand = self.seen_at(t - delay).unwrap_or(self.perceived_target);
         let look = eyes.look(delay);
         let views = geometry.views(&to_isometry(&hand));
@@ -408,7 +450,9 @@ impl Operator {
             }
             let plug = locate(&views, &plug_shape, &plug_readings[..n_plug], &sd, &plug_prior);
             let socket = locate(&views, &socket_shape, &socket_readings[..n_socket], &sd, socket_prior);
-            if let Some(w) = (plug.cov_m2 + socket.cov_m2).try_inverse() {
+            let perspective =
+                vision::perspective_cov_m2(&(plug.mean_m - socket.mean_m), geometry.viewer.view_direction_sd_deg.to_radians());
+            if let Some(w) = (plug.cov_m2 + socket.cov_m2 + perspective).try_inverse() {
                 information += w;
                 weighted += w * (plug.mean_m - socket.mean_m);
             }
@@ -460,6 +504,7 @@ impl Operator {
         if self.insert_heights.is_empty() || t >= self.next_insert_look_s {
             let prior = Gaussian3::isotropic(self.perceived_target.position, SOCKET_LOOK_PRIOR_SD_M);
             let look = self.look_relative(t, geometry, eyes, &prior);
+            self.correct_descent(t, &look);
             self.insert_heights.push_back((t, self.perceived_target.position.z + look.offset_m.z));
             while self.insert_heights.len() > 8 {
                 self.insert_heights.pop_front();
@@ -471,9 +516,53 @@ impl Operator {
         (z_last, before.map_or(z_last, |(_, z)| *z))
     }
 
+    /// A correction while going down: a look that shows the plug off the socket by more than
+    /// the person's uncertainty about it (and their tremor) moves the rest of the descent
+    /// across by −offset, with the motor noise of a sub-movement of that amplitude. As the plug
+    /// nears the socket, the misjudged perspective matters less ([`vision::perspective_cov_m2`]), so
+    /// what was not seen from 15 mm above is seen at the rim. A look that shows only one of the
+    /// two (the plug inside the cavity, hidden by the housing) leaves the priors' wide offset
+    /// and corrects nothing.
+    ///
+    /// Between corrections the person moves and waits (Ferrell 1965): a correction's result is
+    /// judged only in an image taken after it ended, so the next one waits for its movement
+    /// time plus the image's age. An offset beyond [`DESCENT_CORRECTION_MAX_M`] is not corrected
+    /// on the way down: the person stops and aligns afresh where the plug is.
+    fn correct_descent(&mut self, t: f64, look: &RelativeLook) {
+        let offset = look.offset_m.xy();
+        let sd = lateral_sd_m(&look.cov_m2);
+        let Some(plan) = self.plan else { return };
+        if t < self.next_descent_correction_s || offset.norm() <= (2.0 * self.participant.tremor_rms_m).max(sd) || plan.done(t) {
+            return;
+        }
+        let amplitude = offset.norm();
+        if amplitude > DESCENT_CORRECTION_MAX_M {
+            let here = plan.at(t);
+            self.plan = Some(MinJerk { from: here, to: here, t0: t, duration: self.participant.fixation_s });
+            self.begin_alignment(t, AFTER_JAM_SD_M);
+            log::debug!(target: crate::TRACE_TARGET, "t {t:6.2} descending: the plug seen {:.2} mm off the socket, stops to align", amplitude * 1e3);
+            return;
+        }
+        let error = self.gaussian2(self.participant.motor_noise_fraction * amplitude);
+        let shift = lateral(error - offset);
+        let remaining_s = plan.t0 + plan.duration - t;
+        let movement_s = self.participant.movement_time_s(amplitude, 2.0 * AIM_TOLERANCE_M);
+        let duration = remaining_s.max(movement_s);
+        self.plan = Some(MinJerk { from: plan.at(t), to: Pose::new(plan.to.position + shift, plan.to.rotation), t0: t, duration });
+        self.next_descent_correction_s = t + movement_s + self.image_age_s();
+        self.work.submovements += 1;
+        log::debug!(
+            target: crate::TRACE_TARGET,
+            "t {t:6.2} descending: the plug seen [{:5.2} {:5.2}] ± {:.2} mm off the socket, corrected",
+            offset.x * 1e3,
+            offset.y * 1e3,
+            sd * 1e3
+        );
+    }
+
     /// How high above the board the hand held the plug when the image now seen was taken.
     fn hand_height_then(&self, t: f64, board_z_m: f64) -> f64 {
-        self.seen_at(t - self.participant.visual_delay_s).map_or(0.0, |h| h.position.z - board_z_m)
+        self.seen_at(t - self.image_age_s()).map_or(0.0, |h| h.position.z - board_z_m)
     }
 
     /// Adds one look's estimate of the socket's height (m, with its variance) to the evidence.
@@ -615,7 +704,7 @@ impl Operator {
             None => *s.remote_ee,
         };
         self.history.push_back((t, now));
-        while self.history.len() > 2 && self.history[1].0 < t - self.participant.visual_delay_s - HISTORY_MARGIN_S {
+        while self.history.len() > 2 && self.history[1].0 < t - self.image_age_s() - HISTORY_MARGIN_S {
             self.history.pop_front();
         }
         match self.geometry {
@@ -624,19 +713,44 @@ impl Operator {
         }
     }
 
-    /// A new target: a look at it from afar, then the approach to above it.
+    /// A new target: through the views, first found among the board's connectors (the hand
+    /// holds still meanwhile); then a look at it from afar and the approach to above it.
     fn start_approach(&mut self, t: f64, s: &mut Senses, seen: &Pose, height: f64) {
         self.yaw_evidence = (0.0, 0.0);
         self.target_layout = *s.target_layout;
+        self.phase = Phase::Approach;
+        self.phase_start = t;
+        self.approach_goal = None;
+        if self.geometry.is_some() {
+            let fixations = search::fixations_to_find(&mut self.rng, vfbench_sim::models::cubesat::SOCKETS.len());
+            let duration = search::search_time_s(fixations, self.participant.fixation_s);
+            let here = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
+            self.plan = Some(MinJerk { from: here, to: here, t0: t, duration });
+            self.searching_until_s = Some(t + duration);
+            // Each connector inspected is a look.
+            self.work.looks += fixations;
+            log::debug!(target: crate::TRACE_TARGET, "t {t:6.2} searching the views: the target is the {fixations}-th connector looked at ({duration:.2} s)");
+        } else {
+            self.aim_approach(t, s, seen, height);
+        }
+    }
+
+    /// The far look at the target and the approach planned to above it.
+    fn aim_approach(&mut self, t: f64, s: &mut Senses, seen: &Pose, height: f64) {
         self.approach_sd_m = match (self.geometry, s.eyes.as_deref_mut()) {
             (Some(g), Some(eyes)) => self.look_at_target_views(t, &g, eyes, s.board_z_m),
             _ => self.look_at_target(t, s.target_truth, height),
         };
         let goal = above(&self.perceived_target, PRE_INSERT_M);
         let from = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
-        self.plan_to(from, goal, t, 0.005);
-        self.phase = Phase::Approach;
-        self.phase_start = t;
+        if self.geometry.is_some() {
+            // Through the views: a primary movement aimed short, then the rest (below).
+            let short = Pose::new(goal.position + (from.position - goal.position) * APPROACH_UNDERSHOOT_FRACTION, goal.rotation);
+            self.plan_to(from, short, t, 0.005);
+            self.approach_goal = Some(goal);
+        } else {
+            self.plan_to(from, goal, t, 0.005);
+        }
     }
 
     /// One step of the phases: approach and back-off end in an alignment, the alignment looks
@@ -644,11 +758,21 @@ impl Operator {
     fn step_phase(&mut self, t: f64, s: &mut Senses, seen: &Pose, height: f64) {
         let cmd = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
         match self.phase {
-            Phase::Approach => {
-                if self.plan.map(|p| p.done(t)).unwrap_or(true) {
-                    self.begin_alignment(t, self.approach_sd_m);
+            Phase::Approach => match self.searching_until_s {
+                Some(until_s) if t >= until_s => {
+                    self.searching_until_s = None;
+                    self.aim_approach(t, s, seen, height);
                 }
-            }
+                Some(_) => {}
+                None if self.plan.map(|p| p.done(t)).unwrap_or(true) => match self.approach_goal.take() {
+                    Some(goal) => {
+                        let from = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
+                        self.plan_to(from, goal, t, 0.005);
+                    }
+                    None => self.begin_alignment(t, self.approach_sd_m),
+                },
+                None => {}
+            },
             Phase::BackOff => {
                 if self.plan.map(|p| p.done(t)).unwrap_or(true) {
                     self.begin_alignment(t, AFTER_JAM_SD_M);
@@ -689,6 +813,10 @@ impl Operator {
             (Some(g), Some(eyes)) => self.watch_descent(t, &g, eyes),
             _ => (seen.position.z, self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen).position.z),
         };
+        if self.phase != Phase::Insert {
+            // A look on the way down stopped the insertion (`correct_descent`).
+            return;
+        }
         let lag = plug_z - cmd.position.z;
         let above_target = plug_z - self.perceived_target.position.z;
         let descent = plug_z_before - plug_z;

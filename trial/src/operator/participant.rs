@@ -5,6 +5,7 @@ use rand::Rng;
 use rand_distr::{Distribution, Normal};
 use serde::Serialize;
 
+use super::motor::FittsLaw;
 use super::population::{draw, Population};
 
 /// One simulated participant's parameters, drawn from documented distributions.
@@ -25,8 +26,9 @@ pub struct Participant {
     pub visual_delay_s: f64,
     /// Fitts' law MT = a + b·log2(D/W + 1) for every planned movement: the approach, the
     /// back-off after a jam and each corrective sub-movement (Meyer et al. 1988 derive Fitts'
-    /// law from such sub-movements). a = 0.3 s (assumption: the reaction and the start of a
-    /// movement); b is the calibrated parameter (`vfbench calibrate`, results/calibration/).
+    /// law from such sub-movements). a and the population's b come from the trial's motor model
+    /// (`motor.rs`): operator v2's a = 0.3 s and calibrated b (`vfbench calibrate`,
+    /// results/calibration/), or MacKenzie & Ware's (1993) measured law with the console's lag.
     pub fitts_a_s: f64,
     pub fitts_b_s_per_bit: f64,
     /// Visual estimates: σ = floor + slope·(height of the plug above the board) per axis, for
@@ -92,9 +94,9 @@ impl Default for Calibration {
 pub const DEFAULT_FITTS_B_S_PER_BIT: f64 = 3.857;
 
 impl Participant {
-    /// Draws a participant of `population` with the calibrated `calibration` (the default
-    /// population's draws are the ranges documented on the fields above).
-    pub fn sample(rng: &mut impl Rng, calibration: &Calibration, population: &Population) -> Participant {
+    /// Draws a participant of `population` moving by the population's Fitts' law `fitts` (the
+    /// default population's draws are the ranges documented on the fields above).
+    pub fn sample(rng: &mut impl Rng, fitts: &FittsLaw, population: &Population) -> Participant {
         let k = 1.5 * draw(rng, population.hand_stiffness_n_per_m);
         let k_rot = draw(rng, population.hand_stiffness_rot);
         let normal = |rng: &mut dyn rand::RngCore, mean: f64, sd: f64| Normal::new(mean, sd).map(|n| n.sample(rng)).unwrap_or(mean);
@@ -107,8 +109,8 @@ impl Participant {
             tremor_rms_m: draw(rng, population.tremor_rms_m),
             tremor_hz: draw(rng, population.tremor_hz),
             visual_delay_s: normal(rng, population.visual_delay_mean_s, population.visual_delay_sd_s).clamp(delay_lo, delay_hi),
-            fitts_a_s: 0.3,
-            fitts_b_s_per_bit: calibration.fitts_b_s_per_bit * population.fitts_b_scale * draw(rng, population.fitts_b_spread),
+            fitts_a_s: fitts.a_s,
+            fitts_b_s_per_bit: fitts.b_s_per_bit * population.fitts_b_scale * draw(rng, population.fitts_b_spread),
             perception_floor_m: draw(rng, population.perception_floor_m),
             perception_slope: draw(rng, population.perception_slope),
             perception_yaw_floor_rad: draw(rng, population.perception_yaw_floor_deg).to_radians(),

@@ -192,13 +192,12 @@ mod tests {
     fn a_population_changes_only_the_parameters_it_names() {
         // The same participant seed drawn from two populations: the draws are consumed in the
         // same order, so what a population leaves alone is the same person's value.
-        use crate::operator::{Calibration, Participant};
+        use crate::operator::{Calibration, MotorModel, Participant};
         use crate::seeds::{rng, Stream};
-        let calibration = Calibration::default();
+        let fitts = MotorModel::FittedFitts.law(Calibration::default().fitts_b_s_per_bit, 0.033);
         for seed in [1u64, 7, 12345] {
-            let sample = |name: &str| {
-                Participant::sample(&mut rng(seed, Stream::Participant), &calibration, &Population::named(name).expect("named"))
-            };
+            let sample =
+                |name: &str| Participant::sample(&mut rng(seed, Stream::Participant), &fitts, &Population::named(name).expect("named"));
             let (base, novice, tremor) = (sample("default"), sample("novice"), sample("high-tremor"));
             assert!((novice.fitts_b_s_per_bit / base.fitts_b_s_per_bit - 1.4).abs() < 1e-12);
             assert_eq!(novice.hand_stiffness_n_per_m, base.hand_stiffness_n_per_m);

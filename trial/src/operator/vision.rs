@@ -307,9 +307,54 @@ pub fn footprint_m(depth_m: f64, sd_px: f64, focal_px: f64) -> f64 {
     depth_m * sd_px / focal_px
 }
 
+/// What the person knows of their misjudged perspective, as a covariance of an offset Δ judged
+/// within one view (m²): a view believed turned by a small rotation δ ~ N(0, σ_θ² I) moves
+/// the offset by δ × Δ, of covariance σ_θ² (‖Δ‖² I − Δ Δᵀ). It is the person's own uncertainty
+/// about the view, the same σ_θ their misjudgement is drawn with (`Viewer::view_direction_sd_deg`):
+/// judged from afar (the plug 20 cm above the board) it is about a centimetre, at the rim of the
+/// socket a few hundredths of a millimetre.
+pub fn perspective_cov_m2(offset_m: &Vector3<f64>, view_direction_sd_rad: f64) -> nalgebra::Matrix3<f64> {
+    let s2 = view_direction_sd_rad * view_direction_sd_rad;
+    (nalgebra::Matrix3::identity() * offset_m.norm_squared() - offset_m * offset_m.transpose()) * s2
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_perspective_covariance_is_that_of_a_small_turn_of_the_offset() {
+        // Analytic: an offset straight down the view (0, 0, h) turned by δ moves by δ × Δ,
+        // laterally only: σ² h² on x and y, nothing on z.
+        let (sd, h) = (3f64.to_radians(), 0.015);
+        let c = perspective_cov_m2(&Vector3::new(0.0, 0.0, h), sd);
+        assert!((c[(0, 0)] - (sd * h).powi(2)).abs() < 1e-18 && (c[(1, 1)] - (sd * h).powi(2)).abs() < 1e-18);
+        assert!(c[(2, 2)].abs() < 1e-20 && c[(0, 1)].abs() < 1e-20);
+        // 15 mm × 3° = 0.785 mm per lateral axis (the table's 0.8 mm).
+        assert!(((c[(0, 0)]).sqrt() - 0.000785).abs() < 2e-6);
+        // Monte Carlo against the formula: turn an oblique offset by rotations drawn as the
+        // misjudgement is (`ViewGeometry::misjudged`) and compare the moved offsets' covariance.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let delta = Vector3::new(0.004, -0.01, 0.02);
+        let n = 40_000;
+        let mut m = nalgebra::Matrix3::zeros();
+        for _ in 0..n {
+            let turn = nalgebra::UnitQuaternion::from_scaled_axis(Vector3::new(
+                gaussian(sd, &mut rng),
+                gaussian(sd, &mut rng),
+                gaussian(sd, &mut rng),
+            ));
+            let e = turn * delta - delta;
+            m += e * e.transpose();
+        }
+        m /= n as f64;
+        let want = perspective_cov_m2(&delta, sd);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((m[(i, j)] - want[(i, j)]).abs() < 0.03 * want.norm(), "({i}, {j}): {} against {}", m[(i, j)], want[(i, j)]);
+            }
+        }
+    }
     use rand::SeedableRng;
 
     fn looking_down(height_m: f64) -> View {
