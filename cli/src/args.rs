@@ -49,10 +49,11 @@ pub enum Command {
     /// different configurations, plans, revisions or shard counts; names missing or duplicated
     /// shards and trials.
     Merge(MergeArgs),
-    /// Fit the operator's calibrated parameter (the population's mean Fitts slope b) so that the
+    /// Fit the operator's calibrated parameter (operator v2: the population's mean Fitts slope b;
+    /// operator v3: the look dwell) so that the
     /// Multi-Modal baseline's mean manipulation time on a calibration population (the study's
     /// design for that condition under its own seed, disjoint from the study's) equals the
-    /// paper's 22.9 s; writes OUT/calibration.{json,md} and one resumable folder per b tried.
+    /// paper's 22.9 s; writes OUT/calibration.{json,md} and one resumable folder per value tried.
     Calibrate(CalibrateArgs),
     /// Run the default study design on each operator population and report which conclusions
     /// hold in all of them; writes OUT/sensitivity.{md,json} and one study folder per population
@@ -284,9 +285,14 @@ pub struct MergeArgs {
 pub struct CalibrateArgs {
     #[arg(long, default_value = "results/calibration")]
     pub out: PathBuf,
-    /// The first two values of b tried (s/bit).
-    #[arg(long, num_args = 2, value_names = ["B0", "B1"], default_values_t = [1.2, 2.4])]
+    /// The first two values tried of the parameter (b in s/bit, or the look dwell in s).
+    #[arg(long, num_args = 2, value_names = ["X0", "X1"], default_values_t = [1.2, 2.4])]
     pub start: Vec<f64>,
+    /// The study configuration whose operator is calibrated (default: the default study). Its
+    /// operator's motor law names the parameter: Fitts' b for `fitted-fitts` (operator v2), the
+    /// look dwell for `literature` (operator v3).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,

@@ -144,7 +144,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::BenchLimitRound(a) => format!("{}\n", serde_json::to_string(&vfbench_experiments::bench::limit_round(a.camera_size_px)?)?),
         Command::Compare(a) => return compare(&a.reference, &a.new),
         Command::Merge(a) => commands::study::merge(&a.out, &a.shards, !a.no_figures)?,
-        Command::Calibrate(a) => commands::calibrate::execute(&batch(a.threads)?, &a.out, &a.start)?,
+        Command::Calibrate(a) => commands::calibrate::execute(
+            &batch(a.threads)?,
+            &a.out,
+            &a.start,
+            &match a.config.as_deref() {
+                Some(path) => read_study_config(path)?,
+                None => vfbench_study::study::StudyConfig::default(),
+            },
+        )?,
         Command::Sensitivity(a) => commands::sensitivity::execute(&batch(a.threads)?, &a.out, &a.populations, &a.default_study)?,
         Command::Flexibility(a) => flexibility(a)?,
         Command::Designs(a) => {

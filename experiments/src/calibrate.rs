@@ -1,14 +1,16 @@
-//! The operator's calibration (`vfbench calibrate`): one named parameter, the population's mean
-//! Fitts slope b, fitted so that the Multi-Modal baseline's mean manipulation time on a
-//! *calibration population* equals the paper's 22.9 s (Table I, ref. [3]). The calibration
+//! The operator's calibration (`vfbench calibrate`): one named parameter ([`Parameter`]: the
+//! population's mean Fitts slope b for operator v2, the look dwell for operator v3, whose Fitts'
+//! law comes from the literature), fitted so that the Multi-Modal baseline's mean manipulation
+//! time on a *calibration population* equals the paper's 22.9 s (Table I, ref. [3]). The calibration
 //! population is the study's design for that one condition under its own seed
 //! ([`CALIBRATION_SEED`]), so none of its participants or trials is one of the study's: the
 //! study's numbers, the baseline's included, are predictions. The SD of the time is not fitted;
 //! its residual is reported.
 //!
-//! The fit is the secant method on r(b) = mean time(b) − 22.9 s (the mean grows with b: every
-//! planned movement lasts a + b·bits), with the same seeds at every b (common random numbers),
-//! stopped when |r| ≤ [`TOLERANCE_S`] or after [`MAX_EVALUATIONS`].
+//! The fit is the secant method on r(x) = mean time(x) − 22.9 s (the mean grows with either
+//! parameter: every planned movement lasts a + b·bits, every look its fixation plus the dwell),
+//! with the same seeds at every x (common random numbers), stopped when |r| ≤ [`TOLERANCE_S`] or
+//! after [`MAX_EVALUATIONS`].
 
 use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
@@ -24,6 +26,82 @@ pub const TOLERANCE_S: f64 = 0.4;
 pub const MAX_EVALUATIONS: usize = 6;
 /// The range b is searched in (s/bit).
 pub const B_RANGE: (f64, f64) = (0.2, 6.0);
+/// The range the look dwell is searched in (s).
+pub const DWELL_RANGE: (f64, f64) = (0.0, 10.0);
+
+/// The parameter a calibration fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Parameter {
+    /// `trial.calibration.fitts_b_s_per_bit` (operator v2: `operator_motor = fitted-fitts`).
+    FittsB,
+    /// `trial.calibration.look_dwell_s` (operator v3: `operator_motor = literature`).
+    LookDwell,
+}
+
+impl Parameter {
+    /// The setting's path in a study configuration.
+    pub fn path(self) -> &'static str {
+        match self {
+            Parameter::FittsB => "trial.calibration.fitts_b_s_per_bit",
+            Parameter::LookDwell => "trial.calibration.look_dwell_s",
+        }
+    }
+
+    /// Its symbol and unit in the tables.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Parameter::FittsB => "b",
+            Parameter::LookDwell => "dwell",
+        }
+    }
+
+    pub fn unit(self) -> &'static str {
+        match self {
+            Parameter::FittsB => "s/bit",
+            Parameter::LookDwell => "s",
+        }
+    }
+
+    /// What it is, in a sentence's words.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Parameter::FittsB => "the population's mean Fitts slope",
+            Parameter::LookDwell => "the time every look of the alignment and the descent takes beyond its fixation",
+        }
+    }
+
+    /// The range the secant searches.
+    pub fn range(self) -> (f64, f64) {
+        match self {
+            Parameter::FittsB => B_RANGE,
+            Parameter::LookDwell => DWELL_RANGE,
+        }
+    }
+
+    /// The parameter a study's operator is calibrated by: Fitts' slope when it moves by the
+    /// fitted law, else the look dwell.
+    pub fn of(study: &StudyConfig) -> Parameter {
+        if study.trial.operator_motor.is_fitted() {
+            Parameter::FittsB
+        } else {
+            Parameter::LookDwell
+        }
+    }
+
+    /// Sets the parameter to `value` in `c`.
+    pub fn set(self, c: &mut StudyConfig, value: f64) {
+        match self {
+            Parameter::FittsB => c.trial.calibration.fitts_b_s_per_bit = value,
+            Parameter::LookDwell => c.trial.calibration.look_dwell_s = value,
+        }
+    }
+
+    /// The folder of the evaluation at `value`.
+    pub fn folder(self, value: f64) -> String {
+        format!("{}_{value:.3}", self.symbol())
+    }
+}
 
 /// The numbers the calibration fits to (Table I, Multi-Modal).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -43,10 +121,12 @@ impl Target {
     }
 }
 
-/// One evaluation of the calibration population at one b.
+/// One evaluation of the calibration population at one value of the parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
-    pub fitts_b_s_per_bit: f64,
+    /// The parameter's value (in its unit, [`Parameter::unit`]).
+    #[serde(alias = "fitts_b_s_per_bit")]
+    pub value: f64,
     pub trials: usize,
     pub inserted: usize,
     pub time_mean_s: f64,
@@ -56,10 +136,10 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
-    /// The evaluation at `b` from the calibration population's summary row.
-    pub fn of(target: Target, b: f64, row: &vfbench_report::report::ConditionSummary) -> Evaluation {
+    /// The evaluation at `value` from the calibration population's summary row.
+    pub fn of(target: Target, value: f64, row: &vfbench_report::report::ConditionSummary) -> Evaluation {
         Evaluation {
-            fitts_b_s_per_bit: b,
+            value,
             trials: row.trials,
             inserted: row.inserted,
             time_mean_s: row.time_mean_s,
@@ -73,7 +153,9 @@ impl Evaluation {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fit {
     pub target: Target,
-    pub fitted_fitts_b_s_per_bit: f64,
+    pub parameter: Parameter,
+    #[serde(alias = "fitted_fitts_b_s_per_bit")]
+    pub fitted_value: f64,
     pub residual_s: f64,
     /// SD of the time at the fitted b − the paper's bracket (s): a check, not fitted.
     pub sd_residual_s: f64,
@@ -82,14 +164,14 @@ pub struct Fit {
 }
 
 /// The calibration population: the study's design for the baseline alone, under
-/// [`CALIBRATION_SEED`], with the study's trial settings and `b`.
-pub fn population(study: &StudyConfig, fitts_b_s_per_bit: f64) -> StudyConfig {
+/// [`CALIBRATION_SEED`], with the study's trial settings and `parameter` at `value`.
+pub fn population(study: &StudyConfig, parameter: Parameter, value: f64) -> StudyConfig {
     let mut c = study.clone();
     c.conditions = vec![Condition::MultiModal];
     c.floor = Vec::new();
     c.seed = study.trial.calibration.population_seed;
     c.purpose = vfbench_study::study::Purpose::Calibration;
-    c.trial.calibration.fitts_b_s_per_bit = fitts_b_s_per_bit;
+    parameter.set(&mut c, value);
     c
 }
 
@@ -105,9 +187,9 @@ pub fn shared_seeds(a: &StudyConfig, b: &StudyConfig) -> Vec<u64> {
     sa.into_iter().filter(|s| sb.binary_search(s).is_ok()).collect()
 }
 
-/// Fits b by the secant method from `b0`, `b1`; `evaluate` runs the calibration population at
-/// one b. The fit is the evaluation closest to the target.
-pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Result<Evaluation>) -> Result<Fit> {
+/// Fits `parameter` by the secant method from `b0`, `b1`; `evaluate` runs the calibration
+/// population at one value. The fit is the evaluation closest to the target.
+pub fn fit(target: Target, parameter: Parameter, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Result<Evaluation>) -> Result<Fit> {
     let mut evaluations: Vec<Evaluation> = Vec::new();
     let mut next = Some(b0);
     let mut previous: Option<(f64, f64)> = None;
@@ -116,7 +198,7 @@ pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Re
         evaluations.push(e);
         let r = e.residual_s;
         if !r.is_finite() {
-            bail!("the calibration population gave no mean time at b = {b} s/bit (no trial inserted)");
+            bail!("the calibration population gave no mean time at {} = {b} {} (no trial inserted)", parameter.symbol(), parameter.unit());
         }
         // Both starting points are always evaluated: their secant is the local sensitivity of
         // the mean to b, reported with the fit.
@@ -135,15 +217,16 @@ pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Re
                 if slope.is_finite() && slope > 1e-6 {
                     b - r / slope
                 } else if r < 0.0 {
-                    b * 1.5
+                    b * 1.5 + 0.1
                 } else {
                     b / 1.5
                 }
             }
         };
         previous = Some((b, r));
-        let proposal = (proposal.clamp(B_RANGE.0, B_RANGE.1) * 1000.0).round() / 1000.0;
-        if !evaluations.iter().any(|e| e.fitts_b_s_per_bit == proposal) {
+        let (lo, hi) = parameter.range();
+        let proposal = (proposal.clamp(lo, hi) * 1000.0).round() / 1000.0;
+        if !evaluations.iter().any(|e| e.value == proposal) {
             next = Some(proposal);
         }
     }
@@ -154,7 +237,8 @@ pub fn fit(target: Target, b0: f64, b1: f64, mut evaluate: impl FnMut(f64) -> Re
         .ok_or_else(|| anyhow::anyhow!("no evaluation of the calibration population was made"))?;
     Ok(Fit {
         target,
-        fitted_fitts_b_s_per_bit: best.fitts_b_s_per_bit,
+        parameter,
+        fitted_value: best.value,
         residual_s: best.residual_s,
         sd_residual_s: best.time_sd_s - target.time_sd_s,
         evaluations,
@@ -180,10 +264,13 @@ pub fn markdown(fit: &Fit, provenance: &vfbench_study::provenance::Provenance, w
     );
     let _ = writeln!(
         s,
-        "Fitted: **b = {:.3} s/bit** (the population's mean Fitts slope), so that the {} condition's mean manipulation \
+        "Fitted: **{} = {:.3} {}** ({}), so that the {} condition's mean manipulation \
          time on the calibration population is {:.2} s against the paper's {:.1} s (residual {:+.2} s{}). Not fitted: \
          the SD, {:.2} s against the paper's bracket {:.1} (residual {:+.2} s).\n",
-        fit.fitted_fitts_b_s_per_bit,
+        fit.parameter.symbol(),
+        fit.fitted_value,
+        fit.parameter.unit(),
+        fit.parameter.meaning(),
         t.condition.name(),
         t.time_mean_s + fit.residual_s,
         t.time_mean_s,
@@ -193,12 +280,17 @@ pub fn markdown(fit: &Fit, provenance: &vfbench_study::provenance::Provenance, w
         t.time_sd_s,
         fit.sd_residual_s
     );
-    let _ = writeln!(s, "| b s/bit | inserted | time mean s | SD s | residual s |\n|---:|---:|---:|---:|---:|");
+    let _ = writeln!(
+        s,
+        "| {} {} | inserted | time mean s | SD s | residual s |\n|---:|---:|---:|---:|---:|",
+        fit.parameter.symbol(),
+        fit.parameter.unit()
+    );
     for e in &fit.evaluations {
         let _ = writeln!(
             s,
             "| {:.3} | {}/{} | {:.2} | {:.2} | {:+.2} |",
-            e.fitts_b_s_per_bit, e.inserted, e.trials, e.time_mean_s, e.time_sd_s, e.residual_s
+            e.value, e.inserted, e.trials, e.time_mean_s, e.time_sd_s, e.residual_s
         );
     }
     s
@@ -210,38 +302,48 @@ mod tests {
 
     fn linear(b: f64) -> Result<Evaluation> {
         let mean = 6.0 + 9.0 * b + 0.3 * (7.0 * b).sin();
-        Ok(Evaluation { fitts_b_s_per_bit: b, trials: 45, inserted: 45, time_mean_s: mean, time_sd_s: 10.0, residual_s: mean - 22.9 })
+        Ok(Evaluation { value: b, trials: 45, inserted: 45, time_mean_s: mean, time_sd_s: 10.0, residual_s: mean - 22.9 })
     }
 
     #[test]
     fn the_secant_finds_the_slope_that_gives_the_target_mean() {
-        let fit = fit(Target::paper(), 1.2, 2.4, linear).unwrap();
+        let fit = fit(Target::paper(), Parameter::FittsB, 1.2, 2.4, linear).unwrap();
         assert!(fit.converged, "{fit:?}");
         assert!(fit.residual_s.abs() <= TOLERANCE_S);
-        assert!((fit.fitted_fitts_b_s_per_bit - 1.878).abs() < 0.05, "{}", fit.fitted_fitts_b_s_per_bit);
+        assert!((fit.fitted_value - 1.878).abs() < 0.05, "{}", fit.fitted_value);
         assert!(fit.evaluations.len() <= 4, "{}", fit.evaluations.len());
         assert!((fit.sd_residual_s - (10.0 - 15.7)).abs() < 1e-12);
     }
 
     #[test]
     fn an_unreachable_target_stops_at_the_bound_and_says_it_did_not_converge() {
-        let flat = |b: f64| {
-            Ok(Evaluation { fitts_b_s_per_bit: b, trials: 45, inserted: 45, time_mean_s: 5.0, time_sd_s: 1.0, residual_s: 5.0 - 22.9 })
-        };
-        let fit = fit(Target::paper(), 1.0, 2.0, flat).unwrap();
+        let flat = |b: f64| Ok(Evaluation { value: b, trials: 45, inserted: 45, time_mean_s: 5.0, time_sd_s: 1.0, residual_s: 5.0 - 22.9 });
+        let fit = fit(Target::paper(), Parameter::FittsB, 1.0, 2.0, flat).unwrap();
         assert!(!fit.converged);
         assert!(fit.evaluations.len() <= MAX_EVALUATIONS);
-        assert!(fit.evaluations.iter().all(|e| (B_RANGE.0..=B_RANGE.1).contains(&e.fitts_b_s_per_bit)));
+        assert!(fit.evaluations.iter().all(|e| (B_RANGE.0..=B_RANGE.1).contains(&e.value)));
+        // The dwell starts at 0 and stays in its own range.
+        let fit = super::fit(Target::paper(), Parameter::LookDwell, 0.0, 1.0, flat).unwrap();
+        assert!(fit.evaluations.iter().all(|e| (DWELL_RANGE.0..=DWELL_RANGE.1).contains(&e.value)));
+        assert!(fit.evaluations.len() >= 3, "a flat residual still steps on: {:?}", fit.evaluations);
     }
 
     #[test]
     fn the_calibration_population_shares_no_seed_with_the_default_study() {
         let study = StudyConfig::default();
-        let calibration = population(&study, 1.0);
+        let calibration = population(&study, Parameter::FittsB, 1.0);
         assert_eq!(calibration.conditions, vec![Condition::MultiModal]);
         assert_eq!(calibration.plan().len(), 45);
         assert!(shared_seeds(&study, &calibration).is_empty());
         // And the check can fail: a study shares every seed with itself.
         assert_eq!(shared_seeds(&study, &study).len(), 15 + study.plan().len());
+        // The parameter follows the operator's motor law, and sets only itself.
+        assert_eq!(Parameter::of(&study), Parameter::FittsB);
+        let mut v3 = study.clone();
+        v3.trial.operator_motor = vfbench_trial::operator::MotorModel::Literature;
+        assert_eq!(Parameter::of(&v3), Parameter::LookDwell);
+        let dwell = population(&v3, Parameter::LookDwell, 1.25);
+        assert_eq!(dwell.trial.calibration.look_dwell_s, 1.25);
+        assert_eq!(dwell.trial.calibration.fitts_b_s_per_bit, study.trial.calibration.fitts_b_s_per_bit);
     }
 }

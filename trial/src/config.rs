@@ -231,6 +231,7 @@ impl TrialSettings {
         ranges::START_SPREAD_M.check(self.start_spread_m)?;
         ranges::GATING_LENGTH_XY_M.check(self.gating_length_xy_m)?;
         ranges::FITTS_B_S_PER_BIT.check(self.calibration.fitts_b_s_per_bit)?;
+        ranges::LOOK_DWELL_S.check(self.calibration.look_dwell_s)?;
         ranges::BLUR_SIGMA_PX.check(self.camera.blur_sigma_px)?;
         ranges::NOISE_SIGMA.check(self.camera.noise_sigma)?;
         self.population.validate()?;

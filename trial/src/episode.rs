@@ -146,8 +146,10 @@ impl<'f> Episode<'f> {
             Perception::new(&sim, settings, config.seed, design.detector.clone(), design.vision, target_site, remote.ee_site())?;
         let console_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s);
         let fitts = settings.operator_motor.law(settings.calibration.fitts_b_s_per_bit, console_lag_s);
-        let participant =
-            Participant::sample(&mut seeds::rng(config.participant_seed(), Stream::Participant), &fitts, &settings.population);
+        let participant = Participant {
+            look_dwell_s: settings.calibration.look_dwell_s,
+            ..Participant::sample(&mut seeds::rng(config.participant_seed(), Stream::Participant), &fitts, &settings.population)
+        };
         let frames = FrameMap {
             remote_from_input: Pose::new(
                 Vector3::from(models::REMOTE_BASE_POS_M) - Vector3::from(models::INPUT_BASE_POS_M),

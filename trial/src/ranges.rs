@@ -104,6 +104,7 @@ pub const START_OFFSET_XY_M: Range = Range::absolute("trial.start_offset_xy_m", 
 pub const START_SPREAD_M: Range = Range::closed("trial.start_spread_m", 0.2, "m");
 pub const GATING_LENGTH_XY_M: Range = Range::open("trial.gating_length_xy_m", 1.0, "m");
 pub const FITTS_B_S_PER_BIT: Range = Range::open("trial.calibration.fitts_b_s_per_bit", 10.0, "s/bit");
+pub const LOOK_DWELL_S: Range = Range::closed("trial.calibration.look_dwell_s", 10.0, "s");
 pub const BLUR_SIGMA_PX: Range = Range::closed("trial.camera.blur_sigma_px", 20.0, "px");
 pub const NOISE_SIGMA: Range = Range::closed("trial.camera.noise_sigma", 128.0, "grey levels");
 pub const BOARD_HEIGHT_ERROR_M: Range = Range::absolute("trial.camera_calibration_error.board_height_m", 0.05, "m");
@@ -150,6 +151,7 @@ pub const RANGES: &[Range] = &[
     START_SPREAD_M,
     GATING_LENGTH_XY_M,
     FITTS_B_S_PER_BIT,
+    LOOK_DWELL_S,
     BLUR_SIGMA_PX,
     NOISE_SIGMA,
     BOARD_HEIGHT_ERROR_M,

@@ -6,31 +6,43 @@ use anyhow::{bail, Result};
 use vfbench_study::study::{run_study, StudyConfig};
 
 use crate::batch::Batch;
-use crate::calibrate::{fit, markdown, population, shared_seeds, Evaluation, Target};
+use crate::calibrate::{fit, markdown, population, shared_seeds, Evaluation, Parameter, Target};
 
-/// Fits Fitts' b from the two starting slopes `start` (s/bit) and writes calibration.{md,json}
-/// into `out`, one study folder per evaluated b (`out/b_B`).
-pub fn execute(batch: &Batch, out: &Path, start: &[f64]) -> Result<String> {
+/// Fits the parameter of `study`'s operator ([`Parameter::of`]) from the two starting values
+/// `start` and writes calibration.{md,json} into `out`, one study folder per evaluated value
+/// (`out/b_B` or `out/dwell_D`).
+pub fn execute(batch: &Batch, out: &Path, start: &[f64], study: &StudyConfig) -> Result<String> {
+    let parameter = Parameter::of(study);
+    let (lo, hi) = parameter.range();
     let (b0, b1) = match start {
-        &[b0, b1] if b0 > 0.0 && b1 > 0.0 && b0 != b1 && b0.is_finite() && b1.is_finite() => (b0, b1),
-        _ => bail!("--start takes two different positive slopes (s/bit), got {start:?}"),
+        &[b0, b1]
+            if b0 != b1
+                && (lo..=hi).contains(&b0)
+                && (lo..=hi).contains(&b1)
+                && (parameter == Parameter::LookDwell || b0 > 0.0 && b1 > 0.0) =>
+        {
+            (b0, b1)
+        }
+        _ => bail!("--start takes two different values of {} within [{lo}, {hi}] {}, got {start:?}", parameter.path(), parameter.unit()),
     };
-    let study = StudyConfig::default();
+    study.validate()?;
     let target = Target::paper();
-    // The seeds do not depend on b: checked once.
-    let shared = shared_seeds(&study, &population(&study, b0));
+    // The seeds do not depend on the parameter: checked once.
+    let shared = shared_seeds(study, &population(study, parameter, b0));
     if !shared.is_empty() {
         bail!("the calibration population shares {} seeds with the default study", shared.len());
     }
     crate::batch::ensure_writable(out)?;
     let runner = batch.runner();
-    let found = fit(target, b0, b1, |b| {
-        let calibration = population(&study, b);
-        let folder = out.join(format!("b_{b:.3}"));
+    let found = fit(target, parameter, b0, b1, |b| {
+        let calibration = population(study, parameter, b);
+        let folder = out.join(parameter.folder(b));
         let records = run_study(&calibration, &folder, &batch.options(), &runner, &batch.command)?;
         let e = Evaluation::of(target, b, &vfbench_report::report::summarise(&calibration.conditions, &records)[0]);
         log::info!(
-            "b {b:.3} s/bit: {}/{} inserted, time mean {:.2} s (SD {:.2}), residual {:+.2} s",
+            "{} {b:.3} {}: {}/{} inserted, time mean {:.2} s (SD {:.2}), residual {:+.2} s",
+            parameter.symbol(),
+            parameter.unit(),
             e.inserted,
             e.trials,
             e.time_mean_s,

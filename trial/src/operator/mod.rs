@@ -338,6 +338,12 @@ impl Operator {
         self
     }
 
+    /// How long one look of the alignment or the descent takes before the person acts on it
+    /// (s): a fixation plus the calibrated dwell (`Calibration::look_dwell_s`, 0 unless fitted).
+    fn look_s(&self) -> f64 {
+        self.participant.fixation_s + self.participant.look_dwell_s
+    }
+
     /// How old the image a look reads is (s): the person's visual delay plus the console's lag.
     fn image_age_s(&self) -> f64 {
         self.participant.visual_delay_s + self.console_lag_s
@@ -500,8 +506,10 @@ impl Operator {
     /// While inserting through the views: a look per fixation, each giving the plug's height
     /// (the socket's believed height plus the plug's height over it); returns the latest and the
     /// one about 0.3 s before it.
-    fn watch_descent(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes) -> (f64, f64) {
-        if self.insert_heights.is_empty() || t >= self.next_insert_look_s {
+    fn watch_descent(&mut self, t: f64, geometry: &ViewGeometry, eyes: &mut dyn Eyes) -> Option<(f64, f64)> {
+        // The look that started the insertion was just taken: the first on the way down comes a
+        // look's time later, and until then there is nothing to judge the descent by.
+        if t >= self.next_insert_look_s {
             let prior = Gaussian3::isotropic(self.perceived_target.position, SOCKET_LOOK_PRIOR_SD_M);
             let look = self.look_relative(t, geometry, eyes, &prior);
             self.correct_descent(t, &look);
@@ -509,11 +517,11 @@ impl Operator {
             while self.insert_heights.len() > 8 {
                 self.insert_heights.pop_front();
             }
-            self.next_insert_look_s = t + self.participant.fixation_s;
+            self.next_insert_look_s = t + self.look_s();
         }
-        let (t_last, z_last) = self.insert_heights.back().copied().unwrap_or((t, self.perceived_target.position.z));
+        let (t_last, z_last) = self.insert_heights.back().copied()?;
         let before = self.insert_heights.iter().rev().find(|(ti, _)| *ti <= t_last - 0.3).or(self.insert_heights.front());
-        (z_last, before.map_or(z_last, |(_, z)| *z))
+        Some((z_last, before.map_or(z_last, |(_, z)| *z)))
     }
 
     /// A correction while going down: a look that shows the plug off the socket by more than
@@ -538,7 +546,7 @@ impl Operator {
         let amplitude = offset.norm();
         if amplitude > DESCENT_CORRECTION_MAX_M {
             let here = plan.at(t);
-            self.plan = Some(MinJerk { from: here, to: here, t0: t, duration: self.participant.fixation_s });
+            self.plan = Some(MinJerk { from: here, to: here, t0: t, duration: self.look_s() });
             self.begin_alignment(t, AFTER_JAM_SD_M);
             log::debug!(target: crate::TRACE_TARGET, "t {t:6.2} descending: the plug seen {:.2} mm off the socket, stops to align", amplitude * 1e3);
             return;
@@ -601,7 +609,7 @@ impl Operator {
         self.belief = AlignmentBelief::new(prior_sd_m);
         self.belief_time_s = t;
         self.looks_this_alignment = 0;
-        self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
+        self.align = AlignStep::Fixating { until_s: t + self.look_s() };
         self.work.alignments += 1;
     }
 
@@ -653,6 +661,7 @@ impl Operator {
             self.phase_start = t;
             self.stall_since = None;
             self.insert_heights.clear();
+            self.next_insert_look_s = t + self.look_s();
         } else if offset.norm() > (2.0 * self.participant.tremor_rms_m).max(self.belief.sd_m()) {
             // An offset the person is sure of (larger than their uncertainty about it and than
             // their tremor): a corrective sub-movement of −offset, endpoint error ∝ amplitude.
@@ -666,8 +675,8 @@ impl Operator {
             self.work.submovements += 1;
         } else {
             // Nothing worth a movement: look again (the orientation follows the new estimate).
-            self.plan = Some(MinJerk { from: *cmd, to: Pose::new(cmd.position, rotation), t0: t, duration: self.participant.fixation_s });
-            self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
+            self.plan = Some(MinJerk { from: *cmd, to: Pose::new(cmd.position, rotation), t0: t, duration: self.look_s() });
+            self.align = AlignStep::Fixating { until_s: t + self.look_s() };
         }
     }
 
@@ -790,7 +799,7 @@ impl Operator {
                     self.after_look(t, look, true_offset, seen, &cmd)
                 }
                 AlignStep::Moving if self.plan.map(|p| p.done(t)).unwrap_or(true) => {
-                    self.align = AlignStep::Fixating { until_s: t + self.participant.fixation_s };
+                    self.align = AlignStep::Fixating { until_s: t + self.look_s() };
                 }
                 _ => {}
             },
@@ -809,14 +818,15 @@ impl Operator {
         // height: with the error model, the delayed true one; through the views, the
         // socket's believed height plus the plug's height over it in the last look (a
         // look per fixation while inserting).
-        let (plug_z, plug_z_before) = match (geometry, s.eyes.as_deref_mut()) {
+        let heights = match (geometry, s.eyes.as_deref_mut()) {
             (Some(g), Some(eyes)) => self.watch_descent(t, &g, eyes),
-            _ => (seen.position.z, self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen).position.z),
+            _ => Some((seen.position.z, self.seen_at(t - self.participant.visual_delay_s - 0.3).unwrap_or(seen).position.z)),
         };
-        if self.phase != Phase::Insert {
-            // A look on the way down stopped the insertion (`correct_descent`).
+        // No look on the way down yet, or one that stopped the insertion (`correct_descent`).
+        let Some((plug_z, plug_z_before)) = heights.filter(|_| self.phase == Phase::Insert) else {
+            self.stall_since = None;
             return;
-        }
+        };
         let lag = plug_z - cmd.position.z;
         let above_target = plug_z - self.perceived_target.position.z;
         let descent = plug_z_before - plug_z;

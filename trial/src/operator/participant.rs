@@ -63,15 +63,32 @@ pub struct Participant {
     /// the plug is within the socket's capture range (a speed–accuracy criterion). Assumption:
     /// 0.7–0.9 between people; no study of this task gives it.
     pub insert_criterion: f64,
+    /// Time added to each look of the alignment and the descent before the person acts on it
+    /// (s): the calibrated parameter of operator v3 (`Calibration::look_dwell_s`), the same for
+    /// everyone; 0 unless a calibration set it. Not drawn.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub look_dwell_s: f64,
 }
 
-/// The calibrated parameter (`vfbench calibrate` fits it on the Multi-Modal baseline's mean
-/// manipulation time of Table I, on a calibration population disjoint from the study's).
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// The calibrated parameters (`vfbench calibrate` fits one of them on the Multi-Modal baseline's
+/// mean manipulation time of Table I, on a calibration population disjoint from the study's):
+/// operator v2 fits Fitts' slope, operator v3 (whose Fitts' law comes from the literature,
+/// `motor.rs`) the look dwell.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Calibration {
-    /// The population's mean Fitts slope (s/bit); each person's is this × U(0.7, 1.3).
+    /// The population's mean Fitts slope (s/bit); each person's is this × U(0.7, 1.3). Used
+    /// only by `operator_motor = fitted-fitts`.
     pub fitts_b_s_per_bit: f64,
+    /// Time added to every look of the alignment and the descent (s; 0: none). Operator v3's
+    /// one fittable parameter: what a person takes beyond a fixation to judge an alignment in
+    /// two camera images, which no measurement of this console gives.
+    #[serde(default)]
+    pub look_dwell_s: f64,
     /// The study seed of the calibration population b was fitted on
     /// ([`crate::seeds::CALIBRATION_SEED`]): a study under this seed would evaluate the fit
     /// on the data it was fitted to, and is refused.
@@ -86,7 +103,7 @@ fn default_population_seed() -> u64 {
 impl Default for Calibration {
     /// The value results/calibration/ fitted (see its README for the command and the residual).
     fn default() -> Self {
-        Calibration { fitts_b_s_per_bit: DEFAULT_FITTS_B_S_PER_BIT, population_seed: crate::seeds::CALIBRATION_SEED }
+        Calibration { fitts_b_s_per_bit: DEFAULT_FITTS_B_S_PER_BIT, look_dwell_s: 0.0, population_seed: crate::seeds::CALIBRATION_SEED }
     }
 }
 
@@ -121,6 +138,7 @@ impl Participant {
             offset_weber_fraction: draw(rng, population.offset_weber_fraction),
             motor_noise_fraction: draw(rng, population.motor_noise_fraction),
             insert_criterion: draw(rng, population.insert_criterion),
+            look_dwell_s: 0.0,
         }
     }
 
