@@ -373,7 +373,18 @@ fn table_i_md(s: &mut String, summary: &[ConditionSummary]) {
 fn fitted_and_settings_md(s: &mut String, c: &StudyConfig) {
     let calibration = &c.trial.calibration;
     let population = &c.trial.population;
-    if !c.trial.operator_motor.is_fitted() {
+    if !c.trial.operator_motor.is_fitted() && calibration.look_dwell_s > 0.0 {
+        let _ = writeln!(
+            s,
+            "\nFitted or predicted: one number of the operator model was fitted, the look dwell = {:.3} s (the time every \
+             look of the alignment and the descent takes beyond its fixation), so that the multi-modal condition's mean \
+             time on a *calibration population* (study seed {}, disjoint from this study's seeds) equals the paper's \
+             22.9 s. Its Fitts' law comes from measurements of people (trial/src/operator/motor.rs), not from the paper. \
+             On this study's own participants the multi-modal mean time is the fit's replication; every other number \
+             is a prediction.",
+            calibration.look_dwell_s, calibration.population_seed
+        );
+    } else if !c.trial.operator_motor.is_fitted() {
         let _ = writeln!(
             s,
             "\nFitted or predicted: nothing was fitted; every number above is a prediction. The operator moves by a \
@@ -674,4 +685,30 @@ fn make_figures(out: &Path, config: &StudyConfig, records: &[TrialRecord], summa
     crate::figures::gating_map(&out.join("gating_map.png"), (b[0], b[1]), 0.06, &labels, &panels)?;
     names.push("gating_map.png".to_string());
     Ok(names)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fitted-or-predicted sentence of a study's report, for its configuration.
+    fn fitted_sentence(c: &StudyConfig) -> String {
+        let mut s = String::new();
+        fitted_and_settings_md(&mut s, c);
+        s.lines().find(|l| l.starts_with("Fitted or predicted")).unwrap_or_default().to_string()
+    }
+
+    #[test]
+    fn the_report_says_what_was_fitted_for_each_operator() {
+        let v2 = StudyConfig::default();
+        assert!(fitted_sentence(&v2).contains("Fitts slope b = 3.857 s/bit"), "{}", fitted_sentence(&v2));
+        let mut v3 = StudyConfig::default();
+        v3.trial.operator_motor = vfbench_trial::operator::MotorModel::Literature;
+        v3.trial.operator_perception = vfbench_trial::operator::PerceptionMode::ConsoleViews;
+        let predicted = fitted_sentence(&v3);
+        assert!(predicted.contains("nothing was fitted") && predicted.contains("console's views"), "{predicted}");
+        v3.trial.calibration.look_dwell_s = 1.25;
+        let calibrated = fitted_sentence(&v3);
+        assert!(calibrated.contains("the look dwell = 1.250 s") && calibrated.contains("fit's replication"), "{calibrated}");
+    }
 }
