@@ -59,6 +59,10 @@ pub enum Command {
     /// hold in all of them; writes OUT/sensitivity.{md,json} and one study folder per population
     /// (a population whose folder holds its complete study is read, not rerun).
     Sensitivity(SensitivityArgs),
+    /// Read complete study folders of one design under different study seeds (nothing is run)
+    /// and report, per seed, the inserted trials, mean times and the tests of Table II, and how
+    /// often each test rejected (its power at the study's size); writes OUT/replication.{md,json}.
+    Replication(ReplicationArgs),
     /// The flexibility experiment: every participant sets out for F and switches near the board
     /// to each of --to, under every condition, with the study's settings and the paper's read
     /// literally; writes OUT/flexibility.{md,json,csv} and one study folder per variant and
@@ -296,6 +300,15 @@ pub struct CalibrateArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,
+}
+
+#[derive(clap::Args)]
+pub struct ReplicationArgs {
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The study folders (each complete, one design, different seeds).
+    #[arg(required = true, num_args = 2..)]
+    pub studies: Vec<PathBuf>,
 }
 
 #[derive(clap::Args)]

@@ -153,6 +153,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 None => vfbench_study::study::StudyConfig::default(),
             },
         )?,
+        Command::Replication(a) => commands::replication::execute(&a.out, &a.studies, &command_line())?,
         Command::Sensitivity(a) => commands::sensitivity::execute(&batch(a.threads)?, &a.out, &a.populations, &a.default_study)?,
         Command::Flexibility(a) => flexibility(a)?,
         Command::Designs(a) => {

@@ -23,6 +23,7 @@ pub mod commands;
 pub mod comparison;
 pub mod detector_eval;
 pub mod flexibility;
+pub mod replication;
 pub mod sensitivity;
 pub mod sweep;
 pub mod tune;

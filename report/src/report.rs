@@ -539,10 +539,7 @@ pub fn write_outputs(
     vfbench_study::study::write_trials_csv(records, &out.join("trials.csv"))?;
     let summary = summarise(&config.all_conditions(), records);
     write_summary_csv(&summary, &out.join("summary.csv"))?;
-    let inferences = vec![
-        infer(config, records, "Manipulation time (s)", |m| if m.success { m.manipulation_time_s } else { None }),
-        infer(config, records, "Effort ∫‖F_hand‖dt (N·s), the workload proxy", |m| Some(m.effort_n_s)),
-    ];
+    let inferences = study_inferences(config, records);
     let mut figures = Vec::new();
     if with_figures {
         match make_figures(out, config, records, &summary) {
@@ -559,6 +556,14 @@ pub fn write_outputs(
     }
     std::fs::write(out.join("report.json"), serde_json::to_string_pretty(&Report { summary: &summary, inferences: &inferences })?)?;
     Ok(summary)
+}
+
+/// The tests of Table II on a study's records: manipulation time (inserted trials) and effort.
+pub fn study_inferences(config: &StudyConfig, records: &[TrialRecord]) -> Vec<Inference> {
+    vec![
+        infer(config, records, "Manipulation time (s)", |m| if m.success { m.manipulation_time_s } else { None }),
+        infer(config, records, "Effort ∫‖F_hand‖dt (N·s), the workload proxy", |m| Some(m.effort_n_s)),
+    ]
 }
 
 /// Why a trial is in the forces figure.

@@ -20,6 +20,7 @@ pub mod calibrate;
 pub mod designs;
 pub mod flexibility;
 pub mod measure;
+pub mod replication;
 pub mod sensitivity;
 pub mod study;
 pub mod sweep;

@@ -20,11 +20,13 @@
 //! | [`anova`] | the two-way repeated-measures ANOVA, Greenhouse–Geisser ε |
 //! | [`rank_tests`] | ranks, Friedman, Wilcoxon signed-rank, Bonferroni |
 //! | [`bootstrap`] | percentile intervals over participant (cluster) resamples |
+//! | [`proportion`] | the Wilson score interval of a proportion |
 
 pub mod anova;
 pub mod bootstrap;
 pub mod descriptive;
 pub mod distributions;
+pub mod proportion;
 pub mod rank_tests;
 
 pub use anova::{gg_epsilon, rm_anova_two_way, AnovaRow};

@@ -1,0 +1,25 @@
+//! `vfbench replication`: complete study folders of one design under different seeds, read
+//! (nothing is run), and how often each test of Table II rejected.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+
+use crate::replication::{check_one_design, markdown, powers, read_replication};
+
+/// Reads every folder in `studies`, checks they are one design, and writes
+/// replication.{md,json} into `out`.
+pub fn execute(out: &Path, studies: &[PathBuf], command: &str) -> Result<String> {
+    let read: Vec<_> = studies.iter().map(|f| read_replication(f)).collect::<Result<_>>()?;
+    check_one_design(&read)?;
+    let replications: Vec<_> = read.into_iter().map(|(_, r)| r).collect();
+    let powers = powers(&replications);
+    let md = markdown(command, &replications, &powers);
+    crate::batch::ensure_writable(out)?;
+    let md_path = out.join("replication.md");
+    std::fs::write(&md_path, &md).with_context(|| format!("writing {}", md_path.display()))?;
+    let json_path = out.join("replication.json");
+    let json = serde_json::json!({ "command": command, "replications": replications, "powers": powers });
+    std::fs::write(&json_path, serde_json::to_string_pretty(&json)? + "\n").with_context(|| format!("writing {}", json_path.display()))?;
+    Ok(format!("{md}\nwrote {}/replication.{{md,json}}\n", out.display()))
+}
