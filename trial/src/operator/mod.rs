@@ -524,8 +524,8 @@ impl Operator {
         Some((z_last, before.map_or(z_last, |(_, z)| *z)))
     }
 
-    /// A correction while going down: a look that shows the plug off the socket by more than
-    /// the person's uncertainty about it (and their tremor) moves the rest of the descent
+    /// A correction while going down, above the socket's rim: a look that shows the plug off the
+    /// socket by more than the person's uncertainty about it (and their tremor) moves the rest of the descent
     /// across by −offset, with the motor noise of a sub-movement of that amplitude. As the plug
     /// nears the socket, the misjudged perspective matters less ([`vision::perspective_cov_m2`]), so
     /// what was not seen from 15 mm above is seen at the rim. A look that shows only one of the
@@ -540,7 +540,15 @@ impl Operator {
         let offset = look.offset_m.xy();
         let sd = lateral_sd_m(&look.cov_m2);
         let Some(plan) = self.plan else { return };
-        if t < self.next_descent_correction_s || offset.norm() <= (2.0 * self.participant.tremor_rms_m).max(sd) || plan.done(t) {
+        // At the rim and below it the socket's chamfer and walls guide the plug; a lateral push
+        // there only wedges it against a wall (seen in the study's first run: a plug 0.1 mm off
+        // the axis, 2.4 mm deep, pushed sideways by 0.6 mm and held, every attempt a jam).
+        let at_the_rim = look.offset_m.z < vfbench_sim::models::cubesat::CAVITY_DEPTH_M + 0.002;
+        if at_the_rim
+            || t < self.next_descent_correction_s
+            || offset.norm() <= (2.0 * self.participant.tremor_rms_m).max(sd)
+            || plan.done(t)
+        {
             return;
         }
         let amplitude = offset.norm();
