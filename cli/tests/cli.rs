@@ -60,7 +60,14 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=10000");
     // The calibration population's seed is not a study's: its numbers would be the fit.
     refused(&["study", "--seed", "20241126", "--out", "results/never"], "is the calibration population's");
-    refused(&["calibrate", "--start", "1", "1"], "two different positive slopes");
+    refused(&["calibrate", "--start", "1", "1"], "two different values of trial.calibration.fitts_b_s_per_bit");
+    // Operator v3 is calibrated by its look dwell, whose range is its own.
+    let v3 = tmp("v3.json", r#"{"trial": {"operator_motor": "literature"}}"#);
+    refused(&["calibrate", "--config", v3.to_str().unwrap(), "--start", "0", "11"], "trial.calibration.look_dwell_s within [0, 10] s");
+    let bad_dwell = tmp("bad-dwell.json", r#"{"trial": {"calibration": {"fitts_b_s_per_bit": 3.857, "look_dwell_s": -1}}}"#);
+    refused(&["study", "--config", bad_dwell.to_str().unwrap()], "look_dwell_s must be within [0, 10] s");
+    refused(&["trial", "--condition", "no-fixture", "--start-spread-m", "0.5"], "start_spread_m must be within [0, 0.2] m");
+    refused(&["replication", "--out", "results/never", "results/no-such-study", "results/no-such-either"], "no-such-study");
     let dwell = tmp("dwell.json", r#"{"trial": {"calibration": {"fitts_b_s_per_bit": 1.5, "align_dwell_s": 12}}}"#);
     refused(&["study", "--config", dwell.to_str().unwrap()], "unknown field `align_dwell_s`");
     let list = tmp("list.json", "[3, 1]");
