@@ -344,6 +344,12 @@ impl Operator {
         self.participant.fixation_s + self.participant.look_dwell_s
     }
 
+    /// Where the person means the plug to be at `t`: their plan's pose, or the plug as seen
+    /// when they have no plan.
+    fn intended_at(&self, t: f64, seen: &Pose) -> Pose {
+        self.plan.map(|p| p.at(t)).unwrap_or(*seen)
+    }
+
     /// How old the image a look reads is (s): the person's visual delay plus the console's lag.
     fn image_age_s(&self) -> f64 {
         self.participant.visual_delay_s + self.console_lag_s
@@ -702,7 +708,7 @@ impl Operator {
             self.start_approach(t, s, &seen, height);
         }
         self.step_phase(t, s, &seen, height);
-        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(seen);
+        let cmd = self.intended_at(t, &seen);
         self.correct_online(s, &cmd, &seen, height);
         let mut goal_remote = Pose::new(cmd.position + self.correction + self.tremor_at(t), cmd.rotation);
         if self.phase == Phase::Holding {
@@ -741,7 +747,7 @@ impl Operator {
         if self.geometry.is_some() {
             let fixations = search::fixations_to_find(&mut self.rng, vfbench_sim::models::cubesat::SOCKETS.len());
             let duration = search::search_time_s(fixations, self.participant.fixation_s);
-            let here = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
+            let here = self.intended_at(t, seen);
             self.plan = Some(MinJerk { from: here, to: here, t0: t, duration });
             self.searching_until_s = Some(t + duration);
             // Each connector inspected is a look.
@@ -759,7 +765,7 @@ impl Operator {
             _ => self.look_at_target(t, s.target_truth, height),
         };
         let goal = above(&self.perceived_target, PRE_INSERT_M);
-        let from = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
+        let from = self.intended_at(t, seen);
         if self.geometry.is_some() {
             // Through the views: a primary movement aimed short, then the rest (below).
             let short = Pose::new(goal.position + (from.position - goal.position) * APPROACH_UNDERSHOOT_FRACTION, goal.rotation);
@@ -773,7 +779,7 @@ impl Operator {
     /// One step of the phases: approach and back-off end in an alignment, the alignment looks
     /// and corrects, the insertion watches for a jam or the plug's arrival.
     fn step_phase(&mut self, t: f64, s: &mut Senses, seen: &Pose, height: f64) {
-        let cmd = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
+        let cmd = self.intended_at(t, seen);
         match self.phase {
             Phase::Approach => match self.searching_until_s {
                 Some(until_s) if t >= until_s => {
@@ -783,7 +789,7 @@ impl Operator {
                 Some(_) => {}
                 None if self.plan.map(|p| p.done(t)).unwrap_or(true) => match self.approach_goal.take() {
                     Some(goal) => {
-                        let from = self.plan.map(|p| p.at(t)).unwrap_or(*seen);
+                        let from = self.intended_at(t, seen);
                         self.plan_to(from, goal, t, 0.005);
                     }
                     None => self.begin_alignment(t, self.approach_sd_m),
