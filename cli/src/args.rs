@@ -225,12 +225,20 @@ pub struct TrialArgs {
 
 #[derive(clap::Args)]
 pub struct TrainFixtureArgs {
-    /// Demonstrations per target (each a simulated approach).
-    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u16).range(1..=10_000))]
+    /// Demonstrations per target (each a simulated approach; a set's seeds span 1000).
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u16).range(1..=1000))]
     pub demos: u16,
     /// GMM components (needs at least 2 samples per component).
     #[arg(long, default_value_t = vfbench_controller::gmm::DEFAULT_COMPONENTS as u16, value_parser = clap::value_parser!(u16).range(1..=64))]
     pub components: u16,
+    /// Which set to train (`vfbench_trial::fixture_sets`): 0 writes models/fixtures/ (the
+    /// committed pair), k models/fixtures/sets/k/, from demonstrations of its own seeds.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=i64::from(vfbench_trial::fixture_sets::MAX_FIXTURE_SETS)))]
+    pub set: u32,
+    /// A study configuration file (`vfbench study --config`) whose trial settings the
+    /// demonstrators take (their perception and motor law); default: the default settings.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]

@@ -138,7 +138,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (config, outputs, with_costs) = a.config();
             format!("{}\n", serde_json::to_string(&commands::trial::execute(&config, &outputs, with_costs)?)?)
         }
-        Command::TrainFixture(a) => train_fixture(a.demos, a.components)?,
+        Command::TrainFixture(a) => train_fixture(&a)?,
         Command::EvalDetector(a) => commands::measure::eval_detector(&scene_or_default(a.scene), a.quick, &a.out)?,
         Command::BenchLoop(a) => commands::measure::bench_loop(a.condition, a.trials, a.camera_size_px, &a.out, &limit_round_in_child)?,
         Command::BenchLimitRound(a) => format!("{}\n", serde_json::to_string(&vfbench_experiments::bench::limit_round(a.camera_size_px)?)?),
@@ -220,11 +220,22 @@ fn flexibility(a: args::FlexibilityArgs) -> Result<String> {
 }
 
 /// `vfbench train-fixture`: the trajectory fixtures towards E and F from new demonstrations.
-fn train_fixture(demos: u16, components: u16) -> Result<String> {
+fn train_fixture(a: &args::TrainFixtureArgs) -> Result<String> {
     let root = vfbench_sim::repo_root();
+    let study = match a.config.as_deref() {
+        Some(path) => read_study_config(path)?,
+        None => vfbench_study::study::StudyConfig::default(),
+    };
+    let training = vfbench_trial::demos::Training {
+        set: a.set,
+        demos: a.demos.into(),
+        components: a.components.into(),
+        demonstrators: &study.trial,
+        made_by: format!("binary revision {}", vfbench_study::provenance::Provenance::collect().binary_revision),
+    };
     let mut text = String::new();
-    for (target, seed_base) in [('E', 10_000u64), ('F', 20_000u64)] {
-        text += &vfbench_trial::demos::train(&root, target, demos.into(), components.into(), seed_base)?;
+    for target in ['E', 'F'] {
+        text += &vfbench_trial::demos::train(&root, target, &training)?;
         text.push('\n');
     }
     Ok(text)

@@ -8,29 +8,31 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use vfbench_study::study::{trial_runner, RunOptions};
-use vfbench_trial::{Fixtures, Outputs, TrialConfig, TrialResult};
+use vfbench_trial::fixture_sets::FixtureSets;
+use vfbench_trial::{Outputs, TrialConfig, TrialResult};
 
 pub struct Batch {
     /// Worker threads (at least 1).
     pub threads: usize,
     /// The command as typed (`vfbench …`), kept by every record and report.
     pub command: String,
-    pub fixtures: Fixtures,
+    /// Every trained trajectory fixture set (a trial takes the one its settings name).
+    pub fixtures: FixtureSets,
     pub started: Instant,
 }
 
 impl Batch {
     /// The set-up of a command: `threads` workers (default: every core) and the committed
-    /// fixtures (models/fixtures/).
+    /// fixtures (models/fixtures/, every set).
     pub fn new(threads: Option<u16>, command: String) -> Result<Batch> {
         let threads = workers(threads)?;
-        let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root())?;
+        let fixtures = FixtureSets::load(&vfbench_sim::repo_root())?;
         Ok(Batch::with(fixtures, threads, command))
     }
 
     /// A batch from parts (tests): nothing is checked or set.
-    pub fn with(fixtures: Fixtures, threads: usize, command: String) -> Batch {
-        Batch { threads: threads.max(1), command, fixtures, started: Instant::now() }
+    pub fn with(fixtures: impl Into<FixtureSets>, threads: usize, command: String) -> Batch {
+        Batch { threads: threads.max(1), command, fixtures: fixtures.into(), started: Instant::now() }
     }
 
     /// The function that runs one trial of a study.

@@ -35,7 +35,7 @@ fn insertion_success_and_time_do_not_regress() {
     let out = std::env::temp_dir().join(format!("vfbench-regression-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let options = RunOptions { threads: 2, ..Default::default() };
-    let records = run_study(&config, &out, &options, &vfbench_study::study::trial_runner(&fixtures), "regression test").unwrap();
+    let records = run_study(&config, &out, &options, &vfbench_study::study::trial_runner(&fixtures.into()), "regression test").unwrap();
     let _ = std::fs::remove_dir_all(&out);
     let now = summarise(&config.conditions, &records);
     let path = root.join("results/regression/baseline.json");

@@ -675,6 +675,7 @@ fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
 #[test]
 fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
     let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let fixtures = fixtures.into();
     let runner = vfbench_study::study::trial_runner(&fixtures);
     let base = tiny();
     let varies: Vec<vfbench_experiments::sweep::Vary> = vec!["trial.camera_latency_s=0.033,0.5".parse().unwrap()];

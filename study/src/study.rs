@@ -45,6 +45,17 @@ pub struct StudyConfig {
     /// What the study is for: a study predicts; a calibration population is what the operator's
     /// calibration is fitted on (`calibrate.rs`), the only use of its seed.
     pub purpose: Purpose,
+    /// Spread the participants over this many trained trajectory fixture sets
+    /// (`vfbench_trial::fixture_sets`): participant p's trials use set ((p − 1) mod N) + 1, so
+    /// the demonstrations behind a fixture are a random factor of the study, nested in the
+    /// participant. 0 (the default, and every study made before the sets): every trial uses
+    /// `trial.trajectory_fixture_set`.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub trajectory_fixture_sets: u32,
+}
+
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }
 
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
@@ -75,6 +86,7 @@ impl Default for StudyConfig {
             trial: TrialSettings::default(),
             floor: vec![Condition::NoFixture],
             purpose: Purpose::Study,
+            trajectory_fixture_sets: 0,
         }
     }
 }
@@ -110,6 +122,13 @@ impl StudyConfig {
         if self.conditions.len() > MAX_CONDITIONS {
             bail!("at most {MAX_CONDITIONS} counterbalanced conditions, got {}", self.conditions.len());
         }
+        if self.trajectory_fixture_sets > vfbench_trial::fixture_sets::MAX_FIXTURE_SETS {
+            bail!(
+                "trajectory_fixture_sets must be within 0..={}, got {}",
+                vfbench_trial::fixture_sets::MAX_FIXTURE_SETS,
+                self.trajectory_fixture_sets
+            );
+        }
         if self.purpose == Purpose::Study && self.seed == self.trial.calibration.population_seed {
             bail!(
                 "the study seed {} is the calibration population's (trial.calibration.population_seed): its numbers would be \
@@ -121,11 +140,16 @@ impl StudyConfig {
     }
 
     pub fn trial_config(&self, plan: &PlannedTrial) -> TrialConfig {
-        TrialConfig {
-            condition: plan.condition,
-            seed: plan.seed,
-            participant_seed: Some(plan.participant_seed),
-            settings: self.trial.clone(),
+        let mut settings = self.trial.clone();
+        settings.trajectory_fixture_set = self.fixture_set_of(plan.participant);
+        TrialConfig { condition: plan.condition, seed: plan.seed, participant_seed: Some(plan.participant_seed), settings }
+    }
+
+    /// The trajectory fixture set participant `participant` (1-based) uses.
+    pub fn fixture_set_of(&self, participant: usize) -> u32 {
+        match self.trajectory_fixture_sets {
+            0 => self.trial.trajectory_fixture_set,
+            n => (participant.saturating_sub(1) % n as usize) as u32 + 1,
         }
     }
 
@@ -335,8 +359,10 @@ pub struct StudyManifest {
 pub type Runner<'a> = dyn Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + 'a;
 
 /// The study's runner: the closed-loop trial with the trained fixtures.
-pub fn trial_runner(fixtures: &vfbench_trial::condition::Fixtures) -> impl Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + '_ {
-    move |t, o| vfbench_trial::episode::run_trial(t, fixtures, o)
+pub fn trial_runner(
+    fixtures: &vfbench_trial::fixture_sets::FixtureSets,
+) -> impl Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + '_ {
+    move |t, o| vfbench_trial::episode::run_trial(t, fixtures.get(t.settings.trajectory_fixture_set)?, o)
 }
 
 /// How a study runs (none of it changes the numbers).

@@ -85,6 +85,10 @@ pub struct TrialSettings {
     /// Which Fitts' law the operators move by (`operator/motor.rs`): `fitted-fitts` (operator
     /// v2: the calibrated slope) or `literature` (MacKenzie & Ware 1993 with the console's lag).
     pub operator_motor: crate::operator::MotorModel,
+    /// Which trained trajectory fixtures the trial's design uses (`fixture_sets.rs`): 0 (the
+    /// default) the pair committed at models/fixtures/, k the pair at models/fixtures/sets/k/.
+    /// A study spreading its participants over sets sets it per trial.
+    pub trajectory_fixture_set: u32,
 }
 
 impl Default for TrialSettings {
@@ -113,6 +117,7 @@ impl Default for TrialSettings {
             lighting: crate::lighting::Lighting::Nominal,
             operator_perception: crate::operator::PerceptionMode::ErrorModel,
             operator_motor: crate::operator::MotorModel::FittedFitts,
+            trajectory_fixture_set: 0,
         }
     }
 }
@@ -242,6 +247,16 @@ impl TrialSettings {
         ranges::MISSED_FRAME_RATE.check(self.corruption.missed_frame_rate)?;
         ranges::FALSE_POSITIVE_RATE.check(self.corruption.false_positive_rate)?;
         self.designs.validate()?;
+        if self.trajectory_fixture_set > crate::fixture_sets::MAX_FIXTURE_SETS {
+            return Err(ConfigError::invalid(
+                "trial.trajectory_fixture_set",
+                format!(
+                    "must be within 0..={} (0: the committed fixtures), got {}",
+                    crate::fixture_sets::MAX_FIXTURE_SETS,
+                    self.trajectory_fixture_set
+                ),
+            ));
+        }
         let [w, h] = self.camera_size_px;
         let [max_w, max_h] = MAX_CAMERA_SIZE_PX;
         if w == 0 || h == 0 || w > max_w || h > max_h {

@@ -11,13 +11,18 @@ use vfbench_controller::trajectory::{TrajectoryFixture, DEFAULT_SAMPLES};
 
 use crate::condition::Fixtures;
 
-/// Where the trained fixture for a target connector lives.
+/// Where the committed (set 0) fixture for a target connector lives.
 pub fn fixture_path(root: &Path, target: char) -> std::path::PathBuf {
-    root.join("models").join("fixtures").join(format!("trajectory_towards_{target}.gmm"))
+    fixture_path_in(&crate::fixture_sets::set_dir(root, 0), target)
 }
 
-fn load_one(root: &Path, target: char) -> Result<Option<TrajectoryFixture>> {
-    let path = fixture_path(root, target);
+/// The fixture towards `target` in a set's folder.
+pub fn fixture_path_in(dir: &Path, target: char) -> std::path::PathBuf {
+    dir.join(format!("trajectory_towards_{target}.gmm"))
+}
+
+fn load_one(dir: &Path, target: char) -> Result<Option<TrajectoryFixture>> {
+    let path = fixture_path_in(dir, target);
     if !path.exists() {
         return Ok(None);
     }
@@ -28,7 +33,12 @@ fn load_one(root: &Path, target: char) -> Result<Option<TrajectoryFixture>> {
 
 /// The fixtures towards E (probabilistic multi-modal) and F (ref. [3] baseline), if trained.
 pub fn load_fixtures(root: &Path) -> Result<Fixtures> {
-    Ok(Fixtures { towards_e: load_one(root, 'E')?, towards_f: load_one(root, 'F')? })
+    load_fixtures_from(&crate::fixture_sets::set_dir(root, 0))
+}
+
+/// The fixtures of one set's folder (`fixture_sets.rs`), if trained.
+pub fn load_fixtures_from(dir: &Path) -> Result<Fixtures> {
+    Ok(Fixtures { towards_e: load_one(dir, 'E')?, towards_f: load_one(dir, 'F')? })
 }
 
 use rand::Rng;
@@ -36,7 +46,7 @@ use vfbench_controller::gmm::{EmSettings, TimedPose};
 use vfbench_controller::manifold::Pose;
 
 use crate::condition::Condition;
-use crate::config::{Outputs, TrialConfig};
+use crate::config::{Outputs, TrialConfig, TrialSettings};
 use crate::episode::run_trial;
 use crate::seeds::{self, Stream};
 
@@ -46,15 +56,18 @@ use crate::seeds::{self, Stream};
 /// during the approach: from the start to where the operator, judging from afar, thinks the
 /// pre-insertion pose is. Their end points scatter by the perception error at a distance (a few
 /// millimetres), the variability a fixture learnt from people's approaches carries. Seeds are
-/// `seed_base + i`.
-pub fn record(target: char, n: usize, seed_base: u64) -> Result<Vec<Vec<(f64, Pose)>>> {
+/// `seed_base + i`; every other setting (the operator's perception and motor law) is `base`'s.
+pub fn record(target: char, n: usize, seed_base: u64, base: &TrialSettings) -> Result<Vec<Vec<(f64, Pose)>>> {
     let mut demos = Vec::with_capacity(n);
     for i in 0..n {
         let seed = seed_base + i as u64;
         let mut rng = seeds::rng(seed, Stream::DemoStart);
         let mut config = TrialConfig::new(Condition::NoFixture, seed);
+        config.settings = base.clone();
         let s = &mut config.settings;
         s.target = target;
+        s.switch_to = None;
+        s.start_spread_m = 0.0;
         s.camera_enabled = false;
         s.time_limit_s = DEMO_TIME_LIMIT_S;
         s.start_height_m = rng.random_range(0.15..0.25);
@@ -136,20 +149,39 @@ pub fn normalise(demos: &[Vec<(f64, Pose)>], points_per_demo: usize) -> Vec<Time
     data
 }
 
-/// Records, normalises, fits and writes the fixture towards `target`; returns a summary line.
-pub fn train(root: &Path, target: char, n_demos: usize, components: usize, seed_base: u64) -> Result<String> {
-    let demos = record(target, n_demos, seed_base)?;
+/// What [`train`] trains: which set, from how many demonstrations, with how many components,
+/// demonstrated by operators with which settings.
+pub struct Training<'a> {
+    pub set: u32,
+    pub demos: usize,
+    pub components: usize,
+    pub demonstrators: &'a TrialSettings,
+    /// What made the files (the binary's revision), written into their first line.
+    pub made_by: String,
+}
+
+/// Records, normalises, fits and writes the fixture towards `target` into its set's folder
+/// (`fixture_sets.rs`; demonstration seeds from [`crate::fixture_sets::demo_seed_base`]);
+/// returns a summary line.
+pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
+    let (n_demos, components) = (training.demos, training.components);
+    let seed_base = crate::fixture_sets::demo_seed_base(target, training.set);
+    let demos = record(target, n_demos, seed_base, training.demonstrators)?;
     let data = normalise(&demos, 100);
     let (gmm, report) = Gmm::fit(&data, components, &EmSettings::default())?;
-    let path = fixture_path(root, target);
+    let path = fixture_path_in(&crate::fixture_sets::set_dir(root, training.set), target);
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
     let header = format!(
-        "# trained by `vfbench train-fixture`: {} demonstrations towards {target} (seeds {}..{}), DTW to the first, {} points, K = {components}, EM {} iterations, log-likelihood {:.1}\n",
+        "# trained by `vfbench train-fixture` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}; operators: perception {}, motor {}), DTW to the first, {} points, K = {components}, EM {} iterations, log-likelihood {:.1}\n",
+        training.made_by,
+        training.set,
         demos.len(),
         seed_base,
         seed_base + n_demos as u64,
+        serde_json::to_value(training.demonstrators.operator_perception)?.as_str().unwrap_or("?"),
+        serde_json::to_value(training.demonstrators.operator_motor)?.as_str().unwrap_or("?"),
         data.len(),
         report.log_likelihood.len() - 1,
         report.log_likelihood.last().copied().unwrap_or(f64::NAN)

@@ -34,6 +34,7 @@
 //! | poses of the task (insertion pose, plug against socket) | VI-C | [`geometry`] |
 //! | inverse kinematics for start poses; the tool placed for a view | – | [`ik`], [`placement`] |
 //! | demonstrations, DTW, the trajectory fixtures' GMMs | V-A | [`demos`] |
+//! | the trajectory fixtures trained on different demonstrations, by set | V-A | [`fixture_sets`] |
 //! | CSV with columns from serde | – | [`table`] |
 //! | which thread rasterises the renders | – | [`rasteriser`] |
 
@@ -46,6 +47,7 @@ pub mod demos;
 pub mod designs;
 pub mod detection;
 pub mod episode;
+pub mod fixture_sets;
 pub mod geometry;
 pub mod ik;
 pub mod judge;

@@ -9,8 +9,8 @@ use vfbench_trial::{run_trial, Outputs, TrialConfig};
 pub fn execute(config: &TrialConfig, outputs: &Outputs, with_costs: bool) -> Result<serde_json::Value> {
     config.settings.validate().map_err(anyhow::Error::msg).context("bad trial settings")?;
     vfbench_trial::rasteriser::rasterise_in_drawing_thread();
-    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root())?;
-    let result = run_trial(config, &fixtures, outputs)?;
+    let sets = vfbench_trial::fixture_sets::FixtureSets::load(&vfbench_sim::repo_root())?;
+    let result = run_trial(config, sets.get(config.settings.trajectory_fixture_set)?, outputs)?;
     let mut value = serde_json::to_value(&result)?;
     if let Some(map) = value.as_object_mut() {
         if !with_costs {
