@@ -221,6 +221,10 @@ pub struct TrialArgs {
     /// (m; from the trial seed).
     #[arg(long)]
     pub start_spread_m: Option<f64>,
+    /// The trained trajectory fixture set the design uses (0: models/fixtures/, k:
+    /// models/fixtures/sets/k/; `vfbench train-fixture --set k`).
+    #[arg(long)]
+    pub trajectory_fixture_set: Option<u32>,
 }
 
 #[derive(clap::Args)]
@@ -527,6 +531,7 @@ impl TrialArgs {
         s.operator_perception = self.operator_perception.unwrap_or(s.operator_perception);
         s.operator_motor = self.operator_motor.unwrap_or(s.operator_motor);
         s.start_spread_m = self.start_spread_m.unwrap_or(s.start_spread_m);
+        s.trajectory_fixture_set = self.trajectory_fixture_set.unwrap_or(s.trajectory_fixture_set);
         let outputs = vfbench_trial::Outputs { trace: self.trace, rrd_path: self.rrd, rrd_until_s: self.rrd_until_s, ..Default::default() };
         (config, outputs, self.with_costs)
     }

@@ -57,7 +57,22 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     let _ = std::fs::remove_dir_all(&fresh);
     refused(&["bench-loop", "--trials", "0"], "0 is not in 1..=100");
     refused(&["train-fixture", "--components", "0"], "0 is not in 1..=64");
-    refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=10000");
+    refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=1000");
+    refused(&["train-fixture", "--set", "21"], "21 is not in 0..=20");
+    // Trajectory fixture sets: past the bound, and one that is not trained (the committed ones
+    // are 1-5), refused before any trial runs.
+    let many_sets = tmp("many-sets.json", r#"{"trajectory_fixture_sets": 21}"#);
+    refused(
+        &["study", "--config", many_sets.to_str().unwrap(), "--out", "results/never"],
+        "trajectory_fixture_sets must be within 0..=20, got 21",
+    );
+    let untrained = tmp("untrained-set.json", r#"{"trajectory_fixture_sets": 7}"#);
+    let untrained_out = std::env::temp_dir().join(format!("vfbench-cli-untrained-{}", std::process::id()));
+    refused(
+        &["study", "--config", untrained.to_str().unwrap(), "--out", untrained_out.to_str().unwrap()],
+        "trajectory fixture set 6 is not trained",
+    );
+    assert!(!untrained_out.join("trials.jsonl").exists(), "a trial ran with an untrained set");
     // The calibration population's seed is not a study's: its numbers would be the fit.
     refused(&["study", "--seed", "20241126", "--out", "results/never"], "is the calibration population's");
     refused(&["calibrate", "--start", "1", "1"], "two different values of trial.calibration.fitts_b_s_per_bit");
@@ -88,7 +103,7 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     // The flexibility experiment: a switch to the connector one sets out for is no switch.
     refused(&["flexibility", "--to", "A,F", "--out", "results/never"], "switching from F to F is no switch");
     refused(&["flexibility", "--to", "Q", "--out", "results/never"], "unknown connector 'Q'");
-    for p in [list, nested, huge, crowd] {
+    for p in [list, nested, huge, crowd, v3, bad_dwell, dwell, many_sets, untrained] {
         let _ = std::fs::remove_file(p);
     }
 }

@@ -40,6 +40,15 @@ impl Batch {
         trial_runner(&self.fixtures)
     }
 
+    /// Refuses, before any trial runs, a study whose participants need a trajectory fixture set
+    /// that is not on disk (each of its trials would fail alike).
+    pub fn check_fixture_sets(&self, study: &vfbench_study::study::StudyConfig) -> Result<()> {
+        for p in 1..=study.participants {
+            self.fixtures.get(study.fixture_set_of(p))?;
+        }
+        Ok(())
+    }
+
     /// The study runner's options for this batch: its workers, a progress bar, nothing else.
     pub fn options(&self) -> RunOptions {
         RunOptions { threads: self.threads, progress: true, ..Default::default() }

@@ -286,17 +286,19 @@ fn inference_md(s: &mut String, inf: &Inference) {
 /// the physical measures and where the time goes, Table II, the figures.
 pub fn markdown(
     manifest: &StudyManifest,
+    records: &[TrialRecord],
     summary: &[ConditionSummary],
     inferences: &[Inference],
     wall_s: f64,
-    records_wall_s: f64,
     figures: &[String],
 ) -> String {
+    let records_wall_s: f64 = records.iter().map(|r| r.wall_time_s).filter(|v| v.is_finite()).sum();
     let mut s = String::new();
     header_md(&mut s, manifest, wall_s, records_wall_s);
     table_i_md(&mut s, summary);
     fitted_and_settings_md(&mut s, &manifest.config);
     physical_md(&mut s, summary);
+    fixture_sets_md(&mut s, &manifest.config, records);
     table_ii_md(&mut s, inferences);
     figures_md(&mut s, figures);
     s
@@ -483,6 +485,55 @@ fn physical_md(s: &mut String, summary: &[ConditionSummary]) {
     }
 }
 
+/// One condition's trials of one fixture set: inserted, trials, mean time over the inserted.
+pub fn by_fixture_set(config: &StudyConfig, records: &[TrialRecord], condition: Condition, set: u32) -> (usize, usize, f64) {
+    let of_set: Vec<&TrialRecord> =
+        records.iter().filter(|r| r.plan.condition == condition && config.fixture_set_of(r.plan.participant) == set).collect();
+    let times: Vec<f64> =
+        of_set.iter().filter_map(|r| r.metrics.as_ref()).filter(|m| m.success).filter_map(|m| m.manipulation_time_s).collect();
+    (times.len(), of_set.len(), mean(&times))
+}
+
+/// With the participants spread over trajectory fixture sets: every condition per set. The
+/// conditions without a trajectory fixture are the control: their spread over the sets is the
+/// participants' alone.
+fn fixture_sets_md(s: &mut String, c: &StudyConfig, records: &[TrialRecord]) {
+    let n = c.trajectory_fixture_sets;
+    if n == 0 {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "
+### Trajectory fixture sets
+
+The participants are spread over {n} trajectory fixture sets (models/fixtures/sets/,          each trained on its own demonstrations; participant p uses set ((p − 1) mod {n}) + 1), so the set is a random factor          nested in the participant: Table II's participant term holds its variance. Per set: inserted / trials, mean time          over the inserted (s). A condition without a trajectory fixture (–) differs between sets only by who its          participants are.
+"
+    );
+    let sets: Vec<u32> = (1..=n).collect();
+    let head: String = sets.iter().map(|k| format!(" set {k} |")).collect();
+    let rule: String = sets.iter().map(|_| "---:|").collect();
+    let _ = writeln!(s, "| condition | trajectory fixture |{head}\n|---|---|{rule}");
+    for condition in c.all_conditions() {
+        let cells: String = sets
+            .iter()
+            .map(|&k| {
+                let (inserted, trials, time) = by_fixture_set(c, records, condition, k);
+                format!(" {inserted}/{trials}, {} |", fmt(time, 1))
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} |{cells}",
+            condition.name(),
+            match condition {
+                Condition::LikelihoodLibrary => "towards E and F".to_string(),
+                _ => condition.trajectory_target().map(|t| format!("towards {t}")).unwrap_or("–".into()),
+            }
+        );
+    }
+}
+
 /// Table II: the paper's and the simulated tests.
 fn table_ii_md(s: &mut String, inferences: &[Inference]) {
     let _ = writeln!(s, "\n## Table II — repeated-measures ANOVA (Fixture × Run)\n");
@@ -547,8 +598,7 @@ pub fn write_outputs(
             Err(e) => log::warn!("figures skipped: {e:#}"),
         }
     }
-    let records_wall_s: f64 = records.iter().map(|r| r.wall_time_s).filter(|v| v.is_finite()).sum();
-    std::fs::write(out.join("report.md"), markdown(manifest, &summary, &inferences, wall_s, records_wall_s, &figures))?;
+    std::fs::write(out.join("report.md"), markdown(manifest, records, &summary, &inferences, wall_s, &figures))?;
     #[derive(Serialize)]
     struct Report<'a> {
         summary: &'a [ConditionSummary],
@@ -715,5 +765,42 @@ mod tests {
         v3.trial.calibration.look_dwell_s = 1.25;
         let calibrated = fitted_sentence(&v3);
         assert!(calibrated.contains("the look dwell = 1.250 s") && calibrated.contains("fit's replication"), "{calibrated}");
+    }
+
+    /// Participants 1 and 3 use set 1 and insert in 10 and 20 s; 2 and 4 use set 2 and fail: the
+    /// per-set table says so, and a study without sets has no such table.
+    #[test]
+    fn trials_are_counted_under_their_participants_fixture_set() {
+        let config = StudyConfig {
+            participants: 4,
+            trials_per_condition: 1,
+            conditions: vec![Condition::ProbMultiModal],
+            floor: Vec::new(),
+            trajectory_fixture_sets: 2,
+            ..StudyConfig::default()
+        };
+        let records: Vec<TrialRecord> = config
+            .plan()
+            .into_iter()
+            .map(|plan| {
+                let success = plan.participant % 2 == 1;
+                let metrics = Metrics {
+                    success,
+                    manipulation_time_s: success.then_some(10.0 * plan.participant.div_ceil(2) as f64),
+                    ..Metrics::default()
+                };
+                TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s: 0.0, reused_from: None }
+            })
+            .collect();
+        assert_eq!(by_fixture_set(&config, &records, Condition::ProbMultiModal, 1), (2, 2, 15.0));
+        let (inserted, trials, time) = by_fixture_set(&config, &records, Condition::ProbMultiModal, 2);
+        assert_eq!((inserted, trials), (0, 2));
+        assert!(time.is_nan());
+        let mut md = String::new();
+        fixture_sets_md(&mut md, &config, &records);
+        assert!(md.contains("| prob-multi-modal | towards E | 2/2, 15.0 | 0/2, "), "{md}");
+        let mut none = String::new();
+        fixture_sets_md(&mut none, &StudyConfig { trajectory_fixture_sets: 0, ..config }, &records);
+        assert!(none.is_empty());
     }
 }

@@ -926,6 +926,27 @@ pub fn default_out() -> PathBuf {
 mod tests {
     use super::*;
 
+    /// With N sets, participant p's every trial names set ((p − 1) mod N) + 1; without, the trial
+    /// settings' own set; a runner refuses a set it does not hold, naming the command.
+    #[test]
+    fn participants_cycle_through_the_fixture_sets() {
+        let mut config = StudyConfig { participants: 7, trajectory_fixture_sets: 3, ..StudyConfig::default() };
+        let sets: Vec<(usize, u32)> =
+            config.plan().iter().map(|p| (p.participant, config.trial_config(p).settings.trajectory_fixture_set)).collect();
+        assert!(sets.iter().all(|&(p, k)| k as usize == (p - 1) % 3 + 1), "{sets:?}");
+        assert_eq!(sets.iter().filter(|(_, k)| *k == 1).count(), 3 * 5, "participants 1, 4, 7 × 5 blocks of 3 trials");
+        config.trajectory_fixture_sets = 0;
+        config.trial.trajectory_fixture_set = 2;
+        assert!(config.plan().iter().all(|p| config.trial_config(p).settings.trajectory_fixture_set == 2));
+        let only_set_0 = vfbench_trial::fixture_sets::FixtureSets::single(vfbench_trial::Fixtures::default());
+        let runner = trial_runner(&only_set_0);
+        let plan = &config.plan()[0];
+        let e = runner(&config.trial_config(plan), &Outputs::default()).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("train-fixture --set 2"), "{e}");
+        config.trajectory_fixture_sets = vfbench_trial::fixture_sets::MAX_FIXTURE_SETS + 1;
+        assert!(config.validate().is_err());
+    }
+
     #[test]
     fn a_second_record_of_an_id_is_dropped_when_identical_and_refused_when_it_differs() {
         let dir = std::env::temp_dir().join(format!("vfbench-records-{}", std::process::id()));

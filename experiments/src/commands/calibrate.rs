@@ -32,6 +32,7 @@ pub fn execute(batch: &Batch, out: &Path, start: &[f64], study: &StudyConfig) ->
     if !shared.is_empty() {
         bail!("the calibration population shares {} seeds with the default study", shared.len());
     }
+    batch.check_fixture_sets(study)?;
     crate::batch::ensure_writable(out)?;
     let runner = batch.runner();
     let found = fit(target, parameter, b0, b1, |b| {

@@ -23,6 +23,7 @@ pub struct StudyArgs {
 pub fn execute(batch: &Batch, study: &StudyConfig, out: &Path, args: StudyArgs) -> Result<String> {
     study.validate().context("bad study configuration")?;
     crate::batch::check_reuse(&args.reuse)?;
+    batch.check_fixture_sets(study)?;
     crate::batch::ensure_writable(out)?;
     log::info!("{} trials on {} threads into {}", study.plan().len(), batch.threads, out.display());
     // The forces figure's trials are known only once all have run: every trial keeps its forces

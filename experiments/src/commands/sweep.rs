@@ -32,6 +32,7 @@ pub fn execute(batch: &Batch, base: &StudyConfig, out: &Path, args: SweepArgs) -
     // Every point is checked before any runs.
     let grid = points(base, &args.vary)?;
     crate::batch::check_reuse(&args.reuse)?;
+    batch.check_fixture_sets(base)?;
     crate::batch::ensure_writable(out)?;
     log::info!("{} points × {} trials into {}", grid.len(), base.plan().len(), out.display());
     if !args.merge_shards.is_empty() {
