@@ -699,7 +699,7 @@ fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
     assert!(first(records) - first(&done[0].1) > 0.4, "{} vs {}", first(records), first(&done[0].1));
     // A second pass reads the points and runs nothing.
     let calls = AtomicUsize::new(0);
-    let counting = counting_runner(&fixtures, &calls);
+    let counting = counting_runner(fixtures.get(0).unwrap(), &calls);
     vfbench_experiments::sweep::run(&base, &varies, &out, &opts(2), &counting, "test").unwrap();
     assert_eq!(calls.load(Ordering::SeqCst), 0);
     // Sharded like a study: shard K/2 of every point, each shard in its own folder, merged point

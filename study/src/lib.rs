@@ -4,7 +4,7 @@
 //!
 //! | what | paper | module |
 //! |---|---|---|
-//! | the study: plan, counterbalancing, parallel runner, resume, records | VI-C | [`study`] |
+//! | the study: plan, counterbalancing, parallel runner, resume, records | VI-C | [`study`] (its design in `plan.rs`, its records in `record.rs`, both re-exported) |
 //! | a study split into shards (Slurm array tasks) | – | [`shard`] |
 //! | shards merged into one study folder | – | [`merge`] |
 //! | provenance next to every result (revision, machine, command) | – | [`provenance`] |
@@ -13,6 +13,8 @@
 //! `vfbench-experiments` (the study kinds built on studies).
 
 pub mod merge;
+mod plan;
 pub mod provenance;
+mod record;
 pub mod shard;
 pub mod study;

@@ -247,14 +247,10 @@ impl TrialSettings {
         ranges::MISSED_FRAME_RATE.check(self.corruption.missed_frame_rate)?;
         ranges::FALSE_POSITIVE_RATE.check(self.corruption.false_positive_rate)?;
         self.designs.validate()?;
-        if self.trajectory_fixture_set > crate::fixture_sets::MAX_FIXTURE_SETS {
+        if self.trajectory_fixture_set > ranges::MAX_FIXTURE_SETS {
             return Err(ConfigError::invalid(
                 "trial.trajectory_fixture_set",
-                format!(
-                    "must be within 0..={} (0: the committed fixtures), got {}",
-                    crate::fixture_sets::MAX_FIXTURE_SETS,
-                    self.trajectory_fixture_set
-                ),
+                format!("must be within 0..={} (0: the committed fixtures), got {}", ranges::MAX_FIXTURE_SETS, self.trajectory_fixture_set),
             ));
         }
         let [w, h] = self.camera_size_px;

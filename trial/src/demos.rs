@@ -2,7 +2,7 @@
 //! operators, time-normalised by dynamic time warping, a GMM on R¹ × R³ × S³ fitted by EM, stored
 //! as text under models/fixtures/ (`vfbench train-fixture` regenerates it).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use vfbench_controller::gmm::Gmm;
@@ -11,9 +11,28 @@ use vfbench_controller::trajectory::{TrajectoryFixture, DEFAULT_SAMPLES};
 
 use crate::condition::Fixtures;
 
+/// Where trajectory fixture set `set`'s files live (`fixture_sets.rs`): models/fixtures/ for 0,
+/// models/fixtures/sets/SET/ else.
+pub fn set_dir(root: &Path, set: u32) -> PathBuf {
+    let base = root.join("models").join("fixtures");
+    if set == 0 {
+        base
+    } else {
+        base.join("sets").join(set.to_string())
+    }
+}
+
+/// The first demonstration seed of set `set` towards `target`: the committed pair's bases
+/// (10 000 towards E, 20 000 towards F) plus 1000 per set, so no two sets share a demonstration
+/// (a set has at most 1000).
+pub fn demo_seed_base(target: char, set: u32) -> u64 {
+    let base = if target == 'E' { 10_000 } else { 20_000 };
+    base + 1000 * u64::from(set)
+}
+
 /// Where the committed (set 0) fixture for a target connector lives.
 pub fn fixture_path(root: &Path, target: char) -> std::path::PathBuf {
-    fixture_path_in(&crate::fixture_sets::set_dir(root, 0), target)
+    fixture_path_in(&set_dir(root, 0), target)
 }
 
 /// The fixture towards `target` in a set's folder.
@@ -33,7 +52,7 @@ fn load_one(dir: &Path, target: char) -> Result<Option<TrajectoryFixture>> {
 
 /// The fixtures towards E (probabilistic multi-modal) and F (ref. [3] baseline), if trained.
 pub fn load_fixtures(root: &Path) -> Result<Fixtures> {
-    load_fixtures_from(&crate::fixture_sets::set_dir(root, 0))
+    load_fixtures_from(&set_dir(root, 0))
 }
 
 /// The fixtures of one set's folder (`fixture_sets.rs`), if trained.
@@ -161,15 +180,15 @@ pub struct Training<'a> {
 }
 
 /// Records, normalises, fits and writes the fixture towards `target` into its set's folder
-/// (`fixture_sets.rs`; demonstration seeds from [`crate::fixture_sets::demo_seed_base`]);
+/// (`fixture_sets.rs`; demonstration seeds from [`demo_seed_base`]);
 /// returns a summary line.
 pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
     let (n_demos, components) = (training.demos, training.components);
-    let seed_base = crate::fixture_sets::demo_seed_base(target, training.set);
+    let seed_base = demo_seed_base(target, training.set);
     let demos = record(target, n_demos, seed_base, training.demonstrators)?;
     let data = normalise(&demos, 100);
     let (gmm, report) = Gmm::fit(&data, components, &EmSettings::default())?;
-    let path = fixture_path_in(&crate::fixture_sets::set_dir(root, training.set), target);
+    let path = fixture_path_in(&set_dir(root, training.set), target);
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }

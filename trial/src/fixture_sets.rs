@@ -10,28 +10,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 
 use crate::condition::Fixtures;
-use crate::demos;
-
-/// Sets at most (a study of the field would train a handful).
-pub const MAX_FIXTURE_SETS: u32 = 20;
-
-/// Where set `set`'s fixtures live: models/fixtures/ for 0, models/fixtures/sets/SET/ else.
-pub fn set_dir(root: &Path, set: u32) -> PathBuf {
-    let base = root.join("models").join("fixtures");
-    if set == 0 {
-        base
-    } else {
-        base.join("sets").join(set.to_string())
-    }
-}
-
-/// The first demonstration seed of set `set` towards `target`: the committed pair's bases
-/// (10 000 towards E, 20 000 towards F) plus 1000 per set, so no two sets share a demonstration
-/// (a set has at most 1000).
-pub fn demo_seed_base(target: char, set: u32) -> u64 {
-    let base = if target == 'E' { 10_000 } else { 20_000 };
-    base + 1000 * u64::from(set)
-}
+use crate::demos::{self, set_dir};
+pub use crate::ranges::MAX_FIXTURE_SETS;
 
 /// A trial asked for a set that is not on disk.
 #[derive(Debug, thiserror::Error)]
@@ -78,6 +58,7 @@ impl From<Fixtures> for FixtureSets {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::demos::demo_seed_base;
 
     #[test]
     fn sets_live_apart_and_their_demonstrations_do_not_overlap() {

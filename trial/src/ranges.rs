@@ -95,6 +95,10 @@ impl Range {
     }
 }
 
+/// Trajectory fixture sets at most (`fixture_sets.rs`; a study of the field would train a
+/// handful).
+pub const MAX_FIXTURE_SETS: u32 = 20;
+
 pub const TIME_LIMIT_S: Range = Range::open("trial.time_limit_s", 3600.0, "s");
 pub const CAMERA_RATE_HZ: Range = Range::open("trial.camera_rate_hz", 1000.0, "Hz");
 pub const CAMERA_LATENCY_S: Range = Range::closed("trial.camera_latency_s", 10.0, "s");
