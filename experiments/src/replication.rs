@@ -28,6 +28,9 @@ pub struct Replication {
     pub folder: String,
     pub seed: u64,
     pub git_revision: String,
+    /// The revision of the binary that ran the study (absent from studies made before it was
+    /// recorded).
+    pub binary_revision: Option<String>,
     pub summary: Vec<ConditionSummary>,
     pub inferences: Vec<Inference>,
 }
@@ -61,6 +64,7 @@ pub fn read_replication(folder: &Path) -> Result<(StudyConfig, Replication)> {
         folder: folder.display().to_string(),
         seed: config.seed,
         git_revision: manifest.git_revision,
+        binary_revision: manifest.binary_revision,
         summary: summarise(&config.all_conditions(), &records),
         inferences: study_inferences(&config, &records),
     };
@@ -193,6 +197,7 @@ mod tests {
             folder: format!("seed-{seed}"),
             seed,
             git_revision: "abc".into(),
+            binary_revision: None,
             summary: Vec::new(),
             inferences: vec![Inference {
                 variable: "Manipulation time (s)".into(),

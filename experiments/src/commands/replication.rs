@@ -14,12 +14,28 @@ pub fn execute(out: &Path, studies: &[PathBuf], command: &str) -> Result<String>
     check_one_design(&read)?;
     let replications: Vec<_> = read.into_iter().map(|(_, r)| r).collect();
     let powers = powers(&replications);
-    let md = markdown(command, &replications, &powers);
+    let provenance = vfbench_study::provenance::Provenance::collect();
+    let md = format!(
+        "{}\nRead by binary revision `{}` at repository revision `{}`{} on {}.\n",
+        markdown(command, &replications, &powers),
+        provenance.binary_revision,
+        provenance.git_revision,
+        if provenance.git_dirty { " (uncommitted changes)" } else { "" },
+        provenance.date_utc
+    );
     crate::batch::ensure_writable(out)?;
     let md_path = out.join("replication.md");
     std::fs::write(&md_path, &md).with_context(|| format!("writing {}", md_path.display()))?;
     let json_path = out.join("replication.json");
-    let json = serde_json::json!({ "command": command, "replications": replications, "powers": powers });
+    let json = serde_json::json!({
+        "command": command,
+        "git_revision": provenance.git_revision,
+        "git_dirty": provenance.git_dirty,
+        "binary_revision": provenance.binary_revision,
+        "date_utc": provenance.date_utc,
+        "replications": replications,
+        "powers": powers,
+    });
     std::fs::write(&json_path, serde_json::to_string_pretty(&json)? + "\n").with_context(|| format!("writing {}", json_path.display()))?;
     Ok(format!("{md}\nwrote {}/replication.{{md,json}}\n", out.display()))
 }
