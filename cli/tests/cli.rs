@@ -58,13 +58,13 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["bench-loop", "--trials", "0"], "0 is not in 1..=100");
     refused(&["train-fixture", "--components", "0"], "0 is not in 1..=64");
     refused(&["train-fixture", "--demos", "0"], "0 is not in 1..=1000");
-    refused(&["train-fixture", "--set", "21"], "21 is not in 0..=20");
+    refused(&["train-fixture", "--set", "10"], "10 is not in 0..=9");
     // Trajectory fixture sets: past the bound, and one that is not trained (the committed ones
     // are 1-5), refused before any trial runs.
-    let many_sets = tmp("many-sets.json", r#"{"trajectory_fixture_sets": 21}"#);
+    let many_sets = tmp("many-sets.json", r#"{"trajectory_fixture_sets": 10}"#);
     refused(
         &["study", "--config", many_sets.to_str().unwrap(), "--out", "results/never"],
-        "trajectory_fixture_sets must be within 0..=20, got 21",
+        "trajectory_fixture_sets must be within 0..=9, got 10",
     );
     let untrained = tmp("untrained-set.json", r#"{"trajectory_fixture_sets": 7}"#);
     let untrained_out = std::env::temp_dir().join(format!("vfbench-cli-untrained-{}", std::process::id()));

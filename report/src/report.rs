@@ -504,11 +504,11 @@ fn fixture_sets_md(s: &mut String, c: &StudyConfig, records: &[TrialRecord]) {
     }
     let _ = writeln!(
         s,
-        "
-### Trajectory fixture sets
-
-The participants are spread over {n} trajectory fixture sets (models/fixtures/sets/,          each trained on its own demonstrations; participant p uses set ((p − 1) mod {n}) + 1), so the set is a random factor          nested in the participant: Table II's participant term holds its variance. Per set: inserted / trials, mean time          over the inserted (s). A condition without a trajectory fixture (–) differs between sets only by who its          participants are.
-"
+        "\n### Trajectory fixture sets\n\nThe participants are spread over {n} trajectory fixture sets (models/fixtures/sets/, \
+         each trained on its own demonstrations; participant p uses set ((p − 1) mod {n}) + 1), so the set is a random \
+         factor nested in the participant: Table II's participant term holds its variance. Per set: inserted / trials, \
+         mean time over the inserted (s). A condition without a trajectory fixture (–) differs between sets only by who \
+         its participants are.\n"
     );
     let sets: Vec<u32> = (1..=n).collect();
     let head: String = sets.iter().map(|k| format!(" set {k} |")).collect();
@@ -799,6 +799,7 @@ mod tests {
         let mut md = String::new();
         fixture_sets_md(&mut md, &config, &records);
         assert!(md.contains("| prob-multi-modal | towards E | 2/2, 15.0 | 0/2, "), "{md}");
+        assert!(!md.contains("  "), "a run of spaces in the paragraph: {md}");
         let mut none = String::new();
         fixture_sets_md(&mut none, &StudyConfig { trajectory_fixture_sets: 0, ..config }, &records);
         assert!(none.is_empty());

@@ -334,8 +334,9 @@ fn run_trials(
 }
 
 /// Splits `todo` into the trials whose records another study folder already holds (same
-/// [`TrialConfig`]: condition, seeds and settings), returned as this study's records with their
-/// source named, and those still to run. With `copy_forces` a reused trial's forces are copied
+/// [`TrialConfig`]: condition, seeds and settings, the trajectory fixture set included where the
+/// condition reads one), returned as this study's records with their source named, and those
+/// still to run. With `copy_forces` a reused trial's forces are copied
 /// too, where its source kept them.
 fn take_reusable<'p>(
     config: &StudyConfig,
@@ -348,7 +349,7 @@ fn take_reusable<'p>(
         return Ok((Vec::new(), todo));
     }
     type Key = (Condition, u64, u64);
-    let mut available: BTreeMap<Key, (TrialRecord, &Path)> = BTreeMap::new();
+    let mut available: BTreeMap<Key, (TrialRecord, &Path, u32)> = BTreeMap::new();
     for source in sources {
         let manifest_path = source.join("study.json");
         let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("--reuse: reading {}", manifest_path.display()))?;
@@ -360,16 +361,21 @@ fn take_reusable<'p>(
         }
         for r in read_records(&source.join("trials.jsonl"))?.into_values() {
             if r.failure.is_none() && r.metrics.is_some() {
-                available.entry((r.plan.condition, r.plan.seed, r.plan.participant_seed)).or_insert((r, source.as_path()));
+                let set = manifest.config.fixture_set_of(r.plan.participant);
+                available.entry((r.plan.condition, r.plan.seed, r.plan.participant_seed)).or_insert((r, source.as_path(), set));
             }
         }
     }
     let (mut reused, mut rest) = (Vec::new(), Vec::new());
     for p in todo {
-        let Some((source_record, source)) = available.get(&(p.condition, p.seed, p.participant_seed)) else {
+        let Some((source_record, source, set)) = available.get(&(p.condition, p.seed, p.participant_seed)) else {
             rest.push(p);
             continue;
         };
+        if p.condition.uses_trained_fixtures() && *set != config.fixture_set_of(p.participant) {
+            rest.push(p);
+            continue;
+        }
         let from = forces_path(source, &source_record.plan.id);
         if copy_forces && from.exists() {
             let to = forces_path(out, &p.id);
@@ -469,6 +475,57 @@ pub fn default_out() -> PathBuf {
 mod tests {
     use super::*;
 
+    /// A runner without the simulator: every trial "inserts" in (its fixture set + 1) s.
+    fn set_revealing_runner(calls: &AtomicUsize) -> impl Fn(&TrialConfig, &Outputs) -> Result<TrialResult> + Sync + '_ {
+        move |t, _| {
+            calls.fetch_add(1, Ordering::SeqCst);
+            let mut rng = vfbench_trial::seeds::rng(t.seed, vfbench_trial::seeds::Stream::Participant);
+            let fitts = vfbench_trial::operator::FittsLaw { a_s: 0.3, b_s_per_bit: 0.4 };
+            let participant = vfbench_trial::operator::Participant::sample(&mut rng, &fitts, &t.settings.population);
+            let metrics = vfbench_trial::metrics::Metrics {
+                success: true,
+                manipulation_time_s: Some(f64::from(t.settings.trajectory_fixture_set) + 1.0),
+                ..Default::default()
+            };
+            Ok(TrialResult { metrics, participant, costs: Default::default(), wall_time_s: 0.0, path: Vec::new(), forces: Vec::new() })
+        }
+    }
+
+    /// A study spread over fixture sets reuses a study on one fixture's records only where the
+    /// condition reads no trained fixture: P = 1's trials are taken, P = 2's run with their own set.
+    #[test]
+    fn reuse_takes_no_record_made_with_another_fixture_set() {
+        let dir = std::env::temp_dir().join(format!("vfbench-reuse-sets-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let calls = AtomicUsize::new(0);
+        let runner = set_revealing_runner(&calls);
+        let one_fixture = StudyConfig {
+            participants: 4,
+            trials_per_condition: 1,
+            conditions: vec![Condition::ProbMultiModal, Condition::ProbVisualServoing],
+            floor: Vec::new(),
+            ..StudyConfig::default()
+        };
+        let options = RunOptions { threads: 2, ..Default::default() };
+        run_study(&one_fixture, &dir.join("one"), &options, &runner, "test").unwrap();
+        assert_eq!(calls.swap(0, Ordering::SeqCst), 8);
+        let spread = StudyConfig { trajectory_fixture_sets: 2, ..one_fixture.clone() };
+        let reusing = RunOptions { reuse: vec![dir.join("one")], ..options };
+        let records = run_study(&spread, &dir.join("spread"), &reusing, &runner, "test").unwrap();
+        assert_eq!(calls.load(Ordering::SeqCst), 4, "only the P = 2 trials run again");
+        for r in &records {
+            let time = r.metrics.as_ref().and_then(|m| m.manipulation_time_s);
+            match r.plan.condition {
+                Condition::ProbMultiModal => {
+                    assert!(r.reused_from.is_none());
+                    assert_eq!(time, Some(f64::from(spread.fixture_set_of(r.plan.participant)) + 1.0), "{}", r.plan.id);
+                }
+                _ => assert!(r.reused_from.is_some() && time == Some(1.0), "{}", r.plan.id),
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     /// With N sets, participant p's every trial names set ((p − 1) mod N) + 1; without, the trial
     /// settings' own set; a runner refuses a set it does not hold, naming the command.
     #[test]
@@ -477,7 +534,11 @@ mod tests {
         let sets: Vec<(usize, u32)> =
             config.plan().iter().map(|p| (p.participant, config.trial_config(p).settings.trajectory_fixture_set)).collect();
         assert!(sets.iter().all(|&(p, k)| k as usize == (p - 1) % 3 + 1), "{sets:?}");
-        assert_eq!(sets.iter().filter(|(_, k)| *k == 1).count(), 3 * 5, "participants 1, 4, 7 × 5 blocks of 3 trials");
+        assert_eq!(
+            sets.iter().filter(|(_, k)| *k == 1).count(),
+            3 * 12,
+            "participants 1, 4, 7 × 4 blocks (3 conditions and the floor) of 3 trials"
+        );
         config.trajectory_fixture_sets = 0;
         config.trial.trajectory_fixture_set = 2;
         assert!(config.plan().iter().all(|p| config.trial_config(p).settings.trajectory_fixture_set == 2));

@@ -116,6 +116,12 @@ impl Condition {
         }
     }
 
+    /// Whether the condition's design reads trained trajectory fixtures (so which fixture set a
+    /// trial uses matters): its own one, or ref. [2]'s library of both.
+    pub fn uses_trained_fixtures(&self) -> bool {
+        self.trajectory_target().is_some() || *self == Condition::LikelihoodLibrary
+    }
+
     /// What this condition runs (`designs/`). A condition whose trajectory fixture is not
     /// trained is an error: it would silently become another condition.
     /// `gating_length_xy_m` is the MoE's gating length (`trial.gating_length_xy_m`), `params` the

@@ -96,8 +96,9 @@ impl Range {
 }
 
 /// Trajectory fixture sets at most (`fixture_sets.rs`; a study of the field would train a
-/// handful).
-pub const MAX_FIXTURE_SETS: u32 = 20;
+/// handful): sets 0–9 keep their demonstration seeds apart (`demos::demo_seed_base`: 1000 per
+/// set from 10 000 towards E and from 20 000 towards F).
+pub const MAX_FIXTURE_SETS: u32 = 9;
 
 pub const TIME_LIMIT_S: Range = Range::open("trial.time_limit_s", 3600.0, "s");
 pub const CAMERA_RATE_HZ: Range = Range::open("trial.camera_rate_hz", 1000.0, "Hz");
