@@ -11,12 +11,31 @@ fn first_step_error(sim: &mut Sim, steps: usize) -> Option<SimError> {
     (0..steps).find_map(|_| sim.step().err())
 }
 
-fn temp_scene(name: &str, xml: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("vfbench-sim-tests-{}", std::process::id()));
+/// A model file in a folder of its own, removed with the folder when dropped (after the load
+/// that reads it), so the tests leave nothing in the temporary folder.
+struct TempScene {
+    dir: std::path::PathBuf,
+    path: std::path::PathBuf,
+}
+
+impl AsRef<std::path::Path> for TempScene {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+impl Drop for TempScene {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn temp_scene(name: &str, xml: &str) -> TempScene {
+    let dir = std::env::temp_dir().join(format!("vfbench-sim-tests-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, xml).unwrap();
-    path
+    TempScene { dir, path }
 }
 
 #[test]
