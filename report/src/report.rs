@@ -494,6 +494,18 @@ pub fn by_fixture_set(config: &StudyConfig, records: &[TrialRecord], condition: 
     (times.len(), of_set.len(), mean(&times))
 }
 
+/// Which trained trajectory fixtures a condition reads, as the per-set table names them.
+fn fixtures_read(condition: Condition) -> String {
+    match condition.trajectory_target() {
+        Some(target) => format!("towards {target}"),
+        None if condition.uses_trained_fixtures() => {
+            let targets: Vec<String> = vfbench_trial::condition::LIBRARY_TARGETS.iter().map(char::to_string).collect();
+            format!("towards {}", targets.join(" and "))
+        }
+        None => "–".to_string(),
+    }
+}
+
 /// With the participants spread over trajectory fixture sets: every condition per set. The
 /// conditions without a trajectory fixture are the control: their spread over the sets is the
 /// participants' alone.
@@ -522,15 +534,7 @@ fn fixture_sets_md(s: &mut String, c: &StudyConfig, records: &[TrialRecord]) {
                 format!(" {inserted}/{trials}, {} |", fmt(time, 1))
             })
             .collect();
-        let _ = writeln!(
-            s,
-            "| {} | {} |{cells}",
-            condition.name(),
-            match condition {
-                Condition::LikelihoodLibrary => "towards E and F".to_string(),
-                _ => condition.trajectory_target().map(|t| format!("towards {t}")).unwrap_or("–".into()),
-            }
-        );
+        let _ = writeln!(s, "| {} | {} |{cells}", condition.name(), fixtures_read(condition));
     }
 }
 
