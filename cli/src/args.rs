@@ -330,9 +330,14 @@ pub struct SensitivityArgs {
     /// Comma-separated populations (trial/src/operator/population.rs).
     #[arg(long, value_delimiter = ',', default_values_t = vfbench_trial::operator::population::NAMES.map(String::from))]
     pub populations: Vec<String>,
-    /// The default population's study folder (the committed default study by default).
+    /// The default population's study folder (the committed default study by default); it
+    /// must hold --config's study.
     #[arg(long, default_value = "results/study")]
     pub default_study: PathBuf,
+    /// The study run under each population (a `vfbench study --config` file; default: the
+    /// default study); each population replaces its operator population.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,
 }
@@ -360,6 +365,11 @@ pub struct FlexibilityArgs {
     /// seeds (as `vfbench study --reuse`).
     #[arg(long, value_delimiter = ',')]
     pub reuse: Vec<PathBuf>,
+    /// The study whose trial settings (operator, fixture sets) every variant starts from (a
+    /// `vfbench study --config` file; default: the default study); the experiment sets its
+    /// participants, conditions, seed, target and switch.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,
 }
@@ -378,6 +388,11 @@ pub struct DesignsArgs {
     /// Skip the flexibility experiment.
     #[arg(long)]
     pub no_flexibility: bool,
+    /// The study the designs are compared under (a `vfbench study --config` file: its
+    /// settings, size and seed; its conditions are replaced by every design; default: the
+    /// default study).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,
 }

@@ -144,31 +144,26 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::BenchLimitRound(a) => format!("{}\n", serde_json::to_string(&vfbench_experiments::bench::limit_round(a.camera_size_px)?)?),
         Command::Compare(a) => return compare(&a.reference, &a.new),
         Command::Merge(a) => commands::study::merge(&a.out, &a.shards, !a.no_figures)?,
-        Command::Calibrate(a) => commands::calibrate::execute(
-            &batch(a.threads)?,
-            &a.out,
-            &a.start,
-            &match a.config.as_deref() {
-                Some(path) => read_study_config(path)?,
-                None => vfbench_study::study::StudyConfig::default(),
-            },
-        )?,
+        Command::Calibrate(a) => {
+            commands::calibrate::execute(&batch(a.threads)?, &a.out, &a.start, &study_config_or_default(a.config.as_deref())?)?
+        }
         Command::Replication(a) => commands::replication::execute(&a.out, &a.studies, &command_line())?,
-        Command::Sensitivity(a) => commands::sensitivity::execute(&batch(a.threads)?, &a.out, &a.populations, &a.default_study)?,
+        Command::Sensitivity(a) => {
+            let base = study_config_or_default(a.config.as_deref())?;
+            commands::sensitivity::execute(&batch(a.threads)?, &a.out, &base, &a.populations, &a.default_study)?
+        }
         Command::Flexibility(a) => flexibility(a)?,
         Command::Designs(a) => {
             let args = commands::designs::DesignsArgs {
                 reuse_study: a.reuse_study,
                 reuse_flexibility: a.reuse_flexibility,
                 no_flexibility: a.no_flexibility,
+                base: study_config_or_default(a.config.as_deref())?,
             };
             commands::designs::execute(&batch(a.threads)?, &a.out, args)?
         }
         Command::Sweep(a) => {
-            let mut base = match &a.config {
-                Some(path) => read_study_config(path)?,
-                None => vfbench_study::study::StudyConfig::default(),
-            };
+            let mut base = study_config_or_default(a.config.as_deref())?;
             a.size.apply(&mut base);
             let args = commands::sweep::SweepArgs {
                 vary: a.vary,
@@ -184,6 +179,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
     };
     print(&text)?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// A study configuration file, or the default study.
+fn study_config_or_default(path: Option<&std::path::Path>) -> Result<vfbench_study::study::StudyConfig> {
+    match path {
+        Some(path) => read_study_config(path),
+        None => Ok(vfbench_study::study::StudyConfig::default()),
+    }
 }
 
 /// `vfbench study`: the configuration (a file, the quick one or the default) with the command
@@ -213,6 +216,7 @@ fn flexibility(a: args::FlexibilityArgs) -> Result<String> {
         to: upper(&a.to),
         variants: a.variants,
         literal_to: a.literal_to.as_deref().map(upper),
+        base: study_config_or_default(a.config.as_deref())?,
         ..Design::default()
     };
     design.conditions = a.conditions.unwrap_or(design.conditions);
@@ -222,10 +226,7 @@ fn flexibility(a: args::FlexibilityArgs) -> Result<String> {
 /// `vfbench train-fixture`: the trajectory fixtures towards E and F from new demonstrations.
 fn train_fixture(a: &args::TrainFixtureArgs) -> Result<String> {
     let root = vfbench_sim::repo_root();
-    let study = match a.config.as_deref() {
-        Some(path) => read_study_config(path)?,
-        None => vfbench_study::study::StudyConfig::default(),
-    };
+    let study = study_config_or_default(a.config.as_deref())?;
     let training = vfbench_trial::demos::Training {
         set: a.set,
         demos: a.demos.into(),

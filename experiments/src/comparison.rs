@@ -22,16 +22,21 @@ pub fn designs() -> Vec<Condition> {
     Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture).collect()
 }
 
-/// The default study design over every design: 15 participants × 3 trials, counterbalanced
-/// (a Williams design over 7 conditions), the no-fixture floor.
-pub fn study() -> StudyConfig {
-    StudyConfig { conditions: designs(), ..StudyConfig::default() }
+/// A study design (the default one: 15 participants × 3 trials, counterbalanced, a Williams
+/// design over 7 conditions, the no-fixture floor) over every design, with `base`'s settings.
+pub fn study(base: &StudyConfig) -> StudyConfig {
+    StudyConfig { conditions: designs(), ..base.clone() }
 }
 
 /// The flexibility experiment over every design, with the study's settings (the literal
 /// variant is the paper's conditions' question, answered in results/flexibility).
-pub fn flexibility_design() -> flexibility::Design {
-    flexibility::Design { conditions: designs(), variants: vec![flexibility::Variant::Study], ..flexibility::Design::default() }
+pub fn flexibility_design(base: &StudyConfig) -> flexibility::Design {
+    flexibility::Design {
+        conditions: designs(),
+        variants: vec![flexibility::Variant::Study],
+        base: base.clone(),
+        ..flexibility::Design::default()
+    }
 }
 
 /// The paper's two probabilistic conditions, against which every design is compared.
@@ -172,11 +177,11 @@ mod tests {
 
     #[test]
     fn the_comparison_runs_every_design_and_fits_a_study() {
-        let study = study();
+        let study = study(&StudyConfig::default());
         study.validate().expect("a valid study");
         assert_eq!(study.conditions.len(), Condition::ALL.len() - 1);
         assert!(study.all_conditions().contains(&Condition::NoFixture));
-        flexibility_design().validate().expect("a valid flexibility design");
+        flexibility_design(&StudyConfig::default()).validate().expect("a valid flexibility design");
         // The paper's conditions keep their seeds: their trials are results/study's.
         let paper = StudyConfig::default().plan();
         let all = study.plan();

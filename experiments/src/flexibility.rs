@@ -68,6 +68,15 @@ pub struct Design {
     /// most time out at 90 s).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub literal_to: Option<Vec<char>>,
+    /// The study every variant starts from: its trial settings (the operator, the fixture sets)
+    /// apply; its design (participants, conditions, seed, floor) is replaced by the
+    /// experiment's. Default: the default study.
+    #[serde(skip_serializing_if = "is_default_study")]
+    pub base: StudyConfig,
+}
+
+fn is_default_study(c: &StudyConfig) -> bool {
+    *c == StudyConfig::default()
 }
 
 impl Default for Design {
@@ -80,6 +89,7 @@ impl Default for Design {
             conditions: TABLE_I.to_vec(),
             variants: vec![Variant::Study, Variant::Literal],
             literal_to: None,
+            base: StudyConfig::default(),
         }
     }
 }
@@ -96,7 +106,7 @@ impl Design {
                 Variant::Study => vec![Condition::NoFixture],
                 Variant::Literal => Vec::new(),
             },
-            ..StudyConfig::default()
+            ..self.base.clone()
         };
         c.trial.target = self.from;
         c.trial.switch_to = Some((0.0, to));
@@ -467,6 +477,35 @@ mod tests {
         assert!(bad.validate().is_err());
         let unknown = Design { to: vec!['Q'], ..Design::default() };
         assert!(unknown.validate().unwrap_err().to_string().contains("unknown connector"));
+    }
+
+    /// A base study lends its trial settings and fixture sets, not its design: the operator of
+    /// `vfbench flexibility --config` plays the experiment's participants, seed and conditions.
+    #[test]
+    fn a_base_study_lends_its_settings_not_its_design() {
+        let mut base = StudyConfig {
+            participants: 4,
+            seed: 7,
+            trajectory_fixture_sets: 5,
+            conditions: vec![Condition::ScaledSum],
+            ..StudyConfig::default()
+        };
+        base.trial.operator_perception = vfbench_trial::operator::PerceptionMode::ConsoleViews;
+        base.trial.start_spread_m = 0.05;
+        let d = Design { base: base.clone(), ..Design::default() };
+        let default_study = Design::default().study(Variant::Study, 'A');
+        for variant in [Variant::Study, Variant::Literal] {
+            let s = d.study(variant, 'A');
+            assert_eq!(s.trial.operator_perception, base.trial.operator_perception);
+            assert_eq!(s.trial.start_spread_m, 0.05);
+            assert_eq!(s.trajectory_fixture_sets, 5);
+            assert_eq!((s.participants, s.seed, &s.conditions), (15, 1, &TABLE_I.to_vec()));
+            assert_eq!(s.trial.switch_to, Some((0.0, 'A')));
+        }
+        // Apart from the lent settings, the study variant is the default design's.
+        let s = d.study(Variant::Study, 'A');
+        let back = StudyConfig { trajectory_fixture_sets: 0, trial: default_study.trial.clone(), ..s };
+        assert_eq!(back, default_study);
     }
 
     #[test]

@@ -64,6 +64,7 @@ fn metrics(r: &TrialRecord) -> String {
     let mut v = serde_json::to_value(r).unwrap();
     let m = v.as_object_mut().unwrap();
     m.remove("costs");
+    m.remove("made_by");
     m.remove("wall_time_s");
     serde_json::to_string(&v).unwrap()
 }
@@ -382,7 +383,15 @@ fn the_report_summarises_known_records() {
                 time_to_first_detection_s: Some(0.033),
                 ..Metrics::default()
             };
-            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0, reused_from: None }
+            TrialRecord {
+                plan: p.clone(),
+                metrics: Some(metrics),
+                failure: None,
+                costs: None,
+                wall_time_s: 1.0,
+                reused_from: None,
+                made_by: None,
+            }
         })
         .collect();
     let out = tmp("report");
@@ -504,14 +513,14 @@ fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
     // flexibility experiment over them.
     let designs = root.join("results/designs/study");
     if designs.join("study.json").exists() {
-        assert_eq!(manifest_of(&designs).config, vfbench_experiments::comparison::study());
+        assert_eq!(manifest_of(&designs).config, vfbench_experiments::comparison::study(&StudyConfig::default()));
         assert_eq!(
             vfbench_study::study::read_records(&designs.join("trials.jsonl")).unwrap().len(),
-            vfbench_experiments::comparison::study().plan().len()
+            vfbench_experiments::comparison::study(&StudyConfig::default()).plan().len()
         );
         checked += 1;
     }
-    let design = vfbench_experiments::comparison::flexibility_design();
+    let design = vfbench_experiments::comparison::flexibility_design(&StudyConfig::default());
     for &to in &design.to {
         let folder = vfbench_experiments::flexibility::Design::folder(
             &root.join("results/designs/flexibility"),
@@ -602,7 +611,15 @@ fn a_condition_without_insertions_reads_as_a_dash() {
                 effort_n_s: 10.0,
                 ..Metrics::default()
             };
-            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0, reused_from: None }
+            TrialRecord {
+                plan: p.clone(),
+                metrics: Some(metrics),
+                failure: None,
+                costs: None,
+                wall_time_s: 1.0,
+                reused_from: None,
+                made_by: None,
+            }
         })
         .collect();
     let out = tmp("dash");
@@ -784,7 +801,15 @@ fn the_forces_figure_takes_the_median_trial_and_the_rest_is_removed() {
                 manipulation_time_s: (!failed).then_some(time),
                 ..Metrics::default()
             };
-            TrialRecord { plan: p.clone(), metrics: Some(metrics), failure: None, costs: None, wall_time_s: 1.0, reused_from: None }
+            TrialRecord {
+                plan: p.clone(),
+                metrics: Some(metrics),
+                failure: None,
+                costs: None,
+                wall_time_s: 1.0,
+                reused_from: None,
+                made_by: None,
+            }
         })
         .collect();
     let out = tmp("forces-median");

@@ -793,7 +793,7 @@ mod tests {
                     manipulation_time_s: success.then_some(10.0 * plan.participant.div_ceil(2) as f64),
                     ..Metrics::default()
                 };
-                TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s: 0.0, reused_from: None }
+                TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s: 0.0, reused_from: None, made_by: None }
             })
             .collect();
         assert_eq!(by_fixture_set(&config, &records, Condition::ProbMultiModal, 1), (2, 2, 15.0));

@@ -29,6 +29,39 @@ pub struct TrialRecord {
     /// the same trial configuration and seeds there. Absent for a trial run here.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reused_from: Option<String>,
+    /// The run that executed this trial (a reused record keeps its own); absent from records
+    /// made before it was recorded, whose folder's study.json names only the folder's first run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub made_by: Option<MadeBy>,
+}
+
+/// The provenance of the run that executed a trial: the repository's revision and whether its
+/// code differed from it, the revision the binary was built from, and the run's start (UTC).
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MadeBy {
+    pub git_revision: String,
+    pub git_dirty: bool,
+    pub binary_revision: String,
+    pub date_utc: String,
+}
+
+impl MadeBy {
+    /// This process's run (git is asked once; call it once per run, not per trial).
+    pub fn this_run() -> MadeBy {
+        let p = crate::provenance::Provenance::collect();
+        MadeBy {
+            git_revision: p.git_revision,
+            git_dirty: p.git_dirty,
+            binary_revision: p.binary_revision.to_string(),
+            date_utc: p.date_utc,
+        }
+    }
+
+    /// Whether the trial ran from committed code: a clean tree and a binary built from the
+    /// revision it ran at.
+    pub fn is_clean(&self) -> bool {
+        !self.git_dirty && self.binary_revision == self.git_revision
+    }
 }
 
 impl TrialRecord {
@@ -51,11 +84,19 @@ impl TrialRecord {
     }
 
     pub(crate) fn from_result(plan: PlannedTrial, r: TrialResult) -> TrialRecord {
-        TrialRecord { plan, metrics: Some(r.metrics), failure: None, costs: Some(r.costs), wall_time_s: r.wall_time_s, reused_from: None }
+        TrialRecord {
+            plan,
+            metrics: Some(r.metrics),
+            failure: None,
+            costs: Some(r.costs),
+            wall_time_s: r.wall_time_s,
+            reused_from: None,
+            made_by: None,
+        }
     }
 
     pub(crate) fn failed(plan: PlannedTrial, failure: String, wall_time_s: f64) -> TrialRecord {
-        TrialRecord { plan, metrics: None, failure: Some(failure), costs: None, wall_time_s, reused_from: None }
+        TrialRecord { plan, metrics: None, failure: Some(failure), costs: None, wall_time_s, reused_from: None, made_by: None }
     }
 
     /// A record with every field present: the columns of trials.csv.
@@ -75,6 +116,7 @@ impl TrialRecord {
             costs: Some(StageCosts::default()),
             wall_time_s: 0.0,
             reused_from: None,
+            made_by: None,
         }
     }
 }
@@ -201,6 +243,9 @@ pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
     }
     if records.iter().any(|r| r.reused_from.is_some()) {
         template.reused_from = Some(String::new());
+    }
+    if records.iter().any(|r| r.made_by.is_some()) {
+        template.made_by = Some(MadeBy::default());
     }
     vfbench_trial::table::write_csv(path, &template, records, &["metrics"])
 }

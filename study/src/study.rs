@@ -301,6 +301,7 @@ fn run_trials(
         let rrd = out.join("rrd");
         std::fs::create_dir_all(&rrd).with_context(|| format!("creating {} for the recordings", rrd.display()))?;
     }
+    let made_by = crate::record::MadeBy::this_run();
     let progress = Progress::new(planned_here, done.len(), options.progress);
     let next = AtomicUsize::new(0);
     let (tx, rx) = std::sync::mpsc::channel::<TrialRecord>();
@@ -309,11 +310,12 @@ fn run_trials(
     std::thread::scope(|scope| -> Result<()> {
         for _ in 0..threads {
             let tx = tx.clone();
-            let (next, outputs_of) = (&next, &outputs_of);
+            let (next, outputs_of, made_by) = (&next, &outputs_of, &made_by);
             scope.spawn(move || loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(p) = todo.get(i) else { break };
-                if tx.send(run_planned(config, p, runner, &outputs_of(p), out)).is_err() {
+                let record = TrialRecord { made_by: Some(made_by.clone()), ..run_planned(config, p, runner, &outputs_of(p), out) };
+                if tx.send(record).is_err() {
                     break;
                 }
             });
@@ -521,6 +523,57 @@ mod tests {
                     assert_eq!(time, Some(f64::from(spread.fixture_set_of(r.plan.participant)) + 1.0), "{}", r.plan.id);
                 }
                 _ => assert!(r.reused_from.is_some() && time == Some(1.0), "{}", r.plan.id),
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A trial run here names this run (revision, binary, date); a reused one keeps the run
+    /// that made it in its source folder, and one made before records named their run keeps
+    /// naming none (not this run: it did not run it).
+    #[test]
+    fn each_record_names_the_run_that_made_it_and_reuse_keeps_it() {
+        let dir = std::env::temp_dir().join(format!("vfbench-made-by-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let calls = AtomicUsize::new(0);
+        let runner = set_revealing_runner(&calls);
+        let source = StudyConfig {
+            participants: 2,
+            trials_per_condition: 1,
+            conditions: vec![Condition::ProbVisualServoing],
+            floor: Vec::new(),
+            ..StudyConfig::default()
+        };
+        let options = RunOptions { threads: 2, ..Default::default() };
+        let made = run_study(&source, &dir.join("source"), &options, &runner, "test").unwrap();
+        let this_run = crate::record::MadeBy::this_run();
+        for r in &made {
+            let m = r.made_by.as_ref().expect("a trial run here names its run");
+            assert_eq!(
+                (&m.git_revision, &m.binary_revision, m.git_dirty),
+                (&this_run.git_revision, &this_run.binary_revision, this_run.git_dirty)
+            );
+            assert!(!m.date_utc.is_empty());
+        }
+        // The source's first record as an older run made it, the second as one before provenance.
+        let older = crate::record::MadeBy {
+            git_revision: "older".into(),
+            binary_revision: "older".into(),
+            git_dirty: false,
+            date_utc: "then".into(),
+        };
+        let rewritten: Vec<TrialRecord> =
+            vec![TrialRecord { made_by: Some(older.clone()), ..made[0].clone() }, TrialRecord { made_by: None, ..made[1].clone() }];
+        let text: String = rewritten.iter().map(|r| serde_json::to_string(r).unwrap() + "\n").collect();
+        std::fs::write(dir.join("source").join("trials.jsonl"), text).unwrap();
+        let wider = StudyConfig { conditions: vec![Condition::ProbVisualServoing, Condition::ProbMultiModal], ..source.clone() };
+        let reusing = RunOptions { reuse: vec![dir.join("source")], ..options };
+        let records = run_study(&wider, &dir.join("wider"), &reusing, &runner, "test").unwrap();
+        for r in &records {
+            match (r.plan.condition, r.plan.participant) {
+                (Condition::ProbVisualServoing, 1) => assert_eq!(r.made_by.as_ref(), Some(&older), "{}", r.plan.id),
+                (Condition::ProbVisualServoing, _) => assert_eq!(r.made_by, None, "{}", r.plan.id),
+                _ => assert_eq!(r.made_by.as_ref().map(|m| &m.git_revision), Some(&this_run.git_revision), "{}", r.plan.id),
             }
         }
         let _ = std::fs::remove_dir_all(&dir);

@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
-use vfbench_study::study::{run_or_read, RunOptions};
+use anyhow::{Context, Result};
+use vfbench_study::study::{run_or_read, RunOptions, StudyConfig};
 
 use crate::batch::Batch;
 use crate::comparison::{flexibility_design, markdown, study, Comparison};
@@ -16,6 +16,9 @@ pub struct DesignsArgs {
     /// … and of the flexibility experiment.
     pub reuse_flexibility: Vec<PathBuf>,
     pub no_flexibility: bool,
+    /// The study whose settings (operator, fixture sets, size, seed) the designs are compared
+    /// under (`vfbench designs --config`; default: the default study).
+    pub base: StudyConfig,
 }
 
 /// Runs the designs' study (`out/study`) and flexibility experiment (`out/flexibility`) and
@@ -23,9 +26,11 @@ pub struct DesignsArgs {
 pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
     crate::batch::check_reuse(&args.reuse_study)?;
     crate::batch::check_reuse(&args.reuse_flexibility)?;
+    let config = study(&args.base);
+    config.validate().context("the designs' study")?;
+    batch.check_fixture_sets(&config)?;
     crate::batch::ensure_writable(out)?;
     let runner = batch.runner();
-    let config = study();
     let folder = out.join("study");
     let options = RunOptions { reuse: args.reuse_study, keep_forces: true, ..batch.options() };
     log::info!("{} trials of every design into {}", config.plan().len(), folder.display());
@@ -34,7 +39,8 @@ pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
     let flexibility = if args.no_flexibility {
         Vec::new()
     } else {
-        let design = flexibility_design();
+        let design = flexibility_design(&args.base);
+        design.validate().context("the designs' flexibility experiment")?;
         let flex_out = out.join("flexibility");
         let options = RunOptions { reuse: args.reuse_flexibility, ..batch.options() };
         let run = crate::flexibility::run(&design, &flex_out, &options, &runner, &batch.command)?;

@@ -12,6 +12,11 @@ use crate::flexibility::{run, write_outputs, Design};
 /// they are the same trials) and writes flexibility.{md,json}.
 pub fn execute(batch: &Batch, out: &Path, design: &Design, reuse: Vec<PathBuf>) -> Result<String> {
     design.validate().context("bad flexibility design")?;
+    for &variant in &design.variants {
+        for &to in design.targets(variant) {
+            batch.check_fixture_sets(&design.study(variant, to))?;
+        }
+    }
     crate::batch::check_reuse(&reuse)?;
     crate::batch::ensure_writable(out)?;
     let options = RunOptions { reuse, ..batch.options() };

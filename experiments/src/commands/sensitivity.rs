@@ -10,16 +10,17 @@ use vfbench_trial::operator::{population::NAMES, Population};
 use crate::batch::Batch;
 use crate::sensitivity::{analyse, claims, consistency, figure, markdown};
 
-/// Runs (or reads) the study of every population named in `populations` (the `default` one is
+/// Runs (or reads) `base` under every population named in `populations` (the `default` one is
 /// read from `default_study`, the others go to `out/NAME`) and writes sensitivity.{md,json,png}.
-pub fn execute(batch: &Batch, out: &Path, populations: &[String], default_study: &Path) -> Result<String> {
+pub fn execute(batch: &Batch, out: &Path, base: &StudyConfig, populations: &[String], default_study: &Path) -> Result<String> {
     let mut chosen = Vec::new();
     for name in populations {
         let population =
             Population::named(name).ok_or_else(|| anyhow!("unknown population {name:?}; the named ones are {}", NAMES.join(", ")))?;
-        let mut study = StudyConfig::default();
+        let mut study = base.clone();
         study.trial.population = population;
         study.validate().with_context(|| format!("population {name}"))?;
+        batch.check_fixture_sets(&study)?;
         let folder = if name == "default" { default_study.to_path_buf() } else { out.join(name) };
         chosen.push((name.clone(), study, folder));
     }

@@ -15,6 +15,8 @@ use crate::tune::{best, held_out, markdown, search, write_history_csv, TuneConfi
 pub fn execute(batch: &Batch, out: &Path, tuning: &TuneConfig, reuse: Vec<PathBuf>) -> Result<String> {
     tuning.validate().context("bad tuning configuration")?;
     crate::batch::check_reuse(&reuse)?;
+    batch.check_fixture_sets(&tuning.train)?;
+    batch.check_fixture_sets(&tuning.held_out)?;
     crate::batch::ensure_writable(out)?;
     let runner = batch.runner();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
