@@ -77,7 +77,14 @@ pub struct ConditionSummary {
     pub final_error_median_mm: f64,
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub peak_contact_median_n: f64,
+    /// The trajectory fixture's pull at the target (the paper's VI-D ≈ 0.03 N) over every
+    /// trial that reached the target, failed ones included.
     pub trajectory_force_at_target_mean_n: Option<f64>,
+    /// … over the inserted trials only (what the paper's number describes), and their count.
+    #[serde(default)]
+    pub trajectory_force_at_target_inserted_mean_n: Option<f64>,
+    #[serde(default)]
+    pub trajectory_force_at_target_inserted: usize,
     pub first_detection_median_s: Option<f64>,
     /// Detector, MLE, trajectory and MuJoCo errors the trials survived, summed.
     pub errors_survived: u64,
@@ -101,6 +108,7 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
             let times: Vec<f64> = ran.iter().filter(|m| m.success).filter_map(|m| m.manipulation_time_s).collect();
             let effort: Vec<f64> = ran.iter().map(|m| m.effort_n_s).filter(|v| v.is_finite()).collect();
             let traj: Vec<f64> = ran.iter().filter_map(|m| m.trajectory_force_at_target_n).collect();
+            let traj_inserted: Vec<f64> = ran.iter().filter(|m| m.success).filter_map(|m| m.trajectory_force_at_target_n).collect();
             let det: Vec<f64> = ran.iter().filter_map(|m| m.time_to_first_detection_s).collect();
             let inserted = ran.iter().filter(|m| m.success).count();
             let over_ran = |f: fn(&Metrics) -> f64| ran.iter().map(|m| f(m)).collect::<Vec<f64>>();
@@ -121,6 +129,8 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
                 final_error_median_mm: median(&over_ran(|m| m.final_position_error_mm)),
                 peak_contact_median_n: median(&over_ran(|m| m.peak_contact_force_n)),
                 trajectory_force_at_target_mean_n: if traj.is_empty() { None } else { Some(mean(&traj)) },
+                trajectory_force_at_target_inserted_mean_n: if traj_inserted.is_empty() { None } else { Some(mean(&traj_inserted)) },
+                trajectory_force_at_target_inserted: traj_inserted.len(),
                 first_detection_median_s: if det.is_empty() { None } else { Some(median(&det)) },
                 errors_survived: ran.iter().map(|m| (m.detector_errors + m.mle_errors + m.trajectory_errors + m.sim_warnings) as u64).sum(),
                 phase_mean_s: vfbench_trial::metrics::PhaseTimes {
@@ -427,6 +437,7 @@ fn fitted_and_settings_md(s: &mut String, c: &StudyConfig) {
          equilibrium, so the hand would not feel the guidance it yields to).",
         c.trial.gating_length_xy_m * 1e3
     );
+    settings_md(s, c);
     let _ = writeln!(
         s,
         "\nNo NASA-TLX or SUS numbers are simulated: they are a person's ratings. What a simulation can give instead is \
@@ -435,9 +446,55 @@ fn fitted_and_settings_md(s: &mut String, c: &StudyConfig) {
     );
 }
 
+/// The settings this simulation chose where the paper is silent or its system differs: where the
+/// trajectory fixtures come from, the fixtures' wrench bound, the start, the time limit.
+fn settings_md(s: &mut String, c: &StudyConfig) {
+    let fixtures = if c.trajectory_fixture_sets > 0 {
+        format!(
+            "{} pairs, each fitted to 100 simulated demonstrations of its own (models/fixtures/sets/1–{}), participant p \
+             using set ((p − 1) mod {}) + 1",
+            c.trajectory_fixture_sets, c.trajectory_fixture_sets, c.trajectory_fixture_sets
+        )
+    } else if c.trial.trajectory_fixture_set > 0 {
+        format!("the pair of models/fixtures/sets/{}/, fitted to 100 simulated demonstrations", c.trial.trajectory_fixture_set)
+    } else {
+        "the committed pair of models/fixtures/, fitted to 100 simulated demonstrations at an older revision and kept \
+         because a pair retrained later made P = 2 fail (models/fixtures/README.md)"
+            .to_string()
+    };
+    let start = if c.trial.start_spread_m > 0.0 {
+        format!(
+            "drawn uniformly in a disc of {:.0} mm radius around a point {:.0} mm above the board",
+            c.trial.start_spread_m * 1e3,
+            c.trial.start_height_m * 1e3
+        )
+    } else {
+        format!("the same pose in every trial, {:.0} mm above the board", c.trial.start_height_m * 1e3)
+    };
+    let _ = writeln!(
+        s,
+        "\nSettings the paper does not give, chosen here: the trajectory fixtures (Multi-Modal and P = 2) are GMMs \
+         learnt from simulated operators' demonstrations, not from the human demonstrations of ref. [3]: {fixtures}; \
+         every fixture's wrench is bounded at {:.0} N and {:.0} N·m; the tool starts {start}; a trial not inserted \
+         within {:.0} s of simulated time ends as a failure (a time-out).",
+        vfbench_trial::designs::MAX_FIXTURE_FORCE_N,
+        vfbench_trial::designs::MAX_FIXTURE_TORQUE_NM,
+        c.trial.time_limit_s
+    );
+}
+
 /// The physical measures per condition, the phases' times and the person's work, and the trials that did not insert.
 fn physical_md(s: &mut String, summary: &[ConditionSummary]) {
-    let _ = writeln!(s, "| condition | final error median mm | peak contact median N | trajectory force at target N | first detection median s |\n|---|---:|---:|---:|---:|");
+    let _ = writeln!(
+        s,
+        "Per condition, over the trials that ran: the plug's final distance from the socket's axis and the peak \
+         contact force (medians), the trajectory fixture's pull when the plug is at the target (the paper's VI-D: \
+         ≈ 0.03 N), the mean over the inserted trials with their count in brackets, and the first detection's time.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| condition | final error median mm | peak contact median N | trajectory force at target N (inserted trials) | first detection median s |\n|---|---:|---:|---:|---:|"
+    );
     for row in summary {
         let _ = writeln!(
             s,
@@ -445,7 +502,9 @@ fn physical_md(s: &mut String, summary: &[ConditionSummary]) {
             row.condition.name(),
             fmt(row.final_error_median_mm, 2),
             fmt(row.peak_contact_median_n, 1),
-            row.trajectory_force_at_target_mean_n.map(|v| format!("{v:.4}")).unwrap_or("–".into()),
+            row.trajectory_force_at_target_inserted_mean_n
+                .map(|v| format!("{v:.4} ({})", row.trajectory_force_at_target_inserted))
+                .unwrap_or("–".into()),
             row.first_detection_median_s.map(|v| format!("{v:.2}")).unwrap_or("–".into()),
         );
     }
@@ -769,6 +828,56 @@ mod tests {
         v3.trial.calibration.look_dwell_s = 1.25;
         let calibrated = fitted_sentence(&v3);
         assert!(calibrated.contains("the look dwell = 1.250 s") && calibrated.contains("fit's replication"), "{calibrated}");
+    }
+
+    /// VI-D's pull is averaged over the inserted trials only (the paper's number describes
+    /// insertions), with their count; the all-trials mean stays in the summary.
+    #[test]
+    fn the_pull_at_the_target_is_averaged_over_the_inserted_trials() {
+        let config = StudyConfig {
+            participants: 4,
+            trials_per_condition: 1,
+            conditions: vec![Condition::ProbMultiModal],
+            floor: Vec::new(),
+            ..StudyConfig::default()
+        };
+        let records: Vec<TrialRecord> = config
+            .plan()
+            .into_iter()
+            .map(|plan| {
+                // Participants 1–3 insert with a pull of 0.01, 0.02, 0.03 N; 4 times out at 0.5 N.
+                let success = plan.participant < 4;
+                let pull = if success { 0.01 * plan.participant as f64 } else { 0.5 };
+                let metrics = Metrics { success, trajectory_force_at_target_n: Some(pull), ..Metrics::default() };
+                TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s: 0.0, reused_from: None, made_by: None }
+            })
+            .collect();
+        let row = &summarise(&config.conditions, &records)[0];
+        assert_eq!(row.trajectory_force_at_target_inserted, 3);
+        assert!((row.trajectory_force_at_target_inserted_mean_n.unwrap() - 0.02).abs() < 1e-12);
+        assert!((row.trajectory_force_at_target_mean_n.unwrap() - 0.14).abs() < 1e-12);
+        let mut md = String::new();
+        physical_md(&mut md, std::slice::from_ref(row));
+        assert!(md.contains("| 0.0200 (3) |"), "{md}");
+    }
+
+    /// The settings the paper does not give are declared with this study's values: the fixtures'
+    /// source, the wrench bound, the start and the time limit.
+    #[test]
+    fn the_report_declares_the_settings_the_paper_does_not_give() {
+        let mut kept = String::new();
+        settings_md(&mut kept, &StudyConfig::default());
+        assert!(kept.contains("committed pair of models/fixtures/") && kept.contains("made P = 2 fail"), "{kept}");
+        assert!(kept.contains("bounded at 15 N and 4 N·m") && kept.contains("same pose in every trial, 200 mm"), "{kept}");
+        assert!(kept.contains("within 90 s"), "{kept}");
+        let mut c = StudyConfig { trajectory_fixture_sets: 5, ..StudyConfig::default() };
+        c.trial.start_spread_m = 0.05;
+        c.trial.time_limit_s = 60.0;
+        let mut sets = String::new();
+        settings_md(&mut sets, &c);
+        assert!(sets.contains("5 pairs") && sets.contains("sets/1–5") && sets.contains("((p − 1) mod 5) + 1"), "{sets}");
+        assert!(sets.contains("disc of 50 mm radius") && sets.contains("within 60 s"), "{sets}");
+        assert!(!sets.contains("  "), "a run of spaces: {sets}");
     }
 
     /// Participants 1 and 3 use set 1 and insert in 10 and 20 s; 2 and 4 use set 2 and fail: the
