@@ -73,6 +73,12 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
         "trajectory fixture set 6 is not trained",
     );
     assert!(!untrained_out.join("trials.jsonl").exists(), "a trial ran with an untrained set");
+    // The products that take a base study refuse the same untrained set before any folder.
+    for cmd in ["sensitivity", "flexibility", "designs"] {
+        let out = untrained_out.join(cmd);
+        refused(&[cmd, "--config", untrained.to_str().unwrap(), "--out", out.to_str().unwrap()], "trajectory fixture set 6 is not trained");
+        assert!(!out.exists(), "{cmd} wrote {} before refusing", out.display());
+    }
     // The calibration population's seed is not a study's: its numbers would be the fit.
     refused(&["study", "--seed", "20241126", "--out", "results/never"], "is the calibration population's");
     refused(&["calibrate", "--start", "1", "1"], "two different values of trial.calibration.fitts_b_s_per_bit");
