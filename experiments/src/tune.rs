@@ -36,9 +36,9 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::sensitivity::{Measure, BOOTSTRAP_SEED, RESAMPLES};
+use crate::sensitivity::{Measure, BOOTSTRAP_SEED};
 use vfbench_report::report::{fmt, fmt_interval};
-use vfbench_report::stats::cluster_interval;
+use vfbench_report::stats::{cluster_interval, interval_mc_error};
 use vfbench_study::study::{StudyConfig, TrialRecord};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::metrics::Metrics;
@@ -371,9 +371,15 @@ pub fn best(history: &[Evaluation]) -> Option<&Evaluation> {
     })
 }
 
+/// Participant resamples of the held-out intervals: enough that their bounds move by a small
+/// fraction of the interval across resampling seeds (the Monte-Carlo error beside each).
+pub const HELD_OUT_RESAMPLES: usize = 10_000;
+/// Other resampling seeds over which a bound's Monte-Carlo error is measured.
+pub const MC_REPEATS: usize = 10;
+
 /// One measure on the held-out population: hand-set, tuned and tuned − hand-set, each with its
 /// 95 % interval over participant resamples (the two share participants and trial seeds, so the
-/// difference is paired).
+/// difference is paired) and the Monte-Carlo error of that interval's bounds.
 #[derive(Debug, Clone, Serialize)]
 pub struct HeldOutRow {
     pub condition: Condition,
@@ -381,6 +387,8 @@ pub struct HeldOutRow {
     pub hand_set: (f64, f64, f64),
     pub tuned: (f64, f64, f64),
     pub difference: (f64, f64, f64),
+    /// The SD of the bounds over [`MC_REPEATS`] other resampling seeds: hand-set, tuned, difference.
+    pub mc_error: [f64; 3],
 }
 
 /// A held-out trial: (of the tuned values, its condition, its metrics).
@@ -405,16 +413,13 @@ pub fn held_out(config: &StudyConfig, hand_set: &[TrialRecord], tuned: &[TrialRe
     for c in config.all_conditions() {
         for m in [Measure::Success, Measure::Time, Measure::Effort, Measure::Jams] {
             let with = |f: &dyn Fn(&[&Tagged]) -> f64| {
-                let (lo, hi) = cluster_interval(&clusters, f, RESAMPLES, BOOTSTRAP_SEED);
-                (f(&all), lo, hi)
+                let (lo, hi) = cluster_interval(&clusters, f, HELD_OUT_RESAMPLES, BOOTSTRAP_SEED);
+                ((f(&all), lo, hi), interval_mc_error(&clusters, f, HELD_OUT_RESAMPLES, BOOTSTRAP_SEED, MC_REPEATS))
             };
-            rows.push(HeldOutRow {
-                condition: c,
-                measure: m,
-                hand_set: with(&|t| of(t, false, c, m)),
-                tuned: with(&|t| of(t, true, c, m)),
-                difference: with(&|t| of(t, true, c, m) - of(t, false, c, m)),
-            });
+            let (hand_set, hand_mc) = with(&|t| of(t, false, c, m));
+            let (tuned, tuned_mc) = with(&|t| of(t, true, c, m));
+            let (difference, difference_mc) = with(&|t| of(t, true, c, m) - of(t, false, c, m));
+            rows.push(HeldOutRow { condition: c, measure: m, hand_set, tuned, difference, mc_error: [hand_mc, tuned_mc, difference_mc] });
         }
     }
     rows
@@ -496,20 +501,23 @@ pub fn markdown(config: &TuneConfig, history: &[Evaluation], rows: &[HeldOutRow]
         let _ = writeln!(s, "\n## Held-out population\n");
         let _ = writeln!(
             s,
-            "Estimates with 95 % percentile intervals over {RESAMPLES} participant resamples; the difference is paired (same \
-             participants, same trial seeds).\n"
+            "Estimates with 95 % percentile intervals over {HELD_OUT_RESAMPLES} participant resamples, each followed by \
+             ± the Monte-Carlo error of its bounds (their SD over {MC_REPEATS} other resampling seeds: how far another \
+             seed would move them); the difference is paired (same participants, same trial seeds). A difference's \
+             interval excludes 0 reliably only where its bound lies several such errors from 0.\n"
         );
         let _ = writeln!(s, "| condition | measure | hand-set | tuned | tuned − hand-set |\n|---|---|---|---|---|");
         for r in rows {
             let d = digits_of(r.measure);
+            let with_mc = |v: (f64, f64, f64), e: f64| format!("{} ± {}", fmt_interval(v, d), fmt(e, d + 1));
             let _ = writeln!(
                 s,
                 "| {} | {} | {} | {} | {} |",
                 r.condition.name(),
                 r.measure.name(),
-                fmt_interval(r.hand_set, d),
-                fmt_interval(r.tuned, d),
-                fmt_interval(r.difference, d)
+                with_mc(r.hand_set, r.mc_error[0]),
+                with_mc(r.tuned, r.mc_error[1]),
+                with_mc(r.difference, r.mc_error[2])
             );
         }
     }
@@ -649,6 +657,7 @@ mod tests {
         let time = rows.iter().find(|r| r.measure == Measure::Time).expect("time row");
         // Every participant is 2 s faster: the paired interval is exactly −2.
         assert_eq!(time.difference, (-2.0, -2.0, -2.0));
+        assert_eq!(time.mc_error[2], 0.0, "a difference the same on every resample has no Monte-Carlo error");
         assert_eq!(time.hand_set.0, 25.0);
         let success = rows.iter().find(|r| r.measure == Measure::Success).expect("success row");
         assert_eq!(success.difference.0, 0.0);

@@ -7,6 +7,7 @@
 //! |---|---|---|
 //! | resample b | the trials of participants i₁ … i_n, i_k ~ U{1 … n} | [`cluster_draws`] |
 //! | 95 % interval | the 2.5 % and 97.5 % quantiles of θ*₁ … θ*_B | [`percentile_interval`] |
+//! | Monte-Carlo error of the bounds | max over the two bounds of their SD over R other seeds | [`interval_mc_error`] |
 
 use rand::{Rng, SeedableRng};
 
@@ -49,6 +50,20 @@ pub fn cluster_interval<T>(clusters: &[Vec<T>], statistic: impl Fn(&[&T]) -> f64
     percentile_interval(&cluster_draws(clusters, statistic, resamples, seed), 0.025)
 }
 
+/// The Monte-Carlo error of [`cluster_interval`]'s bounds at `resamples`: the interval is
+/// recomputed under `repeats` other resampling seeds (`seed + 1` …) and the larger of the two
+/// bounds' sample SDs is returned. A bound lies within a few of these of where infinitely many
+/// resamples would put it; a conclusion that rests on the side of 0 a bound falls needs the bound
+/// farther from 0 than that. NaN with fewer than 2 repeats or without draws.
+pub fn interval_mc_error<T>(clusters: &[Vec<T>], statistic: impl Fn(&[&T]) -> f64, resamples: usize, seed: u64, repeats: usize) -> f64 {
+    let bounds: Vec<(f64, f64)> =
+        (1..=repeats as u64).map(|k| cluster_interval(clusters, &statistic, resamples, seed.wrapping_add(k))).collect();
+    let sd =
+        |v: Vec<f64>| if v.len() < 2 || v.iter().any(|x| !x.is_finite()) { f64::NAN } else { crate::stats::sample_variance(&v).sqrt() };
+    let (low, high): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
+    sd(low).max(sd(high))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -72,6 +87,24 @@ mod tests {
         let m = mean(&x);
         assert!((lo - (m - half)).abs() < 0.1 * half, "lo {lo} vs {}", m - half);
         assert!((hi - (m + half)).abs() < 0.1 * half, "hi {hi} vs {}", m + half);
+    }
+
+    /// The bounds' Monte-Carlo error falls as 1/√B: 16 times the resamples, about a quarter of
+    /// the error (asserted within a factor of 2 of 4); a statistic that is the same on every
+    /// resample has none.
+    #[test]
+    fn the_bounds_monte_carlo_error_falls_as_one_over_root_resamples() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let normal = Normal::new(0.0, 1.0).expect("valid");
+        let clusters: Vec<Vec<f64>> = (0..40).map(|_| vec![normal.sample(&mut rng)]).collect();
+        let few = interval_mc_error(&clusters, pooled_mean, 250, 1, 12);
+        let many = interval_mc_error(&clusters, pooled_mean, 4000, 1, 12);
+        assert!(few > 0.0 && many > 0.0, "{few} {many}");
+        let ratio = few / many;
+        assert!((2.0..8.0).contains(&ratio), "250 → 4000 resamples: error {few} → {many}, ratio {ratio}");
+        let constant: Vec<Vec<f64>> = vec![vec![1.0]; 10];
+        assert_eq!(interval_mc_error(&constant, pooled_mean, 100, 1, 5), 0.0);
+        assert!(interval_mc_error(&constant, pooled_mean, 100, 1, 1).is_nan());
     }
 
     #[test]
