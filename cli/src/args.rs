@@ -82,8 +82,22 @@ pub enum Command {
     /// OUT/tune.{md,json}, history.csv, search.png, one resumable study per evaluation
     /// (OUT/evals/eNNN/) and the held-out studies (OUT/held_out/{hand_set,tuned}/).
     Tune(TuneArgs),
+    /// List which runs made every study folder under a root (revision, binary, clean or not,
+    /// trials per run, records naming no run, reused sources and whether they exist) as a
+    /// Markdown table; nothing is run.
+    Passes(PassesArgs),
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels(GenModelsArgs),
+}
+
+#[derive(clap::Args)]
+pub struct PassesArgs {
+    /// The folder searched for study folders (recursively).
+    #[arg(default_value = "results")]
+    pub root: PathBuf,
+    /// Also write the table to this file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]

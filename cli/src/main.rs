@@ -5,7 +5,7 @@
 mod args;
 
 use std::io::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
@@ -175,6 +175,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
             commands::sweep::execute(&batch(a.threads)?, &base, &a.out, args)?
         }
         Command::Tune(a) => commands::tune::execute(&batch(a.threads)?, &a.out, &args::read_tune_config(a.config.as_deref())?, a.reuse)?,
+        Command::Passes(a) => {
+            let table = vfbench_experiments::passes::markdown(&vfbench_experiments::passes::collect(&a.root, Path::new(""))?);
+            if let Some(out) = &a.out {
+                std::fs::write(out, &table).with_context(|| format!("writing {}", out.display()))?;
+            }
+            table
+        }
         Command::GenModels(a) => gen_models(a.check)?,
     };
     print(&text)?;

@@ -12,6 +12,7 @@
 //! | detector evaluation on renders | IV-A | [`detector_eval`] |
 //! | benchmarks of the simulation and the loop | – | [`bench`] |
 //! | every subcommand as a library function (the binary only parses and dispatches) | – | [`commands`] |
+//! | which runs made each study folder (revisions, clean or not, reused sources) | – | [`passes`] |
 //! | what every batch command sets up: workers, fixtures, command line, clock | – | [`batch`] |
 //!
 //! Below: `vfbench-trial`, `vfbench-study`, `vfbench-report`. Above: the binary.
@@ -23,6 +24,7 @@ pub mod commands;
 pub mod comparison;
 pub mod detector_eval;
 pub mod flexibility;
+pub mod passes;
 pub mod replication;
 pub mod sensitivity;
 pub mod sweep;
