@@ -4,7 +4,7 @@
 //! | what | paper | module |
 //! |---|---|---|
 //! | descriptive statistics, bootstrap, rank tests, ANOVA, distributions | VI-D | [`stats`] |
-//! | Table I and Table II, the report (report.md, report.json, summary.csv, figures) | Tables I, II | [`report`] |
+//! | Table I and Table II, the report (report.md, report.json, summary.csv, figures) | Tables I, II | [`report`] (Table I's numbers in `summary.rs`, Table II's tests in `inference.rs`, report.md in `page.rs`, re-exported) |
 //! | figures from recorded data | Figs. 5, 7 | [`figures`] |
 //! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
 //!
@@ -12,5 +12,8 @@
 
 pub mod compare;
 pub mod figures;
+mod inference;
+mod page;
 pub mod report;
 pub mod stats;
+mod summary;
