@@ -106,7 +106,8 @@ fn header_md(s: &mut String, manifest: &StudyManifest, wall_s: f64, records_wall
         "Command: `{}` — revision `{}`{} — started {} — {} participants × {} conditions × {} trials, study seed {}; \
          this pass took {:.1} min of wall time (a resumed pass only counts what it ran); the trials' own wall times sum to \
          {:.1} min. The resolved configuration, the plan and every seed are in `study.json`; every trial in `trials.csv`, \
-         `trials.jsonl`.\n",
+         `trials.jsonl`. This page was written from the records by a binary built at `{}`; the runs that made the \
+         trials are named in their records (`vfbench passes`).\n",
         manifest.command,
         manifest.git_revision,
         if manifest.git_dirty { " (uncommitted changes)" } else { "" },
@@ -116,7 +117,8 @@ fn header_md(s: &mut String, manifest: &StudyManifest, wall_s: f64, records_wall
         c.trials_per_condition,
         c.seed,
         wall_s / 60.0,
-        records_wall_s / 60.0
+        records_wall_s / 60.0,
+        vfbench_study::provenance::BINARY_REVISION
     );
     if c.trial.population != vfbench_trial::operator::Population::default() {
         let _ = writeln!(

@@ -18,6 +18,9 @@ pub struct Provenance {
     pub vfbench_version: &'static str,
 }
 
+/// The revision this binary was built from ("+dirty" if its sources differed from it).
+pub const BINARY_REVISION: &str = env!("VFBENCH_BUILD_REVISION");
+
 fn run(cmd: &str, args: &[&str]) -> Option<String> {
     let out = std::process::Command::new(cmd).args(args).current_dir(vfbench_sim::repo_root()).output().ok()?;
     out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
@@ -36,7 +39,7 @@ impl Provenance {
             .ok()
             .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
             .unwrap_or_else(|| "unknown".into());
-        let binary_revision = env!("VFBENCH_BUILD_REVISION");
+        let binary_revision = BINARY_REVISION;
         let now = format!("{git_revision}{}", if git_dirty { "+dirty" } else { "" });
         if binary_revision != now {
             log::warn!("this vfbench binary was built from {binary_revision}; the repository is at {now}: rebuild, or read the results as the binary's");
