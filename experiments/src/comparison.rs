@@ -176,7 +176,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_comparison_runs_every_design_and_fits_a_study() {
+    fn the_comparison_plans_every_design_and_keeps_the_paper_conditions_trials() {
         let study = study(&StudyConfig::default());
         study.validate().expect("a valid study");
         assert_eq!(study.conditions.len(), Condition::ALL.len() - 1);

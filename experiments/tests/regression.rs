@@ -9,7 +9,8 @@
 //!   conditions together ≥ baseline − 0.15;
 //! - median manipulation time of each condition ≤ 1.5 × baseline + 3 s.
 //!
-//! `VFBENCH_BLESS=1 cargo test --release -p vfbench --test regression` rewrites the baseline.
+//! `VFBENCH_BLESS=1 cargo test --release -p vfbench-experiments --test regression` rewrites the
+//! baseline (only the value 1: any other value is a mistake, refused).
 
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -39,7 +40,9 @@ fn insertion_success_and_time_do_not_regress() {
     let _ = std::fs::remove_dir_all(&out);
     let now = summarise(&config.conditions, &records);
     let path = root.join("results/regression/baseline.json");
-    if std::env::var("VFBENCH_BLESS").is_ok() {
+    let bless = std::env::var("VFBENCH_BLESS").ok();
+    assert!(bless.as_deref().is_none_or(|v| v == "1"), "VFBENCH_BLESS={bless:?}: set it to 1 to re-bless, or unset it");
+    if bless.is_some() {
         let doc = Baseline { git_revision: vfbench_study::provenance::Provenance::collect().git_revision, config, conditions: now };
         std::fs::write(&path, serde_json::to_string_pretty(&doc).unwrap()).unwrap();
         return;

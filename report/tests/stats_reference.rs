@@ -33,7 +33,11 @@ fn close(a: f64, b: &Value, rel: f64, what: &str) {
 fn two_way_rm_anova_matches_pingouin() {
     let (y, reference) = load();
     let rows = rm_anova_two_way(&y, ["fixture", "run"]).unwrap();
-    for (row, r) in rows.iter().zip(reference["anova"].as_array().unwrap()) {
+    let expected = reference["anova"].as_array().unwrap();
+    // Fixture, Run and their interaction: every row of pingouin's table, none missing or extra.
+    assert_eq!(rows.len(), 3);
+    assert_eq!(rows.len(), expected.len(), "rows: ours {}, pingouin's {}", rows.len(), expected.len());
+    for (row, r) in rows.iter().zip(expected) {
         assert_eq!(row.source, r["source"].as_str().unwrap());
         close(row.ss, &r["ss"], 1e-9, "SS");
         close(row.df1, &r["df1"], 1e-12, "df1");

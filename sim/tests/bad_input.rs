@@ -48,7 +48,10 @@ fn missing_file_is_reported() {
 fn malformed_xml_carries_mujocos_message() {
     let path = temp_scene("malformed.xml", "<mujoco><worldbody><body></worldbody></mujoco>");
     match Sim::load(&path) {
-        Err(SimError::Load { message, .. }) => assert!(message.to_lowercase().contains("xml") || message.contains("Error"), "{message}"),
+        // MuJoCo's own XML parser message, passed through: the error and the element it names.
+        Err(SimError::Load { message, .. }) => {
+            assert!(message.contains("XML_ERROR_MISMATCHED_ELEMENT") && message.contains("name=body"), "{message}")
+        }
         other => panic!("expected a load error, got {:?}", other.err()),
     }
 }

@@ -98,17 +98,29 @@ fn lateral_capture_range_matches_the_paper_tolerance() {
     assert!(outside.final_depth_m < 0.0005, "0.8 mm offset: {:.3} mm deep", outside.final_depth_m * 1e3);
 }
 
-/// Prints the measured tolerance map (`cargo test --release -p vfbench-sim --test contact -- --ignored --nocapture`).
+/// The tolerance map of models/cubesat/README.md, probe by probe: for each yaw (rows) how many of
+/// the offsets 0, 0.2, 0.4, 0.6, 0.7, 0.75, 0.8, 1.0 mm, from the first, reach full depth; every
+/// other probe stops on the rim. The README's table is this test's measurement; a model change
+/// that moves a cell fails here, with the whole measured map in the message.
 #[test]
-#[ignore]
-fn print_tolerance_map() {
-    println!("offset_mm yaw_deg depth_mm");
-    for yaw in [0.0, 1.0, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0] {
-        for off in [0.0, 0.2, 0.4, 0.6, 0.7, 0.75, 0.8, 1.0] {
-            let o = push_plug(off * 1e-3, yaw, 5.0, 0.8);
-            println!("{off:.2} {yaw:.1} {:.3}", o.final_depth_m * 1e3);
+fn the_tolerance_map_is_the_models_readme_table() {
+    const OFFSETS_MM: [f64; 8] = [0.0, 0.2, 0.4, 0.6, 0.7, 0.75, 0.8, 1.0];
+    const ROWS: [(f64, usize); 8] = [(0.0, 6), (1.0, 3), (2.0, 2), (2.5, 2), (3.0, 1), (3.5, 0), (4.0, 0), (5.0, 0)];
+    let mut map = String::from("yaw_deg: depth_mm per offset\n");
+    let mut wrong = Vec::new();
+    for (yaw, inserted) in ROWS {
+        map.push_str(&format!("{yaw:.1}:"));
+        for (i, off) in OFFSETS_MM.iter().enumerate() {
+            let depth_m = push_plug(off * 1e-3, yaw, 5.0, 0.8).final_depth_m;
+            map.push_str(&format!(" {:.3}", depth_m * 1e3));
+            let (full, rim) = (depth_m >= FULL, depth_m < 0.0005);
+            if (i < inserted && !full) || (i >= inserted && !rim) {
+                wrong.push(format!("yaw {yaw}°, offset {off} mm: {:.3} mm deep", depth_m * 1e3));
+            }
         }
+        map.push('\n');
     }
+    assert!(wrong.is_empty(), "cells unlike the README's table: {wrong:?}\n{map}");
 }
 
 #[test]

@@ -103,8 +103,63 @@ impl Judge {
 mod tests {
     use super::*;
 
+    use nalgebra::Vector3;
+    use vfbench_controller::manifold::Quat;
+
+    /// The tip `lateral_m` off socket `label`'s axis (along the site's x), tilted `angle_deg`
+    /// about that axis, at `depth_fraction` of full depth.
+    fn tip_at(label: char, lateral_m: f64, angle_deg: f64, depth_fraction: f64) -> Pose {
+        let site = crate::geometry::analytic_sockets().into_iter().find(|(l, _)| *l == label).map(|(_, p)| p).unwrap_or(Pose::IDENTITY);
+        let local = Vector3::new(lateral_m, 0.0, (depth_fraction - 1.0) * cubesat::CAVITY_DEPTH_M);
+        Pose {
+            position: site.position + site.rotation.rotate(&local),
+            rotation: site.rotation * Quat::from_axis_angle(&Vector3::x(), angle_deg.to_radians()),
+        }
+    }
+
+    /// Whether the judge calls the trial inserted after holding `tip` from 0 to 0.2 s.
+    fn held(tip: &Pose) -> Option<End> {
+        let mut judge = Judge::new(crate::geometry::analytic_sockets());
+        let site = judge.site('F').unwrap_or(Pose::IDENTITY);
+        (0..=20).find_map(|k| judge.judge(f64::from(k) * 0.01, tip, 'F', &site, Phase::Insert, 0))
+    }
+
+    /// The paper's tolerances (0.7 mm, 4°) and the depth, each just inside and just outside,
+    /// on the analytic board: the judge's decisions, not its constants.
     #[test]
-    fn the_lateral_tolerance_is_the_papers_0_7_mm() {
-        assert!((INSERTED_LATERAL_M - 0.7e-3).abs() < 1e-15);
+    fn inserted_means_within_0_7_mm_and_4_degrees_at_full_depth() {
+        assert_eq!(held(&tip_at('F', 0.69e-3, 0.0, 1.0)), Some(End::Inserted));
+        assert_eq!(held(&tip_at('F', 0.71e-3, 0.0, 1.0)), None);
+        assert_eq!(held(&tip_at('F', 0.0, 3.9, 1.0)), Some(End::Inserted));
+        assert_eq!(held(&tip_at('F', 0.0, 4.1, 1.0)), None);
+        assert_eq!(held(&tip_at('F', 0.0, 0.0, 0.96)), Some(End::Inserted));
+        assert_eq!(held(&tip_at('F', 0.0, 0.0, 0.94)), None);
+    }
+
+    /// The pose must be held 0.1 s; leaving the tolerance starts the hold again.
+    #[test]
+    fn an_insertion_is_held_and_leaving_restarts_the_hold() {
+        let mut judge = Judge::new(crate::geometry::analytic_sockets());
+        let site = judge.site('F').unwrap_or(Pose::IDENTITY);
+        let (inside, outside) = (tip_at('F', 0.0, 0.0, 1.0), tip_at('F', 1.0e-3, 0.0, 1.0));
+        let mut at = |t: f64, tip: &Pose| judge.judge(t, tip, 'F', &site, Phase::Insert, 0);
+        assert_eq!(at(0.0, &inside), None);
+        assert_eq!(at(0.05, &outside), None);
+        assert_eq!(at(0.10, &inside), None, "the hold restarted at 0.10 s");
+        assert_eq!(at(0.15, &inside), None);
+        assert_eq!(at(0.20, &inside), Some(End::Inserted));
+    }
+
+    /// A plug at full depth in another socket ends the trial there; a person holding after more
+    /// than MAX_JAMS jams gives up, not before.
+    #[test]
+    fn a_wrong_socket_and_giving_up_end_the_trial() {
+        let mut judge = Judge::new(crate::geometry::analytic_sockets());
+        let site = judge.site('F').unwrap_or(Pose::IDENTITY);
+        assert_eq!(judge.judge(0.0, &tip_at('E', 0.5e-3, 0.0, 1.0), 'F', &site, Phase::Insert, 0), Some(End::WrongSocket('E')));
+        let above = tip_at('F', 0.0, 0.0, -2.0);
+        assert_eq!(judge.judge(0.0, &above, 'F', &site, Phase::Holding, MAX_JAMS), None);
+        assert_eq!(judge.judge(0.0, &above, 'F', &site, Phase::Holding, MAX_JAMS + 1), Some(End::GaveUp));
+        assert_eq!(judge.judge(0.0, &above, 'F', &site, Phase::Insert, MAX_JAMS + 1), None);
     }
 }

@@ -86,9 +86,16 @@ fn a_covered_lens_leaves_no_visual_fixture_and_the_trial_ends_cleanly() {
     let mut config = config(Condition::ProbVisualServoing, 3);
     config.settings.lens_covered = true;
     config.settings.time_limit_s = 15.0;
-    let r = run(&config);
+    let outputs = Outputs { record_forces: true, ..Outputs::default() };
+    let result = run_trial(&config, &fixtures(), &outputs).unwrap();
+    let r = &result.metrics;
     assert!(r.time_to_first_detection_s.is_none(), "{r:?}");
-    assert!(r.success || r.reason == "timeout", "{}", r.reason);
+    // Nothing detected, so no visual fixture acts at any instant: the fused force is zero.
+    assert!(!result.forces.is_empty());
+    let pulled: Vec<_> = result.forces.iter().filter(|f| f.fused_n != 0.0 || f.visual_n.is_some_and(|v| v != 0.0)).collect();
+    assert!(pulled.is_empty(), "{} samples with a fixture force, first {:?}", pulled.len(), pulled.first());
+    // It ends by the person's own doing: inserted or out of time, never an error or a bound.
+    assert!(matches!(r.reason.as_str(), "inserted" | "timeout"), "{}", r.reason);
     assert!(r.final_position_error_mm.is_finite());
     // A black frame is "nothing found", not a detector error.
     assert_eq!(r.detector_errors, 0);
