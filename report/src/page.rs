@@ -249,12 +249,12 @@ fn settings_md(s: &mut String, c: &StudyConfig) {
     };
     let start = if c.trial.start_spread_m > 0.0 {
         format!(
-            "drawn uniformly in a disc of {:.0} mm radius around a point {:.0} mm above the board",
+            "from a point drawn uniformly in a disc of {:.0} mm radius around one {:.0} mm above the board",
             c.trial.start_spread_m * 1e3,
             c.trial.start_height_m * 1e3
         )
     } else {
-        format!("the same pose in every trial, {:.0} mm above the board", c.trial.start_height_m * 1e3)
+        format!("from the same pose in every trial, {:.0} mm above the board", c.trial.start_height_m * 1e3)
     };
     let _ = writeln!(
         s,
