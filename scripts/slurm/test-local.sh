@@ -83,11 +83,11 @@ wait_jobs() { # waits until none of the given jobs is pending or running
 }
 strip_wall() { # trials.csv without its wall-clock columns (wall_time_s, the stage costs in µs, and
   # the loop's waits for the camera threads, which a one-worker shard runs and a two-worker study
-  # does not: trial/src/camera_pipeline.rs)
+  # does not: trial/src/camera_pipeline.rs), and the run that made each record (its start differs)
   python3 - "$1" <<'PY'
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1], newline="")))
-keep = [i for i, c in enumerate(rows[0]) if "wall" not in c and not c.endswith("_us") and "camera_wait" not in c]
+keep = [i for i, c in enumerate(rows[0]) if "wall" not in c and not c.endswith("_us") and "camera_wait" not in c and "made_by" not in c]
 w = csv.writer(sys.stdout, lineterminator="\n")
 for r in rows:
     w.writerow([r[i] for i in keep])
