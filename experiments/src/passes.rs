@@ -65,12 +65,12 @@ pub fn folder_passes(folder: &Path, base: &Path, name: String) -> Result<FolderP
     let manifest: StudyManifest =
         serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", manifest_path.display()))?;
     let records = read_records(&folder.join("trials.jsonl"))?;
-    let mut runs: BTreeMap<(String, String, bool, String), usize> = BTreeMap::new();
+    let mut runs: BTreeMap<MadeBy, usize> = BTreeMap::new();
     let mut reused: BTreeMap<String, usize> = BTreeMap::new();
     let mut unnamed = 0;
     for r in records.values() {
         match &r.made_by {
-            Some(m) => *runs.entry((m.git_revision.clone(), m.binary_revision.clone(), m.git_dirty, m.date_utc.clone())).or_default() += 1,
+            Some(m) => *runs.entry(m.clone()).or_default() += 1,
             None => unnamed += 1,
         }
         if let Some(source) = &r.reused_from {
@@ -83,12 +83,7 @@ pub fn folder_passes(folder: &Path, base: &Path, name: String) -> Result<FolderP
         manifest_dirty: manifest.git_dirty,
         manifest_binary: manifest.binary_revision,
         trials: records.len(),
-        runs: runs
-            .into_iter()
-            .map(|((git_revision, binary_revision, git_dirty, date_utc), n)| {
-                (MadeBy { git_revision, binary_revision, git_dirty, date_utc }, n)
-            })
-            .collect(),
+        runs: runs.into_iter().collect(),
         unnamed,
         reused: reused.into_iter().map(|(source, n)| (source.clone(), n, base.join(&source).join("study.json").exists())).collect(),
     })

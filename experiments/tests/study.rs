@@ -383,15 +383,7 @@ fn the_report_summarises_known_records() {
                 time_to_first_detection_s: Some(0.033),
                 ..Metrics::default()
             };
-            TrialRecord {
-                plan: p.clone(),
-                metrics: Some(metrics),
-                failure: None,
-                costs: None,
-                wall_time_s: 1.0,
-                reused_from: None,
-                made_by: None,
-            }
+            TrialRecord::of_metrics(p.clone(), metrics, 1.0)
         })
         .collect();
     let out = tmp("report");
@@ -611,15 +603,7 @@ fn a_condition_without_insertions_reads_as_a_dash() {
                 effort_n_s: 10.0,
                 ..Metrics::default()
             };
-            TrialRecord {
-                plan: p.clone(),
-                metrics: Some(metrics),
-                failure: None,
-                costs: None,
-                wall_time_s: 1.0,
-                reused_from: None,
-                made_by: None,
-            }
+            TrialRecord::of_metrics(p.clone(), metrics, 1.0)
         })
         .collect();
     let out = tmp("dash");
@@ -801,15 +785,7 @@ fn the_forces_figure_takes_the_median_trial_and_the_rest_is_removed() {
                 manipulation_time_s: (!failed).then_some(time),
                 ..Metrics::default()
             };
-            TrialRecord {
-                plan: p.clone(),
-                metrics: Some(metrics),
-                failure: None,
-                costs: None,
-                wall_time_s: 1.0,
-                reused_from: None,
-                made_by: None,
-            }
+            TrialRecord::of_metrics(p.clone(), metrics, 1.0)
         })
         .collect();
     let out = tmp("forces-median");

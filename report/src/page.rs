@@ -471,7 +471,7 @@ mod tests {
                 let success = plan.participant < 4;
                 let pull = if success { 0.01 * plan.participant as f64 } else { 0.5 };
                 let metrics = Metrics { success, trajectory_force_at_target_n: Some(pull), ..Metrics::default() };
-                TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s: 0.0, reused_from: None, made_by: None }
+                TrialRecord::of_metrics(plan, metrics, 0.0)
             })
             .collect();
         let row = &summarise(&config.conditions, &records)[0];
@@ -524,7 +524,7 @@ mod tests {
                     manipulation_time_s: success.then_some(10.0 * plan.participant.div_ceil(2) as f64),
                     ..Metrics::default()
                 };
-                TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s: 0.0, reused_from: None, made_by: None }
+                TrialRecord::of_metrics(plan, metrics, 0.0)
             })
             .collect();
         assert_eq!(by_fixture_set(&config, &records, Condition::ProbMultiModal, 1), (2, 2, 15.0));

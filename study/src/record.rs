@@ -37,7 +37,7 @@ pub struct TrialRecord {
 
 /// The provenance of the run that executed a trial: the repository's revision and whether its
 /// code differed from it, the revision the binary was built from, and the run's start (UTC).
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct MadeBy {
     pub git_revision: String,
     pub git_dirty: bool,
@@ -93,6 +93,12 @@ impl TrialRecord {
             reused_from: None,
             made_by: None,
         }
+    }
+
+    /// A record of a trial that ran to `metrics`, with nothing else known (no costs, no run
+    /// named): what tests and readers of other formats build.
+    pub fn of_metrics(plan: PlannedTrial, metrics: Metrics, wall_time_s: f64) -> TrialRecord {
+        TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s, reused_from: None, made_by: None }
     }
 
     pub(crate) fn failed(plan: PlannedTrial, failure: String, wall_time_s: f64) -> TrialRecord {
