@@ -223,12 +223,12 @@ pub struct TrialArgs {
     /// (a change of mind near the board) rather than at that time.
     #[arg(long)]
     pub switch_on_arrival: bool,
-    /// How the operator perceives: error-model (operator v2, the default) or console-views
-    /// (operator v3 in progress: readings of the console's views).
+    /// How the operator perceives: console-views (operator v3, the default: readings of the
+    /// console's views) or error-model (operator v2, retired).
     #[arg(long, value_enum)]
     pub operator_perception: Option<vfbench_trial::operator::PerceptionMode>,
-    /// Which Fitts' law the operator moves by: fitted-fitts (operator v2, the default: the
-    /// calibrated slope) or literature (MacKenzie & Ware 1993 with the console's lag).
+    /// Which Fitts' law the operator moves by: literature (operator v3, the default: MacKenzie &
+    /// Ware 1993 with the console's lag) or fitted-fitts (operator v2: the calibrated slope).
     #[arg(long, value_enum)]
     pub operator_motor: Option<vfbench_trial::operator::MotorModel>,
     /// Randomised start: the start moved by a point drawn uniformly in a disc of this radius
@@ -339,7 +339,7 @@ pub struct ReplicationArgs {
 
 #[derive(clap::Args)]
 pub struct SensitivityArgs {
-    #[arg(long, default_value = "results/sensitivity")]
+    #[arg(long, default_value = "results/operator-v3/sensitivity")]
     pub out: PathBuf,
     /// Comma-separated populations (trial/src/operator/population.rs).
     #[arg(long, value_delimiter = ',', default_values_t = vfbench_trial::operator::population::NAMES.map(String::from))]
@@ -358,7 +358,7 @@ pub struct SensitivityArgs {
 
 #[derive(clap::Args)]
 pub struct FlexibilityArgs {
-    #[arg(long, default_value = "results/flexibility")]
+    #[arg(long, default_value = "results/operator-v3/flexibility")]
     pub out: PathBuf,
     #[arg(long, default_value_t = 15)]
     pub participants: usize,
@@ -390,14 +390,14 @@ pub struct FlexibilityArgs {
 
 #[derive(clap::Args)]
 pub struct DesignsArgs {
-    #[arg(long, default_value = "results/designs")]
+    #[arg(long, default_value = "results/operator-v3/designs")]
     pub out: PathBuf,
     /// Study folders whose trials stand in for the study's (default: the committed study).
     #[arg(long, value_delimiter = ',', default_values_os_t = [PathBuf::from("results/study")])]
     pub reuse_study: Vec<PathBuf>,
     /// Study folders whose trials stand in for the flexibility experiment's (default: the
     /// committed experiment's, study settings).
-    #[arg(long, value_delimiter = ',', default_values_os_t = ['A', 'B', 'D'].map(|t| PathBuf::from(format!("results/flexibility/study/to_{t}"))))]
+    #[arg(long, value_delimiter = ',', default_values_os_t = ['A', 'B', 'D'].map(|t| PathBuf::from(format!("results/operator-v3/flexibility/study/to_{t}"))))]
     pub reuse_flexibility: Vec<PathBuf>,
     /// Skip the flexibility experiment.
     #[arg(long)]
@@ -449,7 +449,7 @@ pub struct TuneArgs {
     /// search; missing fields take the defaults: the paper's l, κ, η for P = 2).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    #[arg(long, default_value = "results/tuning")]
+    #[arg(long, default_value = "results/operator-v3/tuning")]
     pub out: PathBuf,
     /// Study folders whose trials stand in for the held-out ones (default: the committed
     /// study, which holds the hand-set values' held-out trials).

@@ -81,8 +81,13 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     }
     // The calibration population's seed is not a study's: its numbers would be the fit.
     refused(&["study", "--seed", "20241126", "--out", "results/never"], "is the calibration population's");
-    refused(&["calibrate", "--start", "1", "1"], "two different values of trial.calibration.fitts_b_s_per_bit");
-    // Operator v3 is calibrated by its look dwell, whose range is its own.
+    // Operator v2 is calibrated by its Fitts slope; operator v3 (the default) by its look dwell,
+    // whose range is its own.
+    refused(
+        &["calibrate", "--config", "results/operator-v2.json", "--start", "1", "1"],
+        "two different values of trial.calibration.fitts_b_s_per_bit",
+    );
+    refused(&["calibrate", "--start", "1", "1"], "two different values of trial.calibration.look_dwell_s");
     let v3 = tmp("v3.json", r#"{"trial": {"operator_motor": "literature"}}"#);
     refused(&["calibrate", "--config", v3.to_str().unwrap(), "--start", "0", "11"], "trial.calibration.look_dwell_s within [0, 10] s");
     let bad_dwell = tmp("bad-dwell.json", r#"{"trial": {"calibration": {"fitts_b_s_per_bit": 3.857, "look_dwell_s": -1}}}"#);

@@ -337,10 +337,13 @@ mod tests {
         assert!(shared_seeds(&study, &calibration).is_empty());
         // And the check can fail: a study shares every seed with itself.
         assert_eq!(shared_seeds(&study, &study).len(), 15 + study.plan().len());
-        // The parameter follows the operator's motor law, and sets only itself.
-        assert_eq!(Parameter::of(&study), Parameter::FittsB);
-        let mut v3 = study.clone();
-        v3.trial.operator_motor = vfbench_trial::operator::MotorModel::Literature;
+        // The parameter follows the operator's motor law (the default's, operator v3, is the
+        // look dwell; operator v2's the Fitts slope), and sets only itself.
+        assert_eq!(Parameter::of(&study), Parameter::LookDwell);
+        let mut v2 = study.clone();
+        v2.trial.operator_motor = vfbench_trial::operator::MotorModel::FittedFitts;
+        assert_eq!(Parameter::of(&v2), Parameter::FittsB);
+        let v3 = study.clone();
         assert_eq!(Parameter::of(&v3), Parameter::LookDwell);
         let dwell = population(&v3, Parameter::LookDwell, 1.25);
         assert_eq!(dwell.trial.calibration.look_dwell_s, 1.25);

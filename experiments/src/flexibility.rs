@@ -504,7 +504,7 @@ mod tests {
         }
         // Apart from the lent settings, the study variant is the default design's.
         let s = d.study(Variant::Study, 'A');
-        let back = StudyConfig { trajectory_fixture_sets: 0, trial: default_study.trial.clone(), ..s };
+        let back = StudyConfig { trajectory_fixture_sets: default_study.trajectory_fixture_sets, trial: default_study.trial.clone(), ..s };
         assert_eq!(back, default_study);
     }
 

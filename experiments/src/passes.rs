@@ -60,10 +60,7 @@ pub fn study_folders(root: &Path) -> Result<Vec<PathBuf>> {
 /// The runs behind one study folder; `base` is where reused sources' paths are resolved (the
 /// repository root: records name sources relative to it).
 pub fn folder_passes(folder: &Path, base: &Path, name: String) -> Result<FolderPasses> {
-    let manifest_path = folder.join("study.json");
-    let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("reading {}", manifest_path.display()))?;
-    let manifest: StudyManifest =
-        serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", manifest_path.display()))?;
+    let manifest = StudyManifest::read(&folder.join("study.json"))?;
     let records = read_records(&folder.join("trials.jsonl"))?;
     let mut runs: BTreeMap<MadeBy, usize> = BTreeMap::new();
     let mut reused: BTreeMap<String, usize> = BTreeMap::new();

@@ -12,7 +12,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use serde::Serialize;
 
 use vfbench_report::report::{study_inferences, summarise, ConditionSummary, Inference};
@@ -48,9 +48,7 @@ pub struct Power {
 
 /// Reads one complete study folder (its manifest and every planned trial's record).
 pub fn read_replication(folder: &Path) -> Result<(StudyConfig, Replication)> {
-    let path = folder.join("study.json");
-    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    let manifest: StudyManifest = serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", path.display()))?;
+    let manifest = StudyManifest::read(&folder.join("study.json"))?;
     let done = read_records(&folder.join("trials.jsonl"))?;
     let mut records = Vec::with_capacity(manifest.plan.len());
     for p in &manifest.plan {

@@ -30,13 +30,14 @@ struct Baseline {
 #[test]
 fn insertion_success_and_time_do_not_regress() {
     let root = vfbench_sim::repo_root();
-    let fixtures = vfbench_trial::demos::load_fixtures(&root).unwrap();
+    // Every trained set: the default study spreads its participants over five.
+    let fixtures = vfbench_trial::fixture_sets::FixtureSets::load(&root).unwrap();
     let mut config = StudyConfig::quick();
     config.conditions = Condition::STUDY.to_vec();
     let out = std::env::temp_dir().join(format!("vfbench-regression-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let options = RunOptions { threads: 2, ..Default::default() };
-    let records = run_study(&config, &out, &options, &vfbench_study::study::trial_runner(&fixtures.into()), "regression test").unwrap();
+    let records = run_study(&config, &out, &options, &vfbench_study::study::trial_runner(&fixtures), "regression test").unwrap();
     let _ = std::fs::remove_dir_all(&out);
     let now = summarise(&config.conditions, &records);
     let path = root.join("results/regression/baseline.json");

@@ -465,71 +465,80 @@ fn committed_study_configurations_parse() {
     }
 }
 
-/// The committed sensitivity and flexibility folders hold the studies the code designs for them
-/// (their configuration is the one `vfbench sensitivity` / `vfbench flexibility` would run), and
-/// they are complete.
+/// The committed sensitivity, flexibility and designs folders hold the studies the code designs
+/// for them (their configuration is the one `vfbench sensitivity` / `flexibility` / `designs`
+/// would run from their base study), and they are complete: operator v3's under
+/// results/operator-v3/ from the default study, operator v2's under results/ from
+/// results/operator-v2.json (their format-2 manifests read with the settings they left out set
+/// to operator v2's).
 #[test]
 fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
     let root = vfbench_sim::repo_root();
+    let v2: StudyConfig = serde_json::from_str(&std::fs::read_to_string(root.join("results/operator-v2.json")).unwrap()).unwrap();
+    assert_ne!(v2, StudyConfig::default(), "operator v2's base must differ from the default study");
     let mut checked = 0;
-    if let Ok(entries) = std::fs::read_dir(root.join("results/sensitivity")) {
-        for entry in entries {
-            let folder = entry.unwrap().path();
-            if !folder.join("study.json").exists() {
-                continue;
+    for (products, base) in [(root.join("results/operator-v3"), StudyConfig::default()), (root.join("results"), v2)] {
+        let mut checked_here = 0;
+        if let Ok(entries) = std::fs::read_dir(products.join("sensitivity")) {
+            for entry in entries {
+                let folder = entry.unwrap().path();
+                if !folder.join("study.json").exists() {
+                    continue;
+                }
+                let name = folder.file_name().unwrap().to_string_lossy().to_string();
+                let mut expected = base.clone();
+                expected.trial.population =
+                    vfbench_trial::operator::Population::named(&name).unwrap_or_else(|| panic!("{name}: no such population"));
+                let m = manifest_of(&folder);
+                assert_eq!(m.config, expected, "{}", folder.display());
+                assert_eq!(vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), expected.plan().len());
+                checked_here += 1;
             }
-            let name = folder.file_name().unwrap().to_string_lossy().to_string();
-            let mut expected = StudyConfig::default();
-            expected.trial.population =
-                vfbench_trial::operator::Population::named(&name).unwrap_or_else(|| panic!("{name}: no such population"));
-            let m = manifest_of(&folder);
-            assert_eq!(m.config, expected, "{}", folder.display());
-            assert_eq!(vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), expected.plan().len());
-            checked += 1;
         }
-    }
-    let design = vfbench_experiments::flexibility::Design::default();
-    for &variant in &design.variants {
+        let design = vfbench_experiments::flexibility::Design { base: base.clone(), ..Default::default() };
+        for &variant in &design.variants {
+            for &to in &design.to {
+                let folder = vfbench_experiments::flexibility::Design::folder(&products.join("flexibility"), variant, to);
+                if !folder.join("study.json").exists() {
+                    continue;
+                }
+                let m = manifest_of(&folder);
+                assert_eq!(m.config, design.study(variant, to), "{}", folder.display());
+                assert_eq!(vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), m.config.plan().len());
+                checked_here += 1;
+            }
+        }
+        // The designs comparison: the base study design over every design, and the
+        // flexibility experiment over them.
+        let designs = products.join("designs/study");
+        if designs.join("study.json").exists() {
+            let expected = vfbench_experiments::comparison::study(&base);
+            assert_eq!(manifest_of(&designs).config, expected, "{}", designs.display());
+            assert_eq!(vfbench_study::study::read_records(&designs.join("trials.jsonl")).unwrap().len(), expected.plan().len());
+            checked_here += 1;
+        }
+        let design = vfbench_experiments::comparison::flexibility_design(&base);
         for &to in &design.to {
-            let folder = vfbench_experiments::flexibility::Design::folder(&root.join("results/flexibility"), variant, to);
-            if !folder.join("study.json").exists() {
-                continue;
-            }
-            let m = manifest_of(&folder);
-            assert_eq!(m.config, design.study(variant, to), "{}", folder.display());
-            assert_eq!(vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), m.config.plan().len());
-            checked += 1;
-        }
-    }
-    // The designs comparison: the default study design over every design, and the
-    // flexibility experiment over them.
-    let designs = root.join("results/designs/study");
-    if designs.join("study.json").exists() {
-        assert_eq!(manifest_of(&designs).config, vfbench_experiments::comparison::study(&StudyConfig::default()));
-        assert_eq!(
-            vfbench_study::study::read_records(&designs.join("trials.jsonl")).unwrap().len(),
-            vfbench_experiments::comparison::study(&StudyConfig::default()).plan().len()
-        );
-        checked += 1;
-    }
-    let design = vfbench_experiments::comparison::flexibility_design(&StudyConfig::default());
-    for &to in &design.to {
-        let folder = vfbench_experiments::flexibility::Design::folder(
-            &root.join("results/designs/flexibility"),
-            vfbench_experiments::flexibility::Variant::Study,
-            to,
-        );
-        if folder.join("study.json").exists() {
-            assert_eq!(
-                manifest_of(&folder).config,
-                design.study(vfbench_experiments::flexibility::Variant::Study, to),
-                "{}",
-                folder.display()
+            let folder = vfbench_experiments::flexibility::Design::folder(
+                &products.join("designs/flexibility"),
+                vfbench_experiments::flexibility::Variant::Study,
+                to,
             );
-            checked += 1;
+            if folder.join("study.json").exists() {
+                assert_eq!(
+                    manifest_of(&folder).config,
+                    design.study(vfbench_experiments::flexibility::Variant::Study, to),
+                    "{}",
+                    folder.display()
+                );
+                checked_here += 1;
+            }
         }
+        // Four populations, six flexibility folders, the designs study and three switch folders.
+        assert!(checked_here >= 14, "only {checked_here} sensitivity, flexibility and designs folders under {}", products.display());
+        checked += checked_here;
     }
-    assert!(checked >= 8, "only {checked} committed sensitivity, flexibility and designs folders");
+    assert!(checked >= 28, "{checked}");
 }
 
 /// A committed result is what the code produces: one trial of the default study, of a
@@ -542,6 +551,9 @@ fn committed_trials_run_again_give_their_records() {
     let fixtures = vfbench_trial::demos::load_fixtures(&root).unwrap();
     let folders = [
         ("results/study", Condition::ProbVisualServoing, true),
+        ("results/operator-v3/sensitivity/novice", Condition::ProbVisualServoing, true),
+        ("results/operator-v3/flexibility/literal/to_B", Condition::ProbVisualServoing, true),
+        // Operator v2's (record format 2, retired): the format-2 manifest still reads as v2.
         ("results/sensitivity/novice", Condition::ProbVisualServoing, true),
         ("results/flexibility/study/to_A", Condition::ProbVisualServoing, true),
         ("results/designs/study", Condition::LikelihoodLibrary, false),
@@ -578,8 +590,7 @@ fn committed_trials_run_again_give_their_records() {
 }
 
 fn manifest_of(folder: &std::path::Path) -> vfbench_study::study::StudyManifest {
-    let text = std::fs::read_to_string(folder.join("study.json")).unwrap();
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", folder.display()))
+    vfbench_study::study::StudyManifest::read(&folder.join("study.json")).unwrap_or_else(|e| panic!("{e:#}"))
 }
 
 /// A condition without an insertion shows "–" where its times would be, never "NaN".
@@ -675,8 +686,8 @@ fn shards_merge_into_the_whole_study_and_bad_merges_are_refused() {
 /// the points differ where the varied parameter matters.
 #[test]
 fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
-    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
-    let fixtures = fixtures.into();
+    // Every trained set: the default study spreads its participants over five.
+    let fixtures = vfbench_trial::fixture_sets::FixtureSets::load(&vfbench_sim::repo_root()).unwrap();
     let runner = vfbench_study::study::trial_runner(&fixtures);
     let base = tiny();
     let varies: Vec<vfbench_experiments::sweep::Vary> = vec!["trial.camera_latency_s=0.033,0.5".parse().unwrap()];
@@ -696,7 +707,11 @@ fn a_sweep_point_equals_the_plain_study_of_its_configuration() {
     let seeds = |rs: &[TrialRecord]| rs.iter().map(|r| r.plan.seed).collect::<Vec<_>>();
     assert_eq!(seeds(&done[0].1), seeds(records));
     // … and the latency reaches the trial: the first detection comes half a second later.
-    let first = |rs: &[TrialRecord]| rs[0].metrics.as_ref().unwrap().time_to_first_detection_s.unwrap();
+    // (P = 1's first trial: the no-fixture trials of operator v3 render no camera.)
+    let first = |rs: &[TrialRecord]| {
+        let r = rs.iter().find(|r| r.plan.condition == Condition::ProbVisualServoing).unwrap();
+        r.metrics.as_ref().unwrap().time_to_first_detection_s.unwrap()
+    };
     assert!(first(records) - first(&done[0].1) > 0.4, "{} vs {}", first(records), first(&done[0].1));
     // A second pass reads the points and runs nothing.
     let calls = AtomicUsize::new(0);

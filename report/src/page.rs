@@ -440,11 +440,12 @@ mod tests {
 
     #[test]
     fn the_report_says_what_was_fitted_for_each_operator() {
-        let v2 = StudyConfig::default();
+        let mut v2 = StudyConfig::default();
+        v2.trial.operator_motor = vfbench_trial::operator::MotorModel::FittedFitts;
+        v2.trial.operator_perception = vfbench_trial::operator::PerceptionMode::ErrorModel;
         assert!(fitted_sentence(&v2).contains("Fitts slope b = 3.857 s/bit"), "{}", fitted_sentence(&v2));
+        // The default study is operator v3's: nothing fitted.
         let mut v3 = StudyConfig::default();
-        v3.trial.operator_motor = vfbench_trial::operator::MotorModel::Literature;
-        v3.trial.operator_perception = vfbench_trial::operator::PerceptionMode::ConsoleViews;
         let predicted = fitted_sentence(&v3);
         assert!(predicted.contains("nothing was fitted") && predicted.contains("console's views"), "{predicted}");
         v3.trial.calibration.look_dwell_s = 1.25;
@@ -487,8 +488,11 @@ mod tests {
     /// source, the wrench bound, the start and the time limit.
     #[test]
     fn the_report_declares_the_settings_the_paper_does_not_give() {
+        // Operator v2's study: the committed pair, the fixed start.
+        let mut v2 = StudyConfig { trajectory_fixture_sets: 0, ..StudyConfig::default() };
+        v2.trial.start_spread_m = 0.0;
         let mut kept = String::new();
-        settings_md(&mut kept, &StudyConfig::default());
+        settings_md(&mut kept, &v2);
         assert!(kept.contains("committed pair of models/fixtures/") && kept.contains("made P = 2 fail"), "{kept}");
         assert!(kept.contains("bounded at 15 N and 4 N·m") && kept.contains("same pose in every trial, 200 mm"), "{kept}");
         assert!(kept.contains("within 90 s"), "{kept}");

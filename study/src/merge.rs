@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 
 use crate::shard::Shard;
-use crate::study::{read_records, StudyManifest, TrialRecord, RECORD_FORMAT};
+use crate::study::{read_records, StudyManifest, TrialRecord};
 
 /// The manifest and records of merged shards, ready for `report::write_outputs`.
 pub struct Merged {
@@ -60,12 +60,7 @@ type ShardFolder = (PathBuf, StudyManifest, Shard, BTreeMap<String, TrialRecord>
 fn read_shards(shard_dirs: &[PathBuf]) -> Result<Vec<ShardFolder>> {
     let mut shards: Vec<ShardFolder> = Vec::new();
     for dir in shard_dirs {
-        let path = dir.join("study.json");
-        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-        let manifest: StudyManifest = serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", path.display()))?;
-        if manifest.format != RECORD_FORMAT {
-            bail!("{}: record format {} (this vfbench merges {RECORD_FORMAT})", path.display(), manifest.format);
-        }
+        let manifest = StudyManifest::read(&dir.join("study.json"))?;
         let Some(shard) = manifest.shard else {
             bail!("{}: not a shard (a whole study; nothing to merge)", dir.display());
         };

@@ -34,15 +34,15 @@ pub struct StudyConfig {
     /// Spread the participants over this many trained trajectory fixture sets
     /// (`vfbench_trial::fixture_sets`): participant p's trials use set ((p − 1) mod N) + 1, so
     /// the demonstrations behind a fixture are a random factor of the study, nested in the
-    /// participant. 0 (the default, and every study made before the sets): every trial uses
-    /// `trial.trajectory_fixture_set`.
-    #[serde(default, skip_serializing_if = "is_zero")]
+    /// participant. Default [`DEFAULT_FIXTURE_SETS`]; 0 (every study made before the sets):
+    /// every trial uses `trial.trajectory_fixture_set`. Always written out, so that a manifest
+    /// never depends on the default of the binary that reads it.
     pub trajectory_fixture_sets: u32,
 }
 
-fn is_zero(n: &u32) -> bool {
-    *n == 0
-}
+/// The trained trajectory fixture sets a study spreads its participants over by default: the
+/// five demonstration draws of models/fixtures/sets/1-5 (operator v3's default study).
+pub const DEFAULT_FIXTURE_SETS: u32 = 5;
 
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -72,7 +72,7 @@ impl Default for StudyConfig {
             trial: TrialSettings::default(),
             floor: vec![Condition::NoFixture],
             purpose: Purpose::Study,
-            trajectory_fixture_sets: 0,
+            trajectory_fixture_sets: DEFAULT_FIXTURE_SETS,
         }
     }
 }

@@ -128,8 +128,30 @@ impl TrialRecord {
 }
 
 /// The layout of trials.jsonl and study.json; a folder of another layout is refused, never
-/// misread. 2: records hold `metrics` (or a `failure`), trial settings are `TrialSettings`.
-pub const RECORD_FORMAT: u32 = 2;
+/// misread. 2: records hold `metrics` (or a `failure`), trial settings are `TrialSettings`, a
+/// setting left out of study.json meant operator v2's value. 3 (operator v3 the default): the
+/// same records, every setting written out. Both are read ([`StudyManifest::read`]); a format-2
+/// manifest reads with the settings it left out set to what they meant then
+/// ([`format_2_defaults`]), so an operator v2 folder is never taken for an operator v3 one.
+pub const RECORD_FORMAT: u32 = 3;
+
+/// The record formats this vfbench reads: [`RECORD_FORMAT`] and 2, whose records are laid out
+/// alike and whose manifests [`StudyManifest::read`] completes.
+pub const READABLE_FORMATS: [u32; 2] = [2, RECORD_FORMAT];
+
+/// What a setting that a format-2 manifest left out meant when it was written: operator v2's
+/// perception and motor law, the fixed start and the committed fixture pair. Each value is
+/// serialised from its own type, so a renamed variant cannot drift from the reader. Paths are
+/// (section, key) within `config`.
+pub fn format_2_defaults() -> Result<Vec<(&'static str, &'static str, serde_json::Value)>> {
+    use vfbench_trial::operator::{MotorModel, PerceptionMode};
+    Ok(vec![
+        ("trial", "operator_perception", serde_json::to_value(PerceptionMode::ErrorModel)?),
+        ("trial", "operator_motor", serde_json::to_value(MotorModel::FittedFitts)?),
+        ("trial", "start_spread_m", serde_json::to_value(0.0_f64)?),
+        ("", "trajectory_fixture_sets", serde_json::to_value(0_u32)?),
+    ])
+}
 
 /// What `study.json` holds: enough to reproduce the run and to refuse resuming a different one.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -149,6 +171,53 @@ pub struct StudyManifest {
     /// Set for a shard of a study (`shard.rs`): the folder holds only that shard's trials.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<crate::shard::Shard>,
+}
+
+impl StudyManifest {
+    /// Reads `study.json`: the one reader of a manifest (resume, reuse, merge, replication,
+    /// passes, the report command). A format-2 manifest is completed with
+    /// [`format_2_defaults`] where it is silent; a format outside [`READABLE_FORMATS`] is refused
+    /// by name. The returned manifest keeps the format it was written in.
+    pub fn read(path: &Path) -> Result<StudyManifest> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        Self::parse(&text).with_context(|| format!("{}: not a study manifest this vfbench reads", path.display()))
+    }
+
+    /// [`StudyManifest::read`] of a manifest's text.
+    pub fn parse(text: &str) -> Result<StudyManifest> {
+        let mut value: serde_json::Value = serde_json::from_str(text).context("not JSON")?;
+        let format = value.get("format").and_then(|f| f.as_u64());
+        match format {
+            Some(3) => {}
+            Some(2) => {
+                let Some(config) = value.get_mut("config").and_then(|c| c.as_object_mut()) else {
+                    bail!("a format-2 manifest without a config object");
+                };
+                for (section, key, meaning) in format_2_defaults()? {
+                    let table = if section.is_empty() {
+                        Some(&mut *config)
+                    } else {
+                        config.entry(section).or_insert_with(|| serde_json::Value::Object(Default::default())).as_object_mut()
+                    };
+                    let Some(table) = table else {
+                        bail!("config.{section} is not an object");
+                    };
+                    table.entry(key).or_insert(meaning);
+                }
+            }
+            other => bail!(
+                "record format {} (this vfbench reads {} and writes {RECORD_FORMAT})",
+                other.map(|f| f.to_string()).unwrap_or_else(|| "1 or unknown".into()),
+                READABLE_FORMATS.map(|f| f.to_string()).join(" and ")
+            ),
+        }
+        Ok(serde_json::from_value(value)?)
+    }
+
+    /// Whether this vfbench reads records of the manifest's format.
+    pub fn is_readable(&self) -> bool {
+        READABLE_FORMATS.contains(&self.format)
+    }
 }
 
 /// Where a trial's forces are kept: `OUT/forces/ID.json`.
@@ -280,5 +349,79 @@ impl<'a> TrialColumns<'a> {
             success: r.success(),
             reason: r.reason(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vfbench_trial::operator::{MotorModel, PerceptionMode};
+
+    /// A manifest as a format-2 binary wrote it before the operator settings existed: no
+    /// perception, motor law, start spread or fixture sets anywhere.
+    fn format_2_text(trial: serde_json::Value) -> String {
+        serde_json::json!({
+            "format": 2,
+            "config": { "participants": 2, "trials_per_condition": 1, "conditions": ["no-fixture"], "seed": 7, "trial": trial },
+            "git_revision": "abc", "git_dirty": false, "started_utc": "2026-12-01T00:00:00Z", "command": "vfbench study", "plan": []
+        })
+        .to_string()
+    }
+
+    #[test]
+    fn a_format_2_manifest_reads_as_operator_v2_where_it_is_silent() {
+        let m = StudyManifest::parse(&format_2_text(serde_json::json!({ "time_limit_s": 60.0 }))).unwrap();
+        assert_eq!(m.format, 2, "the manifest keeps the format it was written in");
+        assert_eq!(m.config.trial.operator_perception, PerceptionMode::ErrorModel);
+        assert_eq!(m.config.trial.operator_motor, MotorModel::FittedFitts);
+        assert_eq!(m.config.trial.start_spread_m, 0.0);
+        assert_eq!(m.config.trajectory_fixture_sets, 0);
+        // What it did say is kept, and it is not the default study.
+        assert_eq!(m.config.trial.time_limit_s, 60.0);
+        assert_ne!(m.config.trial, vfbench_trial::TrialSettings::default());
+        // Without any trial section at all, too.
+        let bare = format_2_text(serde_json::Value::Null).replace(",\"trial\":null", "");
+        assert!(!bare.contains("\"trial\""), "{bare}");
+        let m = StudyManifest::parse(&bare).unwrap();
+        assert_eq!(m.config.trial.operator_perception, PerceptionMode::ErrorModel);
+    }
+
+    #[test]
+    fn a_format_2_manifest_keeps_the_settings_it_wrote_out() {
+        let text = format_2_text(serde_json::json!({
+            "operator_perception": "console-views", "operator_motor": "literature", "start_spread_m": 0.05
+        }))
+        .replace("\"seed\":7", "\"seed\":7,\"trajectory_fixture_sets\":5");
+        let m = StudyManifest::parse(&text).unwrap();
+        assert_eq!(m.config.trial.operator_perception, PerceptionMode::ConsoleViews);
+        assert_eq!(m.config.trial.operator_motor, MotorModel::Literature);
+        assert_eq!(m.config.trial.start_spread_m, 0.05);
+        assert_eq!(m.config.trajectory_fixture_sets, 5);
+    }
+
+    #[test]
+    fn a_format_3_manifest_reads_the_current_defaults_and_round_trips() {
+        let text = format_2_text(serde_json::json!({})).replace("\"format\":2", "\"format\":3");
+        let m = StudyManifest::parse(&text).unwrap();
+        assert_eq!(m.config.trial, vfbench_trial::TrialSettings::default());
+        assert_eq!(m.config.trial.operator_perception, PerceptionMode::ConsoleViews);
+        assert_eq!(m.config.trajectory_fixture_sets, crate::plan::DEFAULT_FIXTURE_SETS);
+        // Written out by this binary, every setting is there: a later default cannot change it.
+        let written = serde_json::to_value(&m).unwrap();
+        assert_eq!(written["config"]["trajectory_fixture_sets"], 5);
+        assert_eq!(written["config"]["trial"]["operator_perception"], "console-views");
+        let again = StudyManifest::parse(&written.to_string()).unwrap();
+        assert_eq!(again.config, m.config);
+    }
+
+    #[test]
+    fn other_formats_are_refused_by_name() {
+        for (format, shown) in [("1", "record format 1"), ("4", "record format 4"), ("\"x\"", "record format 1 or unknown")] {
+            let text = format_2_text(serde_json::json!({})).replace("\"format\":2", &format!("\"format\":{format}"));
+            let err = format!("{:#}", StudyManifest::parse(&text).unwrap_err());
+            assert!(err.contains(shown) && err.contains("reads 2 and 3"), "{err}");
+        }
+        let err = format!("{:#}", StudyManifest::parse("{").unwrap_err());
+        assert!(err.contains("not JSON"), "{err}");
     }
 }

@@ -192,15 +192,9 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
 fn check_or_write_manifest(config: &StudyConfig, out: &Path, options: &RunOptions, plan: &[PlannedTrial], command: &str) -> Result<()> {
     let manifest_path = out.join("study.json");
     if let Ok(text) = std::fs::read_to_string(&manifest_path) {
-        let format = serde_json::from_str::<serde_json::Value>(&text).ok().and_then(|v| v.get("format").and_then(|f| f.as_u64()));
-        if format != Some(RECORD_FORMAT as u64) {
-            bail!(
-                "{} holds a study of another vfbench record format ({}, this one writes {RECORD_FORMAT}); choose another --out or delete it",
-                out.display(),
-                format.map(|f| f.to_string()).unwrap_or_else(|| "1 or unknown".into())
-            );
-        }
-        let old: StudyManifest = serde_json::from_str(&text).with_context(|| format!("reading {}", manifest_path.display()))?;
+        let old = StudyManifest::parse(&text).map_err(|e| {
+            anyhow::anyhow!("{} holds a study this vfbench cannot resume ({e:#}); choose another --out or delete it", out.display())
+        })?;
         if old.shard != options.shard {
             let name = |s: Option<crate::shard::Shard>| s.map(|s| format!("shard {s}")).unwrap_or_else(|| "the whole study".into());
             bail!("{} holds {}, not {}; choose another --out", out.display(), name(old.shard), name(options.shard));
@@ -353,11 +347,8 @@ fn take_reusable<'p>(
     type Key = (Condition, u64, u64);
     let mut available: BTreeMap<Key, (TrialRecord, &Path, u32)> = BTreeMap::new();
     for source in sources {
-        let manifest_path = source.join("study.json");
-        let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("--reuse: reading {}", manifest_path.display()))?;
-        let manifest: StudyManifest =
-            serde_json::from_str(&text).with_context(|| format!("--reuse: {} is not a study manifest", manifest_path.display()))?;
-        if manifest.format != RECORD_FORMAT || manifest.config.trial != config.trial {
+        let manifest = StudyManifest::read(&source.join("study.json")).context("--reuse")?;
+        if manifest.config.trial != config.trial {
             log::info!("--reuse {}: other trial settings, nothing taken from it", source.display());
             continue;
         }
@@ -403,13 +394,8 @@ pub fn run_or_read(
     runner: &Runner,
     command: &str,
 ) -> Result<(StudyManifest, Vec<TrialRecord>)> {
-    let manifest_path = out.join("study.json");
-    let read_manifest = || -> Result<StudyManifest> {
-        let text = std::fs::read_to_string(&manifest_path).with_context(|| format!("reading {}", manifest_path.display()))?;
-        serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", manifest_path.display()))
-    };
-    if let Ok(manifest) = read_manifest() {
-        if manifest.format == RECORD_FORMAT && manifest.config == *config && manifest.shard.is_none() {
+    if let Ok(manifest) = StudyManifest::read(&out.join("study.json")) {
+        if manifest.config == *config && manifest.shard.is_none() {
             let done = read_records(&out.join("trials.jsonl"))?;
             let plan = config.plan();
             if plan.iter().all(|p| done.get(&p.id).is_some_and(|r| r.plan == *p)) {
@@ -418,7 +404,7 @@ pub fn run_or_read(
         }
     }
     let records = run_study(config, out, options, runner, command)?;
-    Ok((read_manifest()?, records))
+    Ok((StudyManifest::read(&out.join("study.json"))?, records))
 }
 
 /// The study's progress: a bar with the ETA on a terminal (indicatif), a log line every 10 %
@@ -506,6 +492,7 @@ mod tests {
             trials_per_condition: 1,
             conditions: vec![Condition::ProbMultiModal, Condition::ProbVisualServoing],
             floor: Vec::new(),
+            trajectory_fixture_sets: 0,
             ..StudyConfig::default()
         };
         let options = RunOptions { threads: 2, ..Default::default() };

@@ -15,6 +15,10 @@ use crate::ranges::{self, ConfigError};
 /// Upper bound of the camera image (pixels): the models' offscreen buffer.
 pub const MAX_CAMERA_SIZE_PX: [u32; 2] = [640, 480];
 
+/// The radius of the disc the default start is drawn in (m): operator v3's randomised start
+/// (trial/src/operator/README.md), so that the approach is not the same movement every trial.
+pub const DEFAULT_START_SPREAD_M: f64 = 0.05;
+
 /// One trial: a condition, the seeds, the settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -59,8 +63,8 @@ pub struct TrialSettings {
     /// Offset of the start pose from above the board centre (m, world x and y).
     pub start_offset_xy_m: [f64; 2],
     /// Randomised starts: each trial's start is moved from `start_offset_xy_m` by a point drawn
-    /// uniformly in a disc of this radius (m; `seeds::Stream::Start` of the trial seed). 0 (the
-    /// default, operator v2): every trial starts at the same pose.
+    /// uniformly in a disc of this radius (m; `seeds::Stream::Start` of the trial seed). Default
+    /// 5 cm (operator v3); 0 (operator v2): every trial starts at the same pose.
     pub start_spread_m: f64,
     pub calibration: Calibration,
     /// Who the operators are: the ranges their parameters are drawn from (`population.rs`).
@@ -79,11 +83,12 @@ pub struct TrialSettings {
     pub camera_enabled: bool,
     /// The scene's lights during the trial (`detector_eval::Lighting`; default as written).
     pub lighting: crate::lighting::Lighting,
-    /// How the operator perceives: `error-model` (operator v2, every committed result) or
-    /// `console-views` (operator v3 in progress: readings of the console's views).
+    /// How the operator perceives: `console-views` (operator v3, the default: readings of the
+    /// console's views) or `error-model` (operator v2, retired).
     pub operator_perception: crate::operator::PerceptionMode,
-    /// Which Fitts' law the operators move by (`operator/motor.rs`): `fitted-fitts` (operator
-    /// v2: the calibrated slope) or `literature` (MacKenzie & Ware 1993 with the console's lag).
+    /// Which Fitts' law the operators move by (`operator/motor.rs`): `literature` (operator v3,
+    /// the default: MacKenzie & Ware 1993 with the console's lag) or `fitted-fitts` (operator
+    /// v2: the calibrated slope).
     pub operator_motor: crate::operator::MotorModel,
     /// Which trained trajectory fixtures the trial's design uses (`fixture_sets.rs`): 0 (the
     /// default) the pair committed at models/fixtures/, k the pair at models/fixtures/sets/k/.
@@ -106,7 +111,7 @@ impl Default for TrialSettings {
             time_limit_s: 90.0,
             start_height_m: 0.2,
             start_offset_xy_m: [0.0, 0.0],
-            start_spread_m: 0.0,
+            start_spread_m: DEFAULT_START_SPREAD_M,
             calibration: Calibration::default(),
             population: Population::default(),
             feedback: CouplingFeedback::Coupling,
@@ -115,8 +120,8 @@ impl Default for TrialSettings {
             camera_calibration_error: CalibrationError::default(),
             camera_enabled: true,
             lighting: crate::lighting::Lighting::Nominal,
-            operator_perception: crate::operator::PerceptionMode::ErrorModel,
-            operator_motor: crate::operator::MotorModel::FittedFitts,
+            operator_perception: crate::operator::PerceptionMode::ConsoleViews,
+            operator_motor: crate::operator::MotorModel::Literature,
             trajectory_fixture_set: 0,
         }
     }

@@ -539,7 +539,7 @@ mod tests {
         // The same seed, the same start; no spread, the offset itself.
         assert_eq!(start_offset_of(&settings, 17), start_offset_of(&settings, 17));
         assert_ne!(start_offset_of(&settings, 17), start_offset_of(&settings, 18));
-        let fixed = crate::TrialSettings { start_offset_xy_m: [0.01, -0.02], ..Default::default() };
+        let fixed = crate::TrialSettings { start_offset_xy_m: [0.01, -0.02], start_spread_m: 0.0, ..Default::default() };
         assert_eq!(start_offset_of(&fixed, 17), [0.01, -0.02]);
     }
 }

@@ -47,9 +47,7 @@ pub fn execute(batch: &Batch, study: &StudyConfig, out: &Path, args: StudyArgs) 
             trials_wall / 60.0
         ));
     }
-    let path = out.join("study.json");
-    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    let manifest: StudyManifest = serde_json::from_str(&text).with_context(|| format!("{}: not a study manifest", path.display()))?;
+    let manifest = StudyManifest::read(&out.join("study.json"))?;
     let summary = write_outputs(out, &manifest, &records, trials_wall, args.figures)?;
     let mut text = summary_lines(&summary);
     let _ = writeln!(text, "wrote {}/report.md ({:.1} min)", out.display(), batch.wall_s() / 60.0);

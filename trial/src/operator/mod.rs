@@ -2,11 +2,11 @@
 //! comes from what they perceive and how they move, not from a scripted wait.
 //!
 //! It perceives in one of two ways ([`PerceptionMode`]):
-//! - *error model* (operator v2, every committed result): the remote tool as seen in the camera
+//! - *error model* (operator v2, retired; the results of record format 2): the remote tool as seen in the camera
 //!   views after a visual delay, the target through estimates whose error grows with the distance
 //!   to the board and with the offset judged, and the force on the input handle. It reads the
 //!   socket's true pose only inside its looks ([`Work::looks`] counts them);
-//! - *console views* (operator v3, in progress): a look is the readings of the console's views
+//! - *console views* (operator v3, the default): a look is the readings of the console's views
 //!   ([`vision`], `console.rs`), from which the person locates the plug's tip and the socket
 //!   ([`locate`]); between looks the plug is known only through the hand and the coupling. The
 //!   socket's yaw still comes through the error model (around the layout's yaw).
@@ -115,13 +115,14 @@ pub const SOCKET_LOOK_PRIOR_SD_M: f64 = 0.005;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum PerceptionMode {
-    /// Operator v2, every committed result: a look reads the socket's true pose and the plug's
-    /// (delayed) true pose through an error model (`Participant::look_sd_m`).
-    #[default]
+    /// Operator v2 (retired; the results under results/ that name format 2 and no perception):
+    /// a look reads the socket's true pose and the plug's (delayed) true pose through an error
+    /// model (`Participant::look_sd_m`).
     ErrorModel,
-    /// Operator v3 (in progress): a look is the readings of the console's views
-    /// (`vision.rs`, `console.rs`); between looks the person knows the plug only through the
-    /// hand and the coupling. The socket's yaw still comes through the error model.
+    /// Operator v3, the default: a look is the readings of the console's views (`vision.rs`,
+    /// `console.rs`); between looks the person knows the plug only through the hand and the
+    /// coupling. The socket's yaw still comes through the error model.
+    #[default]
     ConsoleViews,
 }
 

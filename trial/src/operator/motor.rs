@@ -22,11 +22,11 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum MotorModel {
-    /// Operator v2, every committed study: a = 0.3 s, b the calibrated slope.
-    #[default]
+    /// Operator v2 (retired): a = 0.3 s, b the calibrated slope.
     FittedFitts,
-    /// Operator v3: a teleoperator's measured slope with MacKenzie & Ware's (1993) intercept
-    /// and lag term at the console's lag; nothing fitted.
+    /// Operator v3, the default: a teleoperator's measured slope with MacKenzie & Ware's (1993)
+    /// intercept and lag term at the console's lag; nothing fitted.
+    #[default]
     Literature,
 }
 
