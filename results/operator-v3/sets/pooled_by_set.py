@@ -2,7 +2,9 @@
 manipulation time (s) over the inserted, per condition, as a markdown table.
 
 Run from the repository root: python3 results/operator-v3/sets/pooled_by_set.py
-Reads study.json (for the number of sets) and trials.jsonl of every complete study folder here;
+Reads study.json (for the number of sets) and trials.jsonl of every complete study folder here
+and of results/study (study seed 1, the default study, which was sets/study until it became the
+default);
 participant p uses set ((p - 1) mod N) + 1 (trial/src/fixture_sets.rs).
 """
 import glob
@@ -16,7 +18,7 @@ USES_FIXTURE = {"prob-multi-modal": "towards E", "multi-modal": "towards F"}
 
 
 def complete_studies():
-    for folder in sorted(glob.glob(os.path.join(HERE, "*"))):
+    for folder in [os.path.join(HERE, "..", "..", "study")] + sorted(glob.glob(os.path.join(HERE, "*"))):
         manifest = os.path.join(folder, "study.json")
         if not os.path.exists(manifest):
             continue
