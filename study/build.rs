@@ -13,11 +13,22 @@ fn git(root: &Path, args: &[&str]) -> Option<String> {
 fn main() {
     let manifest = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".into());
     let root = Path::new(&manifest).join("..");
-    // Rebuild the value when the checked-out commit moves or a source file changes.
+    // Rebuild the value when the checked-out commit moves or a source file changes. The git
+    // files are found through git itself: in a linked worktree `.git` is a file, HEAD lives in
+    // the worktree's own git dir and the branches in the common one.
+    let mut git_files = Vec::new();
+    for (dir_arg, files) in [("--absolute-git-dir", &["HEAD"][..]), ("--git-common-dir", &["refs/heads", "packed-refs"][..])] {
+        if let Some(dir) = git(&root, &["rev-parse", dir_arg]) {
+            let dir = if Path::new(&dir).is_absolute() { Path::new(&dir).to_path_buf() } else { root.join(dir) };
+            git_files.extend(files.iter().map(|f| dir.join(f)));
+        }
+    }
+    for p in &git_files {
+        if p.exists() {
+            println!("cargo:rerun-if-changed={}", p.display());
+        }
+    }
     for path in [
-        ".git/HEAD",
-        ".git/refs/heads",
-        ".git/packed-refs",
         "sim/src",
         "controller/src",
         "detector/src",
