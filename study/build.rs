@@ -28,16 +28,7 @@ fn main() {
             println!("cargo:rerun-if-changed={}", p.display());
         }
     }
-    for path in [
-        "sim/src",
-        "controller/src",
-        "detector/src",
-        "trial/src",
-        "study/src",
-        "report/src",
-        "experiments/src",
-        "cli/src",
-    ] {
+    for path in ["sim/src", "controller/src", "detector/src", "trial/src", "study/src", "report/src", "experiments/src", "cli/src"] {
         let p = root.join(path);
         if p.exists() {
             println!("cargo:rerun-if-changed={}", p.display());

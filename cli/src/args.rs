@@ -313,10 +313,13 @@ pub struct MergeArgs {
 
 #[derive(clap::Args)]
 pub struct CalibrateArgs {
-    #[arg(long, default_value = "results/calibration")]
+    /// Default: the default study's calibration (operator v3 with the five fixture sets).
+    #[arg(long, default_value = "results/operator-v3/calibration-sets")]
     pub out: PathBuf,
     /// The first two values tried of the parameter (b in s/bit, or the look dwell in s).
-    #[arg(long, num_args = 2, value_names = ["X0", "X1"], default_values_t = [1.2, 2.4])]
+    /// Default: around the look dwell fitted with the committed fixture pair (3.664 s,
+    /// results/operator-v3/calibration).
+    #[arg(long, num_args = 2, value_names = ["X0", "X1"], default_values_t = [3.0, 4.0])]
     pub start: Vec<f64>,
     /// The study configuration whose operator is calibrated (default: the default study). Its
     /// operator's motor law names the parameter: Fitts' b for `fitted-fitts` (operator v2), the
