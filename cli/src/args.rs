@@ -86,8 +86,20 @@ pub enum Command {
     /// trials per run, records naming no run, reused sources and whether they exist) as a
     /// Markdown table; nothing is run.
     Passes(PassesArgs),
+    /// Check that the study folders under a root follow from their records (complete records,
+    /// trials.csv, summary.csv, report.{json,md} derived again, reused sources present, no
+    /// command naming a path outside the repository, every folder not made from committed code
+    /// listed with why in ROOT/provenance-exceptions.md); nothing is run. Fails naming every finding.
+    Verify(VerifyArgs),
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels(GenModelsArgs),
+}
+
+#[derive(clap::Args)]
+pub struct VerifyArgs {
+    /// The folder searched for study folders (recursively), from the repository root.
+    #[arg(default_value = "results")]
+    pub root: PathBuf,
 }
 
 #[derive(clap::Args)]

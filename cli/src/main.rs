@@ -182,6 +182,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             table
         }
+        Command::Verify(a) => {
+            let findings = vfbench_experiments::verify::verify(&a.root, Path::new(""))?;
+            let folders = vfbench_experiments::passes::study_folders(&a.root)?.len();
+            let text = vfbench_experiments::verify::markdown(&findings, folders);
+            if !findings.is_empty() {
+                bail!("{text}");
+            }
+            text
+        }
         Command::GenModels(a) => gen_models(a.check)?,
     };
     print(&text)?;

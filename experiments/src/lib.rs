@@ -29,3 +29,4 @@ pub mod replication;
 pub mod sensitivity;
 pub mod sweep;
 pub mod tune;
+pub mod verify;

@@ -1,0 +1,237 @@
+//! `vfbench verify [ROOT]`: what the study folders under a root say follows from their records.
+//! For every folder with a study.json it checks, and names the file and the item on any
+//! difference:
+//!
+//! | check | finding |
+//! |---|---|
+//! | the manifest reads (record format 2 or 3) and every planned trial has its record | `incomplete` |
+//! | `trials.csv`, `summary.csv`, `report.json` are what the records give, byte for byte | `derived` |
+//! | `report.md` is what the records give, from Table I to the figures (its header names the pass) | `derived` |
+//! | the header names the manifest's command and revision; every figure it shows is there | `derived` |
+//! | every `reused_from` names a study folder that exists | `source` |
+//! | no command names a path outside the repository (an absolute path or one through `..`) | `path` |
+//! | a folder not made from committed code (`passes::FolderPasses::is_clean`), or with records reused from a folder that no longer exists, is listed with why in ROOT/provenance-exceptions.md, and every folder listed there exists and is such a folder | `provenance` |
+//!
+//! Pages other than a study's own (sweep, tuning, sensitivity, designs pages) and figures quoted
+//! in hand-written READMEs are not checked yet.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use vfbench_study::study::{read_records, StudyManifest};
+
+/// The file listing the folders whose records cannot show that committed code made them (a
+/// dirty tree, a binary of another revision or none recorded, a reused source since removed),
+/// one table row each: `| `folder` | why |`, the folder as `passes` names it.
+pub const EXCEPTIONS_FILE: &str = "provenance-exceptions.md";
+
+/// One thing that does not follow from the data.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub struct Finding {
+    /// The file (or folder) it is about, relative to the root's parent.
+    pub file: String,
+    /// Which check: incomplete, derived, source, path, provenance.
+    pub check: &'static str,
+    pub what: String,
+}
+
+/// Every finding under `root` (relative names from `base`, where reused sources resolve).
+pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
+    let mut findings = Vec::new();
+    let excepted = read_exceptions(root)?;
+    let mut unverifiable = BTreeSet::new();
+    let scratch = std::env::temp_dir().join(format!("vfbench-verify-{}", std::process::id()));
+    for folder in crate::passes::study_folders(root)? {
+        let name = folder.strip_prefix(base).unwrap_or(&folder).display().to_string();
+        check_folder(&folder, &name, &scratch, &mut findings)?;
+        if StudyManifest::read(&folder.join("study.json")).is_err() {
+            continue;
+        }
+        let passes = crate::passes::folder_passes(&folder, base, name.clone())?;
+        let missing: Vec<&str> = passes.reused.iter().filter(|(_, _, exists)| !exists).map(|(source, _, _)| source.as_str()).collect();
+        if passes.is_clean() && missing.is_empty() {
+            continue;
+        }
+        unverifiable.insert(name.clone());
+        if excepted.contains(&name) {
+            continue;
+        }
+        for source in missing {
+            findings.push(Finding {
+                file: format!("{name}/trials.jsonl"),
+                check: "source",
+                what: format!("records reused from `{source}`, which holds no study (and {EXCEPTIONS_FILE} does not say why)"),
+            });
+        }
+        if !passes.is_clean() {
+            findings.push(Finding {
+                file: name.clone(),
+                check: "provenance",
+                what: format!("not made from committed code (`vfbench passes`), and not listed in {EXCEPTIONS_FILE} with why"),
+            });
+        }
+    }
+    for listed in excepted.difference(&unverifiable) {
+        findings.push(Finding {
+            file: root.join(EXCEPTIONS_FILE).strip_prefix(base).unwrap_or(&root.join(EXCEPTIONS_FILE)).display().to_string(),
+            check: "provenance",
+            what: format!("lists `{listed}`, which is no study folder whose provenance its records cannot show"),
+        });
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+    findings.sort();
+    Ok(findings)
+}
+
+/// The folders named in the first column of ROOT/provenance-exceptions.md's table (none without the file).
+fn read_exceptions(root: &Path) -> Result<BTreeSet<String>> {
+    let path = root.join(EXCEPTIONS_FILE);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(BTreeSet::new()),
+        Err(e) => return Err(e).with_context(|| format!("reading {}", path.display())),
+    };
+    Ok(text.lines().filter_map(|l| l.strip_prefix("| `")).filter_map(|l| l.split_once('`').map(|(folder, _)| folder.to_string())).collect())
+}
+
+/// A path a command names that is not inside the repository: absolute, home-relative, or
+/// climbing out through `..`.
+pub fn outside_paths(command: &str) -> Vec<String> {
+    command
+        .split(|c: char| c.is_whitespace() || c == ',' || c == '=')
+        .filter(|t| t.starts_with('/') || t.starts_with('~') || t.split('/').any(|part| part == ".."))
+        .map(str::to_string)
+        .collect()
+}
+
+/// The part of a report that the records determine: from Table I up to the figures.
+fn report_body(text: &str) -> &str {
+    let start = text.find("\n## Table I").unwrap_or(text.len());
+    let end = text.find("\n## Figures").unwrap_or(text.len()).max(start);
+    &text[start..end]
+}
+
+fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Finding>) -> Result<()> {
+    let mut push = |file: &str, check: &'static str, what: String| {
+        findings.push(Finding { file: if file.is_empty() { name.to_string() } else { format!("{name}/{file}") }, check, what })
+    };
+    let manifest = match StudyManifest::read(&folder.join("study.json")) {
+        Ok(m) => m,
+        Err(e) => {
+            push("study.json", "incomplete", format!("{e:#}"));
+            return Ok(());
+        }
+    };
+    for path in outside_paths(&manifest.command) {
+        push("study.json", "path", format!("the command names `{path}`, outside the repository"));
+    }
+    if manifest.shard.is_some() {
+        return Ok(());
+    }
+    let done = read_records(&folder.join("trials.jsonl"))?;
+    let mut records = Vec::with_capacity(manifest.plan.len());
+    for p in &manifest.plan {
+        match done.get(&p.id) {
+            Some(r) if r.plan == *p => records.push(r.clone()),
+            Some(_) => push("trials.jsonl", "incomplete", format!("the record of {} has another plan entry than study.json", p.id)),
+            None => push("trials.jsonl", "incomplete", format!("no record of the planned trial {}", p.id)),
+        }
+    }
+    if records.len() < manifest.plan.len() || !folder.join("report.md").exists() {
+        return Ok(());
+    }
+    // The outputs written again from the records into a scratch folder, then compared.
+    let _ = std::fs::remove_dir_all(scratch);
+    std::fs::create_dir_all(scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    vfbench_report::report::write_outputs(scratch, &manifest, &records, 0.0, false)?;
+    for file in ["trials.csv", "summary.csv", "report.json"] {
+        let committed = folder.join(file);
+        if !committed.exists() {
+            continue;
+        }
+        let (a, b) = (read(&committed)?, read(&scratch.join(file))?);
+        if a != b {
+            let line = a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or_else(|| a.lines().count().min(b.lines().count()));
+            push(file, "derived", format!("differs from what the records give, first at line {}", line + 1));
+        }
+    }
+    let (committed, derived) = (read(&folder.join("report.md"))?, read(&scratch.join("report.md"))?);
+    let (a, b) = (report_body(&committed), report_body(&derived));
+    if a != b {
+        let line = a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or_else(|| a.lines().count().min(b.lines().count()));
+        let shown = a.lines().nth(line).unwrap_or("(end)");
+        push("report.md", "derived", format!("differs from what the records give at line {} of Table I on: {:.120}", line + 1, shown));
+    }
+    let header = format!("Command: `{}` — revision `{}`", manifest.command, manifest.git_revision);
+    if !committed.contains(&header) {
+        push("report.md", "derived", "its header does not name the manifest's command and revision".into());
+    }
+    for figure in figures_shown(&committed) {
+        if !folder.join(&figure).is_file() {
+            push("report.md", "derived", format!("shows {}, which is not there", figure.display()));
+        }
+    }
+    Ok(())
+}
+
+/// The files a report's figure section shows (`![name](file)`).
+fn figures_shown(report: &str) -> Vec<PathBuf> {
+    report
+        .lines()
+        .filter_map(|l| l.strip_prefix("!["))
+        .filter_map(|l| l.split_once("](").and_then(|(_, rest)| rest.split_once(')')).map(|(file, _)| PathBuf::from(file)))
+        .collect()
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
+}
+
+/// The findings as Markdown: a line per finding, or that there is none.
+pub fn markdown(findings: &[Finding], folders: usize) -> String {
+    let mut s = String::new();
+    if findings.is_empty() {
+        let _ = writeln!(s, "{folders} study folders: every check holds.");
+    } else {
+        let _ = writeln!(s, "{} finding(s) in {folders} study folders:\n", findings.len());
+        for f in findings {
+            let _ = writeln!(s, "- `{}` ({}): {}", f.file, f.check, f.what);
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_outside_the_repository_are_found() {
+        assert_eq!(outside_paths("vfbench tune --config /tmp/t.json --out results/tuning"), vec!["/tmp/t.json"]);
+        assert_eq!(outside_paths("vfbench study --reuse results/a,../elsewhere/b --out=~/x"), vec!["../elsewhere/b", "~/x"]);
+        assert!(outside_paths("vfbench study --config results/operator-v2.json --out results/v2").is_empty());
+    }
+
+    #[test]
+    fn the_exceptions_list_reads_its_first_column() {
+        let dir = std::env::temp_dir().join(format!("vfbench-exceptions-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join(EXCEPTIONS_FILE),
+            "# x\n\n| folder | why |\n|---|---|\n| `results/a` | a test file differed |\n| `results/b/c` | why |\n",
+        )
+        .unwrap();
+        let listed = read_exceptions(&dir).unwrap();
+        assert_eq!(listed.into_iter().collect::<Vec<_>>(), vec!["results/a".to_string(), "results/b/c".to_string()]);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn the_report_body_runs_from_table_i_to_the_figures() {
+        let page = "# T\n\nCommand: `x` took 3 min\n\n## Table I\n\n| a |\n\n## Figures\n\n![f.png](f.png)\n";
+        assert_eq!(report_body(page), "\n## Table I\n\n| a |\n");
+        assert_eq!(figures_shown(page), vec![PathBuf::from("f.png")]);
+    }
+}

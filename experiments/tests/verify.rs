@@ -1,0 +1,98 @@
+//! `vfbench verify`: it passes on the committed results, and names the file and the item when a
+//! copy of a committed study is edited (a record's value, a figure of the report, a reused
+//! source removed, a command naming a path outside the repository, a dirty run).
+
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::{Path, PathBuf};
+
+use vfbench_experiments::verify::{verify, Finding, EXCEPTIONS_FILE};
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), &target).unwrap();
+        }
+    }
+}
+
+fn edit(path: &Path, from: &str, to: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains(from), "{} holds no {from:?}", path.display());
+    std::fs::write(path, text.replacen(from, to, 1)).unwrap();
+}
+
+fn checks(findings: &[Finding]) -> Vec<(String, &'static str)> {
+    findings.iter().map(|f| (f.file.clone(), f.check)).collect()
+}
+
+#[test]
+fn the_committed_results_verify() {
+    let root = vfbench_sim::repo_root();
+    let findings = verify(&root.join("results"), &root).unwrap();
+    assert!(findings.is_empty(), "{}", vfbench_experiments::verify::markdown(&findings, 0));
+}
+
+#[test]
+fn an_edited_copy_is_refused_naming_the_file() {
+    let repo = vfbench_sim::repo_root();
+    let base: PathBuf = std::env::temp_dir().join(format!("vfbench-verify-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let root = base.join("results");
+    // Two copies of the default study (complete, clean); the second is edited into one that
+    // reuses a record of the first.
+    copy_dir(&repo.join("results/study"), &root.join("study"));
+    copy_dir(&repo.join("results/study"), &root.join("reuser"));
+    assert_eq!(verify(&root, &base).unwrap(), Vec::new(), "an untouched copy verifies");
+
+    // A record's value: trials.csv, summary.csv and report.* no longer follow from it … the
+    // record is the data, so what is derived from it is named.
+    let records = root.join("study/trials.jsonl");
+    let text = std::fs::read_to_string(&records).unwrap();
+    let effort = text.split("\"effort_n_s\":").nth(1).unwrap().split([',', '}']).next().unwrap().to_string();
+    edit(&records, &format!("\"effort_n_s\":{effort}"), "\"effort_n_s\":999.0");
+    // … and a figure of the report itself, in the copy that reuses.
+    let page = root.join("reuser/report.md");
+    edit(&page, "| prob-multi-modal | high | 41/45 |", "| prob-multi-modal | high | 42/45 |");
+    let found = checks(&verify(&root, &base).unwrap());
+    for file in ["trials.csv", "summary.csv", "report.json", "report.md"] {
+        assert!(found.contains(&(format!("results/study/{file}"), "derived")), "{file} not named: {found:?}");
+    }
+    assert!(found.contains(&("results/reuser/report.md".into(), "derived")), "{found:?}");
+
+    // A reused source that is gone, a command outside the repository, a dirty run.
+    let _ = std::fs::remove_dir_all(root.join("study"));
+    let reuser_records = root.join("reuser/trials.jsonl");
+    let line = std::fs::read_to_string(&reuser_records).unwrap();
+    std::fs::write(&reuser_records, line.replacen("\"wall_time_s\"", "\"reused_from\":\"results/study\",\"wall_time_s\"", 1)).unwrap();
+    std::fs::copy(repo.join("results/study/report.md"), &page).unwrap();
+    edit(&root.join("reuser/study.json"), "--config results/operator-v3/config-sets.json", "--config /somewhere/else.json");
+    let found = checks(&verify(&root, &base).unwrap());
+    assert!(found.contains(&("results/reuser/study.json".into(), "path")), "{found:?}");
+    // The header no longer names the manifest's command either.
+    assert!(found.contains(&("results/reuser/report.md".into(), "derived")), "{found:?}");
+    edit(&page, "--config results/operator-v3/config-sets.json", "--config /somewhere/else.json");
+    // A run from a dirty tree (these records name no run of their own: the manifest's counts).
+    edit(&root.join("reuser/study.json"), "\"git_dirty\": false", "\"git_dirty\": true");
+    let found = checks(&verify(&root, &base).unwrap());
+    assert!(found.contains(&("results/reuser/trials.jsonl".into(), "source")), "{found:?}");
+    assert!(found.contains(&("results/reuser".into(), "provenance")), "{found:?}");
+    // Listed with why, the missing source is accepted; a stale entry is not.
+    std::fs::write(
+        root.join(EXCEPTIONS_FILE),
+        "| folder | why |\n|---|---|\n| `results/reuser` | a test |\n| `results/gone` | a folder that is not there |\n",
+    )
+    .unwrap();
+    let found = checks(&verify(&root, &base).unwrap());
+    assert!(!found.iter().any(|(f, c)| f.starts_with("results/reuser") && (*c == "source" || *c == "provenance")), "{found:?}");
+    // The exception covers why, not what the records give: the command and the CSV stay named.
+    assert!(found.contains(&("results/reuser/study.json".into(), "path")), "{found:?}");
+    assert!(found.contains(&(format!("results/{EXCEPTIONS_FILE}"), "provenance")), "{found:?}");
+    let _ = std::fs::remove_dir_all(&base);
+}
