@@ -51,8 +51,8 @@ impl Variant {
     }
 }
 
-/// The experiment's design.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The experiment's design (as flexibility.json writes it; `vfbench verify` reads it back).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Design {
     pub participants: usize,
     /// The connector the operator sets out for (ref. [3]'s programmed target).
@@ -66,12 +66,12 @@ pub struct Design {
     pub variants: Vec<Variant>,
     /// The targets of the literal variant, if fewer than `to` (its trials are the costliest:
     /// most time out at 90 s).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub literal_to: Option<Vec<char>>,
     /// The study every variant starts from: its trial settings (the operator, the fixture sets)
     /// apply; its design (participants, conditions, seed, floor) is replaced by the
     /// experiment's. Default: the default study.
-    #[serde(skip_serializing_if = "is_default_study")]
+    #[serde(default, skip_serializing_if = "is_default_study")]
     pub base: StudyConfig,
 }
 

@@ -12,8 +12,10 @@
 //! | no command names a path outside the repository (an absolute path or one through `..`) | `path` |
 //! | a folder not made from committed code (`passes::FolderPasses::is_clean`), or with records reused from a folder that no longer exists, is listed with why in ROOT/provenance-exceptions.md, and every folder listed there exists and is such a folder | `provenance` |
 //!
-//! Pages other than a study's own (sweep, tuning, sensitivity, designs pages) and figures quoted
-//! in hand-written READMEs are not checked yet.
+//! | every `sensitivity.md` and `flexibility.md` is what the studies its JSON names give (the page written again from their records with the command and wall time the JSON keeps) | `derived` |
+//!
+//! The sweep, tuning, designs, calibration and replication pages and the figures quoted in
+//! hand-written READMEs are not checked yet.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -81,8 +83,112 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
         });
     }
     let _ = std::fs::remove_dir_all(&scratch);
+    // The products' pages, only over complete folders (reading an incomplete one is a finding
+    // already, and the product's own code is not run on it).
+    if !findings.iter().any(|f| f.check == "incomplete") {
+        for page in product_pages(root)? {
+            let name = page.strip_prefix(base).unwrap_or(&page).display().to_string();
+            let found = match page.file_name().and_then(|n| n.to_str()) {
+                Some("sensitivity.json") => check_sensitivity(&page, base),
+                _ => check_flexibility(&page),
+            };
+            match found {
+                Ok(Some(what)) => findings.push(Finding { file: name.replace(".json", ".md"), check: "derived", what }),
+                Ok(None) => {}
+                Err(e) => findings.push(Finding { file: name, check: "derived", what: format!("{e:#}") }),
+            }
+        }
+    }
     findings.sort();
     Ok(findings)
+}
+
+/// Every sensitivity.json and flexibility.json under `root`, sorted.
+fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
+    let mut found = Vec::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).with_context(|| format!("reading {}", dir.display()))? {
+            let path = entry?.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.file_name().is_some_and(|n| n == "sensitivity.json" || n == "flexibility.json") {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
+/// A complete study folder's manifest and its records in plan order.
+fn read_complete(folder: &Path) -> Result<(StudyManifest, Vec<vfbench_study::study::TrialRecord>)> {
+    let manifest = StudyManifest::read(&folder.join("study.json"))?;
+    let done = read_records(&folder.join("trials.jsonl"))?;
+    let records = manifest
+        .plan
+        .iter()
+        .map(|p| done.get(&p.id).cloned().with_context(|| format!("{}: no record of {}", folder.display(), p.id)))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((manifest, records))
+}
+
+fn json_str<'a>(json: &'a serde_json::Value, key: &str, path: &Path) -> Result<&'a str> {
+    json.get(key).and_then(|v| v.as_str()).with_context(|| format!("{}: no {key}", path.display()))
+}
+
+fn json_f64(json: &serde_json::Value, key: &str, path: &Path) -> Result<f64> {
+    json.get(key).and_then(|v| v.as_f64()).with_context(|| format!("{}: no {key}", path.display()))
+}
+
+/// The first line where two pages differ, or None.
+fn first_differing_line(committed: &str, derived: &str) -> Option<String> {
+    if committed == derived {
+        return None;
+    }
+    let line = committed
+        .lines()
+        .zip(derived.lines())
+        .position(|(a, b)| a != b)
+        .unwrap_or_else(|| committed.lines().count().min(derived.lines().count()));
+    Some(format!("differs from what its studies give at line {}: {:.120}", line + 1, committed.lines().nth(line).unwrap_or("(end)")))
+}
+
+/// sensitivity.md written again from the population folders sensitivity.json names.
+fn check_sensitivity(json_path: &Path, base: &Path) -> Result<Option<String>> {
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
+    let mut results = Vec::new();
+    for p in json.get("populations").and_then(|p| p.as_array()).with_context(|| format!("{}: no populations", json_path.display()))? {
+        let (name, folder) = (json_str(p, "population", json_path)?, json_str(p, "folder", json_path)?);
+        let (manifest, records) = read_complete(&base.join(folder))?;
+        results.push(crate::sensitivity::analyse(name, folder, &manifest.git_revision, &manifest.config, &records));
+    }
+    let derived = crate::sensitivity::markdown(&results, command, wall_s);
+    Ok(first_differing_line(&read(&json_path.with_file_name("sensitivity.md"))?, &derived))
+}
+
+/// flexibility.md written again from the study folders beside flexibility.json.
+fn check_flexibility(json_path: &Path) -> Result<Option<String>> {
+    use crate::flexibility::{analyse, markdown, Design};
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
+    let design: Design = serde_json::from_value(json.get("design").cloned().unwrap_or_default())
+        .with_context(|| format!("{}: not a flexibility design", json_path.display()))?;
+    let out = json_path.parent().unwrap_or(Path::new(""));
+    let (mut rows, mut revisions) = (Vec::new(), BTreeSet::new());
+    for &variant in &design.variants {
+        let mut by_target = Vec::new();
+        for &t in design.targets(variant) {
+            let (manifest, records) = read_complete(&Design::folder(out, variant, t))?;
+            revisions.insert(format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" }));
+            by_target.push((t, records));
+        }
+        rows.extend(analyse(variant, design.participants, &by_target));
+    }
+    let revision = revisions.into_iter().collect::<Vec<_>>().join(", ");
+    let derived = markdown(&design, &rows, command, &revision, wall_s);
+    Ok(first_differing_line(&read(&json_path.with_file_name("flexibility.md"))?, &derived))
 }
 
 /// The folders named in the first column of ROOT/provenance-exceptions.md's table (none without the file).
