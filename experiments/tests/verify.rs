@@ -96,3 +96,25 @@ fn an_edited_copy_is_refused_naming_the_file() {
     assert!(found.contains(&(format!("results/{EXCEPTIONS_FILE}"), "provenance")), "{found:?}");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+#[test]
+fn an_edited_product_page_or_record_is_named() {
+    let repo = vfbench_sim::repo_root();
+    let base: PathBuf = std::env::temp_dir().join(format!("vfbench-verify-products-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let root = base.join("results");
+    copy_dir(&repo.join("results/operator-v3/flexibility"), &root.join("flexibility"));
+    let derived = |found: &[Finding]| found.iter().any(|f| f.file == "results/flexibility/flexibility.md" && f.check == "derived");
+    assert!(!derived(&verify(&root, &base).unwrap()), "an untouched copy's page verifies");
+    // A figure of the page …
+    let page = root.join("flexibility/flexibility.md");
+    let committed = std::fs::read_to_string(&page).unwrap();
+    edit(&page, "| study | prob-visual-servoing | 40/45 |", "| study | prob-visual-servoing | 41/45 |");
+    assert!(derived(&verify(&root, &base).unwrap()));
+    // … and, with the page restored, one record of a study it reads: an insertion made a failure.
+    std::fs::write(&page, committed).unwrap();
+    let records = root.join("flexibility/study/to_A/trials.jsonl");
+    edit(&records, "\"success\":true,\"reason\":\"inserted\"", "\"success\":false,\"reason\":\"timeout\"");
+    assert!(derived(&verify(&root, &base).unwrap()));
+    let _ = std::fs::remove_dir_all(&base);
+}
