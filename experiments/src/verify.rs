@@ -12,10 +12,10 @@
 //! | no command names a path outside the repository (an absolute path or one through `..`) | `path` |
 //! | a folder not made from committed code (`passes::FolderPasses::is_clean`), or with records reused from a folder that no longer exists, is listed with why in ROOT/provenance-exceptions.md, and every folder listed there exists and is such a folder | `provenance` |
 //!
-//! | every `sensitivity.md` and `flexibility.md` is what the studies its JSON names give (the page written again from their records with the command and wall time the JSON keeps) | `derived` |
+//! | every `sensitivity.md`, `flexibility.md` and `replication.md` is what the studies its JSON names give (the page written again from their records with the command, wall time and provenance the JSON keeps) | `derived` |
 //!
-//! The sweep, tuning, designs, calibration and replication pages and the figures quoted in
-//! hand-written READMEs are not checked yet.
+//! The sweep, tuning, designs and calibration pages and the figures quoted in hand-written
+//! READMEs are not checked yet.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -90,6 +90,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
             let name = page.strip_prefix(base).unwrap_or(&page).display().to_string();
             let found = match page.file_name().and_then(|n| n.to_str()) {
                 Some("sensitivity.json") => check_sensitivity(&page, base),
+                Some("replication.json") => check_replication(&page, base),
                 _ => check_flexibility(&page),
             };
             match found {
@@ -103,7 +104,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     Ok(findings)
 }
 
-/// Every sensitivity.json and flexibility.json under `root`, sorted.
+/// Every sensitivity.json, flexibility.json and replication.json under `root`, sorted.
 fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     let mut stack = vec![root.to_path_buf()];
@@ -112,7 +113,7 @@ fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
             let path = entry?.path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.file_name().is_some_and(|n| n == "sensitivity.json" || n == "flexibility.json") {
+            } else if path.file_name().is_some_and(|n| n == "sensitivity.json" || n == "flexibility.json" || n == "replication.json") {
                 found.push(path);
             }
         }
@@ -166,6 +167,34 @@ fn check_sensitivity(json_path: &Path, base: &Path) -> Result<Option<String>> {
     }
     let derived = crate::sensitivity::markdown(&results, command, wall_s);
     Ok(first_differing_line(&read(&json_path.with_file_name("sensitivity.md"))?, &derived))
+}
+
+/// replication.md written again from the study folders replication.json names.
+fn check_replication(json_path: &Path, base: &Path) -> Result<Option<String>> {
+    use crate::replication::{markdown, powers, read_replication};
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let command = json_str(&json, "command", json_path)?;
+    let mut replications = Vec::new();
+    for r in json.get("replications").and_then(|r| r.as_array()).with_context(|| format!("{}: no replications", json_path.display()))? {
+        let folder = json_str(r, "folder", json_path)?;
+        let (_, mut replication) = read_replication(&base.join(folder))?;
+        replication.folder = folder.to_string();
+        replications.push(replication);
+    }
+    let powers = powers(&replications);
+    let page = markdown(command, &replications, &powers);
+    // Pages written before replications named their reader end with the tables.
+    let derived = match json.get("binary_revision") {
+        None => page,
+        Some(_) => format!(
+            "{page}\nRead by binary revision `{}` at repository revision `{}`{} on {}.\n",
+            json_str(&json, "binary_revision", json_path)?,
+            json_str(&json, "git_revision", json_path)?,
+            if json.get("git_dirty").and_then(|v| v.as_bool()).unwrap_or(false) { " (uncommitted changes)" } else { "" },
+            json_str(&json, "date_utc", json_path)?
+        ),
+    };
+    Ok(first_differing_line(&read(&json_path.with_file_name("replication.md"))?, &derived))
 }
 
 /// flexibility.md written again from the study folders beside flexibility.json.
