@@ -12,10 +12,10 @@
 //! | no command names a path outside the repository (an absolute path or one through `..`) | `path` |
 //! | a folder not made from committed code (`passes::FolderPasses::is_clean`), or with records reused from a folder that no longer exists, is listed with why in ROOT/provenance-exceptions.md, and every folder listed there exists and is such a folder | `provenance` |
 //!
-//! | every `sensitivity.md`, `flexibility.md` and `replication.md` is what the studies its JSON names give (the page written again from their records with the command, wall time and provenance the JSON keeps) | `derived` |
+//! | every `sensitivity.md`, `flexibility.md`, `replication.md` and `designs.md` is what the studies its JSON names give (the page written again from their records with the command, wall time and provenance the JSON keeps) | `derived` |
 //!
-//! The sweep, tuning, designs and calibration pages and the figures quoted in hand-written
-//! READMEs are not checked yet.
+//! The sweep, tuning and calibration pages and the figures quoted in hand-written READMEs are not
+//! checked yet.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -91,6 +91,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
             let found = match page.file_name().and_then(|n| n.to_str()) {
                 Some("sensitivity.json") => check_sensitivity(&page, base),
                 Some("replication.json") => check_replication(&page, base),
+                Some("designs.json") => check_designs(&page, base),
                 _ => check_flexibility(&page),
             };
             match found {
@@ -104,7 +105,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     Ok(findings)
 }
 
-/// Every sensitivity.json, flexibility.json and replication.json under `root`, sorted.
+/// Every sensitivity.json, flexibility.json, replication.json and designs.json under `root`, sorted.
 fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     let mut stack = vec![root.to_path_buf()];
@@ -113,7 +114,10 @@ fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
             let path = entry?.path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.file_name().is_some_and(|n| n == "sensitivity.json" || n == "flexibility.json" || n == "replication.json") {
+            } else if path
+                .file_name()
+                .is_some_and(|n| matches!(n.to_str(), Some("sensitivity.json" | "flexibility.json" | "replication.json" | "designs.json")))
+            {
                 found.push(path);
             }
         }
@@ -197,11 +201,13 @@ fn check_replication(json_path: &Path, base: &Path) -> Result<Option<String>> {
     Ok(first_differing_line(&read(&json_path.with_file_name("replication.md"))?, &derived))
 }
 
-/// flexibility.md written again from the study folders beside flexibility.json.
-fn check_flexibility(json_path: &Path) -> Result<Option<String>> {
-    use crate::flexibility::{analyse, markdown, Design};
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
-    let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
+/// The flexibility experiment's design (from its JSON) and its rows and revisions, read again
+/// from the study folders beside the JSON, as `flexibility::run` reads them.
+fn flexibility_rows(
+    json_path: &Path,
+    json: &serde_json::Value,
+) -> Result<(crate::flexibility::Design, Vec<crate::flexibility::Row>, String)> {
+    use crate::flexibility::{analyse, Design};
     let design: Design = serde_json::from_value(json.get("design").cloned().unwrap_or_default())
         .with_context(|| format!("{}: not a flexibility design", json_path.display()))?;
     let out = json_path.parent().unwrap_or(Path::new(""));
@@ -215,7 +221,41 @@ fn check_flexibility(json_path: &Path) -> Result<Option<String>> {
         }
         rows.extend(analyse(variant, design.participants, &by_target));
     }
-    let revision = revisions.into_iter().collect::<Vec<_>>().join(", ");
+    Ok((design, rows, revisions.into_iter().collect::<Vec<_>>().join(", ")))
+}
+
+/// designs.md written again from the designs study and the flexibility experiment beside it.
+fn check_designs(json_path: &Path, base: &Path) -> Result<Option<String>> {
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
+    let comparison = json.get("comparison").with_context(|| format!("{}: no comparison", json_path.display()))?;
+    let study = comparison.get("study").with_context(|| format!("{}: no study", json_path.display()))?;
+    let folder = json_str(study, "folder", json_path)?;
+    let (manifest, records) = read_complete(&base.join(folder))?;
+    let revision = format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" });
+    let has_flexibility = comparison.get("flexibility").and_then(|f| f.as_array()).is_some_and(|f| !f.is_empty());
+    let flexibility = if has_flexibility {
+        let flex_json_path = json_path.with_file_name("flexibility").join("flexibility.json");
+        let flex_json: serde_json::Value =
+            serde_json::from_str(&read(&flex_json_path)?).with_context(|| format!("{}: not JSON", flex_json_path.display()))?;
+        flexibility_rows(&flex_json_path, &flex_json)?.1
+    } else {
+        Vec::new()
+    };
+    let comparison = crate::comparison::Comparison {
+        study: crate::sensitivity::analyse("designs", folder, &revision, &manifest.config, &records),
+        flexibility,
+    };
+    let derived = crate::comparison::markdown(&comparison, command, wall_s);
+    Ok(first_differing_line(&read(&json_path.with_file_name("designs.md"))?, &derived))
+}
+
+/// flexibility.md written again from the study folders beside flexibility.json.
+fn check_flexibility(json_path: &Path) -> Result<Option<String>> {
+    use crate::flexibility::markdown;
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
+    let (design, rows, revision) = flexibility_rows(json_path, &json)?;
     let derived = markdown(&design, &rows, command, &revision, wall_s);
     Ok(first_differing_line(&read(&json_path.with_file_name("flexibility.md"))?, &derived))
 }
