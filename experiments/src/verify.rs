@@ -13,8 +13,9 @@
 //! | a folder not made from committed code (`passes::FolderPasses::is_clean`), or with records reused from a folder that no longer exists, is listed with why in ROOT/provenance-exceptions.md, and every folder listed there exists and is such a folder | `provenance` |
 //!
 //! | every `sensitivity.md`, `flexibility.md`, `replication.md` and `designs.md` is what the studies its JSON names give (the page written again from their records with the command, wall time and provenance the JSON keeps) | `derived` |
+//! | every sweep's `points.csv` and `trials.csv` byte for byte, and its `sweep.md` from the varied values on (its header's pass time is not kept), are what its points' studies give | `derived` |
 //!
-//! The sweep, tuning and calibration pages and the figures quoted in hand-written READMEs are not
+//! The tuning and calibration pages and the figures quoted in hand-written READMEs are not
 //! checked yet.
 
 use std::collections::BTreeSet;
@@ -92,6 +93,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
                 Some("sensitivity.json") => check_sensitivity(&page, base),
                 Some("replication.json") => check_replication(&page, base),
                 Some("designs.json") => check_designs(&page, base),
+                Some("sweep.json") => check_sweep(&page, &scratch),
                 _ => check_flexibility(&page),
             };
             match found {
@@ -101,11 +103,12 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
             }
         }
     }
+    let _ = std::fs::remove_dir_all(&scratch);
     findings.sort();
     Ok(findings)
 }
 
-/// Every sensitivity.json, flexibility.json, replication.json and designs.json under `root`, sorted.
+/// Every product's JSON (sensitivity, flexibility, replication, designs, sweep) under `root`, sorted.
 fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     let mut stack = vec![root.to_path_buf()];
@@ -114,10 +117,9 @@ fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
             let path = entry?.path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path
-                .file_name()
-                .is_some_and(|n| matches!(n.to_str(), Some("sensitivity.json" | "flexibility.json" | "replication.json" | "designs.json")))
-            {
+            } else if path.file_name().is_some_and(|n| {
+                matches!(n.to_str(), Some("sensitivity.json" | "flexibility.json" | "replication.json" | "designs.json" | "sweep.json"))
+            }) {
                 found.push(path);
             }
         }
@@ -222,6 +224,51 @@ fn flexibility_rows(
         rows.extend(analyse(variant, design.participants, &by_target));
     }
     Ok((design, rows, revisions.into_iter().collect::<Vec<_>>().join(", ")))
+}
+
+/// A sweep's points.csv, trials.csv and sweep.md written again from its points' folders.
+fn check_sweep(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
+    use crate::sweep::{analyse, breakdown_markdown, breakdowns, markdown, write_points_csv, write_trials_csv, Point, Vary};
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let command = json_str(&json, "command", json_path)?;
+    let no = |key: &str| format!("{}: no {key}", json_path.display());
+    let mut varies = Vec::new();
+    for v in json.get("varies").and_then(|v| v.as_array()).with_context(|| no("varies"))? {
+        let values = v.get("values").and_then(|v| v.as_array()).with_context(|| no("values"))?.clone();
+        varies.push(Vary { path: json_str(v, "path", json_path)?.to_string(), values });
+    }
+    let out = json_path.parent().unwrap_or(Path::new(""));
+    let mut done = Vec::new();
+    for p in json.get("points").and_then(|p| p.as_array()).with_context(|| no("points"))? {
+        let folder = json_str(p, "folder", json_path)?;
+        let values: Vec<(String, serde_json::Value)> =
+            serde_json::from_value(p.get("values").cloned().unwrap_or_default()).with_context(|| no("a point's values"))?;
+        let (manifest, records) = read_complete(&out.join(folder))?;
+        let point =
+            Point { name: json_str(p, "name", json_path)?.to_string(), folder: folder.to_string(), values, config: manifest.config };
+        done.push((point, records));
+    }
+    let rows: Vec<_> = done.iter().flat_map(|(p, r)| analyse(p, r)).collect();
+    let _ = std::fs::remove_dir_all(scratch);
+    std::fs::create_dir_all(scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    write_points_csv(&scratch.join("points.csv"), &rows)?;
+    write_trials_csv(&scratch.join("trials.csv"), &done)?;
+    for file in ["points.csv", "trials.csv"] {
+        if let Some(what) = first_differing_line(&read(&out.join(file))?, &read(&scratch.join(file))?) {
+            return Ok(Some(format!("{file} {what}")));
+        }
+    }
+    let mut derived = markdown(&varies, &rows, command, 0.0);
+    if let (Some(found), [one]) = (breakdowns(&varies, &rows), varies.as_slice()) {
+        derived.push_str(&breakdown_markdown(one, &found));
+    }
+    // From the varied values on (the header's pass time is the run's), up to the figures.
+    let body = |page: &str| -> String {
+        let from = page.find(" Varied: ").unwrap_or(0);
+        let to = page.find("\n![").unwrap_or(page.len()).max(from);
+        page[from..to].trim_end().to_string()
+    };
+    Ok(first_differing_line(&body(&read(&json_path.with_file_name("sweep.md"))?), &body(&derived)))
 }
 
 /// designs.md written again from the designs study and the flexibility experiment beside it.

@@ -116,5 +116,15 @@ fn an_edited_product_page_or_record_is_named() {
     let records = root.join("flexibility/study/to_A/trials.jsonl");
     edit(&records, "\"success\":true,\"reason\":\"inserted\"", "\"success\":false,\"reason\":\"timeout\"");
     assert!(derived(&verify(&root, &base).unwrap()));
+    // A sweep's points.csv, row by row from its points' studies.
+    copy_dir(&repo.join("results/operator-v3/sweeps/latency"), &root.join("latency"));
+    let sweep = |found: &[Finding]| found.iter().any(|f| f.file == "results/latency/sweep.md" && f.check == "derived");
+    assert!(!sweep(&verify(&root, &base).unwrap()), "an untouched sweep verifies");
+    edit(
+        &root.join("latency/points.csv"),
+        "\ntrial.camera_latency_s=0.033,prob-visual-servoing,5,",
+        "\ntrial.camera_latency_s=0.033,prob-visual-servoing,4,",
+    );
+    assert!(sweep(&verify(&root, &base).unwrap()));
     let _ = std::fs::remove_dir_all(&base);
 }
