@@ -15,8 +15,9 @@
 //! | every `sensitivity.md`, `flexibility.md`, `replication.md` and `designs.md` is what the studies its JSON names give (the page written again from their records with the command, wall time and provenance the JSON keeps) | `derived` |
 //! | every sweep's `points.csv` and `trials.csv` byte for byte, and its `sweep.md` from the varied values on (its header's pass time is not kept), are what its points' studies give | `derived` |
 //!
-//! The tuning and calibration pages and the figures quoted in hand-written READMEs are not
-//! checked yet.
+//! | every calibration's evaluations are what their folders' studies give, and `calibration.md` is what the fit gives | `derived` |
+//!
+//! The tuning pages and the figures quoted in hand-written READMEs are not checked yet.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -94,6 +95,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
                 Some("replication.json") => check_replication(&page, base),
                 Some("designs.json") => check_designs(&page, base),
                 Some("sweep.json") => check_sweep(&page, &scratch),
+                Some("calibration.json") => check_calibration(&page),
                 _ => check_flexibility(&page),
             };
             match found {
@@ -108,7 +110,8 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     Ok(findings)
 }
 
-/// Every product's JSON (sensitivity, flexibility, replication, designs, sweep) under `root`, sorted.
+/// Every product's JSON (sensitivity, flexibility, replication, designs, sweep, calibration)
+/// under `root`, sorted.
 fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     let mut stack = vec![root.to_path_buf()];
@@ -118,7 +121,10 @@ fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
             if path.is_dir() {
                 stack.push(path);
             } else if path.file_name().is_some_and(|n| {
-                matches!(n.to_str(), Some("sensitivity.json" | "flexibility.json" | "replication.json" | "designs.json" | "sweep.json"))
+                matches!(
+                    n.to_str(),
+                    Some("sensitivity.json" | "flexibility.json" | "replication.json" | "designs.json" | "sweep.json" | "calibration.json")
+                )
             }) {
                 found.push(path);
             }
@@ -224,6 +230,37 @@ fn flexibility_rows(
         rows.extend(analyse(variant, design.participants, &by_target));
     }
     Ok((design, rows, revisions.into_iter().collect::<Vec<_>>().join(", ")))
+}
+
+/// A calibration's evaluations read again from their folders, and calibration.md from the fit.
+fn check_calibration(json_path: &Path) -> Result<Option<String>> {
+    use crate::calibrate::{markdown, Evaluation, Fit};
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let fit: Fit = serde_json::from_value(json.get("fit").cloned().unwrap_or_default())
+        .with_context(|| format!("{}: not a calibration fit", json_path.display()))?;
+    let out = json_path.parent().unwrap_or(Path::new(""));
+    for e in &fit.evaluations {
+        let (_, records) = read_complete(&out.join(fit.parameter.folder(e.value)))?;
+        let summary = vfbench_report::report::summarise(&[fit.target.condition], &records);
+        let row = summary.first().with_context(|| format!("{}: no {} trials", json_path.display(), fit.target.condition.name()))?;
+        let derived = Evaluation::of(fit.target, e.value, row);
+        if derived != *e {
+            return Ok(Some(format!("the evaluation at {} is not what its folder gives ({derived:?})", e.value)));
+        }
+    }
+    let p = json.get("provenance").with_context(|| format!("{}: no provenance", json_path.display()))?;
+    let provenance = vfbench_study::provenance::Provenance {
+        git_revision: json_str(p, "git_revision", json_path)?.to_string(),
+        git_dirty: p.get("git_dirty").and_then(|v| v.as_bool()).unwrap_or(false),
+        binary_revision: "",
+        command: json_str(p, "command", json_path)?.to_string(),
+        date_utc: json_str(p, "date_utc", json_path)?.to_string(),
+        cpu: json_str(p, "cpu", json_path)?.to_string(),
+        cores: p.get("cores").and_then(|v| v.as_u64()).unwrap_or(0) as usize,
+        vfbench_version: "",
+    };
+    let derived = markdown(&fit, &provenance, json_f64(&json, "wall_time_s", json_path)?);
+    Ok(first_differing_line(&read(&json_path.with_file_name("calibration.md"))?, &derived))
 }
 
 /// A sweep's points.csv, trials.csv and sweep.md written again from its points' folders.
