@@ -16,8 +16,9 @@
 //! | every sweep's `points.csv` and `trials.csv` byte for byte, and its `sweep.md` from the varied values on (its header's pass time is not kept), are what its points' studies give | `derived` |
 //!
 //! | every calibration's evaluations are what their folders' studies give, and `calibration.md` is what the fit gives | `derived` |
+//! | every tuning's search replayed on its evaluations' records (the same proposals, objectives, best), `history.csv` byte for byte and `tune.md` from them and the held-out studies | `derived` |
 //!
-//! The tuning pages and the figures quoted in hand-written READMEs are not checked yet.
+//! The figures quoted in hand-written READMEs are not checked yet.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -96,6 +97,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
                 Some("designs.json") => check_designs(&page, base),
                 Some("sweep.json") => check_sweep(&page, &scratch),
                 Some("calibration.json") => check_calibration(&page),
+                Some("tune.json") => check_tune(&page, &scratch),
                 _ => check_flexibility(&page),
             };
             match found {
@@ -110,8 +112,8 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     Ok(findings)
 }
 
-/// Every product's JSON (sensitivity, flexibility, replication, designs, sweep, calibration)
-/// under `root`, sorted.
+/// Every product's JSON (sensitivity, flexibility, replication, designs, sweep, calibration,
+/// tuning) under `root`, sorted.
 fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     let mut stack = vec![root.to_path_buf()];
@@ -123,7 +125,15 @@ fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
             } else if path.file_name().is_some_and(|n| {
                 matches!(
                     n.to_str(),
-                    Some("sensitivity.json" | "flexibility.json" | "replication.json" | "designs.json" | "sweep.json" | "calibration.json")
+                    Some(
+                        "sensitivity.json"
+                            | "flexibility.json"
+                            | "replication.json"
+                            | "designs.json"
+                            | "sweep.json"
+                            | "calibration.json"
+                            | "tune.json"
+                    )
                 )
             }) {
                 found.push(path);
@@ -230,6 +240,35 @@ fn flexibility_rows(
         rows.extend(analyse(variant, design.participants, &by_target));
     }
     Ok((design, rows, revisions.into_iter().collect::<Vec<_>>().join(", ")))
+}
+
+/// A tuning's search replayed on the records of its evaluations (each proposal must find its
+/// folder), then history.csv and tune.md written again with the held-out studies.
+fn check_tune(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
+    use crate::tune::{best, held_out, markdown, search, write_history_csv, TuneConfig};
+    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
+    let tuning: TuneConfig = serde_json::from_value(json.get("config").cloned().unwrap_or_default())
+        .with_context(|| format!("{}: not a tuning configuration", json_path.display()))?;
+    let out = json_path.parent().unwrap_or(Path::new(""));
+    let history = search(&tuning, |index, _| Ok(read_complete(&out.join("evals").join(format!("e{index:03}")))?.1))?;
+    let best = best(&history).context("no evaluation")?;
+    let (_, hand) = read_complete(&out.join("held_out/hand_set"))?;
+    let tuned = if best.index == 0 { hand.clone() } else { read_complete(&out.join("held_out/tuned"))?.1 };
+    let rows = held_out(&tuning.held_out, &hand, &tuned);
+    let mut derived = markdown(&tuning, &history, &rows, command, wall_s);
+    if out.join("search.png").exists() {
+        derived.push_str(
+            "\n![search](search.png)\n\n*The objective of every evaluation on the training population (red: the hand-set values), and the best so far.*\n",
+        );
+    }
+    let _ = std::fs::remove_dir_all(scratch);
+    std::fs::create_dir_all(scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    write_history_csv(&scratch.join("history.csv"), &tuning, &history)?;
+    if let Some(what) = first_differing_line(&read(&out.join("history.csv"))?, &read(&scratch.join("history.csv"))?) {
+        return Ok(Some(format!("history.csv {what}")));
+    }
+    Ok(first_differing_line(&read(&json_path.with_file_name("tune.md"))?, &derived))
 }
 
 /// A calibration's evaluations read again from their folders, and calibration.md from the fit.
