@@ -128,3 +128,45 @@ fn an_edited_product_page_or_record_is_named() {
     assert!(sweep(&verify(&root, &base).unwrap()));
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// Every other product page (replication, designs, calibration, tuning) in a copy laid out as
+/// the repository is (their JSON names folders from the repository root): untouched, none is
+/// named; one cell edited in each, each is.
+#[test]
+fn every_product_page_is_written_again_from_its_studies() {
+    let repo = vfbench_sim::repo_root();
+    let base: PathBuf = std::env::temp_dir().join(format!("vfbench-verify-pages-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    for folder in [
+        "results/study",
+        "results/operator-v3/sets",
+        "results/operator-v3/designs",
+        "results/operator-v3/tuning",
+        "results/operator-v3/calibration-sets",
+    ] {
+        copy_dir(&repo.join(folder), &base.join(folder));
+    }
+    let root = base.join("results");
+    let pages = [
+        ("results/operator-v3/sets/replication.md", "| 2 | `206a0f6` | 40/45, 11.0 s |", "| 2 | `206a0f6` | 41/45, 11.0 s |"),
+        ("results/operator-v3/designs/designs.md", "| constant-stiffness | the MoE", "| constant-stiffness | a MoE"),
+        ("results/operator-v3/calibration-sets/calibration.md", "| 3.000 | 40/45 |", "| 3.000 | 39/45 |"),
+        (
+            "results/operator-v3/tuning/tune.md",
+            "| `trial.designs.paper.kappa` | [1e2, 1e5] log |",
+            "| `trial.designs.paper.kappa` | [1e2, 1e6] log |",
+        ),
+    ];
+    let named = |file: &str| verify(&root, &base).unwrap().iter().any(|f| f.file == file && f.check == "derived");
+    for (page, _, _) in pages {
+        assert!(!named(page), "{page} untouched is named");
+    }
+    for (page, from, to) in pages {
+        let path = base.join(page);
+        let committed = std::fs::read_to_string(&path).unwrap();
+        edit(&path, from, to);
+        assert!(named(page), "{page} edited is not named");
+        std::fs::write(&path, committed).unwrap();
+    }
+    let _ = std::fs::remove_dir_all(&base);
+}
