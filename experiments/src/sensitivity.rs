@@ -15,7 +15,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use vfbench_report::report::{fmt, infer, summarise, ConditionSummary};
-use vfbench_report::stats::{cluster_interval, mean};
+use vfbench_report::stats::{cluster_interval, interval_mc_error, mean};
 use vfbench_study::study::{StudyConfig, TrialRecord};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::metrics::Metrics;
@@ -103,8 +103,23 @@ pub struct Difference {
     pub estimate: f64,
     /// 95 % percentile interval over participant resamples.
     pub ci: (f64, f64),
+    /// The Monte-Carlo error of the interval's bounds: their SD over [`MC_REPEATS`] other
+    /// resampling seeds (`stats::interval_mc_error`).
+    pub mc_error: f64,
     pub sign: Sign,
 }
+
+impl Difference {
+    /// A resolved sign whose bound nearest 0 lies within two Monte-Carlo errors of it: another
+    /// resampling seed could leave the interval containing 0.
+    pub fn is_fragile(&self) -> bool {
+        self.sign != Sign::Unresolved && self.ci.0.abs().min(self.ci.1.abs()) < 2.0 * self.mc_error
+    }
+}
+
+/// Resampling seeds besides [`BOOTSTRAP_SEED`] over which a difference's bounds are recomputed
+/// for their Monte-Carlo error.
+pub const MC_REPEATS: usize = 10;
 
 /// One condition's measures with their intervals.
 #[derive(Debug, Clone, Serialize)]
@@ -178,8 +193,10 @@ pub fn analyse(population: &str, folder: &str, git_revision: &str, config: &Stud
         for &b in &conditions[i + 1..] {
             for measure in Measure::ALL {
                 let estimate = of(&all, a, measure) - of(&all, b, measure);
-                let ci = cluster_interval(&clusters, |pick| of(pick, a, measure) - of(pick, b, measure), RESAMPLES, BOOTSTRAP_SEED);
-                differences.push(Difference { a, b, measure, estimate, ci, sign: Sign::of_interval(ci) });
+                let statistic = |pick: &[&(Condition, Metrics)]| of(pick, a, measure) - of(pick, b, measure);
+                let ci = cluster_interval(&clusters, statistic, RESAMPLES, BOOTSTRAP_SEED);
+                let mc_error = interval_mc_error(&clusters, statistic, RESAMPLES, BOOTSTRAP_SEED, MC_REPEATS);
+                differences.push(Difference { a, b, measure, estimate, ci, mc_error, sign: Sign::of_interval(ci) });
             }
         }
     }
@@ -382,7 +399,9 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
          population ran the default study design (15 participants × 3 trials × the three conditions, counterbalanced, \
          and the no-fixture floor) under the same study seed, so its participants have the same seeds and differ only \
          in the ranges they are drawn from (trial/src/operator/population.rs). Intervals: 95 % percentile \
-         bootstrap over participants ({RESAMPLES} resamples, seed {BOOTSTRAP_SEED}).\n",
+         bootstrap over participants ({RESAMPLES} resamples, seed {BOOTSTRAP_SEED}); each difference's interval is \
+         followed by the Monte-Carlo error of its bounds (their SD over {MC_REPEATS} other resampling seeds), and a \
+         resolved sign whose bound nearest 0 is within two of those errors of it is marked fragile.\n",
         wall_s / 60.0
     );
     let _ = writeln!(s, "![sensitivity.png](sensitivity.png)\n\n*Per population, each condition's mean manipulation time and inserted fraction with 95 % bootstrap intervals over participants (hollow: no fixture).*\n");
@@ -439,18 +458,20 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
     let _ = writeln!(s, "\n## Differences with their intervals\n");
     for r in results {
         let _ = writeln!(s, "### {}\n\n`{}` at revision `{}`\n", r.population, r.folder, r.git_revision);
-        let _ = writeln!(s, "| a − b | measure | estimate | 95 % CI |\n|---|---|---:|---:|");
+        let _ = writeln!(s, "| a − b | measure | estimate | 95 % CI | ± MC error | |\n|---|---|---:|---:|---:|---|");
         for d in &r.differences {
             let dec = if matches!(d.measure, Measure::Success | Measure::Jams) { 2 } else { 1 };
             let _ = writeln!(
                 s,
-                "| {} − {} | {} | {} | [{}, {}] |",
+                "| {} − {} | {} | {} | [{}, {}] | {} | {} |",
                 d.a.name(),
                 d.b.name(),
                 d.measure.name(),
                 fmt(d.estimate, dec),
                 fmt(d.ci.0, dec),
-                fmt(d.ci.1, dec)
+                fmt(d.ci.1, dec),
+                fmt(d.mc_error, dec + 1),
+                if d.is_fragile() { "fragile" } else { "" }
             );
         }
         let _ = writeln!(s);
@@ -461,6 +482,23 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_sign_is_fragile_when_its_bound_is_within_two_mc_errors_of_zero() {
+        let d = |ci: (f64, f64), mc_error: f64| Difference {
+            a: Condition::ProbMultiModal,
+            b: Condition::NoFixture,
+            measure: Measure::Time,
+            estimate: (ci.0 + ci.1) / 2.0,
+            ci,
+            mc_error,
+            sign: Sign::of_interval(ci),
+        };
+        assert!(d((0.1, 5.0), 0.1).is_fragile(), "0.1 from 0 with an error of 0.1");
+        assert!(!d((0.3, 5.0), 0.1).is_fragile(), "three errors from 0");
+        assert!(d((-5.0, -0.15), 0.1).is_fragile(), "the upper bound of a negative difference");
+        assert!(!d((-1.0, 1.0), 5.0).is_fragile(), "an unresolved sign is not fragile");
+    }
 
     #[test]
     fn verdicts_follow_the_signs() {

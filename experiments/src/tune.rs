@@ -36,6 +36,7 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+pub use crate::sensitivity::MC_REPEATS;
 use crate::sensitivity::{Measure, BOOTSTRAP_SEED};
 use vfbench_report::report::{fmt, fmt_interval};
 use vfbench_report::stats::{cluster_interval, interval_mc_error};
@@ -374,8 +375,6 @@ pub fn best(history: &[Evaluation]) -> Option<&Evaluation> {
 /// Participant resamples of the held-out intervals: enough that their bounds move by a small
 /// fraction of the interval across resampling seeds (the Monte-Carlo error beside each).
 pub const HELD_OUT_RESAMPLES: usize = 10_000;
-/// Other resampling seeds over which a bound's Monte-Carlo error is measured.
-pub const MC_REPEATS: usize = 10;
 
 /// One measure on the held-out population: hand-set, tuned and tuned − hand-set, each with its
 /// 95 % interval over participant resamples (the two share participants and trial seeds, so the
