@@ -117,7 +117,8 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
     let _ = writeln!(s, "## Each design against the paper's\n");
     let _ = writeln!(
         s,
-        "Design − reference, estimate [95 % CI]; **bold** where the interval excludes 0.\n\n| design | reference | time s | effort N·s | jams / trial | inserted fraction |\n|---|---|---:|---:|---:|---:|"
+        "Design − reference, estimate [95 % CI] ± the Monte-Carlo error of its bounds (their SD over other resampling \
+         seeds); **bold** where the interval excludes 0, *fragile* where it does so by less than two of those errors.\n\n| design | reference | time s | effort N·s | jams / trial | inserted fraction |\n|---|---|---:|---:|---:|---:|"
     );
     for reference in REFERENCES {
         for row in &c.study.summary {
@@ -128,18 +129,16 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
             let cells: Vec<String> = Measure::ALL
                 .iter()
                 .map(|&m| {
-                    let (estimate, ci) = match (c.study.difference(d, reference, m), c.study.difference(reference, d, m)) {
-                        (Some(x), _) => (x.estimate, x.ci),
-                        (None, Some(x)) => (-x.estimate, (-x.ci.1, -x.ci.0)),
+                    let (estimate, ci, x) = match (c.study.difference(d, reference, m), c.study.difference(reference, d, m)) {
+                        (Some(x), _) => (x.estimate, x.ci, x),
+                        (None, Some(x)) => (-x.estimate, (-x.ci.1, -x.ci.0), x),
                         (None, None) => return "–".into(),
                     };
                     let dec = if matches!(m, Measure::Success | Measure::Jams) { 2 } else { 1 };
                     let text = format!("{} [{}, {}]", fmt(estimate, dec), fmt(ci.0, dec), fmt(ci.1, dec));
-                    if ci.0 > 0.0 || ci.1 < 0.0 {
-                        format!("**{text}**")
-                    } else {
-                        text
-                    }
+                    let text = if ci.0 > 0.0 || ci.1 < 0.0 { format!("**{text}**") } else { text };
+                    let fragile = if x.is_fragile() { " *fragile*" } else { "" };
+                    format!("{text} ±{}{fragile}", fmt(x.mc_error, dec + 1))
                 })
                 .collect();
             let _ = writeln!(s, "| {} | {} | {} |", d.name(), reference.name(), cells.join(" | "));
