@@ -40,6 +40,11 @@ impl FolderPasses {
 
 /// Every folder under `root` (recursively) that holds a study.json, sorted by path.
 pub fn study_folders(root: &Path) -> Result<Vec<PathBuf>> {
+    Ok(files_named(root, &["study.json"])?.into_iter().filter_map(|f| f.parent().map(Path::to_path_buf)).collect())
+}
+
+/// Every file under `root` (recursively) whose name is one of `names`, sorted by path.
+pub fn files_named(root: &Path, names: &[&str]) -> Result<Vec<PathBuf>> {
     let mut found = Vec::new();
     let mut stack = vec![root.to_path_buf()];
     while let Some(dir) = stack.pop() {
@@ -48,8 +53,8 @@ pub fn study_folders(root: &Path) -> Result<Vec<PathBuf>> {
             let path = entry?.path();
             if path.is_dir() {
                 stack.push(path);
-            } else if path.file_name().is_some_and(|n| n == "study.json") {
-                found.push(dir.clone());
+            } else if path.file_name().and_then(|n| n.to_str()).is_some_and(|n| names.contains(&n)) {
+                found.push(path);
             }
         }
     }

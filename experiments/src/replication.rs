@@ -17,7 +17,7 @@ use serde::Serialize;
 
 use vfbench_report::report::{study_inferences, summarise, ConditionSummary, Inference};
 use vfbench_report::stats::proportion::{wilson_interval, Z_95};
-use vfbench_study::study::{read_records, StudyConfig, StudyManifest};
+use vfbench_study::study::{read_complete, StudyConfig};
 
 /// The level the tests are counted at.
 pub const ALPHA: f64 = 0.05;
@@ -48,15 +48,7 @@ pub struct Power {
 
 /// Reads one complete study folder (its manifest and every planned trial's record).
 pub fn read_replication(folder: &Path) -> Result<(StudyConfig, Replication)> {
-    let manifest = StudyManifest::read(&folder.join("study.json"))?;
-    let done = read_records(&folder.join("trials.jsonl"))?;
-    let mut records = Vec::with_capacity(manifest.plan.len());
-    for p in &manifest.plan {
-        match done.get(&p.id) {
-            Some(r) => records.push(r.clone()),
-            None => bail!("{}: the study is not complete (no record of {})", folder.display(), p.id),
-        }
-    }
+    let (manifest, records) = read_complete(folder)?;
     let config = manifest.config;
     let replication = Replication {
         folder: folder.display().to_string(),

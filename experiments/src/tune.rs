@@ -376,6 +376,10 @@ pub fn best(history: &[Evaluation]) -> Option<&Evaluation> {
 /// fraction of the interval across resampling seeds (the Monte-Carlo error beside each).
 pub const HELD_OUT_RESAMPLES: usize = 10_000;
 
+/// What tune.md shows of search.png (appended when the figure was drawn).
+pub const SEARCH_FIGURE_MD: &str =
+    "\n![search](search.png)\n\n*The objective of every evaluation on the training population (red: the hand-set values), and the best so far.*\n";
+
 /// One measure on the held-out population: hand-set, tuned and tuned − hand-set, each with its
 /// 95 % interval over participant resamples (the two share participants and trial seeds, so the
 /// difference is paired) and the Monte-Carlo error of that interval's bounds.

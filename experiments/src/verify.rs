@@ -25,7 +25,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use vfbench_study::study::{read_records, StudyManifest};
+use vfbench_study::study::{read_complete, read_records, StudyManifest};
 
 /// The file listing the folders whose records cannot show that committed code made them (a
 /// dirty tree, a binary of another revision or none recorded, a reused source since removed),
@@ -50,8 +50,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     let scratch = std::env::temp_dir().join(format!("vfbench-verify-{}", std::process::id()));
     for folder in crate::passes::study_folders(root)? {
         let name = folder.strip_prefix(base).unwrap_or(&folder).display().to_string();
-        check_folder(&folder, &name, &scratch, &mut findings)?;
-        if StudyManifest::read(&folder.join("study.json")).is_err() {
+        if !check_folder(&folder, &name, &scratch, &mut findings)? {
             continue;
         }
         let passes = crate::passes::folder_passes(&folder, base, name.clone())?;
@@ -89,7 +88,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     // The products' pages, only over complete folders (reading an incomplete one is a finding
     // already, and the product's own code is not run on it).
     if !findings.iter().any(|f| f.check == "incomplete") {
-        for page in product_pages(root)? {
+        for page in crate::passes::files_named(root, &PRODUCT_PAGES)? {
             let name = page.strip_prefix(base).unwrap_or(&page).display().to_string();
             let found = match page.file_name().and_then(|n| n.to_str()) {
                 Some("sensitivity.json") => check_sensitivity(&page, base),
@@ -98,7 +97,8 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
                 Some("sweep.json") => check_sweep(&page, &scratch),
                 Some("calibration.json") => check_calibration(&page),
                 Some("tune.json") => check_tune(&page, &scratch),
-                _ => check_flexibility(&page),
+                Some("flexibility.json") => check_flexibility(&page),
+                other => anyhow::bail!("{}: no check for {other:?}", page.display()),
             };
             match found {
                 Ok(Some(what)) => findings.push(Finding { file: name.replace(".json", ".md"), check: "derived", what }),
@@ -112,48 +112,12 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     Ok(findings)
 }
 
-/// Every product's JSON (sensitivity, flexibility, replication, designs, sweep, calibration,
-/// tuning) under `root`, sorted.
-fn product_pages(root: &Path) -> Result<Vec<PathBuf>> {
-    let mut found = Vec::new();
-    let mut stack = vec![root.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).with_context(|| format!("reading {}", dir.display()))? {
-            let path = entry?.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.file_name().is_some_and(|n| {
-                matches!(
-                    n.to_str(),
-                    Some(
-                        "sensitivity.json"
-                            | "flexibility.json"
-                            | "replication.json"
-                            | "designs.json"
-                            | "sweep.json"
-                            | "calibration.json"
-                            | "tune.json"
-                    )
-                )
-            }) {
-                found.push(path);
-            }
-        }
-    }
-    found.sort();
-    Ok(found)
-}
+/// The product pages' JSON files, each written beside its page (the page's name with .md).
+const PRODUCT_PAGES: [&str; 7] =
+    ["sensitivity.json", "flexibility.json", "replication.json", "designs.json", "sweep.json", "calibration.json", "tune.json"];
 
-/// A complete study folder's manifest and its records in plan order.
-fn read_complete(folder: &Path) -> Result<(StudyManifest, Vec<vfbench_study::study::TrialRecord>)> {
-    let manifest = StudyManifest::read(&folder.join("study.json"))?;
-    let done = read_records(&folder.join("trials.jsonl"))?;
-    let records = manifest
-        .plan
-        .iter()
-        .map(|p| done.get(&p.id).cloned().with_context(|| format!("{}: no record of {}", folder.display(), p.id)))
-        .collect::<Result<Vec<_>>>()?;
-    Ok((manifest, records))
+fn read_json(path: &Path) -> Result<serde_json::Value> {
+    serde_json::from_str(&read(path)?).with_context(|| format!("{}: not JSON", path.display()))
 }
 
 fn json_str<'a>(json: &'a serde_json::Value, key: &str, path: &Path) -> Result<&'a str> {
@@ -164,8 +128,9 @@ fn json_f64(json: &serde_json::Value, key: &str, path: &Path) -> Result<f64> {
     json.get(key).and_then(|v| v.as_f64()).with_context(|| format!("{}: no {key}", path.display()))
 }
 
-/// The first line where two pages differ, or None.
-fn first_differing_line(committed: &str, derived: &str) -> Option<String> {
+/// The first line where a committed page differs from the one derived again (from what `source`
+/// names), or None.
+fn first_differing_line(committed: &str, derived: &str, source: &str) -> Option<String> {
     if committed == derived {
         return None;
     }
@@ -174,12 +139,12 @@ fn first_differing_line(committed: &str, derived: &str) -> Option<String> {
         .zip(derived.lines())
         .position(|(a, b)| a != b)
         .unwrap_or_else(|| committed.lines().count().min(derived.lines().count()));
-    Some(format!("differs from what its studies give at line {}: {:.120}", line + 1, committed.lines().nth(line).unwrap_or("(end)")))
+    Some(format!("differs from what {source} at line {}: {:.120}", line + 1, committed.lines().nth(line).unwrap_or("(end)")))
 }
 
 /// sensitivity.md written again from the population folders sensitivity.json names.
 fn check_sensitivity(json_path: &Path, base: &Path) -> Result<Option<String>> {
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let json = read_json(json_path)?;
     let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
     let mut results = Vec::new();
     for p in json.get("populations").and_then(|p| p.as_array()).with_context(|| format!("{}: no populations", json_path.display()))? {
@@ -188,13 +153,13 @@ fn check_sensitivity(json_path: &Path, base: &Path) -> Result<Option<String>> {
         results.push(crate::sensitivity::analyse(name, folder, &manifest.git_revision, &manifest.config, &records));
     }
     let derived = crate::sensitivity::markdown(&results, command, wall_s);
-    Ok(first_differing_line(&read(&json_path.with_file_name("sensitivity.md"))?, &derived))
+    Ok(first_differing_line(&read(&json_path.with_file_name("sensitivity.md"))?, &derived, "its studies give"))
 }
 
 /// replication.md written again from the study folders replication.json names.
 fn check_replication(json_path: &Path, base: &Path) -> Result<Option<String>> {
     use crate::replication::{markdown, powers, read_replication};
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let json = read_json(json_path)?;
     let command = json_str(&json, "command", json_path)?;
     let mut replications = Vec::new();
     for r in json.get("replications").and_then(|r| r.as_array()).with_context(|| format!("{}: no replications", json_path.display()))? {
@@ -216,7 +181,7 @@ fn check_replication(json_path: &Path, base: &Path) -> Result<Option<String>> {
             json_str(&json, "date_utc", json_path)?
         ),
     };
-    Ok(first_differing_line(&read(&json_path.with_file_name("replication.md"))?, &derived))
+    Ok(first_differing_line(&read(&json_path.with_file_name("replication.md"))?, &derived, "its studies give"))
 }
 
 /// The flexibility experiment's design (from its JSON) and its rows and revisions, read again
@@ -246,7 +211,7 @@ fn flexibility_rows(
 /// folder), then history.csv and tune.md written again with the held-out studies.
 fn check_tune(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
     use crate::tune::{best, held_out, markdown, search, write_history_csv, TuneConfig};
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let json = read_json(json_path)?;
     let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
     let tuning: TuneConfig = serde_json::from_value(json.get("config").cloned().unwrap_or_default())
         .with_context(|| format!("{}: not a tuning configuration", json_path.display()))?;
@@ -258,23 +223,21 @@ fn check_tune(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
     let rows = held_out(&tuning.held_out, &hand, &tuned);
     let mut derived = markdown(&tuning, &history, &rows, command, wall_s);
     if out.join("search.png").exists() {
-        derived.push_str(
-            "\n![search](search.png)\n\n*The objective of every evaluation on the training population (red: the hand-set values), and the best so far.*\n",
-        );
+        derived.push_str(crate::tune::SEARCH_FIGURE_MD);
     }
     let _ = std::fs::remove_dir_all(scratch);
     std::fs::create_dir_all(scratch).with_context(|| format!("creating {}", scratch.display()))?;
     write_history_csv(&scratch.join("history.csv"), &tuning, &history)?;
-    if let Some(what) = first_differing_line(&read(&out.join("history.csv"))?, &read(&scratch.join("history.csv"))?) {
+    if let Some(what) = first_differing_line(&read(&out.join("history.csv"))?, &read(&scratch.join("history.csv"))?, "its studies give") {
         return Ok(Some(format!("history.csv {what}")));
     }
-    Ok(first_differing_line(&read(&json_path.with_file_name("tune.md"))?, &derived))
+    Ok(first_differing_line(&read(&json_path.with_file_name("tune.md"))?, &derived, "its studies give"))
 }
 
 /// A calibration's evaluations read again from their folders, and calibration.md from the fit.
 fn check_calibration(json_path: &Path) -> Result<Option<String>> {
     use crate::calibrate::{markdown, Evaluation, Fit};
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let json = read_json(json_path)?;
     let fit: Fit = serde_json::from_value(json.get("fit").cloned().unwrap_or_default())
         .with_context(|| format!("{}: not a calibration fit", json_path.display()))?;
     let out = json_path.parent().unwrap_or(Path::new(""));
@@ -299,13 +262,13 @@ fn check_calibration(json_path: &Path) -> Result<Option<String>> {
         vfbench_version: "",
     };
     let derived = markdown(&fit, &provenance, json_f64(&json, "wall_time_s", json_path)?);
-    Ok(first_differing_line(&read(&json_path.with_file_name("calibration.md"))?, &derived))
+    Ok(first_differing_line(&read(&json_path.with_file_name("calibration.md"))?, &derived, "its studies give"))
 }
 
 /// A sweep's points.csv, trials.csv and sweep.md written again from its points' folders.
 fn check_sweep(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
     use crate::sweep::{analyse, breakdown_markdown, breakdowns, markdown, write_points_csv, write_trials_csv, Point, Vary};
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let json = read_json(json_path)?;
     let command = json_str(&json, "command", json_path)?;
     let no = |key: &str| format!("{}: no {key}", json_path.display());
     let mut varies = Vec::new();
@@ -330,7 +293,7 @@ fn check_sweep(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
     write_points_csv(&scratch.join("points.csv"), &rows)?;
     write_trials_csv(&scratch.join("trials.csv"), &done)?;
     for file in ["points.csv", "trials.csv"] {
-        if let Some(what) = first_differing_line(&read(&out.join(file))?, &read(&scratch.join(file))?) {
+        if let Some(what) = first_differing_line(&read(&out.join(file))?, &read(&scratch.join(file))?, "its studies give") {
             return Ok(Some(format!("{file} {what}")));
         }
     }
@@ -344,12 +307,12 @@ fn check_sweep(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
         let to = page.find("\n![").unwrap_or(page.len()).max(from);
         page[from..to].trim_end().to_string()
     };
-    Ok(first_differing_line(&body(&read(&json_path.with_file_name("sweep.md"))?), &body(&derived)))
+    Ok(first_differing_line(&body(&read(&json_path.with_file_name("sweep.md"))?), &body(&derived), "its studies give"))
 }
 
 /// designs.md written again from the designs study and the flexibility experiment beside it.
 fn check_designs(json_path: &Path, base: &Path) -> Result<Option<String>> {
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let json = read_json(json_path)?;
     let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
     let comparison = json.get("comparison").with_context(|| format!("{}: no comparison", json_path.display()))?;
     let study = comparison.get("study").with_context(|| format!("{}: no study", json_path.display()))?;
@@ -359,8 +322,7 @@ fn check_designs(json_path: &Path, base: &Path) -> Result<Option<String>> {
     let has_flexibility = comparison.get("flexibility").and_then(|f| f.as_array()).is_some_and(|f| !f.is_empty());
     let flexibility = if has_flexibility {
         let flex_json_path = json_path.with_file_name("flexibility").join("flexibility.json");
-        let flex_json: serde_json::Value =
-            serde_json::from_str(&read(&flex_json_path)?).with_context(|| format!("{}: not JSON", flex_json_path.display()))?;
+        let flex_json = read_json(&flex_json_path)?;
         flexibility_rows(&flex_json_path, &flex_json)?.1
     } else {
         Vec::new()
@@ -370,17 +332,17 @@ fn check_designs(json_path: &Path, base: &Path) -> Result<Option<String>> {
         flexibility,
     };
     let derived = crate::comparison::markdown(&comparison, command, wall_s);
-    Ok(first_differing_line(&read(&json_path.with_file_name("designs.md"))?, &derived))
+    Ok(first_differing_line(&read(&json_path.with_file_name("designs.md"))?, &derived, "its studies give"))
 }
 
 /// flexibility.md written again from the study folders beside flexibility.json.
 fn check_flexibility(json_path: &Path) -> Result<Option<String>> {
     use crate::flexibility::markdown;
-    let json: serde_json::Value = serde_json::from_str(&read(json_path)?).with_context(|| format!("{}: not JSON", json_path.display()))?;
+    let json = read_json(json_path)?;
     let (command, wall_s) = (json_str(&json, "command", json_path)?, json_f64(&json, "wall_time_s", json_path)?);
     let (design, rows, revision) = flexibility_rows(json_path, &json)?;
     let derived = markdown(&design, &rows, command, &revision, wall_s);
-    Ok(first_differing_line(&read(&json_path.with_file_name("flexibility.md"))?, &derived))
+    Ok(first_differing_line(&read(&json_path.with_file_name("flexibility.md"))?, &derived, "its studies give"))
 }
 
 /// The folders named in the first column of ROOT/provenance-exceptions.md's table (none without the file).
@@ -411,7 +373,9 @@ fn report_body(text: &str) -> &str {
     &text[start..end]
 }
 
-fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Finding>) -> Result<()> {
+/// The study folder's own checks; false when its manifest does not read (nothing else of it is
+/// checked then).
+fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Finding>) -> Result<bool> {
     let mut push = |file: &str, check: &'static str, what: String| {
         findings.push(Finding { file: if file.is_empty() { name.to_string() } else { format!("{name}/{file}") }, check, what })
     };
@@ -419,14 +383,14 @@ fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Fi
         Ok(m) => m,
         Err(e) => {
             push("study.json", "incomplete", format!("{e:#}"));
-            return Ok(());
+            return Ok(false);
         }
     };
     for path in outside_paths(&manifest.command) {
         push("study.json", "path", format!("the command names `{path}`, outside the repository"));
     }
     if manifest.shard.is_some() {
-        return Ok(());
+        return Ok(true);
     }
     let done = read_records(&folder.join("trials.jsonl"))?;
     let mut records = Vec::with_capacity(manifest.plan.len());
@@ -438,7 +402,7 @@ fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Fi
         }
     }
     if records.len() < manifest.plan.len() || !folder.join("report.md").exists() {
-        return Ok(());
+        return Ok(true);
     }
     // The outputs written again from the records into a scratch folder, then compared.
     let _ = std::fs::remove_dir_all(scratch);
@@ -449,18 +413,13 @@ fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Fi
         if !committed.exists() {
             continue;
         }
-        let (a, b) = (read(&committed)?, read(&scratch.join(file))?);
-        if a != b {
-            let line = a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or_else(|| a.lines().count().min(b.lines().count()));
-            push(file, "derived", format!("differs from what the records give, first at line {}", line + 1));
+        if let Some(what) = first_differing_line(&read(&committed)?, &read(&scratch.join(file))?, "the records give") {
+            push(file, "derived", what);
         }
     }
     let (committed, derived) = (read(&folder.join("report.md"))?, read(&scratch.join("report.md"))?);
-    let (a, b) = (report_body(&committed), report_body(&derived));
-    if a != b {
-        let line = a.lines().zip(b.lines()).position(|(x, y)| x != y).unwrap_or_else(|| a.lines().count().min(b.lines().count()));
-        let shown = a.lines().nth(line).unwrap_or("(end)");
-        push("report.md", "derived", format!("differs from what the records give at line {} of Table I on: {:.120}", line + 1, shown));
+    if let Some(what) = first_differing_line(report_body(&committed), report_body(&derived), "the records give") {
+        push("report.md", "derived", format!("from Table I on, {what}"));
     }
     let header = format!("Command: `{}` — revision `{}`", manifest.command, manifest.git_revision);
     if !committed.contains(&header) {
@@ -471,7 +430,7 @@ fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Fi
             push("report.md", "derived", format!("shows {}, which is not there", figure.display()));
         }
     }
-    Ok(())
+    Ok(true)
 }
 
 /// The files a report's figure section shows (`![name](file)`).

@@ -28,6 +28,13 @@ fn edit(path: &Path, from: &str, to: &str) {
     std::fs::write(path, text.replacen(from, to, 1)).unwrap();
 }
 
+/// An empty folder of this test under the temporary folder: the base a copied results/ lies in.
+fn fresh_base(test: &str) -> PathBuf {
+    let base = std::env::temp_dir().join(format!("vfbench-verify-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    base
+}
+
 fn checks(findings: &[Finding]) -> Vec<(String, &'static str)> {
     findings.iter().map(|f| (f.file.clone(), f.check)).collect()
 }
@@ -42,8 +49,7 @@ fn the_committed_results_verify() {
 #[test]
 fn an_edited_copy_is_refused_naming_the_file() {
     let repo = vfbench_sim::repo_root();
-    let base: PathBuf = std::env::temp_dir().join(format!("vfbench-verify-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
+    let base = fresh_base("test");
     let root = base.join("results");
     // Two copies of the default study (complete, clean); the second is edited into one that
     // reuses a record of the first.
@@ -100,8 +106,7 @@ fn an_edited_copy_is_refused_naming_the_file() {
 #[test]
 fn an_edited_product_page_or_record_is_named() {
     let repo = vfbench_sim::repo_root();
-    let base: PathBuf = std::env::temp_dir().join(format!("vfbench-verify-products-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
+    let base = fresh_base("products");
     let root = base.join("results");
     copy_dir(&repo.join("results/operator-v3/flexibility"), &root.join("flexibility"));
     let derived = |found: &[Finding]| found.iter().any(|f| f.file == "results/flexibility/flexibility.md" && f.check == "derived");
@@ -135,8 +140,7 @@ fn an_edited_product_page_or_record_is_named() {
 #[test]
 fn every_product_page_is_written_again_from_its_studies() {
     let repo = vfbench_sim::repo_root();
-    let base: PathBuf = std::env::temp_dir().join(format!("vfbench-verify-pages-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
+    let base = fresh_base("pages");
     for folder in [
         "results/study",
         "results/operator-v3/sets",

@@ -188,7 +188,7 @@ impl StudyManifest {
         let mut value: serde_json::Value = serde_json::from_str(text).context("not JSON")?;
         let format = value.get("format").and_then(|f| f.as_u64());
         match format {
-            Some(3) => {}
+            Some(f) if f == u64::from(RECORD_FORMAT) => {}
             Some(2) => {
                 let Some(config) = value.get_mut("config").and_then(|c| c.as_object_mut()) else {
                     bail!("a format-2 manifest without a config object");
@@ -213,11 +213,21 @@ impl StudyManifest {
         }
         Ok(serde_json::from_value(value)?)
     }
+}
 
-    /// Whether this vfbench reads records of the manifest's format.
-    pub fn is_readable(&self) -> bool {
-        READABLE_FORMATS.contains(&self.format)
-    }
+/// A complete study folder: its manifest and every planned trial's record, in plan order (an
+/// error naming the first planned trial without a record).
+pub fn read_complete(folder: &Path) -> Result<(StudyManifest, Vec<TrialRecord>)> {
+    let manifest = StudyManifest::read(&folder.join("study.json"))?;
+    let done = read_records(&folder.join("trials.jsonl"))?;
+    let records = manifest
+        .plan
+        .iter()
+        .map(|p| {
+            done.get(&p.id).cloned().with_context(|| format!("{}: the study is not complete (no record of {})", folder.display(), p.id))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((manifest, records))
 }
 
 /// Where a trial's forces are kept: `OUT/forces/ID.json`.

@@ -56,9 +56,7 @@ pub fn execute(batch: &Batch, out: &Path, tuning: &TuneConfig, reuse: Vec<PathBu
     let mut md = markdown(tuning, &history, &rows, &batch.command, wall_s);
     let objectives: Vec<f64> = history.iter().map(|e| e.objective + e.penalty).collect();
     match vfbench_report::figures::search_history(&out.join("search.png"), &objectives) {
-        Ok(()) => md.push_str(
-            "\n![search](search.png)\n\n*The objective of every evaluation on the training population (red: the hand-set values), and the best so far.*\n",
-        ),
+        Ok(()) => md.push_str(crate::tune::SEARCH_FIGURE_MD),
         Err(e) => log::warn!("figure skipped: {e:#}"),
     }
     std::fs::write(out.join("tune.md"), &md)?;
