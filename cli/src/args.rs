@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+use vfbench_trial::files::in_repository;
+
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 
@@ -98,14 +100,14 @@ pub enum Command {
 #[derive(clap::Args)]
 pub struct VerifyArgs {
     /// The folder searched for study folders (recursively), from the repository root.
-    #[arg(default_value = "results")]
+    #[arg(default_value_os_t = in_repository("results"))]
     pub root: PathBuf,
 }
 
 #[derive(clap::Args)]
 pub struct PassesArgs {
     /// The folder searched for study folders (recursively).
-    #[arg(default_value = "results")]
+    #[arg(default_value_os_t = in_repository("results"))]
     pub root: PathBuf,
     /// Also write the table to this file.
     #[arg(long)]
@@ -137,7 +139,7 @@ pub struct RenderArgs {
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// Output folder.
-    #[arg(long, default_value = "results/bench")]
+    #[arg(long, default_value_os_t = in_repository("results/bench"))]
     pub out: PathBuf,
     /// Fewer repetitions (smoke run; figures are noisier).
     #[arg(long)]
@@ -162,7 +164,7 @@ pub struct StudyArgs {
     /// Smoke run: 3 participants, 1 trial per condition, 60 s limit.
     #[arg(long)]
     pub quick: bool,
-    #[arg(long, default_value = "results/study")]
+    #[arg(long, default_value_os_t = in_repository("results/study"))]
     pub out: PathBuf,
     /// Skip the figures.
     #[arg(long)]
@@ -273,7 +275,7 @@ pub struct TrainFixtureArgs {
 
 #[derive(clap::Args)]
 pub struct EvalDetectorArgs {
-    #[arg(long, default_value = "results/detector")]
+    #[arg(long, default_value_os_t = in_repository("results/detector"))]
     pub out: PathBuf,
     /// A smaller grid (smoke run).
     #[arg(long)]
@@ -289,7 +291,7 @@ pub struct BenchLoopArgs {
     /// Trials (seeds 1..=N).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
     pub trials: u64,
-    #[arg(long, default_value = "results/bench")]
+    #[arg(long, default_value_os_t = in_repository("results/bench"))]
     pub out: PathBuf,
     /// CAM1 image size in pixels, e.g. 320x240 (at most 640x480).
     #[arg(long = "camera-size-px", visible_alias = "camera-size", default_value = "640x480", value_parser = parse_size)]
@@ -326,7 +328,7 @@ pub struct MergeArgs {
 #[derive(clap::Args)]
 pub struct CalibrateArgs {
     /// Default: the default study's calibration (operator v3 with the five fixture sets).
-    #[arg(long, default_value = "results/operator-v3/calibration-sets")]
+    #[arg(long, default_value_os_t = in_repository("results/operator-v3/calibration-sets"))]
     pub out: PathBuf,
     /// The first two values tried of the parameter (b in s/bit, or the look dwell in s).
     /// Default: around the look dwell fitted with the committed fixture pair (3.664 s,
@@ -354,14 +356,14 @@ pub struct ReplicationArgs {
 
 #[derive(clap::Args)]
 pub struct SensitivityArgs {
-    #[arg(long, default_value = "results/operator-v3/sensitivity")]
+    #[arg(long, default_value_os_t = in_repository("results/operator-v3/sensitivity"))]
     pub out: PathBuf,
     /// Comma-separated populations (trial/src/operator/population.rs).
     #[arg(long, value_delimiter = ',', default_values_t = vfbench_trial::operator::population::NAMES.map(String::from))]
     pub populations: Vec<String>,
     /// The default population's study folder (the committed default study by default); it
     /// must hold --config's study.
-    #[arg(long, default_value = "results/study")]
+    #[arg(long, default_value_os_t = in_repository("results/study"))]
     pub default_study: PathBuf,
     /// The study run under each population (a `vfbench study --config` file; default: the
     /// default study); each population replaces its operator population.
@@ -373,7 +375,7 @@ pub struct SensitivityArgs {
 
 #[derive(clap::Args)]
 pub struct FlexibilityArgs {
-    #[arg(long, default_value = "results/operator-v3/flexibility")]
+    #[arg(long, default_value_os_t = in_repository("results/operator-v3/flexibility"))]
     pub out: PathBuf,
     #[arg(long, default_value_t = 15)]
     pub participants: usize,
@@ -405,14 +407,14 @@ pub struct FlexibilityArgs {
 
 #[derive(clap::Args)]
 pub struct DesignsArgs {
-    #[arg(long, default_value = "results/operator-v3/designs")]
+    #[arg(long, default_value_os_t = in_repository("results/operator-v3/designs"))]
     pub out: PathBuf,
     /// Study folders whose trials stand in for the study's (default: the committed study).
-    #[arg(long, value_delimiter = ',', default_values_os_t = [PathBuf::from("results/study")])]
+    #[arg(long, value_delimiter = ',', default_values_os_t = [in_repository("results/study")])]
     pub reuse_study: Vec<PathBuf>,
     /// Study folders whose trials stand in for the flexibility experiment's (default: the
     /// committed experiment's, study settings).
-    #[arg(long, value_delimiter = ',', default_values_os_t = ['A', 'B', 'D'].map(|t| PathBuf::from(format!("results/operator-v3/flexibility/study/to_{t}"))))]
+    #[arg(long, value_delimiter = ',', default_values_os_t = ['A', 'B', 'D'].map(|t| in_repository(format!("results/operator-v3/flexibility/study/to_{t}"))))]
     pub reuse_flexibility: Vec<PathBuf>,
     /// Skip the flexibility experiment.
     #[arg(long)]
@@ -464,11 +466,11 @@ pub struct TuneArgs {
     /// search; missing fields take the defaults: the paper's l, κ, η for P = 2).
     #[arg(long)]
     pub config: Option<PathBuf>,
-    #[arg(long, default_value = "results/operator-v3/tuning")]
+    #[arg(long, default_value_os_t = in_repository("results/operator-v3/tuning"))]
     pub out: PathBuf,
     /// Study folders whose trials stand in for the held-out ones (default: the committed
     /// study, which holds the hand-set values' held-out trials).
-    #[arg(long, value_delimiter = ',', default_value = "results/study")]
+    #[arg(long, value_delimiter = ',', default_values_os_t = [in_repository("results/study")])]
     pub reuse: Vec<PathBuf>,
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,

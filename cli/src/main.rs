@@ -5,7 +5,7 @@
 mod args;
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
@@ -119,7 +119,7 @@ fn gen_models(check: bool) -> Result<String> {
         }
         stale.push(rel);
         if !check {
-            std::fs::write(&path, content).with_context(|| format!("writing {}", path.display()))?;
+            vfbench_trial::files::write_whole(&path, content)?;
             text += &format!("wrote {rel}\n");
         }
     }
@@ -176,15 +176,18 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Tune(a) => commands::tune::execute(&batch(a.threads)?, &a.out, &args::read_tune_config(a.config.as_deref())?, a.reuse)?,
         Command::Passes(a) => {
-            let table = vfbench_experiments::passes::markdown(&vfbench_experiments::passes::collect(&a.root, Path::new(""))?);
+            let root = std::path::absolute(&a.root).with_context(|| format!("resolving {}", a.root.display()))?;
+            let table = vfbench_experiments::passes::markdown(&vfbench_experiments::passes::collect(&root, &vfbench_sim::repo_root())?);
             if let Some(out) = &a.out {
-                std::fs::write(out, &table).with_context(|| format!("writing {}", out.display()))?;
+                vfbench_trial::files::write_whole(out, &table)?;
             }
             table
         }
         Command::Verify(a) => {
-            let findings = vfbench_experiments::verify::verify(&a.root, Path::new(""))?;
-            let folders = vfbench_experiments::passes::study_folders(&a.root)?.len();
+            // Folders are named, and reused sources found, from the repository's root.
+            let root = std::path::absolute(&a.root).with_context(|| format!("resolving {}", a.root.display()))?;
+            let findings = vfbench_experiments::verify::verify(&root, &vfbench_sim::repo_root())?;
+            let folders = vfbench_experiments::passes::study_folders(&root)?.len();
             let text = vfbench_experiments::verify::markdown(&findings, folders);
             if !findings.is_empty() {
                 bail!("{text}");

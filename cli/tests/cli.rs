@@ -103,6 +103,9 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     let huge = tmp("huge.json", r#"{"trial": {"camera": {"blur_sigma_px": 1e9, "noise_sigma": 2}}}"#);
     refused(&["study", "--config", huge.to_str().unwrap()], "camera.blur_sigma_px must be within [0, 20] px");
     refused(&["study", "--config", huge.to_str().unwrap(), "--quick"], "cannot be used with");
+    // Noise past 32 grey levels: each frame's detection would cost a quarter of a second or more.
+    let noisy = tmp("noisy.json", r#"{"trial": {"camera": {"blur_sigma_px": 1.2, "noise_sigma": 64}}}"#);
+    refused(&["study", "--config", noisy.to_str().unwrap()], "camera.noise_sigma must be within [0, 32] grey levels");
     // Operator populations: a name that is not one, a hand-written one with an empty range.
     refused(&["study", "--population", "martian"], "unknown population \"martian\"; the named ones are default, novice");
     refused(&["sensitivity", "--populations", "expert,martian", "--out", "results/never"], "unknown population");
@@ -114,7 +117,7 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     // The flexibility experiment: a switch to the connector one sets out for is no switch.
     refused(&["flexibility", "--to", "A,F", "--out", "results/never"], "switching from F to F is no switch");
     refused(&["flexibility", "--to", "Q", "--out", "results/never"], "unknown connector 'Q'");
-    for p in [list, nested, huge, crowd, v3, bad_dwell, dwell, many_sets, untrained] {
+    for p in [list, nested, huge, noisy, crowd, v3, bad_dwell, dwell, many_sets, untrained] {
         let _ = std::fs::remove_file(p);
     }
 }
@@ -123,11 +126,31 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
 fn an_unwritable_output_folder_is_refused_before_any_work() {
     let file = tmp("not-a-folder", "");
     let out = file.join("sub");
-    for cmd in ["bench", "bench-loop", "eval-detector"] {
+    let o = out.to_str().unwrap();
+    // Every subcommand that writes a folder (merge checks its shards first, and passes and
+    // render write a file, below).
+    let commands: [&[&str]; 11] = [
+        &["bench"],
+        &["bench-loop"],
+        &["eval-detector"],
+        &["study"],
+        &["calibrate"],
+        &["sensitivity"],
+        &["flexibility"],
+        &["designs"],
+        &["sweep", "--vary", "trial.camera_latency_s=0.1"],
+        &["tune"],
+        &["replication", "results/study", "results/operator-v3/sets/seed-2"],
+    ];
+    for cmd in commands {
         let started = std::time::Instant::now();
-        refused(&[cmd, "--out", out.to_str().unwrap()], "cannot create the output folder");
-        assert!(started.elapsed().as_secs_f64() < 5.0, "{cmd} computed before checking --out");
+        let mut args = cmd.to_vec();
+        args.extend(["--out", o]);
+        refused(&args, &format!("error: creating the folder {o}: Not a directory"));
+        assert!(started.elapsed().as_secs_f64() < 5.0, "{cmd:?} computed before checking --out");
     }
+    refused(&["render", "--out", &format!("{o}/x.png")], &format!("error: cannot write {o}/x.png: Not a directory"));
+    refused(&["passes", "--out", &format!("{o}/x.md")], &format!("error: writing {o}/x.md: Not a directory"));
     let _ = std::fs::remove_file(file);
 }
 
@@ -173,4 +196,39 @@ fn the_limit_round_reports_its_figures_and_its_rasteriser() {
         }
         assert!(round.rasteriser.contains(expected), "{setting:?}: {}", round.rasteriser);
     }
+}
+
+#[test]
+fn default_folders_are_the_repositorys_from_any_working_directory() {
+    // Run from an empty folder, the sensitivity analysis reads the committed default study (not
+    // `./results/study`, which would start a 135-trial study) and names it from the repository.
+    let cwd = std::env::temp_dir().join(format!("vfbench-cli-cwd-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&cwd);
+    std::fs::create_dir_all(&cwd).unwrap();
+    let out = cwd.join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_vfbench"))
+        .args(["sensitivity", "--populations", "default", "--out", out.to_str().unwrap()])
+        .current_dir(&cwd)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("sensitivity.json")).unwrap()).unwrap();
+    assert_eq!(json["populations"][0]["folder"], "results/study");
+    let left: Vec<_> = std::fs::read_dir(&cwd).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("out")], "nothing written into the working directory");
+    let _ = std::fs::remove_dir_all(&cwd);
+}
+
+#[test]
+fn a_recordings_folder_that_is_a_file_is_refused_before_the_manifest() {
+    let out = std::env::temp_dir().join(format!("vfbench-cli-rrd-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("rrd"), "in the way").unwrap();
+    let o = out.to_str().unwrap();
+    refused(&["study", "--quick", "--rrd", "p01-multi-modal-r1", "--out", o], &format!("error: creating the folder {o}/rrd: File exists"));
+    let mut left: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    left.sort();
+    assert_eq!(left, [".lock", "rrd"], "nothing written but the lock");
+    let _ = std::fs::remove_dir_all(&out);
 }

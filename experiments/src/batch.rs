@@ -83,7 +83,7 @@ pub fn workers(threads: Option<u16>) -> Result<usize> {
 
 /// Checks that `dir` can be written before any work: creates it and a probe file.
 pub fn ensure_writable(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create the output folder {}", dir.display()))?;
+    vfbench_trial::files::create_dir_all(dir)?;
     // One probe per process: two commands started into one folder at once meet at the
     // study's lock (which names its holder), not at each other's probe.
     let probe = dir.join(format!(".vfbench-write-probe-{}", std::process::id()));
@@ -105,9 +105,9 @@ pub fn check_reuse(folders: &[std::path::PathBuf]) -> Result<()> {
 
 /// Writes a report as `{name}.md` and `{name}.json` into `out`.
 pub fn write_report(out: &Path, name: &str, md: &str, report: &impl serde::Serialize) -> Result<()> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    std::fs::write(out.join(format!("{name}.json")), serde_json::to_string_pretty(report)?)?;
-    std::fs::write(out.join(format!("{name}.md")), md)?;
+    vfbench_trial::files::create_dir_all(out)?;
+    vfbench_trial::files::write_whole(&out.join(format!("{name}.json")), serde_json::to_string_pretty(report)?)?;
+    vfbench_trial::files::write_whole(&out.join(format!("{name}.md")), md)?;
     Ok(())
 }
 

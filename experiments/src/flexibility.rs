@@ -410,8 +410,8 @@ pub fn write_outputs(out: &Path, design: &Design, run: &Run, command: &str, wall
     let md = markdown(design, &run.rows, command, &run.revision, wall_s);
     let json =
         serde_json::json!({ "command": command, "revision": run.revision, "wall_time_s": wall_s, "design": design, "rows": run.rows });
-    std::fs::write(out.join("flexibility.json"), serde_json::to_string_pretty(&json)? + "\n")?;
-    std::fs::write(out.join("flexibility.md"), &md)?;
+    vfbench_trial::files::write_whole(&out.join("flexibility.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    vfbench_trial::files::write_whole(&out.join("flexibility.md"), &md)?;
     write_trials_csv(&out.join("flexibility.csv"), &run.records)?;
     if let Err(e) = figure(&out.join("flexibility.png"), &run.rows) {
         log::warn!("flexibility figure skipped: {e:#}");

@@ -51,7 +51,7 @@ pub fn read_replication(folder: &Path) -> Result<(StudyConfig, Replication)> {
     let (manifest, records) = read_complete(folder)?;
     let config = manifest.config;
     let replication = Replication {
-        folder: folder.display().to_string(),
+        folder: vfbench_trial::files::name_in_repository(folder),
         seed: config.seed,
         git_revision: manifest.git_revision,
         binary_revision: manifest.binary_revision,

@@ -360,15 +360,15 @@ pub fn run(
     command: &str,
 ) -> Result<Vec<(Point, Vec<TrialRecord>)>> {
     let grid = points(base, varies)?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    vfbench_trial::files::create_dir_all(out)?;
     let definition = serde_json::json!({ "command": command, "base": base, "varies": varies, "points": grid });
-    std::fs::write(out.join("sweep.json"), serde_json::to_string_pretty(&definition)? + "\n")?;
+    vfbench_trial::files::write_whole(&out.join("sweep.json"), serde_json::to_string_pretty(&definition)? + "\n")?;
     let mut done = Vec::with_capacity(grid.len());
     for (i, point) in grid.into_iter().enumerate() {
         log::info!("sweep point {}/{}: {}", i + 1, definition["points"].as_array().map(|a| a.len()).unwrap_or(0), point.name);
         let dir = folder(out, &point);
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        std::fs::write(dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
+        vfbench_trial::files::create_dir_all(&dir)?;
+        vfbench_trial::files::write_whole(&dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
         let (_, records) = vfbench_study::study::run_or_read(&point.config, &dir, options, runner, command)?;
         done.push((point, records));
     }
@@ -392,7 +392,7 @@ pub fn merge_shards(base: &StudyConfig, varies: &[Vary], out: &Path, shard_dirs:
             bail!("sweep point {}: the shards were run with another configuration than this sweep's", point.name);
         }
         vfbench_study::merge::write_merged(&dir, &parts, &merged)?;
-        std::fs::write(dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
+        vfbench_trial::files::write_whole(&dir.join("config.json"), serde_json::to_string_pretty(&point.config)? + "\n")?;
         merged_points += 1;
     }
     Ok(merged_points)
@@ -400,7 +400,7 @@ pub fn merge_shards(base: &StudyConfig, varies: &[Vary], out: &Path, shard_dirs:
 
 /// One row per point and condition: each measure's estimate and 95 % interval.
 pub fn write_points_csv(path: &Path, rows: &[PointRow]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["point".to_string(), "condition".into(), "trials".into()];
     for m in ["success", "time_s", "effort_n_s", "jams"] {
         for part in ["", "_ci_low", "_ci_high"] {
@@ -415,8 +415,7 @@ pub fn write_points_csv(path: &Path, rows: &[PointRow]) -> Result<()> {
         }
         w.write_record(&cells)?;
     }
-    w.flush()?;
-    Ok(())
+    Ok(vfbench_trial::files::write_whole(path, w.into_inner()?)?)
 }
 
 /// One row per trial of every point: the point, the trial's plan and its main metrics.

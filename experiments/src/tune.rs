@@ -529,7 +529,7 @@ pub fn markdown(config: &TuneConfig, history: &[Evaluation], rows: &[HeldOutRow]
 
 /// Writes the search history as CSV (one row per evaluation).
 pub fn write_history_csv(path: &Path, config: &TuneConfig, history: &[Evaluation]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = vec!["index".into(), "generation".into()];
     header.extend(config.parameters.iter().map(|p| p.path.clone()));
     header.extend(config.parameters.iter().map(|p| format!("u:{}", p.path)));
@@ -540,11 +540,14 @@ pub fn write_history_csv(path: &Path, config: &TuneConfig, history: &[Evaluation
         row.extend(e.values.iter().map(|v| v.to_string()));
         row.extend(e.unit.iter().map(|v| v.to_string()));
         row.extend([e.trials, e.inserted].map(|v| v.to_string()));
-        row.extend([e.time_mean_s, e.effort_mean_n_s, e.objective, e.penalty].map(|v| v.to_string()));
+        // A value that does not exist (no insertion, no mean time) is an empty cell, as in the
+        // studies' CSVs.
+        row.extend(
+            [e.time_mean_s, e.effort_mean_n_s, e.objective, e.penalty].map(|v| if v.is_nan() { String::new() } else { v.to_string() }),
+        );
         w.write_record(&row)?;
     }
-    w.flush()?;
-    Ok(())
+    Ok(vfbench_trial::files::write_whole(path, w.into_inner()?)?)
 }
 
 #[cfg(test)]
@@ -664,5 +667,30 @@ mod tests {
         assert_eq!(time.hand_set.0, 25.0);
         let success = rows.iter().find(|r| r.measure == Measure::Success).expect("success row");
         assert_eq!(success.difference.0, 0.0);
+    }
+
+    #[test]
+    fn a_mean_that_does_not_exist_is_an_empty_cell_in_the_history() {
+        let c = TuneConfig::default();
+        let n = c.parameters.len();
+        let e = Evaluation {
+            index: 0,
+            generation: 0,
+            unit: vec![0.5; n],
+            values: vec![1.0; n],
+            trials: 3,
+            inserted: 0,
+            time_mean_s: f64::NAN,
+            effort_mean_n_s: 12.5,
+            objective: 120.0,
+            penalty: 0.0,
+        };
+        let path = std::env::temp_dir().join(format!("vfbench-history-{}.csv", std::process::id()));
+        write_history_csv(&path, &c, &[e]).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        let row = text.lines().nth(1).unwrap();
+        assert!(!text.contains("NaN"), "{text}");
+        assert!(row.ends_with(",3,0,,12.5,120,0"), "{row}");
     }
 }

@@ -226,7 +226,7 @@ fn check_tune(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
         derived.push_str(crate::tune::SEARCH_FIGURE_MD);
     }
     let _ = std::fs::remove_dir_all(scratch);
-    std::fs::create_dir_all(scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    vfbench_trial::files::create_dir_all(scratch)?;
     write_history_csv(&scratch.join("history.csv"), &tuning, &history)?;
     if let Some(what) = first_differing_line(&read(&out.join("history.csv"))?, &read(&scratch.join("history.csv"))?, "its studies give") {
         return Ok(Some(format!("history.csv {what}")));
@@ -289,7 +289,7 @@ fn check_sweep(json_path: &Path, scratch: &Path) -> Result<Option<String>> {
     }
     let rows: Vec<_> = done.iter().flat_map(|(p, r)| analyse(p, r)).collect();
     let _ = std::fs::remove_dir_all(scratch);
-    std::fs::create_dir_all(scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    vfbench_trial::files::create_dir_all(scratch)?;
     write_points_csv(&scratch.join("points.csv"), &rows)?;
     write_trials_csv(&scratch.join("trials.csv"), &done)?;
     for file in ["points.csv", "trials.csv"] {
@@ -406,7 +406,7 @@ fn check_folder(folder: &Path, name: &str, scratch: &Path, findings: &mut Vec<Fi
     }
     // The outputs written again from the records into a scratch folder, then compared.
     let _ = std::fs::remove_dir_all(scratch);
-    std::fs::create_dir_all(scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    vfbench_trial::files::create_dir_all(scratch)?;
     vfbench_report::report::write_outputs(scratch, &manifest, &records, 0.0, false)?;
     for file in ["trials.csv", "summary.csv", "report.json"] {
         let committed = folder.join(file);

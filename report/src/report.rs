@@ -34,13 +34,16 @@ pub fn write_outputs(
             Err(e) => log::warn!("figures skipped: {e:#}"),
         }
     }
-    std::fs::write(out.join("report.md"), markdown(manifest, records, &summary, &inferences, wall_s, &figures))?;
+    vfbench_trial::files::write_whole(&out.join("report.md"), markdown(manifest, records, &summary, &inferences, wall_s, &figures))?;
     #[derive(Serialize)]
     struct Report<'a> {
         summary: &'a [ConditionSummary],
         inferences: &'a [Inference],
     }
-    std::fs::write(out.join("report.json"), serde_json::to_string_pretty(&Report { summary: &summary, inferences: &inferences })?)?;
+    vfbench_trial::files::write_whole(
+        &out.join("report.json"),
+        serde_json::to_string_pretty(&Report { summary: &summary, inferences: &inferences })?,
+    )?;
     Ok(summary)
 }
 

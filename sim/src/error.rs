@@ -75,7 +75,7 @@ pub enum RenderError {
 
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {}", path.display())]
     Io { path: PathBuf, source: std::io::Error },
     #[error("PNG encoding of {path} failed: {message}")]
     Encode { path: PathBuf, message: String },

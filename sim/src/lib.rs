@@ -26,9 +26,11 @@ pub use sim::{
     LightColor, LightId, ModelKey, Sim, SimWarning, SiteId, ARM_DOF,
 };
 
-/// Path of the repository root (where `models/` and `scenes/` are), from this crate's manifest.
+/// Path of the repository root (where `models/` and `scenes/` are): the folder above this
+/// crate's manifest, as it was when the binary was built.
 pub fn repo_root() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    let manifest_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest_dir.parent().unwrap_or(manifest_dir).to_path_buf()
 }
 
 /// The default scene, `scenes/cubesat_insertion.xml`.

@@ -167,21 +167,19 @@ pub fn write_merged(out: &Path, shard_dirs: &[PathBuf], merged: &Merged) -> Resu
     if out.join("trials.jsonl").exists() {
         bail!("{} already holds a study; merge into a new folder", out.display());
     }
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    vfbench_trial::files::create_dir_all(out)?;
     let mut text = String::new();
     for r in &merged.records {
         text.push_str(&serde_json::to_string(r)?);
         text.push('\n');
     }
-    std::fs::write(out.join("study.json"), serde_json::to_string_pretty(&merged.manifest)?)?;
-    let tmp = out.join("trials.jsonl.tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, out.join("trials.jsonl"))?;
+    vfbench_trial::files::write_whole(&out.join("study.json"), serde_json::to_string_pretty(&merged.manifest)?)?;
+    vfbench_trial::files::write_whole(&out.join("trials.jsonl"), text)?;
     for dir in shard_dirs {
         for sub in ["forces", "rrd"] {
             let from = dir.join(sub);
             let Ok(entries) = std::fs::read_dir(&from) else { continue };
-            std::fs::create_dir_all(out.join(sub))?;
+            vfbench_trial::files::create_dir_all(&out.join(sub))?;
             for e in entries {
                 let e = e?;
                 std::fs::copy(e.path(), out.join(sub).join(e.file_name())).with_context(|| format!("copying {}", e.path().display()))?;

@@ -235,15 +235,13 @@ pub fn forces_path(out: &Path, id: &str) -> PathBuf {
     out.join("forces").join(format!("{id}.json"))
 }
 
-/// Writes a trial's forces through a temporary file renamed over the final one, so a failed
-/// write (a full disk) leaves no truncated file; every error names its path.
+/// Writes a trial's forces whole ([`vfbench_trial::files::write_whole`]: a failed write, a full
+/// disk, leaves no truncated file); every error names its path.
 pub(crate) fn write_forces(path: &Path, forces: &[ForceSample]) -> Result<()> {
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        vfbench_trial::files::create_dir_all(dir)?;
     }
-    let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, serde_json::to_string(forces)?).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+    Ok(vfbench_trial::files::write_whole(path, serde_json::to_string(forces)?)?)
 }
 
 /// The forces a figure trial kept, if they are there.

@@ -18,6 +18,7 @@ use anyhow::{bail, Context, Result};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::config::{Outputs, TrialConfig};
 use vfbench_trial::episode::TrialResult;
+use vfbench_trial::files::WholeLines;
 
 pub use crate::plan::*;
 pub use crate::record::*;
@@ -143,13 +144,21 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     // A start no trial can take is refused before any file is written, not 135 failed trials.
     vfbench_trial::episode::check_start(&config.trial)?;
     let plan = config.plan();
+    if let Some(warning) = vfbench_trial::cost::study_cost_warning(&config.trial, plan.len(), options.threads) {
+        log::warn!("{warning}");
+    }
     for id in &options.rrd {
         if !plan.iter().any(|p| &p.id == id) {
             bail!("--rrd {id}: no such trial in this study");
         }
     }
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    vfbench_trial::files::create_dir_all(out)?;
     let _lock = StudyLock::acquire(out)?;
+    // The recordings' folder before the manifest: a folder that cannot hold them (a file in the
+    // way) is refused with nothing written but the lock.
+    if !options.rrd.is_empty() {
+        vfbench_trial::files::create_dir_all(&out.join("rrd"))?;
+    }
     let manifest_path = out.join("study.json");
     let records_path = out.join("trials.jsonl");
     if !manifest_path.exists() && records_path.exists() {
@@ -161,7 +170,7 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
     check_or_write_manifest(config, out, options, &plan, command)?;
     let in_shard = |i: usize| options.shard.is_none_or(|s| s.holds(i));
     let mut done = read_own_records(&records_path, &plan, options)?;
-    rewrite_records(out, &records_path, &plan, &done)?;
+    rewrite_records(&records_path, &plan, &done)?;
     let todo: Vec<&PlannedTrial> =
         plan.iter().enumerate().filter(|(i, p)| in_shard(*i) && !done.contains_key(&p.id)).map(|(_, p)| p).collect();
     if !done.is_empty() {
@@ -174,13 +183,11 @@ pub fn run_study(config: &StudyConfig, out: &Path, options: &RunOptions, runner:
             reused.len(),
             options.reuse.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
         );
-        let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
+        let mut file = WholeLines::open(&records_path)?;
         for r in reused {
-            file.write_all((serde_json::to_string(&r)? + "\n").as_bytes())
-                .with_context(|| format!("appending to {}", records_path.display()))?;
+            file.append(&serde_json::to_string(&r)?)?;
             done.insert(r.plan.id.clone(), r);
         }
-        file.flush()?;
     }
     let planned_here = (0..plan.len()).filter(|&i| in_shard(i)).count();
     run_trials(config, out, options, runner, &todo, planned_here, &mut done)?;
@@ -219,7 +226,7 @@ fn check_or_write_manifest(config: &StudyConfig, out: &Path, options: &RunOption
             plan: plan.to_vec(),
             shard: options.shard,
         };
-        std::fs::write(&manifest_path, serde_json::to_string_pretty(&manifest)?)?;
+        vfbench_trial::files::write_whole(&manifest_path, serde_json::to_string_pretty(&manifest)?)?;
     }
     Ok(())
 }
@@ -256,22 +263,17 @@ fn read_own_records(records_path: &Path, plan: &[PlannedTrial], options: &RunOpt
     Ok(done)
 }
 
-/// Rewrites the records file without torn lines before appending: into a temporary file,
-/// renamed over the old one, so an interruption leaves either file whole.
-fn rewrite_records(out: &Path, records_path: &Path, plan: &[PlannedTrial], done: &BTreeMap<String, TrialRecord>) -> Result<()> {
-    {
-        let tmp = out.join("trials.jsonl.tmp");
-        let mut text = String::new();
-        for p in plan {
-            if let Some(r) = done.get(&p.id) {
-                text.push_str(&serde_json::to_string(r)?);
-                text.push('\n');
-            }
+/// Rewrites the records file without torn lines before appending, as a whole
+/// ([`vfbench_trial::files::write_whole`]), so an interruption leaves either file whole.
+fn rewrite_records(records_path: &Path, plan: &[PlannedTrial], done: &BTreeMap<String, TrialRecord>) -> Result<()> {
+    let mut text = String::new();
+    for p in plan {
+        if let Some(r) = done.get(&p.id) {
+            text.push_str(&serde_json::to_string(r)?);
+            text.push('\n');
         }
-        std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-        std::fs::rename(&tmp, records_path).with_context(|| format!("replacing {}", records_path.display()))?;
     }
-    Ok(())
+    Ok(vfbench_trial::files::write_whole(records_path, text)?)
 }
 
 /// Runs `todo` on the options' workers, appending each record to trials.jsonl as it arrives
@@ -291,15 +293,11 @@ fn run_trials(
         rrd_path: options.rrd.contains(&p.id).then(|| out.join("rrd").join(format!("{}.rrd", p.id))),
         ..Outputs::default()
     };
-    if !options.rrd.is_empty() {
-        let rrd = out.join("rrd");
-        std::fs::create_dir_all(&rrd).with_context(|| format!("creating {} for the recordings", rrd.display()))?;
-    }
     let made_by = crate::record::MadeBy::this_run();
     let progress = Progress::new(planned_here, done.len(), options.progress);
     let next = AtomicUsize::new(0);
     let (tx, rx) = std::sync::mpsc::channel::<TrialRecord>();
-    let mut file = std::fs::OpenOptions::new().append(true).open(&records_path)?;
+    let mut file = WholeLines::open(&records_path)?;
     let threads = options.threads.max(1).min(todo.len().max(1));
     std::thread::scope(|scope| -> Result<()> {
         for _ in 0..threads {
@@ -316,10 +314,9 @@ fn run_trials(
         }
         drop(tx);
         for r in rx {
-            // One write per record: a whole line, never interleaved.
-            let line = serde_json::to_string(&r)? + "\n";
-            file.write_all(line.as_bytes()).with_context(|| format!("appending to {}", records_path.display()))?;
-            file.flush().with_context(|| format!("appending to {}", records_path.display()))?;
+            // One write per record: a whole line, never interleaved, cut off again if the disk
+            // is full.
+            file.append(&serde_json::to_string(&r)?)?;
             progress.done(&r);
             done.insert(r.plan.id.clone(), r);
         }
@@ -373,13 +370,13 @@ fn take_reusable<'p>(
         if copy_forces && from.exists() {
             let to = forces_path(out, &p.id);
             if let Some(dir) = to.parent() {
-                std::fs::create_dir_all(dir)?;
+                vfbench_trial::files::create_dir_all(dir)?;
             }
             std::fs::copy(&from, &to).with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
         }
         let mut r = source_record.clone();
         r.plan = p.clone();
-        r.reused_from = Some(source.display().to_string());
+        r.reused_from = Some(vfbench_trial::files::name_in_repository(source));
         reused.push(r);
     }
     Ok((reused, rest))
@@ -452,11 +449,6 @@ impl Progress {
     fn finish(&self) {
         self.bar.finish_and_clear();
     }
-}
-
-/// The output folder of a study by default: results/study.
-pub fn default_out() -> PathBuf {
-    PathBuf::from("results/study")
 }
 
 #[cfg(test)]

@@ -190,7 +190,7 @@ pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
     let (gmm, report) = Gmm::fit(&data, components, &EmSettings::default())?;
     let path = fixture_path_in(&set_dir(root, training.set), target);
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)?;
+        crate::files::create_dir_all(dir)?;
     }
     let header = format!(
         "# trained by `vfbench train-fixture` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}; operators: perception {}, motor {}), DTW to the first, {} points, K = {components}, EM {} iterations, log-likelihood {:.1}\n",
@@ -205,6 +205,6 @@ pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
         report.log_likelihood.len() - 1,
         report.log_likelihood.last().copied().unwrap_or(f64::NAN)
     );
-    std::fs::write(&path, format!("{header}{}", gmm.to_text())).with_context(|| format!("writing {}", path.display()))?;
+    crate::files::write_whole(&path, format!("{header}{}", gmm.to_text()))?;
     Ok(header.trim_start_matches("# ").trim().to_string())
 }

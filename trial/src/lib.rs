@@ -36,17 +36,21 @@
 //! | demonstrations, DTW, the trajectory fixtures' GMMs | V-A | [`demos`] |
 //! | the trajectory fixtures trained on different demonstrations, by set | V-A | [`fixture_sets`] |
 //! | CSV with columns from serde | – | [`table`] |
+//! | results written whole, every I/O error naming its path | – | [`files`] |
 //! | which thread rasterises the renders | – | [`rasteriser`] |
+//! | a trial's wall time estimated from its settings | – | [`cost`] |
 
 pub mod camera;
 pub mod camera_pipeline;
 pub mod condition;
 pub mod config;
 pub mod console;
+pub mod cost;
 pub mod demos;
 pub mod designs;
 pub mod detection;
 pub mod episode;
+pub mod files;
 pub mod fixture_sets;
 pub mod geometry;
 pub mod ik;

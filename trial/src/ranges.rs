@@ -111,7 +111,10 @@ pub const GATING_LENGTH_XY_M: Range = Range::open("trial.gating_length_xy_m", 1.
 pub const FITTS_B_S_PER_BIT: Range = Range::open("trial.calibration.fitts_b_s_per_bit", 10.0, "s/bit");
 pub const LOOK_DWELL_S: Range = Range::closed("trial.calibration.look_dwell_s", 10.0, "s");
 pub const BLUR_SIGMA_PX: Range = Range::closed("trial.camera.blur_sigma_px", 20.0, "px");
-pub const NOISE_SIGMA: Range = Range::closed("trial.camera.noise_sigma", 128.0, "grey levels");
+/// At most 32 grey levels: Algorithm 1 then takes 15 ms per frame, 29 ms with the largest blur
+/// (within one camera period); each doubling past it costs about eightfold (64: 0.27 s per
+/// frame; [`crate::cost`]).
+pub const NOISE_SIGMA: Range = Range::closed("trial.camera.noise_sigma", 32.0, "grey levels");
 pub const BOARD_HEIGHT_ERROR_M: Range = Range::absolute("trial.camera_calibration_error.board_height_m", 0.05, "m");
 pub const CAMERA_POSITION_ERROR_M: Range = Range::absolute("trial.camera_calibration_error.camera_position_m", 0.05, "m");
 pub const CAMERA_ROTATION_ERROR_DEG: Range = Range::absolute("trial.camera_calibration_error.camera_rotation_deg", 10.0, "°");
@@ -225,5 +228,13 @@ mod tests {
         }
         assert_eq!(of("trial.start_offset_xy_m[1]"), Some(START_OFFSET_XY_M));
         assert_eq!(of("trial.no_such"), None);
+    }
+
+    #[test]
+    fn integer_overflow_is_a_panic_in_the_build_under_test_not_a_wrap() {
+        // Cargo.toml keeps overflow checks on for the workspace's crates in release builds too.
+        let count = std::hint::black_box(usize::MAX);
+        let wrapped = std::panic::catch_unwind(|| count + std::hint::black_box(1));
+        assert!(wrapped.is_err(), "usize::MAX + 1 wrapped to {wrapped:?}");
     }
 }

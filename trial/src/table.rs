@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
@@ -56,7 +56,7 @@ fn cell(v: &Value) -> String {
 /// Writes `rows` as CSV with the columns of `template`.
 pub fn write_csv<T: Serialize>(path: &Path, template: &T, rows: &[T], transparent: &[&str]) -> Result<()> {
     let columns: Vec<String> = flatten(template, transparent)?.into_iter().map(|(c, _)| c).collect();
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(&columns)?;
     for row in rows {
         let cells: Map<String, Value> = flatten(row, transparent)?.into_iter().map(|(c, v)| (c, Value::String(v))).collect();
@@ -68,8 +68,7 @@ pub fn write_csv<T: Serialize>(path: &Path, template: &T, rows: &[T], transparen
         }
         w.write_record(columns.iter().map(|c| cells.get(c).and_then(Value::as_str).unwrap_or("")))?;
     }
-    w.flush()?;
-    Ok(())
+    Ok(crate::files::write_whole(path, w.into_inner()?)?)
 }
 
 /// A number written with three decimals (`27.370`): the per-trial CSVs' cells for seconds,

@@ -272,3 +272,20 @@ fn a_trial_without_a_fixture_renders_nothing_and_a_visual_one_renders_at_the_cam
     assert_eq!(visual.costs.render.calls, 30, "{:?}", visual.costs);
     assert!(visual.costs.detection.calls >= 28, "{:?}", visual.costs);
 }
+
+#[test]
+fn a_physically_absurd_contact_ends_the_trial_as_implausible() {
+    // A start 1 nm above the board's top at its centre: the plug starts inside a housing, the
+    // contact pushes it out with meganewtons, no MuJoCo warning. `run_study` refuses this start
+    // before any trial (`episode::check_start`); a trial run on its own ends at once as a failure
+    // with the force, rather than running on.
+    let mut c = config(Condition::NoFixture, 1);
+    c.settings.start_height_m = 1e-9;
+    c.settings.start_spread_m = 0.0;
+    assert!(vfbench_trial::episode::check_start(&c.settings).is_err());
+    let r = run(&c);
+    assert!(!r.success, "{} {} {} {}", r.reason, r.peak_contact_force_n, r.sim_time_s, r.final_position_error_mm);
+    assert!(r.reason.starts_with("implausible: a contact force of "), "{}", r.reason);
+    assert!(r.peak_contact_force_n > vfbench_trial::judge::MAX_PLAUSIBLE_CONTACT_N, "{}", r.peak_contact_force_n);
+    assert!(r.sim_time_s < 1.0, "ended at {} s", r.sim_time_s);
+}

@@ -55,8 +55,8 @@ pub fn execute(batch: &Batch, out: &Path, start: &[f64], study: &StudyConfig) ->
     let wall_s = batch.wall_s();
     let provenance = vfbench_study::provenance::Provenance::collect();
     let md = markdown(&found, &provenance, wall_s);
-    std::fs::write(out.join("calibration.md"), &md)?;
+    vfbench_trial::files::write_whole(&out.join("calibration.md"), &md)?;
     let json = serde_json::json!({ "provenance": provenance, "population_seed": study.trial.calibration.population_seed, "wall_time_s": wall_s, "fit": found });
-    std::fs::write(out.join("calibration.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    vfbench_trial::files::write_whole(&out.join("calibration.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     Ok(format!("{md}\nwrote {}/calibration.{{json,md}}\n", out.display()))
 }

@@ -49,13 +49,13 @@ pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
     };
     let revision = format!("{}{}", manifest.git_revision, if manifest.git_dirty { " (dirty)" } else { "" });
     let comparison = Comparison {
-        study: crate::sensitivity::analyse("designs", &folder.display().to_string(), &revision, &config, &records),
+        study: crate::sensitivity::analyse("designs", &vfbench_trial::files::name_in_repository(&folder), &revision, &config, &records),
         flexibility,
     };
     let wall_s = batch.wall_s();
     let md = markdown(&comparison, &batch.command, wall_s);
-    std::fs::write(out.join("designs.md"), &md)?;
+    vfbench_trial::files::write_whole(&out.join("designs.md"), &md)?;
     let json = serde_json::json!({ "command": batch.command, "wall_time_s": wall_s, "comparison": comparison });
-    std::fs::write(out.join("designs.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    vfbench_trial::files::write_whole(&out.join("designs.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     Ok(format!("{md}\nwrote {}/designs.{{md,json}} ({:.1} min)\n", out.display(), wall_s / 60.0))
 }

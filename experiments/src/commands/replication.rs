@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 use crate::replication::{check_one_design, markdown, powers, read_replication};
 
@@ -25,7 +25,7 @@ pub fn execute(out: &Path, studies: &[PathBuf], command: &str) -> Result<String>
     );
     crate::batch::ensure_writable(out)?;
     let md_path = out.join("replication.md");
-    std::fs::write(&md_path, &md).with_context(|| format!("writing {}", md_path.display()))?;
+    vfbench_trial::files::write_whole(&md_path, &md)?;
     let json_path = out.join("replication.json");
     let json = serde_json::json!({
         "command": command,
@@ -36,6 +36,6 @@ pub fn execute(out: &Path, studies: &[PathBuf], command: &str) -> Result<String>
         "replications": replications,
         "powers": powers,
     });
-    std::fs::write(&json_path, serde_json::to_string_pretty(&json)? + "\n").with_context(|| format!("writing {}", json_path.display()))?;
+    vfbench_trial::files::write_whole(&json_path, serde_json::to_string_pretty(&json)? + "\n")?;
     Ok(format!("{md}\nwrote {}/replication.{{md,json}}\n", out.display()))
 }

@@ -33,7 +33,7 @@ pub fn execute(batch: &Batch, out: &Path, base: &StudyConfig, populations: &[Str
     for (name, study, folder) in &chosen {
         log::info!("population {name}: {}", folder.display());
         let (manifest, records) = run_or_read(study, folder, &batch.options(), &runner, &batch.command)?;
-        results.push(analyse(name, &folder.display().to_string(), &manifest.git_revision, &manifest.config, &records));
+        results.push(analyse(name, &vfbench_trial::files::name_in_repository(folder), &manifest.git_revision, &manifest.config, &records));
     }
     let wall_s = batch.wall_s();
     let md = markdown(&results, &batch.command, wall_s);
@@ -45,8 +45,8 @@ pub fn execute(batch: &Batch, out: &Path, base: &StudyConfig, populations: &[Str
         "consistency": consistency(&results),
         "claims": claims(&results),
     });
-    std::fs::write(out.join("sensitivity.json"), serde_json::to_string_pretty(&json)? + "\n")?;
-    std::fs::write(out.join("sensitivity.md"), &md)?;
+    vfbench_trial::files::write_whole(&out.join("sensitivity.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    vfbench_trial::files::write_whole(&out.join("sensitivity.md"), &md)?;
     if let Err(e) = figure(&out.join("sensitivity.png"), &results) {
         log::warn!("sensitivity figure skipped: {e:#}");
     }

@@ -67,7 +67,7 @@ pub fn execute(batch: &Batch, base: &StudyConfig, out: &Path, args: SweepArgs) -
             Err(e) => log::warn!("figures skipped: {e:#}"),
         }
     }
-    std::fs::write(out.join("sweep.md"), &md)?;
+    vfbench_trial::files::write_whole(&out.join("sweep.md"), &md)?;
     write_points_csv(&out.join("points.csv"), &rows)?;
     write_trials_csv(&out.join("trials.csv"), &done)?;
     Ok(format!("{md}\nwrote {}/sweep.{{md,json}}, points.csv, trials.csv ({:.1} min)\n", out.display(), wall_s / 60.0))

@@ -19,13 +19,13 @@ pub fn execute(batch: &Batch, out: &Path, tuning: &TuneConfig, reuse: Vec<PathBu
     batch.check_fixture_sets(&tuning.held_out)?;
     crate::batch::ensure_writable(out)?;
     let runner = batch.runner();
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    std::fs::write(out.join("config.json"), serde_json::to_string_pretty(tuning)? + "\n")?;
+    vfbench_trial::files::create_dir_all(out)?;
+    vfbench_trial::files::write_whole(&out.join("config.json"), serde_json::to_string_pretty(tuning)? + "\n")?;
     let options = batch.options();
     let history = search(tuning, |index, study| {
         let folder = out.join("evals").join(format!("e{index:03}"));
-        std::fs::create_dir_all(&folder).with_context(|| format!("creating {}", folder.display()))?;
-        std::fs::write(folder.join("config.json"), serde_json::to_string_pretty(study)? + "\n")?;
+        vfbench_trial::files::create_dir_all(&folder)?;
+        vfbench_trial::files::write_whole(&folder.join("config.json"), serde_json::to_string_pretty(study)? + "\n")?;
         let (_, records) = run_or_read(study, &folder, &options, &runner, &batch.command)?;
         let objective = tuning.objective.of(&records);
         log::info!(
@@ -59,13 +59,13 @@ pub fn execute(batch: &Batch, out: &Path, tuning: &TuneConfig, reuse: Vec<PathBu
         Ok(()) => md.push_str(crate::tune::SEARCH_FIGURE_MD),
         Err(e) => log::warn!("figure skipped: {e:#}"),
     }
-    std::fs::write(out.join("tune.md"), &md)?;
+    vfbench_trial::files::write_whole(&out.join("tune.md"), &md)?;
     write_history_csv(&out.join("history.csv"), tuning, &history)?;
     let provenance = vfbench_study::provenance::Provenance::collect();
     let json = serde_json::json!({
         "command": batch.command, "provenance": provenance, "wall_time_s": wall_s, "config": tuning,
         "history": history, "best": best, "held_out": rows,
     });
-    std::fs::write(out.join("tune.json"), serde_json::to_string_pretty(&json)? + "\n")?;
+    vfbench_trial::files::write_whole(&out.join("tune.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     Ok(format!("{md}\nwrote {}/tune.{{md,json}}, history.csv ({:.1} min)\n", out.display(), wall_s / 60.0))
 }
