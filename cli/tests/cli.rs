@@ -232,3 +232,36 @@ fn a_recordings_folder_that_is_a_file_is_refused_before_the_manifest() {
     assert_eq!(left, [".lock", "rrd"], "nothing written but the lock");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn two_studies_started_into_one_folder_at_once_meet_at_the_lock() {
+    let out = std::env::temp_dir().join(format!("vfbench-cli-twice-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let start = || {
+        Command::new(env!("CARGO_BIN_EXE_vfbench"))
+            .args(["study", "--quick", "--threads", "1", "--no-figures", "--out", out.to_str().unwrap()])
+            .current_dir(vfbench_sim::repo_root())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let mut both = [start(), start()];
+    // One of them holds the folder for its trials (seconds each); the other gives up after the
+    // lock's patience, 2 s, naming the holder.
+    let (loser, winner) = loop {
+        if let Some(i) = (0..2).find(|&i| both[i].try_wait().unwrap().is_some()) {
+            break (i, 1 - i);
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    let _ = both[winner].kill();
+    let _ = both[winner].wait();
+    let mut err = String::new();
+    std::io::Read::read_to_string(both[loser].stderr.as_mut().unwrap(), &mut err).unwrap();
+    assert!(!both[loser].wait().unwrap().success(), "{err}");
+    let holder = format!("is in use by another vfbench study (pid {} on ", both[winner].id());
+    assert!(err.contains(&holder), "expected {holder:?} in {err}");
+    assert!(!err.contains("probe"), "{err}");
+    let _ = std::fs::remove_dir_all(&out);
+}
