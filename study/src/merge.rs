@@ -181,7 +181,7 @@ pub fn write_merged(out: &Path, shard_dirs: &[PathBuf], merged: &Merged) -> Resu
             let Ok(entries) = std::fs::read_dir(&from) else { continue };
             vfbench_trial::files::create_dir_all(&out.join(sub))?;
             for e in entries {
-                let e = e?;
+                let e = e.with_context(|| format!("listing {}", from.display()))?;
                 std::fs::copy(e.path(), out.join(sub).join(e.file_name())).with_context(|| format!("copying {}", e.path().display()))?;
             }
         }

@@ -90,10 +90,11 @@ impl StudyLock {
             let holder = std::fs::read_to_string(&path).unwrap_or_default();
             bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
         }
-        file.set_len(0)?;
+        file.set_len(0).with_context(|| format!("writing {}", path.display()))?;
         let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
         let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
-        write!(file, "pid {} on {}, since Unix time {since} s", std::process::id(), host.trim())?;
+        write!(file, "pid {} on {}, since Unix time {since} s", std::process::id(), host.trim())
+            .with_context(|| format!("writing {}", path.display()))?;
         Ok(StudyLock { _file: file })
     }
 }
