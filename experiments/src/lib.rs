@@ -13,6 +13,7 @@
 //! | benchmarks of the simulation and the loop | – | [`bench`] |
 //! | every subcommand as a library function (the binary only parses and dispatches) | – | [`commands`] |
 //! | which runs made each study folder (revisions, clean or not, reused sources) | – | [`passes`] |
+//! | figures quoted in hand-written pages, checked against their sources | – | [`quoted`] |
 //! | what every batch command sets up: workers, fixtures, command line, clock | – | [`batch`] |
 //!
 //! Below: `vfbench-trial`, `vfbench-study`, `vfbench-report`. Above: the binary.
@@ -25,6 +26,7 @@ pub mod comparison;
 pub mod detector_eval;
 pub mod flexibility;
 pub mod passes;
+pub mod quoted;
 pub mod replication;
 pub mod sensitivity;
 pub mod sweep;

@@ -18,7 +18,10 @@
 //! | every calibration's evaluations are what their folders' studies give, and `calibration.md` is what the fit gives | `derived` |
 //! | every tuning's search replayed on its evaluations' records (the same proposals, objectives, best), `history.csv` byte for byte and `tune.md` from them and the held-out studies | `derived` |
 //!
-//! The figures quoted in hand-written READMEs are not checked yet.
+//! | every figure a README.md quotes as a link to its source (`[41/45](summary.csv "= P2/inserted")`, [`crate::quoted`]) is what that source gives, to the decimals shown | `quoted` |
+//!
+//! A README's figures written as plain text are not checked: the READMEs converted to quoted
+//! figures are listed in results/README.md.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -37,7 +40,7 @@ pub const EXCEPTIONS_FILE: &str = "provenance-exceptions.md";
 pub struct Finding {
     /// The file (or folder) it is about, relative to the root's parent.
     pub file: String,
-    /// Which check: incomplete, derived, source, path, provenance.
+    /// Which check: incomplete, derived, source, path, provenance, quoted.
     pub check: &'static str,
     pub what: String,
 }
@@ -108,6 +111,12 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
         }
     }
     let _ = std::fs::remove_dir_all(&scratch);
+    for page in crate::passes::files_named(root, &["README.md"])? {
+        let file = page.strip_prefix(base).unwrap_or(&page).display().to_string();
+        for what in crate::quoted::check(&page)? {
+            findings.push(Finding { file: file.clone(), check: "quoted", what });
+        }
+    }
     findings.sort();
     Ok(findings)
 }

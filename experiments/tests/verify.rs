@@ -66,11 +66,20 @@ fn an_edited_copy_is_refused_naming_the_file() {
     // … and a figure of the report itself, in the copy that reuses.
     let page = root.join("reuser/report.md");
     edit(&page, "| prob-multi-modal | high | 41/45 |", "| prob-multi-modal | high | 42/45 |");
-    let found = checks(&verify(&root, &base).unwrap());
+    // … and a figure its README quotes from summary.csv.
+    let readme = root.join("reuser/README.md");
+    edit(&readme, "[11.1](summary.csv \"= prob-multi-modal/time_mean_s\")", "[11.2](summary.csv \"= prob-multi-modal/time_mean_s\")");
+    let all = verify(&root, &base).unwrap();
+    let found = checks(&all);
     for file in ["trials.csv", "summary.csv", "report.json", "report.md"] {
         assert!(found.contains(&(format!("results/study/{file}"), "derived")), "{file} not named: {found:?}");
     }
     assert!(found.contains(&("results/reuser/report.md".into(), "derived")), "{found:?}");
+    let quoted: Vec<&Finding> = all.iter().filter(|f| f.check == "quoted").collect();
+    assert_eq!(quoted.len(), 1, "{quoted:?}");
+    assert_eq!(quoted[0].file, "results/reuser/README.md");
+    assert!(quoted[0].what.contains("`11.2`") && quoted[0].what.contains("the source gives 11.062"), "{}", quoted[0].what);
+    std::fs::copy(repo.join("results/study/README.md"), &readme).unwrap();
 
     // A reused source that is gone, a command outside the repository, a dirty run.
     let _ = std::fs::remove_dir_all(root.join("study"));

@@ -1,0 +1,220 @@
+//! Figures quoted in hand-written pages (the READMEs of results/), each checked against the
+//! file it comes from by `vfbench verify`.
+//!
+//! A quoted figure is a Markdown link whose title starts with `=`:
+//!
+//! ```text
+//! [41/45](summary.csv "= prob-multi-modal/inserted")
+//! ```
+//!
+//! It renders as the figure, linked to its source, with the selector as its tooltip, so a reader
+//! sees where each number comes from and the check sees what to compare.
+//!
+//! | source | selector | the value |
+//! |---|---|---|
+//! | `.csv` | `ROW/COLUMN`: the first row whose first cells are ROW's `&`-separated keys | the cell |
+//! | `.json` | a JSON pointer, `/inferences/0/anova/0/p_gg` | the number there |
+//! | either | the selector then ` * K` | the value times K (a fraction as a percentage: `* 100`) |
+//!
+//! The figure is the first number in the link's text (its minus `-` or `−`); it must equal the
+//! value rounded to as many decimals as the figure shows. The source path is relative to the
+//! page, as the link is.
+
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+
+/// One quoted figure: the link's text, its target file and selector, and its line (from 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quote {
+    pub text: String,
+    pub target: String,
+    pub selector: String,
+    pub line: usize,
+}
+
+/// Every quoted figure of a Markdown page, in order (code, in backticks or fenced, is text
+/// about the syntax, not a quote).
+pub fn quotes(markdown: &str) -> Vec<Quote> {
+    let mut found = Vec::new();
+    let mut fenced = false;
+    for (i, line) in markdown.lines().enumerate() {
+        if line.trim_start().starts_with("```") {
+            fenced = !fenced;
+            continue;
+        }
+        if fenced {
+            continue;
+        }
+        let prose = without_code_spans(line);
+        let mut rest = prose.as_str();
+        while let Some(close) = rest.find("](") {
+            let (before, after) = rest.split_at(close);
+            let after = &after[2..];
+            let Some(open) = before.rfind('[') else {
+                rest = after;
+                continue;
+            };
+            let Some(end) = after.find(')') else { break };
+            let inside = &after[..end];
+            if let Some((target, title)) = inside.split_once(" \"= ") {
+                if let Some(selector) = title.strip_suffix('"') {
+                    found.push(Quote {
+                        text: before[open + 1..].to_string(),
+                        target: target.trim().to_string(),
+                        selector: selector.trim().to_string(),
+                        line: i + 1,
+                    });
+                }
+            }
+            rest = &after[end + 1..];
+        }
+    }
+    found
+}
+
+/// `line` with every inline code span (between a pair of backticks) blanked.
+fn without_code_spans(line: &str) -> String {
+    let mut inside = false;
+    line.chars()
+        .map(|c| {
+            if c == '`' {
+                inside = !inside;
+                ' '
+            } else if inside {
+                ' '
+            } else {
+                c
+            }
+        })
+        .collect()
+}
+
+/// The first number in `text` and its decimals: `"11.1 [9.9] s"` → (11.1, 1), `"−0.1"` → (−0.1, 1).
+pub fn first_number(text: &str) -> Option<(f64, usize)> {
+    let text = text.replace('−', "-");
+    let start = text.find(|c: char| c.is_ascii_digit())?;
+    let negative = text[..start].ends_with('-');
+    let digits: String = text[start..].chars().take_while(|c| c.is_ascii_digit() || *c == '.').collect();
+    let digits = digits.trim_end_matches('.');
+    let decimals = digits.split_once('.').map_or(0, |(_, d)| d.len());
+    let value: f64 = digits.parse().ok()?;
+    Some((if negative { -value } else { value }, decimals))
+}
+
+/// The value a selector picks from the file at `source`.
+pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
+    let (selector, scale) = match selector.split_once(" * ") {
+        Some((s, k)) => (s.trim(), k.trim().parse::<f64>().with_context(|| format!("` * {k}`: not a number"))?),
+        None => (selector, 1.0),
+    };
+    let text = std::fs::read_to_string(source).with_context(|| format!("reading {}", source.display()))?;
+    let value = match source.extension().and_then(|e| e.to_str()) {
+        Some("csv") => csv_value(&text, selector)?,
+        Some("json") => {
+            let json: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", source.display()))?;
+            let at = json.pointer(selector).with_context(|| format!("no `{selector}` in it"))?;
+            at.as_f64().with_context(|| format!("`{selector}` is {at}, not a number"))?
+        }
+        other => bail!("a source must be .csv or .json, not {other:?}"),
+    };
+    Ok(value * scale)
+}
+
+fn csv_value(text: &str, selector: &str) -> Result<f64> {
+    let (row, column) = selector.rsplit_once('/').with_context(|| format!("`{selector}`: a CSV selector is ROW/COLUMN"))?;
+    let keys: Vec<&str> = row.split('&').collect();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers()?.clone();
+    let index = header.iter().position(|h| h == column).with_context(|| format!("no column `{column}`"))?;
+    for record in reader.records() {
+        let record = record?;
+        if keys.iter().enumerate().all(|(i, k)| record.get(i) == Some(*k)) {
+            let cell = record.get(index).unwrap_or("");
+            return cell.parse().with_context(|| format!("`{row}/{column}` is `{cell}`, not a number"));
+        }
+    }
+    bail!("no row `{row}`")
+}
+
+/// What is wrong with each quoted figure of the page at `page` (empty: every one holds).
+pub fn check(page: &Path) -> Result<Vec<String>> {
+    let markdown = std::fs::read_to_string(page).with_context(|| format!("reading {}", page.display()))?;
+    let folder = page.parent().unwrap_or(Path::new(""));
+    let mut problems = Vec::new();
+    for q in quotes(&markdown) {
+        let at = format!("line {}: `{}` (from {} \"= {}\")", q.line, q.text, q.target, q.selector);
+        let Some((figure, decimals)) = first_number(&q.text) else {
+            problems.push(format!("{at} shows no number"));
+            continue;
+        };
+        match value_of(&folder.join(&q.target), &q.selector) {
+            Err(e) => problems.push(format!("{at}: {e:#}")),
+            Ok(value) => {
+                // The value as the figure would show it (−0.0 equals 0.0).
+                let rounded = format!("{value:.decimals$}").parse::<f64>().unwrap_or(f64::NAN);
+                if (rounded - figure).abs() > 1e-9 || !rounded.is_finite() {
+                    problems.push(format!("{at}: the source gives {value:.prec$}", prec = decimals + 2));
+                }
+            }
+        }
+    }
+    Ok(problems)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn links_with_a_selector_title_are_quotes_and_other_links_are_not() {
+        let md = "| P = 2 | [41/45](summary.csv \"= prob-multi-modal/inserted\") | [11.1 [9.9]](x.csv \"= a/b\") |\n\
+                  see [report.md](report.md) and [the p](report.json \"= /inferences/0/anova/0/p_gg\").";
+        let q = quotes(md);
+        assert_eq!(q.len(), 3, "{q:?}");
+        assert_eq!(
+            (q[0].text.as_str(), q[0].target.as_str(), q[0].selector.as_str(), q[0].line),
+            ("41/45", "summary.csv", "prob-multi-modal/inserted", 1)
+        );
+        assert_eq!(q[2].selector, "/inferences/0/anova/0/p_gg");
+        assert_eq!(q[2].line, 2);
+        // Syntax shown as code is no quote.
+        assert!(quotes("write `[41/45](summary.csv \"= a/b\")` for a figure\n```\n[1](x.csv \"= a/b\")\n```").is_empty());
+    }
+
+    #[test]
+    fn the_first_number_and_its_decimals() {
+        assert_eq!(first_number("41/45"), Some((41.0, 0)));
+        assert_eq!(first_number("11.1 [9.9] s"), Some((11.1, 1)));
+        assert_eq!(first_number("−0.10 ± 0.18"), Some((-0.1, 2)));
+        assert_eq!(first_number("p = 0.322."), Some((0.322, 3)));
+        assert_eq!(first_number("none"), None);
+    }
+
+    #[test]
+    fn a_figure_is_checked_against_its_source_to_its_decimals() {
+        let dir = std::env::temp_dir().join(format!("vfbench-quoted-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("s.csv"), "condition,set,time_mean_s,rate\nP2,1,11.0616,0.9111\nP2,2,-0.104,0.5\n").unwrap();
+        std::fs::write(dir.join("r.json"), r#"{"a": [{"p": 0.32201}]}"#).unwrap();
+        let page = dir.join("README.md");
+        let write = |md: &str| std::fs::write(&page, md).unwrap();
+        write(
+            "[11.1 s](s.csv \"= P2/time_mean_s\"), [91 %](s.csv \"= P2/rate * 100\"), [−0.10](s.csv \"= P2&2/time_mean_s\"), \
+             [p = 0.322](r.json \"= /a/0/p\")",
+        );
+        assert_eq!(check(&page).unwrap(), Vec::<String>::new());
+        // One figure changed, one selector that selects nothing, one source that is missing.
+        write("[11.2 s](s.csv \"= P2/time_mean_s\") [1](s.csv \"= P3/rate\") [2](gone.csv \"= P2/rate\") [−0.11](s.csv \"= P2&2/time_mean_s\")");
+        let problems = check(&page).unwrap();
+        assert_eq!(problems.len(), 4, "{problems:?}");
+        assert!(problems[0].contains("`11.2 s`") && problems[0].contains("the source gives 11.062"), "{}", problems[0]);
+        assert!(problems[1].contains("no row `P3`"), "{}", problems[1]);
+        assert!(problems[2].contains("gone.csv"), "{}", problems[2]);
+        assert!(problems[3].contains("the source gives -0.104"), "{}", problems[3]);
+        // The sign counts.
+        write("[0.10](s.csv \"= P2&2/time_mean_s\")");
+        assert_eq!(check(&page).unwrap().len(), 1);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
