@@ -18,6 +18,7 @@
 //! | every calibration's evaluations are what their folders' studies give, and `calibration.md` is what the fit gives | `derived` |
 //! | every tuning's search replayed on its evaluations' records (the same proposals, objectives, best), `history.csv` byte for byte and `tune.md` from them and the held-out studies | `derived` |
 //!
+//! | ROOT/passes.md, where there is one, is what `vfbench passes ROOT` gives | `derived` |
 //! | every figure a README.md quotes as a link to its source (`[41/45](summary.csv "= P2/inserted")`, [`crate::quoted`]) is what that source gives, to the decimals shown | `quoted` |
 //!
 //! A README's figures written as plain text are not checked: the READMEs converted to quoted
@@ -111,6 +112,17 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
         }
     }
     let _ = std::fs::remove_dir_all(&scratch);
+    let passes_page = root.join("passes.md");
+    if passes_page.is_file() {
+        let derived = crate::passes::markdown(&crate::passes::collect(root, base)?);
+        if let Some(what) = first_differing_line(&read(&passes_page)?, &derived, "`vfbench passes` gives") {
+            findings.push(Finding {
+                file: passes_page.strip_prefix(base).unwrap_or(&passes_page).display().to_string(),
+                check: "derived",
+                what,
+            });
+        }
+    }
     for page in crate::passes::files_named(root, &["README.md"])? {
         let file = page.strip_prefix(base).unwrap_or(&page).display().to_string();
         for what in crate::quoted::check(&page)? {

@@ -56,6 +56,14 @@ fn an_edited_copy_is_refused_naming_the_file() {
     copy_dir(&repo.join("results/study"), &root.join("study"));
     copy_dir(&repo.join("results/study"), &root.join("reuser"));
     assert_eq!(verify(&root, &base).unwrap(), Vec::new(), "an untouched copy verifies");
+    // The root's passes.md is what `vfbench passes` gives: written so, it verifies; edited, it is named.
+    let passes_page = root.join("passes.md");
+    let passes = vfbench_experiments::passes::markdown(&vfbench_experiments::passes::collect(&root, &base).unwrap());
+    std::fs::write(&passes_page, &passes).unwrap();
+    assert_eq!(verify(&root, &base).unwrap(), Vec::new());
+    std::fs::write(&passes_page, passes.replacen("| 180 |", "| 179 |", 1)).unwrap();
+    assert_eq!(checks(&verify(&root, &base).unwrap()), vec![("results/passes.md".to_string(), "derived")]);
+    std::fs::remove_file(&passes_page).unwrap();
 
     // A record's value: trials.csv, summary.csv and report.* no longer follow from it … the
     // record is the data, so what is derived from it is named.
