@@ -65,6 +65,11 @@ pub enum Command {
     /// and report, per seed, the inserted trials, mean times and the tests of Table II, and how
     /// often each test rejected (its power at the study's size); writes OUT/replication.{md,json}.
     Replication(ReplicationArgs),
+    /// The tracker's operating characteristic: per confirmation rule (the paper's first
+    /// detection, M of N, a track score), the measured probability of confirming a connector
+    /// against the binomial formula, the delay, and the false tracks uniform phantoms confirm;
+    /// writes OUT/track_oc.{md,json} (synthetic streams, no trial is run).
+    TrackOc(TrackOcArgs),
     /// The flexibility experiment: every participant sets out for F and switches near the board
     /// to each of --to, under every condition, with the study's settings and the paper's read
     /// literally; writes OUT/flexibility.{md,json,csv} and one study folder per variant and
@@ -343,6 +348,12 @@ pub struct CalibrateArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: Option<u16>,
+}
+
+#[derive(clap::Args)]
+pub struct TrackOcArgs {
+    #[arg(long, default_value_os_t = in_repository("results/perception"))]
+    pub out: PathBuf,
 }
 
 #[derive(clap::Args)]

@@ -148,6 +148,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             commands::calibrate::execute(&batch(a.threads)?, &a.out, &a.start, &study_config_or_default(a.config.as_deref())?)?
         }
         Command::Replication(a) => commands::replication::execute(&a.out, &a.studies, &command_line())?,
+        Command::TrackOc(a) => commands::track_oc::execute(&a.out, &command_line())?,
         Command::Sensitivity(a) => {
             let base = study_config_or_default(a.config.as_deref())?;
             commands::sensitivity::execute(&batch(a.threads)?, &a.out, &base, &a.populations, &a.default_study)?

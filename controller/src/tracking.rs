@@ -4,6 +4,14 @@
 //! new tracks; tracks not seen for `max_missed` updates are removed, so fixtures appear and
 //! disappear.
 //!
+//! Which tracks the fixtures see ([`Confirmation`]): the paper's rule gives every track a
+//! fixture from its first detection; the named variants confirm a track first, as radar and
+//! vision trackers do — M hits in the last N updates (SORT's `min_hits`, MATLAB's
+//! `trackHistoryLogic`), or a sequential log-likelihood-ratio score — and delete a tentative
+//! track that fails to confirm. A true connector detected with probability P_d per update is
+//! confirmed within its first N updates in view with probability
+//! Σ_{i=M..N} C(N,i) P_d^i (1 − P_d)^(N−i) ([`m_of_n_confirmation_probability`]).
+//!
 //! Kalman update on R³ × S³ (identity measurement model, static target):
 //! P⁻ = P + Q; ν = Log_μ(z); R∥ = R moved from T_z to T_μ; K = P⁻ (P⁻ + R∥)⁻¹;
 //! μ⁺ = Exp_μ(K ν); P⁺ = (I − K) P⁻ moved from T_μ to T_μ⁺.
@@ -11,6 +19,55 @@
 use crate::error::ControllerError;
 use crate::gaussian::Gaussian;
 use crate::manifold::{transport_cov, Cov6};
+
+/// When a track counts as a connector (is *confirmed*) and has a fixture.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Confirmation {
+    /// The paper's rule (Section IV-A): every track, from the detection that starts it.
+    #[default]
+    FirstDetection,
+    /// At least `m` of the last `n` updates associated a measurement (1 ≤ m ≤ n ≤ 32); a
+    /// tentative track that is `n` updates old and unconfirmed is deleted. Once confirmed, a
+    /// track stays so until the usual deletion (`max_missed`, `max_unseen`).
+    MOfN { m: u32, n: u32 },
+    /// The track's log-likelihood ratio (true connector against clutter), started at 0 by its
+    /// first detection plus ln(P_d / P_fa) and moved by ln(P_d / P_fa) per hit and by
+    /// ln((1 − P_d) / (1 − P_fa)) per miss in view: confirmed at `confirm_llr`, a tentative track
+    /// deleted below `delete_llr`. P_d is the detection probability of a true connector per
+    /// update, P_fa the probability of a clutter measurement in its gate per update.
+    Score { p_detect: f64, p_false_alarm: f64, confirm_llr: f64, delete_llr: f64 },
+}
+
+impl Confirmation {
+    /// Whether the rule's numbers are usable (counts within 1 ≤ m ≤ n ≤ 32, probabilities in
+    /// (0, 1) with P_d > P_fa, finite thresholds with delete < confirm).
+    pub fn is_valid(&self) -> bool {
+        match *self {
+            Confirmation::FirstDetection => true,
+            Confirmation::MOfN { m, n } => 1 <= m && m <= n && n <= 32,
+            Confirmation::Score { p_detect, p_false_alarm, confirm_llr, delete_llr } => {
+                p_false_alarm > 0.0
+                    && p_detect < 1.0
+                    && p_false_alarm < p_detect
+                    && confirm_llr.is_finite()
+                    && delete_llr.is_finite()
+                    && delete_llr < confirm_llr
+            }
+        }
+    }
+}
+
+/// Σ_{i=m..n} C(n, i) p^i (1 − p)^(n − i): the probability that at least `m` of `n` independent
+/// updates, each a detection with probability `p`, detect — the M-of-N rule's probability of
+/// confirming a connector within its first `n` updates in view.
+pub fn m_of_n_confirmation_probability(m: u32, n: u32, p: f64) -> f64 {
+    (m..=n).map(|i| binomial(n, i) * p.powi(i as i32) * (1.0 - p).powi((n - i) as i32)).sum()
+}
+
+/// C(n, k) as a float.
+fn binomial(n: u32, k: u32) -> f64 {
+    (0..k).fold(1.0, |c, i| c * f64::from(n - i) / f64::from(i + 1))
+}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackerParams {
@@ -31,6 +88,8 @@ pub struct TrackerParams {
     /// changes with distance and view angle; Q lets the track follow better measurements.
     /// Default (0.2 mm)² and (2 mrad)².
     pub process_noise: Cov6,
+    /// Which tracks are confirmed (have a fixture). Default: the paper's, from the first detection.
+    pub confirmation: Confirmation,
 }
 
 impl Default for TrackerParams {
@@ -40,7 +99,14 @@ impl Default for TrackerParams {
             q[(i, i)] = 4e-8;
             q[(i + 3, i + 3)] = 4e-6;
         }
-        TrackerParams { gate_m: 0.01, gate_rad: 0.8, max_missed: 10, max_unseen: 1800, process_noise: q }
+        TrackerParams {
+            gate_m: 0.01,
+            gate_rad: 0.8,
+            max_missed: 10,
+            max_unseen: 1800,
+            process_noise: q,
+            confirmation: Confirmation::FirstDetection,
+        }
     }
 }
 
@@ -55,6 +121,47 @@ pub struct Track {
     pub missed: u32,
     /// Consecutive updates without one, in view or not.
     pub unseen: u32,
+    /// Updates since the track started, the starting one included.
+    pub updates: u32,
+    /// The last 32 updates, newest in bit 0: 1 where a measurement was associated.
+    pub history: u32,
+    /// The log-likelihood ratio of [`Confirmation::Score`] (0 under the other rules).
+    pub score: f64,
+    /// Whether the track counts as a connector (see [`Confirmation`]).
+    pub confirmed: bool,
+}
+
+impl Track {
+    fn started(id: u64, gaussian: Gaussian, confirmation: &Confirmation) -> Track {
+        let mut track = Track { id, gaussian, hits: 1, missed: 0, unseen: 0, updates: 1, history: 1, score: 0.0, confirmed: false };
+        if let Confirmation::Score { p_detect, p_false_alarm, .. } = *confirmation {
+            track.score = (p_detect / p_false_alarm).ln();
+        }
+        track.confirmed = track.meets(confirmation);
+        track
+    }
+
+    /// Whether the rule confirms the track as it stands.
+    fn meets(&self, confirmation: &Confirmation) -> bool {
+        match *confirmation {
+            Confirmation::FirstDetection => true,
+            Confirmation::MOfN { m, n } => {
+                let window = if n >= 32 { u32::MAX } else { (1u32 << n) - 1 };
+                (self.history & window).count_ones() >= m
+            }
+            Confirmation::Score { confirm_llr, .. } => self.score >= confirm_llr,
+        }
+    }
+
+    /// Whether a tentative track is given up: too old to confirm, or its score too low.
+    fn fails(&self, confirmation: &Confirmation) -> bool {
+        !self.confirmed
+            && match *confirmation {
+                Confirmation::FirstDetection => false,
+                Confirmation::MOfN { n, .. } => self.updates >= n,
+                Confirmation::Score { delete_llr, .. } => self.score < delete_llr,
+            }
+    }
 }
 
 /// What one update did.
@@ -94,9 +201,13 @@ impl Tracker {
     pub fn params(&self) -> &TrackerParams {
         &self.params
     }
-    /// The tracks, sorted by id.
+    /// The tracks, sorted by id, tentative ones included.
     pub fn tracks(&self) -> &[Track] {
         &self.tracks
+    }
+    /// The confirmed tracks (every track under the paper's rule), sorted by id.
+    pub fn confirmed(&self) -> impl Iterator<Item = &Track> {
+        self.tracks.iter().filter(|t| t.confirmed)
     }
     pub fn clear(&mut self) {
         self.tracks.clear();
@@ -142,10 +253,15 @@ impl Tracker {
             }
             match kalman_update(&self.tracks[ti].gaussian, valid[mi], &self.params.process_noise) {
                 Ok(g) => {
-                    self.tracks[ti].gaussian = g;
-                    self.tracks[ti].hits += 1;
-                    self.tracks[ti].missed = 0;
-                    self.tracks[ti].unseen = 0;
+                    let track = &mut self.tracks[ti];
+                    track.gaussian = g;
+                    track.hits += 1;
+                    track.missed = 0;
+                    track.unseen = 0;
+                    track.history = (track.history << 1) | 1;
+                    if let Confirmation::Score { p_detect, p_false_alarm, .. } = self.params.confirmation {
+                        track.score += (p_detect / p_false_alarm).ln();
+                    }
                     track_used[ti] = true;
                     meas_used[mi] = true;
                     summary.associated += 1;
@@ -153,21 +269,29 @@ impl Tracker {
                 Err(_) => summary.rejected += 1,
             }
         }
+        let confirmation = self.params.confirmation;
         for (ti, used) in track_used.iter().enumerate() {
+            let track = &mut self.tracks[ti];
+            track.updates = track.updates.saturating_add(1);
             if !used {
-                self.tracks[ti].unseen += 1;
-                if in_view(&self.tracks[ti].gaussian) {
-                    self.tracks[ti].missed += 1;
+                track.unseen += 1;
+                track.history <<= 1;
+                if in_view(&track.gaussian) {
+                    track.missed += 1;
+                    if let Confirmation::Score { p_detect, p_false_alarm, .. } = confirmation {
+                        track.score += ((1.0 - p_detect) / (1.0 - p_false_alarm)).ln();
+                    }
                 }
             }
+            track.confirmed = track.confirmed || track.meets(&confirmation);
         }
         let before = self.tracks.len();
         let (max_missed, max_unseen) = (self.params.max_missed, self.params.max_unseen);
-        self.tracks.retain(|t| t.missed < max_missed && t.unseen < max_unseen);
+        self.tracks.retain(|t| t.missed < max_missed && t.unseen < max_unseen && !t.fails(&confirmation));
         summary.removed = before - self.tracks.len();
         for (mi, m) in valid.iter().enumerate() {
             if !meas_used[mi] {
-                self.tracks.push(Track { id: self.next_id, gaussian: **m, hits: 1, missed: 0, unseen: 0 });
+                self.tracks.push(Track::started(self.next_id, **m, &confirmation));
                 self.next_id += 1;
                 summary.created += 1;
             }

@@ -10,6 +10,7 @@
 //! | a study over a grid of configuration values | – | [`sweep`] |
 //! | hyperparameters searched (CMA-ES) on a training population, checked on a held-out one | (8), (11) | [`tune`] |
 //! | detector evaluation on renders | IV-A | [`detector_eval`] |
+//! | the tracker's operating characteristic per confirmation rule | IV-A | [`track_oc`] |
 //! | benchmarks of the simulation and the loop | – | [`bench`] |
 //! | every subcommand as a library function (the binary only parses and dispatches) | – | [`commands`] |
 //! | which runs made each study folder (revisions, clean or not, reused sources) | – | [`passes`] |
@@ -30,5 +31,6 @@ pub mod quoted;
 pub mod replication;
 pub mod sensitivity;
 pub mod sweep;
+pub mod track_oc;
 pub mod tune;
 pub mod verify;

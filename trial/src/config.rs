@@ -94,6 +94,39 @@ pub struct TrialSettings {
     /// default) the pair committed at models/fixtures/, k the pair at models/fixtures/sets/k/.
     /// A study spreading its participants over sets sets it per trial.
     pub trajectory_fixture_set: u32,
+    /// Which tracked connectors get a fixture (`vfbench_controller::tracking::Confirmation`):
+    /// `first-detection` (the paper's, the default), or a confirmation rule.
+    pub track_confirmation: TrackConfirmation,
+}
+
+/// When a tracked connector counts as one and gets a fixture, as a setting. The paper's rule is
+/// the default; the others are named variants (radar and vision tracking's confirmation):
+/// `{"m-of-n": {"m": 3, "n": 5}}`, `{"score": {"p_detect": 0.9, "p_false_alarm": 0.003,
+/// "confirm_llr": 8, "delete_llr": -1}}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+pub enum TrackConfirmation {
+    /// Every track from its first detection (Section IV-A).
+    #[default]
+    FirstDetection,
+    /// M of the last N frames' updates associated a detection (N ≤ 32).
+    MOfN { m: u32, n: u32 },
+    /// The track's log-likelihood ratio reaches `confirm_llr`.
+    Score { p_detect: f64, p_false_alarm: f64, confirm_llr: f64, delete_llr: f64 },
+}
+
+impl TrackConfirmation {
+    /// The tracker's rule.
+    pub fn rule(&self) -> vfbench_controller::tracking::Confirmation {
+        use vfbench_controller::tracking::Confirmation;
+        match *self {
+            TrackConfirmation::FirstDetection => Confirmation::FirstDetection,
+            TrackConfirmation::MOfN { m, n } => Confirmation::MOfN { m, n },
+            TrackConfirmation::Score { p_detect, p_false_alarm, confirm_llr, delete_llr } => {
+                Confirmation::Score { p_detect, p_false_alarm, confirm_llr, delete_llr }
+            }
+        }
+    }
 }
 
 impl Default for TrialSettings {
@@ -123,6 +156,7 @@ impl Default for TrialSettings {
             operator_perception: crate::operator::PerceptionMode::ConsoleViews,
             operator_motor: crate::operator::MotorModel::Literature,
             trajectory_fixture_set: 0,
+            track_confirmation: TrackConfirmation::FirstDetection,
         }
     }
 }
@@ -256,6 +290,15 @@ impl TrialSettings {
             return Err(ConfigError::invalid(
                 "trial.trajectory_fixture_set",
                 format!("must be within 0..={} (0: the committed fixtures), got {}", ranges::MAX_FIXTURE_SETS, self.trajectory_fixture_set),
+            ));
+        }
+        if !self.track_confirmation.rule().is_valid() {
+            return Err(ConfigError::invalid(
+                "trial.track_confirmation",
+                format!(
+                    "{:?}: m-of-n needs 1 ≤ m ≤ n ≤ 32; score needs 0 < p_false_alarm < p_detect < 1 and finite delete_llr < confirm_llr",
+                    self.track_confirmation
+                ),
             ));
         }
         let [w, h] = self.camera_size_px;

@@ -35,6 +35,20 @@ pub const TOOL_HIDDEN_MARGIN_PX: f64 = 12.0;
 /// Timing slack for comparing simulated times (s): well under the 1 ms step.
 const TIME_EPS_S: f64 = 1e-9;
 
+/// Where a phantom connector of `config::Corruption` appears: uniform over the board's 80 × 70 mm
+/// around the backplane's centre (world x, y in m), turned by ±90° (a connector's two yaws).
+pub fn phantom_place(rng: &mut impl rand::Rng) -> (f64, f64, f64) {
+    let b = vfbench_sim::models::cubesat::BACKPLANE_POS_M;
+    let (x, y) =
+        (b[0] + rng.random_range(-PHANTOM_HALF_X_M..PHANTOM_HALF_X_M), b[1] + rng.random_range(-PHANTOM_HALF_Y_M..PHANTOM_HALF_Y_M));
+    let yaw = if rng.random::<bool>() { 90f64 } else { -90f64 }.to_radians();
+    (x, y, yaw)
+}
+
+/// Half the phantoms' region along world x and y (m).
+pub const PHANTOM_HALF_X_M: f64 = 0.04;
+pub const PHANTOM_HALF_Y_M: f64 = 0.035;
+
 /// Errors the trial survives, counted for its metrics.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PerceptionErrors {
@@ -109,7 +123,7 @@ impl Perception {
             corruption: settings.corruption,
             corruption_rng: seeds::rng(seed, Stream::Corruption),
             vision,
-            tracker: Tracker::new(TrackerParams::default()),
+            tracker: Tracker::new(TrackerParams { confirmation: settings.track_confirmation.rule(), ..TrackerParams::default() }),
             programmed_target,
             vision_target: None,
             experts: CheckedExperts::new(),
@@ -190,10 +204,8 @@ impl Perception {
             dets.clear();
         }
         if c.false_positive_rate > 0.0 && self.corruption_rng.random::<f64>() < c.false_positive_rate {
-            let b = vfbench_sim::models::cubesat::BACKPLANE_POS_M;
             let rng = &mut self.corruption_rng;
-            let (x, y) = (b[0] + rng.random_range(-0.04..0.04), b[1] + rng.random_range(-0.035..0.035));
-            let yaw = if rng.random::<bool>() { 90f64 } else { -90f64 }.to_radians();
+            let (x, y, yaw) = phantom_place(rng);
             let samples = (0..1 + 2 * self.threshold_count)
                 .map(|_| {
                     let (dx, dy) = (rng.random_range(-2e-4..2e-4), rng.random_range(-2e-4..2e-4));
@@ -225,9 +237,10 @@ impl Perception {
         let hidden = ToolMask::new(frame, ee_at_capture, TOOL_HIDDEN_MARGIN_PX);
         let visible = Visibility::new(frame, &hidden);
         self.tracker.update_with_visibility(&measurements, |g| visible.in_view(g));
-        // A track whose Gaussian the controller could not use counts as a degenerate estimate.
-        self.errors.mle += self.experts.replace(self.tracker.tracks().iter().take(MAX_EXPERTS).map(|tr| tr.gaussian)) as u32;
-        if self.first_detection_s.is_none() && !self.tracker.tracks().is_empty() {
+        // The confirmed tracks are the experts (every track under the paper's rule). A track whose
+        // Gaussian the controller could not use counts as a degenerate estimate.
+        self.errors.mle += self.experts.replace(self.tracker.confirmed().take(MAX_EXPERTS).map(|tr| tr.gaussian)) as u32;
+        if self.first_detection_s.is_none() && self.tracker.confirmed().next().is_some() {
             self.first_detection_s = Some(t_s);
         }
     }

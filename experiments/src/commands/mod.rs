@@ -13,6 +13,7 @@
 //! | `vfbench designs` | [`designs::execute`] | designs.{md,json}, the study and the flexibility experiment |
 //! | `vfbench sweep` | [`sweep::execute`] | sweep.md, points.csv, trials.csv, a study per point |
 //! | `vfbench tune` | [`tune::execute`] | tune.{md,json}, history.csv, every evaluation's study |
+//! | `vfbench track-oc` | [`track_oc::execute`] | track_oc.{md,json} (synthetic streams, no trial) |
 //! | `vfbench trial` | [`trial::execute`] | nothing: the trial's record with its provenance |
 //! | `vfbench bench`, `bench-loop`, `eval-detector` | [`measure`] | the benchmark's {md,json} |
 
@@ -24,5 +25,6 @@ pub mod replication;
 pub mod sensitivity;
 pub mod study;
 pub mod sweep;
+pub mod track_oc;
 pub mod trial;
 pub mod tune;
