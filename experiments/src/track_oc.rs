@@ -206,6 +206,55 @@ pub fn markdown(trues: &[TrueRow], falses: &[FalseRow], command: &str) -> String
     s
 }
 
+/// The figure: a connector's confirmation against P_d (dots measured, lines the formula, or the
+/// measurements where there is none), and the false tracks per second against the phantom rate.
+pub fn figure(path: &std::path::Path, trues: &[TrueRow], falses: &[FalseRow]) -> anyhow::Result<()> {
+    use plotters::style::RGBColor;
+    use vfbench_report::figures::{scatter_panels, ScatterPanel, ScatterSeries};
+    const COLOURS: [RGBColor; 4] = [RGBColor(200, 60, 40), RGBColor(40, 110, 200), RGBColor(30, 150, 80), RGBColor(130, 60, 170)];
+    let mut confirm = Vec::new();
+    let mut false_tracks = Vec::new();
+    for (k, rule) in rules().iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let mine: Vec<&TrueRow> = trues.iter().filter(|r| r.rule == rule.name).collect();
+        let points: Vec<(f64, f64)> = mine.iter().map(|r| (r.p_detect, r.measured)).collect();
+        let line = match formula_true(&rule.confirmation, 0.5) {
+            Some(_) => (0..=50)
+                .map(|i| 0.4 + 0.6 * f64::from(i) / 50.0)
+                .filter_map(|p| formula_true(&rule.confirmation, p).map(|v| (p, v)))
+                .collect(),
+            None => points.clone(),
+        };
+        confirm.push(ScatterSeries { name: rule.name.to_string(), colour, points, line });
+        let mine: Vec<(f64, f64)> =
+            falses.iter().filter(|r| r.rule == rule.name).map(|r| (r.phantom_rate_per_frame, r.measured_per_s)).collect();
+        false_tracks.push(ScatterSeries { name: rule.name.to_string(), colour, points: mine.clone(), line: mine });
+    }
+    let top = falses.iter().map(|r| r.measured_per_s).fold(1.0, f64::max) * 1.1;
+    scatter_panels(
+        path,
+        2,
+        &[
+            ScatterPanel {
+                title: "A connector in view: confirmed within the rule's window".into(),
+                x_desc: "detection probability per frame P_d".into(),
+                y_desc: "P(confirmed)".into(),
+                x_range: (0.4, 1.0),
+                y_range: (0.0, 1.05),
+                series: confirm,
+            },
+            ScatterPanel {
+                title: "Phantoms only: false tracks confirmed".into(),
+                x_desc: "phantoms per frame".into(),
+                y_desc: "false tracks per second".into(),
+                x_range: (0.0, 0.32),
+                y_range: (0.0, top),
+                series: false_tracks,
+            },
+        ],
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

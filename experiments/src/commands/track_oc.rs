@@ -28,6 +28,13 @@ pub fn execute(out: &Path, command: &str) -> Result<String> {
         if provenance.git_dirty { " (uncommitted changes)" } else { "" },
         provenance.date_utc
     );
+    let md = match crate::track_oc::figure(&out.join("track_oc.png"), &trues, &falses) {
+        Ok(()) => md + "\n![track_oc.png](track_oc.png)\n\n*Left: a connector's probability of confirmation within the rule's window against its detection probability per frame (dots measured, lines the formula; the score rule's line joins its measurements). Right: false tracks confirmed per second from uniform phantoms.*\n",
+        Err(e) => {
+            log::warn!("figure skipped: {e:#}");
+            md
+        }
+    };
     vfbench_trial::files::write_whole(&out.join("track_oc.md"), &md)?;
     let json = serde_json::json!({ "command": command, "provenance": provenance, "connector": trues, "phantoms": falses });
     vfbench_trial::files::write_whole(&out.join("track_oc.json"), serde_json::to_string_pretty(&json)? + "\n")?;
