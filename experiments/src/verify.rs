@@ -19,6 +19,7 @@
 //! | every tuning's search replayed on its evaluations' records (the same proposals, objectives, best), `history.csv` byte for byte and `tune.md` from them and the held-out studies | `derived` |
 //!
 //! | ROOT/passes.md, where there is one, is what `vfbench passes ROOT` gives | `derived` |
+//! | every `track_oc.md`'s tables are what its seeded streams give again | `derived` |
 //! | every figure a README.md quotes as a link to its source (`[41/45](summary.csv "= P2/inserted")`, [`crate::quoted`]) is what that source gives, to the decimals shown | `quoted` |
 //!
 //! A README's figures written as plain text are not checked: the READMEs converted to quoted
@@ -102,6 +103,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
                 Some("calibration.json") => check_calibration(&page),
                 Some("tune.json") => check_tune(&page, &scratch),
                 Some("flexibility.json") => check_flexibility(&page),
+                Some("track_oc.json") => check_track_oc(&page),
                 other => anyhow::bail!("{}: no check for {other:?}", page.display()),
             };
             match found {
@@ -134,8 +136,29 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
 }
 
 /// The product pages' JSON files, each written beside its page (the page's name with .md).
-const PRODUCT_PAGES: [&str; 7] =
-    ["sensitivity.json", "flexibility.json", "replication.json", "designs.json", "sweep.json", "calibration.json", "tune.json"];
+const PRODUCT_PAGES: [&str; 8] = [
+    "sensitivity.json",
+    "flexibility.json",
+    "replication.json",
+    "designs.json",
+    "sweep.json",
+    "calibration.json",
+    "tune.json",
+    "track_oc.json",
+];
+
+/// track_oc.md computed again (its streams are seeded: the same tables to the digit), up to its
+/// provenance line.
+fn check_track_oc(json_path: &Path) -> Result<Option<String>> {
+    use crate::commands::track_oc::{FRAMES, PHANTOM_RATES, P_DETECTS, STREAMS};
+    let json = read_json(json_path)?;
+    let command = json_str(&json, "command", json_path)?;
+    let (trues, falses) = crate::track_oc::characteristic(&P_DETECTS, &PHANTOM_RATES, STREAMS, FRAMES);
+    let derived = crate::track_oc::markdown(&trues, &falses, command);
+    let committed = read(&json_path.with_file_name("track_oc.md"))?;
+    let tables = committed.split("\nComputed by").next().unwrap_or_default();
+    Ok(first_differing_line(tables, derived.trim_end_matches('\n'), "the streams give"))
+}
 
 fn read_json(path: &Path) -> Result<serde_json::Value> {
     serde_json::from_str(&read(path)?).with_context(|| format!("{}: not JSON", path.display()))
