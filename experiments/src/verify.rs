@@ -157,7 +157,7 @@ fn check_track_oc(json_path: &Path) -> Result<Option<String>> {
     let derived = crate::track_oc::markdown(&trues, &falses, command);
     let committed = read(&json_path.with_file_name("track_oc.md"))?;
     let tables = committed.split("\nComputed by").next().unwrap_or_default();
-    Ok(first_differing_line(tables, derived.trim_end_matches('\n'), "the streams give"))
+    Ok(first_differing_line(tables.trim_end(), derived.trim_end(), "the streams give"))
 }
 
 fn read_json(path: &Path) -> Result<serde_json::Value> {
