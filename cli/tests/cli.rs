@@ -106,6 +106,8 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     // A confirmation rule that cannot confirm (more hits than updates).
     let rule = tmp("rule.json", r#"{"trial": {"track_confirmation": {"m-of-n": {"m": 6, "n": 5}}}}"#);
     refused(&["study", "--config", rule.to_str().unwrap()], "trial.track_confirmation: MOfN { m: 6, n: 5 }: m-of-n needs 1 ≤ m ≤ n ≤ 32");
+    let gate = tmp("gate.json", r#"{"trial": {"track_gate_chi2": -1}}"#);
+    refused(&["study", "--config", gate.to_str().unwrap()], "trial.track_gate_chi2: must be a positive number");
     // Noise past 32 grey levels: each frame's detection would cost a quarter of a second or more.
     let noisy = tmp("noisy.json", r#"{"trial": {"camera": {"blur_sigma_px": 1.2, "noise_sigma": 64}}}"#);
     refused(&["study", "--config", noisy.to_str().unwrap()], "camera.noise_sigma must be within [0, 32] grey levels");
@@ -120,7 +122,7 @@ fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     // The flexibility experiment: a switch to the connector one sets out for is no switch.
     refused(&["flexibility", "--to", "A,F", "--out", "results/never"], "switching from F to F is no switch");
     refused(&["flexibility", "--to", "Q", "--out", "results/never"], "unknown connector 'Q'");
-    for p in [list, nested, huge, noisy, rule, crowd, v3, bad_dwell, dwell, many_sets, untrained] {
+    for p in [list, nested, huge, noisy, rule, gate, crowd, v3, bad_dwell, dwell, many_sets, untrained] {
         let _ = std::fs::remove_file(p);
     }
 }

@@ -90,6 +90,11 @@ pub struct TrackerParams {
     pub process_noise: Cov6,
     /// Which tracks are confirmed (have a fixture). Default: the paper's, from the first detection.
     pub confirmation: Confirmation,
+    /// A second gate on the innovation's squared Mahalanobis distance νᵀ(P + Q + R)⁻¹ν (6 degrees
+    /// of freedom), where set: a measurement far outside both covariances (a phantom a few mm
+    /// from a well-known connector) starts a track of its own instead of pulling this one.
+    /// Default none (the paper's distance gate only).
+    pub gate_chi2: Option<f64>,
 }
 
 impl Default for TrackerParams {
@@ -106,6 +111,7 @@ impl Default for TrackerParams {
             max_unseen: 1800,
             process_noise: q,
             confirmation: Confirmation::FirstDetection,
+            gate_chi2: None,
         }
     }
 }
@@ -213,6 +219,14 @@ impl Tracker {
         self.tracks.clear();
     }
 
+    /// Whether `measurement` passes the Mahalanobis gate of a track at `prior` (always, without one).
+    fn within_chi2_gate(&self, prior: &Gaussian, measurement: &Gaussian) -> bool {
+        let Some(bound) = self.params.gate_chi2 else { return true };
+        let s = prior.cov + self.params.process_noise + transport_cov(&measurement.mean, &prior.mean, &measurement.cov);
+        let nu = prior.mean.log(&measurement.mean);
+        s.cholesky().is_some_and(|c| (nu.transpose() * c.inverse() * nu)[(0, 0)] <= bound)
+    }
+
     /// One update with this frame's measurements (possibly none); every track counts as in view.
     pub fn update(&mut self, measurements: &[Gaussian]) -> UpdateSummary {
         self.update_with_visibility(measurements, |_| true)
@@ -239,7 +253,7 @@ impl Tracker {
             for (mi, m) in valid.iter().enumerate() {
                 let d = (t.gaussian.mean.position - m.mean.position).norm();
                 let a = (t.gaussian.mean.rotation.inv() * m.mean.rotation).angle();
-                if d <= self.params.gate_m && a <= self.params.gate_rad {
+                if d <= self.params.gate_m && a <= self.params.gate_rad && self.within_chi2_gate(&t.gaussian, m) {
                     pairs.push((d, ti, mi));
                 }
             }

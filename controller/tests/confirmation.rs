@@ -131,3 +131,22 @@ fn the_score_adds_its_log_likelihood_ratios() {
         assert!(!bad.is_valid(), "{bad:?}");
     }
 }
+
+#[test]
+fn a_mahalanobis_gate_keeps_a_nearby_outlier_off_a_well_known_track() {
+    // A track at x = 0.5 m known to 1 mm (its covariance after a few updates); a measurement 5 mm
+    // away with 1 mm spread is inside the 10 mm distance gate but 3.5 σ of the joint spread in one
+    // axis away: χ² = 12.5 > 10 keeps it off the track, without the gate it is fused.
+    for (gate, tracks_after) in [(None, 1), (Some(10.0), 2)] {
+        let mut tr = Tracker::new(TrackerParams { gate_chi2: gate, process_noise: Cov6::zeros(), ..Default::default() });
+        tr.update(&[meas(0.5, 0.0)]);
+        tr.update(&[meas(0.505, 0.0)]);
+        assert_eq!(tr.tracks().len(), tracks_after, "gate {gate:?}: {:?}", tr.tracks());
+    }
+    // A measurement within the joint spread is fused under the gate too.
+    let mut tr = Tracker::new(TrackerParams { gate_chi2: Some(10.0), process_noise: Cov6::zeros(), ..Default::default() });
+    tr.update(&[meas(0.5, 0.0)]);
+    tr.update(&[meas(0.5015, 0.0)]);
+    assert_eq!(tr.tracks().len(), 1);
+    assert_eq!(tr.tracks()[0].hits, 2);
+}

@@ -97,6 +97,10 @@ pub struct TrialSettings {
     /// Which tracked connectors get a fixture (`vfbench_controller::tracking::Confirmation`):
     /// `first-detection` (the paper's, the default), or a confirmation rule.
     pub track_confirmation: TrackConfirmation,
+    /// A Mahalanobis gate for associating a detection with a track (χ², 6 degrees of freedom;
+    /// `vfbench_controller::tracking::TrackerParams::gate_chi2`): none (the paper's distance
+    /// gate only, the default), or a bound such as 22.5 (χ²₆ at 0.999).
+    pub track_gate_chi2: Option<f64>,
 }
 
 /// When a tracked connector counts as one and gets a fixture, as a setting. The paper's rule is
@@ -157,6 +161,7 @@ impl Default for TrialSettings {
             operator_motor: crate::operator::MotorModel::Literature,
             trajectory_fixture_set: 0,
             track_confirmation: TrackConfirmation::FirstDetection,
+            track_gate_chi2: None,
         }
     }
 }
@@ -291,6 +296,14 @@ impl TrialSettings {
                 "trial.trajectory_fixture_set",
                 format!("must be within 0..={} (0: the committed fixtures), got {}", ranges::MAX_FIXTURE_SETS, self.trajectory_fixture_set),
             ));
+        }
+        if let Some(g) = self.track_gate_chi2 {
+            if !(g.is_finite() && g > 0.0) {
+                return Err(ConfigError::invalid(
+                    "trial.track_gate_chi2",
+                    format!("must be a positive number (χ², 6 degrees of freedom), got {g}"),
+                ));
+            }
         }
         if !self.track_confirmation.rule().is_valid() {
             return Err(ConfigError::invalid(

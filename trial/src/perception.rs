@@ -123,7 +123,11 @@ impl Perception {
             corruption: settings.corruption,
             corruption_rng: seeds::rng(seed, Stream::Corruption),
             vision,
-            tracker: Tracker::new(TrackerParams { confirmation: settings.track_confirmation.rule(), ..TrackerParams::default() }),
+            tracker: Tracker::new(TrackerParams {
+                confirmation: settings.track_confirmation.rule(),
+                gate_chi2: settings.track_gate_chi2,
+                ..TrackerParams::default()
+            }),
             programmed_target,
             vision_target: None,
             experts: CheckedExperts::new(),
