@@ -60,6 +60,12 @@ fn command_line() -> String {
     std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ")
 }
 
+/// `path` made absolute against the working directory (a root whose folders are then named from
+/// the repository's root).
+fn absolute(path: &std::path::Path) -> Result<PathBuf> {
+    std::path::absolute(path).with_context(|| format!("resolving {}", path.display()))
+}
+
 fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
     scene.unwrap_or_else(vfbench_sim::default_scene_path)
 }
@@ -177,7 +183,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Tune(a) => commands::tune::execute(&batch(a.threads)?, &a.out, &args::read_tune_config(a.config.as_deref())?, a.reuse)?,
         Command::Passes(a) => {
-            let root = std::path::absolute(&a.root).with_context(|| format!("resolving {}", a.root.display()))?;
+            let root = absolute(&a.root)?;
             let table = vfbench_experiments::passes::markdown(&vfbench_experiments::passes::collect(&root, &vfbench_sim::repo_root())?);
             if let Some(out) = &a.out {
                 vfbench_trial::files::write_whole(out, &table)?;
@@ -186,7 +192,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Verify(a) => {
             // Folders are named, and reused sources found, from the repository's root.
-            let root = std::path::absolute(&a.root).with_context(|| format!("resolving {}", a.root.display()))?;
+            let root = absolute(&a.root)?;
             let findings = vfbench_experiments::verify::verify(&root, &vfbench_sim::repo_root())?;
             let folders = vfbench_experiments::passes::study_folders(&root)?.len();
             let text = vfbench_experiments::verify::markdown(&findings, folders);

@@ -39,6 +39,22 @@ pub enum Confirmation {
 }
 
 impl Confirmation {
+    /// What a hit adds to a track's score: ln(P_d / P_fa) under [`Confirmation::Score`], 0 else.
+    fn hit_llr(&self) -> f64 {
+        match *self {
+            Confirmation::Score { p_detect, p_false_alarm, .. } => (p_detect / p_false_alarm).ln(),
+            _ => 0.0,
+        }
+    }
+
+    /// What a miss in view adds: ln((1 − P_d) / (1 − P_fa)) under [`Confirmation::Score`], 0 else.
+    fn miss_llr(&self) -> f64 {
+        match *self {
+            Confirmation::Score { p_detect, p_false_alarm, .. } => ((1.0 - p_detect) / (1.0 - p_false_alarm)).ln(),
+            _ => 0.0,
+        }
+    }
+
     /// Whether the rule's numbers are usable (counts within 1 ≤ m ≤ n ≤ 32, probabilities in
     /// (0, 1) with P_d > P_fa, finite thresholds with delete < confirm).
     pub fn is_valid(&self) -> bool {
@@ -139,10 +155,8 @@ pub struct Track {
 
 impl Track {
     fn started(id: u64, gaussian: Gaussian, confirmation: &Confirmation) -> Track {
-        let mut track = Track { id, gaussian, hits: 1, missed: 0, unseen: 0, updates: 1, history: 1, score: 0.0, confirmed: false };
-        if let Confirmation::Score { p_detect, p_false_alarm, .. } = *confirmation {
-            track.score = (p_detect / p_false_alarm).ln();
-        }
+        let mut track =
+            Track { id, gaussian, hits: 1, missed: 0, unseen: 0, updates: 1, history: 1, score: confirmation.hit_llr(), confirmed: false };
         track.confirmed = track.meets(confirmation);
         track
     }
@@ -224,7 +238,7 @@ impl Tracker {
         let Some(bound) = self.params.gate_chi2 else { return true };
         let s = prior.cov + self.params.process_noise + transport_cov(&measurement.mean, &prior.mean, &measurement.cov);
         let nu = prior.mean.log(&measurement.mean);
-        s.cholesky().is_some_and(|c| (nu.transpose() * c.inverse() * nu)[(0, 0)] <= bound)
+        s.cholesky().is_some_and(|c| nu.dot(&c.solve(&nu)) <= bound)
     }
 
     /// One update with this frame's measurements (possibly none); every track counts as in view.
@@ -273,9 +287,7 @@ impl Tracker {
                     track.missed = 0;
                     track.unseen = 0;
                     track.history = (track.history << 1) | 1;
-                    if let Confirmation::Score { p_detect, p_false_alarm, .. } = self.params.confirmation {
-                        track.score += (p_detect / p_false_alarm).ln();
-                    }
+                    track.score += self.params.confirmation.hit_llr();
                     track_used[ti] = true;
                     meas_used[mi] = true;
                     summary.associated += 1;
@@ -292,9 +304,7 @@ impl Tracker {
                 track.history <<= 1;
                 if in_view(&track.gaussian) {
                     track.missed += 1;
-                    if let Confirmation::Score { p_detect, p_false_alarm, .. } = confirmation {
-                        track.score += ((1.0 - p_detect) / (1.0 - p_false_alarm)).ln();
-                    }
+                    track.score += confirmation.miss_llr();
                 }
             }
             track.confirmed = track.confirmed || track.meets(&confirmation);

@@ -168,7 +168,7 @@ pub fn characteristic(p_detects: &[f64], rates: &[f64], streams: usize, frames: 
 
 /// The page: both tables with the formulas beside the measurements.
 pub fn markdown(trues: &[TrueRow], falses: &[FalseRow], command: &str) -> String {
-    let f = |v: Option<f64>, d: usize| v.map_or("–".to_string(), |v| format!("{v:.d$}"));
+    let f = |v: Option<f64>, d: usize| vfbench_report::report::fmt(v.unwrap_or(f64::NAN), d);
     let mut s = format!(
         "# The tracker's operating characteristic\n\nCommand: `{command}`. Synthetic detection streams through the trial's tracker \
          (controller/src/tracking.rs, gate {:.0} mm); formulas in experiments/src/track_oc.rs.\n\n\

@@ -168,13 +168,8 @@ pub fn write_merged(out: &Path, shard_dirs: &[PathBuf], merged: &Merged) -> Resu
         bail!("{} already holds a study; merge into a new folder", out.display());
     }
     vfbench_trial::files::create_dir_all(out)?;
-    let mut text = String::new();
-    for r in &merged.records {
-        text.push_str(&serde_json::to_string(r)?);
-        text.push('\n');
-    }
     vfbench_trial::files::write_whole(&out.join("study.json"), serde_json::to_string_pretty(&merged.manifest)?)?;
-    vfbench_trial::files::write_whole(&out.join("trials.jsonl"), text)?;
+    crate::record::write_records(&out.join("trials.jsonl"), &merged.records)?;
     for dir in shard_dirs {
         for sub in ["forces", "rrd"] {
             let from = dir.join(sub);

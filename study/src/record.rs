@@ -251,6 +251,17 @@ pub fn read_forces(out: &Path, id: &str) -> Result<Vec<ForceSample>> {
     serde_json::from_str(&text).with_context(|| format!("{}: not a force series", path.display()))
 }
 
+/// Writes `records` as the whole of a records file, one JSON line each
+/// ([`vfbench_trial::files::write_whole`]: an interruption leaves the old file or the new one).
+pub fn write_records<'a>(path: &Path, records: impl IntoIterator<Item = &'a TrialRecord>) -> Result<()> {
+    let mut text = String::new();
+    for r in records {
+        text.push_str(&serde_json::to_string(r)?);
+        text.push('\n');
+    }
+    Ok(vfbench_trial::files::write_whole(path, text)?)
+}
+
 /// Reads the finished trials of `trials.jsonl` (a torn last line from an interruption is
 /// skipped and its trial run again). Records are keyed by id: a second record of an id that is
 /// identical to the first is dropped with a note; one that differs is an error naming the id,

@@ -267,14 +267,7 @@ fn read_own_records(records_path: &Path, plan: &[PlannedTrial], options: &RunOpt
 /// Rewrites the records file without torn lines before appending, as a whole
 /// ([`vfbench_trial::files::write_whole`]), so an interruption leaves either file whole.
 fn rewrite_records(records_path: &Path, plan: &[PlannedTrial], done: &BTreeMap<String, TrialRecord>) -> Result<()> {
-    let mut text = String::new();
-    for p in plan {
-        if let Some(r) = done.get(&p.id) {
-            text.push_str(&serde_json::to_string(r)?);
-            text.push('\n');
-        }
-    }
-    Ok(vfbench_trial::files::write_whole(records_path, text)?)
+    crate::record::write_records(records_path, plan.iter().filter_map(|p| done.get(&p.id)))
 }
 
 /// Runs `todo` on the options' workers, appending each record to trials.jsonl as it arrives
