@@ -269,6 +269,29 @@ fn settings_md(s: &mut String, c: &StudyConfig) {
 }
 
 /// The physical measures per condition, the phases' times and the person's work, and the trials that did not insert.
+/// The false-fixture impulse per condition, for studies whose records measured it.
+fn false_fixture_md(s: &mut String, summary: &[ConditionSummary]) {
+    if summary.iter().all(|r| r.false_fixture_impulse_mean_n_s.is_none()) {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\nThe false-fixture impulse: ∫ the fixture force pointing at a socket other than the operator's target dt \
+         (N·s; trial/src/false_pull.rs), mean and largest over the trials that ran. P = 2's and ref. [3]'s trajectory \
+         fixtures lead to E while the target is F, and count.\n"
+    );
+    let _ = writeln!(s, "| condition | false-fixture impulse mean N·s | largest N·s |\n|---|---:|---:|");
+    for row in summary {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} |",
+            row.condition.name(),
+            row.false_fixture_impulse_mean_n_s.map(|v| fmt(v, 2)).unwrap_or("–".into()),
+            row.false_fixture_impulse_max_n_s.map(|v| fmt(v, 2)).unwrap_or("–".into()),
+        );
+    }
+}
+
 fn physical_md(s: &mut String, summary: &[ConditionSummary]) {
     let _ = writeln!(
         s,
@@ -293,6 +316,7 @@ fn physical_md(s: &mut String, summary: &[ConditionSummary]) {
             row.first_detection_median_s.map(|v| format!("{v:.2}")).unwrap_or("–".into()),
         );
     }
+    false_fixture_md(s, summary);
     let _ = writeln!(
         s,
         "\n### Where the time goes\n\nMean simulated seconds per operator phase over all trials (from the start, 20 cm above \

@@ -94,6 +94,12 @@ pub struct ConditionSummary {
     pub looks_per_trial: f64,
     #[serde(default, deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub submovements_per_trial: f64,
+    /// The false-fixture impulse (`Metrics::false_fixture_impulse_n_s`), mean and largest over
+    /// the trials that measured it; absent where none did (records made before it existed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub false_fixture_impulse_mean_n_s: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub false_fixture_impulse_max_n_s: Option<f64>,
     pub failures: Vec<(String, String)>,
 }
 
@@ -109,6 +115,7 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
             let traj_inserted: Vec<f64> = ran.iter().filter(|m| m.success).filter_map(|m| m.trajectory_force_at_target_n).collect();
             let det: Vec<f64> = ran.iter().filter_map(|m| m.time_to_first_detection_s).collect();
             let inserted = ran.iter().filter(|m| m.success).count();
+            let false_impulse: Vec<f64> = ran.iter().filter_map(|m| m.false_fixture_impulse_n_s).collect();
             let over_ran = |f: fn(&Metrics) -> f64| ran.iter().map(|m| f(m)).collect::<Vec<f64>>();
             ConditionSummary {
                 condition: c,
@@ -140,6 +147,8 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
                 },
                 looks_per_trial: mean(&over_ran(|m| m.operator_work.looks as f64)),
                 submovements_per_trial: mean(&over_ran(|m| m.operator_work.submovements as f64)),
+                false_fixture_impulse_mean_n_s: (!false_impulse.is_empty()).then(|| mean(&false_impulse)),
+                false_fixture_impulse_max_n_s: false_impulse.iter().copied().reduce(f64::max),
                 failures: rs.iter().filter(|r| !r.success()).map(|r| (r.plan.id.clone(), r.reason().to_string())).collect(),
             }
         })
@@ -148,7 +157,12 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
 
 /// summary.csv: one row per condition, columns from [`ConditionSummary`]'s serde form.
 pub fn write_summary_csv(summary: &[ConditionSummary], path: &Path) -> Result<()> {
-    // Every field present (Options as null): the columns.
-    let template = summarise(&[Condition::NoFixture], &[]).remove(0);
+    // Every field present (Options as null): the columns; the false-fixture impulse's only where
+    // some row has it.
+    let mut template = summarise(&[Condition::NoFixture], &[]).remove(0);
+    if summary.iter().any(|r| r.false_fixture_impulse_mean_n_s.is_some()) {
+        template.false_fixture_impulse_mean_n_s = Some(0.0);
+        template.false_fixture_impulse_max_n_s = Some(0.0);
+    }
     vfbench_trial::table::write_csv(path, &template, summary, &[])
 }

@@ -327,12 +327,17 @@ pub(crate) fn first_difference(
 
 /// The per-trial CSV: one row per trial in plan order, every metric, columns from the record's
 /// serde form (`table.rs`); the switch time is a column in studies with a switch of target, the
-/// source of reused records in studies that reused some.
+/// false-fixture impulse in studies whose records measured it, the source of reused records in
+/// studies that reused some.
 pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
     let mut template = TrialRecord::template();
-    if records.iter().any(|r| r.metrics.as_ref().is_some_and(|m| m.switched_at_s.is_some())) {
-        if let Some(m) = template.metrics.as_mut() {
+    let has = |f: fn(&vfbench_trial::metrics::Metrics) -> bool| records.iter().any(|r| r.metrics.as_ref().is_some_and(f));
+    if let Some(m) = template.metrics.as_mut() {
+        if has(|m| m.switched_at_s.is_some()) {
             m.switched_at_s = Some(0.0);
+        }
+        if has(|m| m.false_fixture_impulse_n_s.is_some()) {
+            m.false_fixture_impulse_n_s = Some(0.0);
         }
     }
     if records.iter().any(|r| r.reused_from.is_some()) {

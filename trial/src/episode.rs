@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use nalgebra::{Isometry3, Vector3, Vector6};
+use nalgebra::{Isometry3, Vector2, Vector3, Vector6};
 use serde::Serialize;
 use vfbench_controller::fixture::FixtureOutput;
 use vfbench_controller::manifold::{Pose, Quat};
@@ -74,6 +74,10 @@ struct Task {
     switch_trigger: SwitchTrigger,
     /// The expected target of (18): the board centre at insertion height, supplied externally.
     x_expected: Pose,
+    /// Every socket's insertion point (world x, y), in `cubesat::SOCKETS`' order, and the index
+    /// of the current target among them (the false-fixture impulse's).
+    sockets_xy_m: [Vector2<f64>; cubesat::SOCKETS.len()],
+    target_index: usize,
 }
 
 pub struct Episode<'f> {
@@ -130,6 +134,10 @@ impl<'f> Episode<'f> {
         for s in &cubesat::SOCKETS {
             sockets.push((s.label, to_pose(&sim.site_pose(sim.site(&format!("socket_{}", s.label))?)?)));
         }
+        let mut sockets_xy_m = [Vector2::zeros(); cubesat::SOCKETS.len()];
+        for (xy, (_, pose)) in sockets_xy_m.iter_mut().zip(&sockets) {
+            *xy = pose.position.xy();
+        }
         let judge = Judge::new(sockets);
         let target_site = site_of(&judge, settings.target)?;
         let b = cubesat::BACKPLANE_POS_M;
@@ -140,6 +148,8 @@ impl<'f> Episode<'f> {
             switch_to: settings.switch_to,
             switch_trigger: settings.switch_trigger,
             x_expected: Pose::new(Vector3::new(b[0], b[1], cubesat::BOARD_TOP_Z_M + cubesat::FLOOR_M), target_site.rotation),
+            sockets_xy_m,
+            target_index: socket_index(settings.target)?,
         };
         // ref. [3]'s vision target is the target as programmed before the trial.
         let perception =
@@ -260,6 +270,7 @@ impl<'f> Episode<'f> {
                 self.metrics.switched_at_s = Some(t);
                 self.task.target = label;
                 self.task.target_site = site_of(&self.judge, label)?;
+                self.task.target_index = socket_index(label)?;
                 self.task.target_layout = layout_of(label)?;
                 if let Some(console) = &mut self.console {
                     console.set_target(to_isometry(&self.task.target_site));
@@ -326,6 +337,8 @@ impl<'f> Episode<'f> {
                 dt_s: self.dt_s,
                 x_ee: &obs.x_ee,
                 target_site: &self.task.target_site,
+                sockets_xy_m: &self.task.sockets_xy_m,
+                target_index: self.task.target_index,
                 height_above_board_m: obs.x_ee.position.z - cubesat::BOARD_TOP_Z_M,
                 fixture,
                 hand_force_n: w_hand.fixed_rows::<3>(0).norm(),
@@ -445,6 +458,11 @@ impl<'f> Episode<'f> {
 
 fn site_of(judge: &Judge, label: char) -> Result<Pose> {
     judge.site(label).with_context(|| format!("no socket {label:?} on the board"))
+}
+
+/// A socket's place in `cubesat::SOCKETS`.
+fn socket_index(label: char) -> Result<usize> {
+    cubesat::SOCKETS.iter().position(|s| s.label == label.to_ascii_uppercase()).with_context(|| format!("no socket {label:?} on the board"))
 }
 
 /// A socket's insertion pose as the board's layout gives it (the model's constants).

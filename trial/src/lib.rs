@@ -20,7 +20,7 @@
 //! | the operator's hand on the input device | VI-C (simulated) | [`operator`] |
 //! | what the operator reads from the console's views (operator v3) | VI-C (simulated) | [`console`], `operator::vision` |
 //! | τ = Jᵀw + gravity compensation, MuJoCo step | III-A | [`episode`] |
-//! | metrics, end of the trial | VI-C, Table I | [`metrics`], [`judge`] |
+//! | metrics, end of the trial; the fixture force towards another socket | VI-C, Table I | [`metrics`], [`judge`], [`false_pull`] |
 //! | what is kept: trace, rerun recording | – | [`trace`], [`recording`] |
 //!
 //! Around the tick:
@@ -50,6 +50,7 @@ pub mod demos;
 pub mod designs;
 pub mod detection;
 pub mod episode;
+pub mod false_pull;
 pub mod files;
 pub mod fixture_sets;
 pub mod geometry;

@@ -92,6 +92,11 @@ pub struct Metrics {
     /// Absent from the records of trials without a switch.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub switched_at_s: Option<f64>,
+    /// ∫ the fixture force towards a socket other than the operator's target dt (N·s,
+    /// `false_pull.rs`): what a wrong connector, a phantom or a fixture leading elsewhere pulled.
+    /// Absent from the records made before it was measured (2026-12-24).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub false_fixture_impulse_n_s: Option<f64>,
 }
 
 impl Metrics {
@@ -122,6 +127,9 @@ pub struct TickSample<'a> {
     /// Plug tip (end effector) and the current target's insertion pose.
     pub x_ee: &'a Pose,
     pub target_site: &'a Pose,
+    /// Every socket's insertion point (world x, y; m) and which of them is the current target.
+    pub sockets_xy_m: &'a [nalgebra::Vector2<f64>],
+    pub target_index: usize,
     pub height_above_board_m: f64,
     pub fixture: &'a FixtureForces,
     pub hand_force_n: f64,
@@ -150,6 +158,9 @@ impl Metrics {
     /// Updates the metrics with one tick.
     pub fn observe(&mut self, s: &TickSample, run: &mut Running) {
         self.effort_n_s += s.hand_force_n * s.dt_s;
+        let force_xy_n = s.fixture.wrench_world.fixed_rows::<2>(0).into_owned();
+        let pull_n = crate::false_pull::false_pull_n(&force_xy_n, &s.x_ee.position.xy(), s.sockets_xy_m, s.target_index);
+        *self.false_fixture_impulse_n_s.get_or_insert(0.0) += pull_n * s.dt_s;
         self.trajectory_errors += s.fixture.trajectory_error as u32;
         if let Some(added_n) = s.fixture.trajectory_added_n {
             let lateral = (s.x_ee.position - s.target_site.position).xy().norm();

@@ -67,7 +67,11 @@ fn every_condition_inserts_in_seeded_trials() {
             if condition == Condition::NoFixture {
                 c.settings.time_limit_s = 90.0;
             }
-            assert_inserted(condition, seed, &run(&c));
+            let r = run(&c);
+            assert_inserted(condition, seed, &r);
+            // Without a fixture no fixture force points anywhere; the others' is measured.
+            let impulse = r.false_fixture_impulse_n_s.expect("measured");
+            assert!(impulse >= 0.0 && (condition != Condition::NoFixture || impulse == 0.0), "{condition:?}: {impulse}");
         }
     }
 }
@@ -125,8 +129,14 @@ fn the_probabilistic_fixture_lets_the_operator_switch_near_the_board_and_the_bas
     let (start, at) = (r.manipulation_start_s.expect("reached the board"), r.switched_at_s.expect("switched"));
     assert!(at > start, "switched at {at} s, before the manipulation began at {start} s");
     assert!(r.time_after_switch_s().is_some_and(|t| t > 0.0 && t < 60.0 - at));
+    let followed = r.false_fixture_impulse_n_s.expect("measured");
     let r = switched(Condition::MultiModal);
     assert!(!r.success, "the baseline let the operator insert into A: {r:?}");
+    // The baseline's fixture kept pulling towards F, the old target: the false-fixture impulse
+    // measures it (P = 1's followed the operator to A).
+    let held_back = r.false_fixture_impulse_n_s.expect("measured");
+    eprintln!("false-fixture impulse: P = 1 {followed:.2} N·s, ref. [3] {held_back:.2} N·s");
+    assert!(held_back > 10.0 * followed.max(0.1), "ref. [3] {held_back} N·s against P = 1's {followed} N·s");
     assert!(r.switched_at_s.is_some(), "the operator never arrived above F to switch: {r:?}");
     let tip = nalgebra::Vector2::new(r.final_tip_xy_m[0], r.final_tip_xy_m[1]);
     let towards_f = (tip - a).dot(&(f - a).normalize());
