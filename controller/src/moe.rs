@@ -6,6 +6,15 @@
 //! h = 1 − exp(−½ λ d²), d the distance to the expected target after a dead zone that includes z.
 //! The mixture (7) is reduced to one Gaussian by moment matching (9)–(10).
 //!
+//! A variant beside the paper's (off by default): the **unseen-target hypothesis**
+//! ([`UnseenTargetParams`]), one more expert at the end effector whose unnormalised weight is a
+//! constant h_∅. (8) normalises over the tracked connectors only, so a lone connector 5 cm away
+//! weighs 1 and (11) gives it full stiffness even when the operator's target is a connector the
+//! tracker does not have (not detected in dim light, hidden under the plug and lost). With h_∅ in
+//! the normalisation, ĥ_m = h_m / (Σ_j h_j + h_∅): near a connector its gate (≈ 1) outweighs
+//! h_∅ and the fixture is the paper's; far from every tracked one the hypothesis takes the
+//! weight, its large covariance enters (10) and (11) lets the stiffness fall.
+//!
 //! Capacity: at most [`MAX_EXPERTS`] detected experts (plus the initialization expert); weights
 //! live in fixed arrays, so [`VisualServoingMoe::evaluate`] does not allocate.
 
@@ -47,6 +56,28 @@ impl Default for InitExpertParams {
     }
 }
 
+/// The unseen-target hypothesis (a variant, not in the paper): "the operator's target is a
+/// connector no track holds". An expert at the end effector (it pulls nowhere) with covariance
+/// `cov` and the constant unnormalised weight `prior_weight`, counted only while some connector
+/// is tracked (without one there is nothing to weigh it against).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UnseenTargetParams {
+    /// h_∅: the hypothesis' weight against a tracked connector's gate (8), which is 1 within the
+    /// dead zone. With the study's l = 1 cm and h_∅ = 1e-6 a lone connector keeps about 90 % of
+    /// its stiffness under the tip and under 1 % beyond 35 mm (controller/README.md).
+    pub prior_weight: f64,
+    /// Its covariance (tangent coordinates): by default the initialization expert's, (1 m)² and
+    /// (1 rad)², a precision far below κ.
+    pub cov: Cov6,
+}
+
+impl UnseenTargetParams {
+    /// The hypothesis with weight `prior_weight` and the initialization expert's covariance.
+    pub fn with_prior_weight(prior_weight: f64) -> UnseenTargetParams {
+        UnseenTargetParams { prior_weight, cov: InitExpertParams::default().cov }
+    }
+}
+
 /// Parameters of the MoE (paper Section VI values by default).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MoeParams {
@@ -58,6 +89,8 @@ pub struct MoeParams {
     pub dead_zone_m: f64,
     /// The initialization expert (18); None disables it.
     pub init_expert: Option<InitExpertParams>,
+    /// The unseen-target hypothesis; None (the default) is the paper's MoE.
+    pub unseen_target: Option<UnseenTargetParams>,
     pub mean: MeanSettings,
 }
 
@@ -68,6 +101,7 @@ impl Default for MoeParams {
             gamma: 1e-20,
             dead_zone_m: 5e-3,
             init_expert: Some(InitExpertParams::default()),
+            unseen_target: None,
             mean: MeanSettings::default(),
         }
     }
@@ -80,6 +114,15 @@ impl MoeParams {
         }
         if !(self.gamma.is_finite() && self.gamma >= 0.0 && self.dead_zone_m.is_finite() && self.dead_zone_m >= 0.0) {
             return Err(ControllerError::InvalidParameter { name: "gamma/dead_zone_m", reason: "must be non-negative and finite".into() });
+        }
+        if let Some(u) = self.unseen_target {
+            let h = u.prior_weight;
+            if !(h.is_finite() && h > 0.0 && h <= 1.0) || u.cov.iter().any(|v| !v.is_finite()) || u.cov.cholesky().is_none() {
+                return Err(ControllerError::InvalidParameter {
+                    name: "unseen_target",
+                    reason: format!("prior_weight must be in (0, 1] (got {h}) and cov positive definite"),
+                });
+            }
         }
         Ok(())
     }
@@ -95,6 +138,8 @@ pub struct MoeOutput {
     pub n_experts: usize,
     /// Normalised weight of the initialization expert (0 if disabled).
     pub init_weight: f64,
+    /// Normalised weight of the unseen-target hypothesis (0 if disabled).
+    pub unseen_weight: f64,
     pub converged: bool,
 }
 
@@ -164,6 +209,13 @@ impl VisualServoingMoe {
             }
             _ => None,
         };
+        // The unseen-target hypothesis, while some connector is tracked.
+        let mut unseen_weight = 0.0;
+        let unseen = p.unseen_target.filter(|_| total > init_weight);
+        if let Some(u) = unseen {
+            unseen_weight = u.prior_weight;
+            total += unseen_weight;
+        }
         if !(total.is_finite() && total > 0.0) {
             return Ok(None);
         }
@@ -175,14 +227,25 @@ impl VisualServoingMoe {
             }
         }
         init_weight /= total;
+        unseen_weight /= total;
         let n = experts.len();
         let init_cov = init.map(|ip| ip.cov).unwrap_or_else(Cov6::identity);
-        let component = |m: usize| if m < n { (experts[m].mean, experts[m].cov) } else { (*x_ee, init_cov) };
-        let weight = |m: usize| if m < n { weights[m] } else { init_weight };
-        let mm = moment_match(n + 1, component, weight, heaviest.1, &p.mean);
+        let unseen_cov = unseen.map(|u| u.cov).unwrap_or_else(Cov6::identity);
+        // Components 0..n the connectors, n the initialization expert, n + 1 the hypothesis.
+        let component = |m: usize| match m {
+            _ if m < n => (experts[m].mean, experts[m].cov),
+            _ if m == n => (*x_ee, init_cov),
+            _ => (*x_ee, unseen_cov),
+        };
+        let weight = |m: usize| match m {
+            _ if m < n => weights[m],
+            _ if m == n => init_weight,
+            _ => unseen_weight,
+        };
+        let mm = moment_match(n + 2, component, weight, heaviest.1, &p.mean);
         if !mm.gaussian.is_finite() {
             return Err(ControllerError::NonFinite("MoE result"));
         }
-        Ok(Some(MoeOutput { gaussian: mm.gaussian, weights, n_experts: n, init_weight, converged: mm.converged }))
+        Ok(Some(MoeOutput { gaussian: mm.gaussian, weights, n_experts: n, init_weight, unseen_weight, converged: mm.converged }))
     }
 }

@@ -113,7 +113,9 @@ pub fn set(config: &mut Value, path: &str, value: &Value) -> Result<()> {
         let Some(map) = node.as_object_mut() else {
             bail!("{path}: {} is not an object in the study configuration", keys[..i].join("."));
         };
-        if !map.contains_key(*key) {
+        // An optional setting that is off is absent from the configuration; setting it adds it.
+        let optional = i + 1 == keys.len() && vfbench_trial::ranges::OPTIONAL.iter().any(|r| r.path == path);
+        if !map.contains_key(*key) && !optional {
             let known: Vec<&String> = map.keys().collect();
             bail!("{path}: the study configuration has no {key:?} here (its keys: {known:?})");
         }

@@ -124,6 +124,9 @@ pub const FALSE_POSITIVE_RATE: Range = Range::closed("trial.corruption.false_pos
 pub const KAPPA: Range = Range::absolute("trial.designs.paper.kappa", 1e12, "");
 /// η of (11) must ramp upwards.
 pub const ETA: Range = Range::open("trial.designs.paper.eta", 1.0, "");
+/// The unseen-target hypothesis' weight h_∅ (`vfbench_controller::moe::UnseenTargetParams`): a
+/// weight against gates that are at most 1.
+pub const UNSEEN_TARGET_WEIGHT: Range = Range::open("trial.designs.paper.unseen_target_weight", 1.0, "");
 /// A design's spring: far above the paper's K of 1500 N/m and 20 N·m/rad.
 pub const K_TRANSLATION_N_PER_M: f64 = 1e5;
 pub const K_ROTATION_NM_PER_RAD: f64 = 1e3;
@@ -176,11 +179,14 @@ pub const RANGES: &[Range] = &[
     FADE_M,
 ];
 
+/// The numeric settings that are off (none) by default, with the range of their value when set.
+pub const OPTIONAL: &[Range] = &[UNSEEN_TARGET_WEIGHT];
+
 /// The range of the setting at `path` (an element `path[i]` has its list's range), if the
 /// table has one.
 pub fn of(path: &str) -> Option<Range> {
     let base = path.split_once('[').map_or(path, |(b, _)| b);
-    RANGES.iter().copied().find(|r| r.path == base).or_else(|| {
+    RANGES.iter().chain(OPTIONAL).copied().find(|r| r.path == base).or_else(|| {
         ["constant_stiffness", "hard_switch", "likelihood_library", "scaled_sum"]
             .into_iter()
             .filter_map(stiffness_ranges)
@@ -228,6 +234,13 @@ mod tests {
         }
         assert_eq!(of("trial.start_offset_xy_m[1]"), Some(START_OFFSET_XY_M));
         assert_eq!(of("trial.no_such"), None);
+        // An optional setting is absent by default, under a parent that is a setting.
+        for r in OPTIONAL {
+            let (parent, key) = r.path.strip_prefix("trial.").unwrap().rsplit_once('.').unwrap();
+            let node = parent.split('.').fold(&trial, |n, k| n.get(k).unwrap_or_else(|| panic!("{parent} is not a setting")));
+            assert!(node.is_object() && node.get(key).is_none(), "{}: not off by default", r.path);
+            assert_eq!(of(r.path), Some(*r));
+        }
     }
 
     #[test]

@@ -8,6 +8,12 @@
 //! (`prob-visual-servoing`) without. The ablation `constant-stiffness` is P = 1 with K_VS = K
 //! whatever Σ_VS: the same mixture and attractor, without (11), to isolate what the
 //! uncertainty-dependent stiffness buys.
+//!
+//! A variant of the paper's two (`trial.designs.paper.unseen_target_weight`, off by default):
+//! the MoE with the unseen-target hypothesis (`vfbench_controller::moe::UnseenTargetParams`), so
+//! that a tracked connector far from the tip does not take the fixture over with full stiffness
+//! when the operator's target is one the tracker does not have. It changes nothing for the
+//! ablation, whose stiffness does not read the covariance.
 
 use serde::{Deserialize, Serialize};
 use vfbench_controller::fixture::{ControllerParams, FixtureOutput, VirtualFixtureController};
@@ -31,6 +37,7 @@ impl<'f> Probabilistic<'f> {
         let mut params = Self::params(gating_length_xy_m);
         params.stiffness.kappa = p.kappa;
         params.stiffness.eta = p.eta;
+        params.moe.unseen_target = p.unseen_target_weight.map(vfbench_controller::moe::UnseenTargetParams::with_prior_weight);
         Self::with(params, trajectory)
     }
 
@@ -85,19 +92,28 @@ impl FixtureDesign for Probabilistic<'_> {
 pub struct PaperParams {
     pub kappa: f64,
     pub eta: f64,
+    /// h_∅ of the unseen-target hypothesis (`vfbench_controller::moe::UnseenTargetParams`), for
+    /// the variant; none (the default): the paper's MoE. 1e-6 is the value studied
+    /// (results/operator-v3/perception/README.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unseen_target_weight: Option<f64>,
 }
 
 impl Default for PaperParams {
     fn default() -> Self {
         let s = vfbench_controller::stiffness::StiffnessParams::default();
-        PaperParams { kappa: s.kappa, eta: s.eta }
+        PaperParams { kappa: s.kappa, eta: s.eta, unseen_target_weight: None }
     }
 }
 
 impl PaperParams {
     pub fn validate(&self) -> Result<(), ConfigError> {
         ranges::KAPPA.check(self.kappa)?;
-        ranges::ETA.check(self.eta)
+        ranges::ETA.check(self.eta)?;
+        match self.unseen_target_weight {
+            Some(h) => ranges::UNSEEN_TARGET_WEIGHT.check(h),
+            None => Ok(()),
+        }
     }
 }
 
