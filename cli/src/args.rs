@@ -200,8 +200,20 @@ pub struct StudyArgs {
 
 #[derive(clap::Args)]
 pub struct TrialArgs {
-    #[arg(long, value_enum)]
-    pub condition: vfbench_trial::Condition,
+    #[arg(long, value_enum, required_unless_present = "from_study")]
+    pub condition: Option<vfbench_trial::Condition>,
+    /// Run trial --id of this study folder again, with the study's settings and seeds (its
+    /// study.json): the record's metrics again, now traceable or recorded. Only --id, --trace,
+    /// --rrd, --rrd-until-s and --with-costs go with it.
+    #[arg(long, requires = "id", conflicts_with_all = [
+        "condition", "seed", "lens_covered", "switch_to", "switch_at_s", "time_limit_s", "fitts_b_s_per_bit",
+        "participant_seed", "population", "switch_on_arrival", "operator_perception", "operator_motor",
+        "start_spread_m", "trajectory_fixture_set"
+    ])]
+    pub from_study: Option<PathBuf>,
+    /// The trial's id in the study (its trials.csv's `id`, e.g. p02-prob-multi-modal-r1).
+    #[arg(long, requires = "from_study")]
+    pub id: Option<String>,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Cover the lens (every frame black).
@@ -569,8 +581,15 @@ pub fn parse_population(name: &str) -> Result<vfbench_trial::operator::Populatio
 impl TrialArgs {
     /// The trial's configuration, what is kept of it, and whether the record shows the stage
     /// costs.
-    pub fn config(self) -> (vfbench_trial::TrialConfig, vfbench_trial::Outputs, bool) {
-        let mut config = vfbench_trial::TrialConfig::new(self.condition, self.seed);
+    pub fn config(self) -> Result<(vfbench_trial::TrialConfig, vfbench_trial::Outputs, bool)> {
+        let outputs = vfbench_trial::Outputs { trace: self.trace, rrd_path: self.rrd, rrd_until_s: self.rrd_until_s, ..Default::default() };
+        let condition = match (&self.from_study, &self.id, self.condition) {
+            (Some(folder), Some(id), _) => return Ok((vfbench_study::study::trial_of_study(folder, id)?, outputs, self.with_costs)),
+            (_, _, Some(condition)) => condition,
+            // clap requires one or the other.
+            _ => anyhow::bail!("--condition or --from-study with --id is needed"),
+        };
+        let mut config = vfbench_trial::TrialConfig::new(condition, self.seed);
         config.participant_seed = self.participant_seed;
         let s = &mut config.settings;
         if let Some(v) = self.fitts_b_s_per_bit {
@@ -589,8 +608,7 @@ impl TrialArgs {
         s.operator_motor = self.operator_motor.unwrap_or(s.operator_motor);
         s.start_spread_m = self.start_spread_m.unwrap_or(s.start_spread_m);
         s.trajectory_fixture_set = self.trajectory_fixture_set.unwrap_or(s.trajectory_fixture_set);
-        let outputs = vfbench_trial::Outputs { trace: self.trace, rrd_path: self.rrd, rrd_until_s: self.rrd_until_s, ..Default::default() };
-        (config, outputs, self.with_costs)
+        Ok((config, outputs, self.with_costs))
     }
 }
 

@@ -141,7 +141,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Bench(a) => commands::measure::bench(&scene_or_default(a.scene), a.quick, &a.out)?,
         Command::Study(a) => study(a)?,
         Command::Trial(a) => {
-            let (config, outputs, with_costs) = a.config();
+            let (config, outputs, with_costs) = a.config()?;
             format!("{}\n", serde_json::to_string(&commands::trial::execute(&config, &outputs, with_costs)?)?)
         }
         Command::TrainFixture(a) => train_fixture(&a)?,

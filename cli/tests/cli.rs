@@ -31,6 +31,16 @@ fn refused(args: &[&str], expect: &str) {
 }
 
 #[test]
+fn a_trial_from_a_study_takes_the_studys_settings_and_no_others() {
+    let dim = "results/operator-v3/sweeps/lighting/lighting=dim";
+    refused(&["trial", "--from-study", dim, "--id", "p02-scaled-sum-r1", "--time-limit-s", "5"], "cannot be used with");
+    refused(&["trial", "--from-study", dim, "--id", "p02-scaled-sum-r1", "--condition", "no-fixture"], "cannot be used with");
+    refused(&["trial", "--from-study", dim], "--id");
+    refused(&["trial", "--from-study", dim, "--id", "p99-x"], "the study has no trial \"p99-x\"");
+    refused(&["trial"], "--condition");
+}
+
+#[test]
 fn bad_trial_and_study_input_is_refused_with_a_clear_error() {
     refused(&["trial", "--condition", "no-fixture", "--time-limit-s", "0"], "time_limit_s must be within (0, 3600] s, got 0");
     refused(&["trial", "--condition", "no-fixture", "--time-limit", "NaN"], "time_limit_s must be within");

@@ -325,6 +325,19 @@ pub(crate) fn first_difference(
     }
 }
 
+/// The configuration of trial `id` of the study in `folder` (its study.json: the study's trial
+/// settings with the participant's fixture set, the plan's seeds), so that one trial of a study
+/// can be run again alone (`vfbench trial --from-study`) and give its record's metrics. An id
+/// the plan lacks is an error naming the folder and a few ids it has.
+pub fn trial_of_study(folder: &Path, id: &str) -> Result<vfbench_trial::TrialConfig> {
+    let manifest = StudyManifest::read(&folder.join("study.json"))?;
+    let Some(plan) = manifest.plan.iter().find(|p| p.id == id) else {
+        let some: Vec<&str> = manifest.plan.iter().take(3).map(|p| p.id.as_str()).collect();
+        bail!("{}: the study has no trial {id:?} (its {} trials include {})", folder.display(), manifest.plan.len(), some.join(", "));
+    };
+    Ok(manifest.config.trial_config(plan))
+}
+
 /// The per-trial CSV: one row per trial in plan order, every metric, columns from the record's
 /// serde form (`table.rs`); the switch time is a column in studies with a switch of target, the
 /// false-fixture impulse in studies whose records measured it, the source of reused records in
