@@ -3,6 +3,8 @@
 //! that decides the process's exit status.
 
 mod args;
+mod parse;
+mod trial_args;
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -14,7 +16,8 @@ use vfbench_experiments::batch::Batch;
 use vfbench_experiments::commands;
 use vfbench_sim::{image, Channels, Renderer, Sim};
 
-use args::{read_study_config, Cli, Command};
+use args::{Cli, Command};
+use parse::read_study_config;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -181,7 +184,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             };
             commands::sweep::execute(&batch(a.threads)?, &base, &a.out, args)?
         }
-        Command::Tune(a) => commands::tune::execute(&batch(a.threads)?, &a.out, &args::read_tune_config(a.config.as_deref())?, a.reuse)?,
+        Command::Tune(a) => commands::tune::execute(&batch(a.threads)?, &a.out, &parse::read_tune_config(a.config.as_deref())?, a.reuse)?,
         Command::Passes(a) => {
             let root = absolute(&a.root)?;
             let table = vfbench_experiments::passes::markdown(&vfbench_experiments::passes::collect(&root, &vfbench_sim::repo_root())?);

@@ -82,6 +82,21 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
         c.study.folder,
         c.study.git_revision
     );
+    table_i_md(&mut s, c);
+    let p = |v: Option<f64>| v.map(|p| format!("{p:.3}")).unwrap_or_else(|| "–".into());
+    let _ = writeln!(
+        s,
+        "\nTable II's Fixture effect over the designs (repeated-measures ANOVA, Greenhouse–Geisser): time p = {}, effort p = {}.\n",
+        p(c.study.fixture_time_p),
+        p(c.study.fixture_effort_p)
+    );
+    against_the_papers_md(&mut s, c);
+    flexibility_md(&mut s, c);
+    s
+}
+
+/// Table I over the designs, with participant-bootstrap intervals.
+fn table_i_md(s: &mut String, c: &Comparison) {
     let _ = writeln!(s, "## Table I over the designs\n");
     let _ = writeln!(
         s,
@@ -107,13 +122,11 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
             fmt(row.peak_contact_median_n, 1),
         );
     }
-    let p = |v: Option<f64>| v.map(|p| format!("{p:.3}")).unwrap_or_else(|| "–".into());
-    let _ = writeln!(
-        s,
-        "\nTable II's Fixture effect over the designs (repeated-measures ANOVA, Greenhouse–Geisser): time p = {}, effort p = {}.\n",
-        p(c.study.fixture_time_p),
-        p(c.study.fixture_effort_p)
-    );
+}
+
+/// Each design against the paper's two conditions: differences with their intervals and
+/// Monte-Carlo errors.
+fn against_the_papers_md(s: &mut String, c: &Comparison) {
     let _ = writeln!(s, "## Each design against the paper's\n");
     let _ = writeln!(
         s,
@@ -144,6 +157,10 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
             let _ = writeln!(s, "| {} | {} | {} |", d.name(), reference.name(), cells.join(" | "));
         }
     }
+}
+
+/// The switch experiment's table.
+fn flexibility_md(s: &mut String, c: &Comparison) {
     let _ = writeln!(s, "\n## Flexibility: a switch of target near the board\n");
     let _ = writeln!(
         s,
@@ -167,7 +184,6 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
             r.failures_cell()
         );
     }
-    s
 }
 
 #[cfg(test)]

@@ -227,42 +227,82 @@ pub fn markdown(r: &EvalReport) -> String {
 /// detected connector against the camera's height per lighting (dots; line: the upper median per
 /// height), connectors found per view, and the tilt sweep's errors. Returns its caption.
 pub fn figures(r: &EvalReport, out: &std::path::Path) -> Result<&'static str> {
+    use vfbench_report::figures::{scatter_panels, ScatterPanel};
+    let cm = |v: &ViewResult| v.camera_height_m * 100.0;
+    let top_cm = r.views.iter().map(cm).fold(0.0, f64::max) + 3.0;
+    let x_desc = "camera height above the board (cm)".to_string();
+    let panels = vec![
+        ScatterPanel {
+            title: "Position error of each detected connector".into(),
+            x_desc: x_desc.clone(),
+            y_desc: "error of the sample mean (mm; open: > 1 mm)".into(),
+            x_range: (0.0, top_cm),
+            y_range: (0.0, 1.0),
+            series: per_lighting(r, &|v| v.connectors.iter().map(|c| c.position_error_m * 1e3).collect()),
+        },
+        ScatterPanel {
+            title: "Angle error of each detected connector".into(),
+            x_desc: x_desc.clone(),
+            y_desc: "error of the sample mean (°; open: > 2°)".into(),
+            x_range: (0.0, top_cm),
+            y_range: (0.0, 2.0),
+            series: per_lighting(r, &|v| v.connectors.iter().map(|c| c.angle_error_deg).collect()),
+        },
+        ScatterPanel {
+            title: "Connectors found per view (of those in the image)".into(),
+            x_desc,
+            y_desc: "connectors detected".into(),
+            x_range: (0.0, top_cm),
+            y_range: (0.0, 6.5),
+            series: per_lighting(r, &|v| vec![v.connectors.len() as f64]),
+        },
+        tilt_panel(r),
+    ];
+    scatter_panels(&out.join("detector_accuracy.png"), 2, &panels)?;
+    Ok("Detector accuracy on CAM1 renders (640×480, the camera model applied) against the sockets' poses in MuJoCo. \
+        Top: the error of each detected connector's sample mean (dots; line: the upper median per height) against the camera's height, per lighting. \
+        Bottom left: connectors found per view (lines: the upper median). \
+        Bottom right: the tilt sweep, the worst position error of each view and the number of connectors found.")
+}
+
+/// One series per lighting: every value of `value` at its view's camera height (cm), and the
+/// upper median of each grid height (the end effector's; the tilt moves the camera a little) at
+/// the group's mean camera height.
+fn per_lighting(r: &EvalReport, value: &dyn Fn(&ViewResult) -> Vec<f64>) -> Vec<vfbench_report::figures::ScatterSeries> {
     use plotters::style::RGBColor;
-    use vfbench_report::figures::{scatter_panels, ScatterPanel, ScatterSeries};
     let colour = |l: Lighting| match l {
         Lighting::Nominal => RGBColor(31, 119, 180),
         Lighting::Dim => RGBColor(127, 127, 127),
         Lighting::Harsh => RGBColor(255, 127, 14),
     };
     let cm = |v: &ViewResult| v.camera_height_m * 100.0;
-    // One series per lighting: every value at its view's camera height, and the upper median
-    // of each grid height (the end effector's; the tilt moves the camera a little) at the
-    // group's mean camera height.
     let ee_mm = |v: &ViewResult| (v.view.ee_height_m * 1000.0).round() as i64;
-    let per_lighting = |value: &dyn Fn(&ViewResult) -> Vec<f64>| -> Vec<ScatterSeries> {
-        Lighting::ALL
-            .iter()
-            .map(|&l| {
-                let vs: Vec<&ViewResult> = r.views.iter().filter(|v| v.lighting == l).collect();
-                let points: Vec<(f64, f64)> = vs.iter().flat_map(|v| value(v).into_iter().map(move |y| (cm(v), y))).collect();
-                let mut heights: Vec<i64> = vs.iter().map(|v| ee_mm(v)).collect();
-                heights.sort();
-                heights.dedup();
-                let line = heights
-                    .iter()
-                    .filter_map(|&h| {
-                        let group: Vec<&&ViewResult> = vs.iter().filter(|v| ee_mm(v) == h).collect();
-                        let ys: Vec<f64> = group.iter().flat_map(|v| value(v)).collect();
-                        let x = mean(&group.iter().map(|v| cm(v)).collect::<Vec<_>>());
-                        (!ys.is_empty()).then(|| (x, upper_median(&ys)))
-                    })
-                    .collect();
-                ScatterSeries { name: format!("{l:?} lighting"), colour: colour(l), points, line }
-            })
-            .collect()
-    };
-    let top_cm = r.views.iter().map(cm).fold(0.0, f64::max) + 3.0;
-    let x_desc = "camera height above the board (cm)".to_string();
+    Lighting::ALL
+        .iter()
+        .map(|&l| {
+            let vs: Vec<&ViewResult> = r.views.iter().filter(|v| v.lighting == l).collect();
+            let points: Vec<(f64, f64)> = vs.iter().flat_map(|v| value(v).into_iter().map(move |y| (cm(v), y))).collect();
+            let mut heights: Vec<i64> = vs.iter().map(|v| ee_mm(v)).collect();
+            heights.sort();
+            heights.dedup();
+            let line = heights
+                .iter()
+                .filter_map(|&h| {
+                    let group: Vec<&&ViewResult> = vs.iter().filter(|v| ee_mm(v) == h).collect();
+                    let ys: Vec<f64> = group.iter().flat_map(|v| value(v)).collect();
+                    let x = mean(&group.iter().map(|v| cm(v)).collect::<Vec<_>>());
+                    (!ys.is_empty()).then(|| (x, upper_median(&ys)))
+                })
+                .collect();
+            vfbench_report::figures::ScatterSeries { name: format!("{l:?} lighting"), colour: colour(l), points, line }
+        })
+        .collect()
+}
+
+/// The tilt sweep's panel: each view's worst position error and the connectors found.
+fn tilt_panel(r: &EvalReport) -> vfbench_report::figures::ScatterPanel {
+    use plotters::style::RGBColor;
+    use vfbench_report::figures::{ScatterPanel, ScatterSeries};
     let tilt: Vec<(f64, f64)> =
         r.tilt_sweep.iter().flat_map(|v| v.connectors.iter().map(move |c| (v.view.tilt_deg, c.position_error_m * 1e3))).collect();
     let tilt_max: Vec<(f64, f64)> = r
@@ -272,51 +312,20 @@ pub fn figures(r: &EvalReport, out: &std::path::Path) -> Result<&'static str> {
         .map(|v| (v.view.tilt_deg, v.connectors.iter().map(|c| c.position_error_m * 1e3).fold(0.0, f64::max)))
         .collect();
     let found: Vec<(f64, f64)> = r.tilt_sweep.iter().map(|v| (v.view.tilt_deg, v.connectors.len() as f64)).collect();
-    let panels = vec![
-        ScatterPanel {
-            title: "Position error of each detected connector".into(),
-            x_desc: x_desc.clone(),
-            y_desc: "error of the sample mean (mm; open: > 1 mm)".into(),
-            x_range: (0.0, top_cm),
-            y_range: (0.0, 1.0),
-            series: per_lighting(&|v| v.connectors.iter().map(|c| c.position_error_m * 1e3).collect()),
-        },
-        ScatterPanel {
-            title: "Angle error of each detected connector".into(),
-            x_desc: x_desc.clone(),
-            y_desc: "error of the sample mean (°; open: > 2°)".into(),
-            x_range: (0.0, top_cm),
-            y_range: (0.0, 2.0),
-            series: per_lighting(&|v| v.connectors.iter().map(|c| c.angle_error_deg).collect()),
-        },
-        ScatterPanel {
-            title: "Connectors found per view (of those in the image)".into(),
-            x_desc,
-            y_desc: "connectors detected".into(),
-            x_range: (0.0, top_cm),
-            y_range: (0.0, 6.5),
-            series: per_lighting(&|v| vec![v.connectors.len() as f64]),
-        },
-        ScatterPanel {
-            title: "Tilt of the camera (ee 10 cm above the board, nominal)".into(),
-            x_desc: "tilt (°)".into(),
-            y_desc: "position error (mm); found connectors".into(),
-            x_range: (-2.0, 62.0),
-            y_range: (0.0, 6.5),
-            series: vec![
-                ScatterSeries {
-                    name: "position error, worst of the view (mm)".into(),
-                    colour: RGBColor(214, 39, 40),
-                    points: tilt,
-                    line: tilt_max,
-                },
-                ScatterSeries { name: "connectors found".into(), colour: RGBColor(44, 160, 44), points: Vec::new(), line: found },
-            ],
-        },
-    ];
-    scatter_panels(&out.join("detector_accuracy.png"), 2, &panels)?;
-    Ok("Detector accuracy on CAM1 renders (640×480, the camera model applied) against the sockets' poses in MuJoCo. \
-        Top: the error of each detected connector's sample mean (dots; line: the upper median per height) against the camera's height, per lighting. \
-        Bottom left: connectors found per view (lines: the upper median). \
-        Bottom right: the tilt sweep, the worst position error of each view and the number of connectors found.")
+    ScatterPanel {
+        title: "Tilt of the camera (ee 10 cm above the board, nominal)".into(),
+        x_desc: "tilt (°)".into(),
+        y_desc: "position error (mm); found connectors".into(),
+        x_range: (-2.0, 62.0),
+        y_range: (0.0, 6.5),
+        series: vec![
+            ScatterSeries {
+                name: "position error, worst of the view (mm)".into(),
+                colour: RGBColor(214, 39, 40),
+                points: tilt,
+                line: tilt_max,
+            },
+            ScatterSeries { name: "connectors found".into(), colour: RGBColor(44, 160, 44), points: Vec::new(), line: found },
+        ],
+    }
 }

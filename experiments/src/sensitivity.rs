@@ -405,6 +405,14 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
         wall_s / 60.0
     );
     let _ = writeln!(s, "![sensitivity.png](sensitivity.png)\n\n*Per population, each condition's mean manipulation time and inserted fraction with 95 % bootstrap intervals over participants (hollow: no fixture).*\n");
+    table_i_md(&mut s, results);
+    claims_md(&mut s, results);
+    differences_md(&mut s, results);
+    s
+}
+
+/// Table I per population, with Table II's Fixture p values.
+fn table_i_md(s: &mut String, results: &[PopulationResult]) {
     let _ = writeln!(s, "## Table I per population\n");
     let _ = writeln!(
         s,
@@ -428,6 +436,10 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
             );
         }
     }
+}
+
+/// The paper's qualitative claims per population, and every pairwise conclusion's sign.
+fn claims_md(s: &mut String, results: &[PopulationResult]) {
     let _ = writeln!(s, "\n## The paper's qualitative claims\n");
     let names: Vec<&str> = results.iter().map(|r| r.population.as_str()).collect();
     let _ = writeln!(s, "| claim | source | test | {} | in all |\n|---|---|---|{}---|", names.join(" | "), "---|".repeat(names.len()));
@@ -455,6 +467,10 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
         let signs: Vec<&str> = c.signs.iter().map(|x| x.symbol()).collect();
         let _ = writeln!(s, "| {} − {} | {} | {} | {} |", c.a.name(), c.b.name(), c.measure.name(), signs.join(" | "), c.verdict.text());
     }
+}
+
+/// Each population's differences with their intervals and Monte-Carlo errors.
+fn differences_md(s: &mut String, results: &[PopulationResult]) {
     let _ = writeln!(s, "\n## Differences with their intervals\n");
     for r in results {
         let _ = writeln!(s, "### {}\n\n`{}` at revision `{}`\n", r.population, r.folder, r.git_revision);
@@ -476,7 +492,6 @@ pub fn markdown(results: &[PopulationResult], command: &str, wall_s: f64) -> Str
         }
         let _ = writeln!(s);
     }
-    s
 }
 
 #[cfg(test)]

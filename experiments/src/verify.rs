@@ -93,25 +93,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     // The products' pages, only over complete folders (reading an incomplete one is a finding
     // already, and the product's own code is not run on it).
     if !findings.iter().any(|f| f.check == "incomplete") {
-        for page in crate::passes::files_named(root, &PRODUCT_PAGES)? {
-            let name = page.strip_prefix(base).unwrap_or(&page).display().to_string();
-            let found = match page.file_name().and_then(|n| n.to_str()) {
-                Some("sensitivity.json") => check_sensitivity(&page, base),
-                Some("replication.json") => check_replication(&page, base),
-                Some("designs.json") => check_designs(&page, base),
-                Some("sweep.json") => check_sweep(&page, &scratch),
-                Some("calibration.json") => check_calibration(&page),
-                Some("tune.json") => check_tune(&page, &scratch),
-                Some("flexibility.json") => check_flexibility(&page),
-                Some("track_oc.json") => check_track_oc(&page),
-                other => anyhow::bail!("{}: no check for {other:?}", page.display()),
-            };
-            match found {
-                Ok(Some(what)) => findings.push(Finding { file: name.replace(".json", ".md"), check: "derived", what }),
-                Ok(None) => {}
-                Err(e) => findings.push(Finding { file: name, check: "derived", what: format!("{e:#}") }),
-            }
-        }
+        check_product_pages(root, base, &scratch, &mut findings)?;
     }
     let _ = std::fs::remove_dir_all(&scratch);
     let passes_page = root.join("passes.md");
@@ -133,6 +115,31 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
     }
     findings.sort();
     Ok(findings)
+}
+
+/// Every product page under `root` written again from the studies it names, each difference a
+/// finding.
+fn check_product_pages(root: &Path, base: &Path, scratch: &Path, findings: &mut Vec<Finding>) -> Result<()> {
+    for page in crate::passes::files_named(root, &PRODUCT_PAGES)? {
+        let name = page.strip_prefix(base).unwrap_or(&page).display().to_string();
+        let found = match page.file_name().and_then(|n| n.to_str()) {
+            Some("sensitivity.json") => check_sensitivity(&page, base),
+            Some("replication.json") => check_replication(&page, base),
+            Some("designs.json") => check_designs(&page, base),
+            Some("sweep.json") => check_sweep(&page, scratch),
+            Some("calibration.json") => check_calibration(&page),
+            Some("tune.json") => check_tune(&page, scratch),
+            Some("flexibility.json") => check_flexibility(&page),
+            Some("track_oc.json") => check_track_oc(&page),
+            other => anyhow::bail!("{}: no check for {other:?}", page.display()),
+        };
+        match found {
+            Ok(Some(what)) => findings.push(Finding { file: name.replace(".json", ".md"), check: "derived", what }),
+            Ok(None) => {}
+            Err(e) => findings.push(Finding { file: name, check: "derived", what: format!("{e:#}") }),
+        }
+    }
+    Ok(())
 }
 
 /// The product pages' JSON files, each written beside its page (the page's name with .md).

@@ -4,7 +4,7 @@
 //!
 //! | what | paper | module |
 //! |---|---|---|
-//! | the study: plan, counterbalancing, parallel runner, resume, records | VI-C | [`study`] (its design in `plan.rs`, its records in `record.rs`, both re-exported) |
+//! | the study: plan, counterbalancing, parallel runner, resume, records | VI-C | [`study`] (its design in `plan.rs`, its records in `record.rs`, both re-exported; the folder's lock in `lock.rs`, the progress bar in `progress.rs`) |
 //! | a study split into shards (Slurm array tasks) | – | [`shard`] |
 //! | shards merged into one study folder | – | [`merge`] |
 //! | provenance next to every result (revision, machine, command) | – | [`provenance`] |
@@ -12,8 +12,10 @@
 //! Below: `vfbench-trial` (one trial). Above: `vfbench-report` (what a study's records say) and
 //! `vfbench-experiments` (the study kinds built on studies).
 
+mod lock;
 pub mod merge;
 mod plan;
+mod progress;
 pub mod provenance;
 mod record;
 pub mod shard;

@@ -8,7 +8,6 @@
 //! `trials.jsonl` as they end; a restarted study skips the ids found there.
 
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
@@ -20,7 +19,10 @@ use vfbench_trial::config::{Outputs, TrialConfig};
 use vfbench_trial::episode::TrialResult;
 use vfbench_trial::files::WholeLines;
 
+pub use crate::lock::try_lock_for;
+use crate::lock::StudyLock;
 pub use crate::plan::*;
+use crate::progress::Progress;
 pub use crate::record::*;
 
 /// What runs one trial: [`vfbench_trial::episode::run_trial`] with the trained fixtures in a study;
@@ -51,68 +53,13 @@ pub struct RunOptions {
     /// Study folders whose records stand in for trials of this study with the same trial
     /// configuration (condition, seeds and every trial setting; a trial is its configuration
     /// and its seeds, so the record is the one this study would compute, which
-    /// `tests/study.rs` checks on committed trials). A reused record says where it came from;
+    /// `tests/committed.rs` checks on committed trials). A reused record says where it came from;
     /// failed records are not reused.
     pub reuse: Vec<PathBuf>,
     /// Keep every trial's forces (`OUT/forces/ID.json`, a sample every 10 ms) for the report's
     /// forces figure, which shows each condition's median-time trial; the report removes the
     /// others once the study is complete (`vfbench_report::report::forces_figure_trials`).
     pub keep_forces: bool,
-}
-
-/// A study folder is written by one process at a time: an advisory lock on `OUT/.lock`, which
-/// names its holder. Released when dropped (or when the process ends, however it ends).
-///
-/// The lock belongs to the open file, and a child process started by any thread while the lock
-/// is held gets a copy of that file until it executes its program (the descriptor is
-/// close-on-exec). So for a moment after a release the folder can still read as locked: in a
-/// process that runs studies and spawns `git` on several threads, as the tests do. `acquire`
-/// therefore retries for [`StudyLock::PATIENCE`] before it calls the folder in use.
-struct StudyLock {
-    _file: std::fs::File,
-}
-
-impl StudyLock {
-    /// How long a lock held elsewhere is waited for: far longer than a child takes from its
-    /// start to its program, far shorter than any study.
-    const PATIENCE: std::time::Duration = std::time::Duration::from_secs(2);
-
-    fn acquire(out: &Path) -> Result<StudyLock> {
-        let path = out.join(".lock");
-        let mut file = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .with_context(|| format!("opening {}", path.display()))?;
-        if !try_lock_for(&file, Self::PATIENCE).with_context(|| format!("locking {}", path.display()))? {
-            let holder = std::fs::read_to_string(&path).unwrap_or_default();
-            bail!("{} is in use by another vfbench study ({}); wait for it or choose another --out", out.display(), holder.trim());
-        }
-        file.set_len(0).with_context(|| format!("writing {}", path.display()))?;
-        let host = std::fs::read_to_string("/etc/hostname").unwrap_or_default();
-        let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
-        write!(file, "pid {} on {}, since Unix time {since} s", std::process::id(), host.trim())
-            .with_context(|| format!("writing {}", path.display()))?;
-        Ok(StudyLock { _file: file })
-    }
-}
-
-/// Takes `file`'s exclusive advisory lock, retrying every 10 ms for up to `patience`: `true` once
-/// taken, `false` if it is still held elsewhere then. An I/O error is returned as it is.
-pub fn try_lock_for(file: &std::fs::File, patience: std::time::Duration) -> std::io::Result<bool> {
-    let start = Instant::now();
-    loop {
-        match file.try_lock() {
-            Ok(()) => return Ok(true),
-            Err(std::fs::TryLockError::WouldBlock) if start.elapsed() < patience => {
-                std::thread::sleep(std::time::Duration::from_millis(10));
-            }
-            Err(std::fs::TryLockError::WouldBlock) => return Ok(false),
-            Err(std::fs::TryLockError::Error(e)) => return Err(e),
-        }
-    }
 }
 
 /// Runs a trial, turning an error or a panic into a failed record; keeps what `outputs` asks
@@ -396,53 +343,6 @@ pub fn run_or_read(
     }
     let records = run_study(config, out, options, runner, command)?;
     Ok((StudyManifest::read(&out.join("study.json"))?, records))
-}
-
-/// The study's progress: a bar with the ETA on a terminal (indicatif), a log line every 10 %
-/// otherwise. The ETA counts only the trials of this pass.
-struct Progress {
-    bar: indicatif::ProgressBar,
-    total: usize,
-    already: usize,
-    start: Instant,
-    logged_tenths: std::cell::Cell<usize>,
-}
-
-impl Progress {
-    fn new(total: usize, already: usize, show: bool) -> Progress {
-        let bar = if show && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-            let bar = indicatif::ProgressBar::new(total as u64);
-            if let Ok(style) =
-                indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} trials  elapsed {elapsed_precise}  ETA {eta_precise}  {msg}")
-            {
-                bar.set_style(style);
-            }
-            bar
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
-        bar.set_position(already as u64);
-        bar.reset_eta();
-        Progress { bar, total, already, start: Instant::now(), logged_tenths: std::cell::Cell::new(10 * already / total.max(1)) }
-    }
-
-    fn done(&self, r: &TrialRecord) {
-        self.bar.inc(1);
-        self.bar.set_message(format!("last: {} {}", r.plan.id, r.reason()));
-        let done = self.bar.position() as usize;
-        let tenths = 10 * done / self.total.max(1);
-        if self.bar.is_hidden() && tenths > self.logged_tenths.get() {
-            self.logged_tenths.set(tenths);
-            let elapsed_s = self.start.elapsed().as_secs_f64();
-            let fresh = done.saturating_sub(self.already).max(1);
-            let eta_s = elapsed_s / fresh as f64 * (self.total - done) as f64;
-            log::info!("{done}/{} trials, elapsed {elapsed_s:.0} s, ETA {eta_s:.0} s", self.total);
-        }
-    }
-
-    fn finish(&self) {
-        self.bar.finish_and_clear();
-    }
 }
 
 #[cfg(test)]

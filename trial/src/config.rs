@@ -243,7 +243,7 @@ pub struct Outputs {
     pub record_path: bool,
     /// Keep the forces every 10 ms (the report's forces figure).
     pub record_forces: bool,
-    /// Write a rerun recording of the trial here (`recording.rs`).
+    /// Write a rerun recording of the trial here (`recording/`).
     pub rrd_path: Option<std::path::PathBuf>,
     /// End the recording at this simulated time (s); the trial runs on. A viewer opened on the
     /// file shows this moment (the layout follows the data's end).

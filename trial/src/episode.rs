@@ -130,51 +130,18 @@ impl<'f> Episode<'f> {
             start_offset_xy_m[0] * 1e3,
             start_offset_xy_m[1] * 1e3
         );
-        let mut sockets = Vec::with_capacity(cubesat::SOCKETS.len());
-        for s in &cubesat::SOCKETS {
-            sockets.push((s.label, to_pose(&sim.site_pose(sim.site(&format!("socket_{}", s.label))?)?)));
-        }
-        let mut sockets_xy_m = [Vector2::zeros(); cubesat::SOCKETS.len()];
-        for (xy, (_, pose)) in sockets_xy_m.iter_mut().zip(&sockets) {
-            *xy = pose.position.xy();
-        }
-        let judge = Judge::new(sockets);
-        let target_site = site_of(&judge, settings.target)?;
-        let b = cubesat::BACKPLANE_POS_M;
-        let task = Task {
-            target: settings.target,
-            target_site,
-            target_layout: layout_of(settings.target)?,
-            switch_to: settings.switch_to,
-            switch_trigger: settings.switch_trigger,
-            x_expected: Pose::new(Vector3::new(b[0], b[1], cubesat::BOARD_TOP_Z_M + cubesat::FLOOR_M), target_site.rotation),
-            sockets_xy_m,
-            target_index: socket_index(settings.target)?,
-        };
+        let (judge, task) = task_of(&sim, settings)?;
+        let target_site = task.target_site;
         // ref. [3]'s vision target is the target as programmed before the trial.
         let perception =
             Perception::new(&sim, settings, config.seed, design.detector.clone(), design.vision, target_site, remote.ee_site())?;
-        let console_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s);
-        let fitts = settings.operator_motor.law(settings.calibration.fitts_b_s_per_bit, console_lag_s);
-        let participant = Participant {
-            look_dwell_s: settings.calibration.look_dwell_s,
-            ..Participant::sample(&mut seeds::rng(config.participant_seed(), Stream::Participant), &fitts, &settings.population)
-        };
         let frames = FrameMap {
             remote_from_input: Pose::new(
                 Vector3::from(models::REMOTE_BASE_POS_M) - Vector3::from(models::INPUT_BASE_POS_M),
                 Quat::IDENTITY,
             ),
         };
-        let operator = Operator::new(participant, frames.remote_from_input.inverse(), seeds::stream_seed(config.seed, Stream::Operator));
-        let (operator, console) = match settings.operator_perception {
-            PerceptionMode::ErrorModel => (operator, None),
-            PerceptionMode::ConsoleViews => {
-                let geometry = crate::console::view_geometry(&sim, remote.ee_site(), settings.camera_size_px, Default::default())?;
-                let stage = ConsoleStage::new(geometry, to_isometry(&target_site), seeds::rng(config.seed, Stream::Eyes));
-                (operator.with_console_views(stage.believed_geometry(), console_lag_s), Some(stage))
-            }
-        };
+        let (operator, console) = operator_of(&sim, config, remote.ee_site(), &target_site, &frames)?;
         let recorder = match &outputs.rrd_path {
             Some(path) => {
                 Some(Recorder::create(path, &sim, design.trajectory(), &serde_json::to_string_pretty(config)?, outputs.rrd_until_s)?)
@@ -458,6 +425,60 @@ impl<'f> Episode<'f> {
 
 fn site_of(judge: &Judge, label: char) -> Result<Pose> {
     judge.site(label).with_context(|| format!("no socket {label:?} on the board"))
+}
+
+/// The task: the sockets' insertion poses (the judge's), the target and its switch, the
+/// expected target of (18).
+fn task_of(sim: &Sim, settings: &crate::config::TrialSettings) -> Result<(Judge, Task)> {
+    let mut sockets = Vec::with_capacity(cubesat::SOCKETS.len());
+    for s in &cubesat::SOCKETS {
+        sockets.push((s.label, to_pose(&sim.site_pose(sim.site(&format!("socket_{}", s.label))?)?)));
+    }
+    let mut sockets_xy_m = [Vector2::zeros(); cubesat::SOCKETS.len()];
+    for (xy, (_, pose)) in sockets_xy_m.iter_mut().zip(&sockets) {
+        *xy = pose.position.xy();
+    }
+    let judge = Judge::new(sockets);
+    let target_site = site_of(&judge, settings.target)?;
+    let b = cubesat::BACKPLANE_POS_M;
+    let task = Task {
+        target: settings.target,
+        target_site,
+        target_layout: layout_of(settings.target)?,
+        switch_to: settings.switch_to,
+        switch_trigger: settings.switch_trigger,
+        x_expected: Pose::new(Vector3::new(b[0], b[1], cubesat::BOARD_TOP_Z_M + cubesat::FLOOR_M), target_site.rotation),
+        sockets_xy_m,
+        target_index: socket_index(settings.target)?,
+    };
+    Ok((judge, task))
+}
+
+/// The simulated person: a participant drawn from the population, and the console's views
+/// they read (operator v3) or none (operator v2's error model).
+fn operator_of(
+    sim: &Sim,
+    config: &TrialConfig,
+    ee_site: vfbench_sim::SiteId,
+    target_site: &Pose,
+    frames: &FrameMap,
+) -> Result<(Operator, Option<ConsoleStage>)> {
+    let settings = &config.settings;
+    let console_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s);
+    let fitts = settings.operator_motor.law(settings.calibration.fitts_b_s_per_bit, console_lag_s);
+    let participant = Participant {
+        look_dwell_s: settings.calibration.look_dwell_s,
+        ..Participant::sample(&mut seeds::rng(config.participant_seed(), Stream::Participant), &fitts, &settings.population)
+    };
+    let operator = Operator::new(participant, frames.remote_from_input.inverse(), seeds::stream_seed(config.seed, Stream::Operator));
+    Ok(match settings.operator_perception {
+        PerceptionMode::ErrorModel => (operator, None),
+        PerceptionMode::ConsoleViews => {
+            let geometry = crate::console::view_geometry(sim, ee_site, settings.camera_size_px, Default::default())?;
+            let stage = ConsoleStage::new(geometry, to_isometry(target_site), seeds::rng(config.seed, Stream::Eyes));
+            (operator.with_console_views(stage.believed_geometry(), console_lag_s), Some(stage))
+        }
+    })
 }
 
 /// A socket's place in `cubesat::SOCKETS`.

@@ -9,7 +9,7 @@
 //! — a study's workers, or a single trial's render and detection threads beside its physics —
 //! that CPU is what the cores lack, so the binary rasterises in the drawing thread for every
 //! command that runs trials. The frames are the same either way (llvmpipe's tiles are
-//! independent; the `committed` test in tests/study.rs reruns, at Mesa's default, trials that
+//! independent; the `committed` tests (tests/committed.rs) rerun, at Mesa's default, trials that
 //! study workers recorded in the drawing thread).
 //!
 //! A user's own `LP_NUM_THREADS` is never overridden. [`with_mesa_default`] gives a child

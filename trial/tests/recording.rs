@@ -1,5 +1,5 @@
 //! A rerun recording of a short trial, read back: every entity the recording promises is there
-//! with the archetype it should have, at the rates of `recording.rs`.
+//! with the archetype it should have, at the rates of `recording/mod.rs`.
 
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
