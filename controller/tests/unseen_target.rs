@@ -20,6 +20,7 @@ use vfbench_controller::fixture::{ControllerParams, VirtualFixtureController};
 use vfbench_controller::gaussian::Gaussian;
 use vfbench_controller::manifold::Cov6;
 use vfbench_controller::moe::{MoeParams, UnseenTargetParams};
+use vfbench_controller::tracking::{Tracker, TrackerParams};
 
 const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 /// The study's gating length in x and y (trial.gating_length_xy_m) and the paper's dead zone.
@@ -114,6 +115,39 @@ fn with_the_target_untracked_its_tracked_neighbour_does_not_take_over() {
     // the stiffness within 5 % of the paper's.
     let (k, k_paper) = (both.stiffness_vs[(0, 0)], paper_both.stiffness_vs[(0, 0)]);
     assert!((k - k_paper).abs() < 0.05 * k_paper, "{k} against the paper's {k_paper}");
+}
+
+/// The target goes stale through the tracker: F and E are tracked, then F is missed while in view
+/// (a connector no longer detected) until the tracker removes it; the tip over F then gets, from
+/// E alone, the stiffness the closed form gives at 30 mm, where the paper's MoE gives E all of K.
+#[test]
+fn a_stale_target_removed_by_the_tracker_leaves_its_neighbour_the_closed_forms_stiffness() {
+    let (f_x, e_x) = (-0.03, 0.0);
+    let mut tracker = Tracker::new(TrackerParams::default());
+    for _ in 0..5 {
+        tracker.update(&[connector(f_x, 0.0), connector(e_x, 0.0)]);
+    }
+    assert_eq!(tracker.confirmed().count(), 2);
+    let max_missed = tracker.params().max_missed;
+    for _ in 0..max_missed {
+        tracker.update(&[connector(e_x, 0.0)]);
+    }
+    let experts: Vec<Gaussian> = tracker.confirmed().map(|t| t.gaussian).collect();
+    assert_eq!(experts.len(), 1, "F's track outlived {max_missed} misses in view");
+    assert!((experts[0].mean.position.x - e_x).abs() < 1e-6);
+    let x_ee = down_pose(f_x, 0.0, 0.0, HALF_PI);
+    let with = controller(Some(H_UNSEEN)).tick(&x_ee, &experts, None, None).unwrap();
+    // E's covariance after the Kalman updates differs from the detections': its closed form
+    // with the fused σ.
+    let fused_sigma_m = experts[0].cov[(0, 0)].sqrt();
+    let g = (-0.5 * ((0.03 - DEAD_ZONE_M) / L_XY_M).powi(2)).exp() + GAMMA;
+    let (w1, w0) = (g / (g + H_UNSEEN), H_UNSEEN / (g + H_UNSEEN));
+    let sigma_xx = w1 * fused_sigma_m * fused_sigma_m + w0 + w0 * w1 * 0.03 * 0.03;
+    let fraction = (ETA * (1.0 / sigma_xx - KAPPA)).clamp(0.0, 1.0);
+    assert!((with.stiffness_vs[(0, 0)] / K_N_PER_M - fraction).abs() < 1e-6, "{} against {fraction}", with.stiffness_vs[(0, 0)]);
+    assert!(fraction < 0.05, "{fraction}");
+    let paper = controller(None).tick(&x_ee, &experts, None, None).unwrap();
+    assert!((paper.stiffness_vs[(0, 0)] - K_N_PER_M).abs() < 1e-6, "{}", paper.stiffness_vs[(0, 0)]);
 }
 
 #[test]
