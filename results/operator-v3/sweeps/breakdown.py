@@ -2,12 +2,15 @@
 """Inserted trials per design at every point of each sweep, from the sweeps' points.csv:
 `python3 breakdown.py [ROOT]`, ROOT the folder of the sweep folders (default: this script's
 folder). A cell lists the inserted trials at each value in the order the header gives (the
-nominal value first), in bold where fewer than 90 % of the point's trials inserted."""
+nominal value first), in bold where fewer than 90 % of the point's trials inserted. Each count
+is a figure quoted from its points.csv (a link `vfbench verify` checks, results/README.md), its
+path relative to this script's folder, where the README that holds the tables is."""
 import csv
 import os
 import sys
 
-root = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+here = os.path.dirname(os.path.abspath(__file__))
+root = sys.argv[1] if len(sys.argv) > 1 else here
 SWEEPS = ["lighting", "latency", "false_positives", "missed_frames", "board_height", "camera_rotation"]
 
 
@@ -34,7 +37,8 @@ print("| design | " + " | ".join(header) + " |")
 print("|---|" + "---|" * len(tables))
 for d in designs:
     cells = []
-    for order, by in tables.values():
+    for sweep, (order, by) in tables.items():
+        source = os.path.relpath(os.path.join(root, sweep, "points.csv"), here)
         counts = []
         for p in order:
             row = by.get((p, d))
@@ -43,6 +47,7 @@ for d in designs:
                 continue
             n = int(row["trials"])
             k = round(float(row["success"]) * n)
-            counts.append(f"**{k}**" if k < 0.9 * n else str(k))
+            link = f'[{k}]({source} "= {p}&{d}/success * {n}")'
+            counts.append(f"**{link}**" if k < 0.9 * n else link)
         cells.append(" · ".join(counts))
     print(f"| {d} | " + " | ".join(cells) + " |")
