@@ -88,7 +88,28 @@ fn a_recorded_trial_reads_back_with_every_entity() {
     assert_eq!(gmm_labels.len(), k, "one label per GMM component: {gmm_labels:?}");
     assert!(gmm_labels.iter().enumerate().all(|(i, l)| **l == format!("k{i}")), "{gmm_labels:?}");
     assert!(rows.keys().any(|(e, _)| e.starts_with("/plots/gating/track_")), "gating weights of the tracked connectors");
+    assert_eq!(count("/plots/gating/unseen_target", "Scalars"), 0, "the paper's MoE has no unseen-target hypothesis");
     assert!(rows.keys().any(|(e, d)| e == "/world/connectors" && d.contains("labels")), "the tracks are labelled");
+}
+
+/// With the unseen-target hypothesis the recording plots its weight, a normalised weight in
+/// [0, 1]; without it (the test above) there is no such series.
+#[test]
+fn the_unseen_target_hypothesis_weight_is_plotted_where_the_design_has_it() {
+    let fixtures = vfbench_trial::demos::load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let path = std::env::temp_dir().join(format!("vfbench-recording-unseen-{}.rrd", std::process::id()));
+    let mut config = TrialConfig::new(Condition::ProbVisualServoing, 1);
+    config.settings.time_limit_s = 3.0;
+    config.settings.designs.paper.unseen_target_weight = Some(1e-6);
+    run_trial(&config, &fixtures, &Outputs { rrd_path: Some(path.clone()), ..Outputs::default() }).unwrap();
+    let weights = vfbench_trial::recording::read_scalars(&path, "plots/gating/unseen_target").unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert!(weights.len() >= 10, "{} samples", weights.len());
+    assert!(weights.iter().all(|w| (0.0..=1.0).contains(w) && *w > 0.0), "{weights:?}");
+    // It falls as the plug comes down towards the connectors (above them by l_z = 6 cm's gate,
+    // the tracked connectors already outweigh it: 1e-3 at the start, 20 cm up).
+    let (first, last) = (weights[0], weights[weights.len() - 1]);
+    assert!(last < 0.1 * first, "from {first} to {last}");
 }
 
 /// The recording's contact series is the maximum over each logging interval: its largest value

@@ -175,6 +175,10 @@ pub(super) fn log_series_styles(rec: &rerun::RecordingStream) -> Result<()> {
         "plots/gating/init_expert",
         &rerun::SeriesLines::new().with_names(["initialization expert"]).with_colors([rerun::Color::from_rgb(127, 127, 127)]),
     )?;
+    rec.log_static(
+        "plots/gating/unseen_target",
+        &rerun::SeriesLines::new().with_names(["unseen target"]).with_colors([rerun::Color::from_rgb(23, 190, 207)]),
+    )?;
     Ok(())
 }
 

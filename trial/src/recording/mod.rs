@@ -15,7 +15,7 @@
 //! | `world/cam1` | CAM1 as a pinhole (its intrinsics, its pose at each image): the image sits in the 3D view | – |
 //! | `world/cam1/image`, `…/detections` | the image the detector saw (the camera model's blur and noise applied) and one rectangle per detected connector (its middle sample), labelled with its index | image, red |
 //! | `plots/force/*` | forces (N) at each state sample; `contact` is the **maximum over the logging interval** (every physics step counts), so no peak is missed | – |
-//! | `plots/gating/*` | the normalised gating weights ĥ_m | – |
+//! | `plots/gating/*` | the normalised gating weights ĥ_m (`track_ID`, `init_expert`, and `unseen_target` where the design has the unseen-target hypothesis) | – |
 //! | `plots/stiffness/*` | K_VS of (11): `x`, `y` (N/m; z is zero along the insertion axis) in the layout, `rot_*` (N·m/rad) | – |
 //! | `operator/phase`, `operator/jam` | the operator's phase (approach, align, insert, back-off, holding) at each change; each jam, with its count (a warning) | text log |
 //! | `world/operator/perceived_target` | where the operator believes the target is (after the first look), labelled with the nearest socket | cyan |
@@ -251,6 +251,10 @@ impl Recorder {
             rec.log(format!("plots/gating/track_{}", track.id), &rerun::Scalars::single(*w))?;
         }
         rec.log("plots/gating/init_expert", &rerun::Scalars::single(moe.init_weight))?;
+        // The unseen-target hypothesis' weight, where the design has it (a variant of P = 2, P = 1).
+        if moe.unseen_weight > 0.0 {
+            rec.log("plots/gating/unseen_target", &rerun::Scalars::single(moe.unseen_weight))?;
+        }
         Ok(())
     }
 
