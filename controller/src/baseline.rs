@@ -17,6 +17,7 @@ use crate::error::ControllerError;
 use crate::manifold::Pose;
 use crate::teleop::displacement;
 
+/// The Multi-Modal baseline's arbitration (ref. [3]): vision's weight from the distance to its target.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BaselineParams {
     /// Full vision weight within this distance (m). Default 0.02.

@@ -26,7 +26,9 @@ pub use crate::tolerance::{SYMMETRY_TOLERANCE, UNIT_QUATERNION_TOLERANCE};
 /// Parameters of the whole fixture controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerParams {
+    /// The visual-servoing MoE (7)–(10), (17), (18).
     pub moe: MoeParams,
+    /// The variable stiffness (11).
     pub stiffness: StiffnessParams,
     /// Constant stiffness K_PB of the trajectory fixture. The paper does not give it. Default
     /// diag(300 N/m, 300, 300, 5 N·m/rad, 5, 5): guidance an operator can override with a few
@@ -35,6 +37,7 @@ pub struct ControllerParams {
     /// Bound on the fused force (N) and torque (N·m). Defaults 40 N and 4 N·m: beyond what the
     /// task needs, within what the LWR and a hand on the input device tolerate.
     pub max_force_n: f64,
+    /// … and on its torque (N·m).
     pub max_torque_nm: f64,
     /// ε: the variance added to a covariance's diagonal before it is inverted, for the
     /// stiffness (11) and the product (16) alike. Default [`POE_EPSILON`] = 1e-14, far below the
@@ -105,6 +108,7 @@ pub struct FixtureOutput {
     pub stiffness_vs: Matrix6<f64>,
     /// Each fixture's own wrench (world frame), before fusion.
     pub wrench_vs_world: Vector6<f64>,
+    /// The trajectory fixture's wrench (world frame), before fusion.
     pub wrench_pb_world: Vector6<f64>,
     /// The trajectory fixture's expert at x_ee.
     pub trajectory_expert: Option<Gaussian>,
@@ -181,6 +185,7 @@ pub struct CheckedExperts {
 }
 
 impl CheckedExperts {
+    /// An empty set with room for [`crate::moe::MAX_EXPERTS`] experts (allocated once).
     pub fn new() -> CheckedExperts {
         CheckedExperts { experts: Vec::with_capacity(crate::moe::MAX_EXPERTS) }
     }
@@ -202,18 +207,22 @@ impl CheckedExperts {
         refused
     }
 
+    /// The experts, in the order given.
     pub fn as_slice(&self) -> &[Gaussian] {
         &self.experts
     }
 }
 
+/// The whole fixture of one tick: the MoE, the stiffness (11), the trajectory fixture and the product (16), the wrench bounded.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VirtualFixtureController {
+    /// Its parameters (checked when it was made).
     pub params: ControllerParams,
     moe: VisualServoingMoe,
 }
 
 impl VirtualFixtureController {
+    /// A controller with `params`, refused if any is out of range.
     pub fn new(params: ControllerParams) -> Result<Self, ControllerError> {
         params.validate()?;
         Ok(VirtualFixtureController { params, moe: VisualServoingMoe::new(params.moe)? })

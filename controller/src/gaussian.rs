@@ -9,7 +9,9 @@ use crate::manifold::{transport_cov, Cov6, Pose, Tangent};
 /// N(μ, Σ) with μ ∈ R³ × S³ and Σ in the tangent space at μ ([dp; r] coordinates).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gaussian {
+    /// The mean μ.
     pub mean: Pose,
+    /// Σ in the tangent space at μ.
     pub cov: Cov6,
 }
 
@@ -36,11 +38,14 @@ impl Default for MleSettings {
 /// The outcome of [`Gaussian::mle`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MleEstimate {
+    /// The estimate N(μ, Σ).
     pub gaussian: Gaussian,
+    /// Iterations of the Fréchet mean (5).
     pub iterations: usize,
 }
 
 impl Gaussian {
+    /// N(`mean`, `cov`), unchecked (the controller checks experts where they enter).
     pub fn new(mean: Pose, cov: Cov6) -> Gaussian {
         Gaussian { mean, cov }
     }
@@ -123,6 +128,7 @@ impl Gaussian {
         Gaussian { mean, cov: 0.5 * (cov + cov.transpose()) }
     }
 
+    /// Whether every number of the mean and the covariance is finite.
     pub fn is_finite(&self) -> bool {
         self.mean.is_finite() && self.cov.iter().all(|v| v.is_finite())
     }

@@ -19,20 +19,28 @@ use crate::mixture::{moment_match, MeanSettings};
 /// 8 on a curved path); more mainly add EM time.
 pub const DEFAULT_COMPONENTS: usize = 6;
 
+/// A covariance in the GMM's [dt; dp; r] tangent coordinates (time, position, half-angle rotation).
 pub type Cov7 = SMatrix<f64, 7, 7>;
+/// A tangent vector [dt; dp; r] of R¹ × R³ × S³.
 pub type Tangent7 = SVector<f64, 7>;
 
 /// One data point: normalised time and pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimedPose {
+    /// Normalised time in [0, 1].
     pub t: f64,
+    /// The pose at that time.
     pub pose: Pose,
 }
 
+/// One component of the GMM on R¹ × R³ × S³.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GmmComponent {
+    /// Its prior π_k.
     pub prior: f64,
+    /// Its mean time t_k.
     pub t: f64,
+    /// Its mean pose.
     pub pose: Pose,
     /// Covariance in [dt; dp; r] coordinates at (t, pose).
     pub cov: Cov7,
@@ -52,14 +60,17 @@ impl GmmComponent {
     }
 }
 
+/// A Gaussian mixture on R¹ × R³ × S³ (Section V-A): the trajectory fixture's model, conditioned on time by GMR (13)–(14).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Gmm {
+    /// The components, in their file's order.
     pub components: Vec<GmmComponent>,
 }
 
 /// EM settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EmSettings {
+    /// At most this many EM iterations.
     pub max_iterations: usize,
     /// Stop when the log-likelihood gains less than tolerance · |LL|.
     pub tolerance: f64,
@@ -82,6 +93,7 @@ impl Default for EmSettings {
 pub struct EmReport {
     /// Log-likelihood after the initialisation and after every iteration.
     pub log_likelihood: Vec<f64>,
+    /// Whether the gain fell below the tolerance before the iteration cap.
     pub converged: bool,
 }
 
@@ -254,6 +266,7 @@ impl Gmm {
         s
     }
 
+    /// Reads the text `to_text` writes; a malformed count, number, quaternion, prior or covariance is an error naming the line and the field.
     pub fn from_text(text: &str) -> Result<Gmm, ControllerError> {
         let mut components = Vec::new();
         for (n, line) in text.lines().enumerate() {

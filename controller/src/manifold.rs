@@ -24,13 +24,18 @@ pub type Cov6 = Matrix6<f64>;
 /// A unit quaternion [w, x, y, z] with the Hamilton product.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Quat {
+    /// Real part.
     pub w: f64,
+    /// i part.
     pub x: f64,
+    /// j part.
     pub y: f64,
+    /// k part.
     pub z: f64,
 }
 
 impl Quat {
+    /// The identity rotation.
     pub const IDENTITY: Quat = Quat { w: 1.0, x: 0.0, y: 0.0, z: 0.0 };
 
     /// From components; normalises (a zero or non-finite input gives the identity).
@@ -50,15 +55,19 @@ impl Quat {
         let (s, c) = (0.5 * angle_rad).sin_cos();
         Quat::new(c, s * axis.x / n, s * axis.y / n, s * axis.z / n)
     }
+    /// [w, x, y, z].
     pub fn as_vector(&self) -> Vector4<f64> {
         Vector4::new(self.w, self.x, self.y, self.z)
     }
+    /// From [w, x, y, z]; normalises like [`Quat::new`].
     pub fn from_vector(v: &Vector4<f64>) -> Quat {
         Quat::new(v[0], v[1], v[2], v[3])
     }
+    /// The vector part [x, y, z].
     pub fn vec(&self) -> Vector3<f64> {
         Vector3::new(self.x, self.y, self.z)
     }
+    /// q* = [w, −x, −y, −z].
     pub fn conj(&self) -> Quat {
         Quat { w: self.w, x: -self.x, y: -self.y, z: -self.z }
     }
@@ -66,12 +75,15 @@ impl Quat {
     pub fn inv(&self) -> Quat {
         self.conj()
     }
+    /// −q (the same rotation).
     pub fn neg(&self) -> Quat {
         Quat { w: -self.w, x: -self.x, y: -self.y, z: -self.z }
     }
+    /// The 4-vector dot product (|q · p| = 1 for the same rotation).
     pub fn dot(&self, o: &Quat) -> f64 {
         self.w * o.w + self.x * o.x + self.y * o.y + self.z * o.z
     }
+    /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
         self.w.is_finite() && self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
@@ -113,12 +125,15 @@ impl Quat {
     pub fn to_rotation_matrix(&self) -> Matrix3<f64> {
         self.to_nalgebra().to_rotation_matrix().into_inner()
     }
+    /// q v q*: `v` rotated by q.
     pub fn rotate(&self, v: &Vector3<f64>) -> Vector3<f64> {
         self.to_nalgebra() * v
     }
+    /// As nalgebra's unit quaternion (no renormalisation).
     pub fn to_nalgebra(&self) -> UnitQuaternion<f64> {
         UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(self.w, self.x, self.y, self.z))
     }
+    /// From nalgebra's unit quaternion.
     pub fn from_nalgebra(q: &UnitQuaternion<f64>) -> Quat {
         Quat::new(q.w, q.i, q.j, q.k)
     }
@@ -144,16 +159,21 @@ impl std::ops::Mul for Quat {
 /// A pose x = (p ∈ R³, q ∈ S³), both in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
+    /// p (m, world frame).
     pub position: Vector3<f64>,
+    /// q.
     pub rotation: Quat,
 }
 
 impl Pose {
+    /// p = 0, q = identity.
     pub const IDENTITY: Pose = Pose { position: Vector3::new(0.0, 0.0, 0.0), rotation: Quat::IDENTITY };
 
+    /// (p, q), unchecked.
     pub fn new(position: Vector3<f64>, rotation: Quat) -> Pose {
         Pose { position, rotation }
     }
+    /// Whether every number is finite.
     pub fn is_finite(&self) -> bool {
         self.position.iter().all(|v| v.is_finite()) && self.rotation.is_finite()
     }
@@ -173,6 +193,7 @@ impl Pose {
     pub fn compose(&self, other: &Pose) -> Pose {
         Pose { position: self.position + self.rotation.rotate(&other.position), rotation: self.rotation * other.rotation }
     }
+    /// x⁻¹ = (−q⁻¹ p, q⁻¹).
     pub fn inverse(&self) -> Pose {
         let qi = self.rotation.inv();
         Pose { position: -qi.rotate(&self.position), rotation: qi }

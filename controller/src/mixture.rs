@@ -12,7 +12,9 @@ use crate::manifold::{transport_cov, Cov6, Pose, Tangent};
 /// Iteration settings of (9).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeanSettings {
+    /// Stop when the step of (9) is shorter than this (tangent units).
     pub tolerance: f64,
+    /// … or after this many iterations.
     pub max_iterations: usize,
 }
 
@@ -25,7 +27,9 @@ impl Default for MeanSettings {
 /// Result of [`moment_match`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MomentMatch {
+    /// N(μ_VS, Σ_VS), Σ_VS in the tangent space at μ_VS.
     pub gaussian: Gaussian,
+    /// Iterations of (9).
     pub iterations: usize,
     /// False if (9) hit the iteration cap; the last iterate is still returned.
     pub converged: bool,

@@ -91,6 +91,7 @@ pub struct MoeParams {
     pub init_expert: Option<InitExpertParams>,
     /// The unseen-target hypothesis; None (the default) is the paper's MoE.
     pub unseen_target: Option<UnseenTargetParams>,
+    /// The iteration of the mean (9).
     pub mean: MeanSettings,
 }
 
@@ -108,6 +109,7 @@ impl Default for MoeParams {
 }
 
 impl MoeParams {
+    /// Whether every parameter is in range (lengths positive, γ and the dead zone non-negative, the hypothesis' weight in (0, 1]).
     pub fn validate(&self) -> Result<(), ControllerError> {
         if self.gating_lengths.iter().any(|l| !(l.is_finite() && *l > 0.0)) {
             return Err(ControllerError::InvalidParameter { name: "gating_lengths", reason: "must be positive and finite".into() });
@@ -135,15 +137,18 @@ pub struct MoeOutput {
     pub gaussian: Gaussian,
     /// Normalised weights ĥ_m of the detected experts, in input order (first `n_experts`).
     pub weights: [f64; MAX_EXPERTS],
+    /// How many of `weights` are the detected experts'.
     pub n_experts: usize,
     /// Normalised weight of the initialization expert (0 if disabled).
     pub init_weight: f64,
     /// Normalised weight of the unseen-target hypothesis (0 if disabled).
     pub unseen_weight: f64,
+    /// False if (9) hit its iteration cap (the last iterate is returned).
     pub converged: bool,
 }
 
 impl MoeOutput {
+    /// The detected experts' normalised weights, in input order.
     pub fn weights(&self) -> &[f64] {
         &self.weights[..self.n_experts]
     }
@@ -171,10 +176,12 @@ pub fn init_gate(x_ee: &Pose, x_target: &Pose, p: &InitExpertParams) -> f64 {
 /// The visual-servoing MoE.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VisualServoingMoe {
+    /// Its parameters (checked when it was made).
     pub params: MoeParams,
 }
 
 impl VisualServoingMoe {
+    /// A MoE with `params`, refused if any is out of range.
     pub fn new(params: MoeParams) -> Result<Self, ControllerError> {
         params.validate()?;
         Ok(VisualServoingMoe { params })

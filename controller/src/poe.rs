@@ -25,14 +25,18 @@ use crate::manifold::Cov6;
 /// One fixture's contribution to the product.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WrenchExpert {
+    /// w_j (tangent coordinates at x_ee).
     pub wrench: Vector6<f64>,
+    /// Σ_j at x_ee.
     pub cov: Cov6,
 }
 
 /// The fused wrench and its covariance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FusedWrench {
+    /// ŵ of (16).
     pub wrench: Vector6<f64>,
+    /// (Σ_j Σ_j⁻¹)⁻¹.
     pub cov: Cov6,
 }
 

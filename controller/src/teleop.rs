@@ -67,10 +67,12 @@ impl Default for TeleopParams {
 /// How the input device's frame maps to the remote robot's: remote_world_from_input_world.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrameMap {
+    /// The remote robot's world frame from the input device's.
     pub remote_from_input: Pose,
 }
 
 impl FrameMap {
+    /// The input device's end-effector pose in the remote world frame.
     pub fn input_pose_in_remote(&self, input_ee: &Pose) -> Pose {
         self.remote_from_input.compose(input_ee)
     }

@@ -29,13 +29,27 @@ pub enum Confirmation {
     /// At least `m` of the last `n` updates associated a measurement (1 ≤ m ≤ n ≤ 32); a
     /// tentative track that is `n` updates old and unconfirmed is deleted. Once confirmed, a
     /// track stays so until the usual deletion (`max_missed`, `max_unseen`).
-    MOfN { m: u32, n: u32 },
+    MOfN {
+        /// Hits needed …
+        m: u32,
+        /// … within this many updates.
+        n: u32,
+    },
     /// The track's log-likelihood ratio (true connector against clutter), started at 0 by its
     /// first detection plus ln(P_d / P_fa) and moved by ln(P_d / P_fa) per hit and by
     /// ln((1 − P_d) / (1 − P_fa)) per miss in view: confirmed at `confirm_llr`, a tentative track
     /// deleted below `delete_llr`. P_d is the detection probability of a true connector per
     /// update, P_fa the probability of a clutter measurement in its gate per update.
-    Score { p_detect: f64, p_false_alarm: f64, confirm_llr: f64, delete_llr: f64 },
+    Score {
+        /// P_d.
+        p_detect: f64,
+        /// P_fa.
+        p_false_alarm: f64,
+        /// Confirmed at this score.
+        confirm_llr: f64,
+        /// A tentative track below this is deleted.
+        delete_llr: f64,
+    },
 }
 
 impl Confirmation {
@@ -85,6 +99,7 @@ fn binomial(n: u32, k: u32) -> f64 {
     (0..k).fold(1.0, |c, i| c * f64::from(n - i) / f64::from(i + 1))
 }
 
+/// The tracker's association gates, deletion and confirmation rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackerParams {
     /// Association gate on the position distance (m). Default 0.01: half the 24–30 mm spacing of
@@ -132,10 +147,12 @@ impl Default for TrackerParams {
     }
 }
 
+/// One tracked connector.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Track {
     /// Stable id, increasing in order of creation.
     pub id: u64,
+    /// Its fused estimate (insertion pose, world frame).
     pub gaussian: Gaussian,
     /// Updates with a measurement.
     pub hits: u32,
@@ -187,12 +204,17 @@ impl Track {
 /// What one update did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct UpdateSummary {
+    /// Measurements fused into a track.
     pub associated: usize,
+    /// Tracks started by unassociated measurements.
     pub created: usize,
+    /// Tracks deleted (missed, unseen too long, or failing confirmation).
     pub removed: usize,
+    /// Measurements refused (non-finite, not positive definite, or a failed Kalman update).
     pub rejected: usize,
 }
 
+/// The connectors tracked over frames (Section IV-A).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tracker {
     params: TrackerParams,
@@ -215,9 +237,11 @@ pub fn kalman_update(prior: &Gaussian, measurement: &Gaussian, process_noise: &C
 }
 
 impl Tracker {
+    /// An empty tracker.
     pub fn new(params: TrackerParams) -> Tracker {
         Tracker { params, tracks: Vec::new(), next_id: 0 }
     }
+    /// Its parameters.
     pub fn params(&self) -> &TrackerParams {
         &self.params
     }
@@ -229,6 +253,7 @@ impl Tracker {
     pub fn confirmed(&self) -> impl Iterator<Item = &Track> {
         self.tracks.iter().filter(|t| t.confirmed)
     }
+    /// Forgets every track.
     pub fn clear(&mut self) {
         self.tracks.clear();
     }

@@ -12,6 +12,7 @@ use crate::mixture::MeanSettings;
 /// spacing of a few millimetres for a 30 cm approach.
 pub const DEFAULT_SAMPLES: usize = 100;
 
+/// The trajectory fixture of Section V-A: D Gaussians along the demonstrated path; at x_ee the two nearest, interpolated, are its expert.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectoryFixture {
     samples: Vec<Gaussian>,
@@ -47,6 +48,7 @@ impl TrajectoryFixture {
         Ok(TrajectoryFixture { samples, gmm: None })
     }
 
+    /// The D sampled Gaussians, in time order.
     pub fn samples(&self) -> &[Gaussian] {
         &self.samples
     }

@@ -5,6 +5,7 @@
 
 use crate::{DetectorParams, Rect};
 
+/// Groups `rects` (of every threshold) into connectors, as the module says.
 pub fn group_by_xy(rects: &[Rect], params: &DetectorParams) -> Vec<Vec<Rect>> {
     let mut order: Vec<&Rect> = rects.iter().collect();
     order.sort_by(|a, b| {

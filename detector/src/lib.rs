@@ -6,6 +6,8 @@
 //! (`convertTo6D`, [`pose`]). The result per connector is a set of pose samples, from which the
 //! controller builds its Gaussian. No probability here, no MuJoCo; OpenCV types never leave the
 //! crate.
+// Every public item documented (issue 33): CI turns the warning into an error.
+#![warn(missing_docs)]
 
 pub mod extract;
 pub mod group;
@@ -17,17 +19,24 @@ use nalgebra::{Isometry3, Vector3};
 /// A borrowed 8-bit grayscale image, row-major, top row first.
 #[derive(Debug, Clone, Copy)]
 pub struct GrayImage<'a> {
+    /// Width (px).
     pub width: u32,
+    /// Height (px).
     pub height: u32,
+    /// width × height grey levels.
     pub data: &'a [u8],
 }
 
 /// Pinhole intrinsics (OpenCV convention, pixels; no distortion: the simulated camera has none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Intrinsics {
+    /// Focal length along x (px).
     pub fx_px: f64,
+    /// Focal length along y (px).
     pub fy_px: f64,
+    /// Principal point x (px).
     pub cx_px: f64,
+    /// Principal point y (px).
     pub cy_px: f64,
 }
 
@@ -36,6 +45,7 @@ pub struct Intrinsics {
 /// polarity end (the end away from which the dark slot is shifted).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConnectorModel {
+    /// The four corners (m, connector frame), in the order above.
     pub outline_m: [Vector3<f64>; 4],
 }
 
@@ -51,7 +61,9 @@ impl ConnectorModel {
 /// A plane n · X = d in camera coordinates (n unit), on which the outline lies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plane {
+    /// n (unit).
     pub normal: Vector3<f64>,
+    /// d (m).
     pub offset_m: f64,
 }
 
@@ -68,6 +80,7 @@ pub struct DetectorParams {
     pub max_area_fraction: f64,
     /// Admissible long/short side ratio of the rectangle.
     pub min_aspect: f64,
+    /// … and at most this.
     pub max_aspect: f64,
     /// Contour area over rectangle area: rejects blobs that are not rectangles.
     pub min_fill: f64,
@@ -132,11 +145,15 @@ impl DetectorParams {
 /// One rectangle of one threshold.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
+    /// The threshold T_i it was found at.
     pub threshold: u8,
     /// Corners in pixels, ordered like [`ConnectorModel::outline_m`] (polarity end = +x).
     pub corners_px: [(f64, f64); 4],
+    /// Its centre (px).
     pub center_px: (f64, f64),
+    /// Its long side (px).
     pub long_px: f64,
+    /// Its short side (px).
     pub short_px: f64,
     /// Slot offset along the long axis, signed fraction of the long side (negative: the
     /// polarity end is the corners' +x end, as it must be after ordering).
@@ -146,20 +163,41 @@ pub struct Rect {
 /// One detected connector: its rectangles (one per threshold, increasing) and pose samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Detection {
+    /// One rectangle per threshold, increasing.
     pub rects: Vec<Rect>,
     /// cam_from_connector for each rectangle (same order).
     pub samples: Vec<Isometry3<f64>>,
+    /// The middle rectangle's centre (px).
     pub center_px: (f64, f64),
 }
 
+/// Why a frame could not be processed ("nothing found" is an empty result, not an error).
 #[derive(Debug, thiserror::Error)]
 pub enum DetectorError {
+    /// An image with no pixels.
     #[error("image is empty ({width}x{height})")]
-    EmptyImage { width: u32, height: u32 },
+    EmptyImage {
+        /// Its width (px).
+        width: u32,
+        /// Its height (px).
+        height: u32,
+    },
+    /// A buffer whose length is not width × height.
     #[error("image buffer has {got} bytes, expected {expected} for {width}x{height}")]
-    WrongSize { got: usize, expected: usize, width: u32, height: u32 },
+    WrongSize {
+        /// The buffer's length.
+        got: usize,
+        /// width × height.
+        expected: usize,
+        /// The stated width (px).
+        width: u32,
+        /// The stated height (px).
+        height: u32,
+    },
+    /// A parameter out of range (which, and why).
     #[error("invalid parameter: {0}")]
     InvalidParams(String),
+    /// OpenCV's own error.
     #[error("OpenCV: {0}")]
     OpenCv(String),
 }

@@ -11,6 +11,7 @@ use opencv::prelude::*;
 
 use crate::{ConnectorModel, DetectorError, Intrinsics, PoseMethod, Rect};
 
+/// The pose of the connector whose outline `rect` is (cam_from_connector), by the method asked; None where the rectangle gives none (a ray parallel to the plane, a degenerate PnP).
 pub fn convert_to_6d(
     rect: &Rect,
     k: &Intrinsics,
