@@ -10,10 +10,13 @@ use vfbench_study::study::{read_records, TrialRecord};
 /// One metric of one trial that differs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Difference {
+    /// The trial's id.
     pub id: String,
     /// The metric (a flattened column name, `table.rs`), or "record" for a missing trial.
     pub metric: String,
+    /// The reference's value (a cell, as trials.csv writes it).
     pub reference: String,
+    /// The new study's.
     pub new: String,
     /// |new − reference| for numbers.
     pub by: Option<f64>,
@@ -22,7 +25,9 @@ pub struct Difference {
 /// The result of a comparison.
 #[derive(Debug, Default)]
 pub struct Comparison {
+    /// Trials present in both.
     pub compared: usize,
+    /// Every metric of every trial that differs, in the reference's order.
     pub differences: Vec<Difference>,
 }
 
@@ -98,9 +103,13 @@ impl Comparison {
 /// reference: a 95 % bootstrap interval over participants.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableShift {
+    /// The condition.
     pub condition: vfbench_trial::Condition,
+    /// Table I's metric.
     pub metric: &'static str,
+    /// Its value in the reference study.
     pub reference: f64,
+    /// … and in the new one.
     pub new: f64,
     /// 2.5 % and 97.5 % percentiles of the metric over participant resamples of the reference.
     pub reference_ci: (f64, f64),

@@ -72,11 +72,17 @@ fn condition_colour(c: Condition) -> RGBColor {
 /// (numpy's default), whiskers at the most extreme trials within 1.5 IQR of the box, the mean.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BoxStats {
+    /// The lowest trial within 1.5 IQR below Q1.
     pub whisker_low: f64,
+    /// First quartile.
     pub q1: f64,
+    /// Median.
     pub median: f64,
+    /// Third quartile.
     pub q3: f64,
+    /// The highest trial within 1.5 IQR above Q3.
     pub whisker_high: f64,
+    /// Mean.
     pub mean: f64,
 }
 
@@ -323,18 +329,27 @@ pub fn gating_map(path: &Path, centre: (f64, f64), extent_m: f64, connectors: &[
 /// One series of an interval panel: a name, a colour, filled or hollow markers, and per
 /// category (estimate, 95 % interval low, high); NaN values are not drawn.
 pub struct IntervalSeries {
+    /// The legend's name.
     pub name: String,
+    /// Its colour.
     pub colour: RGBColor,
+    /// Filled or hollow markers.
     pub filled: bool,
+    /// Per category: (estimate, interval low, interval high).
     pub points: Vec<(f64, f64, f64)>,
 }
 
 /// A panel of estimates with their intervals over categories (the x axis).
 pub struct IntervalPanel {
+    /// The panel's title.
     pub title: String,
+    /// The y axis' label.
     pub y_desc: String,
+    /// The y axis' range.
     pub y_range: (f64, f64),
+    /// The x axis' categories, in order.
     pub categories: Vec<String>,
+    /// The series drawn over them.
     pub series: Vec<IntervalSeries>,
     /// Where the legend goes: where the data are not.
     pub legend: SeriesLabelPosition,
@@ -416,19 +431,29 @@ pub fn interval_panels(path: &Path, panels: &[IntervalPanel]) -> Result<()> {
 /// A panel of measurements against a continuous x: each series' individual values as small
 /// dots and a summary (e.g. the median per x) as a line with markers.
 pub struct ScatterPanel {
+    /// The panel's title.
     pub title: String,
+    /// The x axis' label.
     pub x_desc: String,
+    /// The y axis' label.
     pub y_desc: String,
+    /// The x axis' range.
     pub x_range: (f64, f64),
     /// Values above the top are drawn at it (as open circles), and the y label says so.
     pub y_range: (f64, f64),
+    /// The series drawn.
     pub series: Vec<ScatterSeries>,
 }
 
+/// One series of a scatter panel: its values as dots and its summary as a line.
 pub struct ScatterSeries {
+    /// The legend's name.
     pub name: String,
+    /// Its colour.
     pub colour: RGBColor,
+    /// Every value, (x, y).
     pub points: Vec<(f64, f64)>,
+    /// The summary line's points, (x, y).
     pub line: Vec<(f64, f64)>,
 }
 

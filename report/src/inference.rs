@@ -38,12 +38,18 @@ pub fn layout(config: &StudyConfig, records: &[TrialRecord], metric: impl Fn(&Me
     (y, excluded)
 }
 
+/// Table II's tests of one variable over a study's records.
 #[derive(Debug, Clone, Serialize)]
 pub struct Inference {
+    /// The variable's name (Table II's row).
     pub variable: String,
+    /// Participants with a value in every cell.
     pub participants_used: usize,
+    /// Participants left out for a missing cell (their numbers, 1-based).
     pub excluded: Vec<usize>,
+    /// The repeated-measures ANOVA (Fixture × Run), if it could be computed.
     pub anova: Option<Vec<AnovaRow>>,
+    /// … or why not.
     pub anova_error: Option<String>,
     /// Friedman over the participants' means per condition.
     pub friedman: Option<(f64, f64)>,
@@ -51,6 +57,7 @@ pub struct Inference {
     pub wilcoxon: Vec<(String, String, f64, f64, f64)>,
 }
 
+/// Table II's tests of `metric` over `records` laid out by participant, condition and run.
 pub fn infer(config: &StudyConfig, records: &[TrialRecord], variable: &str, metric: impl Fn(&Metrics) -> Option<f64>) -> Inference {
     let (y, excluded) = layout(config, records, metric);
     let (anova, anova_error) = match rm_anova_two_way(&y, ["Fixture", "Run"]) {

@@ -59,6 +59,7 @@ pub enum FigureTrial {
 }
 
 impl FigureTrial {
+    /// How the page names the figure's trial.
     pub fn describe(self) -> &'static str {
         match self {
             FigureTrial::MedianTime => "the median time",

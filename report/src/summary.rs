@@ -14,10 +14,15 @@ use vfbench_trial::metrics::Metrics;
 /// A row of the paper's Table I. The brackets are labelled "variance" in the paper.
 #[derive(Debug, Clone, Copy)]
 pub struct PaperTableIRow {
+    /// The condition.
     pub condition: Condition,
+    /// The flexibility the paper rates it with.
     pub flexibility: &'static str,
+    /// Manipulation time (s): mean (bracket).
     pub time_s: (f64, f64),
+    /// NASA-TLX: mean (bracket).
     pub tlx: (f64, f64),
+    /// SUS: mean (bracket).
     pub sus: (f64, f64),
 }
 
@@ -44,35 +49,49 @@ pub const PAPER_TABLE_II: [(&str, &str, &str, &str, &str, &str); 6] = [
     ("Average TLX", "Fixture × Run", "8 (sic)", "56", "1.1958", "n.s."),
 ];
 
+/// One condition's row of the simulated Table I and the study's other per-condition figures (summary.csv).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct ConditionSummary {
+    /// The condition.
     pub condition: Condition,
+    /// Its trials (planned, run or failed).
     pub trials: usize,
+    /// Those inserted.
     pub inserted: usize,
+    /// inserted / trials.
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub success_rate: f64,
     /// Over the successful trials.
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub time_mean_s: f64,
+    /// The manipulation time's variance over the inserted trials (s²).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub time_variance_s2: f64,
+    /// … its standard deviation (s).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub time_sd_s: f64,
+    /// … its median (s).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub time_median_s: f64,
+    /// … its minimum (s).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub time_min_s: f64,
+    /// … its maximum (s).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub time_max_s: f64,
     /// Over all trials that ran.
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub effort_mean_n_s: f64,
+    /// The effort's standard deviation over the trials that ran (N·s).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub effort_sd_n_s: f64,
+    /// Jams per trial that ran.
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub jams_per_trial: f64,
+    /// Median final distance of the plug from the target's axis (mm).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub final_error_median_mm: f64,
+    /// Median peak contact force (N).
     #[serde(deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub peak_contact_median_n: f64,
     /// The trajectory fixture's pull at the target (the paper's VI-D ≈ 0.03 N) over every
@@ -81,8 +100,10 @@ pub struct ConditionSummary {
     /// … over the inserted trials only (what the paper's number describes), and their count.
     #[serde(default)]
     pub trajectory_force_at_target_inserted_mean_n: Option<f64>,
+    /// How many inserted trials reached the target's window.
     #[serde(default)]
     pub trajectory_force_at_target_inserted: usize,
+    /// Median time to the first confirmed detection (s), over the trials with one.
     pub first_detection_median_s: Option<f64>,
     /// Detector, MLE, trajectory and MuJoCo errors the trials survived, summed.
     pub errors_survived: u64,
@@ -92,17 +113,21 @@ pub struct ConditionSummary {
     /// The operator's looks and corrective sub-movements per trial (means over all trials).
     #[serde(default, deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub looks_per_trial: f64,
+    /// Corrective sub-movements per trial.
     #[serde(default, deserialize_with = "vfbench_trial::table::f64_or_nan")]
     pub submovements_per_trial: f64,
     /// The false-fixture impulse (`Metrics::false_fixture_impulse_n_s`), mean and largest over
     /// the trials that measured it; absent where none did (records made before it existed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub false_fixture_impulse_mean_n_s: Option<f64>,
+    /// … and the largest.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub false_fixture_impulse_max_n_s: Option<f64>,
+    /// The failed trials: (id, why).
     pub failures: Vec<(String, String)>,
 }
 
+/// The summary rows of `conditions` over `records`, in that order.
 pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<ConditionSummary> {
     conditions
         .iter()

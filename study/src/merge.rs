@@ -13,7 +13,9 @@ use crate::study::{read_records, StudyManifest, TrialRecord};
 
 /// The manifest and records of merged shards, ready for `report::write_outputs`.
 pub struct Merged {
+    /// The merged study's manifest (the shards' common one, without a shard).
     pub manifest: StudyManifest,
+    /// Every shard's records, in plan order.
     pub records: Vec<TrialRecord>,
     /// Sum of the trials' own wall times (s).
     pub trials_wall_s: f64,

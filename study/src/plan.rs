@@ -13,7 +13,9 @@ use vfbench_trial::seeds::derive_seed;
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct StudyConfig {
+    /// Simulated participants.
     pub participants: usize,
+    /// Trials per condition and participant (Table II's runs).
     pub trials_per_condition: usize,
     /// The conditions, in the order that counterbalancing permutes.
     pub conditions: Vec<Condition>,
@@ -44,11 +46,14 @@ pub struct StudyConfig {
 /// five demonstration draws of models/fixtures/sets/1-5 (operator v3's default study).
 pub const DEFAULT_FIXTURE_SETS: u32 = 5;
 
+/// What a study's numbers are for: the study's predictions, or a calibration's fit.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Purpose {
+    /// A study: its seed may not be the calibration population's.
     #[default]
     Study,
+    /// A calibration: its trials are the fit.
     Calibration,
 }
 
@@ -57,6 +62,7 @@ pub const TABLE_I: [Condition; 3] = [Condition::ProbMultiModal, Condition::ProbV
 /// Bounds of a study's size: far above any study of the field (the paper's had 15 × 3), low
 /// enough that a typo cannot plan millions of trials.
 pub const MAX_PARTICIPANTS: usize = 1000;
+/// The most trials per condition and participant a configuration may ask for.
 pub const MAX_TRIALS_PER_CONDITION: usize = 100;
 /// At most this many counterbalanced conditions (every registered design fits).
 pub const MAX_CONDITIONS: usize = 12;
@@ -85,6 +91,7 @@ impl StudyConfig {
         c
     }
 
+    /// Whether the design and every trial setting are valid (the error names the setting).
     pub fn validate(&self) -> Result<()> {
         if self.participants == 0 || self.participants > MAX_PARTICIPANTS {
             bail!("participants must be within 1..={MAX_PARTICIPANTS}, got {}", self.participants);
@@ -125,6 +132,7 @@ impl StudyConfig {
         self.trial.validate().map_err(|e| anyhow::anyhow!("trial settings: {e}"))
     }
 
+    /// The configuration of trial `plan` of this study: the study's settings with the participant's fixture set, the plan's seeds.
     pub fn trial_config(&self, plan: &PlannedTrial) -> TrialConfig {
         let mut settings = self.trial.clone();
         settings.trajectory_fixture_set = self.fixture_set_of(plan.participant);
@@ -237,15 +245,21 @@ pub fn permutations(k: usize) -> Vec<Vec<usize>> {
     out
 }
 
+/// One trial of a study's plan: who, which condition, where in the order, its seeds.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct PlannedTrial {
+    /// `pNN-CONDITION-rR`.
     pub id: String,
+    /// The participant (1-based).
     pub participant: usize,
+    /// The condition.
     pub condition: Condition,
     /// Position of the condition's block in this participant's order (1-based).
     pub block: usize,
     /// Trial number within the block (the "Run" factor of Table II).
     pub run: usize,
+    /// The participant's seed (their parameters).
     pub participant_seed: u64,
+    /// The trial's seed (its random streams).
     pub seed: u64,
 }

@@ -3,18 +3,26 @@
 
 use serde::Serialize;
 
+/// Where a result came from: the repository, the binary, the command, the machine.
 #[derive(Debug, Clone, Serialize)]
 pub struct Provenance {
+    /// The repository's revision at the run.
     pub git_revision: String,
+    /// Whether its code differed from that revision (results/ aside).
     pub git_dirty: bool,
     /// The revision the running binary was built from ("+dirty" if its sources differed from
     /// it). Differs from `git_revision` when the repository moved on after the build: then the
     /// numbers are this revision's.
     pub binary_revision: &'static str,
+    /// The command line (the program's name only).
     pub command: String,
+    /// The run's start (UTC, ISO 8601).
     pub date_utc: String,
+    /// The CPU's model name.
     pub cpu: String,
+    /// Logical cores.
     pub cores: usize,
+    /// vfbench's version (Cargo.toml).
     pub vfbench_version: &'static str,
 }
 
@@ -27,6 +35,7 @@ fn run(cmd: &str, args: &[&str]) -> Option<String> {
 }
 
 impl Provenance {
+    /// The provenance of this run.
     pub fn collect() -> Provenance {
         let git_revision = run("git", &["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
         // Dirty: the code differs from the revision. Outputs under results/ do not count (a

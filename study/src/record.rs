@@ -16,6 +16,7 @@ use crate::plan::{PlannedTrial, StudyConfig};
 /// One finished trial: the plan entry and its metrics, or why it has none.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
+    /// The plan entry (its fields flattened into the record).
     #[serde(flatten)]
     pub plan: PlannedTrial,
     /// None when the trial could not run to its end (`failure` says why).
@@ -24,6 +25,7 @@ pub struct TrialRecord {
     pub failure: Option<String>,
     /// Wall-clock costs (µs; they vary between runs and machines, the metrics do not).
     pub costs: Option<StageCosts>,
+    /// The trial's own wall time (s).
     pub wall_time_s: f64,
     /// The study folder this record was taken from instead of being run (`RunOptions::reuse`):
     /// the same trial configuration and seeds there. Absent for a trial run here.
@@ -39,9 +41,13 @@ pub struct TrialRecord {
 /// code differed from it, the revision the binary was built from, and the run's start (UTC).
 #[derive(Debug, Clone, Default, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct MadeBy {
+    /// The repository's revision.
     pub git_revision: String,
+    /// Whether its code differed from it.
     pub git_dirty: bool,
+    /// The binary's revision.
     pub binary_revision: String,
+    /// The run's start (UTC).
     pub date_utc: String,
 }
 
@@ -65,6 +71,7 @@ impl MadeBy {
 }
 
 impl TrialRecord {
+    /// Whether the trial inserted.
     pub fn success(&self) -> bool {
         self.metrics.as_ref().is_some_and(|m| m.success)
     }
@@ -158,15 +165,21 @@ pub fn format_2_defaults() -> Result<Vec<(&'static str, &'static str, serde_json
 pub struct StudyManifest {
     /// [`RECORD_FORMAT`] of the run.
     pub format: u32,
+    /// The study's configuration.
     pub config: StudyConfig,
+    /// The repository's revision at the start.
     pub git_revision: String,
+    /// Whether its code differed from it.
     pub git_dirty: bool,
     /// The revision the binary that ran the study was built from (`provenance.rs`); absent
     /// from studies made before it was recorded.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub binary_revision: Option<String>,
+    /// The start (UTC).
     pub started_utc: String,
+    /// The command line.
     pub command: String,
+    /// Every planned trial, in plan order.
     pub plan: Vec<PlannedTrial>,
     /// Set for a shard of a study (`shard.rs`): the folder holds only that shard's trials.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -366,16 +379,24 @@ pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
 /// into a row with `#[serde(flatten)]`, `table.rs` names the columns).
 #[derive(Serialize)]
 pub struct TrialColumns<'a> {
+    /// The trial's id.
     pub id: &'a str,
+    /// The participant.
     pub participant: usize,
+    /// The condition's name.
     pub condition: &'static str,
+    /// The trial's seed.
     pub seed: u64,
+    /// The participant's seed.
     pub participant_seed: u64,
+    /// Whether it inserted.
     pub success: bool,
+    /// Why it ended.
     pub reason: &'a str,
 }
 
 impl<'a> TrialColumns<'a> {
+    /// The columns of record `r`.
     pub fn of(r: &'a TrialRecord) -> TrialColumns<'a> {
         TrialColumns {
             id: &r.plan.id,

@@ -16,7 +16,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Shard {
+    /// Which shard (1-based).
     pub index: usize,
+    /// Of how many.
     pub count: usize,
 }
 
@@ -42,6 +44,7 @@ impl std::fmt::Display for Shard {
 }
 
 impl Shard {
+    /// Whether 1 ≤ count ≤ `MAX_SHARDS` and 1 ≤ index ≤ count (the error says which is not).
     pub fn validate(&self) -> Result<(), String> {
         if self.count == 0 || self.count > MAX_SHARDS {
             return Err(format!("the shard count must be within 1..={MAX_SHARDS}, got {}", self.count));

@@ -8,17 +8,25 @@ use super::StatsError;
 /// One effect of the repeated-measures ANOVA.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct AnovaRow {
+    /// The effect (Fixture, Run, Fixture × Run).
     pub source: String,
+    /// Its sum of squares.
     pub ss: f64,
+    /// Its error term's sum of squares.
     pub ss_error: f64,
+    /// Numerator degrees of freedom.
     pub df1: f64,
+    /// Denominator degrees of freedom.
     pub df2: f64,
+    /// F.
     pub f: f64,
+    /// p without correction.
     pub p_unc: f64,
     /// Greenhouse–Geisser ε (1 for an effect with one degree of freedom).
     pub epsilon_gg: f64,
     /// p with both degrees of freedom multiplied by ε.
     pub p_gg: f64,
+    /// Partial η² = SS / (SS + SS_error).
     pub partial_eta_sq: f64,
 }
 

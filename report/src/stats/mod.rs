@@ -35,10 +35,13 @@ pub use descriptive::{mean, median, sample_variance};
 pub use distributions::{chi2_sf, f_sf, normal_sf};
 pub use rank_tests::{bonferroni, friedman, ranks, wilcoxon, TestResult};
 
+/// Why a statistic could not be computed.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum StatsError {
+    /// Data of the wrong shape (what and why).
     #[error("{0}")]
     Shape(String),
+    /// Fewer values than the test needs.
     #[error("not enough data: {0}")]
     TooFew(String),
 }

@@ -29,9 +29,12 @@ pub fn ranks(v: &[f64]) -> (Vec<f64>, f64) {
     (r, ties)
 }
 
+/// A test's statistic and p value.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct TestResult {
+    /// The statistic (χ² for Friedman, T for Wilcoxon).
     pub statistic: f64,
+    /// Its p value.
     pub p: f64,
 }
 
