@@ -61,6 +61,7 @@ pub mod cubesat {
     /// Housing wall thickness, and the thicker wall at the polarity end (pin 1 side, local +x):
     /// the slot sits off-centre in the light housing, which shows 0° from 180° in an image.
     pub const WALL_M: f64 = 0.0015;
+    /// … the polarity end's thicker wall (m).
     pub const KEY_WALL_M: f64 = 0.0045;
     /// Half-size of the cavity.
     pub const CAVITY_HALF_M: [f64; 2] = [PLUG_HALF_M[0] + CLEARANCE_M, PLUG_HALF_M[1] + CLEARANCE_M];
@@ -68,12 +69,15 @@ pub mod cubesat {
     /// One socket of the backplane.
     #[derive(Debug, Clone, Copy, PartialEq)]
     pub struct Socket {
+        /// A–F.
         pub label: char,
         /// Cavity centre on the board surface, board frame (m).
         pub x_m: f64,
+        /// … and y (m).
         pub y_m: f64,
         /// Direction of the polarity end (local +x) about the board normal (deg): 90 = +y.
         pub yaw_deg: f64,
+        /// Damaged (E, Section VI-C): the trajectory fixture leads to it; it is never a target.
         pub damaged: bool,
     }
 
@@ -99,9 +103,11 @@ pub mod cubesat {
     pub fn housing_extent_x_m() -> (f64, f64) {
         (-(CAVITY_HALF_M[0] + WALL_M), CAVITY_HALF_M[0] + KEY_WALL_M)
     }
+    /// Outer half-width of a housing (m).
     pub fn housing_half_width_m() -> f64 {
         CAVITY_HALF_M[1] + WALL_M
     }
+    /// Housing height above the board: floor and cavity (m).
     pub fn housing_height_m() -> f64 {
         FLOOR_M + CAVITY_DEPTH_M
     }
@@ -110,6 +116,7 @@ pub mod cubesat {
 /// The remote arm's tool: gripper block, vertical subsystem board, plug at its lower edge, and the
 /// in-hand camera CAM1. Tool frame = flange frame (z out of the flange, the insertion direction).
 pub mod tool {
+    /// Half sizes of the gripper block (m).
     pub const GRIPPER_HALF_M: [f64; 3] = [0.02, 0.03, 0.02];
     /// Subsystem board (vertical, in the tool's xz plane) [PC/104-like, shortened].
     pub const SUBSYSTEM_HALF_M: [f64; 3] = [0.03, 0.0008, 0.025];
@@ -125,6 +132,7 @@ pub mod tool {
     /// view from 20 cm down to about 2 cm above the socket; closer, the plug hides it and the
     /// tracker keeps its last estimate (experiments: a hidden connector is not a missed one).
     pub const CAM1_TILT_X_DEG: f64 = 20.0;
+    /// … and by this angle towards −y.
     pub const CAM1_TILT_Y_DEG: f64 = 12.0;
     /// CAM1 vertical field of view (deg): a common 640×480 board camera (≈ 70° diagonal).
     pub const CAM1_FOVY_DEG: f64 = 58.0;

@@ -57,15 +57,22 @@ static GL_SETUP_LOCK: Mutex<()> = Mutex::new(());
 /// `cy = (height − 1) / 2` (MuJoCo's fovy is vertical and its pixels square).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PinholeIntrinsics {
+    /// Image width (px).
     pub width: u32,
+    /// Image height (px).
     pub height: u32,
+    /// Focal length along u (px).
     pub fx_px: f64,
+    /// Focal length along v (px).
     pub fy_px: f64,
+    /// Principal point u (px).
     pub cx_px: f64,
+    /// Principal point v (px).
     pub cy_px: f64,
 }
 
 impl PinholeIntrinsics {
+    /// The intrinsics of a MuJoCo camera with vertical field of view `fovy_deg` at this size.
     pub fn from_fovy(fovy_deg: f64, width: u32, height: u32) -> Self {
         let f = 0.5 * height as f64 / (0.5 * fovy_deg.to_radians()).tan();
         PinholeIntrinsics { width, height, fx_px: f, fy_px: f, cx_px: (width as f64 - 1.0) / 2.0, cy_px: (height as f64 - 1.0) / 2.0 }
@@ -82,12 +89,15 @@ impl PinholeIntrinsics {
 /// One rendered frame, rows top-down.
 #[derive(Debug, Clone, Default)]
 pub struct Frame {
+    /// Width (px).
     pub width: u32,
+    /// Height (px).
     pub height: u32,
     /// 3 bytes per pixel, row-major, top row first.
     pub rgb: Vec<u8>,
     /// Linear depth along the optical axis (m), row-major, top row first. Empty if not requested.
     pub depth_m: Vec<f32>,
+    /// The camera's intrinsics (None for a free view).
     pub intrinsics: Option<PinholeIntrinsics>,
     /// Pose of the optical camera frame (OpenCV: x right, y down, z forward) in the world.
     pub world_from_camera: Isometry3<f64>,
@@ -146,7 +156,9 @@ fn gray_avx2(rgb: &[u8], out: &mut [u8]) {
 /// What to read back.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Channels {
+    /// Colour only.
     Rgb,
+    /// Colour and linear depth.
     RgbDepth,
 }
 
@@ -346,6 +358,7 @@ impl Renderer {
         })
     }
 
+    /// (width, height) of its images (px).
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)
     }

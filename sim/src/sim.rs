@@ -206,18 +206,23 @@ impl Sim {
         usize::try_from(id).map_err(|_| unknown())
     }
 
+    /// The body named `name`, resolved once (no look-up by name in the loop).
     pub fn body(&self, name: &str) -> Result<BodyId, SimError> {
         self.id_of(ElementKind::Body, name).map(|i| BodyId(i, self.key))
     }
+    /// The site named `name`.
     pub fn site(&self, name: &str) -> Result<SiteId, SimError> {
         self.id_of(ElementKind::Site, name).map(|i| SiteId(i, self.key))
     }
+    /// The camera named `name`.
     pub fn camera(&self, name: &str) -> Result<CameraId, SimError> {
         self.id_of(ElementKind::Camera, name).map(|i| CameraId(i, self.key))
     }
+    /// The actuator named `name`.
     pub fn actuator(&self, name: &str) -> Result<ActuatorId, SimError> {
         self.id_of(ElementKind::Actuator, name).map(|i| ActuatorId(i, self.key))
     }
+    /// The light named `name`.
     pub fn light(&self, name: &str) -> Result<LightId, SimError> {
         self.id_of(ElementKind::Light, name).map(|i| LightId(i, self.key))
     }
@@ -244,6 +249,7 @@ impl Sim {
         let get = |p: *mut f32| unsafe { [*p.add(3 * light.0), *p.add(3 * light.0 + 1), *p.add(3 * light.0 + 2)] };
         Ok(LightColor { ambient: get(m.light_ambient), diffuse: get(m.light_diffuse), specular: get(m.light_specular) })
     }
+    /// Sets a light's colour terms.
     pub fn set_light_color(&mut self, light: LightId, color: &LightColor) -> Result<(), SimError> {
         self.own(&light)?;
         let m = self.model.as_ptr();
@@ -262,6 +268,7 @@ impl Sim {
         let h = &self.m().vis.headlight;
         LightColor { ambient: h.ambient, diffuse: h.diffuse, specular: h.specular }
     }
+    /// Sets the headlight's colour terms.
     pub fn set_headlight_color(&mut self, color: &LightColor) {
         let m = self.model.as_ptr();
         // SAFETY: vis.headlight is a plain struct inside the model; &mut self gives exclusive access.
@@ -486,18 +493,23 @@ impl Sim {
         self.refresh()
     }
 
+    /// Simulated time (s).
     pub fn time_s(&self) -> f64 {
         self.d().time
     }
+    /// The model's timestep (s).
     pub fn timestep_s(&self) -> f64 {
         self.m().opt.timestep
     }
+    /// Generalised coordinates (MuJoCo's nq).
     pub fn nq(&self) -> usize {
         self.m().nq as usize
     }
+    /// Degrees of freedom (nv).
     pub fn nv(&self) -> usize {
         self.m().nv as usize
     }
+    /// Actuators (nu).
     pub fn nu(&self) -> usize {
         self.m().nu as usize
     }

@@ -8,7 +8,9 @@ use super::{ArmVector, Matrix6x7, ARM_DOF};
 /// A MuJoCo warning raised during a call, with the simulated time it was raised at.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimWarning {
+    /// Simulated time when it was raised (s).
     pub time_s: f64,
+    /// MuJoCo's message.
     pub message: String,
 }
 
@@ -25,9 +27,11 @@ pub struct ArmId {
 }
 
 impl ArmId {
+    /// The tool point the controller drives.
     pub fn ee_site(&self) -> SiteId {
         self.ee_site
     }
+    /// The flange's site.
     pub fn flange_site(&self) -> SiteId {
         self.flange_site
     }
@@ -94,18 +98,28 @@ index_id!(
 /// cylinders along its z axis).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum GeomShape {
+    /// A sphere.
     Sphere {
+        /// Its radius (m).
         radius_m: f64,
     },
+    /// A capsule along z.
     Capsule {
+        /// Its radius (m).
         radius_m: f64,
+        /// Half the length of its cylinder (m).
         half_length_m: f64,
     },
+    /// A cylinder along z.
     Cylinder {
+        /// Its radius (m).
         radius_m: f64,
+        /// Half its length (m).
         half_length_m: f64,
     },
+    /// A box.
     Box {
+        /// Its half sizes along x, y, z (m).
         half_extents_m: [f64; 3],
     },
     /// Planes, meshes, height fields, ellipsoids: not described here.
@@ -115,9 +129,13 @@ pub enum GeomShape {
 /// What a model says of one geom (fixed at load).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeomInfo {
+    /// Its id.
     pub id: GeomId,
+    /// The body it belongs to.
     pub body: BodyId,
+    /// Its shape.
     pub shape: GeomShape,
+    /// Its colour (RGBA, 0…1).
     pub rgba: [f32; 4],
     /// MuJoCo's geom group (visibility class of the model's `<default>`s).
     pub group: i32,
@@ -151,8 +169,11 @@ impl Branded for ArmId {
 /// Colour terms of a light (linear RGB, 0…1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LightColor {
+    /// Ambient term.
     pub ambient: [f32; 3],
+    /// Diffuse term.
     pub diffuse: [f32; 3],
+    /// Specular term.
     pub specular: [f32; 3],
 }
 

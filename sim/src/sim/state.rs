@@ -89,16 +89,19 @@ impl Sim {
         Ok(out)
     }
 
+    /// A one-DoF joint's position (rad or m).
     pub fn joint_position(&self, joint: JointId) -> Result<f64, SimError> {
         self.own(&joint)?;
         // SAFETY: qpos_adr < nq (resolved from this model, checked above).
         Ok(unsafe { *self.d().qpos.add(joint.qpos_adr) })
     }
+    /// … its velocity (rad/s or m/s).
     pub fn joint_velocity(&self, joint: JointId) -> Result<f64, SimError> {
         self.own(&joint)?;
         // SAFETY: dof_adr < nv (resolved from this model, checked above).
         Ok(unsafe { *self.d().qvel.add(joint.dof_adr) })
     }
+    /// Sets a one-DoF joint's position (a non-finite value is refused); call `refresh` to update what depends on it.
     pub fn set_joint_position(&mut self, joint: JointId, value: f64) -> Result<(), SimError> {
         self.own(&joint)?;
         if !value.is_finite() {
@@ -109,6 +112,7 @@ impl Sim {
         unsafe { *(*d).qpos.add(joint.qpos_adr) = value };
         Ok(())
     }
+    /// Sets an actuator's control (a non-finite value is refused).
     pub fn set_ctrl(&mut self, actuator: ActuatorId, value: f64) -> Result<(), SimError> {
         self.own(&actuator)?;
         if !value.is_finite() {
@@ -165,12 +169,14 @@ impl Sim {
         Ok(())
     }
 
+    /// A site's pose in the world (as of the last step or `refresh`).
     pub fn site_pose(&self, site: SiteId) -> Result<Isometry3<f64>, SimError> {
         self.own(&site)?;
         let d = self.d();
         // SAFETY: site.0 < nsite (resolved from this model, checked above); site_xpos holds 3 and site_xmat 9 values per site.
         Ok(unsafe { pose_from(d.site_xpos.add(3 * site.0), d.site_xmat.add(9 * site.0)) })
     }
+    /// A body's pose in the world (as of the last step or `refresh`).
     pub fn body_pose(&self, body: BodyId) -> Result<Isometry3<f64>, SimError> {
         self.own(&body)?;
         let d = self.d();
