@@ -11,10 +11,13 @@
 use rand::Rng;
 use vfbench_detector::DetectorError;
 
+/// The camera model between the render and Algorithm 1: blur, then sensor noise.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraModel {
+    /// Gaussian blur's σ (px); 0 for none.
     pub blur_sigma_px: f64,
+    /// Sensor noise's σ (grey levels); 0 for none.
     pub noise_sigma: f64,
 }
 
@@ -25,6 +28,7 @@ impl Default for CameraModel {
 }
 
 impl CameraModel {
+    /// No blur, no noise.
     pub const IDEAL: CameraModel = CameraModel { blur_sigma_px: 0.0, noise_sigma: 0.0 };
 
     /// Applies blur and noise to a grayscale image in place (a one-off [`Sensor`]; a loop keeps
@@ -84,6 +88,7 @@ fn add_noise(p: u8, n: i16) -> u8 {
 }
 
 impl Sensor {
+    /// A sensor of `model`.
     pub fn new(model: CameraModel) -> Sensor {
         let blur = model.blur_sigma_px > 0.0 && model.blur_sigma_px.is_finite();
         let noisy = model.noise_sigma > 0.0 && model.noise_sigma.is_finite();
@@ -98,6 +103,7 @@ impl Sensor {
         }
     }
 
+    /// Its model.
     pub fn model(&self) -> &CameraModel {
         &self.model
     }

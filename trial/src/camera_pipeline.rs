@@ -47,12 +47,15 @@ pub fn threaded() -> bool {
 
 /// Everything that turns one frame into world detections.
 pub struct FrameDetector {
+    /// The camera model applied to each render.
     pub sensor: crate::camera::Sensor,
     /// The camera model's random stream (`seeds::Stream::Camera`).
     pub rng: rand_chacha::ChaCha8Rng,
+    /// Algorithm 1's parameters.
     pub params: DetectorParams,
     /// The camera model's calibration error (`config::CalibrationError`); None when exact.
     pub camera_error: Option<Isometry3<f64>>,
+    /// The calibration's board-height error (m).
     pub board_height_error_m: f64,
     /// Detections within this margin of the tool are dropped (px).
     pub tool_reject_margin_px: f64,
@@ -83,10 +86,13 @@ impl FrameDetector {
 
 /// A captured frame with its detections, at delivery.
 pub struct Detected {
+    /// The render.
     pub frame: Frame,
+    /// The end effector's pose when the frame was captured.
     pub world_from_ee_at_capture: Isometry3<f64>,
     /// The camera model's output: the image the detector saw.
     pub gray: Vec<u8>,
+    /// Algorithm 1's connectors in the world, or why there are none.
     pub detections: Result<Vec<WorldDetection>, DetectorError>,
     /// Wall time of the detection itself.
     pub detect_time: Duration,

@@ -74,6 +74,7 @@ impl Condition {
         Condition::ScaledSum,
     ];
 
+    /// The condition's name in configurations and tables (`prob-multi-modal`, …).
     pub fn name(&self) -> &'static str {
         match self {
             Condition::ProbMultiModal => "prob-multi-modal",
@@ -166,11 +167,14 @@ pub const LIBRARY_TARGETS: [char; 2] = ['E', 'F'];
 /// Trained trajectory fixtures (`demos.rs`, models/fixtures/).
 #[derive(Default)]
 pub struct Fixtures {
+    /// The trained fixture towards E.
     pub towards_e: Option<TrajectoryFixture>,
+    /// … towards F.
     pub towards_f: Option<TrajectoryFixture>,
 }
 
 impl Fixtures {
+    /// The fixture towards `target` (E or F), if trained.
     pub fn towards(&self, target: char) -> Option<&TrajectoryFixture> {
         match target {
             'E' => self.towards_e.as_ref(),
@@ -180,13 +184,21 @@ impl Fixtures {
     }
 }
 
+/// Why a condition's design could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum DesignError {
+    /// The condition's trajectory fixture is not trained.
     #[error(
         "condition {} needs the trajectory fixture towards {target} (models/fixtures/trajectory_towards_{target}.gmm); run `vfbench train-fixture`",
         condition.name()
     )]
-    MissingTrajectory { condition: Condition, target: char },
+    MissingTrajectory {
+        /// The condition.
+        condition: Condition,
+        /// The target its fixture leads to.
+        target: char,
+    },
+    /// The controller refused the design's parameters.
     #[error(transparent)]
     Controller(#[from] ControllerError),
 }
@@ -197,7 +209,10 @@ pub enum Vision {
     /// Every detected connector becomes a tracked Gaussian (IV-A): the MoE's experts.
     Tracked,
     /// ref. [3]: the one detection nearest the programmed target, if within the radius.
-    ProgrammedTarget { accept_radius_m: f64 },
+    ProgrammedTarget {
+        /// A detection farther than this from the programmed target is ignored (m).
+        accept_radius_m: f64,
+    },
     /// The design reads no detections: CAM1 is not rendered and the detector not run (the
     /// trial's detection metrics stay empty).
     Unused,
@@ -205,8 +220,11 @@ pub enum Vision {
 
 /// What a condition runs: its perception and its fixture design.
 pub struct Design<'f> {
+    /// Algorithm 1's parameters for this condition.
     pub detector: DetectorParams,
+    /// What the condition reads of the camera.
     pub vision: Vision,
+    /// The fixture design.
     pub fixture: Box<dyn FixtureDesign + 'f>,
 }
 

@@ -23,6 +23,7 @@ pub const DEFAULT_START_SPREAD_M: f64 = 0.05;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrialConfig {
+    /// The fixture design.
     pub condition: Condition,
     /// The trial's seed: the operator's moment-to-moment noise (the looks' errors, motor
     /// noise, tremor phases) and the camera noise (`seeds.rs`).
@@ -31,6 +32,7 @@ pub struct TrialConfig {
     /// study). None: drawn from `seed`.
     #[serde(default)]
     pub participant_seed: Option<u64>,
+    /// Every setting of the trial.
     #[serde(default)]
     pub settings: TrialSettings,
 }
@@ -46,10 +48,13 @@ pub struct TrialSettings {
     pub switch_to: Option<(f64, char)>,
     /// … then, or at the operator's first arrival above their target after it.
     pub switch_trigger: SwitchTrigger,
+    /// CAM1's frame rate (Hz).
     pub camera_rate_hz: f64,
+    /// CAM1's delay from capture to delivery (s).
     pub camera_latency_s: f64,
     /// CAM1 image size (pixels, at most [`MAX_CAMERA_SIZE_PX`]).
     pub camera_size_px: [u32; 2],
+    /// The camera model (blur, noise).
     pub camera: CameraModel,
     /// A covered lens: every frame black.
     pub lens_covered: bool,
@@ -57,6 +62,7 @@ pub struct TrialSettings {
     /// same-orientation neighbours 30–48 mm apart, and with l = 6 cm the MoE never singles one
     /// out (controller/README.md). Default 0.01: a neighbour 48 mm away keeps a weight of 1e-4.
     pub gating_length_xy_m: f64,
+    /// The trial ends as a failure after this much simulated time (s).
     pub time_limit_s: f64,
     /// Start: plug this high above the board centre (m).
     pub start_height_m: f64,
@@ -66,6 +72,7 @@ pub struct TrialSettings {
     /// uniformly in a disc of this radius (m; `seeds::Stream::Start` of the trial seed). Default
     /// 5 cm (operator v3); 0 (operator v2): every trial starts at the same pose.
     pub start_spread_m: f64,
+    /// The operator's calibrated parameters.
     pub calibration: Calibration,
     /// Who the operators are: the ranges their parameters are drawn from (`population.rs`).
     pub population: Population,
@@ -114,9 +121,23 @@ pub enum TrackConfirmation {
     #[default]
     FirstDetection,
     /// M of the last N frames' updates associated a detection (N ≤ 32).
-    MOfN { m: u32, n: u32 },
+    MOfN {
+        /// Hits needed …
+        m: u32,
+        /// … within this many updates.
+        n: u32,
+    },
     /// The track's log-likelihood ratio reaches `confirm_llr`.
-    Score { p_detect: f64, p_false_alarm: f64, confirm_llr: f64, delete_llr: f64 },
+    Score {
+        /// P_d.
+        p_detect: f64,
+        /// P_fa.
+        p_false_alarm: f64,
+        /// Confirmed at this score.
+        confirm_llr: f64,
+        /// A tentative track below this is deleted.
+        delete_llr: f64,
+    },
 }
 
 impl TrackConfirmation {
@@ -173,8 +194,11 @@ impl Default for TrialSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct CalibrationError {
+    /// The board believed this much higher than it is (m).
     pub board_height_m: f64,
+    /// CAM1 believed at its true pose moved by this (m, camera frame).
     pub camera_position_m: [f64; 3],
+    /// … and turned by these angles (deg, about the camera's x, y, z).
     pub camera_rotation_deg: [f64; 3],
 }
 
@@ -196,7 +220,9 @@ impl CalibrationError {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct Corruption {
+    /// The probability that a delivered frame's detections are all lost.
     pub missed_frame_rate: f64,
+    /// The probability that a frame gains one phantom connector.
     pub false_positive_rate: f64,
 }
 
@@ -225,6 +251,7 @@ pub enum CouplingFeedback {
 }
 
 impl CouplingFeedback {
+    /// The controller's feedback law for this setting.
     pub fn teleop(self) -> vfbench_controller::teleop::Feedback {
         match self {
             CouplingFeedback::Coupling => vfbench_controller::teleop::Feedback::Coupling,

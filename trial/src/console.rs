@@ -36,7 +36,9 @@ pub const HAND_CAMERA: &str = "cam1";
 /// Which object a reading is of.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Object {
+    /// The plug's tip.
     PlugTip = 0,
+    /// The socket.
     Socket = 1,
 }
 

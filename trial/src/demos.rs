@@ -171,9 +171,13 @@ pub fn normalise(demos: &[Vec<(f64, Pose)>], points_per_demo: usize) -> Vec<Time
 /// What [`train`] trains: which set, from how many demonstrations, with how many components,
 /// demonstrated by operators with which settings.
 pub struct Training<'a> {
+    /// The fixture set trained (0: models/fixtures/).
     pub set: u32,
+    /// Demonstrations per target.
     pub demos: usize,
+    /// GMM components.
     pub components: usize,
+    /// The demonstrators' settings.
     pub demonstrators: &'a TrialSettings,
     /// What made the files (the binary's revision), written into their first line.
     pub made_by: String,

@@ -32,7 +32,9 @@ pub fn housing_top_z_m() -> f64 {
 pub struct WorldDetection {
     /// world_from_connector for each threshold's rectangle.
     pub samples: Vec<Isometry3<f64>>,
+    /// The detection's centre in the image (px).
     pub center_px: (f64, f64),
+    /// Algorithm 1's detection (camera frame).
     pub detection: Detection,
 }
 
@@ -46,7 +48,9 @@ pub fn horizontal_plane_in_camera(world_from_camera: &Isometry3<f64>, z_world: f
 /// dilated by `margin_px`: the in-hand camera is rigidly attached to the tool, so this is known
 /// from the tool's geometry (models::tool) and the end-effector pose, without looking.
 pub struct ToolMask {
+    /// Image width (px).
     pub width: u32,
+    /// Image height (px).
     pub height: u32,
     /// Convex hulls of the projected tool boxes (counter-clockwise), tested on demand: a frame
     /// needs a few dozen queries, not a raster.
@@ -68,6 +72,7 @@ pub fn tool_boxes_ee() -> [([f64; 3], [f64; 3]); 3] {
 }
 
 impl ToolMask {
+    /// The tool's silhouette in `frame` seen from CAM1 with the end effector at `world_from_ee`, dilated by `margin_px`.
     pub fn new(frame: &Frame, world_from_ee: &Isometry3<f64>, margin_px: f64) -> ToolMask {
         let (w, h) = (frame.width, frame.height);
         let mut hulls = Vec::new();
@@ -148,8 +153,11 @@ fn signed_inside_distance(hull: &[(f64, f64)], p: (f64, f64)) -> f64 {
 /// (the plane of Algorithm 1's pose method) and the tool mask, if any.
 #[derive(Clone, Copy)]
 pub struct DetectorSetup<'a> {
+    /// Algorithm 1's parameters.
     pub params: &'a DetectorParams,
+    /// The housings' top in the world (m): the plane the outline lies on.
     pub top_z_world: f64,
+    /// The tool's mask, whose detections are dropped.
     pub mask: Option<&'a ToolMask>,
 }
 

@@ -36,9 +36,13 @@ const KEEP_EVERY_MS: u64 = 10;
 /// What a trial gives: its metrics, the person who did it, and what was kept.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrialResult {
+    /// The trial's metrics.
     pub metrics: Metrics,
+    /// The participant who played it.
     pub participant: Participant,
+    /// The stages' wall-clock costs.
     pub costs: StageCosts,
+    /// The trial's wall time (s).
     pub wall_time_s: f64,
     /// The remote end-effector path (t, pose) every 10 ms of the approach, if kept
     /// (demonstrations: the trajectory fixture guides towards the insertion region, Section V).
@@ -80,6 +84,7 @@ struct Task {
     target_index: usize,
 }
 
+/// One trial in progress: the scene, the stages and the running metrics.
 pub struct Episode<'f> {
     sim: Sim,
     remote: ArmId,

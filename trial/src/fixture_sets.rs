@@ -17,7 +17,9 @@ pub use crate::ranges::MAX_FIXTURE_SETS;
 #[derive(Debug, thiserror::Error)]
 #[error("trajectory fixture set {set} is not trained ({}); run `vfbench train-fixture --set {set}`", dir.display())]
 pub struct MissingSet {
+    /// The set's number.
     pub set: u32,
+    /// Its folder.
     pub dir: PathBuf,
 }
 

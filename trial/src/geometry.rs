@@ -5,6 +5,7 @@ use nalgebra::{Isometry3, Vector3};
 use vfbench_controller::manifold::{Pose, Quat};
 use vfbench_sim::models::cubesat;
 
+/// The controller's pose of a nalgebra isometry.
 pub fn to_pose(iso: &Isometry3<f64>) -> Pose {
     Pose::new(iso.translation.vector, Quat::from_nalgebra(&iso.rotation))
 }

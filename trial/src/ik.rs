@@ -4,10 +4,18 @@
 use nalgebra::{Isometry3, Matrix6, Vector6};
 use vfbench_sim::{ArmId, ArmVector, Sim, SimError};
 
+/// Why inverse kinematics found no pose.
 #[derive(Debug, thiserror::Error)]
 pub enum IkError {
+    /// The iteration stopped at its cap.
     #[error("inverse kinematics did not converge: residual {residual:.3e} after {iterations} iterations")]
-    NoConvergence { residual: f64, iterations: usize },
+    NoConvergence {
+        /// The pose error left (tangent norm).
+        residual: f64,
+        /// Iterations run.
+        iterations: usize,
+    },
+    /// The simulation's own error.
     #[error(transparent)]
     Sim(#[from] SimError),
 }

@@ -26,9 +26,13 @@ pub const MAX_JAMS: u32 = 12;
 /// Why a trial ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum End {
+    /// The plug is in the target.
     Inserted,
+    /// The plug went into this other socket.
     WrongSocket(char),
+    /// The person gave up after too many jams.
     GaveUp,
+    /// The time ran out.
     Timeout,
     /// MuJoCo refused a step (its message).
     Simulation(String),
@@ -61,6 +65,7 @@ pub struct Judge {
 }
 
 impl Judge {
+    /// A judge of the board whose sockets' insertion poses are `sockets`.
     pub fn new(sockets: Vec<(char, Pose)>) -> Judge {
         Judge { sockets, inserted_since_s: None }
     }

@@ -22,6 +22,7 @@ pub enum Lighting {
 }
 
 impl Lighting {
+    /// Every lighting, nominal first.
     pub const ALL: [Lighting; 3] = [Lighting::Nominal, Lighting::Dim, Lighting::Harsh];
     fn factors(&self) -> (f32, f32, f32) {
         match self {
@@ -45,11 +46,13 @@ pub struct Lights {
 }
 
 impl Lights {
+    /// The scene's lights, resolved once.
     pub fn of(sim: &Sim) -> Result<Lights> {
         let key = sim.light("key")?;
         let fill = sim.light("fill")?;
         Ok(Lights { key: (key, sim.light_color(key)?), fill: (fill, sim.light_color(fill)?), head: sim.headlight_color() })
     }
+    /// Sets the lights to `lighting`.
     pub fn apply(&self, sim: &mut Sim, lighting: Lighting) -> Result<()> {
         let (k, f, h) = lighting.factors();
         sim.set_light_color(self.key.0, &scaled(&self.key.1, k))?;

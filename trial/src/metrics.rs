@@ -18,6 +18,7 @@ use crate::operator::Phase;
 /// The forces at one instant (N), for figures.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForceSample {
+    /// Simulated time (s).
     pub t_s: f64,
     /// Plug tip height above the board (m).
     pub height_m: f64,
@@ -26,7 +27,9 @@ pub struct ForceSample {
     /// ‖w_VS‖ and ‖w_PB‖ of the probabilistic conditions, each fixture alone before the
     /// product (NaN, written null, otherwise).
     pub visual_n: Option<f64>,
+    /// … and ‖w_PB‖.
     pub trajectory_n: Option<f64>,
+    /// The contact force between plug and board (N).
     pub contact_n: f64,
     /// ‖hand force‖ on the input device.
     pub hand_n: f64,
@@ -47,6 +50,7 @@ pub const AT_TARGET_WINDOW_S: f64 = 0.5;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Metrics {
+    /// Whether the plug was inserted into the target.
     pub success: bool,
     /// Why the trial ended ("inserted", "timeout", "wrong socket E", "gave up after 12 jams",
     /// "simulation: …"; `judge.rs`).
@@ -56,32 +60,41 @@ pub struct Metrics {
     pub manipulation_time_s: Option<f64>,
     /// When the plug first came within [`MANIPULATION_START_HEIGHT_M`] of the board (s).
     pub manipulation_start_s: Option<f64>,
+    /// Simulated time at the end (s).
     #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub sim_time_s: f64,
     /// Final lateral position and angle error of the plug tip against the target socket.
     #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub final_position_error_mm: f64,
+    /// … and angle (deg).
     #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub final_angle_error_deg: f64,
     /// Where the plug tip ended (world x, y in m).
     pub final_tip_xy_m: [f64; 2],
+    /// The largest contact force between plug and board (N).
     #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub peak_contact_force_n: f64,
+    /// Its mean over the trial (N).
     #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub mean_contact_force_n: f64,
     /// ∫ ‖hand force‖ dt on the input device (N·s): the operator's effort.
     #[serde(deserialize_with = "crate::table::f64_or_nan")]
     pub effort_n_s: f64,
+    /// Insertions that jammed (the person backed off).
     pub jams: u32,
     /// Mean force (N) the trajectory fixture adds to the visual one at the target (P = 2 only):
     /// ‖ŵ − w_VS‖ over the last [`AT_TARGET_WINDOW_S`] near the target.
     pub trajectory_force_at_target_n: Option<f64>,
+    /// When the tracker first confirmed a connector (s).
     pub time_to_first_detection_s: Option<f64>,
     /// Errors the trial survived: frames the detector refused, detections without a Gaussian,
     /// ticks without a trajectory expert, MuJoCo warnings.
     pub detector_errors: u32,
+    /// … detections whose samples gave no Gaussian,
     pub mle_errors: u32,
+    /// … ticks without a trajectory expert,
     pub trajectory_errors: u32,
+    /// … and MuJoCo warnings.
     pub sim_warnings: u32,
     /// Simulated time the operator spent in each phase (s); they sum to `sim_time_s`.
     pub phase_time_s: PhaseTimes,
@@ -113,27 +126,41 @@ impl Metrics {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct PhaseTimes {
+    /// Approaching the board.
     pub approach: f64,
+    /// Aligning above the target.
     pub align: f64,
+    /// Inserting.
     pub insert: f64,
+    /// Backing off after a jam.
     pub back_off: f64,
+    /// Holding the plug in the socket.
     pub holding: f64,
 }
 
 /// What the metrics see of one tick: the state before the step, the contact after it.
 pub struct TickSample<'a> {
+    /// Simulated time (s).
     pub t_s: f64,
+    /// The loop's period (s).
     pub dt_s: f64,
     /// Plug tip (end effector) and the current target's insertion pose.
     pub x_ee: &'a Pose,
+    /// The current target's insertion pose.
     pub target_site: &'a Pose,
     /// Every socket's insertion point (world x, y; m) and which of them is the current target.
     pub sockets_xy_m: &'a [nalgebra::Vector2<f64>],
+    /// Which of them is the target.
     pub target_index: usize,
+    /// The plug tip's height above the board (m).
     pub height_above_board_m: f64,
+    /// The fixture's output.
     pub fixture: &'a FixtureForces,
+    /// ‖hand force‖ on the input device (N).
     pub hand_force_n: f64,
+    /// Contact force between plug and board (N).
     pub contact_n: f64,
+    /// MuJoCo warnings during the step.
     pub sim_warnings: usize,
     /// The operator's phase during the tick.
     pub phase: Phase,
@@ -149,6 +176,7 @@ pub struct Running {
 }
 
 impl Running {
+    /// Empty sums, the window's buffer allocated.
     pub fn new() -> Running {
         Running { at_target: VecDeque::with_capacity(1024), ..Default::default() }
     }
@@ -205,14 +233,18 @@ impl Metrics {
 /// Mean and worst of a stage's wall-clock cost.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Cost {
+    /// Calls measured.
     pub calls: u64,
+    /// Their mean (µs).
     pub mean_us: f64,
+    /// The longest (µs).
     pub max_us: f64,
     #[serde(skip)]
     total_us: f64,
 }
 
 impl Cost {
+    /// Adds one call of `elapsed`.
     pub fn add(&mut self, elapsed: Duration) {
         let us = elapsed.as_secs_f64() * 1e6;
         self.calls += 1;
@@ -230,6 +262,7 @@ impl Cost {
 /// The wall-clock costs of the loop's stages.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageCosts {
+    /// MuJoCo's steps.
     pub physics: Cost,
     /// CAM1's render (snapshot and drawing, in the loop's thread or the render thread), per
     /// frame captured.
@@ -237,6 +270,7 @@ pub struct StageCosts {
     /// The camera model, Algorithm 1 (in the loop's thread or the detection thread) and the
     /// tracking, per delivered frame.
     pub detection: Cost,
+    /// The fixture design's tick.
     pub controller: Cost,
     /// The loop's wait for the camera threads at delivery (`camera_pipeline`); none inline. Like
     /// every cost it tells how the trial ran, not what it computed: a study with one worker runs

@@ -47,6 +47,7 @@ pub fn phantom_place(rng: &mut impl rand::Rng) -> (f64, f64, f64) {
 
 /// Half the phantoms' region along world x and y (m).
 pub const PHANTOM_HALF_X_M: f64 = 0.04;
+/// … and y (m).
 pub const PHANTOM_HALF_Y_M: f64 = 0.035;
 
 /// Errors the trial survives, counted for its metrics.
@@ -58,6 +59,7 @@ pub struct PerceptionErrors {
     pub mle: u32,
 }
 
+/// The camera stage of a trial (see the module).
 pub struct Perception {
     cam: CameraId,
     ee_site: SiteId,
@@ -83,11 +85,14 @@ pub struct Perception {
     vision_target: Option<Pose>,
     /// The tracks as the MoE's experts, checked when the tracks change (at delivery).
     experts: CheckedExperts,
+    /// When a connector was first confirmed (s).
     pub first_detection_s: Option<f64>,
+    /// The errors the trial survived.
     pub errors: PerceptionErrors,
 }
 
 impl Perception {
+    /// The stage for `settings`: CAM1's renderer, the pipeline, the tracker or ref. [3]'s target.
     pub fn new(
         sim: &Sim,
         settings: &TrialSettings,
@@ -272,10 +277,12 @@ impl Perception {
         &self.experts
     }
 
+    /// The tracker.
     pub fn tracker(&self) -> &Tracker {
         &self.tracker
     }
 
+    /// ref. [3]'s current vision target.
     pub fn vision_target(&self) -> Option<&Pose> {
         self.vision_target.as_ref()
     }

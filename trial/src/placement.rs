@@ -12,13 +12,19 @@ use vfbench_sim::{ArmId, Sim};
 /// (0: polarity end along +y, the sockets' 0°) and tilted by `tilt_deg` about the tool's x axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct View {
+    /// The board point's x (m, board frame).
     pub x_m: f64,
+    /// … and y (m).
     pub y_m: f64,
+    /// The plug tip's height above that point (m).
     pub ee_height_m: f64,
+    /// Yaw about the vertical from the home orientation (deg).
     pub yaw_deg: f64,
+    /// Tilt about the tool's x axis (deg).
     pub tilt_deg: f64,
 }
 
+/// The tool's pose for `view`.
 pub fn tool_pose(view: &View) -> Isometry3<f64> {
     let b = cubesat::BACKPLANE_POS_M;
     let p = Vector3::new(b[0] + view.x_m, b[1] + view.y_m, cubesat::BOARD_TOP_Z_M + view.ee_height_m);

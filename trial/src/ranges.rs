@@ -11,11 +11,17 @@
 /// `absolute` (offsets and errors of either sign).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
+    /// The setting's path (`trial.…`).
     pub path: &'static str,
+    /// Lower bound.
     pub low: f64,
+    /// Whether the lower bound is excluded.
     pub low_open: bool,
+    /// Upper bound (included).
     pub high: f64,
+    /// Unit, for messages.
     pub unit: &'static str,
+    /// Whether the bounds are on |v|.
     pub absolute: bool,
 }
 
@@ -24,10 +30,24 @@ pub struct Range {
 pub enum ConfigError {
     /// A number outside its range (or not finite).
     #[error("{path} must be within {interval} {unit}, got {value}")]
-    OutOfRange { path: String, interval: String, unit: &'static str, value: f64 },
+    OutOfRange {
+        /// The setting.
+        path: String,
+        /// Its valid interval, as written.
+        interval: String,
+        /// Its unit.
+        unit: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// Settings that are each valid but not together, or a value that is not a number.
     #[error("{path}: {reason}")]
-    Invalid { path: String, reason: String },
+    Invalid {
+        /// The setting.
+        path: String,
+        /// Why it cannot be.
+        reason: String,
+    },
 }
 
 impl ConfigError {
@@ -100,25 +120,39 @@ impl Range {
 /// set from 10 000 towards E and from 20 000 towards F).
 pub const MAX_FIXTURE_SETS: u32 = 9;
 
+/// A trial's simulated time limit.
 pub const TIME_LIMIT_S: Range = Range::open("trial.time_limit_s", 3600.0, "s");
+/// CAM1's frame rate.
 pub const CAMERA_RATE_HZ: Range = Range::open("trial.camera_rate_hz", 1000.0, "Hz");
+/// CAM1's delay.
 pub const CAMERA_LATENCY_S: Range = Range::closed("trial.camera_latency_s", 10.0, "s");
+/// The start height above the board.
 pub const START_HEIGHT_M: Range = Range::open("trial.start_height_m", 0.5, "m");
+/// The start's offset from above the board's centre.
 pub const START_OFFSET_XY_M: Range = Range::absolute("trial.start_offset_xy_m", 0.2, "m");
 /// The radius of randomised starts: at most the offsets' own bound.
 pub const START_SPREAD_M: Range = Range::closed("trial.start_spread_m", 0.2, "m");
+/// The gating length l_x = l_y of (8).
 pub const GATING_LENGTH_XY_M: Range = Range::open("trial.gating_length_xy_m", 1.0, "m");
+/// Operator v2's calibrated Fitts slope.
 pub const FITTS_B_S_PER_BIT: Range = Range::open("trial.calibration.fitts_b_s_per_bit", 10.0, "s/bit");
+/// The look dwell (operator v3's calibrated number).
 pub const LOOK_DWELL_S: Range = Range::closed("trial.calibration.look_dwell_s", 10.0, "s");
+/// The camera model's blur.
 pub const BLUR_SIGMA_PX: Range = Range::closed("trial.camera.blur_sigma_px", 20.0, "px");
 /// At most 32 grey levels: Algorithm 1 then takes 15 ms per frame, 29 ms with the largest blur
 /// (within one camera period); each doubling past it costs about eightfold (64: 0.27 s per
 /// frame; [`crate::cost`]).
 pub const NOISE_SIGMA: Range = Range::closed("trial.camera.noise_sigma", 32.0, "grey levels");
+/// The calibration error of the board's height.
 pub const BOARD_HEIGHT_ERROR_M: Range = Range::absolute("trial.camera_calibration_error.board_height_m", 0.05, "m");
+/// … of CAM1's position.
 pub const CAMERA_POSITION_ERROR_M: Range = Range::absolute("trial.camera_calibration_error.camera_position_m", 0.05, "m");
+/// … of CAM1's rotation.
 pub const CAMERA_ROTATION_ERROR_DEG: Range = Range::absolute("trial.camera_calibration_error.camera_rotation_deg", 10.0, "°");
+/// The probability of a missed frame.
 pub const MISSED_FRAME_RATE: Range = Range::closed("trial.corruption.missed_frame_rate", 1.0, "(a probability)");
+/// The probability of a phantom per frame.
 pub const FALSE_POSITIVE_RATE: Range = Range::closed("trial.corruption.false_positive_rate", 1.0, "(a probability)");
 /// κ of (11) may be zero or negative (every precision above it stiffens).
 pub const KAPPA: Range = Range::absolute("trial.designs.paper.kappa", 1e12, "");
@@ -129,11 +163,17 @@ pub const ETA: Range = Range::open("trial.designs.paper.eta", 1.0, "");
 pub const UNSEEN_TARGET_WEIGHT: Range = Range::open("trial.designs.paper.unseen_target_weight", 1.0, "");
 /// A design's spring: far above the paper's K of 1500 N/m and 20 N·m/rad.
 pub const K_TRANSLATION_N_PER_M: f64 = 1e5;
+/// … and rotation (N·m/rad).
 pub const K_ROTATION_NM_PER_RAD: f64 = 1e3;
+/// ref. [15]'s scale length.
 pub const SCALE_LENGTH_M: Range = Range::open("trial.designs.scaled_sum.scale_length_m", 1.0, "m");
+/// ref. [7]'s tank.
 pub const TANK_J: Range = Range::closed("trial.designs.hard_switch.tank_max_j", 100.0, "J");
+/// ref. [7]'s switching hysteresis.
 pub const HYSTERESIS_M: Range = Range::closed("trial.designs.hard_switch.hysteresis_m", 0.1, "m");
+/// ref. [2]'s memory of the likelihood.
 pub const MEMORY_S: Range = Range::closed("trial.designs.likelihood_library.memory_s", 60.0, "s");
+/// ref. [2]'s fade distance.
 pub const FADE_M: Range = Range::closed("trial.designs.likelihood_library.fade_m", 0.2, "m");
 
 /// The spring constants of the design `design` (`trial.designs.NAME`).

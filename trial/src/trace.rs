@@ -24,14 +24,23 @@ pub fn on_grid(t_s: f64, every_ms: u64) -> bool {
 
 /// What the state lines show.
 pub struct TraceState<'a> {
+    /// Simulated time (s).
     pub t_s: f64,
+    /// The end effector's pose.
     pub x_ee: &'a Pose,
+    /// The target's insertion pose.
     pub target_site: &'a Pose,
+    /// ref. [3]'s vision target.
     pub vision_target: Option<&'a Pose>,
+    /// Every track.
     pub tracks: &'a [Track],
+    /// The fixtures' wrench.
     pub fixture_wrench: &'a Vector6<f64>,
+    /// The coupling's wrench on the remote robot.
     pub coupling_wrench: &'a Vector6<f64>,
+    /// Contact force (N).
     pub contact_n: f64,
+    /// The simulated person.
     pub operator: &'a Operator,
 }
 

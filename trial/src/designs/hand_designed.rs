@@ -12,8 +12,11 @@ use vfbench_controller::ControllerError;
 
 use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 
+/// ref. [3]'s hand-designed arbitration between its vision target and its trajectory fixture.
 pub struct HandDesigned<'f> {
+    /// Its arbitration's distances and stiffnesses.
     pub params: BaselineParams,
+    /// The trajectory fixture towards its programmed target.
     pub trajectory: Option<&'f TrajectoryFixture>,
 }
 

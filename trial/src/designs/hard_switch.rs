@@ -26,14 +26,17 @@ use vfbench_controller::ControllerError;
 use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 use crate::ranges::{self, ConfigError};
 
+/// ref. [7]'s parameters (`trial.designs.hard_switch`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HardSwitchParams {
     /// K of the active fixture (translation x, y; rotation), the insertion axis free.
     pub k_translation_n_per_m: f64,
+    /// … and its rotational stiffness (N·m/rad).
     pub k_rotation_nm_per_rad: f64,
     /// Initial and maximum tank energy (J).
     pub tank_initial_j: f64,
+    /// The energy tank's capacity (J).
     pub tank_max_j: f64,
     /// Another connector takes over only when it is nearer by this much (m). Assumption: 2 mm,
     /// so that detection noise at the midpoint between two connectors does not chatter.
@@ -53,6 +56,7 @@ impl Default for HardSwitchParams {
 }
 
 impl HardSwitchParams {
+    /// Whether every parameter is in its range (`ranges.rs`).
     pub fn validate(&self) -> Result<(), ConfigError> {
         super::validate_stiffness("hard_switch", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)?;
         ranges::TANK_J.check(self.tank_max_j)?;
@@ -67,6 +71,7 @@ impl HardSwitchParams {
     }
 }
 
+/// ref. [7]: the nearest tracked connector's spring alone, switched through an energy tank.
 pub struct HardSwitch {
     k: Matrix6<f64>,
     tank_j: f64,
@@ -80,6 +85,7 @@ pub struct HardSwitch {
 }
 
 impl HardSwitch {
+    /// The design with `p`, refused if out of range.
     pub fn new(p: &HardSwitchParams) -> Result<Self, ControllerError> {
         p.validate().map_err(|e| ControllerError::InvalidParameter { name: "hard_switch", reason: e.to_string() })?;
         let (t, r) = (p.k_translation_n_per_m, p.k_rotation_nm_per_rad);

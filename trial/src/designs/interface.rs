@@ -14,7 +14,9 @@ pub const MAX_FIXTURE_TORQUE_NM: f64 = 4.0;
 pub struct FixtureInput<'a> {
     /// Simulated time and the loop's period (s).
     pub t_s: f64,
+    /// … the loop's period (s).
     pub dt_s: f64,
+    /// The end-effector pose.
     pub x_ee: &'a Pose,
     /// The end-effector twist (world frame: linear m/s, angular rad/s).
     pub v_ee: &'a Vector6<f64>,
@@ -33,6 +35,7 @@ pub struct FixtureForces {
     pub wrench_world: Vector6<f64>,
     /// ‖w_VS‖ and ‖w_PB‖ (N), each fixture alone before the product (NaN where there is none).
     pub visual_n: f64,
+    /// … and ‖w_PB‖ (N).
     pub trajectory_n: f64,
     /// ‖ŵ − w_VS‖ (N): what the trajectory fixture adds to the visual one (P = 2 only).
     pub trajectory_added_n: Option<f64>,

@@ -44,6 +44,7 @@ use crate::ranges::{self, ConfigError};
 /// At most this many fixtures in a library (fixed-size state in the loop).
 pub const MAX_LIBRARY: usize = 4;
 
+/// ref. [2]'s parameters (`trial.designs.likelihood_library`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LibraryParams {
@@ -54,6 +55,7 @@ pub struct LibraryParams {
     pub fade_m: f64,
     /// K of every fixture: the paper's trajectory fixture stiffness (the controller's default).
     pub k_translation_n_per_m: f64,
+    /// … and its rotational stiffness (N·m/rad).
     pub k_rotation_nm_per_rad: f64,
 }
 
@@ -65,6 +67,7 @@ impl Default for LibraryParams {
 }
 
 impl LibraryParams {
+    /// Whether every parameter is in its range (`ranges.rs`).
     pub fn validate(&self) -> Result<(), ConfigError> {
         ranges::MEMORY_S.check(self.memory_s)?;
         ranges::FADE_M.check(self.fade_m)?;
@@ -115,6 +118,7 @@ pub fn lateral_log_density(g: &Gaussian, x: &Pose) -> Result<f64, ControllerErro
     Ok(-0.5 * maha - 0.5 * (5.0 * (2.0 * std::f64::consts::PI).ln() + log_det))
 }
 
+/// ref. [2]: a library of trajectory fixtures weighted by the pose's likelihood under each.
 pub struct LikelihoodLibrary<'f> {
     fixtures: [Option<&'f TrajectoryFixture>; MAX_LIBRARY],
     count: usize,
@@ -129,6 +133,7 @@ pub struct LikelihoodLibrary<'f> {
 }
 
 impl<'f> LikelihoodLibrary<'f> {
+    /// The library of `fixtures` with `params`, refused if out of range.
     pub fn new(fixtures: &[&'f TrajectoryFixture], params: &LibraryParams) -> Result<Self, ControllerError> {
         if fixtures.is_empty() || fixtures.len() > MAX_LIBRARY {
             return Err(ControllerError::InvalidParameter {

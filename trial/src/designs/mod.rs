@@ -43,6 +43,7 @@ pub use interface::{FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTUR
 /// (it is a kilobyte: not copied otherwise). `tick` runs in the loop: no allocation, no look-up
 /// by name.
 pub trait FixtureDesign {
+    /// The wrench of one tick (see the trait's description).
     fn tick(&mut self, input: &FixtureInput, keep: Option<&mut Option<FixtureOutput>>) -> Result<FixtureForces, ControllerError>;
 
     /// The trajectory fixture the design draws on, if any (recordings show it).
@@ -89,13 +90,18 @@ impl FixtureDesign for NoFixture {
 pub struct DesignParams {
     /// κ, η of (11) for `prob-multi-modal` and `prob-visual-servoing`.
     pub paper: probabilistic::PaperParams,
+    /// The ablation's constant K.
     pub constant_stiffness: probabilistic::ConstantStiffnessParams,
+    /// ref. [2]'s.
     pub likelihood_library: likelihood_library::LibraryParams,
+    /// ref. [7]'s.
     pub hard_switch: hard_switch::HardSwitchParams,
+    /// ref. [15]'s.
     pub scaled_sum: scaled_sum::ScaledSumParams,
 }
 
 impl DesignParams {
+    /// Whether every design's parameters are in range (the error names the design).
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.paper.validate()?;
         self.constant_stiffness.validate()?;

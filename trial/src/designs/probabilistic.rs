@@ -90,7 +90,9 @@ impl FixtureDesign for Probabilistic<'_> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PaperParams {
+    /// κ of (11) (precision units).
     pub kappa: f64,
+    /// η of (11).
     pub eta: f64,
     /// h_∅ of the unseen-target hypothesis (`vfbench_controller::moe::UnseenTargetParams`), for
     /// the variant; none (the default): the paper's MoE. 1e-6 is the value studied
@@ -107,6 +109,7 @@ impl Default for PaperParams {
 }
 
 impl PaperParams {
+    /// Whether κ, η and the hypothesis' weight are in range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         ranges::KAPPA.check(self.kappa)?;
         ranges::ETA.check(self.eta)?;
@@ -122,7 +125,9 @@ impl PaperParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ConstantStiffnessParams {
+    /// K's translation diagonal (N/m).
     pub k_translation_n_per_m: f64,
+    /// K's rotation diagonal (N·m/rad).
     pub k_rotation_nm_per_rad: f64,
 }
 
@@ -134,6 +139,7 @@ impl Default for ConstantStiffnessParams {
 }
 
 impl ConstantStiffnessParams {
+    /// Whether both are in range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         super::validate_stiffness("constant_stiffness", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }

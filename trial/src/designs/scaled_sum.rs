@@ -22,6 +22,7 @@ use vfbench_controller::ControllerError;
 use super::{FixtureDesign, FixtureForces, FixtureInput, MAX_FIXTURE_FORCE_N, MAX_FIXTURE_TORQUE_NM};
 use crate::ranges::{self, ConfigError};
 
+/// ref. [15]'s parameters (`trial.designs.scaled_sum`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ScaledSumParams {
@@ -29,6 +30,7 @@ pub struct ScaledSumParams {
     pub scale_length_m: f64,
     /// K of every fixture (translation x, y; rotation), the insertion axis free.
     pub k_translation_n_per_m: f64,
+    /// … rotation (N·m/rad).
     pub k_rotation_nm_per_rad: f64,
 }
 
@@ -39,18 +41,21 @@ impl Default for ScaledSumParams {
 }
 
 impl ScaledSumParams {
+    /// Whether every parameter is in range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         ranges::SCALE_LENGTH_M.check(self.scale_length_m)?;
         super::validate_stiffness("scaled_sum", self.k_translation_n_per_m, self.k_rotation_nm_per_rad)
     }
 }
 
+/// ref. [15] as we read it: every tracked connector's spring at once, each scaled by its distance.
 pub struct ScaledSum {
     k: Matrix6<f64>,
     scale_length_m: f64,
 }
 
 impl ScaledSum {
+    /// The design with `p`, refused if out of range.
     pub fn new(p: &ScaledSumParams) -> Result<Self, ControllerError> {
         p.validate().map_err(|e| ControllerError::InvalidParameter { name: "scaled_sum", reason: e.to_string() })?;
         let (t, r) = (p.k_translation_n_per_m, p.k_rotation_nm_per_rad);

@@ -29,10 +29,12 @@ impl AlignmentBelief {
         AlignmentBelief { mean_m: Vector2::zeros(), var_m2: prior_sd_m * prior_sd_m }
     }
 
+    /// The believed offset's mean (m).
     pub fn mean_m(&self) -> Vector2<f64> {
         self.mean_m
     }
 
+    /// Its standard deviation (m).
     pub fn sd_m(&self) -> f64 {
         self.var_m2.sqrt()
     }

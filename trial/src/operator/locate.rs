@@ -25,7 +25,9 @@ use super::vision::{Reading, View};
 /// A Gaussian belief over a position (m, world frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gaussian3 {
+    /// The estimate's mean (m, world).
     pub mean_m: Vector3<f64>,
+    /// Its covariance (m²).
     pub cov_m2: Matrix3<f64>,
 }
 

@@ -129,21 +129,30 @@ pub enum PerceptionMode {
 /// One look at the console: the readings of the plug's tip and of the socket's opening in
 /// the images as they were `delay_s` ago.
 pub struct Look<'a> {
+    /// The plug's readings.
     pub plug: &'a [Reading],
+    /// The socket's readings.
     pub socket: &'a [Reading],
 }
 
 /// What the person's eyes get from the console (the perception stage, `console::ConsoleStage`).
 pub trait Eyes {
+    /// One look, `delay_s` after what it shows.
     fn look(&mut self, delay_s: f64) -> Look<'_>;
 }
 
+/// What the simulated person is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum Phase {
+    /// Moving towards the target from the start.
     Approach,
+    /// Looking and correcting above the target.
     Align,
+    /// Pushing the plug in.
     Insert,
+    /// Backing off after a jam.
     BackOff,
+    /// Holding the plug in the socket with a light push.
     Holding,
 }
 
@@ -171,6 +180,7 @@ enum AlignStep {
 
 /// What the operator senses of the world at one instant (built by the episode).
 pub struct Senses<'a> {
+    /// Simulated time (s).
     pub time_s: f64,
     /// The loop's period (s): the model's timestep; the on-line correction integrates over it.
     pub dt_s: f64,
@@ -189,6 +199,7 @@ pub struct Senses<'a> {
     pub remote_ee: &'a Pose,
     /// The input handle pose and twist (felt by the hand).
     pub input_ee: &'a Pose,
+    /// The input device's twist.
     pub input_twist: &'a Vector6<f64>,
     /// The wrench the input device exerts on the hand (input world frame): what the hand feels.
     pub felt_wrench: &'a Vector6<f64>,
@@ -209,8 +220,11 @@ pub struct Work {
 
 /// The operator's state.
 pub struct Operator {
+    /// The person's parameters.
     pub participant: Participant,
+    /// What they are doing.
     pub phase: Phase,
+    /// Jams so far.
     pub jams: u32,
     work: Work,
     last_look_s: Option<f64>,
@@ -266,6 +280,7 @@ fn lateral(v: Vector2<f64>) -> Vector3<f64> {
 }
 
 impl Operator {
+    /// A person `participant` at the console, with the input-from-remote frame map, their random stream from `seed`.
     pub fn new(participant: Participant, input_from_remote: Pose, seed: u64) -> Operator {
         use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);

@@ -33,7 +33,9 @@ pub enum MotorModel {
 /// A population's Fitts' law MT = a + b·log2(D/W + 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FittsLaw {
+    /// Fitts' intercept a (s).
     pub a_s: f64,
+    /// Fitts' slope b (s/bit).
     pub b_s_per_bit: f64,
 }
 

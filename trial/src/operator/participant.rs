@@ -18,9 +18,11 @@ pub struct Participant {
     pub hand_damping_n_s_per_m: f64,
     /// Rotational grip stiffness (N·m/rad) and damping: assumption, the same 5% rule.
     pub hand_stiffness_rot: f64,
+    /// … its damping (N·m·s/rad).
     pub hand_damping_rot: f64,
     /// Physiological tremor 8–12 Hz, 50–200 µm RMS (DESIGN.md).
     pub tremor_rms_m: f64,
+    /// … and frequency (Hz).
     pub tremor_hz: f64,
     /// Visual feedback delay ≈ 200 ms (DESIGN.md).
     pub visual_delay_s: f64,
@@ -30,12 +32,15 @@ pub struct Participant {
     /// (`motor.rs`): operator v2's a = 0.3 s and calibrated b (`vfbench calibrate`,
     /// results/calibration/), or MacKenzie & Ware's (1993) measured law with the console's lag.
     pub fitts_a_s: f64,
+    /// b (s/bit).
     pub fitts_b_s_per_bit: f64,
     /// Visual estimates: σ = floor + slope·(height of the plug above the board) per axis, for
     /// the target's position from afar and for the plug's offset from the socket in a close
     /// look. Assumption: sub-millimetre at the board through cameras at a console.
     pub perception_floor_m: f64,
+    /// … and its slope (m per m of height).
     pub perception_slope: f64,
+    /// A look's yaw error floor (rad).
     pub perception_yaw_floor_rad: f64,
     /// Gain of the on-line visual correction (1/s): a slow integrator on the delayed error
     /// between where the hand means the plug to be and where it is seen.

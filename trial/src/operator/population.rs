@@ -31,24 +31,37 @@ pub struct Population {
     pub hand_stiffness_rot: [f64; 2],
     /// Tremor RMS amplitude (m) and frequency (Hz).
     pub tremor_rms_m: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::tremor_hz`].
     pub tremor_hz: [f64; 2],
     /// Visual delay: normal mean and SD (s), clamped to the range.
     pub visual_delay_mean_s: f64,
+    /// … its SD (s),
     pub visual_delay_sd_s: f64,
+    /// … and its range (s).
     pub visual_delay_range_s: [f64; 2],
     /// Each person's Fitts slope is calibration b × this × U(fitts_b_spread).
     pub fitts_b_scale: f64,
+    /// … the spread's range.
     pub fitts_b_spread: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::perception_floor_m`].
     pub perception_floor_m: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::perception_slope`].
     pub perception_slope: [f64; 2],
     /// Yaw floor of a look (degrees).
     pub perception_yaw_floor_deg: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::visual_gain_per_s`].
     pub visual_gain_per_s: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::insert_speed_m_per_s`].
     pub insert_speed_m_per_s: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::yield_m_per_n_s`].
     pub yield_m_per_n_s: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::fixation_s`].
     pub fixation_s: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::offset_weber_fraction`].
     pub offset_weber_fraction: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::motor_noise_fraction`].
     pub motor_noise_fraction: [f64; 2],
+    /// Each participant's value is drawn uniformly from this range: [`Participant::insert_criterion`].
     pub insert_criterion: [f64; 2],
 }
 

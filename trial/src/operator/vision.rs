@@ -100,7 +100,9 @@ impl Viewer {
 /// z forward) and the pinhole intrinsics of the image shown.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
+    /// The optical frame in the world.
     pub world_from_camera: Isometry3<f64>,
+    /// The image's intrinsics.
     pub intrinsics: PinholeIntrinsics,
 }
 
@@ -131,9 +133,11 @@ impl View {
 pub struct ViewGeometry {
     /// CAM1's optical frame in the end-effector frame.
     pub ee_from_hand_camera: Isometry3<f64>,
+    /// CAM1's intrinsics as shown.
     pub hand_intrinsics: PinholeIntrinsics,
     /// The scene camera's optical frame in the world, and its image.
     pub scene_view: View,
+    /// How the person reads the views.
     pub viewer: Viewer,
 }
 
@@ -197,7 +201,9 @@ pub fn socket_corners_insertion() -> [Vector3<f64>; 4] {
 /// A box in front of which nothing behind can be seen: a part of the tool, the plug.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Occluder {
+    /// The box's frame in the world.
     pub world_from_box: Isometry3<f64>,
+    /// Its half sizes (m).
     pub half_m: Vector3<f64>,
 }
 
@@ -242,10 +248,12 @@ pub fn is_visible(view: &View, p: &Point3<f64>, occluders: &[Occluder]) -> bool 
 /// reading of that object in that view carries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bias {
+    /// The offset (px).
     pub offset_px: Vector2<f64>,
 }
 
 impl Bias {
+    /// No bias.
     pub const NONE: Bias = Bias { offset_px: Vector2::new(0.0, 0.0) };
 
     /// b ~ N(0, (k_b q)² I₂) for a view of width `image_width_px`.
@@ -269,8 +277,11 @@ fn gaussian2(sd: f64, rng: &mut impl Rng) -> Vector2<f64> {
 /// One reading: which corner of the object, in which view, and where the person saw it (px).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reading {
+    /// Which view.
     pub view: usize,
+    /// Which corner of the object.
     pub corner: usize,
+    /// Where the person saw it (px).
     pub uv_px: Vector2<f64>,
 }
 

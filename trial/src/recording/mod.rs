@@ -49,6 +49,7 @@ pub use read::{read_back, read_scalars, read_texts};
 
 /// 3D state and scalars every 20 ms of simulated time, CAM1 images at 2 Hz.
 pub const STATE_PERIOD_S: f64 = 0.02;
+/// … and CAM1's images every this (s).
 pub const IMAGE_PERIOD_S: f64 = 0.5;
 /// Arrow length per newton of ŵ_VF (m/N).
 pub const ARROW_M_PER_N: f32 = 0.005;
@@ -60,15 +61,25 @@ pub const TRACK_MIN_HALF_M: f64 = 0.001;
 
 /// What the episode hands over at a state sample.
 pub struct StateSample<'a> {
+    /// Simulated time (s).
     pub t_s: f64,
+    /// The end effector's pose.
     pub ee: &'a Pose,
+    /// Every track.
     pub tracks: &'a [Track],
+    /// The MoE's output, if any.
     pub moe: Option<&'a MoeOutput>,
+    /// ŵ_VF (world frame).
     pub fused_wrench: &'a nalgebra::Vector6<f64>,
+    /// Σ̂_VF at the tip, if computed.
     pub fused_cov: Option<Cov6>,
+    /// ‖w_VS‖ (N).
     pub visual_n: f64,
+    /// ‖w_PB‖ (N).
     pub trajectory_n: f64,
+    /// Contact force (N).
     pub contact_n: f64,
+    /// ‖hand force‖ (N).
     pub hand_n: f64,
     /// K_VS of (11), when a probabilistic design computed it.
     pub stiffness_vs: Option<&'a nalgebra::Matrix6<f64>>,
@@ -76,6 +87,7 @@ pub struct StateSample<'a> {
     pub perceived_target: Option<&'a Pose>,
 }
 
+/// A rerun recording of one trial (see the module).
 pub struct Recorder {
     rec: rerun::RecordingStream,
     /// Each arm's entity and its geoms (resolved once).
@@ -170,10 +182,12 @@ impl Recorder {
         t_s <= self.until_s + 1e-9
     }
 
+    /// Whether a state sample is due at `t_s`.
     pub fn wants_state(&self, t_s: f64) -> bool {
         t_s + 1e-9 >= self.next_state_s && self.records_at(t_s)
     }
 
+    /// Whether an image is due at `t_s`.
     pub fn wants_image(&self, t_s: f64) -> bool {
         t_s + 1e-9 >= self.next_image_s && self.records_at(t_s)
     }
@@ -360,8 +374,11 @@ impl Recorder {
 
 /// Where CAM1 was and what it is, at one image.
 pub struct CameraView {
+    /// Simulated time of the capture (s).
     pub t_s: f64,
+    /// Image size (px).
     pub size_px: [u32; 2],
+    /// CAM1's intrinsics.
     pub intrinsics: Option<vfbench_sim::PinholeIntrinsics>,
     /// The optical frame (OpenCV: x right, y down, z forward) in the world.
     pub world_from_camera: nalgebra::Isometry3<f64>,
