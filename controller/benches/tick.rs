@@ -2,6 +2,8 @@
 //! Run: `cargo bench -p vfbench-controller --bench tick`. Figures are recorded in
 //! results/bench/controller.md.
 
+// criterion's macros define the benchmark group's public function without a doc.
+#![allow(missing_docs)]
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use vfbench_controller::manifold::{Pose, Quat};
 
+/// Rotations over both hemispheres of S³.
 pub fn quat_strategy() -> impl Strategy<Value = Quat> {
     // Uniform-ish on S³ from four normal-like components; both hemispheres appear.
     (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0)
@@ -15,6 +16,7 @@ pub fn quat_strategy() -> impl Strategy<Value = Quat> {
         .prop_map(|(w, x, y, z)| Quat::new(w, x, y, z))
 }
 
+/// Poses within 1 m of the origin, any rotation.
 pub fn pose_strategy() -> impl Strategy<Value = Pose> {
     ((-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), quat_strategy()).prop_map(|((x, y, z), q)| Pose::new(Vector3::new(x, y, z), q))
 }

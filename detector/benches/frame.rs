@@ -2,6 +2,8 @@
 //! synthetic view of five connectors 10 cm away with 4×4-supersampled edges.
 //! Run: `cargo bench -p vfbench-detector --bench frame`; figures in results/bench/detector.md.
 
+// criterion's macros define the benchmark group's public function without a doc.
+#![allow(missing_docs)]
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

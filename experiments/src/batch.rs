@@ -11,6 +11,7 @@ use vfbench_study::study::{trial_runner, RunOptions};
 use vfbench_trial::fixture_sets::FixtureSets;
 use vfbench_trial::{Outputs, TrialConfig, TrialResult};
 
+/// How a batch of studies runs: the worker threads, the trial runner, the start time.
 pub struct Batch {
     /// Worker threads (at least 1).
     pub threads: usize,
@@ -18,6 +19,7 @@ pub struct Batch {
     pub command: String,
     /// Every trained trajectory fixture set (a trial takes the one its settings name).
     pub fixtures: FixtureSets,
+    /// When the batch started (for wall times).
     pub started: Instant,
 }
 

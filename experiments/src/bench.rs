@@ -12,14 +12,22 @@ use vfbench_sim::{Channels, Frame, Renderer, Sim};
 
 use vfbench_study::provenance::Provenance;
 
+/// One benchmark figure: the median of its repetitions with their range.
 #[derive(Debug, Clone, Serialize)]
 pub struct Figure {
+    /// What was measured.
     pub name: String,
+    /// Its unit.
     pub unit: String,
+    /// Median over the repetitions.
     pub median: f64,
+    /// Smallest.
     pub min: f64,
+    /// Largest.
     pub max: f64,
+    /// Repetitions.
     pub repetitions: usize,
+    /// How it was measured.
     pub note: String,
 }
 
@@ -167,13 +175,18 @@ fn render_samples(scene: &Path, width: u32, height: u32, channels: Channels, fra
     Ok(samples)
 }
 
+/// `vfbench bench`'s report: physics steps/s and render frames/s.
 #[derive(Debug, Serialize)]
 pub struct Report {
+    /// Where and by what it was measured.
     pub provenance: Provenance,
+    /// The scene measured.
     pub scene: String,
+    /// Every figure.
     pub figures: Vec<Figure>,
 }
 
+/// Measures the scene's physics and rendering (`quick`: fewer repetitions).
 pub fn run(scene: &Path, quick: bool) -> Result<Report> {
     let (steps, reps, frames) = if quick { (2_000, 3, 20) } else { (20_000, 7, 200) };
     let figures = vec![
@@ -194,6 +207,7 @@ pub fn run(scene: &Path, quick: bool) -> Result<Report> {
     Ok(Report { provenance: Provenance::collect(), scene: shown, figures })
 }
 
+/// The report as Markdown (results/bench/sim.md).
 pub fn markdown(report: &Report) -> String {
     let mut s = String::from("# Simulation benchmarks\n\n");
     s.push_str(&format!(
@@ -218,10 +232,15 @@ pub fn markdown(report: &Report) -> String {
 /// Real-time factor of closed-loop trials with the per-stage breakdown.
 #[derive(Debug, Serialize)]
 pub struct LoopReport {
+    /// Where and by what it was measured.
     pub provenance: Provenance,
+    /// The condition of the trials.
     pub condition: String,
+    /// Their seeds.
     pub seeds: Vec<u64>,
+    /// Simulated time over all trials (s).
     pub sim_time_s: f64,
+    /// Wall time over all trials (s).
     pub wall_time_s: f64,
     /// Simulated seconds per wall-clock second, the camera pipeline threaded.
     pub real_time_factor: f64,
@@ -243,6 +262,7 @@ pub struct LoopReport {
     pub per_sim_second_inline_s: Vec<(String, f64)>,
     /// How the loop's process rasterised, and the limit's child ([`vfbench_trial::rasteriser`]).
     pub rasteriser_loop: String,
+    /// … and the limit's child process.
     pub rasteriser_limit_child: String,
 }
 
@@ -254,22 +274,27 @@ pub struct LoopReport {
 /// RTF_limit = 1 / (1000 / steps_per_s + camera_rate_hz / fps).
 #[derive(Debug, Serialize)]
 pub struct LoopLimit {
+    /// Physics steps per second.
     pub physics: Figure,
     /// At Mesa's default rasteriser threads (in a child process).
     pub render: Figure,
     /// Rasterised as the loop's process rasterises ([`vfbench_trial::rasteriser`]); the limit takes the
     /// faster of this and `render`.
     pub render_loop_setting: Figure,
+    /// CAM1's rate (Hz).
     pub camera_rate_hz: f64,
+    /// RTF_limit.
     pub real_time_factor: f64,
     /// The same with CAM1 rendered where the loop spends most frames: the tool 15 mm above the
     /// target F (the board fills more of the image, and llvmpipe's cost grows with covered pixels).
     pub render_near_board: Figure,
+    /// RTF_limit with that render.
     pub real_time_factor_near_board: f64,
     /// The same with CAM1 drawn and read back by MuJoCo's own calls alone, every quad of the
     /// table's grid on every frame and RGB from `mjr_readPixels` (the renderer before its
     /// faster paths; the same image): the limit as raw MuJoCo + OSMesa sets it.
     pub render_mujoco_reference: Figure,
+    /// RTF_limit with that render.
     pub real_time_factor_mujoco_reference: f64,
 }
 
@@ -285,7 +310,9 @@ pub struct LimitRound {
     pub ncon: usize,
     /// CAM1 frames/s of each repetition, home keyframe.
     pub render: Vec<f64>,
+    /// The near-board render's fps of each repetition.
     pub render_near_board: Vec<f64>,
+    /// The reference render's fps of each repetition.
     pub render_mujoco_reference: Vec<f64>,
     /// How that process rasterised ([`vfbench_trial::rasteriser::describe`]).
     pub rasteriser: String,
@@ -509,6 +536,7 @@ pub fn run_loop(
     })
 }
 
+/// The loop's report as Markdown (results/bench/closed_loop.md).
 pub fn loop_markdown(r: &LoopReport) -> String {
     let mut s = String::from("# Closed-loop real-time factor\n\n");
     s.push_str(&format!(

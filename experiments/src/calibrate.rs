@@ -23,6 +23,7 @@ pub use vfbench_trial::seeds::CALIBRATION_SEED;
 /// The fit stops when the mean time is this close to the paper's (s): a tenth of the baseline's
 /// bootstrap half-width over 15 participants (≈ 4 s in results/study).
 pub const TOLERANCE_S: f64 = 0.4;
+/// At most this many values tried.
 pub const MAX_EVALUATIONS: usize = 6;
 /// The range b is searched in (s/bit).
 pub const B_RANGE: (f64, f64) = (0.2, 6.0);
@@ -56,6 +57,7 @@ impl Parameter {
         }
     }
 
+    /// The parameter's unit.
     pub fn unit(self) -> &'static str {
         match self {
             Parameter::FittsB => "s/bit",
@@ -106,7 +108,9 @@ impl Parameter {
 /// The numbers the calibration fits to (Table I, Multi-Modal).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Target {
+    /// The condition fitted (the Multi-Modal baseline).
     pub condition: Condition,
+    /// The paper's mean manipulation time (s).
     pub time_mean_s: f64,
     /// The paper's bracket, read as an SD (results/study/README.md): not fitted, compared.
     pub time_sd_s: f64,
@@ -127,9 +131,13 @@ pub struct Evaluation {
     /// The parameter's value (in its unit, [`Parameter::unit`]).
     #[serde(alias = "fitts_b_s_per_bit")]
     pub value: f64,
+    /// Trials run.
     pub trials: usize,
+    /// Trials inserted.
     pub inserted: usize,
+    /// Their mean manipulation time (s).
     pub time_mean_s: f64,
+    /// Its SD (s).
     pub time_sd_s: f64,
     /// Mean time − the paper's mean (s).
     pub residual_s: f64,
@@ -152,14 +160,20 @@ impl Evaluation {
 /// The calibration's result, written to results/calibration/calibration.json.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fit {
+    /// What was fitted to.
     pub target: Target,
+    /// Which parameter.
     pub parameter: Parameter,
+    /// The fitted value (in its unit).
     #[serde(alias = "fitted_fitts_b_s_per_bit")]
     pub fitted_value: f64,
+    /// Mean time at the fitted value − the paper's mean (s).
     pub residual_s: f64,
     /// SD of the time at the fitted b − the paper's bracket (s): a check, not fitted.
     pub sd_residual_s: f64,
+    /// Every value tried, in order.
     pub evaluations: Vec<Evaluation>,
+    /// Whether the residual fell within the tolerance.
     pub converged: bool,
 }
 

@@ -42,9 +42,12 @@ pub fn flexibility_design(base: &StudyConfig) -> flexibility::Design {
 /// The paper's two probabilistic conditions, against which every design is compared.
 pub const REFERENCES: [Condition; 2] = [Condition::ProbMultiModal, Condition::ProbVisualServoing];
 
+/// The designs comparison: the study over every design and the switch experiment.
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {
+    /// The default study design over the designs, with intervals and differences.
     pub study: PopulationResult,
+    /// The switch experiment's rows.
     pub flexibility: Vec<flexibility::Row>,
 }
 
@@ -69,6 +72,7 @@ pub fn mechanism(c: Condition) -> &'static str {
     }
 }
 
+/// designs.md.
 pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Fixture designs on one simulated study\n");

@@ -20,26 +20,36 @@ pub use vfbench_trial::placement::{place, tool_pose, View};
 /// One detected connector compared with the truth.
 #[derive(Debug, Clone, Serialize)]
 pub struct ConnectorResult {
+    /// The socket.
     pub label: char,
+    /// Samples (thresholds) in its detection.
     pub samples: usize,
     /// Distance from the camera to the connector (m).
     pub camera_distance_m: f64,
     /// Error of the samples' mean (Fréchet mean, (5)): position (m) and full angle (deg).
     pub position_error_m: f64,
+    /// The sample mean's angle error (deg).
     pub angle_error_deg: f64,
     /// RMS distance of the samples from their mean: position (m) and angle (deg).
     pub spread_m: f64,
+    /// The samples' angular spread (deg).
     pub spread_deg: f64,
 }
 
+/// One view of the evaluation: where the tool was, the lighting, what was found.
 #[derive(Debug, Clone, Serialize)]
 pub struct ViewResult {
+    /// The tool's placement.
     pub view: View,
+    /// The lighting.
     pub lighting: Lighting,
+    /// CAM1's height above the board (m).
     pub camera_height_m: f64,
+    /// Each connector found, against its socket.
     pub connectors: Vec<ConnectorResult>,
     /// Detections farther than 5 mm from every socket.
     pub false_detections: usize,
+    /// Algorithm 1's time on the frame (ms).
     pub detect_ms: f64,
 }
 
@@ -50,13 +60,18 @@ fn to_pose(iso: &Isometry3<f64>) -> Pose {
 /// What the evaluation renders with: the scene, a 640×480 renderer, the remote arm that holds the
 /// camera and the scene's lights as written.
 pub struct Rig {
+    /// The scene.
     pub sim: Sim,
+    /// CAM1's renderer.
     pub renderer: Renderer,
+    /// The remote arm.
     pub arm: ArmId,
+    /// The scene's lights.
     pub lights: Lights,
 }
 
 impl Rig {
+    /// Loads `scene` with its renderer, arm and lights.
     pub fn load(scene: &std::path::Path) -> Result<Rig> {
         let sim = Sim::load(scene)?;
         let arm = sim.arm("remote_")?;
@@ -143,13 +158,18 @@ pub fn grid(quick: bool) -> Vec<(View, Lighting)> {
     out
 }
 
+/// The evaluation's report.
 #[derive(Debug, Serialize)]
 pub struct EvalReport {
+    /// Where and by what it was made.
     pub provenance: vfbench_study::provenance::Provenance,
+    /// The grid of views, every lighting.
     pub views: Vec<ViewResult>,
+    /// The tilt sweep (nominal light, 10 cm).
     pub tilt_sweep: Vec<ViewResult>,
 }
 
+/// Runs the evaluation (`quick`: a coarser grid).
 pub fn run(scene: &std::path::Path, quick: bool) -> Result<EvalReport> {
     let mut rig = Rig::load(scene)?;
     let params = DetectorParams::default();
@@ -178,6 +198,7 @@ pub fn upper_median(v: &[f64]) -> f64 {
     s[s.len() / 2]
 }
 
+/// eval.md.
 pub fn markdown(r: &EvalReport) -> String {
     let mut s = String::from("# Detector accuracy on CAM1 renders\n\n");
     s.push_str(&format!("Command: `{}`, revision `{}`, {}.\n\n", r.provenance.command, r.provenance.git_revision, r.provenance.date_utc));

@@ -43,6 +43,7 @@ pub enum Variant {
 }
 
 impl Variant {
+    /// The variant's name in folders and tables.
     pub fn name(self) -> &'static str {
         match self {
             Variant::Study => "study",
@@ -54,15 +55,18 @@ impl Variant {
 /// The experiment's design (as flexibility.json writes it; `vfbench verify` reads it back).
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Design {
+    /// Participants (each switches to every target).
     pub participants: usize,
     /// The connector the operator sets out for (ref. [3]'s programmed target).
     pub from: char,
     /// The connectors they switch to, one trial per target, participant and condition.
     pub to: Vec<char>,
+    /// The study seed.
     pub seed: u64,
     /// The counterbalanced fixture conditions (default: the three of Table I; no fixture is the
     /// study variant's floor).
     pub conditions: Vec<Condition>,
+    /// The variants run.
     pub variants: Vec<Variant>,
     /// The targets of the literal variant, if fewer than `to` (its trials are the costliest:
     /// most time out at 90 s).
@@ -126,6 +130,7 @@ impl Design {
         }
     }
 
+    /// The study folder of `variant` and target `to`.
     pub fn folder(out: &Path, variant: Variant, to: char) -> PathBuf {
         out.join(variant.name()).join(format!("to_{to}"))
     }
@@ -160,18 +165,26 @@ impl Design {
 /// One condition of one variant, over every switch.
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
+    /// The variant.
     pub variant: Variant,
+    /// The condition.
     pub condition: Condition,
+    /// Trials.
     pub trials: usize,
+    /// Inserted into the new target.
     pub inserted: usize,
     /// Inserted fraction and its 95 % bootstrap interval over participants.
     pub success_rate: f64,
+    /// The success rate's 95 % participant-bootstrap interval.
     pub success_ci: (f64, f64),
     /// From the switch to insertion (s), over the inserted trials: mean with its interval,
     /// median.
     pub time_after_switch_mean_s: f64,
+    /// … the time's interval (s).
     pub time_after_switch_ci_s: (f64, f64),
+    /// The median time after the switch (s).
     pub time_after_switch_median_s: f64,
+    /// Jams per trial.
     pub jams_per_trial: f64,
     /// Inserted per new target, in the design's order.
     pub inserted_by_target: Vec<(char, usize, usize)>,
@@ -204,6 +217,7 @@ fn time_after_switch(trials: &[&Metrics]) -> Vec<f64> {
 
 /// Resamples per interval and their seed.
 pub const RESAMPLES: usize = 2000;
+/// The bootstrap's seed.
 pub const BOOTSTRAP_SEED: u64 = 1;
 
 /// The rows of one variant from its targets' records.
@@ -376,8 +390,11 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
 /// What [`run`] gives: the rows of every variant, every record with its variant and target, and
 /// the revisions the study folders were made at.
 pub struct Run {
+    /// One row per variant and condition.
     pub rows: Vec<Row>,
+    /// Every record with its variant and target.
     pub records: Vec<(Variant, char, TrialRecord)>,
+    /// The revision the pages were written at.
     pub revision: String,
 }
 

@@ -17,9 +17,13 @@ use vfbench_study::study::{read_records, MadeBy, StudyManifest};
 pub struct FolderPasses {
     /// Relative to the root's parent (e.g. `results/study`).
     pub folder: String,
+    /// The manifest's repository revision.
     pub manifest_revision: String,
+    /// Whether its tree was dirty.
     pub manifest_dirty: bool,
+    /// The manifest's binary revision, if recorded.
     pub manifest_binary: Option<String>,
+    /// Records in the folder.
     pub trials: usize,
     /// The runs the records name, with their trial counts (in order of revision).
     pub runs: Vec<(MadeBy, usize)>,

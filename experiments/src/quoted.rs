@@ -27,9 +27,13 @@ use anyhow::{bail, Context, Result};
 /// One quoted figure: the link's text, its target file and selector, and its line (from 1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quote {
+    /// The link's text (its first number is the figure).
     pub text: String,
+    /// The linked file, relative to the page.
     pub target: String,
+    /// The selector after `= `.
     pub selector: String,
+    /// The line (1-based).
     pub line: usize,
 }
 

@@ -25,24 +25,33 @@ pub const ALPHA: f64 = 0.05;
 /// One replication: a complete study folder's summary and tests.
 #[derive(Debug, Clone, Serialize)]
 pub struct Replication {
+    /// The study folder.
     pub folder: String,
+    /// Its study seed.
     pub seed: u64,
+    /// Its revision.
     pub git_revision: String,
     /// The revision of the binary that ran the study (absent from studies made before it was
     /// recorded).
     pub binary_revision: Option<String>,
+    /// Table I's rows.
     pub summary: Vec<ConditionSummary>,
+    /// Table II's tests.
     pub inferences: Vec<Inference>,
 }
 
 /// How often one test of Table II rejected over the replications.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Power {
+    /// Table II's variable.
     pub variable: String,
+    /// The effect (Fixture, Run, Fixture × Run).
     pub source: String,
+    /// Seeds under which it rejected at 5 %.
     pub rejected: usize,
     /// Replications in which the test could be computed.
     pub of: usize,
+    /// A 95 % Wilson interval of the rejection rate.
     pub interval_95: Option<(f64, f64)>,
 }
 

@@ -22,6 +22,7 @@ use vfbench_trial::metrics::Metrics;
 
 /// Participant resamples per interval, and their seed (intervals are reproducible).
 pub const RESAMPLES: usize = 2000;
+/// The bootstrap's seed.
 pub const BOOTSTRAP_SEED: u64 = 1;
 
 /// A measure compared between conditions; each is a statistic of the pooled trials.
@@ -39,8 +40,10 @@ pub enum Measure {
 }
 
 impl Measure {
+    /// Every measure.
     pub const ALL: [Measure; 4] = [Measure::Time, Measure::Effort, Measure::Jams, Measure::Success];
 
+    /// The measure's name in tables.
     pub fn name(self) -> &'static str {
         match self {
             Measure::Time => "time s",
@@ -75,6 +78,7 @@ pub enum Sign {
 }
 
 impl Sign {
+    /// The sign an interval resolves.
     pub fn of_interval((lo, hi): (f64, f64)) -> Sign {
         if lo > 0.0 {
             Sign::Higher
@@ -97,15 +101,20 @@ impl Sign {
 /// A − b of one measure in one population.
 #[derive(Debug, Clone, Serialize)]
 pub struct Difference {
+    /// The first condition.
     pub a: Condition,
+    /// The second.
     pub b: Condition,
+    /// The measure.
     pub measure: Measure,
+    /// a − b.
     pub estimate: f64,
     /// 95 % percentile interval over participant resamples.
     pub ci: (f64, f64),
     /// The Monte-Carlo error of the interval's bounds: their SD over [`MC_REPEATS`] other
     /// resampling seeds (`stats::interval_mc_error`).
     pub mc_error: f64,
+    /// The sign its interval resolves.
     pub sign: Sign,
 }
 
@@ -124,30 +133,38 @@ pub const MC_REPEATS: usize = 10;
 /// One condition's measures with their intervals.
 #[derive(Debug, Clone, Serialize)]
 pub struct ConditionEstimate {
+    /// The condition.
     pub condition: Condition,
     /// (estimate, 95 % interval low, high).
     pub time_s: (f64, f64, f64),
+    /// Inserted fraction: (estimate, low, high).
     pub success: (f64, f64, f64),
 }
 
 /// One population's study, analysed.
 #[derive(Debug, Clone, Serialize)]
 pub struct PopulationResult {
+    /// The population's name.
     pub population: String,
     /// The study folder, relative to the repository root.
     pub folder: String,
+    /// Its study's revision.
     pub git_revision: String,
+    /// Table I's rows.
     pub summary: Vec<ConditionSummary>,
     /// Per condition: the mean time and the inserted fraction with their 95 % intervals.
     pub estimates: Vec<ConditionEstimate>,
+    /// Every pairwise difference.
     pub differences: Vec<Difference>,
     /// Table II's Fixture effect (Greenhouse–Geisser p) on time and on effort, over the
     /// counterbalanced conditions.
     pub fixture_time_p: Option<f64>,
+    /// … and effort's.
     pub fixture_effort_p: Option<f64>,
 }
 
 impl PopulationResult {
+    /// The difference a − b of `measure`, if computed.
     pub fn difference(&self, a: Condition, b: Condition, measure: Measure) -> Option<&Difference> {
         self.differences.iter().find(|d| d.a == a && d.b == b && d.measure == measure)
     }
@@ -232,6 +249,7 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    /// The verdict of one conclusion's signs across populations.
     pub fn of(signs: &[Sign]) -> Verdict {
         let (up, down) = (signs.contains(&Sign::Higher), signs.contains(&Sign::Lower));
         let open = signs.contains(&Sign::Unresolved);
@@ -256,11 +274,15 @@ impl Verdict {
 /// One conclusion across the populations.
 #[derive(Debug, Clone, Serialize)]
 pub struct Consistency {
+    /// The first condition.
     pub a: Condition,
+    /// The second.
     pub b: Condition,
+    /// The measure.
     pub measure: Measure,
     /// One per population, in the results' order.
     pub signs: Vec<Sign>,
+    /// The verdict.
     pub verdict: Verdict,
 }
 
@@ -280,6 +302,7 @@ pub fn consistency(results: &[PopulationResult]) -> Vec<Consistency> {
 /// A qualitative claim of the paper, checked per population.
 #[derive(Debug, Clone, Serialize)]
 pub struct Claim {
+    /// The claim as the paper makes it.
     pub claim: &'static str,
     /// Where the paper makes it.
     pub source: &'static str,

@@ -22,7 +22,9 @@ pub const FRAME_RATE_HZ: f64 = 30.0;
 /// A rule with its name in the tables.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct NamedRule {
+    /// The rule's name in tables.
     pub name: &'static str,
+    /// The rule.
     #[serde(skip)]
     pub confirmation: Confirmation,
 }
@@ -61,23 +63,34 @@ fn formula_true(confirmation: &Confirmation, p_detect: f64) -> Option<f64> {
 /// One rule at one detection probability.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrueRow {
+    /// The rule.
     pub rule: &'static str,
+    /// P_d.
     pub p_detect: f64,
+    /// The rule's window (frames).
     pub window_frames: u32,
+    /// Confirmed fraction of the streams.
     pub measured: f64,
+    /// The binomial formula's, where one applies.
     pub formula: Option<f64>,
     /// Mean frames from the first in view to confirmation, over the confirmed streams (1 = at once).
     pub delay_frames: f64,
+    /// Streams simulated.
     pub streams: usize,
 }
 
 /// One rule at one phantom rate.
 #[derive(Debug, Clone, Serialize)]
 pub struct FalseRow {
+    /// The rule.
     pub rule: &'static str,
+    /// Phantoms per frame.
     pub phantom_rate_per_frame: f64,
+    /// False tracks confirmed per second.
     pub measured_per_s: f64,
+    /// The clutter formula's, where one applies.
     pub formula_per_s: Option<f64>,
+    /// Simulated seconds.
     pub seconds: f64,
 }
 

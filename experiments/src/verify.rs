@@ -44,6 +44,7 @@ pub struct Finding {
     pub file: String,
     /// Which check: incomplete, derived, source, path, provenance, quoted.
     pub check: &'static str,
+    /// What does not follow.
     pub what: String,
 }
 

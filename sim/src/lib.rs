@@ -11,8 +11,6 @@
 //! MuJoCo's own error handler never runs: errors come back as [`SimError`]/[`RenderError`].
 //!
 //! Every `unsafe` block says why it is sound (`// SAFETY:`); clippy enforces it.
-// Every public item documented (issue 33): CI turns the warning into an error.
-#![warn(missing_docs)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod error;

@@ -1,6 +1,8 @@
 //! The camera model on one 640 × 480 frame (blur σ = 1.2 px and noise σ = 2 grey levels, the
 //! defaults): `cargo bench -p vfbench --bench camera`.
 
+// criterion's macros define the benchmark group's public function without a doc.
+#![allow(missing_docs)]
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

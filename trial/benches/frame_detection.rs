@@ -5,6 +5,8 @@
 //! where most connectors are in view), each timed in turn.
 //! Run: `cargo bench -p vfbench --bench frame_detection`; figures in results/bench/detector.md.
 
+// criterion's macros define the benchmark group's public function without a doc.
+#![allow(missing_docs)]
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 

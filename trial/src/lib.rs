@@ -39,8 +39,6 @@
 //! | results written whole, every I/O error naming its path | – | [`files`] |
 //! | which thread rasterises the renders | – | [`rasteriser`] |
 //! | a trial's wall time estimated from its settings | – | [`cost`] |
-// Every public item documented (issue 33): CI turns the warning into an error.
-#![warn(missing_docs)]
 
 pub mod camera;
 pub mod camera_pipeline;

@@ -15,6 +15,7 @@ pub struct DesignsArgs {
     pub reuse_study: Vec<PathBuf>,
     /// … and of the flexibility experiment.
     pub reuse_flexibility: Vec<PathBuf>,
+    /// Skip the flexibility experiment.
     pub no_flexibility: bool,
     /// The study whose settings (operator, fixture sets, size, seed) the designs are compared
     /// under (`vfbench designs --config`; default: the default study).

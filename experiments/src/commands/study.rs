@@ -11,9 +11,13 @@ use crate::batch::Batch;
 
 /// What `vfbench study` does beyond the configuration: the runner's options.
 pub struct StudyArgs {
+    /// Trial ids to record for rerun (`--rrd`).
     pub rrd: Vec<String>,
+    /// Run failed trials again.
     pub retry_failed: bool,
+    /// Run only this shard of the plan.
     pub shard: Option<vfbench_study::shard::Shard>,
+    /// Folders whose matching trials are taken instead of run.
     pub reuse: Vec<PathBuf>,
     /// Draw the report's figures (and keep each trial's forces for them until the report).
     pub figures: bool,

@@ -15,6 +15,7 @@ use crate::sweep::{
 
 /// What `vfbench sweep` varies and how it runs.
 pub struct SweepArgs {
+    /// The varied parameters.
     pub vary: Vec<Vary>,
     /// Run only this shard of every point.
     pub shard: Option<Shard>,
@@ -22,6 +23,7 @@ pub struct SweepArgs {
     pub merge_shards: Vec<PathBuf>,
     /// Study folders whose records stand in for the same trials.
     pub reuse: Vec<PathBuf>,
+    /// Draw the figures.
     pub figures: bool,
 }
 

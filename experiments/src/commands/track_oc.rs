@@ -9,10 +9,12 @@ use crate::track_oc::{characteristic, markdown};
 
 /// Detection probabilities and phantom rates of the page.
 pub const P_DETECTS: [f64; 4] = [0.5, 0.7, 0.9, 0.97];
+/// The phantom rates per frame measured.
 pub const PHANTOM_RATES: [f64; 3] = [0.03, 0.1, 0.3];
 /// Streams per connector row (binomial standard error ≤ 0.25 points) and frames per phantom row
 /// (30 minutes at 30 Hz).
 pub const STREAMS: usize = 40_000;
+/// Frames of each phantom stream (30 min at 30 Hz).
 pub const FRAMES: usize = 30 * 1800;
 
 /// Writes OUT/track_oc.{md,json}; returns the page.

@@ -8,7 +8,9 @@ use serde_json::Value;
 /// One varied parameter: its path and its values, in the order given.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Vary {
+    /// The setting's dotted path.
     pub path: String,
+    /// Its values, in the order given.
     pub values: Vec<Value>,
 }
 

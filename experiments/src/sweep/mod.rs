@@ -39,7 +39,9 @@ pub struct Point {
     pub name: String,
     /// Its folder under the sweep's.
     pub folder: String,
+    /// The point's values (path, value).
     pub values: Vec<(String, Value)>,
+    /// Its study configuration.
     pub config: StudyConfig,
 }
 
@@ -105,14 +107,21 @@ pub const MAX_POINTS: usize = 256;
 /// participants.
 #[derive(Debug, Clone, Serialize)]
 pub struct PointRow {
+    /// The point's name.
     pub point: String,
+    /// Its values.
     pub values: Vec<(String, Value)>,
+    /// The condition.
     pub condition: Condition,
+    /// Trials.
     pub trials: usize,
     /// (estimate, low, high) per measure.
     pub success: (f64, f64, f64),
+    /// Mean manipulation time of the inserted trials: (estimate, low, high).
     pub time_s: (f64, f64, f64),
+    /// Mean effort: (estimate, low, high).
     pub effort_n_s: (f64, f64, f64),
+    /// Jams per trial: (estimate, low, high).
     pub jams: (f64, f64, f64),
 }
 
@@ -195,6 +204,7 @@ pub const BREAK_FRACTION: f64 = 0.9;
 /// inserted fraction is below [`BREAK_FRACTION`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Breakdown {
+    /// The condition.
     pub condition: Condition,
     /// (inserted, trials) at each value; `None` where the sweep has no row.
     pub inserted: Vec<Option<(usize, usize)>>,

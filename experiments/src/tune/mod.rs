@@ -57,7 +57,9 @@ pub const MAX_EVALUATIONS: usize = 500;
 pub struct Parameter {
     /// Dotted path into the study configuration.
     pub path: String,
+    /// The box's lower bound.
     pub lower: f64,
+    /// … and upper bound.
     pub upper: f64,
     /// Search log(value) rather than the value (both bounds positive).
     #[serde(default)]
@@ -157,6 +159,7 @@ impl Objective {
 pub struct Search {
     /// λ, candidates per generation.
     pub population_size: usize,
+    /// Generations.
     pub generations: usize,
     /// σ₀ in units of the box (u).
     pub initial_step: f64,
@@ -178,8 +181,11 @@ pub struct TuneConfig {
     pub train: StudyConfig,
     /// The held-out population's study.
     pub held_out: StudyConfig,
+    /// The parameters searched.
     pub parameters: Vec<Parameter>,
+    /// The objective.
     pub objective: Objective,
+    /// CMA-ES's settings.
     pub search: Search,
 }
 
@@ -217,6 +223,7 @@ fn value_at(config: &Value, path: &str) -> Option<f64> {
 }
 
 impl TuneConfig {
+    /// Whether the search is valid: parameters listed once with boxes inside their ranges, the two populations with the same settings and no shared seed, the evaluation count bounded, the step in (0, 1].
     pub fn validate(&self) -> Result<()> {
         self.train.validate().context("train")?;
         self.held_out.validate().context("held_out")?;
@@ -294,12 +301,17 @@ pub struct Evaluation {
     pub unit: Vec<f64>,
     /// The values evaluated (the projection onto the box).
     pub values: Vec<f64>,
+    /// Training trials.
     pub trials: usize,
+    /// Inserted.
     pub inserted: usize,
+    /// Mean manipulation time of the inserted (s).
     pub time_mean_s: f64,
+    /// Mean effort (N·s).
     pub effort_mean_n_s: f64,
     /// The objective of the trials (without the boundary penalty).
     pub objective: f64,
+    /// The boundary penalty paid.
     pub penalty: f64,
 }
 
@@ -385,10 +397,15 @@ pub const SEARCH_FIGURE_MD: &str =
 /// difference is paired) and the Monte-Carlo error of that interval's bounds.
 #[derive(Debug, Clone, Serialize)]
 pub struct HeldOutRow {
+    /// The condition.
     pub condition: Condition,
+    /// The measure.
     pub measure: Measure,
+    /// Hand-set values: (estimate, low, high).
     pub hand_set: (f64, f64, f64),
+    /// Tuned values: (estimate, low, high).
     pub tuned: (f64, f64, f64),
+    /// Tuned − hand-set: (estimate, low, high).
     pub difference: (f64, f64, f64),
     /// The SD of the bounds over [`MC_REPEATS`] other resampling seeds: hand-set, tuned, difference.
     pub mc_error: [f64; 3],

@@ -9,7 +9,8 @@
 //! return codes. Nothing here is safe to call; the `vfbench-sim` crate is the safe layer.
 #![deny(clippy::undocumented_unsafe_blocks)]
 
-#[allow(non_upper_case_globals, non_camel_case_types, non_snake_case, dead_code, unsafe_op_in_unsafe_fn)]
+// bindgen's output carries MuJoCo's C names and no docs (mujoco.h is the reference).
+#[allow(non_upper_case_globals, non_camel_case_types, non_snake_case, dead_code, unsafe_op_in_unsafe_fn, missing_docs)]
 #[allow(clippy::all, clippy::undocumented_unsafe_blocks)]
 mod bindings {
     include!("bindings.rs");
@@ -29,14 +30,21 @@ pub mod guard {
     }
 
     extern "C" {
+        /// Installs the shim's error and warning handlers in MuJoCo (once per process).
         pub fn vf_install_handlers();
+        /// The text of this thread's last MuJoCo error (NUL-terminated, owned by the shim).
         pub fn vf_last_error() -> *const c_char;
+        /// The text of this thread's last MuJoCo warning.
         pub fn vf_last_warning() -> *const c_char;
+        /// Warnings raised on this thread so far.
         pub fn vf_warning_counter() -> c_ulong;
         /// 0: loaded; 1: mju_error (see vf_last_error); 2: parser error written into `err`.
         pub fn vf_load_xml(file: *const c_char, err: *mut c_char, err_size: c_int, out: *mut *mut mjModel) -> c_int;
+        /// `mj_makeData` under the guard.
         pub fn vf_make_data(m: *const mjModel, out: *mut *mut mjData) -> c_int;
+        /// `mj_step1` under the guard.
         pub fn vf_step1(m: *const mjModel, d: *mut mjData) -> c_int;
+        /// `mj_step2` under the guard.
         pub fn vf_step2(m: *const mjModel, d: *mut mjData) -> c_int;
         /// Planes drawn only where the camera may see them (`shim/planes.c`); the context that
         /// `con` belongs to must be current. Null when out of memory.
@@ -47,6 +55,7 @@ pub mod guard {
         pub fn vf_planes_drawn_quads(p: *const vf_planes) -> c_int;
         /// Model geoms left out of the last render that was given `p` (out of view).
         pub fn vf_geoms_left_out(p: *const vf_planes) -> c_int;
+        /// `mjr_makeContext` under the guard.
         pub fn vf_make_context(m: *const mjModel, con: *mut mjrContext, font_scale: c_int) -> c_int;
         /// Guarded `mjv_updateScene` of every category.
         pub fn vf_update_scene(m: *const mjModel, d: *mut mjData, opt: *const mjvOption, cam: *mut mjvCamera, scn: *mut mjvScene) -> c_int;
