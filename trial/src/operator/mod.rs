@@ -49,6 +49,7 @@ mod looks;
 mod min_jerk;
 pub mod motor;
 mod participant;
+mod phase;
 pub mod population;
 pub mod search;
 pub mod vision;
@@ -64,6 +65,7 @@ use belief::AlignmentBelief;
 use min_jerk::MinJerk;
 pub use motor::{FittsLaw, MotorModel};
 pub use participant::{Calibration, Participant, DEFAULT_FITTS_B_S_PER_BIT};
+pub use phase::Phase;
 pub use population::Population;
 use vision::{Reading, ViewGeometry};
 
@@ -139,34 +141,6 @@ pub struct Look<'a> {
 pub trait Eyes {
     /// One look, `delay_s` after what it shows.
     fn look(&mut self, delay_s: f64) -> Look<'_>;
-}
-
-/// What the simulated person is doing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum Phase {
-    /// Moving towards the target from the start.
-    Approach,
-    /// Looking and correcting above the target.
-    Align,
-    /// Pushing the plug in.
-    Insert,
-    /// Backing off after a jam.
-    BackOff,
-    /// Holding the plug in the socket with a light push.
-    Holding,
-}
-
-impl Phase {
-    /// Lower-case name (recordings, traces).
-    pub fn name(&self) -> &'static str {
-        match self {
-            Phase::Approach => "approach",
-            Phase::Align => "align",
-            Phase::Insert => "insert",
-            Phase::BackOff => "back-off",
-            Phase::Holding => "holding",
-        }
-    }
 }
 
 /// What the operator is doing within an alignment.
