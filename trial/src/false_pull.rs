@@ -18,10 +18,10 @@
 
 use nalgebra::Vector2;
 
-/// A socket within this lateral distance of the tip (m) is under it: 2 mm, the radius within
-/// which the metrics count the plug at its target (`metrics::AT_TARGET_LATERAL_M`), about the
-/// plug's alignment tolerance, where a direction to the socket means nothing.
-pub const UNDER_TIP_M: f64 = 0.002;
+/// A socket within this lateral distance of the tip (m) is under it, where a direction to it
+/// means nothing: the plug is at that socket (`geometry::AT_SOCKET_LATERAL_M`, the metrics'
+/// at-target radius too).
+pub const UNDER_TIP_M: f64 = crate::geometry::AT_SOCKET_LATERAL_M;
 /// A force's line leads to a socket that lies within this distance of it (m): half the 30 mm
 /// between neighbours in a row (`vfbench_sim::models::cubesat::SOCKETS`), so every point of a
 /// row's line belongs to one of its sockets.

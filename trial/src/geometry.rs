@@ -5,6 +5,12 @@ use nalgebra::{Isometry3, Vector3};
 use vfbench_controller::manifold::{Pose, Quat};
 use vfbench_sim::models::cubesat;
 
+/// The plug is at a socket when its tip lies within this lateral distance of the socket's axis
+/// (m): about the plug's alignment tolerance. The metrics measure the trajectory fixture's share
+/// at the target inside it (`metrics::AT_TARGET_LATERAL_M`), and the false-fixture pull gives a
+/// socket this close no direction (`false_pull::UNDER_TIP_M`).
+pub const AT_SOCKET_LATERAL_M: f64 = 0.002;
+
 /// The controller's pose of a nalgebra isometry.
 pub fn to_pose(iso: &Isometry3<f64>) -> Pose {
     Pose::new(iso.translation.vector, Quat::from_nalgebra(&iso.rotation))

@@ -40,7 +40,7 @@ pub struct ForceSample {
 pub const MANIPULATION_START_HEIGHT_M: f64 = 0.10;
 /// The trajectory fixture's share at the target (VI-D) is measured while the plug is within
 /// this distance of the target's axis (m) …
-pub const AT_TARGET_LATERAL_M: f64 = 0.002;
+pub const AT_TARGET_LATERAL_M: f64 = crate::geometry::AT_SOCKET_LATERAL_M;
 /// … and this height above its insertion pose (m) …
 pub const AT_TARGET_HEIGHT_M: f64 = 0.02;
 /// … over the last this many seconds before the trial ends.

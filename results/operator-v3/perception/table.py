@@ -7,6 +7,7 @@ Every count and time is written as a figure quoted from its file (a link that `v
 checks, results/README.md); the row sums over the tracked designs are plain sums of the quoted
 cells of their row. A study that is not there (yet) is a dash."""
 import csv
+import functools
 import os
 import sys
 
@@ -45,6 +46,7 @@ VARIANTS = [
 ]
 
 
+@functools.lru_cache(maxsize=None)
 def rows(path, keys):
     if not os.path.exists(path):
         return None
@@ -57,7 +59,7 @@ def cell(condition, variant, design, what):
     _, sweep, point, prefix = condition
     if variant[1] is None:
         source = f"../sweeps/{sweep}/points.csv"
-        table = rows(os.path.join(HERE, source), ["point", "condition"])
+        table = rows(os.path.join(HERE, source), ("point", "condition"))
         row = table and table.get((point, design))
         if row is None:
             return "–", None
@@ -67,7 +69,7 @@ def cell(condition, variant, design, what):
             return f'[{k}]({source} "= {point}&{design}/success * {n}")', k
         return f'[{float(row["time_s"]):.1f}]({source} "= {point}&{design}/time_s")', float(row["time_s"])
     source = f"{prefix}-{variant[1]}/summary.csv"
-    table = rows(os.path.join(HERE, source), ["condition"])
+    table = rows(os.path.join(HERE, source), ("condition",))
     row = table and table.get((design,))
     if row is None:
         return "–", None
@@ -84,7 +86,7 @@ def impulse(condition, variant, design):
     if variant[1] is None:
         return "–"
     source = f"{prefix}-{variant[1]}/summary.csv"
-    table = rows(os.path.join(HERE, source), ["condition"])
+    table = rows(os.path.join(HERE, source), ("condition",))
     row = table and table.get((design,))
     if row is None or not row.get("false_fixture_impulse_mean_n_s"):
         return "–"
@@ -128,8 +130,8 @@ def impulse_table():
 def designs_table():
     """The designs study (45 trials a design) under the paper's rule and with the variants together."""
     paper, robust = "../designs/study/summary.csv", "../designs/robust/summary.csv"
-    a = rows(os.path.join(HERE, paper), ["condition"]) or {}
-    b = rows(os.path.join(HERE, robust), ["condition"]) or {}
+    a = rows(os.path.join(HERE, paper), ("condition",)) or {}
+    b = rows(os.path.join(HERE, robust), ("condition",)) or {}
     columns = [("inserted", "inserted", 0), ("time_mean_s", "time mean s", 1), ("effort_mean_n_s", "effort mean N·s", 1), ("jams_per_trial", "jams / trial", 2)]
     print("| design | " + " | ".join(f"{name}: paper's rule → variants" for _, name, _ in columns) + " | false-fixture impulse N·s (variants) |")
     print("|---|" + "---:|" * (len(columns) + 1))
