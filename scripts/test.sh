@@ -7,7 +7,8 @@
 #             (scripts/import-cycles.py), and every crate depends only on crates below it in
 #             README.md's layout (scripts/crate-order.py; cargo itself refuses a cycle), and no
 #             Rust file over 600 lines (scripts/file-sizes.py; functions over 80 lines are
-#             clippy's too_many_lines, denied in the build)
+#             clippy's too_many_lines, denied in the build), and every row of README.md's
+#             bad-input table names tests that exist (scripts/bad-input-table.py)
 #   build     every target of the workspace (lib, bins, tests, benches) in release, the
 #             workspace's own crates compiled by clippy-driver with every warning an error: the
 #             lint and the build in one pass over the dependencies (`cargo clippy` would first
@@ -45,7 +46,7 @@ export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
 
 stage format cargo fmt --all --check
 stage features bash scripts/check-features.sh
-stage imports bash -c 'python3 scripts/import-cycles.py && python3 scripts/crate-order.py && python3 scripts/file-sizes.py'
+stage imports bash -c 'python3 scripts/import-cycles.py && python3 scripts/crate-order.py && python3 scripts/file-sizes.py && python3 scripts/bad-input-table.py'
 stage build cargo test --workspace --all-targets --release --locked --no-run
 
 if cargo nextest --version >/dev/null 2>&1; then

@@ -142,9 +142,10 @@ fn an_unwritable_output_folder_is_refused_before_any_work() {
     let file = tmp("not-a-folder", "");
     let out = file.join("sub");
     let o = out.to_str().unwrap();
-    // Every subcommand that writes a folder (merge checks its shards first, and passes and
-    // render write a file, below).
-    let commands: [&[&str]; 11] = [
+    // Every subcommand that writes a folder (merge checks its shards first, and passes, render
+    // and a trial's recording write a file, below; train-fixture and gen-models write into the
+    // repository's models/, compare and verify write nothing).
+    let commands: [&[&str]; 12] = [
         &["bench"],
         &["bench-loop"],
         &["eval-detector"],
@@ -156,6 +157,7 @@ fn an_unwritable_output_folder_is_refused_before_any_work() {
         &["sweep", "--vary", "trial.camera_latency_s=0.1"],
         &["tune"],
         &["replication", "results/study", "results/operator-v3/sets/seed-2"],
+        &["track-oc"],
     ];
     for cmd in commands {
         let started = std::time::Instant::now();
@@ -166,6 +168,10 @@ fn an_unwritable_output_folder_is_refused_before_any_work() {
     }
     refused(&["render", "--out", &format!("{o}/x.png")], &format!("error: cannot write {o}/x.png: Not a directory"));
     refused(&["passes", "--out", &format!("{o}/x.md")], &format!("error: writing {o}/x.md: Not a directory"));
+    // A trial's recording: opened before the trial runs.
+    let started = std::time::Instant::now();
+    refused(&["trial", "--condition", "no-fixture", "--rrd", &format!("{o}/x.rrd")], &format!("error: opening {o}/x.rrd"));
+    assert!(started.elapsed().as_secs_f64() < 5.0, "trial ran before opening its recording");
     let _ = std::fs::remove_file(file);
 }
 

@@ -137,8 +137,14 @@ fn gmr_recovers_the_demonstrated_trajectory() {
     let a = gmm.condition(0.37, &MeanSettings::default()).unwrap();
     let b = again.condition(0.37, &MeanSettings::default()).unwrap();
     assert!((a.mean.position - b.mean.position).norm() < 1e-9);
+}
+
+/// Each malformed line of a `.gmm` is refused with what is wrong and where.
+#[test]
+fn a_malformed_gmm_line_is_refused_with_its_line_and_field() {
+    let data = demonstrations(10, 30, 2);
+    let (gmm, _) = Gmm::fit(&data, 3, &EmSettings::default()).unwrap();
     assert!(Gmm::from_text("").is_err());
-    // Each malformed line is refused with what is wrong and where.
     let good = gmm.to_text().lines().nth(1).unwrap().to_string();
     let fields: Vec<&str> = good.split_whitespace().collect();
     let with = |i: usize, v: &str| {

@@ -86,9 +86,11 @@ fn no_experts_and_no_trajectory_give_zero_wrench() {
 
 #[test]
 fn a_nan_end_effector_is_an_error() {
+    use vfbench_controller::ControllerError;
     let ctl = VirtualFixtureController::new(ControllerParams::default()).unwrap();
     let nan = Pose::new(Vector3::new(f64::NAN, 0.0, 0.0), Quat::IDENTITY);
-    assert!(ctl.tick(&nan, &[], None, None).is_err());
+    let r = ctl.tick(&nan, &[], None, None);
+    assert!(matches!(r, Err(ControllerError::NonFinite("end-effector pose"))), "{r:?}");
 }
 
 /// Zero or non-unit quaternions are refused with a typed error, not turned into a wrong wrench.
@@ -102,13 +104,13 @@ fn non_unit_quaternions_are_typed_errors() {
     for q in [Quat { w: 0.0, x: 0.0, y: 0.0, z: 0.0 }, Quat { w: 2.0, x: 0.0, y: 0.0, z: 0.0 }, Quat { w: 0.99, x: 0.0, y: 0.0, z: 0.0 }] {
         let bad = Pose::new(good.position, q);
         let r = ctl.tick(&bad, &[expert], None, None);
-        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { .. })), "ee {q:?}: {r:?}");
+        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { what: "the end-effector rotation", .. })), "ee {q:?}: {r:?}");
         let mut bad_expert = expert;
         bad_expert.mean.rotation = q;
         let r = ctl.tick(&good, &[bad_expert], None, None);
-        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { .. })), "expert {q:?}: {r:?}");
+        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { what: "an expert's mean rotation", .. })), "expert {q:?}: {r:?}");
         let r = ctl.tick(&good, &[expert], Some(&bad), None);
-        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { .. })), "target {q:?}: {r:?}");
+        assert!(matches!(r, Err(ControllerError::NotUnitQuaternion { what: "the expected target's rotation", .. })), "target {q:?}: {r:?}");
     }
 }
 

@@ -19,12 +19,22 @@ type P2 = (f64, f64);
 
 /// Checks the image buffer.
 pub fn validate(image: &GrayImage) -> Result<(), DetectorError> {
-    if image.width == 0 || image.height == 0 {
-        return Err(DetectorError::EmptyImage { width: image.width, height: image.height });
+    validate_buffer(image.data.len(), image.width, image.height)
+}
+
+/// Checks a `width` × `height` buffer of `len` bytes: not empty, not past
+/// [`MAX_IMAGE_SIDE_PX`](crate::MAX_IMAGE_SIDE_PX), and of the stated size.
+pub fn validate_buffer(len: usize, width: u32, height: u32) -> Result<(), DetectorError> {
+    if width == 0 || height == 0 {
+        return Err(DetectorError::EmptyImage { width, height });
     }
-    let expected = image.width as usize * image.height as usize;
-    if image.data.len() != expected {
-        return Err(DetectorError::WrongSize { got: image.data.len(), expected, width: image.width, height: image.height });
+    let max = crate::MAX_IMAGE_SIDE_PX;
+    if width > max || height > max {
+        return Err(DetectorError::TooLarge { width, height, max });
+    }
+    let expected = width as usize * height as usize;
+    if len != expected {
+        return Err(DetectorError::WrongSize { got: len, expected, width, height });
     }
     Ok(())
 }

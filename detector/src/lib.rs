@@ -169,6 +169,9 @@ pub struct Detection {
     pub center_px: (f64, f64),
 }
 
+/// The largest image side the detector takes (px): 16384² pixels still index within `i32`.
+pub const MAX_IMAGE_SIDE_PX: u32 = 16_384;
+
 /// Why a frame could not be processed ("nothing found" is an empty result, not an error).
 #[derive(Debug, thiserror::Error)]
 pub enum DetectorError {
@@ -179,6 +182,17 @@ pub enum DetectorError {
         width: u32,
         /// Its height (px).
         height: u32,
+    },
+    /// An image wider or taller than [`MAX_IMAGE_SIDE_PX`]: OpenCV indexes pixels with 32-bit
+    /// integers, and past this side the row offsets of Algorithm 1's crops would wrap.
+    #[error("image is {width}x{height} px; each side must be at most {max} px")]
+    TooLarge {
+        /// Its width (px).
+        width: u32,
+        /// Its height (px).
+        height: u32,
+        /// The largest side accepted (px).
+        max: u32,
     },
     /// A buffer whose length is not width × height.
     #[error("image buffer has {got} bytes, expected {expected} for {width}x{height}")]

@@ -18,13 +18,8 @@ pub fn gaussian_blur(gray: &mut [u8], width: u32, height: u32, sigma_px: f64, sc
     if !(sigma_px.is_finite() && (0.0..=MAX_BLUR_SIGMA_PX).contains(&sigma_px)) {
         return Err(DetectorError::InvalidParams(format!("blur σ must be within [0, {MAX_BLUR_SIGMA_PX}] px, got {sigma_px}")));
     }
+    crate::extract::validate_buffer(gray.len(), width, height)?;
     let expected = width as usize * height as usize;
-    if width == 0 || height == 0 {
-        return Err(DetectorError::EmptyImage { width, height });
-    }
-    if gray.len() != expected {
-        return Err(DetectorError::WrongSize { got: gray.len(), expected, width, height });
-    }
     if sigma_px == 0.0 {
         return Ok(());
     }

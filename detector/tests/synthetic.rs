@@ -206,6 +206,20 @@ fn unusable_images_give_empty_results_or_errors() {
         detect(&GrayImage { width: W, height: H, data: &black[..100] }, &k, &m, plane(), &p),
         Err(DetectorError::WrongSize { .. })
     ));
+    // Huge images: a side past the bound is refused before OpenCV sees it (a 20 000 × 1 buffer,
+    // small in bytes, whose side OpenCV's 32-bit offsets could still take, to show the bound is
+    // the side's); a 4096 × 4096 black image at the bound's scale is searched and holds nothing.
+    let wide = vec![0u8; 20_000];
+    let r = detect(&GrayImage { width: 20_000, height: 1, data: &wide }, &k, &m, plane(), &p);
+    assert!(matches!(r, Err(DetectorError::TooLarge { width: 20_000, height: 1, max: 16_384 })), "{r:?}");
+    let message = r.err().map(|e| e.to_string()).unwrap_or_default();
+    assert_eq!(message, "image is 20000x1 px; each side must be at most 16384 px");
+    let big = vec![0u8; 4096 * 4096];
+    assert!(detect(&GrayImage { width: 4096, height: 4096, data: &big }, &k, &m, plane(), &p).unwrap().is_empty());
+    let mut blur_scratch = Vec::new();
+    let mut wide_mut = wide.clone();
+    let r = vfbench_detector::optics::gaussian_blur(&mut wide_mut, 20_000, 1, 1.0, &mut blur_scratch);
+    assert!(matches!(r, Err(DetectorError::TooLarge { .. })), "{r:?}");
     let bad = DetectorParams { min_samples: 99, ..Default::default() };
     assert!(matches!(
         detect(&GrayImage { width: W, height: H, data: &black }, &k, &m, plane(), &bad),

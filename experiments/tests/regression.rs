@@ -9,6 +9,13 @@
 //!   conditions together ≥ baseline − 0.15;
 //! - median manipulation time of each condition ≤ 1.5 × baseline + 3 s.
 //!
+//! And against numbers from outside the code, the paper's (Section VI-C): every fixture
+//! condition inserts at least 2 of its 3 trials (the paper's participants completed the task in
+//! every fixture condition; one trial of slack), and every inserted trial ends within the
+//! task's tolerance, a positional offset of at most 0.7 mm and an angular deviation of at most
+//! 2° (the tighter of the paper's 4°/2°, whose two axes it does not name, applied to the whole
+//! rotation between plug and socket).
+//!
 //! `VFBENCH_BLESS=1 cargo test --release -p vfbench-experiments --test regression` rewrites the
 //! baseline (only the value 1: any other value is a mistake, refused).
 
@@ -40,6 +47,24 @@ fn insertion_success_and_time_do_not_regress() {
     let records = run_study(&config, &out, &options, &vfbench_study::study::trial_runner(&fixtures), "regression test").unwrap();
     let _ = std::fs::remove_dir_all(&out);
     let now = summarise(&config.conditions, &records);
+    let mut report = Vec::new();
+    for (r, m) in records.iter().filter_map(|r| r.metrics.as_ref().map(|m| (r, m))) {
+        if m.success && (m.final_position_error_mm > 0.7 || m.final_angle_error_deg > 2.0) {
+            report.push(format!(
+                "{}: inserted {:.2} mm and {:.2}° off the socket, past the paper's 0.7 mm / 2°",
+                r.plan.id, m.final_position_error_mm, m.final_angle_error_deg
+            ));
+        }
+    }
+    for n in now.iter().filter(|n| n.condition != Condition::NoFixture) {
+        if n.success_rate < 2.0 / 3.0 - 1e-9 {
+            report.push(format!(
+                "{}: success rate {:.2} < 2/3 (the paper's participants all inserted)",
+                n.condition.name(),
+                n.success_rate
+            ));
+        }
+    }
     let path = root.join("results/regression/baseline.json");
     let bless = std::env::var("VFBENCH_BLESS").ok();
     assert!(bless.as_deref().is_none_or(|v| v == "1"), "VFBENCH_BLESS={bless:?}: set it to 1 to re-bless, or unset it");
@@ -51,7 +76,7 @@ fn insertion_success_and_time_do_not_regress() {
     let text = std::fs::read_to_string(&path).expect("results/regression/baseline.json");
     let baseline: Baseline = serde_json::from_str(&text).expect("a baseline of this format (re-bless it)");
     assert_eq!(baseline.config, config, "the batch changed: re-bless the baseline");
-    let mut report = Vec::new();
+    assert_eq!(baseline.conditions.len(), now.len(), "the baseline's conditions are not the batch's: re-bless it");
     let (mut fixture_now, mut fixture_base, mut fixture_n) = (0.0, 0.0, 0.0);
     for (b, n) in baseline.conditions.iter().zip(&now) {
         assert_eq!(b.condition, n.condition);

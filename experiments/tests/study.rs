@@ -206,29 +206,30 @@ fn a_released_folder_is_free_while_other_threads_start_processes() {
 #[test]
 fn a_bad_configuration_is_refused_before_any_work() {
     let runner = |_: &TrialConfig, _: &Outputs| -> anyhow::Result<vfbench_trial::TrialResult> { panic!("no trial may run") };
-    let bad = [
-        StudyConfig { participants: 0, ..Default::default() },
-        StudyConfig { conditions: vec![], ..Default::default() },
-        StudyConfig { conditions: vec![Condition::MultiModal, Condition::MultiModal], ..Default::default() },
-        {
-            let mut c = StudyConfig::default();
-            c.trial.target = 'Z';
-            c
-        },
-        {
-            let mut c = StudyConfig::default();
-            c.trial.time_limit_s = -1.0;
-            c
-        },
-        {
-            let mut c = StudyConfig::default();
-            c.trial.camera_size_px = [1280, 960];
-            c
-        },
+    // Each refused with its key, bound and unit (or what is wrong), before any file.
+    let with = |f: &dyn Fn(&mut StudyConfig)| {
+        let mut c = StudyConfig::default();
+        f(&mut c);
+        c
+    };
+    let bad: [(StudyConfig, &str); 6] = [
+        (StudyConfig { participants: 0, ..Default::default() }, "participants must be within 1..=1000, got 0"),
+        (StudyConfig { conditions: vec![], ..Default::default() }, "the study needs at least one condition"),
+        (
+            StudyConfig { conditions: vec![Condition::MultiModal, Condition::MultiModal], ..Default::default() },
+            "condition multi-modal is listed twice",
+        ),
+        (with(&|c| c.trial.target = 'Z'), "trial.target: unknown connector 'Z': the board has ['A', 'B', 'C', 'D', 'E', 'F']"),
+        (with(&|c| c.trial.time_limit_s = -1.0), "trial.time_limit_s must be within (0, 3600] s, got -1"),
+        (
+            with(&|c| c.trial.camera_size_px = [1280, 960]),
+            "trial.camera_size_px: must be within 1..=640 × 1..=480 px (the models' offscreen buffer), got 1280 × 960",
+        ),
     ];
-    for c in bad {
+    for (c, expected) in bad {
         let out = tmp("bad");
-        assert!(run_study(&c, &out, &opts(1), &runner, "test").is_err(), "{c:?}");
+        let e = format!("{:#}", run_study(&c, &out, &opts(1), &runner, "test").unwrap_err());
+        assert!(e.contains(expected), "expected {expected:?} in {e}");
         assert!(!out.join("study.json").exists(), "nothing written for {c:?}");
     }
     // A valid range, an impossible start: the plug inside the board (1 nm above it), refused by

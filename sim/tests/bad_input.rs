@@ -42,6 +42,7 @@ fn temp_scene(name: &str, xml: &str) -> TempScene {
 fn missing_file_is_reported() {
     let err = Sim::load("scenes/does_not_exist.xml").err().expect("must fail");
     assert!(matches!(err, SimError::FileNotFound(_)), "{err}");
+    assert!(err.to_string().contains("scenes/does_not_exist.xml"), "the file is named: {err}");
 }
 
 #[test]

@@ -163,14 +163,37 @@ fn every_registered_design_inserts() {
 #[test]
 fn a_missing_trajectory_fixture_is_an_error_not_another_condition() {
     let none = Fixtures::default();
-    for condition in [Condition::ProbMultiModal, Condition::MultiModal] {
-        let err = run_trial(&config(condition, 1), &none, &Outputs::default()).unwrap_err();
-        assert!(format!("{err:#}").contains("train-fixture"), "{err:#}");
+    for (condition, target) in [(Condition::ProbMultiModal, 'E'), (Condition::MultiModal, 'F')] {
+        let err = format!("{:#}", run_trial(&config(condition, 1), &none, &Outputs::default()).unwrap_err());
+        // The condition, the file it needs and the command that makes it.
+        let expected = format!(
+            "condition {} needs the trajectory fixture towards {target} (models/fixtures/trajectory_towards_{target}.gmm); run `vfbench train-fixture`",
+            condition.name()
+        );
+        assert!(err.contains(&expected), "{err}");
     }
     // The conditions without one still run.
     let mut c = config(Condition::ProbVisualServoing, 1);
     c.settings.time_limit_s = 0.5;
     assert!(run_trial(&c, &none, &Outputs::default()).is_ok());
+}
+
+/// A trajectory fixture file that is there but cannot be read as one is an error naming the file
+/// and the line, never a trial run without it.
+#[test]
+fn an_unreadable_trajectory_fixture_names_the_file_and_the_line() {
+    let dir = std::env::temp_dir().join(format!("vfbench-unreadable-gmm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("trajectory_towards_E.gmm");
+    std::fs::write(&path, "0.5 0.1 0.2\n").unwrap();
+    let err = vfbench_trial::demos::load_fixtures_from(&dir).err().map(|e| format!("{e:#}")).expect("an error");
+    assert!(err.contains(&format!("parsing {}", path.display())), "{err}");
+    assert!(err.contains("line 1: expected 58 numbers"), "{err}");
+    // Bytes that are not text: the reading is refused with the file's name.
+    std::fs::write(&path, [0xff_u8, 0xfe, 0x00]).unwrap();
+    let err = vfbench_trial::demos::load_fixtures_from(&dir).err().map(|e| format!("{e:#}")).expect("an error");
+    assert!(err.contains(&format!("reading {}", path.display())), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// What is observed of a trial does not change it: the same metrics with the forces and the
