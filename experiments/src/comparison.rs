@@ -13,7 +13,7 @@ use serde::Serialize;
 
 use crate::flexibility;
 use crate::sensitivity::{Measure, PopulationResult};
-use vfbench_report::report::fmt;
+use vfbench_report::report::{fmt, fmt_ci_mc};
 use vfbench_study::study::StudyConfig;
 use vfbench_trial::condition::Condition;
 
@@ -81,10 +81,13 @@ pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
         "Command: `{command}` ({:.1} min of wall time in this pass; trials already held by the reused folders are taken \
          from them). The study: the default design (15 participants × 3 trials) over every registered fixture design, \
          counterbalanced by a Williams design, then the no-fixture floor; study folder `{}` at revision `{}`. \
-         Intervals: 95 % percentile bootstrap over participants.\n",
+         Intervals: 95 % percentile bootstrap over participants ({} resamples), each followed by the Monte-Carlo \
+         error of its bounds (their SD over {} other resampling seeds).\n",
         wall_s / 60.0,
         c.study.folder,
-        c.study.git_revision
+        c.study.git_revision,
+        crate::sensitivity::RESAMPLES,
+        crate::sensitivity::MC_REPEATS,
     );
     table_i_md(&mut s, c);
     let p = |v: Option<f64>| v.map(|p| format!("{p:.3}")).unwrap_or_else(|| "–".into());
@@ -108,8 +111,7 @@ fn table_i_md(s: &mut String, c: &Comparison) {
     );
     for row in &c.study.summary {
         let e = c.study.estimates.iter().find(|e| e.condition == row.condition);
-        let ci =
-            |v: Option<(f64, f64, f64)>, d: usize| v.map(|(_, lo, hi)| format!("[{}, {}]", fmt(lo, d), fmt(hi, d))).unwrap_or_default();
+        let ci = |v: Option<((f64, f64, f64), f64)>, d: usize| v.map(|((_, lo, hi), mc)| fmt_ci_mc(lo, hi, mc, d)).unwrap_or_default();
         let _ = writeln!(
             s,
             "| {} | {} | {}/{} | {} | {} ({}) | {} | {} | {} | {} |",
@@ -117,10 +119,10 @@ fn table_i_md(s: &mut String, c: &Comparison) {
             mechanism(row.condition),
             row.inserted,
             row.trials,
-            ci(e.map(|e| e.success), 2),
+            ci(e.map(|e| (e.success, e.success_mc_error)), 2),
             fmt(row.time_mean_s, 1),
             fmt(row.time_sd_s, 1),
-            ci(e.map(|e| e.time_s), 1),
+            ci(e.map(|e| (e.time_s, e.time_mc_error_s)), 1),
             fmt(row.effort_mean_n_s, 1),
             fmt(row.jams_per_trial, 2),
             fmt(row.peak_contact_median_n, 1),
@@ -175,15 +177,13 @@ fn flexibility_md(s: &mut String, c: &Comparison) {
     for r in &c.flexibility {
         let _ = writeln!(
             s,
-            "| {} | {}/{} | [{}, {}] | {} | [{}, {}] | {} | {} |",
+            "| {} | {}/{} | {} | {} | {} | {} | {} |",
             r.condition.name(),
             r.inserted,
             r.trials,
-            fmt(r.success_ci.0, 2),
-            fmt(r.success_ci.1, 2),
+            fmt_ci_mc(r.success_ci.0, r.success_ci.1, r.success_ci_mc_error, 2),
             fmt(r.time_after_switch_mean_s, 1),
-            fmt(r.time_after_switch_ci_s.0, 1),
-            fmt(r.time_after_switch_ci_s.1, 1),
+            fmt_ci_mc(r.time_after_switch_ci_s.0, r.time_after_switch_ci_s.1, r.time_after_switch_ci_mc_error_s, 1),
             r.by_target_cell(),
             r.failures_cell()
         );

@@ -21,8 +21,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use vfbench_report::report::fmt;
-use vfbench_report::stats::{cluster_interval, mean, median};
+use vfbench_report::report::{fmt, fmt_ci_mc};
+use vfbench_report::stats::{cluster_interval_with_mc_error, mean, median};
 use vfbench_study::study::{StudyConfig, TrialColumns, TrialRecord, TABLE_I};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::config::{CouplingFeedback, SwitchTrigger};
@@ -177,11 +177,15 @@ pub struct Row {
     pub success_rate: f64,
     /// The success rate's 95 % participant-bootstrap interval.
     pub success_ci: (f64, f64),
+    /// The Monte-Carlo error of that interval's bounds (their SD over other resampling seeds).
+    pub success_ci_mc_error: f64,
     /// From the switch to insertion (s), over the inserted trials: mean with its interval,
     /// median.
     pub time_after_switch_mean_s: f64,
     /// … the time's interval (s).
     pub time_after_switch_ci_s: (f64, f64),
+    /// The Monte-Carlo error of the time's interval bounds (s).
+    pub time_after_switch_ci_mc_error_s: f64,
     /// The median time after the switch (s).
     pub time_after_switch_median_s: f64,
     /// Jams per trial.
@@ -219,6 +223,8 @@ fn time_after_switch(trials: &[&Metrics]) -> Vec<f64> {
 pub const RESAMPLES: usize = 2000;
 /// The bootstrap's seed.
 pub const BOOTSTRAP_SEED: u64 = 1;
+/// Other resampling seeds over which each interval's Monte-Carlo error is taken.
+pub const MC_REPEATS: usize = crate::sensitivity::MC_REPEATS;
 
 /// The rows of one variant from its targets' records.
 pub fn analyse(variant: Variant, participants: usize, by_target: &[(char, Vec<TrialRecord>)]) -> Vec<Row> {
@@ -253,15 +259,21 @@ pub fn analyse(variant: Variant, participants: usize, by_target: &[(char, Vec<Tr
             }
             let all: Vec<&Metrics> = clusters.iter().flatten().collect();
             let times = time_after_switch(&all);
+            let (success_low, success_high, success_mc) =
+                cluster_interval_with_mc_error(&clusters, success_rate, RESAMPLES, BOOTSTRAP_SEED, MC_REPEATS);
+            let time_of = |pick: &[&Metrics]| mean(&time_after_switch(pick));
+            let (time_low, time_high, time_mc) = cluster_interval_with_mc_error(&clusters, time_of, RESAMPLES, BOOTSTRAP_SEED, MC_REPEATS);
             Row {
                 variant,
                 condition,
                 trials,
                 inserted: all.iter().filter(|m| m.success).count(),
                 success_rate: success_rate(&all),
-                success_ci: cluster_interval(&clusters, success_rate, RESAMPLES, BOOTSTRAP_SEED),
+                success_ci: (success_low, success_high),
+                success_ci_mc_error: success_mc,
                 time_after_switch_mean_s: mean(&times),
-                time_after_switch_ci_s: cluster_interval(&clusters, |pick| mean(&time_after_switch(pick)), RESAMPLES, BOOTSTRAP_SEED),
+                time_after_switch_ci_s: (time_low, time_high),
+                time_after_switch_ci_mc_error_s: time_mc,
                 time_after_switch_median_s: median(&times),
                 jams_per_trial: mean(&all.iter().map(|m| m.jams as f64).collect::<Vec<f64>>()),
                 inserted_by_target,
@@ -339,7 +351,8 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
         "Command: `{command}` — revision `{revision}` — {:.1} min of wall time in this pass (targets already run are \
          read, not rerun). {} participants set out for {} and, once above it and aligning, switch to {} (one trial \
          per target and condition); success is insertion into the new target within 90 s of the trial's start. \
-         Intervals: 95 % percentile bootstrap over participants ({RESAMPLES} resamples). Settings: *study* = gating \
+         Intervals: 95 % percentile bootstrap over participants ({RESAMPLES} resamples), each followed by the \
+         Monte-Carlo error of its bounds (their SD over {MC_REPEATS} other resampling seeds). Settings: *study* = gating \
          length 10 mm and the hand feels the coupling force; *literal* = the paper's gating length 60 mm and (2) \
          read literally (the fixture inside w_ee,remote). Without a fixture both variants are the same trial; it \
          runs once, under *study*.\n",
@@ -368,16 +381,14 @@ pub fn markdown(design: &Design, rows: &[Row], command: &str, revision: &str, wa
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {}/{} | [{}, {}] | {} | [{}, {}] | {} | {} | {} | {} |",
+            "| {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} |",
             r.variant.name(),
             r.condition.name(),
             r.inserted,
             r.trials,
-            fmt(r.success_ci.0, 2),
-            fmt(r.success_ci.1, 2),
+            fmt_ci_mc(r.success_ci.0, r.success_ci.1, r.success_ci_mc_error, 2),
             fmt(r.time_after_switch_mean_s, 1),
-            fmt(r.time_after_switch_ci_s.0, 1),
-            fmt(r.time_after_switch_ci_s.1, 1),
+            fmt_ci_mc(r.time_after_switch_ci_s.0, r.time_after_switch_ci_s.1, r.time_after_switch_ci_mc_error_s, 1),
             fmt(r.time_after_switch_median_s, 1),
             fmt(r.jams_per_trial, 2),
             r.by_target_cell(),

@@ -15,7 +15,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use vfbench_report::report::{fmt, infer, summarise, ConditionSummary};
-use vfbench_report::stats::{cluster_interval, interval_mc_error, mean};
+use vfbench_report::stats::{cluster_interval, cluster_interval_with_mc_error, interval_mc_error, mean};
 use vfbench_study::study::{StudyConfig, TrialRecord};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::metrics::Metrics;
@@ -137,8 +137,12 @@ pub struct ConditionEstimate {
     pub condition: Condition,
     /// (estimate, 95 % interval low, high).
     pub time_s: (f64, f64, f64),
+    /// The Monte-Carlo error of the time's interval bounds (s).
+    pub time_mc_error_s: f64,
     /// Inserted fraction: (estimate, low, high).
     pub success: (f64, f64, f64),
+    /// The Monte-Carlo error of the inserted fraction's interval bounds.
+    pub success_mc_error: f64,
 }
 
 /// One population's study, analysed.
@@ -198,12 +202,16 @@ pub fn analyse(population: &str, folder: &str, git_revision: &str, config: &Stud
     };
     let all: Vec<&(Condition, Metrics)> = clusters.iter().flatten().collect();
     let estimate = |c: Condition, measure: Measure| {
-        let (lo, hi) = cluster_interval(&clusters, |pick| of(pick, c, measure), RESAMPLES, BOOTSTRAP_SEED);
-        (of(&all, c, measure), lo, hi)
+        let (lo, hi, mc) = cluster_interval_with_mc_error(&clusters, |pick| of(pick, c, measure), RESAMPLES, BOOTSTRAP_SEED, MC_REPEATS);
+        ((of(&all, c, measure), lo, hi), mc)
     };
     let estimates = conditions
         .iter()
-        .map(|&c| ConditionEstimate { condition: c, time_s: estimate(c, Measure::Time), success: estimate(c, Measure::Success) })
+        .map(|&c| {
+            let (time_s, time_mc_error_s) = estimate(c, Measure::Time);
+            let (success, success_mc_error) = estimate(c, Measure::Success);
+            ConditionEstimate { condition: c, time_s, time_mc_error_s, success, success_mc_error }
+        })
         .collect();
     let mut differences = Vec::new();
     for (i, &a) in conditions.iter().enumerate() {

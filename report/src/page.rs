@@ -25,6 +25,12 @@ pub fn fmt_interval((estimate, low, high): (f64, f64, f64), decimals: usize) -> 
     format!("{} [{}, {}]", fmt(estimate, decimals), fmt(low, decimals), fmt(high, decimals))
 }
 
+/// "[low, high] ±e": an interval with the Monte-Carlo error of its bounds, the error to one
+/// decimal more than the bounds.
+pub fn fmt_ci_mc(low: f64, high: f64, mc_error: f64, decimals: usize) -> String {
+    format!("[{}, {}] ±{}", fmt(low, decimals), fmt(high, decimals), fmt(mc_error, decimals + 1))
+}
+
 fn p_text(p: f64) -> String {
     if !p.is_finite() {
         "–".into()

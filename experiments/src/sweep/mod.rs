@@ -26,7 +26,7 @@ use grid::value_text;
 pub use grid::{set, Vary};
 
 use crate::sensitivity::Measure;
-use vfbench_report::stats::cluster_interval;
+use vfbench_report::stats::cluster_interval_with_mc_error;
 use vfbench_study::study::{StudyConfig, TrialColumns, TrialRecord};
 use vfbench_trial::condition::Condition;
 use vfbench_trial::metrics::Metrics;
@@ -123,6 +123,9 @@ pub struct PointRow {
     pub effort_n_s: (f64, f64, f64),
     /// Jams per trial: (estimate, low, high).
     pub jams: (f64, f64, f64),
+    /// The Monte-Carlo error of each interval's bounds (their SD over other resampling seeds),
+    /// in the measures' order: success, time (s), effort (N·s), jams.
+    pub ci_mc_errors: [f64; 4],
 }
 
 /// The rows of one point's records.
@@ -142,19 +145,22 @@ pub fn analyse(point: &Point, records: &[TrialRecord]) -> Vec<PointRow> {
         .into_iter()
         .map(|c| {
             let est = |m: Measure| {
-                let (lo, hi) =
-                    cluster_interval(&clusters, |pick| of(pick, c, m), crate::sensitivity::RESAMPLES, crate::sensitivity::BOOTSTRAP_SEED);
-                (of(&all, c, m), lo, hi)
+                use crate::sensitivity::{BOOTSTRAP_SEED, MC_REPEATS, RESAMPLES};
+                let (lo, hi, mc) = cluster_interval_with_mc_error(&clusters, |pick| of(pick, c, m), RESAMPLES, BOOTSTRAP_SEED, MC_REPEATS);
+                ((of(&all, c, m), lo, hi), mc)
             };
+            let [(success, success_mc), (time_s, time_mc), (effort_n_s, effort_mc), (jams, jams_mc)] =
+                [Measure::Success, Measure::Time, Measure::Effort, Measure::Jams].map(est);
             PointRow {
                 point: point.name.clone(),
                 values: point.values.clone(),
                 condition: c,
                 trials: all.iter().filter(|(k, _)| *k == c).count(),
-                success: est(Measure::Success),
-                time_s: est(Measure::Time),
-                effort_n_s: est(Measure::Effort),
-                jams: est(Measure::Jams),
+                success,
+                time_s,
+                effort_n_s,
+                jams,
+                ci_mc_errors: [success_mc, time_mc, effort_mc, jams_mc],
             }
         })
         .collect()
@@ -168,29 +174,35 @@ pub fn markdown(varies: &[Vary], rows: &[PointRow], command: &str, wall_s: f64) 
         s,
         "Command: `{command}` ({:.1} min of wall time in this pass; points already run are read, not rerun). Varied: {}. \
          Every point is a study with the base's seed (the same participants at every point); intervals are 95 % \
-         percentile bootstrap intervals over participants.\n",
+         percentile bootstrap intervals over participants ({} resamples), each followed by the Monte-Carlo error of \
+         its bounds (their SD over {} other resampling seeds).\n",
         wall_s / 60.0,
         varies
             .iter()
             .map(|v| format!("`{}` ∈ {{{}}}", v.path, v.values.iter().map(value_text).collect::<Vec<_>>().join(", ")))
             .collect::<Vec<_>>()
-            .join(", ")
+            .join(", "),
+        crate::sensitivity::RESAMPLES,
+        crate::sensitivity::MC_REPEATS,
     );
     let _ = writeln!(
         s,
         "| point | condition | inserted fraction [CI] | time s [CI] | effort N·s [CI] | jams / trial [CI] |\n|---|---|---:|---:|---:|---:|"
     );
-    let cell = vfbench_report::report::fmt_interval;
+    let cell = |(estimate, low, high): (f64, f64, f64), mc: f64, d: usize| {
+        format!("{} {}", vfbench_report::report::fmt(estimate, d), vfbench_report::report::fmt_ci_mc(low, high, mc, d))
+    };
     for r in rows {
+        let [success_mc, time_mc, effort_mc, jams_mc] = r.ci_mc_errors;
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} |",
             r.point,
             r.condition.name(),
-            cell(r.success, 2),
-            cell(r.time_s, 1),
-            cell(r.effort_n_s, 1),
-            cell(r.jams, 2)
+            cell(r.success, success_mc, 2),
+            cell(r.time_s, time_mc, 1),
+            cell(r.effort_n_s, effort_mc, 1),
+            cell(r.jams, jams_mc, 2)
         );
     }
     s
@@ -330,15 +342,15 @@ pub fn write_points_csv(path: &Path, rows: &[PointRow]) -> Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["point".to_string(), "condition".into(), "trials".into()];
     for m in ["success", "time_s", "effort_n_s", "jams"] {
-        for part in ["", "_ci_low", "_ci_high"] {
+        for part in ["", "_ci_low", "_ci_high", "_ci_mc"] {
             header.push(format!("{m}{part}"));
         }
     }
     w.write_record(&header)?;
     for r in rows {
         let mut cells = vec![r.point.clone(), r.condition.name().to_string(), r.trials.to_string()];
-        for (e, lo, hi) in [r.success, r.time_s, r.effort_n_s, r.jams] {
-            cells.extend([e, lo, hi].iter().map(|v| if v.is_finite() { format!("{v:.4}") } else { String::new() }));
+        for ((e, lo, hi), mc) in [r.success, r.time_s, r.effort_n_s, r.jams].into_iter().zip(r.ci_mc_errors) {
+            cells.extend([e, lo, hi, mc].iter().map(|v| if v.is_finite() { format!("{v:.4}") } else { String::new() }));
         }
         w.write_record(&cells)?;
     }
@@ -496,6 +508,7 @@ mod tests {
             time_s: (0.0, 0.0, 0.0),
             effort_n_s: (0.0, 0.0, 0.0),
             jams: (0.0, 0.0, 0.0),
+            ci_mc_errors: [0.0; 4],
         };
         let (a, b) = (Condition::ProbMultiModal, Condition::MultiModal);
         let mut rows = Vec::new();

@@ -8,6 +8,7 @@
 //! | resample b | the trials of participants i₁ … i_n, i_k ~ U{1 … n} | [`cluster_draws`] |
 //! | 95 % interval | the 2.5 % and 97.5 % quantiles of θ*₁ … θ*_B | [`percentile_interval`] |
 //! | Monte-Carlo error of the bounds | max over the two bounds of their SD over R other seeds | [`interval_mc_error`] |
+//! | both at once | the interval and that error | [`cluster_interval_with_mc_error`] |
 
 use rand::{Rng, SeedableRng};
 
@@ -62,6 +63,19 @@ pub fn interval_mc_error<T>(clusters: &[Vec<T>], statistic: impl Fn(&[&T]) -> f6
         |v: Vec<f64>| if v.len() < 2 || v.iter().any(|x| !x.is_finite()) { f64::NAN } else { crate::stats::sample_variance(&v).sqrt() };
     let (low, high): (Vec<f64>, Vec<f64>) = bounds.into_iter().unzip();
     sd(low).max(sd(high))
+}
+
+/// [`cluster_interval`] and its [`interval_mc_error`] over `repeats` other seeds:
+/// (low, high, Monte-Carlo error of the bounds).
+pub fn cluster_interval_with_mc_error<T>(
+    clusters: &[Vec<T>],
+    statistic: impl Fn(&[&T]) -> f64,
+    resamples: usize,
+    seed: u64,
+    repeats: usize,
+) -> (f64, f64, f64) {
+    let (low, high) = cluster_interval(clusters, &statistic, resamples, seed);
+    (low, high, interval_mc_error(clusters, &statistic, resamples, seed, repeats))
 }
 
 #[cfg(test)]

@@ -30,7 +30,7 @@ pub mod proportion;
 pub mod rank_tests;
 
 pub use anova::{gg_epsilon, rm_anova_two_way, AnovaRow};
-pub use bootstrap::{cluster_draws, cluster_interval, interval_mc_error, percentile_interval};
+pub use bootstrap::{cluster_draws, cluster_interval, cluster_interval_with_mc_error, interval_mc_error, percentile_interval};
 pub use descriptive::{mean, median, sample_variance};
 pub use distributions::{chi2_sf, f_sf, normal_sf};
 pub use rank_tests::{bonferroni, friedman, ranks, wilcoxon, TestResult};
