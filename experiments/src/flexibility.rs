@@ -436,8 +436,7 @@ pub fn run(
 /// Writes OUT/flexibility.{md,json,csv,png}; returns the markdown.
 pub fn write_outputs(out: &Path, design: &Design, run: &Run, command: &str, wall_s: f64) -> anyhow::Result<String> {
     let md = markdown(design, &run.rows, command, &run.revision, wall_s);
-    let json =
-        serde_json::json!({ "command": command, "revision": run.revision, "wall_time_s": wall_s, "design": design, "rows": run.rows });
+    let json = serde_json::json!({ "command": command, "provenance": vfbench_study::provenance::Provenance::collect(), "revision": run.revision, "wall_time_s": wall_s, "design": design, "rows": run.rows });
     vfbench_trial::files::write_whole(&out.join("flexibility.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     vfbench_trial::files::write_whole(&out.join("flexibility.md"), &md)?;
     write_trials_csv(&out.join("flexibility.csv"), &run.records)?;

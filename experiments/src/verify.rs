@@ -83,6 +83,7 @@ pub fn verify(root: &Path, base: &Path) -> Result<Vec<Finding>> {
             });
         }
     }
+    unverifiable.extend(check_product_provenance(root, base, &excepted, &mut findings)?);
     for listed in excepted.difference(&unverifiable) {
         findings.push(Finding {
             file: root.join(EXCEPTIONS_FILE).strip_prefix(base).unwrap_or(&root.join(EXCEPTIONS_FILE)).display().to_string(),
@@ -141,6 +142,42 @@ fn check_product_pages(root: &Path, base: &Path, scratch: &Path, findings: &mut 
         }
     }
     Ok(())
+}
+
+/// A product page whose JSON names the pass that wrote it (its `provenance`) must come from a
+/// clean tree and a clean binary, unless the exceptions list its folder with why. Pages written
+/// before the pass was kept name none; their studies' records still name their runs.
+/// Returns the folders of such pages.
+fn check_product_provenance(
+    root: &Path,
+    base: &Path,
+    excepted: &BTreeSet<String>,
+    findings: &mut Vec<Finding>,
+) -> Result<BTreeSet<String>> {
+    let mut dirty = BTreeSet::new();
+    for page in crate::passes::files_named(root, &PRODUCT_PAGES)? {
+        let Some(provenance) = read_json(&page)?.get("provenance").cloned() else { continue };
+        let dirty_tree = provenance.get("git_dirty").and_then(|d| d.as_bool()).unwrap_or(false);
+        let binary = provenance.get("binary_revision").and_then(|b| b.as_str()).unwrap_or("");
+        if !dirty_tree && !binary.ends_with("dirty") {
+            continue;
+        }
+        let folder = page.parent().unwrap_or(&page);
+        let folder_name = folder.strip_prefix(base).unwrap_or(folder).display().to_string();
+        dirty.insert(folder_name.clone());
+        if excepted.contains(&folder_name) {
+            continue;
+        }
+        findings.push(Finding {
+            file: page.strip_prefix(base).unwrap_or(&page).display().to_string(),
+            check: "provenance",
+            what: format!(
+                "written from {} (binary `{binary}`), and {EXCEPTIONS_FILE} does not list `{folder_name}` with why",
+                if dirty_tree { "a dirty tree" } else { "a dirty binary" }
+            ),
+        });
+    }
+    Ok(dirty)
 }
 
 /// The product pages' JSON files, each written beside its page (the page's name with .md).

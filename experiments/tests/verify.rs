@@ -148,6 +148,14 @@ fn an_edited_product_page_or_record_is_named() {
         "\ntrial.camera_latency_s=0.033,prob-visual-servoing,4,",
     );
     assert!(sweep(&verify(&root, &base).unwrap()));
+    // A product page written from a dirty tree (its JSON names the pass that wrote it) is named,
+    // until the exceptions list its folder with why.
+    let json = root.join("flexibility/flexibility.json");
+    edit(&json, "\"git_dirty\": false", "\"git_dirty\": true");
+    let dirty = |found: &[Finding]| found.iter().any(|f| f.file == "results/flexibility/flexibility.json" && f.check == "provenance");
+    assert!(dirty(&verify(&root, &base).unwrap()));
+    std::fs::write(root.join(EXCEPTIONS_FILE), "| folder | why |\n|---|---|\n| `results/flexibility` | a test |\n").unwrap();
+    assert!(!dirty(&verify(&root, &base).unwrap()));
     let _ = std::fs::remove_dir_all(&base);
 }
 

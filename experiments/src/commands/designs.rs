@@ -56,7 +56,8 @@ pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
     let wall_s = batch.wall_s();
     let md = markdown(&comparison, &batch.command, wall_s);
     vfbench_trial::files::write_whole(&out.join("designs.md"), &md)?;
-    let json = serde_json::json!({ "command": batch.command, "wall_time_s": wall_s, "comparison": comparison });
+    let provenance = vfbench_study::provenance::Provenance::collect();
+    let json = serde_json::json!({ "command": batch.command, "provenance": provenance, "wall_time_s": wall_s, "comparison": comparison });
     vfbench_trial::files::write_whole(&out.join("designs.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     Ok(format!("{md}\nwrote {}/designs.{{md,json}} ({:.1} min)\n", out.display(), wall_s / 60.0))
 }

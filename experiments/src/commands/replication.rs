@@ -29,6 +29,7 @@ pub fn execute(out: &Path, studies: &[PathBuf], command: &str) -> Result<String>
     let json_path = out.join("replication.json");
     let json = serde_json::json!({
         "command": command,
+        "provenance": vfbench_study::provenance::Provenance::collect(),
         "git_revision": provenance.git_revision,
         "git_dirty": provenance.git_dirty,
         "binary_revision": provenance.binary_revision,

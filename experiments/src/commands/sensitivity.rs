@@ -40,6 +40,7 @@ pub fn execute(batch: &Batch, out: &Path, base: &StudyConfig, populations: &[Str
     let json = serde_json::json!({
         "command": batch.command,
         "provenance": vfbench_study::provenance::Provenance::collect(),
+        "provenance": vfbench_study::provenance::Provenance::collect(),
         "wall_time_s": wall_s,
         "populations": results,
         "consistency": consistency(&results),

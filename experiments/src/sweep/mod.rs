@@ -300,7 +300,8 @@ pub fn run(
 ) -> Result<Vec<(Point, Vec<TrialRecord>)>> {
     let grid = points(base, varies)?;
     vfbench_trial::files::create_dir_all(out)?;
-    let definition = serde_json::json!({ "command": command, "base": base, "varies": varies, "points": grid });
+    let provenance = vfbench_study::provenance::Provenance::collect();
+    let definition = serde_json::json!({ "command": command, "provenance": provenance, "base": base, "varies": varies, "points": grid });
     vfbench_trial::files::write_whole(&out.join("sweep.json"), serde_json::to_string_pretty(&definition)? + "\n")?;
     let mut done = Vec::with_capacity(grid.len());
     for (i, point) in grid.into_iter().enumerate() {
