@@ -18,6 +18,7 @@
 //! | every calibration's evaluations are what their folders' studies give, and `calibration.md` is what the fit gives | `derived` |
 //! | every tuning's search replayed on its evaluations' records (the same proposals, objectives, best), `history.csv` byte for byte and `tune.md` from them and the held-out studies | `derived` |
 //!
+//! | a product page whose JSON names the pass that wrote it (`provenance`) came from a clean tree and binary, or its folder is listed with why in ROOT/provenance-exceptions.md | `provenance` |
 //! | ROOT/passes.md, where there is one, is what `vfbench passes ROOT` gives | `derived` |
 //! | every `track_oc.md`'s tables are what its seeded streams give again | `derived` |
 //! | every figure a README.md quotes as a link to its source (`[41/45](summary.csv "= P2/inserted")`, [`crate::quoted`]) is what that source gives, to the decimals shown | `quoted` |
