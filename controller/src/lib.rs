@@ -14,6 +14,7 @@
 //! | trajectory fixture: D samples, two nearest, interpolation (V-A) | [`trajectory`] |
 //! | fixture wrench (3), PoE (15)–(16), bound | [`fixture`], [`poe`] |
 //! | teleoperation (1)–(2), τ = Jᵀw | [`teleop`] |
+//! | (1)–(2) over a delayed, lossy link; time-domain passivity | [`link`] |
 //! | the Multi-Modal baseline of ref. [3] | [`baseline`] |
 //! | input checks: covariances, rotations, their tolerances | [`check`], [`tolerance`] |
 //!
@@ -37,6 +38,7 @@ pub mod error;
 pub mod fixture;
 pub mod gaussian;
 pub mod gmm;
+pub mod link;
 pub mod manifold;
 pub mod mixture;
 pub mod moe;

@@ -1,0 +1,187 @@
+//! The coupling (1)–(2) split across the link: the position-computed force architecture with the
+//! input device's pose and twist sent up to the remote robot, which computes the coupling force
+//! there, and that force sent down to the input device (the two-channel position–force
+//! architecture; with an ideal link it is [`crate::teleop::couple`] exactly).
+//!
+//! | side | receives | computes | sends |
+//! |---|---|---|---|
+//! | remote | the input's pose and twist, sent at t − d↑ | α(K Δx + D Δẋ) (1) against the received pose, the passivity controller on it, w_VF added | that force (the part (2) feeds back), its port's energy in |
+//! | input | the remote's force, sent at t − d↓ | −α Ad_ir of it (2), the passivity controller on it | its pose, twist and its port's energy in |
+//!
+//! [`LinkCoupling`] chooses what keeps the delayed loop stable: nothing ([`LinkCoupling::Plain`],
+//! the unstable baseline) or the time delay power network ([`LinkCoupling::Tdpa`],
+//! `passivity.rs`). Before the first packet arrives a side applies no coupling force.
+
+use nalgebra::Vector6;
+
+use super::channel::{Channel, ChannelCounts, ChannelParams};
+use super::passivity::{PassivityController, PortEnergy};
+use crate::error::ControllerError;
+use crate::manifold::Pose;
+use crate::teleop::{displacement, CouplingWrenches, Feedback, FrameMap, TeleopParams};
+
+/// What keeps the delayed coupling stable (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LinkCoupling {
+    /// The coupling as it is, over the delayed link.
+    Plain,
+    /// Time-domain passivity: an observer and a controller at both ports.
+    Tdpa(PassivityController),
+}
+
+/// Input → remote.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Uplink {
+    /// The input device's end-effector pose (input world).
+    pub x_in: Pose,
+    /// Its twist (input world).
+    pub v_in: Vector6<f64>,
+    /// The energy that has entered the network at the input port (J).
+    pub energy_in_j: f64,
+}
+
+/// Remote → input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Downlink {
+    /// The wrench (2) feeds back, remote world: the coupling force, or with
+    /// [`Feedback::RemoteWrench`] the remote's whole wrench.
+    pub fed_back: Vector6<f64>,
+    /// The remote end effector's pose (remote world), for the operator's delayed view.
+    pub x_ee: Pose,
+    /// The energy that has entered the network at the remote port (J).
+    pub energy_in_j: f64,
+}
+
+/// Counts and sums over a trial.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct LinkTally {
+    /// The remote port's energy.
+    pub remote_port: PortEnergy,
+    /// The input port's energy.
+    pub input_port: PortEnergy,
+    /// Ticks in which a passivity controller acted (both ports).
+    pub controller_activations: u64,
+    /// The energy the controllers dissipated (J).
+    pub dissipated_j: f64,
+    /// min over the trial of the network's energy, E_in(remote) + E_in(input) − E_out(remote) −
+    /// E_out(input) (J): a passive network never goes below zero.
+    pub min_network_energy_j: f64,
+}
+
+/// Both directions of the link and the coupling's state at each end.
+#[derive(Debug, Clone)]
+pub struct BilateralLink {
+    up: Channel<Uplink>,
+    down: Channel<Downlink>,
+    coupling: LinkCoupling,
+    tally: LinkTally,
+}
+
+impl BilateralLink {
+    /// Two channels (up and down, each seeded from `seed`) and the coupling.
+    pub fn new(up: ChannelParams, down: ChannelParams, coupling: LinkCoupling, seed: u64) -> Result<BilateralLink, ControllerError> {
+        Ok(BilateralLink {
+            up: Channel::new(up, seed ^ 0x5550_4C49_4E4B)?,
+            down: Channel::new(down, seed ^ 0x444F_574E)?,
+            coupling,
+            tally: LinkTally::default(),
+        })
+    }
+
+    /// The input side sends its state (called first in a tick).
+    pub fn send_up(&mut self, t_s: f64, x_in: &Pose, v_in: &Vector6<f64>) {
+        let energy_in_j = self.tally.input_port.in_j;
+        self.up.send(t_s, Uplink { x_in: *x_in, v_in: *v_in, energy_in_j });
+    }
+
+    /// The remote side: the newest input state received, the coupling (1) against it, the
+    /// passivity controller, w_VF added, and the fed-back wrench sent down. Returns the remote's
+    /// wrench and the coupling part.
+    #[allow(clippy::too_many_arguments)]
+    pub fn remote_side(
+        &mut self,
+        t_s: f64,
+        dt_s: f64,
+        params: &TeleopParams,
+        frames: &FrameMap,
+        x_ee: &Pose,
+        v_ee: &Vector6<f64>,
+        w_vf: &Vector6<f64>,
+    ) -> Result<(Vector6<f64>, Vector6<f64>), ControllerError> {
+        let received = self.up.receive(t_s).copied();
+        let mut coupling = Vector6::zeros();
+        if let Some(p) = received {
+            let m = p.payload;
+            let target = frames.input_pose_in_remote(&m.x_in);
+            let dx = displacement(x_ee, &target);
+            let dxd = frames.input_to_remote(&m.v_in) - v_ee;
+            coupling = params.alpha * (params.stiffness.component_mul(&dx) + params.damping.component_mul(&dxd));
+        }
+        let allowed = received.map_or(0.0, |p| p.payload.energy_in_j);
+        coupling = self.port(true, allowed, &coupling, v_ee, dt_s);
+        if coupling.iter().any(|v| !v.is_finite()) {
+            return Err(ControllerError::NonFinite("link coupling"));
+        }
+        let remote = coupling + w_vf;
+        let fed_back = match params.feedback {
+            Feedback::Coupling => coupling,
+            Feedback::RemoteWrench => remote,
+        };
+        let energy_in_j = self.tally.remote_port.in_j;
+        self.down.send(t_s, Downlink { fed_back, x_ee: *x_ee, energy_in_j });
+        Ok((remote, coupling))
+    }
+
+    /// The input side: the newest remote force received, (2), and the passivity controller.
+    /// Returns the input device's wrench and the remote pose the operator's views show.
+    pub fn input_side(
+        &mut self,
+        t_s: f64,
+        dt_s: f64,
+        params: &TeleopParams,
+        frames: &FrameMap,
+        v_in: &Vector6<f64>,
+    ) -> (Vector6<f64>, Option<Pose>) {
+        let received = self.down.receive(t_s).copied();
+        let input = received.map_or(Vector6::zeros(), |p| -params.alpha * frames.remote_to_input(&p.payload.fed_back));
+        let allowed = received.map_or(0.0, |p| p.payload.energy_in_j);
+        let input = self.port(false, allowed, &input, v_in, dt_s);
+        let network = self.tally.remote_port.net_in_j() + self.tally.input_port.net_in_j();
+        self.tally.min_network_energy_j = self.tally.min_network_energy_j.min(network);
+        (input, received.map(|p| p.payload.x_ee))
+    }
+
+    /// One port: books it, and with TDPA enforces E_out,here ≤ `allowed_out_j`.
+    fn port(&mut self, remote: bool, allowed_out_j: f64, force: &Vector6<f64>, velocity: &Vector6<f64>, dt_s: f64) -> Vector6<f64> {
+        let energy = if remote { &mut self.tally.remote_port } else { &mut self.tally.input_port };
+        match self.coupling {
+            LinkCoupling::Plain => {
+                energy.book(PortEnergy::power_out_w(force, velocity), dt_s);
+                *force
+            }
+            LinkCoupling::Tdpa(pc) => {
+                let (corrected, done) = pc.enforce(energy, allowed_out_j, force, velocity, dt_s);
+                if done.dissipated_j > 0.0 {
+                    self.tally.controller_activations += 1;
+                    self.tally.dissipated_j += done.dissipated_j;
+                }
+                corrected
+            }
+        }
+    }
+
+    /// The wrenches of one tick as [`crate::teleop::couple`] returns them.
+    pub fn wrenches(remote: Vector6<f64>, input: Vector6<f64>, coupling: Vector6<f64>) -> CouplingWrenches {
+        CouplingWrenches { remote, input, coupling }
+    }
+
+    /// The energies and counts so far.
+    pub fn tally(&self) -> &LinkTally {
+        &self.tally
+    }
+
+    /// Packets sent, lost and stale: (up, down).
+    pub fn counts(&self) -> (ChannelCounts, ChannelCounts) {
+        (self.up.counts(), self.down.counts())
+    }
+}
