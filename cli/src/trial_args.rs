@@ -17,7 +17,7 @@ pub struct TrialArgs {
     #[arg(long, requires = "id", conflicts_with_all = [
         "condition", "seed", "lens_covered", "switch_to", "switch_at_s", "time_limit_s", "fitts_b_s_per_bit",
         "participant_seed", "population", "switch_on_arrival", "operator_perception", "operator_motor",
-        "start_spread_m", "trajectory_fixture_set"
+        "start_spread_m", "trajectory_fixture_set", "link"
     ])]
     pub from_study: Option<PathBuf>,
     /// The trial's id in the study (its trials.csv's `id`, e.g. p02-prob-multi-modal-r1).
@@ -79,6 +79,17 @@ pub struct TrialArgs {
     /// models/fixtures/sets/k/; `vfbench train-fixture --set k`).
     #[arg(long)]
     pub trajectory_fixture_set: Option<u32>,
+    /// Run the trial over a communication link (`trial.link`, trial/src/link.rs): a JSON object
+    /// such as '{"profile": "geo-relay", "coupling": "tdpa"}' or '{"round_trip_s": 0.3,
+    /// "jitter_s": 0.01, "loss_rate": 0.02, "coupling": "plain"}'.
+    #[arg(long, value_parser = parse_link)]
+    pub link: Option<vfbench_trial::link::LinkSettings>,
+}
+
+fn parse_link(text: &str) -> Result<vfbench_trial::link::LinkSettings, String> {
+    let link: vfbench_trial::link::LinkSettings = serde_json::from_str(text).map_err(|e| format!("--link: {e}"))?;
+    link.validate().map_err(|e| e.to_string())?;
+    Ok(link)
 }
 
 impl TrialArgs {
@@ -111,6 +122,7 @@ impl TrialArgs {
         s.operator_motor = self.operator_motor.unwrap_or(s.operator_motor);
         s.start_spread_m = self.start_spread_m.unwrap_or(s.start_spread_m);
         s.trajectory_fixture_set = self.trajectory_fixture_set.unwrap_or(s.trajectory_fixture_set);
+        s.link = self.link;
         Ok((config, outputs, self.with_costs))
     }
 }

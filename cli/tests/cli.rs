@@ -38,6 +38,17 @@ fn a_trial_from_a_study_takes_the_studys_settings_and_no_others() {
     refused(&["trial", "--from-study", dim], "--id");
     refused(&["trial", "--from-study", dim, "--id", "p99-x"], "the study has no trial \"p99-x\"");
     refused(&["trial"], "--condition");
+    refused(&["trial", "--from-study", dim, "--id", "p02-scaled-sum-r1", "--link", r#"{"profile": "ideal"}"#], "cannot be used with");
+}
+
+#[test]
+fn a_bad_link_is_refused_by_name_before_the_trial() {
+    refused(
+        &["trial", "--condition", "no-fixture", "--link", r#"{"profile": "mars"}"#],
+        "trial.link.profile: unknown profile \"mars\"; the named ones are ideal, ground, geo-relay, analog-1, tdrss, rotex",
+    );
+    refused(&["trial", "--condition", "no-fixture", "--link", r#"{"round_trip_s": 0.1, "delay": 1}"#], "--link: unknown field `delay`");
+    refused(&["trial", "--condition", "no-fixture", "--link", r#"{"round_trip_s": -1}"#], "delay and jitter must be ≥ 0 s");
 }
 
 #[test]

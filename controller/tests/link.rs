@@ -151,12 +151,14 @@ fn pose(x: f64, y: f64, z: f64, yaw: f64) -> Pose {
     Pose::new(Vector3::new(x, y, z), Quat::from_axis_angle(&Vector3::z(), yaw))
 }
 
-/// Over an ideal link the split coupling is (1)–(2) exactly, whatever the states.
+/// Over an ideal link the split coupling is (1)–(2) exactly, whatever the states, and the
+/// channel is lossless (its energy stays 0).
 #[test]
 fn over_an_ideal_link_the_coupling_is_the_undelayed_one() {
+    let coupling = LinkCoupling::Plain;
     let params = TeleopParams::default();
     let frames = FrameMap { remote_from_input: pose(0.3, -0.2, 0.1, 0.0) };
-    let mut link = BilateralLink::new(ChannelParams::IDEAL, ChannelParams::IDEAL, LinkCoupling::Plain, 5).unwrap();
+    let mut link = BilateralLink::new(ChannelParams::IDEAL, ChannelParams::IDEAL, coupling, 5).unwrap();
     for (k, t) in ticks(200).enumerate() {
         let s = k as f64 * 0.01;
         let x_in = pose(0.1 + 0.01 * s.sin(), 0.02 * s.cos(), 0.3, 0.1 * s);
@@ -172,12 +174,20 @@ fn over_an_ideal_link_the_coupling_is_the_undelayed_one() {
         assert!((input - want.input).norm() < 1e-12, "tick {k}");
         assert_eq!(shown, Some(x_ee));
     }
+    let tally = link.tally();
+    assert!(tally.min_network_energy_j.abs() < 1e-12, "{tally:?}");
 }
 
 /// Two point masses on one axis (the input device held by a hand that follows a slow sinusoid,
 /// the remote robot pushed into a wall of 20 kN/m) coupled over a link of `round_trip_s`.
 /// Returns the link's tally and the largest remote excursion into the wall (m).
 fn wall_contact(round_trip_s: f64, coupling: LinkCoupling) -> (vfbench_controller::link::LinkTally, f64) {
+    let (tally, deepest, _) = wall_contact_with_drift(round_trip_s, coupling);
+    (tally, deepest)
+}
+
+/// [`wall_contact`] and the drift left at its end (m).
+fn wall_contact_with_drift(round_trip_s: f64, coupling: LinkCoupling) -> (vfbench_controller::link::LinkTally, f64, f64) {
     let params = TeleopParams::default();
     let frames = FrameMap { remote_from_input: Pose::IDENTITY };
     let one_way = ChannelParams { delay_s: round_trip_s / 2.0, ..ChannelParams::IDEAL };
@@ -202,7 +212,7 @@ fn wall_contact(round_trip_s: f64, coupling: LinkCoupling) -> (vfbench_controlle
         deepest = deepest.max(x_r - 0.02);
         assert!(x_r.is_finite() && x_in.is_finite(), "{t}");
     }
-    (*link.tally(), deepest)
+    (*link.tally(), deepest, link.drift().fixed_rows::<3>(0).norm())
 }
 
 #[test]
@@ -217,7 +227,8 @@ fn over_a_delayed_link_the_plain_coupling_generates_energy_and_the_tdpn_does_not
     assert!(plain.min_network_energy_j < -0.1, "{plain:?}");
     // The time delay power network: E_out,here ≤ E_in,there (delayed) at each port, so the
     // network never gives out more than it received (an unbounded controller: no saturation).
-    let unbounded = PassivityController { max_damping_n_s_per_m: f64::INFINITY };
+    let unbounded =
+        PassivityController { max_damping_n_s_per_m: f64::INFINITY, max_correction_m_per_s: f64::INFINITY, ..Default::default() };
     let (tdpn, tdpn_deepest) = wall_contact(0.6, LinkCoupling::Tdpa(unbounded));
     assert!(tdpn.min_network_energy_j > -1e-9, "{tdpn:?}");
     assert!(tdpn.controller_activations > 0 && tdpn.dissipated_j > 0.0, "{tdpn:?}");
@@ -236,5 +247,24 @@ fn over_a_delayed_link_the_plain_coupling_generates_energy_and_the_tdpn_does_not
         tdpn_deepest * 1e3,
         tdpn.controller_activations,
         tdpn.dissipated_j
+    );
+}
+
+/// The remote side's controller takes motion from the command (drift); with energy to spare it
+/// gives it back, so the drift left at the end is smaller with compensation than without.
+#[test]
+fn the_drift_the_controller_takes_is_given_back_from_spare_energy() {
+    let without = PassivityController { drift_time_constant_s: f64::INFINITY, ..Default::default() };
+    let (kept, _, drift_kept) = wall_contact_with_drift(0.6, LinkCoupling::Tdpa(without));
+    let (given, _, drift_given) = wall_contact_with_drift(0.6, LinkCoupling::Tdpa(PassivityController::default()));
+    assert!(kept.max_drift > 1e-3, "{kept:?}");
+    assert!(drift_given < 0.8 * drift_kept, "drift at the end: {drift_given} with compensation, {drift_kept} without");
+    // Compensation spends only spare energy: the channel stays passive.
+    assert!(given.min_network_energy_j > -1e-6, "{given:?}");
+    eprintln!(
+        "drift at the end: {:.2} mm with compensation, {:.2} mm without (largest {:.2} mm)",
+        drift_given * 1e3,
+        drift_kept * 1e3,
+        kept.max_drift * 1e3
     );
 }

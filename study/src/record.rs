@@ -365,6 +365,9 @@ pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
         if has(|m| m.false_fixture_impulse_n_s.is_some()) {
             m.false_fixture_impulse_n_s = Some(0.0);
         }
+        if has(|m| m.link.is_some()) {
+            m.link = Some(vfbench_trial::link::LinkMetrics::default());
+        }
     }
     if records.iter().any(|r| r.reused_from.is_some()) {
         template.reused_from = Some(String::new());

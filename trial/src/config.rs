@@ -108,6 +108,11 @@ pub struct TrialSettings {
     /// `vfbench_controller::tracking::TrackerParams::gate_chi2`): none (the paper's distance
     /// gate only, the default), or a bound such as 22.5 (χ²₆ at 0.999).
     pub track_gate_chi2: Option<f64>,
+    /// A communication link between the input device and the remote robot (`link.rs`): none
+    /// (the default, the undelayed coupling), or a delayed, jittery, lossy link and the coupling
+    /// that keeps it stable.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<crate::link::LinkSettings>,
 }
 
 /// When a tracked connector counts as one and gets a fixture, as a setting. The paper's rule is
@@ -183,6 +188,7 @@ impl Default for TrialSettings {
             trajectory_fixture_set: 0,
             track_confirmation: TrackConfirmation::FirstDetection,
             track_gate_chi2: None,
+            link: None,
         }
     }
 }
@@ -331,6 +337,9 @@ impl TrialSettings {
                     format!("must be a positive number (χ², 6 degrees of freedom), got {g}"),
                 ));
             }
+        }
+        if let Some(link) = &self.link {
+            link.validate()?;
         }
         if !self.track_confirmation.rule().is_valid() {
             return Err(ConfigError::invalid(

@@ -7,7 +7,7 @@
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use nalgebra::{Isometry3, Vector2, Vector3, Vector6};
+use nalgebra::{Vector2, Vector3, Vector6};
 use serde::Serialize;
 use vfbench_controller::fixture::FixtureOutput;
 use vfbench_controller::manifold::{Pose, Quat};
@@ -26,6 +26,8 @@ use crate::operator::{Eyes, Operator, Participant, PerceptionMode, Phase, Senses
 use crate::perception::Perception;
 use crate::recording::{Recorder, StateSample};
 use crate::seeds::{self, Stream};
+use crate::start::place_start;
+pub use crate::start::{check_start, start_offset_of, MIN_START_CLEARANCE_M};
 
 /// Null-space joint damping of both arms (N·m·s/rad). Assumption: enough to stop the LWR's
 /// redundant elbow drifting under τ = Jᵀw, small beside the task-space damping.
@@ -106,6 +108,8 @@ pub struct Episode<'f> {
     costs: StageCosts,
     outputs: Outputs,
     recorder: Option<Recorder>,
+    /// The communication link, with `TrialSettings::link` (`link.rs`).
+    link: Option<crate::link::TrialLink>,
     last_output: Option<FixtureOutput>,
     path: Vec<(f64, Pose)>,
     forces: Vec<ForceSample>,
@@ -154,6 +158,13 @@ impl<'f> Episode<'f> {
             None => None,
         };
         let dt_s = sim.timestep_s();
+        let link = match &settings.link {
+            Some(l) => {
+                let remote_start = to_pose(&sim.arm_state(&remote)?.world_from_ee);
+                Some(crate::link::TrialLink::new(l, crate::seeds::stream_seed(config.seed, crate::seeds::Stream::Link), remote_start)?)
+            }
+            None => None,
+        };
         Ok(Episode {
             steps: (settings.time_limit_s / dt_s).round() as u64,
             dt_s,
@@ -174,6 +185,7 @@ impl<'f> Episode<'f> {
             costs: StageCosts::default(),
             outputs: outputs.clone(),
             recorder,
+            link,
             last_output: None,
             path: Vec::new(),
             forces: Vec::new(),
@@ -203,10 +215,23 @@ impl<'f> Episode<'f> {
         let trace_target = self.outputs.trace.then_some(&self.task.target_site);
         self.perception.deliver(t, self.recorder.as_mut(), trace_target, &mut self.costs)?;
         let fixture = self.fixtures(&obs)?;
-        let coupling = couple(&self.teleop, &self.frames, &obs.x_ee, &obs.v_ee, &obs.x_in, &obs.v_in, &fixture.wrench_world)?;
+        let coupling = match &mut self.link {
+            None => couple(&self.teleop, &self.frames, &obs.x_ee, &obs.v_ee, &obs.x_in, &obs.v_in, &fixture.wrench_world)?,
+            Some(link) => link.couple(
+                t,
+                self.dt_s,
+                &self.teleop,
+                &self.frames,
+                (&obs.x_ee, &obs.v_ee),
+                (&obs.x_in, &obs.v_in),
+                &fixture.wrench_world,
+            )?,
+        };
         self.trace(t, &obs, &fixture, &coupling)?;
+        // What the operator's console shows of the remote: now, or as the link last delivered it.
+        let shown_remote = self.link.as_ref().map_or(obs.x_ee, |l| *l.shown_remote());
         if let Some(console) = &mut self.console {
-            console.observe(t, to_isometry(&obs.x_ee));
+            console.observe(t, to_isometry(&shown_remote));
         }
         let w_hand = self.operator.act(&mut Senses {
             time_s: t,
@@ -215,7 +240,7 @@ impl<'f> Episode<'f> {
             target_layout: &self.task.target_layout,
             eyes: self.console.as_mut().map(|c| c as &mut dyn Eyes),
             board_z_m: cubesat::BOARD_TOP_Z_M,
-            remote_ee: &obs.x_ee,
+            remote_ee: &shown_remote,
             input_ee: &obs.x_in,
             input_twist: &obs.v_in,
             felt_wrench: &coupling.input,
@@ -348,6 +373,7 @@ impl<'f> Episode<'f> {
         self.metrics.time_to_first_detection_s = self.perception.first_detection_s;
         self.metrics.detector_errors = self.perception.errors.detector;
         self.metrics.mle_errors = self.perception.errors.mle;
+        self.metrics.link = self.link.as_ref().map(crate::link::TrialLink::metrics);
         self.metrics.finish(&self.running, self.sim.time_s(), [tip.x, tip.y], &at_end);
         Ok(TrialResult {
             metrics: self.metrics,
@@ -469,7 +495,14 @@ fn operator_of(
     frames: &FrameMap,
 ) -> Result<(Operator, Option<ConsoleStage>)> {
     let settings = &config.settings;
-    let console_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s);
+    // Over a link the effect of a hand's motion reaches the console a round trip later: the
+    // command travels up, the views come down (`link.rs`). The person knows the link's delay
+    // (a console shows it) and waits for it between corrections.
+    let round_trip_s = match &settings.link {
+        Some(link) => link.round_trip()?,
+        None => 0.0,
+    };
+    let console_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s) + round_trip_s;
     let fitts = settings.operator_motor.law(settings.calibration.fitts_b_s_per_bit, console_lag_s);
     let participant = Participant {
         look_dwell_s: settings.calibration.look_dwell_s,
@@ -495,73 +528,6 @@ fn socket_index(label: char) -> Result<usize> {
 fn layout_of(label: char) -> Result<Pose> {
     let socket = cubesat::socket(label).with_context(|| format!("no socket {label:?} on the board"))?;
     Ok(crate::geometry::socket_insertion_pose(&socket))
-}
-
-/// The plug's tip starts at least this far above the housings' tops (m): a start inside a
-/// housing or the board is a collision at t = 0, not a trial.
-pub const MIN_START_CLEARANCE_M: f64 = 0.005;
-
-/// Whether a trial can start with these settings, checked against the scene before any trial
-/// runs: the plug above the housings, and the start pose reachable by the remote arm (inverse
-/// kinematics from the home pose, as every trial does).
-pub fn check_start(settings: &crate::TrialSettings) -> Result<()> {
-    let min_m = cubesat::housing_height_m() + MIN_START_CLEARANCE_M;
-    if settings.start_height_m < min_m {
-        anyhow::bail!(
-            "trial.start_height_m = {} m starts the plug inside a housing or the board: at least {min_m:.3} m (the housings' \
-             {:.3} m plus {MIN_START_CLEARANCE_M} m)",
-            settings.start_height_m,
-            cubesat::housing_height_m()
-        );
-    }
-    let mut sim = Sim::load(vfbench_sim::default_scene_path())?;
-    let (remote, input) = (sim.arm("remote_")?, sim.arm("input_")?);
-    // A randomised start may be anywhere in its disc: the centre and eight points of its rim.
-    let r = settings.start_spread_m;
-    let [x0, y0] = settings.start_offset_xy_m;
-    let rim = (0..8).map(|k| f64::from(k) * std::f64::consts::FRAC_PI_4).map(|a| [x0 + r * a.cos(), y0 + r * a.sin()]);
-    let points: Vec<[f64; 2]> = if r > 0.0 { std::iter::once([x0, y0]).chain(rim).collect() } else { vec![[x0, y0]] };
-    for offset in points {
-        place_start(&mut sim, &remote, &input, settings.start_height_m, offset).with_context(|| {
-            format!(
-                "trial.start_height_m = {} m, trial.start_offset_xy_m = {:?} m, trial.start_spread_m = {r} m: the remote arm cannot \
-                 reach the start offset [{:.3}, {:.3}] m",
-                settings.start_height_m, settings.start_offset_xy_m, offset[0], offset[1]
-            )
-        })?;
-    }
-    Ok(())
-}
-
-/// The trial's start offset (m, world x and y): `start_offset_xy_m`, moved by a point drawn
-/// uniformly in the disc of radius `start_spread_m` (r = R√u, θ uniform) when it is above zero.
-pub fn start_offset_of(settings: &crate::TrialSettings, seed: u64) -> [f64; 2] {
-    use rand::Rng;
-    let [x0, y0] = settings.start_offset_xy_m;
-    if settings.start_spread_m <= 0.0 {
-        return [x0, y0];
-    }
-    let mut rng = seeds::rng(seed, Stream::Start);
-    let r = settings.start_spread_m * rng.random::<f64>().sqrt();
-    let angle = rng.random_range(0.0..std::f64::consts::TAU);
-    [x0 + r * angle.cos(), y0 + r * angle.sin()]
-}
-
-/// Both arms at the start: the plug `height_m` above the board centre (plus an offset), the
-/// input device in the same joint configuration.
-fn place_start(sim: &mut Sim, remote: &ArmId, input: &ArmId, height_m: f64, offset_xy_m: [f64; 2]) -> Result<()> {
-    sim.reset_to_keyframe("home")?;
-    let b = cubesat::BACKPLANE_POS_M;
-    let start = Isometry3::from_parts(
-        nalgebra::Translation3::new(b[0] + offset_xy_m[0], b[1] + offset_xy_m[1], cubesat::BOARD_TOP_Z_M + height_m),
-        nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2)
-            * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
-    );
-    let q = crate::ik::solve(sim, remote, &start).context("placing the remote arm at the start pose")?;
-    sim.set_arm_state(remote, &q, &vfbench_sim::ArmVector::zeros())?;
-    sim.set_arm_state(input, &q, &vfbench_sim::ArmVector::zeros())?;
-    sim.refresh()?;
-    Ok(())
 }
 
 #[cfg(test)]

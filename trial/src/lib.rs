@@ -57,6 +57,7 @@ pub mod geometry;
 pub mod ik;
 pub mod judge;
 pub mod lighting;
+pub mod link;
 pub mod metrics;
 pub mod operator;
 pub mod perception;
@@ -65,6 +66,7 @@ pub mod ranges;
 pub mod rasteriser;
 pub mod recording;
 pub mod seeds;
+pub mod start;
 pub mod table;
 pub mod trace;
 

@@ -110,6 +110,10 @@ pub struct Metrics {
     /// Absent from the records made before it was measured (2026-12-24).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub false_fixture_impulse_n_s: Option<f64>,
+    /// The communication link's energies, passivity controller and drift (`link.rs`), in trials
+    /// over a link (`TrialSettings::link`); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<crate::link::LinkMetrics>,
 }
 
 impl Metrics {

@@ -33,6 +33,8 @@ pub enum Stream {
     /// A randomised start's offset (`TrialSettings::start_spread_m`); drawn from only when the
     /// spread is above zero.
     Start,
+    /// The communication link's jitter and loss (`link.rs`); drawn from only over a link.
+    Link,
 }
 
 /// The generator seed of `stream` for a trial seed (the participant seed for
@@ -48,6 +50,7 @@ pub fn stream_seed(seed: u64, stream: Stream) -> u64 {
         Stream::Corruption => seed ^ 0x0BAD_F00D,
         Stream::Eyes => seed ^ 0xE7E5_0FA5,
         Stream::Start => seed ^ 0x57A2_7000,
+        Stream::Link => seed ^ 0x11AC_0DE5,
     }
 }
 
@@ -77,9 +80,17 @@ mod tests {
     #[test]
     fn streams_of_one_seed_differ_and_paths_do_not_collide() {
         let s = 42;
-        let all =
-            [Stream::Participant, Stream::Operator, Stream::Camera, Stream::DemoStart, Stream::Corruption, Stream::Eyes, Stream::Start]
-                .map(|k| stream_seed(s, k));
+        let all = [
+            Stream::Participant,
+            Stream::Operator,
+            Stream::Camera,
+            Stream::DemoStart,
+            Stream::Corruption,
+            Stream::Eyes,
+            Stream::Start,
+            Stream::Link,
+        ]
+        .map(|k| stream_seed(s, k));
         // (DetectorEval shares the identity with Participant: they never meet in one run.)
         for i in 0..all.len() {
             for j in i + 1..all.len() {

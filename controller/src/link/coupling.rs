@@ -17,7 +17,7 @@ use nalgebra::Vector6;
 use super::channel::{Channel, ChannelCounts, ChannelParams};
 use super::passivity::{PassivityController, PortEnergy};
 use crate::error::ControllerError;
-use crate::manifold::Pose;
+use crate::manifold::{Pose, Quat};
 use crate::teleop::{displacement, CouplingWrenches, Feedback, FrameMap, TeleopParams};
 
 /// What keeps the delayed coupling stable (module docs).
@@ -63,9 +63,12 @@ pub struct LinkTally {
     pub controller_activations: u64,
     /// The energy the controllers dissipated (J).
     pub dissipated_j: f64,
-    /// min over the trial of the network's energy, E_in(remote) + E_in(input) − E_out(remote) −
-    /// E_out(input) (J): a passive network never goes below zero.
+    /// min over the trial of the channel's energy, E_in(remote) + E_in(input) − E_out(remote) −
+    /// E_out(input) (J): a passive channel never goes below zero.
     pub min_network_energy_j: f64,
+    /// The largest position drift the remote side's controller left between the commanded pose
+    /// and the input's (m).
+    pub max_drift: f64,
 }
 
 /// Both directions of the link and the coupling's state at each end.
@@ -75,6 +78,9 @@ pub struct BilateralLink {
     down: Channel<Downlink>,
     coupling: LinkCoupling,
     tally: LinkTally,
+    /// What the remote side's passivity controller took from the commanded motion and has not
+    /// given back: [position (m); rotation vector (rad)], remote world.
+    drift: Vector6<f64>,
 }
 
 impl BilateralLink {
@@ -85,6 +91,7 @@ impl BilateralLink {
             down: Channel::new(down, seed ^ 0x444F_574E)?,
             coupling,
             tally: LinkTally::default(),
+            drift: Vector6::zeros(),
         })
     }
 
@@ -94,9 +101,10 @@ impl BilateralLink {
         self.up.send(t_s, Uplink { x_in: *x_in, v_in: *v_in, energy_in_j });
     }
 
-    /// The remote side: the newest input state received, the coupling (1) against it, the
-    /// passivity controller, w_VF added, and the fed-back wrench sent down. Returns the remote's
-    /// wrench and the coupling part.
+    /// The remote side: the newest input state received, the commanded pose (that state less
+    /// the drift the passivity controller took), the coupling (1) against it, the passivity
+    /// controller on the commanded motion, w_VF added, and the fed-back wrench sent down.
+    /// Returns the remote's wrench and the coupling part.
     #[allow(clippy::too_many_arguments)]
     pub fn remote_side(
         &mut self,
@@ -108,17 +116,24 @@ impl BilateralLink {
         v_ee: &Vector6<f64>,
         w_vf: &Vector6<f64>,
     ) -> Result<(Vector6<f64>, Vector6<f64>), ControllerError> {
-        let received = self.up.receive(t_s).copied();
         let mut coupling = Vector6::zeros();
-        if let Some(p) = received {
+        if let Some(p) = self.up.receive(t_s).copied() {
             let m = p.payload;
-            let target = frames.input_pose_in_remote(&m.x_in);
-            let dx = displacement(x_ee, &target);
-            let dxd = frames.input_to_remote(&m.v_in) - v_ee;
-            coupling = params.alpha * (params.stiffness.component_mul(&dx) + params.damping.component_mul(&dxd));
+            let commanded = shifted(&frames.input_pose_in_remote(&m.x_in), &self.drift);
+            let mut v_cmd = frames.input_to_remote(&m.v_in);
+            let dx = displacement(x_ee, &commanded);
+            coupling = params.alpha * (params.stiffness.component_mul(&dx) + params.damping.component_mul(&(v_cmd - v_ee)));
+            if let LinkCoupling::Tdpa(pc) = self.coupling {
+                let allowed = m.energy_in_j;
+                v_cmd += self.drift_compensation(&pc, allowed, &coupling, dt_s);
+                let (delivered, done) = pc.enforce_admittance(&mut self.tally.remote_port, allowed, &coupling, &v_cmd, dt_s);
+                self.drift += (v_cmd - delivered) * dt_s;
+                self.count(done.dissipated_j);
+            } else {
+                self.tally.remote_port.book(PortEnergy::power_out_w(&coupling, &v_cmd), dt_s);
+            }
+            self.tally.max_drift = self.tally.max_drift.max(self.drift.fixed_rows::<3>(0).norm());
         }
-        let allowed = received.map_or(0.0, |p| p.payload.energy_in_j);
-        coupling = self.port(true, allowed, &coupling, v_ee, dt_s);
         if coupling.iter().any(|v| !v.is_finite()) {
             return Err(ControllerError::NonFinite("link coupling"));
         }
@@ -130,6 +145,21 @@ impl BilateralLink {
         let energy_in_j = self.tally.remote_port.in_j;
         self.down.send(t_s, Downlink { fed_back, x_ee: *x_ee, energy_in_j });
         Ok((remote, coupling))
+    }
+
+    /// The velocity that gives back some of the drift: d / τ, scaled down so that its power
+    /// fits within the energy the channel has to spare at this port this tick, and the drift
+    /// reduced by what it gives back.
+    fn drift_compensation(&mut self, pc: &PassivityController, allowed_out_j: f64, force: &Vector6<f64>, dt_s: f64) -> Vector6<f64> {
+        let spare_j = allowed_out_j - self.tally.remote_port.out_j;
+        if !(pc.drift_time_constant_s.is_finite() && pc.drift_time_constant_s > 0.0) || spare_j <= 0.0 || self.drift.norm() == 0.0 {
+            return Vector6::zeros();
+        }
+        let back = self.drift / pc.drift_time_constant_s;
+        let cost_j = force.dot(&back) * dt_s;
+        let share = if cost_j > spare_j { spare_j / cost_j } else { 1.0 };
+        self.drift -= back * share * dt_s;
+        back * share
     }
 
     /// The input side: the newest remote force received, (2), and the passivity controller.
@@ -145,34 +175,37 @@ impl BilateralLink {
         let received = self.down.receive(t_s).copied();
         let input = received.map_or(Vector6::zeros(), |p| -params.alpha * frames.remote_to_input(&p.payload.fed_back));
         let allowed = received.map_or(0.0, |p| p.payload.energy_in_j);
-        let input = self.port(false, allowed, &input, v_in, dt_s);
+        let input = match self.coupling {
+            LinkCoupling::Tdpa(pc) => {
+                let (input, done) = pc.enforce_impedance(&mut self.tally.input_port, allowed, &input, v_in, dt_s);
+                self.count(done.dissipated_j);
+                input
+            }
+            LinkCoupling::Plain => {
+                self.tally.input_port.book(PortEnergy::power_out_w(&input, v_in), dt_s);
+                input
+            }
+        };
         let network = self.tally.remote_port.net_in_j() + self.tally.input_port.net_in_j();
         self.tally.min_network_energy_j = self.tally.min_network_energy_j.min(network);
         (input, received.map(|p| p.payload.x_ee))
     }
 
-    /// One port: books it, and with TDPA enforces E_out,here ≤ `allowed_out_j`.
-    fn port(&mut self, remote: bool, allowed_out_j: f64, force: &Vector6<f64>, velocity: &Vector6<f64>, dt_s: f64) -> Vector6<f64> {
-        let energy = if remote { &mut self.tally.remote_port } else { &mut self.tally.input_port };
-        match self.coupling {
-            LinkCoupling::Plain => {
-                energy.book(PortEnergy::power_out_w(force, velocity), dt_s);
-                *force
-            }
-            LinkCoupling::Tdpa(pc) => {
-                let (corrected, done) = pc.enforce(energy, allowed_out_j, force, velocity, dt_s);
-                if done.dissipated_j > 0.0 {
-                    self.tally.controller_activations += 1;
-                    self.tally.dissipated_j += done.dissipated_j;
-                }
-                corrected
-            }
+    fn count(&mut self, dissipated_j: f64) {
+        if dissipated_j > 0.0 {
+            self.tally.controller_activations += 1;
+            self.tally.dissipated_j += dissipated_j;
         }
     }
 
     /// The wrenches of one tick as [`crate::teleop::couple`] returns them.
     pub fn wrenches(remote: Vector6<f64>, input: Vector6<f64>, coupling: Vector6<f64>) -> CouplingWrenches {
         CouplingWrenches { remote, input, coupling }
+    }
+
+    /// The drift not given back yet: [position (m); rotation vector (rad)].
+    pub fn drift(&self) -> &Vector6<f64> {
+        &self.drift
     }
 
     /// The energies and counts so far.
@@ -184,4 +217,12 @@ impl BilateralLink {
     pub fn counts(&self) -> (ChannelCounts, ChannelCounts) {
         (self.up.counts(), self.down.counts())
     }
+}
+
+/// `pose` less a drift [dp; dθ]: the position minus dp, the rotation turned back by dθ.
+fn shifted(pose: &Pose, drift: &Vector6<f64>) -> Pose {
+    let d_theta = nalgebra::Vector3::new(drift[3], drift[4], drift[5]);
+    let angle = d_theta.norm();
+    let turn = if angle > 0.0 { Quat::from_axis_angle(&(d_theta / angle), -angle) } else { Quat::IDENTITY };
+    Pose::new(pose.position - nalgebra::Vector3::new(drift[0], drift[1], drift[2]), turn * pose.rotation)
 }

@@ -1,0 +1,239 @@
+//! The trial over a communication link (`TrialSettings::link`, issue 38): the input device and
+//! the remote robot exchange packets through two channels (`vfbench_controller::link`), the
+//! coupling (1)–(2) is split across them, and the operator's console shows the remote as the
+//! downlink last delivered it (the views travel down with the telemetry). The fixtures are
+//! computed on the robot's side: the remote robot feels them at once, the operator through the
+//! link. Without `link` (the default) the trial is the undelayed one, unchanged.
+//!
+//! Settings (`trial.link`): `profile` (a name of `vfbench_controller::link::LinkProfile`) or
+//! `round_trip_s`, split evenly into the two directions; `jitter_s` (each packet's delay plus a
+//! uniform draw in [0, j], per direction); `loss_rate` and `mean_burst_packets` (Gilbert–Elliott
+//! bursts, Bernoulli at 1); `packet_rate_hz`; `blackouts` ([start, end) in s, both directions);
+//! `coupling`: `plain` (the unstable baseline) or `tdpa` (the time delay power network).
+
+use nalgebra::Vector6;
+use serde::{Deserialize, Serialize};
+use vfbench_controller::link::{
+    BilateralLink, ChannelParams, GilbertElliott, LinkCoupling, LinkProfile, PassivityController, MAX_BLACKOUTS,
+};
+use vfbench_controller::manifold::Pose;
+use vfbench_controller::teleop::{CouplingWrenches, FrameMap, TeleopParams};
+
+use crate::ranges::ConfigError;
+
+/// How the delayed coupling is kept stable, as a setting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum CouplingSetting {
+    /// Nothing: the coupling over the delayed link as it is.
+    Plain,
+    /// The time delay power network (`vfbench_controller::link::PassivityController`).
+    #[default]
+    Tdpa,
+}
+
+/// `trial.link` (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LinkSettings {
+    /// A named profile; or none, and `round_trip_s` says the delay.
+    pub profile: Option<String>,
+    /// The round trip (s), when no profile is named.
+    pub round_trip_s: Option<f64>,
+    /// The jitter's width per direction (s).
+    pub jitter_s: f64,
+    /// The mean packet loss rate per direction.
+    pub loss_rate: f64,
+    /// The mean length of a loss burst (packets); 1 is independent (Bernoulli) loss.
+    pub mean_burst_packets: f64,
+    /// Packets per second in each direction.
+    pub packet_rate_hz: f64,
+    /// Intervals [start, end) (s) in which both directions lose every packet (at most 4).
+    pub blackouts: Vec<[f64; 2]>,
+    /// The coupling.
+    pub coupling: CouplingSetting,
+}
+
+impl Default for LinkSettings {
+    fn default() -> Self {
+        LinkSettings {
+            profile: None,
+            round_trip_s: None,
+            jitter_s: 0.0,
+            loss_rate: 0.0,
+            mean_burst_packets: 1.0,
+            packet_rate_hz: 1000.0,
+            blackouts: Vec::new(),
+            coupling: CouplingSetting::Tdpa,
+        }
+    }
+}
+
+impl LinkSettings {
+    /// The round trip the settings name (s).
+    pub fn round_trip(&self) -> Result<f64, ConfigError> {
+        match (&self.profile, self.round_trip_s) {
+            (Some(name), None) => LinkProfile::from_name(name).map(LinkProfile::round_trip_s).ok_or_else(|| {
+                let names: Vec<&str> = LinkProfile::ALL.iter().map(|p| p.name()).collect();
+                ConfigError::invalid("trial.link.profile", format!("unknown profile {name:?}; the named ones are {}", names.join(", ")))
+            }),
+            (None, Some(rtt)) => Ok(rtt),
+            _ => Err(ConfigError::invalid("trial.link", "name either a profile or round_trip_s, not both or neither".to_string())),
+        }
+    }
+
+    /// One direction's channel.
+    pub fn channel(&self) -> Result<ChannelParams, ConfigError> {
+        let bad = |key: &str, what: String| ConfigError::invalid(format!("trial.link.{key}"), what);
+        if !(self.loss_rate.is_finite() && (0.0..1.0).contains(&self.loss_rate)) {
+            return Err(bad("loss_rate", format!("must be within [0, 1), got {}", self.loss_rate)));
+        }
+        if !(self.mean_burst_packets.is_finite() && self.mean_burst_packets >= 1.0) {
+            return Err(bad("mean_burst_packets", format!("must be at least 1 packet, got {}", self.mean_burst_packets)));
+        }
+        if !(self.packet_rate_hz.is_finite() && (1.0..=1000.0).contains(&self.packet_rate_hz)) {
+            return Err(bad("packet_rate_hz", format!("must be within [1, 1000] Hz (the loop's rate), got {}", self.packet_rate_hz)));
+        }
+        if self.blackouts.len() > MAX_BLACKOUTS {
+            return Err(bad("blackouts", format!("at most {MAX_BLACKOUTS} intervals, got {}", self.blackouts.len())));
+        }
+        let loss = if self.mean_burst_packets == 1.0 {
+            GilbertElliott::bernoulli(self.loss_rate)
+        } else {
+            GilbertElliott::bursts(self.loss_rate, self.mean_burst_packets)
+        };
+        let mut blackouts = [None; MAX_BLACKOUTS];
+        for (slot, [a, b]) in blackouts.iter_mut().zip(&self.blackouts) {
+            *slot = Some((*a, *b));
+        }
+        let params = ChannelParams {
+            delay_s: self.round_trip()? / 2.0,
+            jitter_s: self.jitter_s,
+            packet_period_s: 1.0 / self.packet_rate_hz,
+            loss,
+            blackouts,
+        };
+        params.validate().map_err(|e| ConfigError::invalid("trial.link", e.to_string()))?;
+        Ok(params)
+    }
+
+    /// Every setting in its range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.channel().map(|_| ())
+    }
+}
+
+/// What a trial over the link measured (`Metrics::link`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkMetrics {
+    /// The round trip (s).
+    pub round_trip_s: f64,
+    /// The coupling.
+    pub coupling: CouplingSetting,
+    /// The energy that entered the network at the remote port and left it there (J).
+    pub remote_port_in_j: f64,
+    /// … left it at the remote port (J).
+    pub remote_port_out_j: f64,
+    /// The energy that entered the network at the input port (J).
+    pub input_port_in_j: f64,
+    /// … left it at the input port (J).
+    pub input_port_out_j: f64,
+    /// The least the network's energy (in − out over both ports) was over the trial (J): a
+    /// passive run never goes below zero.
+    pub min_network_energy_j: f64,
+    /// Ticks in which a passivity controller acted.
+    pub controller_activations: u64,
+    /// The energy the passivity controllers dissipated (J).
+    pub dissipated_j: f64,
+    /// The distance between the pose the operator commands (the input device, mapped) and the
+    /// remote's: mean over the trial and at its end (m).
+    pub drift_mean_m: f64,
+    /// … at the end (m).
+    pub drift_final_m: f64,
+    /// Packets lost up and down (the loss model and blackouts).
+    pub packets_lost: [u64; 2],
+}
+
+/// The link's stage in a trial.
+pub struct TrialLink {
+    link: BilateralLink,
+    round_trip_s: f64,
+    coupling: CouplingSetting,
+    shown_remote: Pose,
+    drift_sum_m: f64,
+    drift_last_m: f64,
+    ticks: u64,
+}
+
+impl TrialLink {
+    /// The link of `settings`, its draws seeded by `seed`; the operator's views start at
+    /// `remote_start` until the first telemetry arrives.
+    pub fn new(settings: &LinkSettings, seed: u64, remote_start: Pose) -> Result<TrialLink, ConfigError> {
+        let channel = settings.channel()?;
+        let coupling = match settings.coupling {
+            CouplingSetting::Plain => LinkCoupling::Plain,
+            CouplingSetting::Tdpa => LinkCoupling::Tdpa(PassivityController::default()),
+        };
+        let link = BilateralLink::new(channel, channel, coupling, seed).map_err(|e| ConfigError::invalid("trial.link", e.to_string()))?;
+        Ok(TrialLink {
+            link,
+            round_trip_s: settings.round_trip()?,
+            coupling: settings.coupling,
+            shown_remote: remote_start,
+            drift_sum_m: 0.0,
+            drift_last_m: 0.0,
+            ticks: 0,
+        })
+    }
+
+    /// One tick of (1)–(2) across the link: the input side sends, the remote side computes and
+    /// sends down, the input side applies what it has.
+    #[allow(clippy::too_many_arguments)]
+    pub fn couple(
+        &mut self,
+        t_s: f64,
+        dt_s: f64,
+        params: &TeleopParams,
+        frames: &FrameMap,
+        (x_ee, v_ee): (&Pose, &Vector6<f64>),
+        (x_in, v_in): (&Pose, &Vector6<f64>),
+        w_vf: &Vector6<f64>,
+    ) -> anyhow::Result<CouplingWrenches> {
+        self.link.send_up(t_s, x_in, v_in);
+        let (remote, coupling) = self.link.remote_side(t_s, dt_s, params, frames, x_ee, v_ee, w_vf)?;
+        let (input, shown) = self.link.input_side(t_s, dt_s, params, frames, v_in);
+        if let Some(pose) = shown {
+            self.shown_remote = pose;
+        }
+        self.drift_last_m = (frames.input_pose_in_remote(x_in).position - x_ee.position).norm();
+        self.drift_sum_m += self.drift_last_m;
+        self.ticks += 1;
+        Ok(BilateralLink::wrenches(remote, input, coupling))
+    }
+
+    /// The remote's pose as the operator's console shows it (delayed by the downlink).
+    pub fn shown_remote(&self) -> &Pose {
+        &self.shown_remote
+    }
+
+    /// The trial's link metrics so far.
+    pub fn metrics(&self) -> LinkMetrics {
+        let tally = self.link.tally();
+        let (up, down) = self.link.counts();
+        LinkMetrics {
+            round_trip_s: self.round_trip_s,
+            coupling: self.coupling,
+            remote_port_in_j: tally.remote_port.in_j,
+            remote_port_out_j: tally.remote_port.out_j,
+            input_port_in_j: tally.input_port.in_j,
+            input_port_out_j: tally.input_port.out_j,
+            min_network_energy_j: tally.min_network_energy_j,
+            controller_activations: tally.controller_activations,
+            dissipated_j: tally.dissipated_j,
+            drift_mean_m: if self.ticks > 0 { self.drift_sum_m / self.ticks as f64 } else { 0.0 },
+            drift_final_m: self.drift_last_m,
+            packets_lost: [up.lost, down.lost],
+        }
+    }
+}

@@ -1,0 +1,84 @@
+//! Trials over the communication link (`TrialSettings::link`, trial/src/link.rs): an ideal link
+//! with the plain coupling is the undelayed trial to the last digit; over a delayed link the
+//! plain coupling generates energy and the time delay power network keeps the channel passive;
+//! jitter and loss are seeded (the same trial twice is the same); bad settings are refused by
+//! name.
+
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use vfbench_trial::demos::load_fixtures;
+use vfbench_trial::link::{CouplingSetting, LinkSettings};
+use vfbench_trial::{run_trial, Condition, Metrics, Outputs, TrialConfig};
+
+fn trial(seed: u64, time_limit_s: f64, link: Option<LinkSettings>) -> Metrics {
+    let fixtures = load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let mut c = TrialConfig::new(Condition::ProbMultiModal, seed);
+    c.settings.time_limit_s = time_limit_s;
+    c.settings.link = link;
+    run_trial(&c, &fixtures, &Outputs::default()).unwrap().metrics
+}
+
+fn link(json: &str) -> LinkSettings {
+    serde_json::from_str(json).unwrap()
+}
+
+#[test]
+fn an_ideal_link_with_the_plain_coupling_is_the_undelayed_trial() {
+    let undelayed = trial(3, 30.0, None);
+    let mut over_link = trial(3, 30.0, Some(link(r#"{"profile": "ideal", "coupling": "plain"}"#)));
+    let measured = over_link.link.take().expect("link metrics");
+    assert!(undelayed.success);
+    assert_eq!(over_link, undelayed);
+    assert_eq!((measured.controller_activations, measured.packets_lost), (0, [0, 0]));
+    assert!(measured.min_network_energy_j.abs() < 1e-9, "{measured:?}");
+}
+
+#[test]
+fn over_a_delayed_link_the_plain_coupling_is_active_and_the_tdpn_passive() {
+    let plain = trial(3, 8.0, Some(link(r#"{"round_trip_s": 0.3, "coupling": "plain"}"#))).link.unwrap();
+    let tdpa = trial(3, 8.0, Some(link(r#"{"round_trip_s": 0.3, "coupling": "tdpa"}"#))).link.unwrap();
+    // The plain coupling over 0.3 s gives out far more than it takes in (measured −10² J and
+    // beyond within 8 s); the TDPN never lets the channel go below zero.
+    assert!(plain.min_network_energy_j < -10.0, "{plain:?}");
+    assert!(tdpa.min_network_energy_j > -1e-6, "{tdpa:?}");
+    assert!(tdpa.controller_activations > 0 && tdpa.dissipated_j > 0.0, "{tdpa:?}");
+    assert_eq!(plain.controller_activations, 0);
+    assert_eq!(tdpa.coupling, CouplingSetting::Tdpa);
+}
+
+#[test]
+fn jitter_and_loss_are_seeded() {
+    let lossy = r#"{"profile": "geo-relay", "jitter_s": 0.02, "loss_rate": 0.05, "mean_burst_packets": 10}"#;
+    let a = trial(4, 4.0, Some(link(lossy)));
+    let b = trial(4, 4.0, Some(link(lossy)));
+    assert_eq!(a, b);
+    let lost = a.link.as_ref().unwrap().packets_lost;
+    // About 5 % of 4000 packets each way.
+    assert!(lost.iter().all(|&n| (100..=320).contains(&n)), "{lost:?}");
+}
+
+#[test]
+fn bad_link_settings_are_refused_by_name() {
+    let refused = |json: &str| {
+        let mut s = vfbench_trial::TrialSettings { link: Some(link(json)), ..Default::default() };
+        s.time_limit_s = 1.0;
+        s.validate().unwrap_err().to_string()
+    };
+    let e = refused(r#"{"profile": "mars"}"#);
+    assert!(
+        e.contains("trial.link.profile: unknown profile \"mars\"; the named ones are ideal, ground, geo-relay, analog-1, tdrss, rotex"),
+        "{e}"
+    );
+    let e = refused(r#"{"profile": "tdrss", "round_trip_s": 1.0}"#);
+    assert!(e.contains("trial.link: name either a profile or round_trip_s, not both or neither"), "{e}");
+    let e = refused(r#"{"round_trip_s": 30}"#);
+    assert!(e.contains("delay and jitter must be ≥ 0 s with delay + jitter ≤ 10 s, got 15 s and 0 s"), "{e}");
+    let e = refused(r#"{"round_trip_s": 0.1, "loss_rate": 1.0}"#);
+    assert!(e.contains("trial.link.loss_rate: must be within [0, 1), got 1"), "{e}");
+    let e = refused(r#"{"round_trip_s": 0.1, "packet_rate_hz": 5000}"#);
+    assert!(e.contains("trial.link.packet_rate_hz: must be within [1, 1000] Hz"), "{e}");
+    let e = refused(r#"{"round_trip_s": 0.1, "blackouts": [[2, 1]]}"#);
+    assert!(e.contains("must be an interval 0 ≤ start < end (s), got [2, 1)"), "{e}");
+    assert!(serde_json::from_str::<LinkSettings>(r#"{"delay": 1}"#).is_err(), "unknown keys are refused");
+}
