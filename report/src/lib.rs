@@ -13,6 +13,7 @@
 pub mod compare;
 pub mod figures;
 mod inference;
+mod link_summary;
 mod page;
 pub mod report;
 pub mod stats;

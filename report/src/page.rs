@@ -323,6 +323,7 @@ fn physical_md(s: &mut String, summary: &[ConditionSummary]) {
         );
     }
     false_fixture_md(s, summary);
+    crate::link_summary::link_md(s, summary.iter().map(|r| (r.condition.name(), r.trials, r.link.as_ref())));
     let _ = writeln!(
         s,
         "\n### Where the time goes\n\nMean simulated seconds per operator phase over all trials (from the start, 20 cm above \

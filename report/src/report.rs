@@ -8,6 +8,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 pub use crate::inference::*;
+pub use crate::link_summary::*;
 pub use crate::page::*;
 pub use crate::summary::*;
 use vfbench_study::study::{StudyConfig, StudyManifest, TrialRecord};

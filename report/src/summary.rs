@@ -123,6 +123,9 @@ pub struct ConditionSummary {
     /// … and the largest.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub false_fixture_impulse_max_n_s: Option<f64>,
+    /// The communication link's measures, in studies run over a link (`link_summary.rs`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link: Option<crate::link_summary::LinkSummary>,
     /// The failed trials: (id, why).
     pub failures: Vec<(String, String)>,
 }
@@ -174,6 +177,7 @@ pub fn summarise(conditions: &[Condition], records: &[TrialRecord]) -> Vec<Condi
                 submovements_per_trial: mean(&over_ran(|m| m.operator_work.submovements as f64)),
                 false_fixture_impulse_mean_n_s: (!false_impulse.is_empty()).then(|| mean(&false_impulse)),
                 false_fixture_impulse_max_n_s: false_impulse.iter().copied().reduce(f64::max),
+                link: crate::link_summary::LinkSummary::of(&ran.iter().filter_map(|m| m.link.as_ref()).collect::<Vec<_>>()),
                 failures: rs.iter().filter(|r| !r.success()).map(|r| (r.plan.id.clone(), r.reason().to_string())).collect(),
             }
         })
@@ -188,6 +192,9 @@ pub fn write_summary_csv(summary: &[ConditionSummary], path: &Path) -> Result<()
     if summary.iter().any(|r| r.false_fixture_impulse_mean_n_s.is_some()) {
         template.false_fixture_impulse_mean_n_s = Some(0.0);
         template.false_fixture_impulse_max_n_s = Some(0.0);
+    }
+    if summary.iter().any(|r| r.link.is_some()) {
+        template.link = Some(crate::link_summary::LinkSummary::default());
     }
     vfbench_trial::table::write_csv(path, &template, summary, &[])
 }
