@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""The README's tables from each study's summary.csv, every figure a quoted link (checked by
+`vfbench verify`; results/README.md): `python3 table.py` (from any folder)."""
+import csv
+import os
+
+here = os.path.dirname(os.path.abspath(__file__))
+POINTS = [
+    ("undelayed", "no link", "–"),
+    ("rtt-0.1-plain", "0.1 s", "plain"),
+    ("rtt-0.1-tdpa", "0.1 s", "TDPA"),
+    ("rtt-0.3-tdpa", "0.3 s", "TDPA"),
+    ("geo-relay-plain", "0.6 s (geo-relay)", "plain"),
+    ("geo-relay-tdpa", "0.6 s (geo-relay)", "TDPA"),
+    ("geo-relay-lossy-tdpa", "0.6 s, jitter 20 ms, 5 % loss in bursts of 10", "TDPA"),
+    ("tdrss-tdpa", "1.0 s (TDRSS)", "TDPA"),
+]
+CONDITIONS = ["prob-multi-modal", "prob-visual-servoing", "multi-modal"]
+_cache = {}
+
+
+def rows(point):
+    if point not in _cache:
+        with open(os.path.join(here, point, "summary.csv")) as f:
+            _cache[point] = {r["condition"]: r for r in csv.DictReader(f)}
+    return _cache[point]
+
+
+def q(point, condition, column, decimals, scale=None):
+    value = rows(point)[condition][column]
+    if value == "":
+        return "–"
+    v = float(value) * (scale or 1)
+    text = f"{v:.{decimals}f}"
+    if float(text) == 0.0:
+        text = f"{0.0:.{decimals}f}"
+    selector = f"{condition}/{column}" + (f" * {scale}" if scale else "")
+    return f'[{text}]({point}/summary.csv "= {selector}")'
+
+
+def inserted(point, condition):
+    r = rows(point)[condition]
+    return f'[{r["inserted"]}]({point}/summary.csv "= {condition}/inserted")/{r["trials"]}'
+
+
+def table(title, cell):
+    print(f"| link | coupling | {' | '.join(CONDITIONS)} |")
+    print("|---|---|" + "---:|" * len(CONDITIONS))
+    for point, link, coupling in POINTS:
+        if not os.path.exists(os.path.join(here, point, "summary.csv")):
+            continue
+        print(f"| {link} | {coupling} | " + " | ".join(cell(point, c) for c in CONDITIONS) + " |")
+    print()
+
+
+print("Inserted / trials, and the mean manipulation time over the inserted (s):\n")
+table("inserted", lambda p, c: f"{inserted(p, c)}, {q(p, c, 'time_mean_s', 1)}")
+print("The channel's least energy over the condition's trials (J; below zero it gave out energy it had not taken in), and the peak contact force's median (N):\n")
+table(
+    "energy",
+    lambda p, c: ("–" if p == "undelayed" else q(p, c, "link_min_network_energy_j", 1)) + f", {q(p, c, 'peak_contact_median_n', 0)}",
+)
+print("The drift between the commanded and the remote pose (mm: the trials' means averaged, the largest at a trial's end) and the passivity controllers' activations per trial:\n")
+table(
+    "drift",
+    lambda p, c: "–"
+    if p == "undelayed"
+    else f"{q(p, c, 'link_drift_mean_m', 1, 1000)}, {q(p, c, 'link_drift_final_max_m', 1, 1000)}; {q(p, c, 'link_controller_activations_mean', 0)}",
+)
