@@ -167,7 +167,7 @@ fn over_an_ideal_link_the_coupling_is_the_undelayed_one() {
         let v_ee = Vector6::new(0.0, 0.01, -0.001, 0.0, 0.02, 0.09);
         let w_vf = Vector6::new(1.0, -2.0, 0.5, 0.01, 0.0, 0.0) * s;
         let want = couple(&params, &frames, &x_ee, &v_ee, &x_in, &v_in, &w_vf).unwrap();
-        link.send_up(t, &x_in, &v_in);
+        link.send_up(t, &frames, &x_in, &v_in);
         let (remote, coupling) = link.remote_side(t, DT, &params, &frames, &x_ee, &v_ee, &w_vf).unwrap();
         let (input, shown) = link.input_side(t, DT, &params, &frames, &v_in);
         assert!((remote - want.remote).norm() < 1e-12 && (coupling - want.coupling).norm() < 1e-12, "tick {k}");
@@ -188,9 +188,18 @@ fn wall_contact(round_trip_s: f64, coupling: LinkCoupling) -> (vfbench_controlle
 
 /// [`wall_contact`] and the drift left at its end (m).
 fn wall_contact_with_drift(round_trip_s: f64, coupling: LinkCoupling) -> (vfbench_controller::link::LinkTally, f64, f64) {
+    wall_contact_on(ChannelParams { delay_s: round_trip_s / 2.0, ..ChannelParams::IDEAL }, coupling)
+}
+
+/// [`wall_contact`] over `channel` in each direction.
+fn wall_contact_over(channel: ChannelParams, coupling: LinkCoupling) -> (vfbench_controller::link::LinkTally, f64) {
+    let (tally, deepest, _) = wall_contact_on(channel, coupling);
+    (tally, deepest)
+}
+
+fn wall_contact_on(one_way: ChannelParams, coupling: LinkCoupling) -> (vfbench_controller::link::LinkTally, f64, f64) {
     let params = TeleopParams::default();
     let frames = FrameMap { remote_from_input: Pose::IDENTITY };
-    let one_way = ChannelParams { delay_s: round_trip_s / 2.0, ..ChannelParams::IDEAL };
     let mut link = BilateralLink::new(one_way, one_way, coupling, 9).unwrap();
     let (m_in, m_remote, k_hand, b_hand, k_wall) = (1.0, 3.0, 300.0, 20.0, 20_000.0);
     let (mut x_in, mut v_in, mut x_r, mut v_r) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
@@ -201,7 +210,7 @@ fn wall_contact_with_drift(round_trip_s: f64, coupling: LinkCoupling) -> (vfbenc
         let at = |x: f64, v: f64| (Pose::new(Vector3::new(x, 0.0, 0.0), Quat::IDENTITY), Vector6::new(v, 0.0, 0.0, 0.0, 0.0, 0.0));
         let (pose_in, twist_in) = at(x_in, v_in);
         let (pose_r, twist_r) = at(x_r, v_r);
-        link.send_up(t, &pose_in, &twist_in);
+        link.send_up(t, &frames, &pose_in, &twist_in);
         let (remote, _) = link.remote_side(t, DT, &params, &frames, &pose_r, &twist_r, &Vector6::zeros()).unwrap();
         let (input, _) = link.input_side(t, DT, &params, &frames, &twist_in);
         let wall = if x_r > 0.02 { -k_wall * (x_r - 0.02) } else { 0.0 };
@@ -267,4 +276,52 @@ fn the_drift_the_controller_takes_is_given_back_from_spare_energy() {
         drift_kept * 1e3,
         kept.max_drift * 1e3
     );
+}
+
+/// The wave transforms' power identities, on random states: what the input side takes in is
+/// ½u_m² − ½v_m², what the remote side gives out is ½u_s² − ½v_s² (computed here from the
+/// definitions u = (bẋ + F)/√(2b), v = (bẋ − F)/√(2b), not from the functions under test).
+#[test]
+fn the_wave_transforms_carry_power_as_waves_do() {
+    use vfbench_controller::link::{input_force, input_wave, remote_velocity, remote_wave, SplitMix64};
+    let mut rng = SplitMix64::new(11);
+    let mut r = |scale: f64| (rng.uniform() - 0.5) * 2.0 * scale;
+    for _ in 0..1000 {
+        let b = Vector6::from_fn(|_, _| 0.1 + r(1.0).abs() * 100.0);
+        let (v_m, xd_m) = (Vector6::from_fn(|_, _| r(1.0)), Vector6::from_fn(|_, _| r(0.5)));
+        // Input side: the force the operator's side puts into the channel is −F_dev.
+        let f_in = -input_force(&b, &v_m, &xd_m);
+        let u_m = input_wave(&b, &v_m, &xd_m);
+        for i in 0..6 {
+            let (u_def, v_def) = ((b[i] * xd_m[i] + f_in[i]) / (2.0 * b[i]).sqrt(), (b[i] * xd_m[i] - f_in[i]) / (2.0 * b[i]).sqrt());
+            assert!((u_def - u_m[i]).abs() < 1e-9 && (v_def - v_m[i]).abs() < 1e-9);
+        }
+        let power_in = f_in.dot(&xd_m);
+        assert!((power_in - 0.5 * (u_m.norm_squared() - v_m.norm_squared())).abs() < 1e-9);
+        // Remote side: the spring's force, the commanded velocity, the wave back.
+        let (k, d) = (Vector6::from_fn(|_, _| r(1.0).abs() * 2000.0), Vector6::from_fn(|_, _| r(1.0).abs() * 50.0));
+        let (u_s, dx, xd_s) = (Vector6::from_fn(|_, _| r(1.0)), Vector6::from_fn(|_, _| r(0.01)), Vector6::from_fn(|_, _| r(0.3)));
+        let xd_sd = remote_velocity(&b, &k, &d, &u_s, &dx, &xd_s);
+        let f_c = -k.component_mul(&dx) + d.component_mul(&(xd_sd - xd_s));
+        let v_s = remote_wave(&b, &u_s, &f_c);
+        for i in 0..6 {
+            assert!(((b[i] * xd_sd[i] + f_c[i]) / (2.0 * b[i]).sqrt() - u_s[i]).abs() < 1e-9, "u_s is the wave of (ẋ_sd, F_c)");
+        }
+        assert!((f_c.dot(&xd_sd) - 0.5 * (u_s.norm_squared() - v_s.norm_squared())).abs() < 1e-9);
+    }
+}
+
+/// The wall contact over 0.6 s with wave variables: the channel never gives out more than it
+/// took in, with a constant delay and with bursty loss (a lost wave is zero), and the remote
+/// stays near the wall.
+#[test]
+fn over_a_delayed_lossy_link_wave_variables_are_passive() {
+    use vfbench_controller::link::WaveParams;
+    let (steady, deepest) = wall_contact(0.6, LinkCoupling::Wave(WaveParams::default()));
+    assert!(steady.min_network_energy_j > -1e-9, "{steady:?}");
+    assert!(deepest < 0.02, "{deepest} m into the wall");
+    let lossy = ChannelParams { delay_s: 0.3, jitter_s: 0.01, loss: GilbertElliott::bursts(0.05, 10.0), ..ChannelParams::IDEAL };
+    let (tally, _) = wall_contact_over(lossy, LinkCoupling::Wave(WaveParams::default()));
+    assert!(tally.min_network_energy_j > -1e-9, "{tally:?}");
+    eprintln!("wave variables: channel energy min {:.2e} J, {:.1} mm into the wall", steady.min_network_energy_j, deepest * 1e3);
 }

@@ -84,7 +84,7 @@ fn the_link_allocates_nothing_after_construction() {
         let t = k as f64 * 1e-3;
         let x_in = Pose::new(Vector3::new(0.05 * t.sin(), 0.0, 0.2), Quat::IDENTITY);
         let v = nalgebra::Vector6::new(0.05 * t.cos(), 0.0, 0.0, 0.0, 0.0, 0.0);
-        link.send_up(t, &x_in, &v);
+        link.send_up(t, &frames, &x_in, &v);
         let x_ee = Pose::new(Vector3::new(0.0, 0.0, 0.2), Quat::IDENTITY);
         let (remote, _) =
             link.remote_side(t, 1e-3, &params, &frames, &x_ee, &nalgebra::Vector6::zeros(), &nalgebra::Vector6::zeros()).unwrap();

@@ -9,17 +9,21 @@
 //! `round_trip_s`, split evenly into the two directions; `jitter_s` (each packet's delay plus a
 //! uniform draw in [0, j], per direction); `loss_rate` and `mean_burst_packets` (Gilbert–Elliott
 //! bursts, Bernoulli at 1); `packet_rate_hz`; `blackouts` ([start, end) in s, both directions);
-//! `coupling`: `plain` (the unstable baseline) or `tdpa` (the time delay power network).
+//! `coupling`: `plain` (the unstable baseline), `tdpa` (the time delay power network) or `wave`
+//! (wave variables at `wave_impedance_n_s_per_m`).
 
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
 use vfbench_controller::link::{
-    BilateralLink, ChannelParams, GilbertElliott, LinkCoupling, LinkProfile, PassivityController, MAX_BLACKOUTS,
+    BilateralLink, ChannelParams, GilbertElliott, LinkCoupling, LinkProfile, PassivityController, WaveParams, MAX_BLACKOUTS,
 };
 use vfbench_controller::manifold::Pose;
 use vfbench_controller::teleop::{CouplingWrenches, FrameMap, TeleopParams};
 
 use crate::ranges::ConfigError;
+
+/// The rotational wave impedance per translational one (m²): 0.6 / 40, the coupling's dampers.
+pub const WAVE_ROTATION_RATIO_M2: f64 = 0.015;
 
 /// How the delayed coupling is kept stable, as a setting.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -30,6 +34,8 @@ pub enum CouplingSetting {
     /// The time delay power network (`vfbench_controller::link::PassivityController`).
     #[default]
     Tdpa,
+    /// Wave variables (`vfbench_controller::link::WaveParams`) at `wave_impedance_n_s_per_m`.
+    Wave,
 }
 
 /// `trial.link` (module docs).
@@ -52,6 +58,9 @@ pub struct LinkSettings {
     pub blackouts: Vec<[f64; 2]>,
     /// The coupling.
     pub coupling: CouplingSetting,
+    /// With `wave`, the wave impedance b for translation (N·s/m); rotation's is b × 0.015 m²
+    /// (N·m·s/rad), the ratio of the coupling's own dampers (40 N·s/m, 0.6 N·m·s/rad).
+    pub wave_impedance_n_s_per_m: f64,
 }
 
 impl Default for LinkSettings {
@@ -65,6 +74,7 @@ impl Default for LinkSettings {
             packet_rate_hz: 1000.0,
             blackouts: Vec::new(),
             coupling: CouplingSetting::Tdpa,
+            wave_impedance_n_s_per_m: 40.0,
         }
     }
 }
@@ -93,6 +103,12 @@ impl LinkSettings {
         }
         if !(self.packet_rate_hz.is_finite() && (1.0..=1000.0).contains(&self.packet_rate_hz)) {
             return Err(bad("packet_rate_hz", format!("must be within [1, 1000] Hz (the loop's rate), got {}", self.packet_rate_hz)));
+        }
+        if !(self.wave_impedance_n_s_per_m.is_finite() && (0.1..=10_000.0).contains(&self.wave_impedance_n_s_per_m)) {
+            return Err(bad(
+                "wave_impedance_n_s_per_m",
+                format!("must be within [0.1, 10000] N·s/m, got {}", self.wave_impedance_n_s_per_m),
+            ));
         }
         if self.blackouts.len() > MAX_BLACKOUTS {
             return Err(bad("blackouts", format!("at most {MAX_BLACKOUTS} intervals, got {}", self.blackouts.len())));
@@ -174,6 +190,11 @@ impl TrialLink {
         let coupling = match settings.coupling {
             CouplingSetting::Plain => LinkCoupling::Plain,
             CouplingSetting::Tdpa => LinkCoupling::Tdpa(PassivityController::default()),
+            CouplingSetting::Wave => {
+                let b = settings.wave_impedance_n_s_per_m;
+                let rotation = b * WAVE_ROTATION_RATIO_M2;
+                LinkCoupling::Wave(WaveParams { impedance: Vector6::new(b, b, b, rotation, rotation, rotation) })
+            }
         };
         let link = BilateralLink::new(channel, channel, coupling, seed).map_err(|e| ConfigError::invalid("trial.link", e.to_string()))?;
         Ok(TrialLink {
@@ -200,7 +221,7 @@ impl TrialLink {
         (x_in, v_in): (&Pose, &Vector6<f64>),
         w_vf: &Vector6<f64>,
     ) -> anyhow::Result<CouplingWrenches> {
-        self.link.send_up(t_s, x_in, v_in);
+        self.link.send_up(t_s, frames, x_in, v_in);
         let (remote, coupling) = self.link.remote_side(t_s, dt_s, params, frames, x_ee, v_ee, w_vf)?;
         let (input, shown) = self.link.input_side(t_s, dt_s, params, frames, v_in);
         if let Some(pose) = shown {

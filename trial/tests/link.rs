@@ -45,6 +45,10 @@ fn over_a_delayed_link_the_plain_coupling_is_active_and_the_tdpn_passive() {
     assert!(tdpa.controller_activations > 0 && tdpa.dissipated_j > 0.0, "{tdpa:?}");
     assert_eq!(plain.controller_activations, 0);
     assert_eq!(tdpa.coupling, CouplingSetting::Tdpa);
+    // Wave variables: passive by construction, whatever the delay.
+    let wave = trial(3, 8.0, Some(link(r#"{"round_trip_s": 0.3, "coupling": "wave"}"#))).link.unwrap();
+    assert!(wave.min_network_energy_j > -1e-6, "{wave:?}");
+    assert_eq!((wave.coupling, wave.controller_activations), (CouplingSetting::Wave, 0));
 }
 
 #[test]
@@ -78,6 +82,8 @@ fn bad_link_settings_are_refused_by_name() {
     assert!(e.contains("trial.link.loss_rate: must be within [0, 1), got 1"), "{e}");
     let e = refused(r#"{"round_trip_s": 0.1, "packet_rate_hz": 5000}"#);
     assert!(e.contains("trial.link.packet_rate_hz: must be within [1, 1000] Hz"), "{e}");
+    let e = refused(r#"{"round_trip_s": 0.1, "coupling": "wave", "wave_impedance_n_s_per_m": 0}"#);
+    assert!(e.contains("trial.link.wave_impedance_n_s_per_m: must be within [0.1, 10000] N·s/m, got 0"), "{e}");
     let e = refused(r#"{"round_trip_s": 0.1, "blackouts": [[2, 1]]}"#);
     assert!(e.contains("must be an interval 0 ≤ start < end (s), got [2, 1)"), "{e}");
     assert!(serde_json::from_str::<LinkSettings>(r#"{"delay": 1}"#).is_err(), "unknown keys are refused");

@@ -170,6 +170,19 @@ impl<T: Copy> Channel<T> {
         self.latest.as_ref()
     }
 
+    /// The packet that arrived by `t_s` if it is newer than what was held before this call:
+    /// None in a tick in which nothing new arrived (for wave variables, which take a missing
+    /// wave as zero).
+    pub fn receive_fresh(&mut self, t_s: f64) -> Option<&Packet<T>> {
+        let before = self.latest.as_ref().map(|p| p.sent_s);
+        let now = self.receive(t_s).map(|p| p.sent_s);
+        if now.is_some() && now != before {
+            self.latest.as_ref()
+        } else {
+            None
+        }
+    }
+
     /// The counts so far.
     pub fn counts(&self) -> ChannelCounts {
         self.counts

@@ -16,6 +16,7 @@ use nalgebra::Vector6;
 
 use super::channel::{Channel, ChannelCounts, ChannelParams};
 use super::passivity::{PassivityController, PortEnergy};
+use super::wave::{input_force, input_wave, remote_velocity, remote_wave, WaveParams};
 use crate::error::ControllerError;
 use crate::manifold::{Pose, Quat};
 use crate::teleop::{displacement, CouplingWrenches, Feedback, FrameMap, TeleopParams};
@@ -27,6 +28,10 @@ pub enum LinkCoupling {
     Plain,
     /// Time-domain passivity: an observer and a controller at both ports.
     Tdpa(PassivityController),
+    /// Wave variables (`wave.rs`): the sides exchange waves; the remote side integrates its
+    /// commanded pose from them, the input device feels the force the returning wave gives. The
+    /// coupling's α and `Feedback` do not apply.
+    Wave(WaveParams),
 }
 
 /// Input → remote.
@@ -38,6 +43,8 @@ pub struct Uplink {
     pub v_in: Vector6<f64>,
     /// The energy that has entered the network at the input port (J).
     pub energy_in_j: f64,
+    /// With wave variables, the wave u_m (input world); zero otherwise.
+    pub wave: Vector6<f64>,
 }
 
 /// Remote → input.
@@ -50,6 +57,8 @@ pub struct Downlink {
     pub x_ee: Pose,
     /// The energy that has entered the network at the remote port (J).
     pub energy_in_j: f64,
+    /// With wave variables, the wave v_s (remote world); zero otherwise.
+    pub wave: Vector6<f64>,
 }
 
 /// Counts and sums over a trial.
@@ -81,6 +90,10 @@ pub struct BilateralLink {
     /// What the remote side's passivity controller took from the commanded motion and has not
     /// given back: [position (m); rotation vector (rad)], remote world.
     drift: Vector6<f64>,
+    /// With wave variables: the wave that came down this tick (input world; zero if none) …
+    wave_in_input: Vector6<f64>,
+    /// … and the remote side's commanded pose, integrated from the waves (set at the first).
+    wave_command: Option<Pose>,
 }
 
 impl BilateralLink {
@@ -92,13 +105,24 @@ impl BilateralLink {
             coupling,
             tally: LinkTally::default(),
             drift: Vector6::zeros(),
+            wave_in_input: Vector6::zeros(),
+            wave_command: None,
         })
     }
 
-    /// The input side sends its state (called first in a tick).
-    pub fn send_up(&mut self, t_s: f64, x_in: &Pose, v_in: &Vector6<f64>) {
+    /// The input side sends its state (called first in a tick). With wave variables it first
+    /// takes the wave that came down and sends u_m.
+    pub fn send_up(&mut self, t_s: f64, frames: &FrameMap, x_in: &Pose, v_in: &Vector6<f64>) {
         let energy_in_j = self.tally.input_port.in_j;
-        self.up.send(t_s, Uplink { x_in: *x_in, v_in: *v_in, energy_in_j });
+        let mut wave = Vector6::zeros();
+        if let LinkCoupling::Wave(w) = self.coupling {
+            self.wave_in_input = match self.down.receive_fresh(t_s) {
+                Some(p) => frames.remote_to_input(&p.payload.wave),
+                None => Vector6::zeros(),
+            };
+            wave = input_wave(&w.impedance, &self.wave_in_input, v_in);
+        }
+        self.up.send(t_s, Uplink { x_in: *x_in, v_in: *v_in, energy_in_j, wave });
     }
 
     /// The remote side: the newest input state received, the commanded pose (that state less
@@ -116,6 +140,9 @@ impl BilateralLink {
         v_ee: &Vector6<f64>,
         w_vf: &Vector6<f64>,
     ) -> Result<(Vector6<f64>, Vector6<f64>), ControllerError> {
+        if let LinkCoupling::Wave(w) = self.coupling {
+            return self.remote_side_wave(t_s, dt_s, &w, params, frames, (x_ee, v_ee), w_vf);
+        }
         let mut coupling = Vector6::zeros();
         if let Some(p) = self.up.receive(t_s).copied() {
             let m = p.payload;
@@ -143,8 +170,41 @@ impl BilateralLink {
             Feedback::RemoteWrench => remote,
         };
         let energy_in_j = self.tally.remote_port.in_j;
-        self.down.send(t_s, Downlink { fed_back, x_ee: *x_ee, energy_in_j });
+        self.down.send(t_s, Downlink { fed_back, x_ee: *x_ee, energy_in_j, wave: Vector6::zeros() });
         Ok((remote, coupling))
+    }
+
+    /// The remote side with wave variables: the wave that came up (zero if none this tick), the
+    /// commanded velocity that solves the wave equation with the spring, the commanded pose
+    /// moved by it, the spring's force, and v_s sent down.
+    #[allow(clippy::too_many_arguments)]
+    fn remote_side_wave(
+        &mut self,
+        t_s: f64,
+        dt_s: f64,
+        w: &WaveParams,
+        params: &TeleopParams,
+        frames: &FrameMap,
+        (x_ee, v_ee): (&Pose, &Vector6<f64>),
+        w_vf: &Vector6<f64>,
+    ) -> Result<(Vector6<f64>, Vector6<f64>), ControllerError> {
+        let u_s = match self.up.receive_fresh(t_s) {
+            Some(p) => frames.input_to_remote(&p.payload.wave),
+            None => Vector6::zeros(),
+        };
+        let command = *self.wave_command.get_or_insert(*x_ee);
+        let to_robot = displacement(&command, x_ee);
+        let xd_sd = remote_velocity(&w.impedance, &params.stiffness, &params.damping, &u_s, &to_robot, v_ee);
+        let coupling = -params.stiffness.component_mul(&to_robot) + params.damping.component_mul(&(xd_sd - v_ee));
+        if coupling.iter().chain(xd_sd.iter()).any(|v| !v.is_finite()) {
+            return Err(ControllerError::NonFinite("link coupling"));
+        }
+        self.tally.remote_port.book(PortEnergy::power_out_w(&coupling, &xd_sd), dt_s);
+        self.wave_command = Some(moved(&command, &xd_sd, dt_s));
+        let wave = remote_wave(&w.impedance, &u_s, &coupling);
+        let energy_in_j = self.tally.remote_port.in_j;
+        self.down.send(t_s, Downlink { fed_back: coupling, x_ee: *x_ee, energy_in_j, wave });
+        Ok((coupling + w_vf, coupling))
     }
 
     /// The velocity that gives back some of the drift: d / τ, scaled down so that its power
@@ -173,6 +233,12 @@ impl BilateralLink {
         v_in: &Vector6<f64>,
     ) -> (Vector6<f64>, Option<Pose>) {
         let received = self.down.receive(t_s).copied();
+        if let LinkCoupling::Wave(w) = self.coupling {
+            let input = input_force(&w.impedance, &self.wave_in_input, v_in);
+            self.tally.input_port.book(PortEnergy::power_out_w(&input, v_in), dt_s);
+            self.keep_min_energy();
+            return (input, received.map(|p| p.payload.x_ee));
+        }
         let input = received.map_or(Vector6::zeros(), |p| -params.alpha * frames.remote_to_input(&p.payload.fed_back));
         let allowed = received.map_or(0.0, |p| p.payload.energy_in_j);
         let input = match self.coupling {
@@ -181,14 +247,18 @@ impl BilateralLink {
                 self.count(done.dissipated_j);
                 input
             }
-            LinkCoupling::Plain => {
+            LinkCoupling::Plain | LinkCoupling::Wave(_) => {
                 self.tally.input_port.book(PortEnergy::power_out_w(&input, v_in), dt_s);
                 input
             }
         };
+        self.keep_min_energy();
+        (input, received.map(|p| p.payload.x_ee))
+    }
+
+    fn keep_min_energy(&mut self) {
         let network = self.tally.remote_port.net_in_j() + self.tally.input_port.net_in_j();
         self.tally.min_network_energy_j = self.tally.min_network_energy_j.min(network);
-        (input, received.map(|p| p.payload.x_ee))
     }
 
     fn count(&mut self, dissipated_j: f64) {
@@ -225,4 +295,13 @@ fn shifted(pose: &Pose, drift: &Vector6<f64>) -> Pose {
     let angle = d_theta.norm();
     let turn = if angle > 0.0 { Quat::from_axis_angle(&(d_theta / angle), -angle) } else { Quat::IDENTITY };
     Pose::new(pose.position - nalgebra::Vector3::new(drift[0], drift[1], drift[2]), turn * pose.rotation)
+}
+
+/// `pose` moved by the world twist `twist` for `dt_s`: the position along v, the rotation turned
+/// by ω dt (world frame).
+fn moved(pose: &Pose, twist: &Vector6<f64>, dt_s: f64) -> Pose {
+    let omega = nalgebra::Vector3::new(twist[3], twist[4], twist[5]) * dt_s;
+    let angle = omega.norm();
+    let turn = if angle > 0.0 { Quat::from_axis_angle(&(omega / angle), angle) } else { Quat::IDENTITY };
+    Pose::new(pose.position + nalgebra::Vector3::new(twist[0], twist[1], twist[2]) * dt_s, turn * pose.rotation)
 }
