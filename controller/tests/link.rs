@@ -52,16 +52,19 @@ fn jitter_stays_within_its_bounds_and_never_delivers_an_older_packet() {
     };
     let (delivered, counts) = run(7);
     let mut last_sent = f64::NEG_INFINITY;
+    let mut last_arrival = f64::NEG_INFINITY;
     for &(t, sent, arrives) in &delivered {
+        // At least the delay; beyond its jitter only behind a packet held up ahead of it (FIFO).
         let delay = arrives - sent;
-        assert!((0.1 - 1e-9..=0.15 + 1e-9).contains(&delay), "delay {delay}");
+        assert!(delay >= 0.1 - 1e-9 && arrives >= last_arrival, "delay {delay}");
+        last_arrival = arrives;
         assert!(arrives <= t + 1e-9 && sent >= last_sent, "at {t}: sent {sent} after {last_sent}");
         last_sent = sent;
         // Held: what is shown is at most the longest delay plus one packet old.
         assert!(t - sent <= 0.15 + 2e-3, "at {t} showing {sent}");
     }
-    // Reordering happens with a jitter wider than the packet period: some packets arrive stale.
-    assert!(counts.stale > 0, "{counts:?}");
+    // Packets held up arrive together: some are superseded in their tick, none is lost.
+    assert!(counts.stale > 0 && counts.lost == 0, "{counts:?}");
     // Deterministic per seed, different across seeds.
     assert_eq!(run(7).0, delivered);
     assert_ne!(run(8).0, delivered);

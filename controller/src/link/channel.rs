@@ -1,11 +1,13 @@
 //! One direction of the communication link: packets sent at a stated rate, each arriving after
-//! the one-way delay plus a jitter draw, or lost (Gilbert–Elliott, [`super::loss`], or a
-//! blackout), and a receiver that holds the newest packet arrived (zero-order hold; an older
-//! packet arriving after a newer one is dropped, as a teleoperation receiver does).
+//! the one-way delay plus a jitter draw but never before the packet sent ahead of it (one
+//! path, first in first out: a packet held up holds up the ones behind it, which then arrive
+//! together), or lost (Gilbert–Elliott, [`super::loss`], or a blackout), and a receiver that
+//! holds the newest packet arrived (zero-order hold; of several arriving in one tick the newest
+//! is taken and the others counted stale).
 //!
 //! | quantity | model | item |
 //! |---|---|---|
-//! | arrival of a packet sent at s | s + d + J, J ~ U[0, j] | [`ChannelParams::delay_s`], [`ChannelParams::jitter_s`] |
+//! | arrival of packet k sent at s_k | a_k = max(s_k + d + J_k, a_{k−1}), J_k ~ U[0, j] | [`ChannelParams::delay_s`], [`ChannelParams::jitter_s`] |
 //! | packets | one per [`ChannelParams::packet_period_s`] | [`Channel::send`] |
 //! | loss | Gilbert–Elliott per packet; every packet sent within a blackout | [`ChannelParams::loss`], [`ChannelParams::blackouts`] |
 //! | what the receiver has at t | the newest-sent packet with arrival ≤ t | [`Channel::receive`] |
@@ -93,7 +95,7 @@ pub struct ChannelCounts {
     pub sent: u64,
     /// Lost (the loss model or a blackout).
     pub lost: u64,
-    /// Arrived after a newer packet and so dropped.
+    /// Arrived in the same tick as a newer packet and so never used.
     pub stale: u64,
 }
 
@@ -106,6 +108,7 @@ pub struct Channel<T> {
     rng: SplitMix64,
     loss: LossState,
     next_send_s: f64,
+    last_arrival_s: f64,
     counts: ChannelCounts,
 }
 
@@ -120,6 +123,7 @@ impl<T: Copy> Channel<T> {
             rng: SplitMix64::new(seed),
             loss: LossState::new(params.loss),
             next_send_s: 0.0,
+            last_arrival_s: f64::NEG_INFINITY,
             counts: ChannelCounts::default(),
         })
     }
@@ -140,7 +144,9 @@ impl<T: Copy> Channel<T> {
             self.counts.lost += 1;
             return true;
         }
-        self.in_flight.push_back(Packet { sent_s: t_s, arrives_s: t_s + self.params.delay_s + jitter, payload });
+        let arrives_s = (t_s + self.params.delay_s + jitter).max(self.last_arrival_s);
+        self.last_arrival_s = arrives_s;
+        self.in_flight.push_back(Packet { sent_s: t_s, arrives_s, payload });
         true
     }
 
@@ -157,7 +163,7 @@ impl<T: Copy> Channel<T> {
                 if front.sent_s > sent {
                     break;
                 }
-                if front.sent_s < sent && front.arrives_s > t_s + 5e-7 {
+                if front.sent_s < sent {
                     self.counts.stale += 1;
                 }
                 if let Some(p) = self.in_flight.pop_front() {
