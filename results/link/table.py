@@ -5,15 +5,21 @@ import csv
 import os
 
 here = os.path.dirname(os.path.abspath(__file__))
+LOSSY = "0.6 s, jitter 20 ms, 5 % loss in bursts of 10"
 POINTS = [
     ("undelayed", "no link", "–"),
     ("rtt-0.1-plain", "0.1 s", "plain"),
     ("rtt-0.1-tdpa", "0.1 s", "TDPA"),
+    ("rtt-0.1-wave", "0.1 s", "wave"),
     ("rtt-0.3-tdpa", "0.3 s", "TDPA"),
+    ("rtt-0.3-wave", "0.3 s", "wave"),
     ("geo-relay-plain", "0.6 s (geo-relay)", "plain"),
     ("geo-relay-tdpa", "0.6 s (geo-relay)", "TDPA"),
-    ("geo-relay-lossy-tdpa", "0.6 s, jitter 20 ms, 5 % loss in bursts of 10", "TDPA"),
+    ("geo-relay-wave", "0.6 s (geo-relay)", "wave"),
+    ("geo-relay-lossy-tdpa", LOSSY, "TDPA"),
+    ("geo-relay-lossy-wave", LOSSY, "wave"),
     ("tdrss-tdpa", "1.0 s (TDRSS)", "TDPA"),
+    ("tdrss-wave", "1.0 s (TDRSS)", "wave"),
 ]
 CONDITIONS = ["prob-multi-modal", "prob-visual-servoing", "multi-modal"]
 _cache = {}
@@ -60,7 +66,7 @@ table(
     "energy",
     lambda p, c: ("–" if p == "undelayed" else q(p, c, "link_min_network_energy_j", 1)) + f", {q(p, c, 'peak_contact_median_n', 0)}",
 )
-print("The drift between the commanded and the remote pose (mm: the trials' means averaged, the largest at a trial's end) and the passivity controllers' activations per trial:\n")
+print("The drift between the commanded and the remote pose (mm: the trials' means averaged, the largest at a trial's end) and the passivity controllers' activations per trial (none with the plain coupling or wave variables):\n")
 table(
     "drift",
     lambda p, c: "–"
