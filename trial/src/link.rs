@@ -230,7 +230,7 @@ impl TrialLink {
         self.drift_last_m = (frames.input_pose_in_remote(x_in).position - x_ee.position).norm();
         self.drift_sum_m += self.drift_last_m;
         self.ticks += 1;
-        Ok(BilateralLink::wrenches(remote, input, coupling))
+        Ok(CouplingWrenches { remote, input, coupling })
     }
 
     /// The remote's pose as the operator's console shows it (delayed by the downlink).

@@ -152,26 +152,16 @@ impl<T: Copy> Channel<T> {
 
     /// The newest-sent packet arrived by `t_s` (held until a newer one arrives), if any has.
     pub fn receive(&mut self, t_s: f64) -> Option<&Packet<T>> {
-        let newest = self
-            .in_flight
-            .iter()
-            .filter(|p| p.arrives_s <= t_s + 5e-7)
-            .map(|p| p.sent_s)
-            .fold(None, |m: Option<f64>, s| Some(m.map_or(s, |m| m.max(s))));
-        if let Some(sent) = newest {
-            while let Some(front) = self.in_flight.front() {
-                if front.sent_s > sent {
-                    break;
-                }
-                if front.sent_s < sent {
-                    self.counts.stale += 1;
-                }
-                if let Some(p) = self.in_flight.pop_front() {
-                    if p.sent_s == sent {
-                        self.latest = Some(p);
-                    }
-                }
+        // Arrivals are first in first out (`send`), so the packets arrived are the queue's front.
+        let mut newest = None;
+        while self.in_flight.front().is_some_and(|p| p.arrives_s <= t_s + 5e-7) {
+            if newest.is_some() {
+                self.counts.stale += 1;
             }
+            newest = self.in_flight.pop_front();
+        }
+        if newest.is_some() {
+            self.latest = newest;
         }
         self.latest.as_ref()
     }

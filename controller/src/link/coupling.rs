@@ -19,7 +19,7 @@ use super::passivity::{PassivityController, PortEnergy};
 use super::wave::{input_force, input_wave, remote_velocity, remote_wave, WaveParams};
 use crate::error::ControllerError;
 use crate::manifold::{Pose, Quat};
-use crate::teleop::{displacement, CouplingWrenches, Feedback, FrameMap, TeleopParams};
+use crate::teleop::{displacement, Feedback, FrameMap, TeleopParams};
 
 /// What keeps the delayed coupling stable (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -146,7 +146,8 @@ impl BilateralLink {
         let mut coupling = Vector6::zeros();
         if let Some(p) = self.up.receive(t_s).copied() {
             let m = p.payload;
-            let commanded = shifted(&frames.input_pose_in_remote(&m.x_in), &self.drift);
+            // The input's pose less the drift: moved back along it.
+            let commanded = moved(&frames.input_pose_in_remote(&m.x_in), &-self.drift, 1.0);
             let mut v_cmd = frames.input_to_remote(&m.v_in);
             let dx = displacement(x_ee, &commanded);
             coupling = params.alpha * (params.stiffness.component_mul(&dx) + params.damping.component_mul(&(v_cmd - v_ee)));
@@ -268,11 +269,6 @@ impl BilateralLink {
         }
     }
 
-    /// The wrenches of one tick as [`crate::teleop::couple`] returns them.
-    pub fn wrenches(remote: Vector6<f64>, input: Vector6<f64>, coupling: Vector6<f64>) -> CouplingWrenches {
-        CouplingWrenches { remote, input, coupling }
-    }
-
     /// The drift not given back yet: [position (m); rotation vector (rad)].
     pub fn drift(&self) -> &Vector6<f64> {
         &self.drift
@@ -287,14 +283,6 @@ impl BilateralLink {
     pub fn counts(&self) -> (ChannelCounts, ChannelCounts) {
         (self.up.counts(), self.down.counts())
     }
-}
-
-/// `pose` less a drift [dp; dθ]: the position minus dp, the rotation turned back by dθ.
-fn shifted(pose: &Pose, drift: &Vector6<f64>) -> Pose {
-    let d_theta = nalgebra::Vector3::new(drift[3], drift[4], drift[5]);
-    let angle = d_theta.norm();
-    let turn = if angle > 0.0 { Quat::from_axis_angle(&(d_theta / angle), -angle) } else { Quat::IDENTITY };
-    Pose::new(pose.position - nalgebra::Vector3::new(drift[0], drift[1], drift[2]), turn * pose.rotation)
 }
 
 /// `pose` moved by the world twist `twist` for `dt_s`: the position along v, the rotation turned

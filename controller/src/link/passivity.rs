@@ -115,16 +115,11 @@ impl PassivityController {
         velocity: &Vector6<f64>,
         dt_s: f64,
     ) -> (Vector6<f64>, Enforcement) {
-        let Some(excess) = excess_j(energy, allowed_out_j, force, velocity, dt_s) else {
+        let cap = |_: &Vector6<f64>| self.max_damping_n_s_per_m;
+        let Some((weighted, alpha, v_w_v)) = correction(energy, allowed_out_j, (force, velocity), dt_s, velocity, WEIGHT_ROTATION_M2, cap)
+        else {
             return (*force, Enforcement::default());
         };
-        let weighted = weight(velocity, WEIGHT_ROTATION_M2);
-        let v_w_v = velocity.dot(&weighted);
-        if v_w_v <= 0.0 {
-            energy.book(PortEnergy::power_out_w(force, velocity), dt_s);
-            return (*force, Enforcement::default());
-        }
-        let alpha = (excess / (v_w_v * dt_s)).min(self.max_damping_n_s_per_m);
         let corrected = force - weighted * alpha;
         energy.book(PortEnergy::power_out_w(&corrected, velocity), dt_s);
         (corrected, Enforcement { gain: alpha, dissipated_j: alpha * v_w_v * dt_s })
@@ -143,22 +138,41 @@ impl PassivityController {
         velocity: &Vector6<f64>,
         dt_s: f64,
     ) -> (Vector6<f64>, Enforcement) {
-        let Some(excess) = excess_j(energy, allowed_out_j, force, velocity, dt_s) else {
-            return (*velocity, Enforcement::default());
-        };
-        let weighted = weight(force, 1.0 / WEIGHT_ROTATION_M2);
-        let f_w_f = force.dot(&weighted);
-        if f_w_f <= 0.0 {
-            energy.book(PortEnergy::power_out_w(force, velocity), dt_s);
-            return (*velocity, Enforcement::default());
-        }
         // The correction's size bounded (the remote's commanded motion can be slowed or
         // reversed by at most this much in one tick); beyond it the excess waits.
-        let beta = (excess / (f_w_f * dt_s)).min(self.max_correction_m_per_s / weighted.norm());
+        let cap = |weighted: &Vector6<f64>| self.max_correction_m_per_s / weighted.norm();
+        let Some((weighted, beta, f_w_f)) =
+            correction(energy, allowed_out_j, (force, velocity), dt_s, force, 1.0 / WEIGHT_ROTATION_M2, cap)
+        else {
+            return (*velocity, Enforcement::default());
+        };
         let corrected = velocity - weighted * beta;
         energy.book(PortEnergy::power_out_w(force, &corrected), dt_s);
         (corrected, Enforcement { gain: beta, dissipated_j: beta * f_w_f * dt_s })
     }
+}
+
+/// What both controllers share: the excess this tick would leave, the weighted vector `of`
+/// (W v or W⁻¹ F, rotation scaled by `w`) the correction runs along, its quadratic form, and the
+/// gain that dissipates the excess, at most `cap(W of)`. None when the port stays passive or
+/// there is nothing to correct along; the tick is then booked as it is.
+fn correction(
+    energy: &mut PortEnergy,
+    allowed_out_j: f64,
+    (force, velocity): (&Vector6<f64>, &Vector6<f64>),
+    dt_s: f64,
+    of: &Vector6<f64>,
+    w: f64,
+    cap: impl Fn(&Vector6<f64>) -> f64,
+) -> Option<(Vector6<f64>, f64, f64)> {
+    let excess = excess_j(energy, allowed_out_j, force, velocity, dt_s)?;
+    let weighted = weight(of, w);
+    let quadratic = of.dot(&weighted);
+    if quadratic <= 0.0 {
+        energy.book(PortEnergy::power_out_w(force, velocity), dt_s);
+        return None;
+    }
+    Some((weighted, (excess / (quadratic * dt_s)).min(cap(&weighted)), quadratic))
 }
 
 /// The energy by which this tick would take E_out past `allowed_out_j`, if it would (J); if it
