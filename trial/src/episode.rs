@@ -255,20 +255,23 @@ impl<'f> Episode<'f> {
         if let Some(console) = &mut self.console {
             console.observe(t, to_isometry(&shown_remote));
         }
-        let w_hand = self.operator.act(&mut Senses {
-            time_s: t,
-            dt_s: self.dt_s,
-            target_truth: &self.task.target_site,
-            target_layout: &self.task.target_layout,
-            eyes: self.console.as_mut().map(|c| c as &mut dyn Eyes),
-            board_z_m: cubesat::BOARD_TOP_Z_M,
-            remote_ee: &shown_remote,
-            input_ee: &obs.x_in,
-            input_twist: &obs.v_in,
-            felt_wrench: &coupling.input,
-        });
+        let w_hand = match self.steer.person.as_mut() {
+            Some(hand) => hand.act(self.dt_s, &obs.x_in, &obs.v_in),
+            None => self.operator.act(&mut Senses {
+                time_s: t,
+                dt_s: self.dt_s,
+                target_truth: &self.task.target_site,
+                target_layout: &self.task.target_layout,
+                eyes: self.console.as_mut().map(|c| c as &mut dyn Eyes),
+                board_z_m: cubesat::BOARD_TOP_Z_M,
+                remote_ee: &shown_remote,
+                input_ee: &obs.x_in,
+                input_twist: &obs.v_in,
+                felt_wrench: &coupling.input,
+            }),
+        };
         self.keep_state(t, &obs, &fixture, &w_hand)?;
-        self.steer.observed(t, &obs.x_ee, &obs.v_ee, &fixture, &w_hand);
+        self.steer.observed(t, &obs.x_ee, &obs.v_ee, &fixture, [&w_hand, &coupling.input]);
         self.actuate(&obs, &coupling, &w_hand)?;
         let c0 = Instant::now();
         if let Err(e) = self.sim.step() {
@@ -398,6 +401,19 @@ impl<'f> Episode<'f> {
     /// The loop's state after the last tick (zero before the first).
     pub fn view(&self) -> crate::steering::TickView {
         self.steer.view(&self.task.x_expected.position, self.metrics.effort_n_s)
+    }
+
+    /// A person drives the input device from the next tick on (`person.rs`), with this
+    /// participant's hand; [`Episode::set_device_input`] moves their hand's set-point.
+    pub fn drive_by_person(&mut self) {
+        self.steer.person = Some(crate::person::PersonHand::new(self.operator.participant));
+    }
+
+    /// The person's device input from the next tick on (nothing before `drive_by_person`).
+    pub fn set_device_input(&mut self, input: crate::person::DeviceInput) {
+        if let Some(hand) = &mut self.steer.person {
+            hand.set_input(input);
+        }
     }
 
     /// The ticks the trial has before its time limit (one per simulation step).

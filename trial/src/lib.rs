@@ -40,6 +40,7 @@
 //! | which thread rasterises the renders | – | [`rasteriser`] |
 //! | a trial's wall time estimated from its settings | – | [`cost`] |
 //! | a trial steered tick by tick from outside (the arbitration's share, the state seen) | – | [`steering`] |
+//! | a person's device (keyboard, gamepad) moving the hand's set-point instead of the operator | – | [`person`] |
 
 pub mod camera;
 pub mod camera_pipeline;
@@ -62,6 +63,7 @@ pub mod link;
 pub mod metrics;
 pub mod operator;
 pub mod perception;
+pub mod person;
 pub mod placement;
 pub mod ranges;
 pub mod rasteriser;

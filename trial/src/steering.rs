@@ -50,6 +50,11 @@ pub struct TickView {
     pub fixture_force_n: [f64; 3],
     /// The operator's hand force on the input device (N, input world frame).
     pub hand_force_n: [f64; 3],
+    /// The force the coupling (and a fixture on the operator's side) puts on the input device,
+    /// what a haptic device renders to the hand (N, input world frame).
+    pub felt_force_n: [f64; 3],
+    /// The torque of the same wrench (N·m, input world frame).
+    pub felt_torque_n_m: [f64; 3],
     /// The net contact force between plug and board (N).
     pub contact_force_n: f64,
     /// The operator's effort so far, ∫ ‖hand force‖ dt (N·s).
@@ -63,6 +68,8 @@ pub(crate) struct Steer {
     scale: Option<f64>,
     pub(crate) view: TickView,
     renderer: Option<Renderer>,
+    /// A person's hand instead of the simulated operator's (`person.rs`).
+    pub(crate) person: Option<crate::person::PersonHand>,
 }
 
 impl Steer {
@@ -75,7 +82,10 @@ impl Steer {
     }
 
     /// Keeps what the tick at `t_s` saw and did.
-    pub(crate) fn observed(&mut self, t_s: f64, x_ee: &Pose, v_ee: &Vector6<f64>, fixture: &FixtureForces, w_hand: &Vector6<f64>) {
+    pub(crate) fn observed(&mut self, t_s: f64, x_ee: &Pose, v_ee: &Vector6<f64>, fixture: &FixtureForces, hand_felt: [&Vector6<f64>; 2]) {
+        let [w_hand, w_felt] = hand_felt;
+        self.view.felt_force_n = [w_felt[0], w_felt[1], w_felt[2]];
+        self.view.felt_torque_n_m = [w_felt[3], w_felt[4], w_felt[5]];
         let f = fixture.wrench_world;
         self.view.t_s = t_s;
         self.view.tool_velocity_m_per_s = [v_ee[0], v_ee[1], v_ee[2]];

@@ -1,0 +1,67 @@
+//! A person's device driving a trial (trial/src/person.rs): with no input the hand holds the
+//! handle and the remote stays; a person who descends and yields to the felt force inserts under
+//! the P = 2 fixture, as the browser test's scripted person does (play/).
+
+// A test or benchmark: its failure is its panic.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use vfbench_trial::demos::load_fixtures;
+use vfbench_trial::episode::Episode;
+use vfbench_trial::person::DeviceInput;
+use vfbench_trial::steering::TickView;
+use vfbench_trial::{Condition, Outputs, TrialConfig};
+
+/// Runs `condition` on `seed` with the person's input from `policy`, asked every 20 ms.
+fn play(
+    condition: Condition,
+    seed: u64,
+    time_limit_s: f64,
+    mut policy: impl FnMut(&TickView) -> [f64; 6],
+) -> (vfbench_trial::TrialResult, Vec<TickView>) {
+    let fixtures = load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let mut c = TrialConfig::new(condition, seed);
+    c.settings.time_limit_s = time_limit_s;
+    let mut episode = Episode::new(&c, &fixtures, &Outputs::default()).unwrap();
+    episode.drive_by_person();
+    let mut views = Vec::new();
+    let end = loop {
+        episode.set_device_input(DeviceInput::new(policy(&episode.view()), false).unwrap());
+        if let Some(end) = episode.advance(20).unwrap() {
+            break end;
+        }
+        views.push(episode.view());
+    };
+    (episode.finish(end).unwrap(), views)
+}
+
+/// Descend, and yield to the felt force: the axes follow its lateral part (full deflection at
+/// 4 N); slow down where the plug presses on something.
+pub fn yield_to_the_force(v: &TickView) -> [f64; 6] {
+    let (f, m) = (v.felt_force_n, v.felt_torque_n_m);
+    let lateral = |x: f64| (x / 1.0).clamp(-1.0, 1.0);
+    let down = if f[2] > 6.0 { 0.0 } else { -0.5 };
+    [lateral(f[0]), lateral(f[1]), down, 0.0, 0.0, (m[2] / 0.02).clamp(-1.0, 1.0)]
+}
+
+#[test]
+fn with_no_input_the_hand_holds_the_handle() {
+    let (r, views) = play(Condition::NoFixture, 4, 2.0, |_| [0.0; 6]);
+    let first = views.first().unwrap().tool_from_board_m;
+    let last = views.last().unwrap().tool_from_board_m;
+    let moved: f64 = (0..3).map(|k| (last[k] - first[k]).powi(2)).sum::<f64>().sqrt();
+    assert!(moved < 2e-3, "moved {moved} m");
+    assert!(!r.metrics.success);
+}
+
+#[test]
+fn a_person_who_descends_and_yields_to_the_force_inserts_under_p2_and_not_without_a_fixture() {
+    for seed in [11, 12, 13] {
+        let (r, _) = play(Condition::ProbMultiModal, seed, 30.0, yield_to_the_force);
+        assert!(r.metrics.success, "seed {seed}: {}", r.metrics.reason);
+    }
+    // Without a fixture there is no force to yield to: the same person lands where they started.
+    let (r, views) = play(Condition::NoFixture, 11, 15.0, yield_to_the_force);
+    assert!(!r.metrics.success);
+    let end = views.last().unwrap().tool_from_board_m;
+    assert!(end[0].hypot(end[1]) > 0.01, "{end:?}");
+}
