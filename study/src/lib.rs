@@ -8,6 +8,7 @@
 //! | a study split into shards (Slurm array tasks) | – | [`shard`] |
 //! | shards merged into one study folder | – | [`merge`] |
 //! | provenance next to every result (revision, machine, command) | – | [`provenance`] |
+//! | the NASA-TLX and SUS a person answers in `vfbench play`, scored | VI-C | [`questionnaire`] |
 //!
 //! Below: `vfbench-trial` (one trial). Above: `vfbench-report` (what a study's records say) and
 //! `vfbench-experiments` (the study kinds built on studies).
@@ -17,6 +18,7 @@ pub mod merge;
 mod plan;
 mod progress;
 pub mod provenance;
+pub mod questionnaire;
 mod record;
 pub mod shard;
 pub mod study;

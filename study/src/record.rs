@@ -35,6 +35,24 @@ pub struct TrialRecord {
     /// made before it was recorded, whose folder's study.json names only the folder's first run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub made_by: Option<MadeBy>,
+    /// A person played it (`vfbench play`), not the simulated operator; absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub person: Option<PersonTrial>,
+}
+
+/// Who played a trial at the console and what they answered after it (`vfbench play`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PersonTrial {
+    /// `person`: the operator was a person (the simulated operator's records have no such entry).
+    pub operator: String,
+    /// The person's id, as given when the session started.
+    pub person_id: String,
+    /// The NASA-TLX answered after this trial.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tlx: Option<crate::questionnaire::Tlx>,
+    /// The SUS answered after this trial's block (on the block's last trial).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sus: Option<crate::questionnaire::Sus>,
 }
 
 /// The provenance of the run that executed a trial: the repository's revision and whether its
@@ -99,17 +117,36 @@ impl TrialRecord {
             wall_time_s: r.wall_time_s,
             reused_from: None,
             made_by: None,
+            person: None,
         }
     }
 
     /// A record of a trial that ran to `metrics`, with nothing else known (no costs, no run
     /// named): what tests and readers of other formats build.
     pub fn of_metrics(plan: PlannedTrial, metrics: Metrics, wall_time_s: f64) -> TrialRecord {
-        TrialRecord { plan, metrics: Some(metrics), failure: None, costs: None, wall_time_s, reused_from: None, made_by: None }
+        TrialRecord {
+            plan,
+            metrics: Some(metrics),
+            failure: None,
+            costs: None,
+            wall_time_s,
+            reused_from: None,
+            made_by: None,
+            person: None,
+        }
     }
 
     pub(crate) fn failed(plan: PlannedTrial, failure: String, wall_time_s: f64) -> TrialRecord {
-        TrialRecord { plan, metrics: None, failure: Some(failure), costs: None, wall_time_s, reused_from: None, made_by: None }
+        TrialRecord {
+            plan,
+            metrics: None,
+            failure: Some(failure),
+            costs: None,
+            wall_time_s,
+            reused_from: None,
+            made_by: None,
+            person: None,
+        }
     }
 
     /// A record with every field present: the columns of trials.csv.
@@ -130,6 +167,7 @@ impl TrialRecord {
             wall_time_s: 0.0,
             reused_from: None,
             made_by: None,
+            person: None,
         }
     }
 }
