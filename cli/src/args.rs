@@ -112,6 +112,41 @@ pub enum Command {
     Verify(VerifyArgs),
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels(GenModelsArgs),
+    /// Serve the study to a person in a web browser (play/): the console's views, the felt force,
+    /// keyboard and gamepad input, a practice trial, one participant's trials in the study's
+    /// counterbalanced order, the NASA-TLX after every trial and the SUS after every block. The
+    /// records go into OUT as a study folder's, written as they are made (opened again, OUT resumes).
+    Play(PlayArgs),
+}
+
+#[derive(clap::Args)]
+pub struct PlayArgs {
+    /// The person's id (1–40 letters, digits, - or _).
+    #[arg(long)]
+    pub person: String,
+    /// Whose trials of the study the person plays (1-based: that participant's counterbalanced
+    /// order and seeds).
+    #[arg(long, default_value_t = 1)]
+    pub participant: usize,
+    /// The study folder.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// A study configuration file (`vfbench study --config`); default: the default study.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// The practice trial's condition (the paper's participants practised with the visual
+    /// servoing fixture alone).
+    #[arg(long, value_enum, default_value = "prob-visual-servoing")]
+    pub practice: vfbench_trial::Condition,
+    /// No practice trial.
+    #[arg(long)]
+    pub no_practice: bool,
+    /// The address served; any but a loopback address requires the random token printed in the URL.
+    #[arg(long, default_value = "127.0.0.1:8080")]
+    pub bind: std::net::SocketAddr,
+    /// Stop serving this many seconds after the session is done (default: serve until interrupted).
+    #[arg(long)]
+    pub exit_when_done_s: Option<f64>,
 }
 
 #[derive(clap::Args)]

@@ -59,6 +59,27 @@ fn print(text: &str) -> Result<()> {
 }
 
 /// The command as typed, with the program's name only (no machine path).
+/// `vfbench play`: serves the session, prints the page's address once it listens.
+fn play(a: args::PlayArgs) -> Result<String> {
+    let config = vfbench_play::session::SessionConfig {
+        person_id: a.person,
+        participant: a.participant,
+        study: study_config_or_default(a.config.as_deref())?,
+        practice: (!a.no_practice).then_some(a.practice),
+        out: a.out,
+        command: command_line(),
+    };
+    let wait = match a.exit_when_done_s {
+        Some(s) if s.is_finite() && s >= 0.0 => Some(std::time::Duration::from_secs_f64(s)),
+        Some(s) => anyhow::bail!("--exit-when-done-s {s}: a number of seconds ≥ 0"),
+        None => None,
+    };
+    let out = config.out.clone();
+    let options = vfbench_play::PlayOptions { bind: a.bind, exit_when_done_after: wait };
+    vfbench_play::play(config, &options, |url| eprintln!("vfbench play: open {url}"))?;
+    Ok(format!("the session's records: {}\n", out.display()))
+}
+
 fn command_line() -> String {
     std::iter::once("vfbench".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" ")
 }
@@ -152,6 +173,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::BenchLoop(a) => commands::measure::bench_loop(a.condition, a.trials, a.camera_size_px, &a.out, &limit_round_in_child)?,
         Command::BenchLimitRound(a) => format!("{}\n", serde_json::to_string(&vfbench_experiments::bench::limit_round(a.camera_size_px)?)?),
         Command::Compare(a) => return compare(&a.reference, &a.new),
+        Command::Play(a) => play(a)?,
         Command::Merge(a) => commands::study::merge(&a.out, &a.shards, !a.no_figures)?,
         Command::Calibrate(a) => {
             commands::calibrate::execute(&batch(a.threads)?, &a.out, &a.start, &study_config_or_default(a.config.as_deref())?)?

@@ -14,7 +14,7 @@ use anyhow::{bail, Context, Result};
 /// close-on-exec). So for a moment after a release the folder can still read as locked: in a
 /// process that runs studies and spawns `git` on several threads, as the tests do. `acquire`
 /// therefore retries for [`StudyLock::PATIENCE`] before it calls the folder in use.
-pub(crate) struct StudyLock {
+pub struct StudyLock {
     _file: std::fs::File,
 }
 
@@ -23,7 +23,8 @@ impl StudyLock {
     /// start to its program, far shorter than any study.
     const PATIENCE: std::time::Duration = std::time::Duration::from_secs(2);
 
-    pub(crate) fn acquire(out: &Path) -> Result<StudyLock> {
+    /// Takes `out`'s lock, or says who holds it (`vfbench play`'s sessions take it too).
+    pub fn acquire(out: &Path) -> Result<StudyLock> {
         let path = out.join(".lock");
         let mut file = std::fs::OpenOptions::new()
             .read(true)

@@ -20,7 +20,7 @@ use vfbench_trial::episode::TrialResult;
 use vfbench_trial::files::WholeLines;
 
 pub use crate::lock::try_lock_for;
-use crate::lock::StudyLock;
+pub use crate::lock::StudyLock;
 pub use crate::plan::*;
 use crate::progress::Progress;
 pub use crate::record::*;

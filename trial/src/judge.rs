@@ -32,6 +32,8 @@ pub enum End {
     WrongSocket(char),
     /// The person gave up after too many jams.
     GaveUp,
+    /// A person at the console (`vfbench play`) gave up.
+    PersonGaveUp,
     /// The time ran out.
     Timeout,
     /// MuJoCo refused a step (its message).
@@ -51,6 +53,7 @@ impl std::fmt::Display for End {
             End::Inserted => write!(f, "inserted"),
             End::WrongSocket(label) => write!(f, "wrong socket {label}"),
             End::GaveUp => write!(f, "gave up after {MAX_JAMS} jams"),
+            End::PersonGaveUp => write!(f, "gave up at the console"),
             End::Timeout => write!(f, "timeout"),
             End::Simulation(e) => write!(f, "simulation: {e}"),
             End::Implausible(e) => write!(f, "implausible: {e}"),

@@ -55,9 +55,7 @@ pub struct DeviceInput {
 impl DeviceInput {
     /// The input, refused (with the axis's bound) when an axis is outside [−1, 1] or not finite.
     pub fn new(axes: [f64; 6], fine: bool) -> Result<DeviceInput, ConfigError> {
-        for a in axes {
-            AXIS.check(a)?;
-        }
+        AXIS.check_each(&axes)?;
         Ok(DeviceInput { axes, fine })
     }
 

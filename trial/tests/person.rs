@@ -65,3 +65,47 @@ fn a_person_who_descends_and_yields_to_the_force_inserts_under_p2_and_not_withou
     let end = views.last().unwrap().tool_from_board_m;
     assert!(end[0].hypot(end[1]) > 0.01, "{end:?}");
 }
+
+/// The browser test's keyboard person (play/tests/browser.py): keys are 0 or full deflection.
+/// Descends, follows the felt force's lateral part and twist with the keys (fine in contact);
+/// stuck in contact for 1.5 s, lifts for 0.5 s and tries again.
+pub fn keys_yield() -> impl FnMut(&TickView) -> [f64; 6] {
+    let (mut stuck_since, mut lift_until) = (None::<f64>, 0.0);
+    move |v: &TickView| {
+        let (f, m) = (v.felt_force_n, v.felt_torque_n_m);
+        let key = |x: f64, dead: f64| {
+            if x > dead {
+                1.0
+            } else if x < -dead {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        let contact = v.contact_force_n > 0.5;
+        stuck_since = if contact { stuck_since.or(Some(v.t_s)) } else { None };
+        if stuck_since.is_some_and(|t0| v.t_s - t0 > 1.5) {
+            lift_until = v.t_s + 0.5;
+            stuck_since = None;
+        }
+        let (lateral, dead) = if contact { (0.1, 0.05) } else { (1.0, 0.3) };
+        let vertical = if v.t_s < lift_until {
+            1.0
+        } else if f[2] > 6.0 {
+            0.0
+        } else {
+            -1.0
+        };
+        [lateral * key(f[0], dead), lateral * key(f[1], dead), vertical, key(m[0], 0.02), key(m[1], 0.02), key(m[2], 0.03)]
+    }
+}
+
+#[test]
+fn the_browser_tests_keyboard_person_inserts_in_the_first_practice_trials() {
+    // The practice seeds of participant 1 (play/src/session.rs): u64::MAX − 1 − 1000·k.
+    for k in 0..3 {
+        let seed = u64::MAX - 1 - 1000 * k;
+        let (r, _) = play(Condition::ProbMultiModal, seed, 30.0, keys_yield());
+        assert!(r.metrics.success, "practice {k}: {}", r.metrics.reason);
+    }
+}
