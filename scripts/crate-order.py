@@ -18,6 +18,7 @@ ORDER = [
     "vfbench-study",
     "vfbench-report",
     "vfbench-experiments",
+    "vfbench-play",
     "vfbench",
     "vfbench-python",
 ]

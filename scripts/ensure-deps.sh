@@ -12,6 +12,8 @@ PACKAGES=(
   pkg-config
   lld              # LLVM's linker (.cargo/config.toml): links the large binaries in 2/3 of GNU ld's time
   fonts-dejavu-core  # DejaVu Sans for the labels of the study's figures
+  chromium         # the browser test of `vfbench play` (play/tests/browser.py), headless
+  chromium-driver  # … driven through chromedriver (W3C WebDriver)
 )
 
 missing=()

@@ -14,7 +14,7 @@ import pathlib
 import re
 import sys
 
-CRATES = ["sim", "sim/mujoco-sys", "controller", "detector", "trial", "study", "report", "experiments", "cli"]
+CRATES = ["sim", "sim/mujoco-sys", "controller", "detector", "trial", "study", "report", "experiments", "play", "cli"]
 
 
 def strip_comments(text: str) -> str:

@@ -17,6 +17,8 @@
 #             busy across binaries, each test's time; the slowest 20 are printed), else cargo test
 #   doctests  `cargo test --doc`
 #   python    the Python package built by pip from python/ and its pytest tests (scripts/python.sh)
+#   browser   `vfbench play` in Debian's headless chromium through chromedriver: a scripted person
+#             practises, plays and answers the questionnaires (play/tests/browser.py)
 #   slurm     sharded studies on a one-node Slurm cluster (scripts/slurm/test-local.sh)
 # Arguments go to the test runner (e.g. a filter). Optimised build: the physics and rendering
 # tests step MuJoCo for simulated seconds.
@@ -61,6 +63,7 @@ else
 fi
 stage doctests cargo test --workspace --exclude vfbench-python --release --locked --doc
 stage python bash scripts/python.sh
+stage browser python3 play/tests/browser.py --vfbench target/release/vfbench
 
 # Sharded studies on a real one-node Slurm cluster (installs slurm-wlm and munge if missing),
 # with the vfbench binary the build above made.

@@ -27,6 +27,8 @@ use crate::session::{Session, Step};
 pub const VIEW_SIZE_PX: (u32, u32) = (320, 240);
 /// The views the page shows: CAM1 (in the hand) and CAM2 (the scene, the paper's Fig. 7).
 pub const VIEWS: [&str; 2] = ["cam1", "cam2"];
+/// The state is published at most this often (50 Hz), and at once when the step changes.
+pub const STATE_PERIOD: Duration = Duration::from_millis(20);
 /// The most ticks one pass catches up (200 ms of simulated time).
 pub const MAX_CATCH_UP_TICKS: u64 = 200;
 
@@ -76,7 +78,11 @@ pub struct State {
     pub contact_force_n: f64,
     /// How the last trial ended (`inserted`, `timeout`, …), or empty.
     pub last_end: String,
-    /// The worst lag of simulated behind wall time in this trial (s).
+    /// The wall time the trial has run while a page was connected (s): against `t_s`, the
+    /// loop's real-time error.
+    pub wall_s: f64,
+    /// The lag of simulated behind wall time the loop dropped in this trial (more than
+    /// [`MAX_CATCH_UP_TICKS`] behind at once; s).
     pub realtime_error_s: f64,
     /// Why the last message was refused, or empty.
     pub refused: String,
@@ -87,6 +93,7 @@ struct Live<'f> {
     episode: Episode<'f>,
     step: Step,
     budget_s: f64,
+    wall_s: f64,
     next_frame_s: f64,
     realtime_error_s: f64,
 }
@@ -96,6 +103,7 @@ pub fn run(mut session: Session, sets: &FixtureSets, commands: &Receiver<Command
     let mut live: Option<Live<'_>> = None;
     let mut state = State { kind: "state", ..State::default() };
     let mut last = Instant::now();
+    let (mut last_key, mut last_sent) = (("", 0, false, false, 0, 0), last);
     while !out.stop.load(Ordering::SeqCst) {
         for command in commands.try_iter() {
             apply(command, &mut session, &mut live, sets, &mut state)?;
@@ -107,6 +115,7 @@ pub fn run(mut session: Session, sets: &FixtureSets, commands: &Receiver<Command
         if let Some(l) = live.as_mut() {
             if !state.paused {
                 l.budget_s += wall_s;
+                l.wall_s += wall_s;
             }
             if let Some(end) = advance(l, out, &mut state)? {
                 if let Some(done) = live.take() {
@@ -117,7 +126,12 @@ pub fn run(mut session: Session, sets: &FixtureSets, commands: &Receiver<Command
             }
         }
         describe(&session, live.as_ref(), &mut state);
-        out.state.send_replace(serde_json::to_string(&state)?);
+        // The state at most every STATE_PERIOD, at once when the step changes.
+        let key = (state.step, state.trial, state.running, state.paused, state.practices, state.refused.len());
+        if key != last_key || now.duration_since(last_sent) >= STATE_PERIOD {
+            out.state.send_replace(serde_json::to_string(&state)?);
+            (last_key, last_sent) = (key, now);
+        }
         std::thread::sleep(Duration::from_millis(1));
     }
     Ok(())
@@ -141,6 +155,7 @@ fn advance(l: &mut Live<'_>, out: &Outbox, state: &mut State) -> Result<Option<E
     state.fixture_force_n = view.fixture_force_n;
     state.contact_force_n = view.contact_force_n;
     state.realtime_error_s = l.realtime_error_s;
+    state.wall_s = l.wall_s;
     if end.is_none() && view.t_s >= l.next_frame_s {
         l.next_frame_s = view.t_s + 1.0 / FRAME_RATE_HZ;
         for (index, camera) in VIEWS.iter().enumerate() {
@@ -182,7 +197,7 @@ fn apply<'f>(command: Command, session: &mut Session, live: &mut Option<Live<'f>
                     let fixtures = sets.get(config.settings.trajectory_fixture_set)?;
                     let mut episode = Episode::new(&config, fixtures, &Outputs::default())?;
                     episode.drive_by_person();
-                    *live = Some(Live { episode, step, budget_s: 0.0, next_frame_s: 0.0, realtime_error_s: 0.0 });
+                    *live = Some(Live { episode, step, budget_s: 0.0, wall_s: 0.0, next_frame_s: 0.0, realtime_error_s: 0.0 });
                     state.last_end.clear();
                 }
                 None => refuse(state, "no trial to start now"),

@@ -16,7 +16,7 @@ fn play(
     condition: Condition,
     seed: u64,
     time_limit_s: f64,
-    mut policy: impl FnMut(&TickView) -> [f64; 6],
+    mut policy: impl FnMut(&TickView) -> ([f64; 6], bool),
 ) -> (vfbench_trial::TrialResult, Vec<TickView>) {
     let fixtures = load_fixtures(&vfbench_sim::repo_root()).unwrap();
     let mut c = TrialConfig::new(condition, seed);
@@ -25,7 +25,8 @@ fn play(
     episode.drive_by_person();
     let mut views = Vec::new();
     let end = loop {
-        episode.set_device_input(DeviceInput::new(policy(&episode.view()), false).unwrap());
+        let (axes, fine) = policy(&episode.view());
+        episode.set_device_input(DeviceInput::new(axes, fine).unwrap());
         if let Some(end) = episode.advance(20).unwrap() {
             break end;
         }
@@ -36,16 +37,16 @@ fn play(
 
 /// Descend, and yield to the felt force: the axes follow its lateral part (full deflection at
 /// 4 N); slow down where the plug presses on something.
-pub fn yield_to_the_force(v: &TickView) -> [f64; 6] {
+pub fn yield_to_the_force(v: &TickView) -> ([f64; 6], bool) {
     let (f, m) = (v.felt_force_n, v.felt_torque_n_m);
     let lateral = |x: f64| (x / 1.0).clamp(-1.0, 1.0);
     let down = if f[2] > 6.0 { 0.0 } else { -0.5 };
-    [lateral(f[0]), lateral(f[1]), down, 0.0, 0.0, (m[2] / 0.02).clamp(-1.0, 1.0)]
+    ([lateral(f[0]), lateral(f[1]), down, 0.0, 0.0, (m[2] / 0.02).clamp(-1.0, 1.0)], false)
 }
 
 #[test]
 fn with_no_input_the_hand_holds_the_handle() {
-    let (r, views) = play(Condition::NoFixture, 4, 2.0, |_| [0.0; 6]);
+    let (r, views) = play(Condition::NoFixture, 4, 2.0, |_| ([0.0; 6], false));
     let first = views.first().unwrap().tool_from_board_m;
     let last = views.last().unwrap().tool_from_board_m;
     let moved: f64 = (0..3).map(|k| (last[k] - first[k]).powi(2)).sum::<f64>().sqrt();
@@ -66,10 +67,11 @@ fn a_person_who_descends_and_yields_to_the_force_inserts_under_p2_and_not_withou
     assert!(end[0].hypot(end[1]) > 0.01, "{end:?}");
 }
 
-/// The browser test's keyboard person (play/tests/browser.py): keys are 0 or full deflection.
-/// Descends, follows the felt force's lateral part and twist with the keys (fine in contact);
+/// The browser test's keyboard person (play/tests/browser.py, the same rules in the page's
+/// script): each key is 0 or full deflection, Shift the fine modifier for all axes. Descends;
+/// follows the felt force's lateral part and the felt torque with the keys, finely in contact;
 /// stuck in contact for 1.5 s, lifts for 0.5 s and tries again.
-pub fn keys_yield() -> impl FnMut(&TickView) -> [f64; 6] {
+pub fn keys_yield() -> impl FnMut(&TickView) -> ([f64; 6], bool) {
     let (mut stuck_since, mut lift_until) = (None::<f64>, 0.0);
     move |v: &TickView| {
         let (f, m) = (v.felt_force_n, v.felt_torque_n_m);
@@ -88,7 +90,7 @@ pub fn keys_yield() -> impl FnMut(&TickView) -> [f64; 6] {
             lift_until = v.t_s + 0.5;
             stuck_since = None;
         }
-        let (lateral, dead) = if contact { (0.1, 0.05) } else { (1.0, 0.3) };
+        let dead = if contact { 0.05 } else { 0.3 };
         let vertical = if v.t_s < lift_until {
             1.0
         } else if f[2] > 6.0 {
@@ -96,13 +98,15 @@ pub fn keys_yield() -> impl FnMut(&TickView) -> [f64; 6] {
         } else {
             -1.0
         };
-        [lateral * key(f[0], dead), lateral * key(f[1], dead), vertical, key(m[0], 0.02), key(m[1], 0.02), key(m[2], 0.03)]
+        ([key(f[0], dead), key(f[1], dead), vertical, key(m[0], 0.02), key(m[1], 0.02), key(m[2], 0.03)], contact)
     }
 }
 
 #[test]
 fn the_browser_tests_keyboard_person_inserts_in_the_first_practice_trials() {
     // The practice seeds of participant 1 (play/src/session.rs): u64::MAX − 1 − 1000·k.
+    // (The fourth runs out of time: the browser test practises until one inserts, at most five
+    // times.)
     for k in 0..3 {
         let seed = u64::MAX - 1 - 1000 * k;
         let (r, _) = play(Condition::ProbMultiModal, seed, 30.0, keys_yield());
