@@ -117,6 +117,23 @@ pub enum Command {
     /// counterbalanced order, the NASA-TLX after every trial and the SUS after every block. The
     /// records go into OUT as a study folder's, written as they are made (opened again, OUT resumes).
     Play(PlayArgs),
+    /// Put the trials people played (`vfbench play` folders) beside a simulated study's: Table I
+    /// with the NASA-TLX and SUS filled and each metric's difference with a 95 % bootstrap
+    /// interval over participants; writes OUT/people.{md,json}; nothing is run.
+    People(PeopleArgs),
+}
+
+#[derive(clap::Args)]
+pub struct PeopleArgs {
+    /// A folder `vfbench play` wrote (repeat for every person).
+    #[arg(long = "person", required = true)]
+    pub people: Vec<PathBuf>,
+    /// The simulated study to compare with (default: the committed default study).
+    #[arg(long, default_value_os_t = in_repository("results/study"))]
+    pub simulated: PathBuf,
+    /// Where people.{md,json} go.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 #[derive(clap::Args)]

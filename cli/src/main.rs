@@ -174,6 +174,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::BenchLimitRound(a) => format!("{}\n", serde_json::to_string(&vfbench_experiments::bench::limit_round(a.camera_size_px)?)?),
         Command::Compare(a) => return compare(&a.reference, &a.new),
         Command::Play(a) => play(a)?,
+        Command::People(a) => commands::people::execute(&a.people, &a.simulated, &a.out, &command_line())?,
         Command::Merge(a) => commands::study::merge(&a.out, &a.shards, !a.no_figures)?,
         Command::Calibrate(a) => {
             commands::calibrate::execute(&batch(a.threads)?, &a.out, &a.start, &study_config_or_default(a.config.as_deref())?)?

@@ -6,7 +6,8 @@ and JSON, the standard library only): opens the page, sees the streamed views, p
 the P = 2 fixture with a scripted person who reads only what the page shows (the felt force and
 torque, the contact force, the clock) and presses keys, until a practice trial inserts (at most
 five), ends the practice, plays the study's trial, answers the NASA-TLX and the SUS, and checks
-the study folder for the records and the scores. Optionally saves a screenshot of the page
+the study folder for the records and the scores, and `vfbench people`'s table for the trial and
+the answers beside the committed default study. Optionally saves a screenshot of the page
 during the first practice trial.
 
 The scripted person's rules are trial/tests/person.rs' `keys_yield`, which inserts in the first
@@ -240,7 +241,16 @@ def main():
     assert person["sus"]["answers"] == [4, 2, 5, 1, 4, 2, 3, 1, 4, 3], person
     assert records[0]["metrics"]["reason"] == study_end, (records[0]["metrics"]["reason"], study_end)
     assert practice[ends.index("inserted")]["metrics"]["success"] is True
-    print(f"browser test: practice {ends}, the study's trial {study_end}; records and answers in {out}")
+    # The report: the person's trial beside the committed default study.
+    report = os.path.join(os.path.dirname(out), "people")
+    subprocess.run([args.vfbench, "people", "--person", out, "--simulated", "results/study", "--out", report],
+                   check=True, stdout=subprocess.DEVNULL)
+    page = open(os.path.join(report, "people.md")).read()
+    inserted = 1 if study_end == "inserted" else 0
+    assert f"| prob-multi-modal | 1 | {inserted}/1 | 15 |" in page, page
+    raw_tlx = sum(marks) / 6
+    assert f"| {raw_tlx:.1f} | 5.9 (3.4) | 77.5 | 70.2 (15.6) |" in page, page
+    print(f"browser test: practice {ends}, the study's trial {study_end}; records, answers and the people report in {out}")
     shutil.rmtree(os.path.dirname(out), ignore_errors=True)
 
 

@@ -8,6 +8,7 @@
 //! | figures from recorded data | Figs. 5, 7 | [`figures`] |
 //! | one trial over a link per coupling: the channel's energy and the contact force over time | – | [`link_figure`] |
 //! | two studies compared trial by trial, and Table I with its bootstrap spread | – | [`compare`] |
+//! | people's trials (`vfbench play`) beside a simulated study's: Table I with TLX and SUS, differences with intervals | Table I | [`people`] |
 //!
 //! Below: `vfbench-trial`, `vfbench-study`. Above: `vfbench-experiments`, the binary.
 
@@ -17,6 +18,7 @@ mod inference;
 pub mod link_figure;
 mod link_summary;
 mod page;
+pub mod people;
 pub mod report;
 pub mod stats;
 mod summary;

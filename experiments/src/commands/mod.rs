@@ -14,6 +14,7 @@
 //! | `vfbench sweep` | [`sweep::execute`] | sweep.md, points.csv, trials.csv, a study per point |
 //! | `vfbench link` | [`link::execute`] | link.{md,json}, points.csv, trials.csv, figures, a study per point |
 //! | `vfbench tune` | [`tune::execute`] | tune.{md,json}, history.csv, every evaluation's study |
+//! | `vfbench people` | [`people::execute`] | people.{md,json}: people's trials beside a simulated study (nothing run) |
 //! | `vfbench track-oc` | [`track_oc::execute`] | track_oc.{md,json} (synthetic streams, no trial) |
 //! | `vfbench trial` | [`trial::execute`] | nothing: the trial's record with its provenance |
 //! | `vfbench bench`, `bench-loop`, `eval-detector` | [`measure`] | the benchmark's {md,json} |
@@ -23,6 +24,7 @@ pub mod designs;
 pub mod flexibility;
 pub mod link;
 pub mod measure;
+pub mod people;
 pub mod replication;
 pub mod sensitivity;
 pub mod study;

@@ -9,6 +9,7 @@
 //! | 95 % interval | the 2.5 % and 97.5 % quantiles of θ*₁ … θ*_B | [`percentile_interval`] |
 //! | Monte-Carlo error of the bounds | max over the two bounds of their SD over R other seeds | [`interval_mc_error`] |
 //! | both at once | the interval and that error | [`cluster_interval_with_mc_error`] |
+//! | two independent groups: θ(a*) − θ(b*), each group's clusters drawn on their own | the 95 % interval and its error | [`difference_interval_with_mc_error`] |
 
 use rand::{Rng, SeedableRng};
 
@@ -78,6 +79,49 @@ pub fn cluster_interval_with_mc_error<T>(
     (low, high, interval_mc_error(clusters, &statistic, resamples, seed, repeats))
 }
 
+/// Draws of θ(a*) − θ(b*): each resample draws `a`'s clusters and `b`'s clusters with
+/// replacement, each group from its own (two independent samples, e.g. people and the simulated
+/// population). Non-finite draws are dropped; no draws when a group is empty.
+pub fn difference_draws<T>(a: &[Vec<T>], b: &[Vec<T>], statistic: impl Fn(&[&T]) -> f64, resamples: usize, seed: u64) -> Vec<f64> {
+    if a.is_empty() || b.is_empty() {
+        return Vec::new();
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let draw = |clusters: &[Vec<T>], rng: &mut rand_chacha::ChaCha8Rng| {
+        let mut pick: Vec<&T> = Vec::new();
+        for _ in 0..clusters.len() {
+            pick.extend(clusters[rng.random_range(0..clusters.len())].iter());
+        }
+        statistic(&pick)
+    };
+    (0..resamples)
+        .filter_map(|_| {
+            let d = draw(a, &mut rng) - draw(b, &mut rng);
+            d.is_finite().then_some(d)
+        })
+        .collect()
+}
+
+/// The 95 % percentile interval of θ(a) − θ(b) over [`difference_draws`], and the Monte-Carlo
+/// error of its bounds over `repeats` other seeds (as [`interval_mc_error`]):
+/// (low, high, error).
+pub fn difference_interval_with_mc_error<T>(
+    a: &[Vec<T>],
+    b: &[Vec<T>],
+    statistic: impl Fn(&[&T]) -> f64,
+    resamples: usize,
+    seed: u64,
+    repeats: usize,
+) -> (f64, f64, f64) {
+    let interval = |seed: u64| percentile_interval(&difference_draws(a, b, &statistic, resamples, seed), 0.025);
+    let (low, high) = interval(seed);
+    let others: Vec<(f64, f64)> = (1..=repeats as u64).map(|k| interval(seed.wrapping_add(k))).collect();
+    let sd =
+        |v: Vec<f64>| if v.len() < 2 || v.iter().any(|x| !x.is_finite()) { f64::NAN } else { crate::stats::sample_variance(&v).sqrt() };
+    let (lows, highs): (Vec<f64>, Vec<f64>) = others.into_iter().unzip();
+    (low, high, sd(lows).max(sd(highs)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,6 +163,24 @@ mod tests {
         let constant: Vec<Vec<f64>> = vec![vec![1.0]; 10];
         assert_eq!(interval_mc_error(&constant, pooled_mean, 100, 1, 5), 0.0);
         assert!(interval_mc_error(&constant, pooled_mean, 100, 1, 1).is_nan());
+    }
+
+    #[test]
+    fn the_difference_of_two_normal_means_gets_the_welch_interval() {
+        // 150 draws of N(10, 2²) against 100 of N(7, 1²), one trial per cluster: the interval of
+        // the difference of means is close to (x̄ − ȳ) ± 1.96 √(s²ₓ/n + s²ᵧ/m), computed here from
+        // the same data by the formula.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let (nx, ny) = (Normal::new(10.0, 2.0).expect("valid"), Normal::new(7.0, 1.0).expect("valid"));
+        let x: Vec<f64> = (0..150).map(|_| nx.sample(&mut rng)).collect();
+        let y: Vec<f64> = (0..100).map(|_| ny.sample(&mut rng)).collect();
+        let (cx, cy): (Vec<Vec<f64>>, Vec<Vec<f64>>) = (x.iter().map(|&v| vec![v]).collect(), y.iter().map(|&v| vec![v]).collect());
+        let (lo, hi, err) = difference_interval_with_mc_error(&cx, &cy, pooled_mean, 4000, 1, 5);
+        let d = mean(&x) - mean(&y);
+        let half = 1.96 * (sample_variance(&x) / 150.0 + sample_variance(&y) / 100.0).sqrt();
+        assert!((lo - (d - half)).abs() < 0.1 * half && (hi - (d + half)).abs() < 0.1 * half, "[{lo}, {hi}] vs {d} ± {half}");
+        assert!(err > 0.0 && err < 0.05 * half, "{err}");
+        assert!(difference_draws(&cx, &[], pooled_mean, 10, 1).is_empty());
     }
 
     #[test]
