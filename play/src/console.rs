@@ -60,6 +60,9 @@ pub struct State {
     pub trials: usize,
     /// The condition played (its report name), or empty.
     pub condition: String,
+    /// The connector to insert into (the paper's F, front left; a timed switch of the trial's
+    /// settings changes it while the trial runs), or empty.
+    pub target: String,
     /// Whether a trial runs now (else the page offers to start one, or the questionnaire).
     pub running: bool,
     /// Whether it is paused (no page connected).
@@ -150,6 +153,7 @@ fn advance(l: &mut Live<'_>, out: &Outbox, state: &mut State) -> Result<Option<E
     let end = l.episode.advance(ticks)?;
     let view = l.episode.view();
     state.t_s = view.t_s;
+    state.target = l.episode.target().to_string();
     state.felt_force_n = view.felt_force_n;
     state.felt_torque_n_m = view.felt_torque_n_m;
     state.fixture_force_n = view.fixture_force_n;
@@ -248,5 +252,8 @@ fn describe(session: &Session, live: Option<&Live<'_>>, state: &mut State) {
     state.trial = index.map_or(0, |i| i + 1);
     let config = session.trial_at(step);
     state.condition = config.as_ref().map_or_else(String::new, |c| c.condition.name().to_string());
-    state.time_limit_s = config.map_or(0.0, |c| c.settings.time_limit_s);
+    state.time_limit_s = config.as_ref().map_or(0.0, |c| c.settings.time_limit_s);
+    if live.is_none() {
+        state.target = config.map_or_else(String::new, |c| c.settings.target.to_string());
+    }
 }

@@ -83,11 +83,18 @@ async fn serve(mut ws: WebSocket, shared: Shared) {
     loop {
         let sent = tokio::select! {
             changed = state.changed() => match changed {
-                Ok(()) => { let text = state.borrow_and_update().clone(); ws.send(Message::Text(text.into())).await }
+                // The empty text is the channel's start, before the console's first state.
+                Ok(()) => {
+                    let text = state.borrow_and_update().clone();
+                    if text.is_empty() { Ok(()) } else { ws.send(Message::Text(text.into())).await }
+                }
                 Err(_) => break,
             },
             changed = frames.changed() => match changed {
-                Ok(()) => { let bytes = frames.borrow_and_update().as_ref().clone(); ws.send(Message::Binary(bytes.into())).await }
+                Ok(()) => {
+                    let bytes = frames.borrow_and_update().as_ref().clone();
+                    if bytes.is_empty() { Ok(()) } else { ws.send(Message::Binary(bytes.into())).await }
+                }
                 Err(_) => break,
             },
             received = ws.recv() => match received {

@@ -96,6 +96,7 @@ fn a_session_over_the_socket_keeps_every_trial_and_answer() {
         let (mut ws, _) = tokio_tungstenite::connect_async(&ws_url).await.unwrap();
         let v = next_state(&mut ws, &mut frames, &mut replies).await;
         assert_eq!((v["step"].as_str(), v["trial"].as_u64(), v["trials"].as_u64()), (Some("trial"), Some(1), Some(2)));
+        assert_eq!(v["target"], "F", "the paper's target, told to the person");
         send(&mut ws, r#"{"type":"start"}"#).await;
         until(&mut ws, &mut frames, &mut replies, |v| v["running"] == true && v["t_s"].as_f64().unwrap() > 0.5).await;
         // Bad messages: each refused with its reason, the trial running on.

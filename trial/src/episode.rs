@@ -416,6 +416,11 @@ impl<'f> Episode<'f> {
         }
     }
 
+    /// The connector to insert into now (a timed switch changes it).
+    pub fn target(&self) -> char {
+        self.task.target
+    }
+
     /// The ticks the trial has before its time limit (one per simulation step).
     pub fn ticks_allowed(&self) -> u64 {
         self.steps

@@ -17,6 +17,10 @@
 //! that force (`vfbench play` draws the felt force as a gauge and an arrow). The set-point is
 //! kept within [`MAX_LEAD_M`] of the handle, as a hand stays on it.
 //!
+//! A person's trial has no simulated operator: its phases and jams stay at their start, so the
+//! jam count is 0 and a switch of target on the operator's arrival (`SwitchTrigger::Arrival`)
+//! never comes; a timed switch does, and the page shows the new target.
+//!
 //! Assumptions (no measurement of people behind them; stated so that a study can vary them):
 //! the top rate [`MAX_RATE_M_PER_S`] is a slow, careful hand motion of a few centimetres a second,
 //! a tenth of it with the fine modifier; the rotation rate [`MAX_RATE_RAD_PER_S`]; the dead zone
