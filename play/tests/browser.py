@@ -208,6 +208,23 @@ def main():
         driver = WebDriver(driver_port)
         driver.go(url)
         wait("streamed views", lambda: int(text(driver, "frames") or 0) >= 0 and step(driver) == "practice", 20)
+        # The page's input mappings, as its axes() gives them to the 50 Hz sender.
+        mapped = driver.js("""
+            const pad = document.getElementById('pad'), r = pad.getBoundingClientRect();
+            const x = r.left + 80, y = r.top + 80;
+            pad.dispatchEvent(new MouseEvent('mousedown', {clientX: x, clientY: y, bubbles: true}));
+            window.dispatchEvent(new MouseEvent('mousemove', {clientX: x + 30, clientY: y - 90}));
+            const dragged = axes();
+            window.dispatchEvent(new MouseEvent('mouseup', {}));
+            window.dispatchEvent(new KeyboardEvent('keydown', {key: 'd'}));
+            window.dispatchEvent(new KeyboardEvent('keydown', {key: 'F'}));
+            const keys = axes();
+            window.dispatchEvent(new KeyboardEvent('keyup', {key: 'd'}));
+            window.dispatchEvent(new KeyboardEvent('keyup', {key: 'F'}));
+            return [dragged, keys, axes()];""")
+        assert mapped[0][:3] == [0.5, 1, 0], f"a drag of 30 px right and 90 px up: {mapped[0]}"
+        assert mapped[1][:3] == [1, 0, -1], f"D and F held: {mapped[1]}"
+        assert mapped[2] == [0] * 6, f"released: {mapped[2]}"
         driver.js(PERSON)
         ends = []
         for k in range(5):
