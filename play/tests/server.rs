@@ -158,3 +158,46 @@ fn a_session_over_the_socket_keeps_every_trial_and_answer() {
     assert!(out.join("study.json").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// A raw HTTP/1.1 GET of `path`; the status line's code.
+fn get_status(addr: &str, path: &str) -> u16 {
+    use std::io::{Read, Write};
+    let mut s = std::net::TcpStream::connect(addr).unwrap();
+    write!(s, "GET {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n").unwrap();
+    let mut text = String::new();
+    let _ = s.read_to_string(&mut text);
+    text.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn on_another_address_than_loopback_the_page_and_socket_need_the_token() {
+    let out = std::env::temp_dir().join(format!("vfbench-play-token-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let config = SessionConfig {
+        person_id: "t".into(),
+        participant: 1,
+        study: small_study(),
+        practice: None,
+        out: out.clone(),
+        command: "test".into(),
+    };
+    let (url_tx, url_rx) = std::sync::mpsc::channel();
+    let options = PlayOptions { bind: "0.0.0.0:0".parse().unwrap(), exit_when_done_after: None };
+    std::thread::spawn(move || vfbench_play::play(config, &options, |url| url_tx.send(url.to_string()).unwrap()));
+    let url = url_rx.recv_timeout(Duration::from_secs(60)).unwrap();
+    let (base, token) = url.split_once("/?token=").expect("a token in the URL");
+    assert_eq!(token.len(), 32);
+    let port = base.rsplit(':').next().unwrap();
+    let addr = format!("127.0.0.1:{port}");
+    assert_eq!(get_status(&addr, "/"), 403);
+    assert_eq!(get_status(&addr, "/?token=0123"), 403);
+    assert_eq!(get_status(&addr, &format!("/?token={token}")), 200);
+    let runtime = tokio::runtime::Builder::new_current_thread().enable_all().build().unwrap();
+    runtime.block_on(async {
+        assert!(tokio_tungstenite::connect_async(format!("ws://{addr}/ws")).await.is_err(), "the socket without the token");
+        let (mut ws, _) = tokio_tungstenite::connect_async(format!("ws://{addr}/ws?token={token}")).await.unwrap();
+        let (mut frames, mut replies) = (0, Vec::new());
+        assert_eq!(next_state(&mut ws, &mut frames, &mut replies).await["step"], "trial");
+    });
+    let _ = std::fs::remove_dir_all(&out);
+}
