@@ -174,6 +174,23 @@ mod tests {
     }
 
     #[test]
+    fn sus_matches_scores_people_computed_by_hand_elsewhere() {
+        // Answers and the SUS scores a project's team computed by hand from them, Brooke's way
+        // (github.com/jkru3/financial-portfolio-rebalancer, trade-dashboard/docs/evaluation.md,
+        // its tests 1, 3, 4, 5 and 8): reference values from outside this code.
+        let scored: [([u8; 10], f64); 5] = [
+            ([2, 1, 4, 1, 4, 3, 4, 2, 3, 3], 67.5),
+            ([1, 2, 3, 1, 3, 1, 3, 3, 3, 2], 60.0),
+            ([4, 1, 4, 2, 5, 2, 5, 2, 5, 2], 85.0),
+            ([1, 4, 2, 3, 4, 3, 3, 3, 4, 3], 45.0),
+            ([3, 1, 3, 2, 4, 1, 4, 3, 4, 3], 70.0),
+        ];
+        for (answers, score) in scored {
+            assert_eq!(Sus::new(answers).unwrap().score(), score, "{answers:?}");
+        }
+    }
+
+    #[test]
     fn tlx_raw_and_weighted_match_hand_sums() {
         let marks = [14, 2, 10, 6, 12, 4];
         assert!((Tlx::new(marks, None).unwrap().raw() - 48.0 / 6.0).abs() < 1e-12);
