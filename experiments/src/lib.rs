@@ -16,6 +16,7 @@
 //! | every subcommand as a library function (the binary only parses and dispatches) | – | [`commands`] |
 //! | which runs made each study folder (revisions, clean or not, reused sources) | – | [`passes`] |
 //! | figures quoted in hand-written pages, checked against their sources | – | [`quoted`] |
+//! | … computed from trial records (a count, an extreme, an average over a filter) | – | [`quoted_records`] |
 //! | what every batch command sets up: workers, fixtures, command line, clock | – | [`batch`] |
 //!
 //! Below: `vfbench-trial`, `vfbench-study`, `vfbench-report`. Above: the binary.
@@ -30,6 +31,7 @@ pub mod flexibility;
 pub mod link_sweep;
 pub mod passes;
 pub mod quoted;
+pub mod quoted_records;
 pub mod replication;
 pub mod sensitivity;
 pub mod sweep;

@@ -14,7 +14,8 @@
 //! |---|---|---|
 //! | `.csv` | `ROW/COLUMN`: the first row whose first cells are ROW's `&`-separated keys | the cell |
 //! | `.json` | a JSON pointer, `/inferences/0/anova/0/p_gg` | the number there |
-//! | either | the selector then ` * K` | the value times K (a fraction as a percentage: `* 100`) |
+//! | `.jsonl` (trial records) | `FILTERS \| AGGREGATE [FIELD]`: a count, min, max, mean, median or sum over the records the filters keep ([`crate::quoted_records`]) | the aggregate |
+//! | any | the selector then ` * K` | the value times K (a fraction as a percentage: `* 100`) |
 //!
 //! The figure is the first number in the link's text (its minus `-` or `−`); it must equal the
 //! value rounded to as many decimals as the figure shows. The source path is relative to the
@@ -120,7 +121,8 @@ pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
             let at = json.pointer(selector).with_context(|| format!("no `{selector}` in it"))?;
             at.as_f64().with_context(|| format!("`{selector}` is {at}, not a number"))?
         }
-        other => bail!("a source must be .csv or .json, not {other:?}"),
+        Some("jsonl") => crate::quoted_records::records_value(&text, selector)?,
+        other => bail!("a source must be .csv, .json or .jsonl, not {other:?}"),
     };
     Ok(value * scale)
 }
