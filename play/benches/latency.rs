@@ -126,7 +126,7 @@ async fn measure(url: &str) -> (Vec<f64>, Vec<f64>, f64) {
                 break;
             }
             errors.push(v["wall_s"].as_f64().unwrap() - v["t_s"].as_f64().unwrap());
-            dropped = v["realtime_error_s"].as_f64().unwrap();
+            dropped = v["dropped_lag_s"].as_f64().unwrap();
         }
     }
     (latencies, errors, dropped)

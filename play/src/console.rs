@@ -29,6 +29,8 @@ pub const VIEW_SIZE_PX: (u32, u32) = (320, 240);
 pub const VIEWS: [&str; 2] = ["cam1", "cam2"];
 /// The state is published at most this often (50 Hz), and at once when the step changes.
 pub const STATE_PERIOD: Duration = Duration::from_millis(20);
+/// One tick of the trial's clock (s): the scene's MuJoCo timestep, the loop's 1 kHz.
+pub const TICK_S: f64 = 1e-3;
 /// The most ticks one pass catches up (200 ms of simulated time).
 pub const MAX_CATCH_UP_TICKS: u64 = 200;
 
@@ -84,9 +86,9 @@ pub struct State {
     /// The wall time the trial has run while a page was connected (s): against `t_s`, the
     /// loop's real-time error.
     pub wall_s: f64,
-    /// The lag of simulated behind wall time the loop dropped in this trial (more than
-    /// [`MAX_CATCH_UP_TICKS`] behind at once; s).
-    pub realtime_error_s: f64,
+    /// The lag of simulated behind wall time the loop dropped in this trial, summed (what was
+    /// more than [`MAX_CATCH_UP_TICKS`] behind at once; s).
+    pub dropped_lag_s: f64,
     /// Why the last message was refused, or empty.
     pub refused: String,
 }
@@ -98,7 +100,7 @@ struct Live<'f> {
     budget_s: f64,
     wall_s: f64,
     next_frame_s: f64,
-    realtime_error_s: f64,
+    dropped_lag_s: f64,
 }
 
 /// Runs the session until it is done and the loop is told to stop.
@@ -142,14 +144,13 @@ pub fn run(mut session: Session, sets: &FixtureSets, commands: &Receiver<Command
 
 /// Runs the ticks the budget holds; renders the views at the camera rate.
 fn advance(l: &mut Live<'_>, out: &Outbox, state: &mut State) -> Result<Option<End>> {
-    let dt_s = 1e-3;
-    let mut ticks = (l.budget_s / dt_s).floor() as u64;
+    let mut ticks = (l.budget_s / TICK_S).floor() as u64;
     if ticks > MAX_CATCH_UP_TICKS {
-        l.realtime_error_s = l.realtime_error_s.max(l.budget_s - MAX_CATCH_UP_TICKS as f64 * dt_s);
+        l.dropped_lag_s += l.budget_s - MAX_CATCH_UP_TICKS as f64 * TICK_S;
         ticks = MAX_CATCH_UP_TICKS;
-        l.budget_s = ticks as f64 * dt_s;
+        l.budget_s = ticks as f64 * TICK_S;
     }
-    l.budget_s -= ticks as f64 * dt_s;
+    l.budget_s -= ticks as f64 * TICK_S;
     let end = l.episode.advance(ticks)?;
     let view = l.episode.view();
     state.t_s = view.t_s;
@@ -158,7 +159,7 @@ fn advance(l: &mut Live<'_>, out: &Outbox, state: &mut State) -> Result<Option<E
     state.felt_torque_n_m = view.felt_torque_n_m;
     state.fixture_force_n = view.fixture_force_n;
     state.contact_force_n = view.contact_force_n;
-    state.realtime_error_s = l.realtime_error_s;
+    state.dropped_lag_s = l.dropped_lag_s;
     state.wall_s = l.wall_s;
     if end.is_none() && view.t_s >= l.next_frame_s {
         l.next_frame_s = view.t_s + 1.0 / FRAME_RATE_HZ;
@@ -201,7 +202,7 @@ fn apply<'f>(command: Command, session: &mut Session, live: &mut Option<Live<'f>
                     let fixtures = sets.get(config.settings.trajectory_fixture_set)?;
                     let mut episode = Episode::new(&config, fixtures, &Outputs::default())?;
                     episode.drive_by_person();
-                    *live = Some(Live { episode, step, budget_s: 0.0, wall_s: 0.0, next_frame_s: 0.0, realtime_error_s: 0.0 });
+                    *live = Some(Live { episode, step, budget_s: 0.0, wall_s: 0.0, next_frame_s: 0.0, dropped_lag_s: 0.0 });
                     state.last_end.clear();
                 }
                 None => refuse(state, "no trial to start now"),
