@@ -8,6 +8,7 @@ use vfbench_trial::files::in_repository;
 use clap::{Parser, Subcommand};
 
 use crate::parse::{parse_population, parse_size};
+pub use crate::play_args::{PeopleArgs, PlayArgs};
 pub use crate::trial_args::TrialArgs;
 
 #[derive(Parser)]
@@ -121,49 +122,6 @@ pub enum Command {
     /// with the NASA-TLX and SUS filled and each metric's difference with a 95 % bootstrap
     /// interval over participants; writes OUT/people.{md,json}; nothing is run.
     People(PeopleArgs),
-}
-
-#[derive(clap::Args)]
-pub struct PeopleArgs {
-    /// A folder `vfbench play` wrote (repeat for every person).
-    #[arg(long = "person", required = true)]
-    pub people: Vec<PathBuf>,
-    /// The simulated study to compare with (default: the committed default study).
-    #[arg(long, default_value_os_t = in_repository("results/study"))]
-    pub simulated: PathBuf,
-    /// Where people.{md,json} go.
-    #[arg(long)]
-    pub out: PathBuf,
-}
-
-#[derive(clap::Args)]
-pub struct PlayArgs {
-    /// The person's id (1–40 letters, digits, - or _).
-    #[arg(long)]
-    pub person: String,
-    /// Whose trials of the study the person plays (1-based: that participant's counterbalanced
-    /// order and seeds).
-    #[arg(long, default_value_t = 1)]
-    pub participant: usize,
-    /// The study folder.
-    #[arg(long)]
-    pub out: PathBuf,
-    /// A study configuration file (`vfbench study --config`); default: the default study.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// The practice trial's condition (the paper's participants practised with the visual
-    /// servoing fixture alone).
-    #[arg(long, value_enum, default_value = "prob-visual-servoing")]
-    pub practice: vfbench_trial::Condition,
-    /// No practice trial.
-    #[arg(long)]
-    pub no_practice: bool,
-    /// The address served; any but a loopback address requires the random token printed in the URL.
-    #[arg(long, default_value = "127.0.0.1:8080")]
-    pub bind: std::net::SocketAddr,
-    /// Stop serving this many seconds after the session is done (default: serve until interrupted).
-    #[arg(long)]
-    pub exit_when_done_s: Option<f64>,
 }
 
 #[derive(clap::Args)]

@@ -4,6 +4,7 @@
 
 mod args;
 mod parse;
+mod play_args;
 mod trial_args;
 
 use std::io::Write as _;
