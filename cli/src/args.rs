@@ -114,7 +114,7 @@ pub enum Command {
     /// Regenerate the MJCF files that sim/src/models.rs describes.
     GenModels(GenModelsArgs),
     /// Serve the study to a person in a web browser (play/): the console's views, the felt force,
-    /// keyboard and gamepad input, a practice trial, one participant's trials in the study's
+    /// keyboard, mouse and gamepad input, a practice repeated until the person ends it, one participant's trials in the study's
     /// counterbalanced order, the NASA-TLX after every trial and the SUS after every block. The
     /// records go into OUT as a study folder's, written as they are made (opened again, OUT resumes).
     Play(PlayArgs),
