@@ -17,6 +17,7 @@
 //! | (1)–(2) over a delayed, lossy link; time-domain passivity | [`link`] |
 //! | the Multi-Modal baseline of ref. [3] | [`baseline`] |
 //! | input checks: covariances, rotations, their tolerances | [`check`], [`tolerance`] |
+//! | the follow-up's unified framework (arXiv 2506.10239): coupled stiffness, damping | [`framework`] |
 //!
 //! ```
 //! use approx::assert_relative_eq;
@@ -36,6 +37,7 @@ pub mod baseline;
 pub mod check;
 pub mod error;
 pub mod fixture;
+pub mod framework;
 pub mod gaussian;
 pub mod gmm;
 pub mod link;
