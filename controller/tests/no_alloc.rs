@@ -98,3 +98,33 @@ fn the_link_allocates_nothing_after_construction() {
         assert_eq!(after - before, 0, "{coupling:?}: the link allocated {} times in 3000 ticks", after - before);
     }
 }
+
+#[test]
+fn the_frameworks_tick_pieces_allocate_nothing_after_learning() {
+    use nalgebra::{Matrix3, Matrix6};
+    use vfbench_controller::framework::{
+        coupled_stiffness, double_diagonalisation_damping, CoupledStiffnessParams, DsFixture, Kmp, KmpParams, KmpReference,
+        NominalStiffness, StabilizingPolicy, TranslationalNominal,
+    };
+    let reference = KmpReference {
+        inputs: (0..20).map(|i| Vector3::new(0.01 * i as f64, 0.0, 0.1)).collect(),
+        means: (0..20).map(|_| Vector3::new(-0.05, 0.0, 0.0)).collect(),
+        covariances: (0..20).map(|_| Matrix3::from_diagonal_element(1e-3)).collect(),
+    };
+    let kmp = Kmp::fit(&reference, KmpParams { length_scale: 0.1, lambda: 0.05, lambda_c: 10.0, alpha: 0.1 }).unwrap();
+    let mut ds = DsFixture::new(vec![kmp], StabilizingPolicy { speed_m_per_s: 0.1, variance_m2: 0.05 }, 150.0).unwrap();
+    let params = CoupledStiffnessParams {
+        nominal: NominalStiffness::uniform(1000.0, 40.0),
+        lambda_trans: (1e3, 2.5e3),
+        lambda_rot: (1e3, 2.5e3),
+        translational_nominal: TranslationalNominal::RotatedAndLimited,
+    };
+    let precision = Matrix6::from_diagonal_element(2e5);
+    let x = Vector3::new(0.05, 0.02, 0.12);
+    let before = allocations();
+    let (w, _) = ds.wrench(&x, &Vector3::zeros());
+    let k = coupled_stiffness(&precision, &params).unwrap();
+    let d = double_diagonalisation_damping(&Matrix6::from_diagonal_element(3.0), &k.with_scale_floor(1e-3), 0.7).unwrap();
+    assert_eq!(allocations(), before, "the DS wrench, the coupled stiffness and its damping allocated");
+    assert!(w.iter().chain(d.iter()).all(|v| v.is_finite()));
+}

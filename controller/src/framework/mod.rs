@@ -6,12 +6,23 @@
 //! |---|---|---|
 //! | coupled, geometry-aware stiffness from a precision | (17)–(24), (48)–(52) | `coupled_stiffness.rs` |
 //! | damping by double diagonalisation | (53)–(54) | `damping.rs` |
+//! | kernelized movement primitives, RBF kernel on a manifold | (8)–(9), (27) | `kmp.rs` |
+//! | a GMM of (x, ẋ) and the KMP reference it gives (GMR, pose-space covariance) | (5)–(7), (57)–(59) | `joint_gmm.rs` |
+//! | the dynamical-system fixture: learned fields, stabilizing policy, product, wrench | (25)–(32) | `dynamical_system.rs` |
 
 mod coupled_stiffness;
 mod damping;
+mod dynamical_system;
+mod joint_gmm;
+mod kmp;
 
 pub use coupled_stiffness::{
     coupled_stiffness, diagonalising_rotation, eigenvalue_scale, limit_rotated_translational, rotate_precision, screw_scale_limit,
     split_precision, CoupledStiffness, CoupledStiffnessParams, NominalStiffness, TranslationalNominal,
 };
 pub use damping::{double_diagonalisation_damping, manifold_mass, DAMPING_RATIO};
+pub use dynamical_system::{
+    closest_reference, product_of_velocity_experts, velocity_wrench, DsFixture, StabilizingPolicy, VelocityExpert, MAX_DS_FIELDS,
+};
+pub use joint_gmm::{JointComponent, JointGmm};
+pub use kmp::{rbf_kernel, KernelInput, Kmp, KmpParams, KmpReference};
