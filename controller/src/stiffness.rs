@@ -6,6 +6,16 @@
 //!
 //! [`StiffnessRule::Constant`] replaces (11) by K_VS = K (the same zero row): the ablation that
 //! isolates what the uncertainty-dependent stiffness buys (experiments' `constant-stiffness`).
+//!
+//! [`StiffnessRule::Coupled`] replaces (11) by the follow-up's coupled, geometry-aware stiffness
+//! (arXiv 2506.10239, (17)–(24); [`crate::framework::coupled_stiffness`]) with the same
+//! numbers: k_nom = K's diagonal, and the ramp of (11) applied to the split precision's
+//! eigenvalues instead of its entries (λ⁻ = κ, λ⁺ = κ + 1/η). The precision is first expressed
+//! in full-angle rotation coordinates, P_full = S P S with S = diag(1, 1, 1, ½, ½, ½), because K
+//! acts on the logarithm with its rotation doubled (fixture.rs) and the coupling terms must be
+//! in the coordinates K acts on; the rotational thresholds are divided by 4 to match, so they
+//! mean in half-angle units what κ and η mean in (11). The insertion axis gets a zero row and a
+//! zero **column** (the follow-up's VII-B 1: no force along it and no coupling into it).
 
 use nalgebra::Matrix6;
 
@@ -39,6 +49,8 @@ pub enum StiffnessRule {
     Precision,
     /// K_VS = K: no dependence on the uncertainty.
     Constant,
+    /// The follow-up's coupled stiffness (17)–(24) with (11)'s numbers (see the module's note).
+    Coupled,
 }
 
 impl Default for StiffnessParams {
@@ -80,15 +92,45 @@ pub fn stiffness_from_precision(precision: &Cov6, params: &StiffnessParams) -> M
             }
         }
         StiffnessRule::Constant => k = params.k_full,
+        StiffnessRule::Coupled => k = coupled_from_precision(precision, params),
     }
     if let Some(r) = params.zero_row {
         if r < 6 {
             for j in 0..6 {
                 k[(r, j)] = 0.0;
+                if params.rule == StiffnessRule::Coupled {
+                    k[(j, r)] = 0.0;
+                }
             }
         }
     }
     k
+}
+
+/// S = diag(1, 1, 1, ½, ½, ½): half-angle tangent coordinates from full-angle ones.
+const HALF_ANGLE: [f64; 6] = [1.0, 1.0, 1.0, 0.5, 0.5, 0.5];
+
+/// The coupled parameters that carry (11)'s numbers (the module's note).
+pub fn coupled_params(params: &StiffnessParams) -> crate::framework::CoupledStiffnessParams {
+    let high = if params.eta > 0.0 { params.kappa + 1.0 / params.eta } else { f64::INFINITY };
+    let k = &params.k_full;
+    crate::framework::CoupledStiffnessParams {
+        nominal: crate::framework::NominalStiffness {
+            translational_n_per_m: nalgebra::Vector3::new(k[(0, 0)], k[(1, 1)], k[(2, 2)]),
+            rotational_n_m_per_rad: (k[(3, 3)] + k[(4, 4)] + k[(5, 5)]) / 3.0,
+        },
+        lambda_trans: (params.kappa, high),
+        lambda_rot: (params.kappa / 4.0, high / 4.0),
+        translational_nominal: crate::framework::TranslationalNominal::RotatedAndLimited,
+    }
+}
+
+/// [`StiffnessRule::Coupled`]'s K from a (half-angle) precision; a precision whose
+/// translational block is not positive definite (no regularised inverse gives one) gives no
+/// stiffness.
+fn coupled_from_precision(precision: &Cov6, params: &StiffnessParams) -> Matrix6<f64> {
+    let full = Matrix6::from_fn(|i, j| HALF_ANGLE[i] * precision[(i, j)] * HALF_ANGLE[j]);
+    crate::framework::coupled_stiffness(&full, &coupled_params(params)).map(|c| c.stiffness).unwrap_or_else(|_| Matrix6::zeros())
 }
 
 #[cfg(test)]
@@ -110,5 +152,44 @@ mod tests {
         // … while (11) gives full stiffness at high precision and none at low.
         assert_eq!(k(&precise, &paper), expected);
         assert_eq!(k(&vague, &paper), Matrix6::zeros());
+    }
+
+    #[test]
+    fn the_coupled_rule_carries_the_follow_ups_example_through_the_half_angle_coordinates() {
+        // (41) is a precision in the coordinates K acts on (full angle); in the tangent's
+        // half-angle coordinates it is S⁻¹ P S⁻¹. With (42)'s numbers (k_nom 1000 and 40,
+        // λ from 1000 to 2500) the rule must give (42)'s ±111 N/rad couplings: a wrong
+        // conversion would give half or twice that.
+        let p41 = Matrix6::from_row_slice(&[
+            2.0e5, 2.4e3, -1.8e1, 1.4e-1, -1.4e-1, -2.2e4, //
+            2.4e3, 2.0e5, 1.8e1, -1.4e-1, 1.4e-1, 2.2e4, //
+            -1.8e1, 1.8e1, 2.0e5, 1.0e-3, -1.0e-3, -1.6e2, //
+            1.4e-1, -1.4e-1, 1.0e-3, 2.0e5, -4.0, 1.2, //
+            -1.4e-1, 1.4e-1, -1.0e-3, -4.0, 2.0e5, -1.3, //
+            -2.2e4, 2.2e4, -1.6e2, 1.2, -1.3, 4.8e3,
+        ]);
+        let half = Matrix6::from_fn(|i, j| p41[(i, j)] / (HALF_ANGLE[i] * HALF_ANGLE[j]));
+        let params = StiffnessParams {
+            k_full: Matrix6::from_diagonal(&nalgebra::Vector6::new(1000.0, 1000.0, 1000.0, 40.0, 40.0, 40.0)),
+            kappa: 1000.0,
+            eta: 1.0 / 1500.0,
+            zero_row: None,
+            rule: StiffnessRule::Coupled,
+        };
+        // (41)'s rotational eigenvalues (2e5 and ~0) are far from the thresholds whether or not
+        // they are quartered, so (42) is the reference under this rule's reading too.
+        let k = stiffness_from_precision(&half, &params);
+        assert!((k[(0, 5)] + 111.4).abs() < 2.5, "{k}");
+        assert!((k[(1, 5)] - 111.5).abs() < 2.5, "{k}");
+        assert!((k[(5, 5)] - 24.8).abs() < 0.5, "{k}");
+        // With the insertion axis zeroed, its row and column are zero and the rest is unchanged.
+        let zeroed = stiffness_from_precision(&half, &StiffnessParams { zero_row: Some(2), ..params });
+        for j in 0..6 {
+            assert_eq!((zeroed[(2, j)], zeroed[(j, 2)]), (0.0, 0.0));
+        }
+        assert_eq!(zeroed[(0, 5)], k[(0, 5)]);
+        // The paper's (11) scales K's entries one by one: a diagonal K never couples.
+        let eleven = stiffness_from_precision(&half, &StiffnessParams { rule: StiffnessRule::Precision, ..params });
+        assert_eq!(eleven[(0, 5)], 0.0);
     }
 }
