@@ -15,8 +15,12 @@ use vfbench_experiments::link_sweep::{ChannelCase, LinkGrid};
 use vfbench_study::study::TrialRecord;
 use vfbench_trial::link::{CouplingSetting, FixtureSide};
 
+/// A point's records by trial id: trials.jsonl is in the order the threads finished them.
 fn records(dir: &std::path::Path) -> Vec<TrialRecord> {
-    std::fs::read_to_string(dir.join("trials.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect()
+    let mut r: Vec<TrialRecord> =
+        std::fs::read_to_string(dir.join("trials.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    r.sort_by(|a, b| a.plan.id.cmp(&b.plan.id));
+    r
 }
 
 #[test]
