@@ -236,6 +236,11 @@ pub struct TrainFixtureArgs {
     /// demonstrators take (their perception and motor law); default: the default settings.
     #[arg(long)]
     pub config: Option<PathBuf>,
+    /// Train the dynamical-system fixture towards E instead (the follow-up's, arXiv
+    /// 2506.10239; `vfbench_trial::velocity_fields`), from the same demonstrations as the set's
+    /// trajectory fixture towards E: writes ds_towards_E.txt beside it.
+    #[arg(long)]
+    pub velocity_field: bool,
 }
 
 #[derive(clap::Args)]

@@ -290,6 +290,9 @@ fn train_fixture(a: &args::TrainFixtureArgs) -> Result<String> {
         made_by: format!("binary revision {}", vfbench_study::provenance::Provenance::collect().binary_revision),
     };
     let mut text = String::new();
+    if a.velocity_field {
+        return Ok(vfbench_trial::velocity_fields::train(&root, 'E', &training)? + "\n");
+    }
     for target in ['E', 'F'] {
         text += &vfbench_trial::demos::train(&root, target, &training)?;
         text.push('\n');

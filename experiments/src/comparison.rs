@@ -17,9 +17,10 @@ use vfbench_report::report::{fmt, fmt_ci_mc};
 use vfbench_study::study::StudyConfig;
 use vfbench_trial::condition::Condition;
 
-/// The designs compared: every registered one with a fixture (no fixture is the floor).
+/// The designs compared: every registered one with a fixture (no fixture is the floor) but the
+/// follow-up's (`Condition::FRAMEWORK`, results/framework/).
 pub fn designs() -> Vec<Condition> {
-    Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture).collect()
+    Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture && !Condition::FRAMEWORK.contains(c)).collect()
 }
 
 /// A study design (the default one: 15 participants × 3 trials, counterbalanced, a Williams
@@ -69,6 +70,15 @@ pub fn mechanism(c: Condition) -> &'static str {
         Condition::HardSwitch => "the nearest connector's spring alone; a switch is paid for by an energy tank",
         Condition::ScaledSum => "every connector's spring at once, scaled by distance, not normalised: neighbours pull against each other",
         Condition::NoFixture => "nothing: the operator's own perception and motor noise",
+        Condition::FrameworkVisualServoing => {
+            "the MoE with the follow-up's coupled stiffness: free along the geodesic between detections, stiff across it"
+        }
+        Condition::FrameworkDsVisualServoing => {
+            "a velocity field learnt from the approaches to E pushes the robot along them, the coupled MoE takes over near the detections"
+        }
+        Condition::FrameworkSemiAutomated => {
+            "the velocity field, the trajectory to E faded out by distance (34), and the coupled MoE, in one product"
+        }
     }
 }
 

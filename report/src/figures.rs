@@ -65,6 +65,9 @@ fn condition_colour(c: Condition) -> RGBColor {
         Condition::LikelihoodLibrary => RGBColor(255, 127, 14),
         Condition::HardSwitch => RGBColor(140, 86, 75),
         Condition::ScaledSum => RGBColor(227, 119, 194),
+        Condition::FrameworkVisualServoing => RGBColor(188, 189, 34),
+        Condition::FrameworkDsVisualServoing => RGBColor(23, 190, 207),
+        Condition::FrameworkSemiAutomated => RGBColor(127, 127, 127),
     }
 }
 

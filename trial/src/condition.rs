@@ -11,6 +11,9 @@
 //! | `likelihood-library` (ref. [2]) | Algorithm 1 (tracked, for the metrics only) | – | the trajectory fixtures towards E and F, weighted by the pose's likelihood |
 //! | `hard-switch` (ref. [7]) | Algorithm 1, 7 thresholds | every connector tracked | the nearest one's constant-stiffness fixture alone, an energy tank on the switch |
 //! | `scaled-sum` (ref. [15]) | Algorithm 1, 7 thresholds | every connector tracked | every connector's constant-stiffness fixture at once, each scaled by a hand-set factor of its distance |
+//! | `framework-visual-servoing` (arXiv 2506.10239) | Algorithm 1, 7 thresholds | every connector tracked, MoE | the MoE with the follow-up's coupled stiffness |
+//! | `framework-ds-visual-servoing` | Algorithm 1, 7 thresholds | every connector tracked, MoE | PoE of the dynamical-system fixture towards E and the coupled MoE |
+//! | `framework-semi-automated` | Algorithm 1, 7 thresholds | every connector tracked, MoE | PoE of the DS fixture, the trajectory fixture towards E with (34), and the coupled MoE |
 //!
 //! Each design's tick is a [`FixtureDesign`] in `designs/`.
 
@@ -21,6 +24,7 @@ use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 use vfbench_detector::DetectorParams;
 
+use crate::designs::framework::Framework;
 use crate::designs::hand_designed::HandDesigned;
 use crate::designs::hard_switch::HardSwitch;
 use crate::designs::likelihood_library::LikelihoodLibrary;
@@ -55,6 +59,12 @@ pub enum Condition {
     HardSwitch,
     /// ref. [15]: every tracked connector's fixture at once, each scaled by a hand-set factor.
     ScaledSum,
+    /// The follow-up (arXiv 2506.10239): the MoE with the coupled stiffness (17)–(24).
+    FrameworkVisualServoing,
+    /// The follow-up: the dynamical-system fixture towards E and the coupled MoE (VIII-F).
+    FrameworkDsVisualServoing,
+    /// The follow-up: DS, trajectory fixture towards E with (34), and the coupled MoE (VIII-G).
+    FrameworkSemiAutomated,
 }
 
 impl Condition {
@@ -62,8 +72,13 @@ impl Condition {
     pub const STUDY: [Condition; 4] =
         [Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::MultiModal, Condition::NoFixture];
 
+    /// The follow-up's designs (`designs/framework.rs`), compared in results/framework/ rather
+    /// than with the RA-L paper's family (`vfbench designs`).
+    pub const FRAMEWORK: [Condition; 3] =
+        [Condition::FrameworkVisualServoing, Condition::FrameworkDsVisualServoing, Condition::FrameworkSemiAutomated];
+
     /// Every registered design, in the order tables list them.
-    pub const ALL: [Condition; 8] = [
+    pub const ALL: [Condition; 11] = [
         Condition::ProbMultiModal,
         Condition::ProbVisualServoing,
         Condition::MultiModal,
@@ -72,6 +87,9 @@ impl Condition {
         Condition::LikelihoodLibrary,
         Condition::HardSwitch,
         Condition::ScaledSum,
+        Condition::FrameworkVisualServoing,
+        Condition::FrameworkDsVisualServoing,
+        Condition::FrameworkSemiAutomated,
     ];
 
     /// The condition's name in configurations and tables (`prob-multi-modal`, …).
@@ -85,6 +103,9 @@ impl Condition {
             Condition::LikelihoodLibrary => "likelihood-library",
             Condition::HardSwitch => "hard-switch",
             Condition::ScaledSum => "scaled-sum",
+            Condition::FrameworkVisualServoing => "framework-visual-servoing",
+            Condition::FrameworkDsVisualServoing => "framework-ds-visual-servoing",
+            Condition::FrameworkSemiAutomated => "framework-semi-automated",
         }
     }
 
@@ -99,6 +120,9 @@ impl Condition {
             Condition::LikelihoodLibrary => 6,
             Condition::HardSwitch => 7,
             Condition::ScaledSum => 8,
+            Condition::FrameworkVisualServoing => 9,
+            Condition::FrameworkDsVisualServoing => 10,
+            Condition::FrameworkSemiAutomated => 11,
         }
     }
 
@@ -106,8 +130,9 @@ impl Condition {
     /// multi-modal condition (VI-C), towards F for ref. [3] ("guided directly to F").
     pub fn trajectory_target(&self) -> Option<char> {
         match self {
-            Condition::ProbMultiModal => Some('E'),
+            Condition::ProbMultiModal | Condition::FrameworkSemiAutomated => Some('E'),
             Condition::MultiModal => Some('F'),
+            Condition::FrameworkVisualServoing | Condition::FrameworkDsVisualServoing => None,
             Condition::ProbVisualServoing
             | Condition::NoFixture
             | Condition::ConstantStiffness
@@ -120,7 +145,13 @@ impl Condition {
     /// Whether the condition's design reads trained trajectory fixtures (so which fixture set a
     /// trial uses matters): its own one, or ref. [2]'s library of both.
     pub fn uses_trained_fixtures(&self) -> bool {
-        self.trajectory_target().is_some() || *self == Condition::LikelihoodLibrary
+        self.trajectory_target().is_some() || *self == Condition::LikelihoodLibrary || self.uses_velocity_field()
+    }
+
+    /// Whether the condition's design has the dynamical-system fixture towards E
+    /// (`velocity_fields.rs`).
+    pub fn uses_velocity_field(&self) -> bool {
+        matches!(self, Condition::FrameworkDsVisualServoing | Condition::FrameworkSemiAutomated)
     }
 
     /// What this condition runs (`designs/`). A condition whose trajectory fixture is not
@@ -154,6 +185,14 @@ impl Condition {
             }
             Condition::HardSwitch => tracked(Box::new(HardSwitch::new(&params.hard_switch)?)),
             Condition::ScaledSum => tracked(Box::new(ScaledSum::new(&params.scaled_sum)?)),
+            Condition::FrameworkVisualServoing | Condition::FrameworkDsVisualServoing | Condition::FrameworkSemiAutomated => {
+                let velocity_field = if self.uses_velocity_field() {
+                    Some(fixtures.velocity_field_towards_e.clone().ok_or(DesignError::MissingVelocityField { condition: *self })?)
+                } else {
+                    None
+                };
+                tracked(Box::new(Framework::new(gating, &params.paper, velocity_field, trajectory)?))
+            }
             // Nothing of a trial without a fixture reads CAM1 (the simulated person has eyes
             // of their own, `operator/`): the camera is neither rendered nor run.
             Condition::NoFixture => Design { detector: DetectorParams::default(), vision: Vision::Unused, fixture: Box::new(NoFixture) },
@@ -171,6 +210,8 @@ pub struct Fixtures {
     pub towards_e: Option<TrajectoryFixture>,
     /// … towards F.
     pub towards_f: Option<TrajectoryFixture>,
+    /// The dynamical-system fixture towards E (`velocity_fields.rs`), if trained.
+    pub velocity_field_towards_e: Option<vfbench_controller::framework::DsFixture>,
 }
 
 impl Fixtures {
@@ -187,6 +228,15 @@ impl Fixtures {
 /// Why a condition's design could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum DesignError {
+    /// The condition's dynamical-system fixture is not trained.
+    #[error(
+        "condition {} needs the dynamical-system fixture towards E (models/fixtures/ds_towards_E.txt, or the set's folder); run `vfbench train-fixture --velocity-field`",
+        condition.name()
+    )]
+    MissingVelocityField {
+        /// The condition.
+        condition: Condition,
+    },
     /// The condition's trajectory fixture is not trained.
     #[error(
         "condition {} needs the trajectory fixture towards {target} (models/fixtures/trajectory_towards_{target}.gmm); run `vfbench train-fixture`",

@@ -57,7 +57,11 @@ pub fn load_fixtures(root: &Path) -> Result<Fixtures> {
 
 /// The fixtures of one set's folder (`fixture_sets.rs`), if trained.
 pub fn load_fixtures_from(dir: &Path) -> Result<Fixtures> {
-    Ok(Fixtures { towards_e: load_one(dir, 'E')?, towards_f: load_one(dir, 'F')? })
+    Ok(Fixtures {
+        towards_e: load_one(dir, 'E')?,
+        towards_f: load_one(dir, 'F')?,
+        velocity_field_towards_e: crate::velocity_fields::load_in(dir, 'E')?,
+    })
 }
 
 use rand::Rng;

@@ -74,6 +74,7 @@ pub mod steering;
 pub mod table;
 mod task;
 pub mod trace;
+pub mod velocity_fields;
 
 pub use condition::{Condition, Fixtures};
 pub use config::{Outputs, TrialConfig, TrialSettings};

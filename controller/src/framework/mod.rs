@@ -8,9 +8,11 @@
 //! | damping by double diagonalisation | (53)–(54) | `damping.rs` |
 //! | kernelized movement primitives, RBF kernel on a manifold | (8)–(9), (27) | `kmp.rs` |
 //! | a GMM of (x, ẋ) and the KMP reference it gives (GMR, pose-space covariance) | (5)–(7), (57)–(59) | `joint_gmm.rs` |
+//! | distance-based covariance adaptation of a trajectory fixture | (34) | `covariance_adaptation.rs` |
 //! | the dynamical-system fixture: learned fields, stabilizing policy, product, wrench | (25)–(32) | `dynamical_system.rs` |
 
 mod coupled_stiffness;
+mod covariance_adaptation;
 mod damping;
 mod dynamical_system;
 mod joint_gmm;
@@ -20,6 +22,7 @@ pub use coupled_stiffness::{
     coupled_stiffness, diagonalising_rotation, eigenvalue_scale, limit_rotated_translational, rotate_precision, screw_scale_limit,
     split_precision, CoupledStiffness, CoupledStiffnessParams, NominalStiffness, TranslationalNominal,
 };
+pub use covariance_adaptation::{adapted_precision_scale, mahalanobis_distance};
 pub use damping::{double_diagonalisation_damping, manifold_mass, DAMPING_RATIO};
 pub use dynamical_system::{
     closest_reference, product_of_velocity_experts, velocity_wrench, DsFixture, StabilizingPolicy, VelocityExpert, MAX_DS_FIELDS,

@@ -10,6 +10,7 @@
 //! | `hard-switch` | ref. [7] (Selvaggio et al. 2016): the nearest detection's fixture alone, the switch made passive by an energy tank | [`hard_switch`] |
 //! | `likelihood-library` | ref. [2] (Raiola et al. 2018): a library of GMM guiding fixtures weighted by the pose's likelihood | [`likelihood_library`] |
 //! | `scaled-sum` | ref. [15] (Abi-Farraj et al. 2020): every detection's fixture at once, each scaled by a hand-set factor | [`scaled_sum`] |
+//! | `framework-visual-servoing`, `framework-ds-visual-servoing`, `framework-semi-automated` | the follow-up (arXiv 2506.10239): coupled stiffness (17)–(24), DS fixture (25)–(32), (34), PoE (16) | [`framework`] |
 //! | `no-fixture` | – | this file |
 //!
 //! **Adding a design** (trial/README.md has a worked example): write `designs/NAME.rs` with
@@ -18,6 +19,7 @@
 //! perception: tracked connectors, ref. [3]'s programmed target, or none, which spares the
 //! camera) and one arm in `Condition::design` that builds it.
 
+pub mod framework;
 pub mod hand_designed;
 pub mod hard_switch;
 mod interface;
