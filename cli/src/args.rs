@@ -395,6 +395,11 @@ pub struct DesignsArgs {
     /// Skip the flexibility experiment.
     #[arg(long)]
     pub no_flexibility: bool,
+    /// Which designs: the RA-L paper's family (every registered design but the follow-up's) or
+    /// the follow-up's (arXiv 2506.10239) beside the paper's P = 2 and P = 1 (written, by
+    /// convention, to results/framework: pass --out).
+    #[arg(long, value_enum, default_value_t = vfbench_experiments::comparison::Family::Paper)]
+    pub family: vfbench_experiments::comparison::Family,
     /// The study the designs are compared under (a `vfbench study --config` file: its
     /// settings, size and seed; its conditions are replaced by every design; default: the
     /// default study).

@@ -193,6 +193,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 reuse_flexibility: a.reuse_flexibility,
                 no_flexibility: a.no_flexibility,
                 base: study_config_or_default(a.config.as_deref())?,
+                family: a.family,
             };
             commands::designs::execute(&batch(a.threads)?, &a.out, args)?
         }

@@ -17,23 +17,50 @@ use vfbench_report::report::{fmt, fmt_ci_mc};
 use vfbench_study::study::StudyConfig;
 use vfbench_trial::condition::Condition;
 
-/// The designs compared: every registered one with a fixture (no fixture is the floor) but the
-/// follow-up's (`Condition::FRAMEWORK`, results/framework/).
+/// Which designs a comparison runs: the RA-L paper's family (`results/operator-v3/designs`) or
+/// the follow-up's (arXiv 2506.10239, `results/framework`), each with the paper's two
+/// probabilistic conditions as its references.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Family {
+    /// Every registered design but the follow-up's.
+    #[default]
+    Paper,
+    /// The follow-up's designs beside the paper's P = 2 and P = 1: for now its coupled-stiffness
+    /// MoE only (the DS designs are registered but wait for a field that converges,
+    /// trial/src/velocity_fields.rs).
+    Framework,
+}
+
+impl Family {
+    /// The designs compared (no fixture is the floor, not a design).
+    pub fn designs(self) -> Vec<Condition> {
+        match self {
+            Family::Paper => {
+                Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture && !Condition::FRAMEWORK.contains(c)).collect()
+            }
+            // The DS designs wait for a field that converges (trial/src/velocity_fields.rs).
+            Family::Framework => REFERENCES.iter().copied().chain([Condition::FrameworkVisualServoing]).collect(),
+        }
+    }
+}
+
+/// The designs of the paper's family (see [`Family::designs`]).
 pub fn designs() -> Vec<Condition> {
-    Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture && !Condition::FRAMEWORK.contains(c)).collect()
+    Family::Paper.designs()
 }
 
-/// A study design (the default one: 15 participants × 3 trials, counterbalanced, a Williams
-/// design over 7 conditions, the no-fixture floor) over every design, with `base`'s settings.
-pub fn study(base: &StudyConfig) -> StudyConfig {
-    StudyConfig { conditions: designs(), ..base.clone() }
+/// A study design (the default one: 15 participants × 3 trials, counterbalanced by a Williams
+/// design, the no-fixture floor) over a family's designs, with `base`'s settings.
+pub fn study(base: &StudyConfig, family: Family) -> StudyConfig {
+    StudyConfig { conditions: family.designs(), ..base.clone() }
 }
 
-/// The flexibility experiment over every design, with the study's settings (the literal
+/// The flexibility experiment over a family's designs, with the study's settings (the literal
 /// variant is the paper's conditions' question, answered in results/flexibility).
-pub fn flexibility_design(base: &StudyConfig) -> flexibility::Design {
+pub fn flexibility_design(base: &StudyConfig, family: Family) -> flexibility::Design {
     flexibility::Design {
-        conditions: designs(),
+        conditions: family.designs(),
         variants: vec![flexibility::Variant::Study],
         base: base.clone(),
         ..flexibility::Design::default()
@@ -83,13 +110,20 @@ pub fn mechanism(c: Condition) -> &'static str {
 }
 
 /// designs.md.
-pub fn markdown(c: &Comparison, command: &str, wall_s: f64) -> String {
+pub fn markdown(c: &Comparison, family: Family, command: &str, wall_s: f64) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# Fixture designs on one simulated study\n");
+    let (title, over) = match family {
+        Family::Paper => ("Fixture designs on one simulated study", "every registered fixture design"),
+        Family::Framework => (
+            "The follow-up's fixture designs on one simulated study",
+            "the follow-up's coupled-stiffness MoE (arXiv 2506.10239) and the paper's P = 2 and P = 1",
+        ),
+    };
+    let _ = writeln!(s, "# {title}\n");
     let _ = writeln!(
         s,
         "Command: `{command}` ({:.1} min of wall time in this pass; trials already held by the reused folders are taken \
-         from them). The study: the default design (15 participants × 3 trials) over every registered fixture design, \
+         from them). The study: the default design (15 participants × 3 trials) over {over}, \
          counterbalanced by a Williams design, then the no-fixture floor; study folder `{}` at revision `{}`. \
          Intervals: 95 % percentile bootstrap over participants ({} resamples), each followed by the Monte-Carlo \
          error of its bounds (their SD over {} other resampling seeds).\n",
@@ -206,11 +240,11 @@ mod tests {
 
     #[test]
     fn the_comparison_plans_every_design_and_keeps_the_paper_conditions_trials() {
-        let study = study(&StudyConfig::default());
+        let study = study(&StudyConfig::default(), Family::Paper);
         study.validate().expect("a valid study");
         assert_eq!(study.conditions.len(), Condition::ALL.len() - 1);
         assert!(study.all_conditions().contains(&Condition::NoFixture));
-        flexibility_design(&StudyConfig::default()).validate().expect("a valid flexibility design");
+        flexibility_design(&StudyConfig::default(), Family::Paper).validate().expect("a valid flexibility design");
         // The paper's conditions keep their seeds: their trials are results/study's.
         let paper = StudyConfig::default().plan();
         let all = study.plan();

@@ -1,11 +1,24 @@
 //! The dynamical-system fixture's training data and model (the follow-up, arXiv 2506.10239,
 //! Section V and Appendix E): the same simulated demonstrations as the trajectory fixture towards
 //! the same connector (`demos.rs`, the same seeds), subsampled every 5 cm of path (the
-//! follow-up's VIII-C), velocities from the time between the samples, a GMM of (x, ẋ) with 5
-//! components fitted by EM, and a reference of [`REFERENCE_POINTS`] poses taken along the first
-//! demonstrations. The file (`ds_towards_E.txt` beside the set's trajectory fixtures) holds the
+//! follow-up's VIII-C), each sample's velocity from the raw path around it (±50 ms; the
+//! follow-up takes the time differences between its 5 cm samples, whose mean over the last 5 cm
+//! would give the demonstrations' end a velocity the operator no longer had there), a GMM of (x, ẋ) with 5
+//! components fitted by EM, and a reference of up to [`REFERENCE_POINTS`] sample poses spread
+//! over the demonstrations (farthest-point, at least 2 cm apart). The file (`ds_towards_E.txt` beside the set's trajectory fixtures) holds the
 //! GMM and the reference poses; the KMP is learnt from them when the file is loaded (a 100 × 100
 //! solve, milliseconds).
+//!
+//! **Known limitation (open in issue 41).** The learnt field does not yet bring a hand to rest
+//! where the demonstrations ended. Integrated kinematically from held-out demonstrations' starts
+//! (seeds 10 900–10 902), the field learnt from 20 demonstrations rests at their end's height
+//! (±1 cm) but up to 6 cm beside it; the one learnt from set 0's 100 rests 18 cm below it (z =
+//! −0.151 m against 0.032 m): the GMR still descends at ~2.5 cm/s at the demonstrations' end
+//! (their recording stops before the hand does), and the KMP, whose Gram matrix is nearly
+//! singular for references a few cm apart under a 0.1 m kernel, extrapolates that far past the
+//! data with enough confidence to hold off the stabilizing policy. So the DS designs run in
+//! the loop (they insert, `trial/tests/framework.rs`) but are not in the framework comparison
+//! (results/framework) until the field converges.
 //!
 //! Hyperparameters, from the follow-up where it gives them:
 //! - KMP λ = 0.05, λ_c = 10, α = 0.1 and l = 0.1 m: its positional DS of VIII-C.
@@ -34,6 +47,13 @@ pub const DS_DAMPING_N_S_PER_M: f64 = 150.0;
 pub const DS_STABILIZING: StabilizingPolicy = StabilizingPolicy { speed_m_per_s: 0.05, variance_m2: 0.05 };
 /// The follow-up's subsampling of demonstrations: one sample per 5 cm of path (VIII-C).
 pub const SUBSAMPLE_SPACING_M: f64 = 0.05;
+/// A hand slower than this (m/s) has not started its approach.
+pub const MOVING_M_PER_S: f64 = 0.005;
+/// The reference poses are at least this far apart (m), so the KMP's Gram matrix stays well
+/// conditioned (the kernel's length is 0.1 m).
+pub const REFERENCE_SPACING_M: f64 = 0.05;
+/// Half the window of a sample's velocity (s).
+pub const VELOCITY_WINDOW_S: f64 = 0.05;
 /// Components of the GMM of (x, ẋ) (the follow-up's M = 5).
 pub const COMPONENTS: usize = 5;
 /// Poses of the KMP's reference.
@@ -48,26 +68,41 @@ pub fn velocity_field_path_in(dir: &Path, target: char) -> PathBuf {
 }
 
 /// A path's samples every `spacing_m` of travelled distance (the first and the last always),
-/// each with the velocity to the next sample (the last: zero, the end of the approach).
+/// each with its velocity: the time difference of the raw path over ±[`VELOCITY_WINDOW_S`]
+/// around the sample (clipped at the path's ends), not the mean to the next sample 5 cm on; the
+/// last sample, the approach's end, at rest.
 pub fn subsample_with_velocities(path: &[(f64, Pose)], spacing_m: f64) -> Vec<Vector6<f64>> {
-    let mut kept: Vec<(f64, Vector3<f64>)> = Vec::new();
-    let mut travelled = 0.0;
-    for (i, (t, pose)) in path.iter().enumerate() {
-        if i > 0 {
-            travelled += (pose.position - path[i - 1].1.position).norm();
+    let velocity_at = |i: usize| {
+        let t = path[i].0;
+        let before = path[..=i].iter().rev().find(|(tb, _)| t - tb >= VELOCITY_WINDOW_S).unwrap_or(&path[0]);
+        let after = path[i..].iter().find(|(ta, _)| ta - t >= VELOCITY_WINDOW_S).unwrap_or(&path[path.len() - 1]);
+        if after.0 > before.0 {
+            (after.1.position - before.1.position) / (after.0 - before.0)
+        } else {
+            Vector3::zeros()
         }
-        if i == 0 || travelled >= spacing_m || i + 1 == path.len() {
-            kept.push((*t, pose.position));
+    };
+    // The approach starts when the hand does: the still samples before it would teach the
+    // field to stay where the demonstrations began.
+    let Some(first) = (0..path.len()).find(|&i| velocity_at(i).norm() >= MOVING_M_PER_S) else { return Vec::new() };
+    let mut kept: Vec<usize> = Vec::new();
+    let mut travelled = 0.0;
+    for i in first..path.len() {
+        if i > first {
+            travelled += (path[i].1.position - path[i - 1].1.position).norm();
+        }
+        if i == first || travelled >= spacing_m || i + 1 == path.len() {
+            kept.push(i);
             travelled = 0.0;
         }
     }
     let mut out = Vec::with_capacity(kept.len());
-    for k in 0..kept.len() {
-        let (t, p) = kept[k];
-        let v = match kept.get(k + 1) {
-            Some((t1, p1)) if *t1 > t => (p1 - p) / (t1 - t),
-            _ => Vector3::zeros(),
-        };
+    let last = path.len() - 1;
+    for i in kept {
+        // The approach ends at the last sample: the pre-insertion pose, where the operator
+        // hands over to the alignment. It is the field's goal, so it is taught at rest (the
+        // recording stops while the hand still moves, ~3 cm/s).
+        let (p, v) = (path[i].1.position, if i == last { Vector3::zeros() } else { velocity_at(i) });
         out.push(Vector6::new(p.x, p.y, p.z, v.x, v.y, v.z));
     }
     out
@@ -137,12 +172,28 @@ impl VelocityFieldModel {
     }
 }
 
+/// Up to [`REFERENCE_POINTS`] sample positions by farthest-point selection (the first sample,
+/// then repeatedly the one farthest from those chosen), none within [`REFERENCE_SPACING_M`] of
+/// another: Appendix E's subsampled reference, spread over where the demonstrations went.
+fn spread_references(data: &[Vector6<f64>]) -> Vec<Vector3<f64>> {
+    let positions: Vec<Vector3<f64>> = data.iter().map(|v| Vector3::new(v[0], v[1], v[2])).collect();
+    let mut chosen: Vec<Vector3<f64>> = positions.first().copied().into_iter().collect();
+    while chosen.len() < REFERENCE_POINTS {
+        let gap = |p: &Vector3<f64>| chosen.iter().map(|c| (c - p).norm()).fold(f64::INFINITY, f64::min);
+        match positions.iter().max_by(|a, b| gap(a).total_cmp(&gap(b))) {
+            Some(p) if gap(p) >= REFERENCE_SPACING_M => chosen.push(*p),
+            _ => break,
+        }
+    }
+    chosen
+}
+
 /// Learns the model from recorded demonstrations (each a timed path).
 pub fn learn(demos: &[Vec<(f64, Pose)>]) -> Result<VelocityFieldModel> {
     let per_demo: Vec<Vec<Vector6<f64>>> = demos.iter().map(|d| subsample_with_velocities(d, SUBSAMPLE_SPACING_M)).collect();
     let data: Vec<Vector6<f64>> = per_demo.iter().flatten().copied().collect();
     let gmm = JointGmm::fit(&data, COMPONENTS, EM_ITERATIONS, EM_REGULARISATION)?;
-    let references: Vec<Vector3<f64>> = per_demo.iter().flatten().take(REFERENCE_POINTS).map(|v| Vector3::new(v[0], v[1], v[2])).collect();
+    let references = spread_references(&data);
     Ok(VelocityFieldModel { gmm, references })
 }
 

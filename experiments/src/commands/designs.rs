@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use vfbench_study::study::{run_or_read, RunOptions, StudyConfig};
 
 use crate::batch::Batch;
-use crate::comparison::{flexibility_design, markdown, study, Comparison};
+use crate::comparison::{flexibility_design, markdown, study, Comparison, Family};
 
 /// What `vfbench designs` may reuse and skip.
 pub struct DesignsArgs {
@@ -20,6 +20,8 @@ pub struct DesignsArgs {
     /// The study whose settings (operator, fixture sets, size, seed) the designs are compared
     /// under (`vfbench designs --config`; default: the default study).
     pub base: StudyConfig,
+    /// Which designs (`vfbench designs --family`).
+    pub family: Family,
 }
 
 /// Runs the designs' study (`out/study`) and flexibility experiment (`out/flexibility`) and
@@ -27,7 +29,7 @@ pub struct DesignsArgs {
 pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
     crate::batch::check_reuse(&args.reuse_study)?;
     crate::batch::check_reuse(&args.reuse_flexibility)?;
-    let config = study(&args.base);
+    let config = study(&args.base, args.family);
     config.validate().context("the designs' study")?;
     batch.check_fixture_sets(&config)?;
     crate::batch::ensure_writable(out)?;
@@ -40,7 +42,7 @@ pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
     let flexibility = if args.no_flexibility {
         Vec::new()
     } else {
-        let design = flexibility_design(&args.base);
+        let design = flexibility_design(&args.base, args.family);
         design.validate().context("the designs' flexibility experiment")?;
         let flex_out = out.join("flexibility");
         let options = RunOptions { reuse: args.reuse_flexibility, ..batch.options() };
@@ -54,10 +56,14 @@ pub fn execute(batch: &Batch, out: &Path, args: DesignsArgs) -> Result<String> {
         flexibility,
     };
     let wall_s = batch.wall_s();
-    let md = markdown(&comparison, &batch.command, wall_s);
+    let md = markdown(&comparison, args.family, &batch.command, wall_s);
     vfbench_trial::files::write_whole(&out.join("designs.md"), &md)?;
     let provenance = vfbench_study::provenance::Provenance::collect();
-    let json = serde_json::json!({ "command": batch.command, "provenance": provenance, "wall_time_s": wall_s, "comparison": comparison });
+    let mut json =
+        serde_json::json!({ "command": batch.command, "provenance": provenance, "wall_time_s": wall_s, "comparison": comparison });
+    if args.family != Family::Paper {
+        json["family"] = serde_json::to_value(args.family)?;
+    }
     vfbench_trial::files::write_whole(&out.join("designs.json"), serde_json::to_string_pretty(&json)? + "\n")?;
     Ok(format!("{md}\nwrote {}/designs.{{md,json}} ({:.1} min)\n", out.display(), wall_s / 60.0))
 }

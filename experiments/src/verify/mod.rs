@@ -361,7 +361,11 @@ fn check_designs(json_path: &Path, base: &Path) -> Result<Option<String>> {
         study: crate::sensitivity::analyse("designs", folder, &revision, &manifest.config, &records),
         flexibility,
     };
-    let derived = crate::comparison::markdown(&comparison, command, wall_s);
+    let family: crate::comparison::Family = match json.get("family") {
+        Some(f) => serde_json::from_value(f.clone()).with_context(|| format!("{}: family", json_path.display()))?,
+        None => crate::comparison::Family::Paper,
+    };
+    let derived = crate::comparison::markdown(&comparison, family, command, wall_s);
     Ok(first_differing_line(&read(&json_path.with_file_name("designs.md"))?, &derived, "its studies give"))
 }
 
