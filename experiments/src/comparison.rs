@@ -239,10 +239,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_framework_family_is_the_papers_two_and_the_coupled_moe_with_their_trials_seeds() {
+        let study = study(&StudyConfig::default(), Family::Framework);
+        study.validate().expect("a valid study");
+        assert_eq!(study.conditions, vec![Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::FrameworkVisualServoing]);
+        flexibility_design(&StudyConfig::default(), Family::Framework).validate().expect("a valid flexibility design");
+        // The paper's two keep the seeds of the default study's trials (so they are reused).
+        let paper = StudyConfig::default().plan();
+        for q in study.plan().iter().filter(|q| q.condition != Condition::FrameworkVisualServoing) {
+            let p = paper.iter().find(|p| p.id == q.id).expect("planned by the default study too");
+            assert_eq!((p.seed, p.participant_seed), (q.seed, q.participant_seed), "{}", q.id);
+        }
+        // The page says which family it is.
+        let c = Comparison { study: crate::sensitivity::analyse("designs", "x", "r", &study, &[]), flexibility: Vec::new() };
+        assert!(markdown(&c, Family::Framework, "cmd", 0.0).starts_with("# The follow-up's fixture designs"));
+        assert!(markdown(&c, Family::Paper, "cmd", 0.0).starts_with("# Fixture designs on one"));
+    }
+
+    #[test]
     fn the_comparison_plans_every_design_and_keeps_the_paper_conditions_trials() {
         let study = study(&StudyConfig::default(), Family::Paper);
         study.validate().expect("a valid study");
-        assert_eq!(study.conditions.len(), Condition::ALL.len() - 1);
+        assert_eq!(study.conditions.len(), Condition::ALL.len() - 1 - Condition::FRAMEWORK.len());
+        assert!(Condition::FRAMEWORK.iter().all(|c| !study.conditions.contains(c)));
         assert!(study.all_conditions().contains(&Condition::NoFixture));
         flexibility_design(&StudyConfig::default(), Family::Paper).validate().expect("a valid flexibility design");
         // The paper's conditions keep their seeds: their trials are results/study's.

@@ -38,6 +38,9 @@ CONDITIONS = (
     "likelihood-library",
     "hard-switch",
     "scaled-sum",
+    "framework-visual-servoing",
+    "framework-ds-visual-servoing",
+    "framework-semi-automated",
 )
 
 #: The largest share of the fixture wrench the environment's action may set.
