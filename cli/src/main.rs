@@ -292,7 +292,7 @@ fn train_fixture(a: &args::TrainFixtureArgs) -> Result<String> {
     };
     let mut text = String::new();
     if a.velocity_field {
-        return Ok(vfbench_trial::velocity_fields::train(&root, 'E', &training)? + "\n");
+        return Ok(vfbench_trial::demos::train_velocity_field(&root, 'E', &training)? + "\n");
     }
     for target in ['E', 'F'] {
         text += &vfbench_trial::demos::train(&root, target, &training)?;

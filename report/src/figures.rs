@@ -55,20 +55,13 @@ where
     save_png(path, &buf, size)
 }
 
+/// Each condition's colour (0xRRGGBB), in `Condition::ALL`'s order (matplotlib's tab10).
+const COLOURS: [u32; Condition::ALL.len()] =
+    [0x1f77b4, 0x2ca02c, 0xd62728, 0x7f7f7f, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0xbcbd22, 0x17becf, 0xffbb78];
+
 fn condition_colour(c: Condition) -> RGBColor {
-    match c {
-        Condition::ProbMultiModal => RGBColor(31, 119, 180),
-        Condition::ProbVisualServoing => RGBColor(44, 160, 44),
-        Condition::MultiModal => RGBColor(214, 39, 40),
-        Condition::NoFixture => RGBColor(127, 127, 127),
-        Condition::ConstantStiffness => RGBColor(148, 103, 189),
-        Condition::LikelihoodLibrary => RGBColor(255, 127, 14),
-        Condition::HardSwitch => RGBColor(140, 86, 75),
-        Condition::ScaledSum => RGBColor(227, 119, 194),
-        Condition::FrameworkVisualServoing => RGBColor(188, 189, 34),
-        Condition::FrameworkDsVisualServoing => RGBColor(23, 190, 207),
-        Condition::FrameworkSemiAutomated => RGBColor(127, 127, 127),
-    }
+    let rgb = Condition::ALL.iter().position(|x| *x == c).map_or(0, |i| COLOURS[i]);
+    RGBColor((rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8)
 }
 
 /// A box plot's numbers (Tukey): quartiles by linear interpolation between order statistics

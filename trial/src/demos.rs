@@ -10,6 +10,7 @@ use vfbench_controller::mixture::MeanSettings;
 use vfbench_controller::trajectory::{TrajectoryFixture, DEFAULT_SAMPLES};
 
 use crate::condition::Fixtures;
+use crate::velocity_fields;
 
 /// Where trajectory fixture set `set`'s files live (`fixture_sets.rs`): models/fixtures/ for 0,
 /// models/fixtures/sets/SET/ else.
@@ -60,7 +61,7 @@ pub fn load_fixtures_from(dir: &Path) -> Result<Fixtures> {
     Ok(Fixtures {
         towards_e: load_one(dir, 'E')?,
         towards_f: load_one(dir, 'F')?,
-        velocity_field_towards_e: crate::velocity_fields::load_in(dir, 'E')?,
+        velocity_field_towards_e: velocity_fields::load_in(dir, 'E')?,
     })
 }
 
@@ -214,5 +215,31 @@ pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
         report.log_likelihood.last().copied().unwrap_or(f64::NAN)
     );
     crate::files::write_whole(&path, format!("{header}{}", gmm.to_text()))?;
+    Ok(header.trim_start_matches("# ").trim().to_string())
+}
+
+/// Records the demonstrations of the trajectory fixture towards `target` of `training.set`
+/// (the same seeds), learns the model and writes it; returns a summary line.
+pub fn train_velocity_field(root: &Path, target: char, training: &Training) -> Result<String> {
+    let seed_base = demo_seed_base(target, training.set);
+    let demos = record(target, training.demos, seed_base, training.demonstrators)?;
+    let model = velocity_fields::learn(&demos)?;
+    let path = velocity_fields::velocity_field_path_in(&set_dir(root, training.set), target);
+    if let Some(dir) = path.parent() {
+        crate::files::create_dir_all(dir)?;
+    }
+    let header = format!(
+        "# trained by `vfbench train-fixture --velocity-field` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}), one sample per {} m of path, GMM of (x, ẋ) with {} components ({} EM iterations), {} reference poses\n",
+        training.made_by,
+        training.set,
+        demos.len(),
+        seed_base,
+        seed_base + training.demos as u64,
+        velocity_fields::SUBSAMPLE_SPACING_M,
+        velocity_fields::COMPONENTS,
+        velocity_fields::EM_ITERATIONS,
+        model.references.len(),
+    );
+    crate::files::write_whole(&path, format!("{header}{}", model.to_text()))?;
     Ok(header.trim_start_matches("# ").trim().to_string())
 }

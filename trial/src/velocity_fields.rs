@@ -37,8 +37,6 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 use vfbench_controller::framework::{DsFixture, JointComponent, JointGmm, Kmp, KmpParams, KmpReference, StabilizingPolicy};
 use vfbench_controller::manifold::Pose;
 
-use crate::demos::{self, demo_seed_base, set_dir, Training};
-
 /// The follow-up's KMP hyperparameters for its positional DS (VIII-C).
 pub const DS_KMP: KmpParams = KmpParams { length_scale: 0.1, lambda: 0.05, lambda_c: 10.0, alpha: 0.1 };
 /// D of (32) (N·s/m): the follow-up's velocity-controller gain (VIII-D).
@@ -58,8 +56,9 @@ pub const VELOCITY_WINDOW_S: f64 = 0.05;
 pub const COMPONENTS: usize = 5;
 /// Poses of the KMP's reference.
 pub const REFERENCE_POINTS: usize = 40;
-/// EM iterations and the variance added to each component's diagonal (m², (m/s)²).
-const EM_ITERATIONS: usize = 200;
+/// EM iterations.
+pub const EM_ITERATIONS: usize = 200;
+/// The variance added to each component's diagonal (m², (m/s)²).
 const EM_REGULARISATION: f64 = 1e-6;
 
 /// The file of the DS towards `target` in a set's folder.
@@ -206,28 +205,4 @@ pub fn load_in(dir: &Path, target: char) -> Result<Option<DsFixture>> {
     let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
     let model = VelocityFieldModel::from_text(&text).with_context(|| format!("parsing {}", path.display()))?;
     Ok(Some(model.fixture().with_context(|| format!("learning the KMP of {}", path.display()))?))
-}
-
-/// Records the demonstrations of the trajectory fixture towards `target` of `training.set`
-/// (the same seeds), learns the model and writes it; returns a summary line.
-pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
-    let seed_base = demo_seed_base(target, training.set);
-    let demos = demos::record(target, training.demos, seed_base, training.demonstrators)?;
-    let model = learn(&demos)?;
-    let path = velocity_field_path_in(&set_dir(root, training.set), target);
-    if let Some(dir) = path.parent() {
-        crate::files::create_dir_all(dir)?;
-    }
-    let header = format!(
-        "# trained by `vfbench train-fixture --velocity-field` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}), one sample per {} m of path, GMM of (x, ẋ) with {COMPONENTS} components ({EM_ITERATIONS} EM iterations), {} reference poses\n",
-        training.made_by,
-        training.set,
-        demos.len(),
-        seed_base,
-        seed_base + training.demos as u64,
-        SUBSAMPLE_SPACING_M,
-        model.references.len(),
-    );
-    crate::files::write_whole(&path, format!("{header}{}", model.to_text()))?;
-    Ok(header.trim_start_matches("# ").trim().to_string())
 }
