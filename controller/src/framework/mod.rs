@@ -4,6 +4,8 @@
 //!
 //! | concept | equations | file |
 //! |---|---|---|
+//! | the circle S¹ and the sphere S²: Exp and Log | (III-A) | `circle.rs` |
+//! | cylindrical (S¹ × R² × S³) and spherical (S² × R¹ × S³) poses, conversions, manifold Jacobians | (68)–(78) | `coordinates.rs` |
 //! | coupled, geometry-aware stiffness from a precision | (17)–(24), (48)–(52) | `coupled_stiffness.rs` |
 //! | damping by double diagonalisation | (53)–(54) | `damping.rs` |
 //! | kernelized movement primitives, RBF kernel on a manifold | (8)–(9), (27) | `kmp.rs` |
@@ -11,6 +13,8 @@
 //! | distance-based covariance adaptation of a trajectory fixture | (34) | `covariance_adaptation.rs` |
 //! | the dynamical-system fixture: learned fields, stabilizing policy, product, wrench | (25)–(32) | `dynamical_system.rs` |
 
+mod circle;
+mod coordinates;
 mod coupled_stiffness;
 mod covariance_adaptation;
 mod damping;
@@ -18,6 +22,10 @@ mod dynamical_system;
 mod joint_gmm;
 mod kmp;
 
+pub use circle::{sphere_exp, sphere_log, Circle};
+pub use coordinates::{
+    align_rotation, cylindrical_jacobian, spherical_coupling_as_printed, spherical_jacobian, CylindricalPose, SphericalPose,
+};
 pub use coupled_stiffness::{
     coupled_stiffness, diagonalising_rotation, eigenvalue_scale, limit_rotated_translational, rotate_precision, screw_scale_limit,
     split_precision, CoupledStiffness, CoupledStiffnessParams, NominalStiffness, TranslationalNominal,
