@@ -9,16 +9,19 @@
 //! GMM and the reference poses; the KMP is learnt from them when the file is loaded (a 100 × 100
 //! solve, milliseconds).
 //!
-//! **Known limitation (open in issue 41).** The learnt field does not yet bring a hand to rest
-//! where the demonstrations ended. Integrated kinematically from held-out demonstrations' starts
-//! (seeds 10 900–10 902), the field learnt from 20 demonstrations rests at their end's height
-//! (±1 cm) but up to 6 cm beside it; the one learnt from set 0's 100 rests 18 cm below it (z =
-//! −0.151 m against 0.032 m): the GMR still descends at ~2.5 cm/s at the demonstrations' end
-//! (their recording stops before the hand does), and the KMP, whose Gram matrix is nearly
-//! singular for references a few cm apart under a 0.1 m kernel, extrapolates that far past the
-//! data with enough confidence to hold off the stabilizing policy. So the DS designs run in
-//! the loop (they insert, `trial/tests/framework.rs`) but are not in the framework comparison
-//! (results/framework) until the field converges.
+//! **Known limitation (open in issue 41).** The learnt field guides the approach but does not
+//! bring a hand to rest where the demonstrations ended. Integrated kinematically (10 ms steps)
+//! from the starts of six held-out demonstrations (seeds 10 900–10 905), the fields of sets 0, 1
+//! and 3 bring the hand down to the height where each demonstration ended in 1.8–4.1 s (one
+//! start: 11.8 s), crossing it 2–37 mm beside that demonstration's end (the demonstrations' own
+//! ends scatter over ~3 cm); then set 1's and set 3's come to rest about 1 cm lower (set 3's
+//! from one start 7 cm aside) and set 0's goes on to z = −0.151 m. Two causes: the GMR still
+//! descends at ~2.4 cm/s at the demonstrations' end (their recording stops before the hand
+//! does), and under the follow-up's l = 0.1 m the KMP carries that velocity ~l past the data
+//! with enough confidence to hold off the stabilizing policy. In the loop the board and the
+//! visual fixture's precision along the insertion axis stop it, and the DS designs insert
+//! (`trial/tests/framework.rs`); they are not yet in the framework comparison
+//! (results/framework).
 //!
 //! Hyperparameters, from the follow-up where it gives them:
 //! - KMP λ = 0.05, λ_c = 10, α = 0.1 and l = 0.1 m: its positional DS of VIII-C.
