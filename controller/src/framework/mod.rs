@@ -10,18 +10,23 @@
 //! | damping by double diagonalisation | (53)–(54) | `damping.rs` |
 //! | kernelized movement primitives, RBF kernel on a manifold | (8)–(9), (27) | `kmp.rs` |
 //! | a GMM of (x, ẋ) and the KMP reference it gives (GMR, pose-space covariance) | (5)–(7), (57)–(59) | `joint_gmm.rs` |
+//! | the trajectory fixture's attractor by covariance-aware interpolation | (60)–(61) | `attractor.rs` |
+//! | geometry-aware gating of the visual experts, the dead-zoned logarithm, the additional expert | (39), (40), (62)–(67) | `gating.rs` |
 //! | distance-based covariance adaptation of a trajectory fixture | (34) | `covariance_adaptation.rs` |
 //! | the dynamical-system fixture: learned fields, stabilizing policy, product, wrench | (25)–(32) | `dynamical_system.rs` |
 
+mod attractor;
 mod circle;
 mod coordinates;
 mod coupled_stiffness;
 mod covariance_adaptation;
 mod damping;
 mod dynamical_system;
+mod gating;
 mod joint_gmm;
 mod kmp;
 
+pub use attractor::interpolated_attractor;
 pub use circle::{sphere_exp, sphere_log, Circle};
 pub use coordinates::{
     align_rotation, cylindrical_jacobian, spherical_coupling_as_printed, spherical_jacobian, CylindricalPose, SphericalPose,
@@ -35,5 +40,6 @@ pub use damping::{double_diagonalisation_damping, manifold_mass, DAMPING_RATIO};
 pub use dynamical_system::{
     closest_reference, product_of_velocity_experts, velocity_wrench, DsFixture, StabilizingPolicy, VelocityExpert, MAX_DS_FIELDS,
 };
+pub use gating::{additional_expert_gate, dead_zone_log, gate};
 pub use joint_gmm::{JointComponent, JointGmm};
 pub use kmp::{rbf_kernel, KernelInput, Kmp, KmpParams, KmpReference};
