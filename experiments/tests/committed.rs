@@ -5,6 +5,7 @@
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use vfbench_experiments::comparison::Family;
 use vfbench_study::study::{read_records, trial_of_study, StudyConfig};
 use vfbench_trial::{Condition, Metrics, Outputs};
 
@@ -84,12 +85,12 @@ fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
         // flexibility experiment over them.
         let designs = products.join("designs/study");
         if designs.join("study.json").exists() {
-            let expected = vfbench_experiments::comparison::study(&base);
+            let expected = vfbench_experiments::comparison::study(&base, Family::Paper);
             assert_eq!(manifest_of(&designs).config, expected, "{}", designs.display());
             assert_eq!(vfbench_study::study::read_records(&designs.join("trials.jsonl")).unwrap().len(), expected.plan().len());
             checked_here += 1;
         }
-        let design = vfbench_experiments::comparison::flexibility_design(&base);
+        let design = vfbench_experiments::comparison::flexibility_design(&base, Family::Paper);
         for &to in &design.to {
             let folder = vfbench_experiments::flexibility::Design::folder(
                 &products.join("designs/flexibility"),
@@ -111,6 +112,23 @@ fn committed_sensitivity_and_flexibility_folders_are_the_designed_studies() {
         checked += checked_here;
     }
     assert!(checked >= 28, "{checked}");
+    // The follow-up's family (results/framework): the default study over its designs, and the
+    // switch experiment over them, complete.
+    let framework = root.join("results/framework");
+    let expected = vfbench_experiments::comparison::study(&StudyConfig::default(), Family::Framework);
+    assert_eq!(manifest_of(&framework.join("study")).config, expected);
+    assert_eq!(vfbench_study::study::read_records(&framework.join("study/trials.jsonl")).unwrap().len(), expected.plan().len());
+    let design = vfbench_experiments::comparison::flexibility_design(&StudyConfig::default(), Family::Framework);
+    for &to in &design.to {
+        let folder = vfbench_experiments::flexibility::Design::folder(
+            &framework.join("flexibility"),
+            vfbench_experiments::flexibility::Variant::Study,
+            to,
+        );
+        let config = design.study(vfbench_experiments::flexibility::Variant::Study, to);
+        assert_eq!(manifest_of(&folder).config, config, "{}", folder.display());
+        assert_eq!(vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap().len(), config.plan().len());
+    }
 }
 
 /// A committed result is what the code produces: one trial of the default study, of a
@@ -129,6 +147,8 @@ fn committed_trials_run_again_give_their_records() {
         ("results/sensitivity/novice", Condition::ProbVisualServoing, true),
         ("results/flexibility/study/to_A", Condition::ProbVisualServoing, true),
         ("results/designs/study", Condition::LikelihoodLibrary, false),
+        // The follow-up's coupled-stiffness MoE (results/framework), run there.
+        ("results/framework/study", Condition::FrameworkVisualServoing, true),
         // A point of a committed sweep (a detection delay of 1 s) and the tuned values' held-out
         // study: each is a plain study of its own configuration.
         ("results/sweeps/latency/camera_latency_s=1.0", Condition::ProbVisualServoing, true),
