@@ -125,6 +125,36 @@ impl FixtureOutput {
     }
 }
 
+/// The trajectory fixture's expert of the product at x_ee: its GMR Gaussian (13)–(15), the
+/// wrench (3) of the constant stiffness K_PB towards its mean, and its covariance moved to
+/// x_ee's tangent space with the precision the product (16) uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrajectoryTerm {
+    /// The trajectory expert p(x | x_ee) at its own pose.
+    pub expert: Gaussian,
+    /// w_PB = K_PB Log_{x_ee}(μ_PB) (tangent coordinates at x_ee).
+    pub wrench_tangent: Vector6<f64>,
+    /// Σ_PB transported to x_ee.
+    pub cov_at_ee: Cov6,
+    /// (Σ_PB + εI)⁻¹ at x_ee.
+    pub precision: Cov6,
+}
+
+/// [`TrajectoryTerm`] at x_ee for `traj` with stiffness `k_trajectory` and the regularising ε.
+pub fn trajectory_term(
+    x_ee: &Pose,
+    traj: &TrajectoryFixture,
+    k_trajectory: &Matrix6<f64>,
+    epsilon: f64,
+) -> Result<TrajectoryTerm, ControllerError> {
+    let expert = traj.expert(x_ee)?;
+    let cov_at_ee = transport_cov(&expert.mean, x_ee, &expert.cov);
+    let wrench_tangent = fixture_wrench_tangent(x_ee, &expert.mean, k_trajectory);
+    let precision =
+        regularized_precision(&cov_at_ee, epsilon).ok_or(ControllerError::NotPositiveDefinite("the trajectory expert's covariance"))?;
+    Ok(TrajectoryTerm { expert, wrench_tangent, cov_at_ee, precision })
+}
+
 /// The fixture wrench of (3) in tangent coordinates at x_ee: K (Log with doubled rotation).
 pub fn fixture_wrench_tangent(x_ee: &Pose, attractor: &Pose, k: &Matrix6<f64>) -> Vector6<f64> {
     let mut d: Tangent = x_ee.log(attractor);
@@ -289,14 +319,10 @@ impl VirtualFixtureController {
             product.add(&w, &precision, &cov_at_ee);
         }
         if let Some(traj) = trajectory {
-            let g = traj.expert(x_ee)?;
-            let cov_at_ee = transport_cov(&g.mean, x_ee, &g.cov);
-            let w = fixture_wrench_tangent(x_ee, &g.mean, &self.params.k_trajectory);
-            out.wrench_pb_world = tangent_wrench_to_world(x_ee, &w);
-            out.trajectory_expert = Some(g);
-            let precision =
-                regularized_precision(&cov_at_ee, eps).ok_or(ControllerError::NotPositiveDefinite("the trajectory expert's covariance"))?;
-            product.add(&w, &precision, &cov_at_ee);
+            let term = trajectory_term(x_ee, traj, &self.params.k_trajectory, eps)?;
+            out.wrench_pb_world = tangent_wrench_to_world(x_ee, &term.wrench_tangent);
+            out.trajectory_expert = Some(term.expert);
+            product.add(&term.wrench_tangent, &term.precision, &term.cov_at_ee);
         }
         if let Some(fused_wrench) = product.fused_wrench()? {
             let mut w = tangent_wrench_to_world(x_ee, &fused_wrench);

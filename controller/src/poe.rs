@@ -17,7 +17,7 @@
 //! the initialization expert's 1), ≤ 1e-6 (measured 4.4e-8). Beyond that the loss grows like
 //! cond · 1e-16, as for any solver of the rounded inputs.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{SMatrix, SVector, Vector6};
 
 use crate::error::ControllerError;
 use crate::manifold::Cov6;
@@ -67,81 +67,99 @@ pub fn regularized_precision(cov: &Cov6, epsilon: f64) -> Option<Cov6> {
 }
 
 /// Running sums Σ_j Σ_j⁻¹ and Σ_j Σ_j⁻¹ w_j of (16), for callers that already hold precisions.
-/// The first expert is kept as given, so that a product of one is exact.
+/// The first expert is kept as given, so that a product of one is exact. `D` is the experts'
+/// dimension: 6 for wrenches (the default), 3 for the follow-up's velocity experts
+/// (`framework::product_of_velocity_experts`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct InformationSum {
-    info: Cov6,
-    info_w: Vector6<f64>,
+pub struct InformationSum<const D: usize = 6> {
+    info: SMatrix<f64, D, D>,
+    info_w: SVector<f64, D>,
     used: usize,
-    first: Option<(Vector6<f64>, Cov6)>,
+    first: Option<MeanAndCov<D>>,
 }
 
-impl Default for InformationSum {
+/// A mean and its covariance in D dimensions.
+pub type MeanAndCov<const D: usize> = (SVector<f64, D>, SMatrix<f64, D, D>);
+
+impl<const D: usize> Default for InformationSum<D> {
     fn default() -> Self {
-        InformationSum { info: Cov6::zeros(), info_w: Vector6::zeros(), used: 0, first: None }
+        InformationSum { info: SMatrix::zeros(), info_w: SVector::zeros(), used: 0, first: None }
     }
 }
 
-impl InformationSum {
+impl<const D: usize> InformationSum<D> {
     /// Adds one expert given its precision Σ_j⁻¹ and the covariance Σ_j it came from (returned
     /// as Σ̂ unchanged if this expert stays alone); non-finite experts are skipped.
-    pub fn add(&mut self, wrench: &Vector6<f64>, precision: &Cov6, cov: &Cov6) {
-        if wrench.iter().chain(precision.iter()).all(|v| v.is_finite()) {
+    pub fn add(&mut self, mean: &SVector<f64, D>, precision: &SMatrix<f64, D, D>, cov: &SMatrix<f64, D, D>) {
+        if mean.iter().chain(precision.iter()).all(|v| v.is_finite()) {
             self.info += precision;
-            self.info_w += precision * wrench;
+            self.info_w += precision * mean;
             if self.used == 0 {
-                self.first = Some((*wrench, *cov));
+                self.first = Some((*mean, *cov));
             }
             self.used += 1;
         }
     }
 
-    /// ŵ = Σ̂ Σ_j Σ_j⁻¹ w_j, Σ̂ = (Σ_j Σ_j⁻¹)⁻¹; None without experts; exact for one expert.
-    pub fn fuse(&self) -> Result<Option<FusedWrench>, ControllerError> {
+    /// The product's mean Σ̂ Σ_j Σ_j⁻¹ μ_j and Σ̂ = (Σ_j Σ_j⁻¹)⁻¹; None without experts; exact for
+    /// one expert.
+    pub fn fuse_mean_and_cov(&self) -> Result<Option<MeanAndCov<D>>, ControllerError> {
         Ok(match self.solve()? {
             None => None,
-            Some(Solved::One { wrench, cov }) => Some(FusedWrench { wrench, cov }),
-            Some(Solved::Many { wrench, d, chol }) => {
+            Some(Solved::One { mean, cov }) => Some((mean, cov)),
+            Some(Solved::Many { mean, d, chol }) => {
                 let inv_scaled = chol.inverse();
-                Some(FusedWrench { wrench, cov: Matrix6::from_fn(|i, j| d[i] * inv_scaled[(i, j)] * d[j]) })
+                Some((mean, SMatrix::from_fn(|i, j| d[i] * inv_scaled[(i, j)] * d[j])))
             }
         })
     }
 
-    /// ŵ of [`InformationSum::fuse`] without Σ̂ (the 1 kHz loop needs only the wrench; Σ̂ costs
-    /// a 6×6 inverse): the same value to the bit.
-    pub fn fused_wrench(&self) -> Result<Option<Vector6<f64>>, ControllerError> {
+    /// The product's mean without Σ̂ (the 1 kHz loop needs only the wrench; Σ̂ costs an
+    /// inverse): the same value to the bit.
+    pub fn fused_mean(&self) -> Result<Option<SVector<f64, D>>, ControllerError> {
         Ok(self.solve()?.map(|s| match s {
-            Solved::One { wrench, .. } | Solved::Many { wrench, .. } => wrench,
+            Solved::One { mean, .. } | Solved::Many { mean, .. } => mean,
         }))
     }
 
-    /// The fused wrench, and what Σ̂ needs: the first expert alone, or the equilibration D and the
+    /// The fused mean, and what Σ̂ needs: the first expert alone, or the equilibration D and the
     /// Cholesky factor of DΛD.
-    fn solve(&self) -> Result<Option<Solved>, ControllerError> {
-        let Some((first_wrench, first_cov)) = self.first else { return Ok(None) };
+    fn solve(&self) -> Result<Option<Solved<D>>, ControllerError> {
+        let Some((first_mean, first_cov)) = self.first else { return Ok(None) };
         if self.used == 1 {
-            return Ok(Some(Solved::One { wrench: first_wrench, cov: first_cov }));
+            return Ok(Some(Solved::One { mean: first_mean, cov: first_cov }));
         }
         // Jacobi equilibration: Λ = D⁻¹ (DΛD) D⁻¹ with D = diag(Λ)^(-1/2).
-        let mut d = Vector6::zeros();
-        for i in 0..6 {
+        let mut d = SVector::<f64, D>::zeros();
+        for i in 0..D {
             let a = self.info[(i, i)];
             if !(a > 0.0 && a.is_finite()) {
                 return Err(ControllerError::NotPositiveDefinite("PoE information"));
             }
             d[i] = 1.0 / a.sqrt();
         }
-        let scaled = Matrix6::from_fn(|i, j| d[i] * self.info[(i, j)] * d[j]);
+        let scaled = SMatrix::<f64, D, D>::from_fn(|i, j| d[i] * self.info[(i, j)] * d[j]);
         let chol = scaled.cholesky().ok_or(ControllerError::NotPositiveDefinite("PoE information"))?;
         let y = chol.solve(&self.info_w.component_mul(&d));
-        Ok(Some(Solved::Many { wrench: y.component_mul(&d), d, chol }))
+        Ok(Some(Solved::Many { mean: y.component_mul(&d), d, chol }))
+    }
+}
+
+impl InformationSum<6> {
+    /// ŵ = Σ̂ Σ_j Σ_j⁻¹ w_j, Σ̂ = (Σ_j Σ_j⁻¹)⁻¹ of (16); None without experts; exact for one expert.
+    pub fn fuse(&self) -> Result<Option<FusedWrench>, ControllerError> {
+        Ok(self.fuse_mean_and_cov()?.map(|(wrench, cov)| FusedWrench { wrench, cov }))
+    }
+
+    /// ŵ of [`InformationSum::fuse`] without Σ̂: the same value to the bit.
+    pub fn fused_wrench(&self) -> Result<Option<Vector6<f64>>, ControllerError> {
+        self.fused_mean()
     }
 }
 
 /// A solved product: one expert (returned as given) or several (D and the Cholesky factor of
 /// DΛD, from which Σ̂ = D (DΛD)⁻¹ D).
-enum Solved {
-    One { wrench: Vector6<f64>, cov: Cov6 },
-    Many { wrench: Vector6<f64>, d: Vector6<f64>, chol: nalgebra::Cholesky<f64, nalgebra::Const<6>> },
+enum Solved<const D: usize> {
+    One { mean: SVector<f64, D>, cov: SMatrix<f64, D, D> },
+    Many { mean: SVector<f64, D>, d: SVector<f64, D>, chol: nalgebra::Cholesky<f64, nalgebra::Const<D>> },
 }

@@ -153,43 +153,4 @@ mod tests {
         assert_eq!(k(&precise, &paper), expected);
         assert_eq!(k(&vague, &paper), Matrix6::zeros());
     }
-
-    #[test]
-    fn the_coupled_rule_carries_the_follow_ups_example_through_the_half_angle_coordinates() {
-        // (41) is a precision in the coordinates K acts on (full angle); in the tangent's
-        // half-angle coordinates it is S⁻¹ P S⁻¹. With (42)'s numbers (k_nom 1000 and 40,
-        // λ from 1000 to 2500) the rule must give (42)'s ±111 N/rad couplings: a wrong
-        // conversion would give half or twice that.
-        let p41 = Matrix6::from_row_slice(&[
-            2.0e5, 2.4e3, -1.8e1, 1.4e-1, -1.4e-1, -2.2e4, //
-            2.4e3, 2.0e5, 1.8e1, -1.4e-1, 1.4e-1, 2.2e4, //
-            -1.8e1, 1.8e1, 2.0e5, 1.0e-3, -1.0e-3, -1.6e2, //
-            1.4e-1, -1.4e-1, 1.0e-3, 2.0e5, -4.0, 1.2, //
-            -1.4e-1, 1.4e-1, -1.0e-3, -4.0, 2.0e5, -1.3, //
-            -2.2e4, 2.2e4, -1.6e2, 1.2, -1.3, 4.8e3,
-        ]);
-        let half = Matrix6::from_fn(|i, j| p41[(i, j)] / (HALF_ANGLE[i] * HALF_ANGLE[j]));
-        let params = StiffnessParams {
-            k_full: Matrix6::from_diagonal(&nalgebra::Vector6::new(1000.0, 1000.0, 1000.0, 40.0, 40.0, 40.0)),
-            kappa: 1000.0,
-            eta: 1.0 / 1500.0,
-            zero_row: None,
-            rule: StiffnessRule::Coupled,
-        };
-        // (41)'s rotational eigenvalues (2e5 and ~0) are far from the thresholds whether or not
-        // they are quartered, so (42) is the reference under this rule's reading too.
-        let k = stiffness_from_precision(&half, &params);
-        assert!((k[(0, 5)] + 111.4).abs() < 2.5, "{k}");
-        assert!((k[(1, 5)] - 111.5).abs() < 2.5, "{k}");
-        assert!((k[(5, 5)] - 24.8).abs() < 0.5, "{k}");
-        // With the insertion axis zeroed, its row and column are zero and the rest is unchanged.
-        let zeroed = stiffness_from_precision(&half, &StiffnessParams { zero_row: Some(2), ..params });
-        for j in 0..6 {
-            assert_eq!((zeroed[(2, j)], zeroed[(j, 2)]), (0.0, 0.0));
-        }
-        assert_eq!(zeroed[(0, 5)], k[(0, 5)]);
-        // The paper's (11) scales K's entries one by one: a diagonal K never couples.
-        let eleven = stiffness_from_precision(&half, &StiffnessParams { rule: StiffnessRule::Precision, ..params });
-        assert_eq!(eleven[(0, 5)], 0.0);
-    }
 }

@@ -15,6 +15,7 @@ use vfbench_controller::framework::{
     coupled_stiffness, double_diagonalisation_damping, eigenvalue_scale, manifold_mass, CoupledStiffnessParams, NominalStiffness,
     TranslationalNominal, DAMPING_RATIO,
 };
+use vfbench_controller::stiffness::{stiffness_from_precision, StiffnessParams, StiffnessRule};
 use vfbench_controller::ControllerError;
 
 /// (41): the precision of the chess example's in-between attractor (Section VIII-A).
@@ -27,6 +28,39 @@ fn precision_41() -> Matrix6<f64> {
         -1.4e-1, 1.4e-1, -1.0e-3, -4.0, 2.0e5, -1.3, //
         -2.2e4, 2.2e4, -1.6e2, 1.2, -1.3, 4.8e3,
     ])
+}
+
+/// `StiffnessRule::Coupled` takes a precision in the tangent's half-angle coordinates; (41) is
+/// one in the full-angle coordinates K acts on, so it is handed over as S⁻¹ P S⁻¹ with
+/// S = diag(1, 1, 1, ½, ½, ½). With (42)'s numbers (k_nom 1000 and 40, λ from 1000 to 2500)
+/// the rule must give (42)'s ±111 N/rad couplings: a wrong conversion gives half or twice that.
+#[test]
+fn the_coupled_rule_carries_the_chess_example_through_the_half_angle_coordinates() {
+    let s = [1.0, 1.0, 1.0, 0.5, 0.5, 0.5];
+    let p41 = precision_41();
+    let half = Matrix6::from_fn(|i, j| p41[(i, j)] / (s[i] * s[j]));
+    let params = StiffnessParams {
+        k_full: Matrix6::from_diagonal(&Vector6::new(1000.0, 1000.0, 1000.0, 40.0, 40.0, 40.0)),
+        kappa: 1000.0,
+        eta: 1.0 / 1500.0,
+        zero_row: None,
+        rule: StiffnessRule::Coupled,
+    };
+    // (41)'s rotational eigenvalues (2e5 and ~0) are far from the thresholds whether or not
+    // they are quartered, so (42) is the reference under this rule's reading too.
+    let k = stiffness_from_precision(&half, &params);
+    assert!((k[(0, 5)] + 111.4).abs() < 2.5, "{k}");
+    assert!((k[(1, 5)] - 111.5).abs() < 2.5, "{k}");
+    assert!((k[(5, 5)] - 24.8).abs() < 0.5, "{k}");
+    // With the insertion axis zeroed, its row and column are zero and the rest is unchanged.
+    let zeroed = stiffness_from_precision(&half, &StiffnessParams { zero_row: Some(2), ..params });
+    for j in 0..6 {
+        assert_eq!((zeroed[(2, j)], zeroed[(j, 2)]), (0.0, 0.0));
+    }
+    assert_eq!(zeroed[(0, 5)], k[(0, 5)]);
+    // The paper's (11) scales K's entries one by one: a diagonal K never couples.
+    let eleven = stiffness_from_precision(&half, &StiffnessParams { rule: StiffnessRule::Precision, ..params });
+    assert_eq!(eleven[(0, 5)], 0.0);
 }
 
 /// (43): the pointing task's precision on S² × R¹ × S³ (Section VIII-B).

@@ -171,11 +171,7 @@ pub fn rotate_precision(precision: &Matrix6<f64>, r_diag: &Matrix3<f64>) -> Matr
 /// (18): P′ = P_t + P_r with P_t = [A B; Bᵀ BᵀA⁻¹B] and P_r = [0 0; 0 C − BᵀA⁻¹B].
 /// Refused when A is not positive definite (P is then no precision).
 pub fn split_precision(rotated: &Matrix6<f64>) -> Result<(Matrix6<f64>, Matrix6<f64>), ControllerError> {
-    let a: Matrix3<f64> = rotated.fixed_view::<3, 3>(0, 0).into_owned();
-    let b: Matrix3<f64> = rotated.fixed_view::<3, 3>(0, 3).into_owned();
-    let c: Matrix3<f64> = rotated.fixed_view::<3, 3>(3, 3).into_owned();
-    let a_inv = a.cholesky().ok_or(ControllerError::NotPositiveDefinite("precision's translational block"))?.inverse();
-    let schur = b.transpose() * a_inv * b;
+    let [a, b, c, schur] = schur_complement(rotated)?;
     let mut p_t = Matrix6::zeros();
     p_t.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
     p_t.fixed_view_mut::<3, 3>(0, 3).copy_from(&b);
@@ -184,6 +180,17 @@ pub fn split_precision(rotated: &Matrix6<f64>) -> Result<(Matrix6<f64>, Matrix6<
     let mut p_r = Matrix6::zeros();
     p_r.fixed_view_mut::<3, 3>(3, 3).copy_from(&(c - schur));
     Ok((p_t, p_r))
+}
+
+/// P′'s blocks A, B, C and BᵀA⁻¹B, what (18) is made of; refused when A is not positive
+/// definite.
+fn schur_complement(rotated: &Matrix6<f64>) -> Result<[Matrix3<f64>; 4], ControllerError> {
+    let a: Matrix3<f64> = rotated.fixed_view::<3, 3>(0, 0).into_owned();
+    let b: Matrix3<f64> = rotated.fixed_view::<3, 3>(0, 3).into_owned();
+    let c: Matrix3<f64> = rotated.fixed_view::<3, 3>(3, 3).into_owned();
+    let a_inv = a.cholesky().ok_or(ControllerError::NotPositiveDefinite("precision's translational block"))?.inverse();
+    let schur = b.transpose() * a_inv * b;
+    Ok([a, b, c, schur])
 }
 
 /// (49)–(52): the translational nominal stiffness expressed on the rotated axes, k_rot =
@@ -222,7 +229,8 @@ pub fn coupled_stiffness(precision: &Matrix6<f64>, params: &CoupledStiffnessPara
     let symmetric = 0.5 * (precision + precision.transpose());
     let r_diag = diagonalising_rotation(&symmetric);
     let rotated = rotate_precision(&symmetric, &r_diag);
-    let (_p_t, p_r) = split_precision(&rotated)?;
+    // Only P_r's block C − BᵀA⁻¹B of (18) is needed: the screw springs are read off P′ itself.
+    let [_, _, c, schur] = schur_complement(&rotated)?;
     let k_t = match params.translational_nominal {
         TranslationalNominal::RotatedAndLimited => limit_rotated_translational(&params.nominal.translational_n_per_m, &r_diag),
         TranslationalNominal::PerAxis => params.nominal.translational_n_per_m,
@@ -244,7 +252,7 @@ pub fn coupled_stiffness(precision: &Matrix6<f64>, params: &CoupledStiffnessPara
         scales[j] = s.min(screw_scale_limit(k_t[j], k_r, &w_t));
     }
     // Torsional springs (21): the eigenvectors of P_r's rotational block.
-    let c_r: Matrix3<f64> = p_r.fixed_view::<3, 3>(3, 3).into_owned();
+    let c_r: Matrix3<f64> = c - schur;
     let eigen = SymmetricEigen::new(c_r);
     for j in 0..3 {
         axes.fixed_view_mut::<3, 1>(3, 3 + j).copy_from(&eigen.eigenvectors.column(j));

@@ -19,6 +19,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::kmp::Kmp;
 use crate::error::ControllerError;
+use crate::poe::InformationSum;
 
 /// One velocity expert: a mean velocity (m/s) and its covariance (the fixture's pose-space
 /// uncertainty, m², Appendix E).
@@ -55,20 +56,18 @@ impl StabilizingPolicy {
     }
 }
 
-/// (16) for velocity experts: v̂ = Σ̂ Σ Σᵢ⁻¹ μᵢ, Σ̂ = (Σ Σᵢ⁻¹)⁻¹. Experts whose covariance is
-/// not positive definite are left out; None when none is left.
+/// (16) for velocity experts: v̂ = Σ̂ Σ Σᵢ⁻¹ μᵢ, Σ̂ = (Σ Σᵢ⁻¹)⁻¹, the wrench product's
+/// [`InformationSum`] in three dimensions. Experts whose covariance is not positive definite
+/// are left out; None when none is left.
 pub fn product_of_velocity_experts(experts: &[VelocityExpert]) -> Option<VelocityExpert> {
-    let mut information = Matrix3::zeros();
-    let mut weighted = Vector3::zeros();
+    let mut sum = InformationSum::<3>::default();
     for e in experts {
         if let Some(chol) = e.cov.cholesky() {
-            let precision = chol.inverse();
-            information += precision;
-            weighted += precision * e.velocity_m_per_s;
+            sum.add(&e.velocity_m_per_s, &chol.inverse(), &e.cov);
         }
     }
-    let cov = information.cholesky()?.inverse();
-    Some(VelocityExpert { velocity_m_per_s: cov * weighted, cov })
+    let (velocity_m_per_s, cov) = sum.fuse_mean_and_cov().ok()??;
+    Some(VelocityExpert { velocity_m_per_s, cov })
 }
 
 /// (32): w = D (ẋ_VF − ẋ_ee), D in N·s/m.

@@ -25,11 +25,9 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use vfbench_controller::fixture::{
-    bound_wrench, fixture_wrench_tangent, tangent_wrench_to_world, ControllerParams, FixtureOutput, VirtualFixtureController,
+    bound_wrench, tangent_wrench_to_world, trajectory_term, ControllerParams, FixtureOutput, VirtualFixtureController,
 };
 use vfbench_controller::framework::{adapted_precision_scale, mahalanobis_distance, DsFixture};
-use vfbench_controller::manifold::transport_cov;
-use vfbench_controller::poe::regularized_precision;
 use vfbench_controller::stiffness::StiffnessRule;
 use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
@@ -77,17 +75,13 @@ impl<'f> Framework<'f> {
     /// The PB expert with (34): its tangent wrench, precision and covariance at x_ee, None
     /// beyond d_max.
     fn trajectory_expert(&self, input: &FixtureInput, traj: &TrajectoryFixture) -> Result<Option<ProductExpert>, ControllerError> {
-        let g = traj.expert(input.x_ee)?;
-        let cov = transport_cov(&g.mean, input.x_ee, &g.cov);
-        let eps = self.controller.params.covariance_epsilon;
-        let precision =
-            regularized_precision(&cov, eps).ok_or(ControllerError::NotPositiveDefinite("the trajectory expert's covariance"))?;
-        let s = adapted_precision_scale(mahalanobis_distance(&input.x_ee.log(&g.mean), &precision), D_MIN, D_MAX);
+        let params = &self.controller.params;
+        let term = trajectory_term(input.x_ee, traj, &params.k_trajectory, params.covariance_epsilon)?;
+        let s = adapted_precision_scale(mahalanobis_distance(&input.x_ee.log(&term.expert.mean), &term.precision), D_MIN, D_MAX);
         if s <= 0.0 {
             return Ok(None);
         }
-        let w = s * fixture_wrench_tangent(input.x_ee, &g.mean, &self.controller.params.k_trajectory);
-        Ok(Some((w, s * precision, cov / s)))
+        Ok(Some((s * term.wrench_tangent, s * term.precision, term.cov_at_ee / s)))
     }
 }
 
