@@ -229,7 +229,7 @@ pub fn train_velocity_field(root: &Path, target: char, training: &Training) -> R
         crate::files::create_dir_all(dir)?;
     }
     let header = format!(
-        "# trained by `vfbench train-fixture --velocity-field` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}), one sample per {} m of path, GMM of (x, ẋ) with {} components ({} EM iterations), {} reference poses\n",
+        "# trained by `vfbench train-fixture --velocity-field` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}), one sample per {} m of path, GMM of (x, ẋ) with {} components ({} EM iterations), the goal at rest and {} reference poses\n",
         training.made_by,
         training.set,
         demos.len(),

@@ -3,25 +3,26 @@
 //! the same connector (`demos.rs`, the same seeds), subsampled every 5 cm of path (the
 //! follow-up's VIII-C), each sample's velocity from the raw path around it (±50 ms; the
 //! follow-up takes the time differences between its 5 cm samples, whose mean over the last 5 cm
-//! would give the demonstrations' end a velocity the operator no longer had there), a GMM of (x, ẋ) with 5
-//! components fitted by EM, and a reference of up to [`REFERENCE_POINTS`] sample poses spread
-//! over the demonstrations (farthest-point, at least 2 cm apart). The file (`ds_towards_E.txt` beside the set's trajectory fixtures) holds the
-//! GMM and the reference poses; the KMP is learnt from them when the file is loaded (a 100 × 100
-//! solve, milliseconds).
+//! would give the demonstrations' end a velocity the operator no longer had there), a GMM of
+//! (x, ẋ) with 5 components fitted by EM, the goal (below), and a reference of up to
+//! [`REFERENCE_POINTS`] poses: the goal and sample poses spread over the demonstrations
+//! (farthest-point, at least [`REFERENCE_SPACING_M`] apart). The file (`ds_towards_E.txt`
+//! beside the set's trajectory fixtures) holds the GMM, the goal and the reference poses; the
+//! KMP is learnt from them when the file is loaded (at most a 120 × 120 solve, milliseconds).
 //!
-//! **Known limitation (open in issue 41).** The learnt field guides the approach but does not
-//! bring a hand to rest where the demonstrations ended. Integrated kinematically (10 ms steps)
-//! from the starts of six held-out demonstrations (seeds 10 900–10 905), the fields of sets 0, 1
-//! and 3 bring the hand down to the height where each demonstration ended in 1.8–4.1 s (one
-//! start: 11.8 s), crossing it 2–37 mm beside that demonstration's end (the demonstrations' own
-//! ends scatter over ~3 cm); then set 1's and set 3's come to rest about 1 cm lower (set 3's
-//! from one start 7 cm aside) and set 0's goes on to z = −0.151 m. Two causes: the GMR still
-//! descends at ~2.4 cm/s at the demonstrations' end (their recording stops before the hand
-//! does), and under the follow-up's l = 0.1 m the KMP carries that velocity ~l past the data
-//! with enough confidence to hold off the stabilizing policy. In the loop the board and the
-//! visual fixture's precision along the insertion axis stop it, and the DS designs insert
-//! (`trial/tests/framework.rs`); they are not yet in the framework comparison
-//! (results/framework).
+//! **The approach's goal, at rest (ours).** The demonstrations end where the operator hands over
+//! to the alignment, and the field must bring a hand to rest there. GMR alone does not: its
+//! mixture still descends at ~2.4 cm/s at the demonstrations' end (their recording stops
+//! before the hand does), and under the follow-up's l = 0.1 m the KMP carries that velocity
+//! ~l past the data with enough confidence to hold off the stabilizing policy (from the
+//! starts of six held-out demonstrations, seeds 10 900–10 905, the fields of sets 0, 1 and 3
+//! as first trained crossed the end height 2–37 mm beside the ends and came to rest 1 cm lower
+//! or, set 0's, at z = −0.151 m). So the goal, the mean of the demonstrations' end positions,
+//! is the KMP's first reference pose, taught at rest (velocity 0, the GMM's pose-space
+//! covariance there), and the farthest-point selection of the others starts from it (so none is
+//! within [`REFERENCE_SPACING_M`] of it). This was chosen on those six starts (against a
+//! shorter length scale and denser references, which did worse); it is evaluated on others
+//! (`trial/tests/velocity_field.rs`).
 //!
 //! Hyperparameters, from the follow-up where it gives them:
 //! - KMP λ = 0.05, λ_c = 10, α = 0.1 and l = 0.1 m: its positional DS of VIII-C.
@@ -110,17 +111,20 @@ pub fn subsample_with_velocities(path: &[(f64, Pose)], spacing_m: f64) -> Vec<Ve
     out
 }
 
-/// The stored model: the GMM of (x, ẋ) and the reference poses.
+/// The stored model: the GMM of (x, ẋ), the goal and the reference poses.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VelocityFieldModel {
     /// The GMM (Appendix E's joint encoding).
     pub gmm: JointGmm,
-    /// The KMP's reference inputs.
+    /// The approach's goal, the mean of the demonstrations' end positions: the KMP's reference
+    /// at rest (the module's note).
+    pub goal: Vector3<f64>,
+    /// The KMP's other reference inputs, their velocities from GMR.
     pub references: Vec<Vector3<f64>>,
 }
 
 impl VelocityFieldModel {
-    /// Text: `component w μ(6) Σ(36)` and `reference x y z` lines.
+    /// Text: `component w μ(6) Σ(36)` lines, one `goal x y z` line and `reference x y z` lines.
     pub fn to_text(&self) -> String {
         let mut s = String::new();
         for c in &self.gmm.components {
@@ -130,6 +134,7 @@ impl VelocityFieldModel {
             }
             s.push('\n');
         }
+        let _ = writeln!(s, "goal {:e} {:e} {:e}", self.goal.x, self.goal.y, self.goal.z);
         for r in &self.references {
             let _ = writeln!(s, "reference {:e} {:e} {:e}", r.x, r.y, r.z);
         }
@@ -140,6 +145,7 @@ impl VelocityFieldModel {
     pub fn from_text(text: &str) -> Result<VelocityFieldModel> {
         let mut components = Vec::new();
         let mut references = Vec::new();
+        let mut goal = None;
         for (n, line) in text.lines().enumerate().filter(|(_, l)| !l.trim_start().starts_with('#') && !l.trim().is_empty()) {
             let mut words = line.split_whitespace();
             let kind = words.next().unwrap_or_default();
@@ -151,18 +157,32 @@ impl VelocityFieldModel {
                     cov: Matrix6::from_column_slice(&values[7..43]),
                 }),
                 ("reference", 3) => references.push(Vector3::new(values[0], values[1], values[2])),
-                _ => bail!("line {}: expected `component` and 43 numbers or `reference` and 3, got `{kind}` and {}", n + 1, values.len()),
+                ("goal", 3) if goal.is_none() => goal = Some(Vector3::new(values[0], values[1], values[2])),
+                ("goal", 3) => bail!("line {}: a second `goal`", n + 1),
+                _ => bail!(
+                    "line {}: expected `component` and 43 numbers, or `goal` or `reference` and 3, got `{kind}` and {}",
+                    n + 1,
+                    values.len()
+                ),
             }
         }
-        if components.is_empty() || references.is_empty() {
-            bail!("a velocity field needs at least one component and one reference pose");
+        if components.is_empty() {
+            bail!("a velocity field needs at least one component");
         }
-        Ok(VelocityFieldModel { gmm: JointGmm { components }, references })
+        let Some(goal) = goal else {
+            bail!("no `goal` line: the file predates the goal at rest; make it again with `vfbench train-fixture --velocity-field`")
+        };
+        Ok(VelocityFieldModel { gmm: JointGmm { components }, goal, references })
     }
 
-    /// Appendix E's reference at the stored poses, the KMP (8)–(9) on it, and the fixture.
+    /// Appendix E's reference at the stored poses (the goal at rest, the others from GMR), the
+    /// KMP (8)–(9) on it, and the fixture.
     pub fn fixture(&self) -> Result<DsFixture> {
         let mut reference = KmpReference { inputs: Vec::new(), means: Vec::new(), covariances: Vec::new() };
+        let (_, goal_cov) = self.gmm.reference_at(&self.goal)?;
+        reference.inputs.push(self.goal);
+        reference.means.push(Vector3::zeros());
+        reference.covariances.push(goal_cov);
         for x in &self.references {
             let (v, cov) = self.gmm.reference_at(x)?;
             reference.inputs.push(*x);
@@ -174,14 +194,15 @@ impl VelocityFieldModel {
     }
 }
 
-/// Up to [`REFERENCE_POINTS`] sample positions by farthest-point selection (the first sample,
-/// then repeatedly the one farthest from those chosen), none within [`REFERENCE_SPACING_M`] of
-/// another: Appendix E's subsampled reference, spread over where the demonstrations went.
-fn spread_references(data: &[Vector6<f64>]) -> Vec<Vector3<f64>> {
+/// Up to [`REFERENCE_POINTS`] − 1 sample positions by farthest-point selection (starting from
+/// the goal: repeatedly the sample farthest from the goal and those chosen), none within
+/// [`REFERENCE_SPACING_M`] of another or of the goal: Appendix E's subsampled reference, spread
+/// over where the demonstrations went.
+fn spread_references(data: &[Vector6<f64>], goal: &Vector3<f64>) -> Vec<Vector3<f64>> {
     let positions: Vec<Vector3<f64>> = data.iter().map(|v| Vector3::new(v[0], v[1], v[2])).collect();
-    let mut chosen: Vec<Vector3<f64>> = positions.first().copied().into_iter().collect();
-    while chosen.len() < REFERENCE_POINTS {
-        let gap = |p: &Vector3<f64>| chosen.iter().map(|c| (c - p).norm()).fold(f64::INFINITY, f64::min);
+    let mut chosen: Vec<Vector3<f64>> = Vec::new();
+    while chosen.len() + 1 < REFERENCE_POINTS {
+        let gap = |p: &Vector3<f64>| chosen.iter().map(|c| (c - p).norm()).fold((goal - p).norm(), f64::min);
         match positions.iter().max_by(|a, b| gap(a).total_cmp(&gap(b))) {
             Some(p) if gap(p) >= REFERENCE_SPACING_M => chosen.push(*p),
             _ => break,
@@ -190,13 +211,20 @@ fn spread_references(data: &[Vector6<f64>]) -> Vec<Vector3<f64>> {
     chosen
 }
 
+/// The goal: the mean of the demonstrations' end positions (None without demonstrations).
+pub fn goal_of(demos: &[Vec<(f64, Pose)>]) -> Option<Vector3<f64>> {
+    let ends: Vec<Vector3<f64>> = demos.iter().filter_map(|d| d.last().map(|(_, p)| p.position)).collect();
+    (!ends.is_empty()).then(|| ends.iter().sum::<Vector3<f64>>() / ends.len() as f64)
+}
+
 /// Learns the model from recorded demonstrations (each a timed path).
 pub fn learn(demos: &[Vec<(f64, Pose)>]) -> Result<VelocityFieldModel> {
     let per_demo: Vec<Vec<Vector6<f64>>> = demos.iter().map(|d| subsample_with_velocities(d, SUBSAMPLE_SPACING_M)).collect();
     let data: Vec<Vector6<f64>> = per_demo.iter().flatten().copied().collect();
     let gmm = JointGmm::fit(&data, COMPONENTS, EM_ITERATIONS, EM_REGULARISATION)?;
-    let references = spread_references(&data);
-    Ok(VelocityFieldModel { gmm, references })
+    let Some(goal) = goal_of(demos) else { bail!("no demonstrations to learn a velocity field from") };
+    let references = spread_references(&data, &goal);
+    Ok(VelocityFieldModel { gmm, goal, references })
 }
 
 /// The DS towards `target` in a set's folder, if trained.
