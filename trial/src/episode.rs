@@ -256,6 +256,7 @@ impl<'f> Episode<'f> {
             console.observe(t, to_isometry(&shown_remote));
         }
         let w_hand = match self.steer.person.as_mut() {
+            _ if self.steer.hands_off => Vector6::zeros(),
             Some(hand) => hand.act(self.dt_s, &obs.x_in, &obs.v_in),
             None => self.operator.act(&mut Senses {
                 time_s: t,
@@ -407,6 +408,12 @@ impl<'f> Episode<'f> {
     /// participant's hand; [`Episode::set_device_input`] moves their hand's set-point.
     pub fn drive_by_person(&mut self) {
         self.steer.person = Some(crate::person::PersonHand::new(self.operator.participant));
+    }
+
+    /// Nobody holds the input device from the next tick on (the follow-up's full automation:
+    /// the fixtures move the remote robot alone, the device follows through the coupling).
+    pub fn release_handle(&mut self) {
+        self.steer.hands_off = true;
     }
 
     /// The person's device input from the next tick on (nothing before `drive_by_person`).

@@ -70,6 +70,8 @@ pub(crate) struct Steer {
     renderer: Option<Renderer>,
     /// A person's hand instead of the simulated operator's (`person.rs`).
     pub(crate) person: Option<crate::person::PersonHand>,
+    /// No hand on the input device (full automation): the operator's wrench is zero.
+    pub(crate) hands_off: bool,
 }
 
 impl Steer {
