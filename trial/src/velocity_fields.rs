@@ -10,22 +10,32 @@
 //! beside the set's trajectory fixtures) holds the GMM, the goal and the reference poses; the
 //! KMP is learnt from them when the file is loaded (at most a 120 × 120 solve, milliseconds).
 //!
-//! **The approach's goal, at rest (ours).** The demonstrations end where the operator hands over
-//! to the alignment, and the field must bring a hand to rest there. GMR alone does not: its
-//! mixture still descends at ~2.4 cm/s at the demonstrations' end (their recording stops
-//! before the hand does), and under the follow-up's l = 0.1 m the KMP carries that velocity
-//! ~l past the data with enough confidence to hold off the stabilizing policy (from the
-//! starts of six held-out demonstrations, seeds 10 900–10 905, the fields of sets 0, 1 and 3
-//! as first trained crossed the end height 2–37 mm beside the ends and came to rest 1 cm lower
-//! or, set 0's, at z = −0.151 m). So the goal, the mean of the demonstrations' end positions,
-//! is the KMP's first reference pose, taught at rest (velocity 0, the GMM's pose-space
-//! covariance there), and the farthest-point selection of the others starts from it (so none is
-//! within [`REFERENCE_SPACING_M`] of it). This was chosen on those six starts (against a
-//! shorter length scale and denser references, which did worse); it is evaluated on others
-//! (`trial/tests/velocity_field.rs`).
+//! **The approach's goal, at rest, and three choices of ours.** The demonstrations end where
+//! the operator hands over to the alignment, and the field must bring a hand to rest there. As
+//! first built (the follow-up's l = 0.1 m, references spread from the first sample, every
+//! sample from where the hand moves at 5 mm/s), it did not: from the starts of six held-out
+//! demonstrations (seeds 10 900–10 905) the fields of sets 0, 1 and 3 crossed the end height
+//! 2–37 mm beside the ends and came to rest 1 cm lower or, set 0's, at z = −0.151 m. GMR's
+//! mixture still descends at ~2.4 cm/s at the demonstrations' end (their recording stops before
+//! the hand does), and the KMP carries that ~l past the data with enough confidence to hold off
+//! the stabilizing policy. Three changes, each chosen on starts 10 900–10 911 with fields
+//! trained as here (all 72 then end within 1 mm of the goal):
+//! - the goal, the mean of the demonstrations' end positions, is the KMP's first reference
+//!   pose, taught at rest (velocity 0, the GMM's pose-space covariance there), and the
+//!   farthest-point selection of the others starts from it;
+//! - the kernel's length is the reference spacing, 5 cm: with the follow-up's 0.1 m (a length
+//!   for its transport motions across a ~1 m workspace) neighbours 5 cm apart correlate at
+//!   0.88, and the nearly interpolating KMP (λΣ ~ 1e-4 against kernel values ~1) rings between
+//!   the goal at rest and the descent beside it, pointing upwards where no demonstration did;
+//! - each demonstration's data begin where it reaches half its peak speed
+//!   ([`ACCELERATION_TRIM`]): the slow start of a movement from rest otherwise makes the region
+//!   above the starts a standstill.
+//!
+//! They are evaluated on other starts in `trial/tests/velocity_field.rs`.
 //!
 //! Hyperparameters, from the follow-up where it gives them:
-//! - KMP λ = 0.05, λ_c = 10, α = 0.1 and l = 0.1 m: its positional DS of VIII-C.
+//! - KMP λ = 0.05, λ_c = 10 and α = 0.1: its positional DS of VIII-C (its l = 0.1 m is not
+//!   used, above).
 //! - the velocity controller's damping D = 150 N·s/m (32): its velocity-controlled fixtures'
 //!   gain in VIII-D.
 //! - the stabilizing policy's speed 0.05 m/s and variance 0.05 m²: not given for a robot (Fig. 4
@@ -41,8 +51,9 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 use vfbench_controller::framework::{DsFixture, JointComponent, JointGmm, Kmp, KmpParams, KmpReference, StabilizingPolicy};
 use vfbench_controller::manifold::Pose;
 
-/// The follow-up's KMP hyperparameters for its positional DS (VIII-C).
-pub const DS_KMP: KmpParams = KmpParams { length_scale: 0.1, lambda: 0.05, lambda_c: 10.0, alpha: 0.1 };
+/// The KMP's hyperparameters: the follow-up's λ, λ_c and α for its positional DS (VIII-C); the
+/// length scale equal to the reference spacing (the module's note).
+pub const DS_KMP: KmpParams = KmpParams { length_scale: REFERENCE_SPACING_M, lambda: 0.05, lambda_c: 10.0, alpha: 0.1 };
 /// D of (32) (N·s/m): the follow-up's velocity-controller gain (VIII-D).
 pub const DS_DAMPING_N_S_PER_M: f64 = 150.0;
 /// The stabilizing policy (28)–(31) (the module's note).
@@ -51,8 +62,11 @@ pub const DS_STABILIZING: StabilizingPolicy = StabilizingPolicy { speed_m_per_s:
 pub const SUBSAMPLE_SPACING_M: f64 = 0.05;
 /// A hand slower than this (m/s) has not started its approach.
 pub const MOVING_M_PER_S: f64 = 0.005;
-/// The reference poses are at least this far apart (m), so the KMP's Gram matrix stays well
-/// conditioned (the kernel's length is 0.1 m).
+/// A demonstration's data begin where its speed first reaches this share of its peak (the
+/// acceleration from rest left out; the module's note).
+pub const ACCELERATION_TRIM: f64 = 0.5;
+/// The reference poses are at least this far apart (m), the kernel's length: neighbours then
+/// correlate at most e^(−1/2) and the KMP's Gram matrix stays well conditioned.
 pub const REFERENCE_SPACING_M: f64 = 0.05;
 /// Half the window of a sample's velocity (s).
 pub const VELOCITY_WINDOW_S: f64 = 0.05;
@@ -85,9 +99,13 @@ pub fn subsample_with_velocities(path: &[(f64, Pose)], spacing_m: f64) -> Vec<Ve
             Vector3::zeros()
         }
     };
-    // The approach starts when the hand does: the still samples before it would teach the
-    // field to stay where the demonstrations began.
-    let Some(first) = (0..path.len()).find(|&i| velocity_at(i).norm() >= MOVING_M_PER_S) else { return Vec::new() };
+    // The field's data start where the hand has reached half its peak speed: the still samples
+    // before the movement, and its acceleration from rest, would teach the field to stay (or
+    // creep) where the demonstrations began, a standstill the stabilizing policy then cannot
+    // leave (it pulls towards the closest reference pose, and there the field says "slow").
+    let peak = (0..path.len()).map(|i| velocity_at(i).norm()).fold(0.0, f64::max);
+    let threshold = (ACCELERATION_TRIM * peak).max(MOVING_M_PER_S);
+    let Some(first) = (0..path.len()).find(|&i| velocity_at(i).norm() >= threshold) else { return Vec::new() };
     let mut kept: Vec<usize> = Vec::new();
     let mut travelled = 0.0;
     for i in first..path.len() {
