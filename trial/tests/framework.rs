@@ -1,12 +1,13 @@
 //! The follow-up's designs (arXiv 2506.10239) in the closed loop: each inserts in the standard
-//! scenario, a missing velocity field is refused with the command that makes it, the stored model
-//! reads back. (Where the learnt field takes the hand is not asserted: it does not yet come to
-//! rest where the demonstrations ended; `velocity_fields.rs` has the figures.)
+//! scenario, with the operator's hand and with none (full automation), a missing velocity field
+//! is refused with the command that makes it, the stored model reads back. (Where the learnt
+//! field alone takes a hand is checked in `velocity_field.rs`.)
 
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use vfbench_trial::demos::load_fixtures;
+use vfbench_trial::episode::Episode;
 use vfbench_trial::velocity_fields::{velocity_field_path_in, VelocityFieldModel};
 use vfbench_trial::{run_trial, Condition, Fixtures, Outputs, TrialConfig};
 
@@ -61,4 +62,34 @@ fn the_committed_model_reads_back_to_the_same_text_and_a_bad_line_is_named() {
     assert_eq!(model.to_text(), body);
     let err = VelocityFieldModel::from_text("component 1 2 3\n").unwrap_err().to_string();
     assert!(err.contains("line 1") && err.contains("43 numbers"), "{err}");
+}
+
+/// The follow-up's full automation: nobody holds the input device (`Episode::release_handle`
+/// from the first tick), target F, seeds 2 and 3. The DS fixture brings the plug down from the
+/// start and the coupled MoE aligns it with the connector it detects nearest, which it then
+/// enters: the trial inserts with no effort at all. Without the DS (the coupled MoE alone) the
+/// plug is aligned above F but never comes down: the approach is the DS's. (The plug meets the
+/// board at the demonstrations' approach speed with nothing to damp it: peak contact forces of
+/// 175–365 N over seeds 2–6, against ~50 N with an operator's hand; a design for full automation
+/// would slow the field near the board.)
+#[test]
+fn with_the_hand_off_the_dynamical_system_fixture_completes_the_approach() {
+    let fixtures = load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let hands_off = |condition: Condition, seed: u64| {
+        let mut config = config(condition, seed);
+        config.settings.time_limit_s = 10.0;
+        let mut episode = Episode::new(&config, &fixtures, &Outputs::default()).unwrap();
+        episode.release_handle();
+        let end = episode.advance(u64::MAX).unwrap().unwrap();
+        episode.finish(end).unwrap().metrics
+    };
+    for seed in [2, 3] {
+        for condition in [Condition::FrameworkDsVisualServoing, Condition::FrameworkSemiAutomated] {
+            let r = hands_off(condition, seed);
+            assert!(r.success && r.sim_time_s < 6.0, "{condition:?} seed {seed}: {} after {} s", r.reason, r.sim_time_s);
+            assert_eq!(r.effort_n_s, 0.0, "{condition:?} seed {seed}: nobody's hand, no effort");
+        }
+        let r = hands_off(Condition::FrameworkVisualServoing, seed);
+        assert!(!r.success && r.reason == "timeout", "seed {seed}: the coupled MoE alone {}", r.reason);
+    }
 }

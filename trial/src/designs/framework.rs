@@ -20,8 +20,9 @@
 //! | `framework-semi-automated` | DS, PB, VS (the follow-up's VIII-G, all three) |
 //!
 //! The DS moves the remote robot on its own along the demonstrated approach (its force needs
-//! no hand): the semi-automated level. Full automation (the operator's hand off the device) is
-//! not run here: the simulated operator always holds the device.
+//! no hand): the semi-automated level when the operator holds the device, full automation when
+//! nobody does (`Episode::release_handle`; `trial/tests/framework.rs`: the DS brings the plug
+//! down, the coupled MoE aligns it and it enters the connector nearest, with no effort).
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use vfbench_controller::fixture::{
