@@ -26,9 +26,8 @@ pub enum Family {
     /// Every registered design but the follow-up's.
     #[default]
     Paper,
-    /// The follow-up's designs beside the paper's P = 2 and P = 1: for now its coupled-stiffness
-    /// MoE only (the DS designs are registered but wait for a field that converges,
-    /// trial/src/velocity_fields.rs).
+    /// The follow-up's designs beside the paper's P = 2 and P = 1: its coupled-stiffness MoE, the
+    /// DS with it, and all three (DS, adapted trajectory, coupled MoE).
     Framework,
 }
 
@@ -39,8 +38,7 @@ impl Family {
             Family::Paper => {
                 Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture && !Condition::FRAMEWORK.contains(c)).collect()
             }
-            // The DS designs wait for a field that converges (trial/src/velocity_fields.rs).
-            Family::Framework => REFERENCES.iter().copied().chain([Condition::FrameworkVisualServoing]).collect(),
+            Family::Framework => REFERENCES.iter().copied().chain(Condition::FRAMEWORK).collect(),
         }
     }
 }
@@ -116,7 +114,7 @@ pub fn markdown(c: &Comparison, family: Family, command: &str, wall_s: f64) -> S
         Family::Paper => ("Fixture designs on one simulated study", "every registered fixture design"),
         Family::Framework => (
             "The follow-up's fixture designs on one simulated study",
-            "the follow-up's coupled-stiffness MoE (arXiv 2506.10239) and the paper's P = 2 and P = 1",
+            "the follow-up's designs (arXiv 2506.10239: its coupled-stiffness MoE, the dynamical-system fixture with it, and both with the adapted trajectory fixture) and the paper's P = 2 and P = 1",
         ),
     };
     let _ = writeln!(s, "# {title}\n");
@@ -239,14 +237,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_framework_family_is_the_papers_two_and_the_coupled_moe_with_their_trials_seeds() {
+    fn the_framework_family_is_the_papers_two_and_the_follow_ups_three_with_their_trials_seeds() {
         let study = study(&StudyConfig::default(), Family::Framework);
         study.validate().expect("a valid study");
-        assert_eq!(study.conditions, vec![Condition::ProbMultiModal, Condition::ProbVisualServoing, Condition::FrameworkVisualServoing]);
+        assert_eq!(
+            study.conditions,
+            vec![
+                Condition::ProbMultiModal,
+                Condition::ProbVisualServoing,
+                Condition::FrameworkVisualServoing,
+                Condition::FrameworkDsVisualServoing,
+                Condition::FrameworkSemiAutomated
+            ]
+        );
         flexibility_design(&StudyConfig::default(), Family::Framework).validate().expect("a valid flexibility design");
         // The paper's two keep the seeds of the default study's trials (so they are reused).
         let paper = StudyConfig::default().plan();
-        for q in study.plan().iter().filter(|q| q.condition != Condition::FrameworkVisualServoing) {
+        for q in study.plan().iter().filter(|q| !Condition::FRAMEWORK.contains(&q.condition)) {
             let p = paper.iter().find(|p| p.id == q.id).expect("planned by the default study too");
             assert_eq!((p.seed, p.participant_seed), (q.seed, q.participant_seed), "{}", q.id);
         }
