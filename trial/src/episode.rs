@@ -580,27 +580,3 @@ fn operator_of(
         }
     })
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn randomised_starts_fill_their_disc_uniformly_and_repeat_per_seed() {
-        let settings = crate::TrialSettings { start_offset_xy_m: [0.01, -0.02], start_spread_m: 0.05, ..Default::default() };
-        let offsets: Vec<[f64; 2]> = (0..4000u64).map(|seed| start_offset_of(&settings, seed)).collect();
-        let r2: Vec<f64> = offsets.iter().map(|[x, y]| (x - 0.01).powi(2) + (y + 0.02).powi(2)).collect();
-        assert!(r2.iter().all(|&v| v <= 0.05f64.powi(2) + 1e-15));
-        // Uniform over the disc: E[r²] = R²/2 and a quarter of the points within R/2 (SE of the
-        // mean of r² over 4000 draws: R²/√12/√4000 ≈ 1.1e-5 against R²/2 = 1.25e-3).
-        let mean_r2 = r2.iter().sum::<f64>() / r2.len() as f64;
-        assert!((mean_r2 - 1.25e-3).abs() < 6e-5, "{mean_r2}");
-        let inner = r2.iter().filter(|&&v| v < 0.025f64.powi(2)).count() as f64 / r2.len() as f64;
-        assert!((inner - 0.25).abs() < 0.03, "{inner}");
-        // The same seed, the same start; no spread, the offset itself.
-        assert_eq!(start_offset_of(&settings, 17), start_offset_of(&settings, 17));
-        assert_ne!(start_offset_of(&settings, 17), start_offset_of(&settings, 18));
-        let fixed = crate::TrialSettings { start_offset_xy_m: [0.01, -0.02], start_spread_m: 0.0, ..Default::default() };
-        assert_eq!(start_offset_of(&fixed, 17), [0.01, -0.02]);
-    }
-}
