@@ -59,10 +59,10 @@ impl TrajectoryFixture {
         self.gmm.as_ref()
     }
 
-    /// The expert at the end effector: the two sample means nearest to x_ee (position),
-    /// s = projection of x_ee on the segment between them (clamped to [0, 1]), mean
-    /// Exp_a(s Log_a(b)), covariance (1 − s) Σ_a∥ + s Σ_b∥ at that mean. No allocation.
-    pub fn expert(&self, x_ee: &Pose) -> Result<Gaussian, ControllerError> {
+    /// The two sample means nearest to x_ee (position), ordered along the trajectory (indices
+    /// a < b), and s, the projection of x_ee on the segment between them clamped to [0, 1]. No
+    /// allocation.
+    pub fn bracketing_samples(&self, x_ee: &Pose) -> Result<(usize, usize, f64), ControllerError> {
         if !x_ee.is_finite() {
             return Err(ControllerError::NonFinite("end-effector pose"));
         }
@@ -76,11 +76,20 @@ impl TrajectoryFixture {
                 (i2, d2) = (i, d);
             }
         }
-        // Order the pair along the trajectory.
-        let (a, b) = if i1 < i2 { (&self.samples[i1], &self.samples[i2]) } else { (&self.samples[i2], &self.samples[i1]) };
+        let (ia, ib) = if i1 < i2 { (i1, i2) } else { (i2, i1) };
+        let (a, b) = (&self.samples[ia], &self.samples[ib]);
         let ab = b.mean.position - a.mean.position;
         let len2 = ab.norm_squared();
         let s = if len2 > 1e-18 { ((x_ee.position - a.mean.position).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        Ok((ia, ib, s))
+    }
+
+    /// The expert at the end effector: the two sample means nearest to x_ee
+    /// ([`TrajectoryFixture::bracketing_samples`]), mean Exp_a(s Log_a(b)), covariance
+    /// (1 − s) Σ_a∥ + s Σ_b∥ at that mean. No allocation.
+    pub fn expert(&self, x_ee: &Pose) -> Result<Gaussian, ControllerError> {
+        let (ia, ib, s) = self.bracketing_samples(x_ee)?;
+        let (a, b) = (&self.samples[ia], &self.samples[ib]);
         let mean = interpolate(&a.mean, &b.mean, s);
         let cov = (1.0 - s) * transport_cov(&a.mean, &mean, &a.cov) + s * transport_cov(&b.mean, &mean, &b.cov);
         Ok(Gaussian { mean, cov })

@@ -121,10 +121,21 @@ fn the_frameworks_tick_pieces_allocate_nothing_after_learning() {
     };
     let precision = Matrix6::from_diagonal_element(2e5);
     let x = Vector3::new(0.05, 0.02, 0.12);
+    let path = TrajectoryFixture::from_samples(
+        (0..20)
+            .map(|i| {
+                let p = Pose::new(Vector3::new(0.01 * i as f64, 0.0, 0.1), Quat::IDENTITY);
+                Gaussian::new(p, Matrix6::from_diagonal_element(1e-4))
+            })
+            .collect(),
+    )
+    .unwrap();
+    let x_pose = Pose::new(x, Quat::IDENTITY);
     let before = allocations();
     let (w, _) = ds.wrench(&x, &Vector3::zeros());
     let k = coupled_stiffness(&precision, &params).unwrap();
     let d = double_diagonalisation_damping(&Matrix6::from_diagonal_element(3.0), &k.with_scale_floor(1e-3), 0.7).unwrap();
-    assert_eq!(allocations(), before, "the DS wrench, the coupled stiffness and its damping allocated");
-    assert!(w.iter().chain(d.iter()).all(|v| v.is_finite()));
+    let automation = vfbench_controller::framework::automation_wrench(&path, &x_pose, &Vector3::zeros(), 0.05, 150.0).unwrap();
+    assert_eq!(allocations(), before, "the DS wrench, the coupled stiffness, its damping and the automation wrench allocated");
+    assert!(w.iter().chain(d.iter()).chain(automation.iter()).all(|v| v.is_finite()));
 }

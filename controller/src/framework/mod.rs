@@ -14,8 +14,10 @@
 //! | geometry-aware gating of the visual experts, the dead-zoned logarithm, the additional expert | (39), (40), (62)–(67) | `gating.rs` |
 //! | distance-based covariance adaptation of a trajectory fixture | (34) | `covariance_adaptation.rs` |
 //! | the dynamical-system fixture: learned fields, stabilizing policy, product, wrench | (25)–(32) | `dynamical_system.rs` |
+//! | automating a trajectory fixture: the demonstrated direction and its velocity controller | (35)–(36) | `automation.rs` |
 
 mod attractor;
+mod automation;
 mod circle;
 mod coordinates;
 mod coupled_stiffness;
@@ -27,6 +29,7 @@ mod joint_gmm;
 mod kmp;
 
 pub use attractor::interpolated_attractor;
+pub use automation::{automation_direction, automation_wrench};
 pub use circle::{sphere_exp, sphere_log, Circle};
 pub use coordinates::{
     align_rotation, cylindrical_jacobian, spherical_coupling_as_printed, spherical_jacobian, CylindricalPose, SphericalPose,
