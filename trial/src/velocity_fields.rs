@@ -18,8 +18,11 @@
 //! 2–37 mm beside the ends and came to rest 1 cm lower or, set 0's, at z = −0.151 m. GMR's
 //! mixture still descends at ~2.4 cm/s at the demonstrations' end (their recording stops before
 //! the hand does), and the KMP carries that ~l past the data with enough confidence to hold off
-//! the stabilizing policy. Three changes, each chosen on starts 10 900–10 911 with fields
-//! trained as here (all 72 then end within 1 mm of the goal):
+//! the stabilizing policy. Three changes, each chosen on starts 10 900–10 911 with the six
+//! sets' fields trained by a prototype of this file (the same demonstrations and settings; its
+//! speed for the trim over ±5 samples of the trimmed path): all 72 then ended within 1 mm of the
+//! goal; with the other two but l = 0.1 m, set 2's field left 5 of the 12 starts 72–103 mm
+//! from it (sets 3 and 5: all within 1 mm):
 //! - the goal, the mean of the demonstrations' end positions, is the KMP's first reference
 //!   pose, taught at rest (velocity 0, the GMM's pose-space covariance there), and the
 //!   farthest-point selection of the others starts from it;
