@@ -197,10 +197,6 @@ pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
     let demos = record(target, n_demos, seed_base, training.demonstrators)?;
     let data = normalise(&demos, 100);
     let (gmm, report) = Gmm::fit(&data, components, &EmSettings::default())?;
-    let path = fixture_path_in(&set_dir(root, training.set), target);
-    if let Some(dir) = path.parent() {
-        crate::files::create_dir_all(dir)?;
-    }
     let header = format!(
         "# trained by `vfbench train-fixture` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}; operators: perception {}, motor {}), DTW to the first, {} points, K = {components}, EM {} iterations, log-likelihood {:.1}\n",
         training.made_by,
@@ -214,7 +210,16 @@ pub fn train(root: &Path, target: char, training: &Training) -> Result<String> {
         report.log_likelihood.len() - 1,
         report.log_likelihood.last().copied().unwrap_or(f64::NAN)
     );
-    crate::files::write_whole(&path, format!("{header}{}", gmm.to_text()))?;
+    write_trained(&fixture_path_in(&set_dir(root, training.set), target), &header, &gmm.to_text())
+}
+
+/// Writes a trained model (its `#` header line, then its text) into its set's folder, made if
+/// missing; returns the header as a summary line.
+fn write_trained(path: &Path, header: &str, body: &str) -> Result<String> {
+    if let Some(dir) = path.parent() {
+        crate::files::create_dir_all(dir)?;
+    }
+    crate::files::write_whole(path, format!("{header}{body}"))?;
     Ok(header.trim_start_matches("# ").trim().to_string())
 }
 
@@ -224,10 +229,6 @@ pub fn train_velocity_field(root: &Path, target: char, training: &Training) -> R
     let seed_base = demo_seed_base(target, training.set);
     let demos = record(target, training.demos, seed_base, training.demonstrators)?;
     let model = velocity_fields::learn(&demos)?;
-    let path = velocity_fields::velocity_field_path_in(&set_dir(root, training.set), target);
-    if let Some(dir) = path.parent() {
-        crate::files::create_dir_all(dir)?;
-    }
     let header = format!(
         "# trained by `vfbench train-fixture --velocity-field` ({}): set {}, {} demonstrations towards {target} (seeds {}..{}), one sample per {} m of path, GMM of (x, ẋ) with {} components ({} EM iterations), the goal at rest and {} reference poses\n",
         training.made_by,
@@ -240,6 +241,5 @@ pub fn train_velocity_field(root: &Path, target: char, training: &Training) -> R
         velocity_fields::EM_ITERATIONS,
         model.references.len(),
     );
-    crate::files::write_whole(&path, format!("{header}{}", model.to_text()))?;
-    Ok(header.trim_start_matches("# ").trim().to_string())
+    write_trained(&velocity_fields::velocity_field_path_in(&set_dir(root, training.set), target), &header, &model.to_text())
 }

@@ -106,9 +106,10 @@ pub fn subsample_with_velocities(path: &[(f64, Pose)], spacing_m: f64) -> Vec<Ve
     // before the movement, and its acceleration from rest, would teach the field to stay (or
     // creep) where the demonstrations began, a standstill the stabilizing policy then cannot
     // leave (it pulls towards the closest reference pose, and there the field says "slow").
-    let peak = (0..path.len()).map(|i| velocity_at(i).norm()).fold(0.0, f64::max);
+    let speeds: Vec<f64> = (0..path.len()).map(|i| velocity_at(i).norm()).collect();
+    let peak = speeds.iter().copied().fold(0.0, f64::max);
     let threshold = (ACCELERATION_TRIM * peak).max(MOVING_M_PER_S);
-    let Some(first) = (0..path.len()).find(|&i| velocity_at(i).norm() >= threshold) else { return Vec::new() };
+    let Some(first) = speeds.iter().position(|&v| v >= threshold) else { return Vec::new() };
     let mut kept: Vec<usize> = Vec::new();
     let mut travelled = 0.0;
     for i in first..path.len() {
