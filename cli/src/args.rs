@@ -73,6 +73,10 @@ pub enum Command {
     /// against the binomial formula, the delay, and the false tracks uniform phantoms confirm;
     /// writes OUT/track_oc.{md,json} (synthetic streams, no trial is run).
     TrackOc(TrackOcArgs),
+    /// The follow-up's automated trajectory fixture with nobody's hand (arXiv 2506.10239,
+    /// VIII-D): its deviation from the attractor on every fixture set at three speeds; writes
+    /// OUT/automation.{md,json}.
+    Automation(AutomationArgs),
     /// The flexibility experiment: every participant sets out for F and switches near the board
     /// to each of --to, under every condition, with the study's settings and the paper's read
     /// literally; writes OUT/flexibility.{md,json,csv} and one study folder per variant and
@@ -318,6 +322,12 @@ pub struct CalibrateArgs {
 #[derive(clap::Args)]
 pub struct TrackOcArgs {
     #[arg(long, default_value_os_t = in_repository("results/perception"))]
+    pub out: PathBuf,
+}
+
+#[derive(clap::Args)]
+pub struct AutomationArgs {
+    #[arg(long, default_value_os_t = in_repository("results/framework/automation"))]
     pub out: PathBuf,
 }
 

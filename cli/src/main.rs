@@ -182,6 +182,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Replication(a) => commands::replication::execute(&a.out, &a.studies, &command_line())?,
         Command::TrackOc(a) => commands::track_oc::execute(&a.out, &command_line())?,
+        Command::Automation(a) => commands::automation::execute(&a.out, &command_line())?,
         Command::Sensitivity(a) => {
             let base = study_config_or_default(a.config.as_deref())?;
             commands::sensitivity::execute(&batch(a.threads)?, &a.out, &base, &a.populations, &a.default_study)?

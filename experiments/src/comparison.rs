@@ -23,7 +23,7 @@ use vfbench_trial::condition::Condition;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Family {
-    /// Every registered design but the follow-up's.
+    /// Every registered design but the follow-up's (and those for full automation only).
     #[default]
     Paper,
     /// The follow-up's designs beside the paper's P = 2 and P = 1: its coupled-stiffness MoE, the
@@ -35,9 +35,11 @@ impl Family {
     /// The designs compared (no fixture is the floor, not a design).
     pub fn designs(self) -> Vec<Condition> {
         match self {
-            Family::Paper => {
-                Condition::ALL.iter().copied().filter(|c| *c != Condition::NoFixture && !Condition::FRAMEWORK.contains(c)).collect()
-            }
+            Family::Paper => Condition::ALL
+                .iter()
+                .copied()
+                .filter(|c| *c != Condition::NoFixture && !Condition::FRAMEWORK.contains(c) && !Condition::AUTOMATION.contains(c))
+                .collect(),
             Family::Framework => REFERENCES.iter().copied().chain(Condition::FRAMEWORK).collect(),
         }
     }
@@ -103,6 +105,9 @@ pub fn mechanism(c: Condition) -> &'static str {
         }
         Condition::FrameworkSemiAutomated => {
             "the velocity field, the trajectory to E faded out by distance (34), and the coupled MoE, in one product"
+        }
+        Condition::FrameworkAutomatedTrajectory => {
+            "the trajectory to F at 3000 N/m pushed along its demonstrated direction (35)–(36): full automation of the approach, no vision"
         }
     }
 }
@@ -267,7 +272,7 @@ mod tests {
     fn the_comparison_plans_every_design_and_keeps_the_paper_conditions_trials() {
         let study = study(&StudyConfig::default(), Family::Paper);
         study.validate().expect("a valid study");
-        assert_eq!(study.conditions.len(), Condition::ALL.len() - 1 - Condition::FRAMEWORK.len());
+        assert_eq!(study.conditions.len(), Condition::ALL.len() - 1 - Condition::FRAMEWORK.len() - Condition::AUTOMATION.len());
         assert!(Condition::FRAMEWORK.iter().all(|c| !study.conditions.contains(c)));
         assert!(study.all_conditions().contains(&Condition::NoFixture));
         flexibility_design(&StudyConfig::default(), Family::Paper).validate().expect("a valid flexibility design");

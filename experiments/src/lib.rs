@@ -11,6 +11,7 @@
 //! | the design over a communication link: couplings × round trips × channels | – | [`link_sweep`] |
 //! | hyperparameters searched (CMA-ES) on a training population, checked on a held-out one | (8), (11) | [`tune`] |
 //! | detector evaluation on renders | IV-A | [`detector_eval`] |
+//! | the automated trajectory fixture's accuracy, hands off (arXiv 2506.10239) | VIII-D | [`automation`] |
 //! | the tracker's operating characteristic per confirmation rule | IV-A | [`track_oc`] |
 //! | benchmarks of the simulation and the loop | – | [`bench`] |
 //! | every subcommand as a library function (the binary only parses and dispatches) | – | [`commands`] |
@@ -21,6 +22,7 @@
 //!
 //! Below: `vfbench-trial`, `vfbench-study`, `vfbench-report`. Above: the binary.
 
+pub mod automation;
 pub mod batch;
 pub mod bench;
 pub mod calibrate;

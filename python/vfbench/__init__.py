@@ -41,6 +41,7 @@ CONDITIONS = (
     "framework-visual-servoing",
     "framework-ds-visual-servoing",
     "framework-semi-automated",
+    "framework-automated-trajectory",
 )
 
 #: The largest share of the fixture wrench the environment's action may set.

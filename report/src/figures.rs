@@ -57,7 +57,7 @@ where
 
 /// Each condition's colour (0xRRGGBB), in `Condition::ALL`'s order (matplotlib's tab10).
 const COLOURS: [u32; Condition::ALL.len()] =
-    [0x1f77b4, 0x2ca02c, 0xd62728, 0x7f7f7f, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0xbcbd22, 0x17becf, 0xffbb78];
+    [0x1f77b4, 0x2ca02c, 0xd62728, 0x7f7f7f, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0xbcbd22, 0x17becf, 0xffbb78, 0x98df8a];
 
 fn condition_colour(c: Condition) -> RGBColor {
     let rgb = Condition::ALL.iter().position(|x| *x == c).map_or(0, |i| COLOURS[i]);

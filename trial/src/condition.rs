@@ -14,6 +14,7 @@
 //! | `framework-visual-servoing` (arXiv 2506.10239) | Algorithm 1, 7 thresholds | every connector tracked, MoE | the MoE with the follow-up's coupled stiffness |
 //! | `framework-ds-visual-servoing` | Algorithm 1, 7 thresholds | every connector tracked, MoE | PoE of the dynamical-system fixture towards E and the coupled MoE |
 //! | `framework-semi-automated` | Algorithm 1, 7 thresholds | every connector tracked, MoE | PoE of the DS fixture, the trajectory fixture towards E with (34), and the coupled MoE |
+//! | `framework-automated-trajectory` | – (CAM1 not run) | – | the trajectory fixture towards F at the follow-up's 3000 N/m, pushed along by (35)–(36): full automation of the approach only |
 //!
 //! Each design's tick is a [`FixtureDesign`] in `designs/`.
 
@@ -24,6 +25,7 @@ use vfbench_controller::trajectory::TrajectoryFixture;
 use vfbench_controller::ControllerError;
 use vfbench_detector::DetectorParams;
 
+use crate::designs::automated_trajectory::AutomatedTrajectory;
 use crate::designs::framework::Framework;
 use crate::designs::hand_designed::HandDesigned;
 use crate::designs::hard_switch::HardSwitch;
@@ -65,6 +67,9 @@ pub enum Condition {
     FrameworkDsVisualServoing,
     /// The follow-up: DS, trajectory fixture towards E with (34), and the coupled MoE (VIII-G).
     FrameworkSemiAutomated,
+    /// The follow-up: the trajectory fixture towards F automated by (35)–(36), alone (VIII-D),
+    /// for full automation of the approach (`designs/automated_trajectory.rs`).
+    FrameworkAutomatedTrajectory,
 }
 
 impl Condition {
@@ -77,8 +82,12 @@ impl Condition {
     pub const FRAMEWORK: [Condition; 3] =
         [Condition::FrameworkVisualServoing, Condition::FrameworkDsVisualServoing, Condition::FrameworkSemiAutomated];
 
+    /// The designs for full automation only (nobody's hand on the device), in no study's family:
+    /// `vfbench automation` runs them.
+    pub const AUTOMATION: [Condition; 1] = [Condition::FrameworkAutomatedTrajectory];
+
     /// Every registered design, in the order tables list them.
-    pub const ALL: [Condition; 11] = [
+    pub const ALL: [Condition; 12] = [
         Condition::ProbMultiModal,
         Condition::ProbVisualServoing,
         Condition::MultiModal,
@@ -90,6 +99,7 @@ impl Condition {
         Condition::FrameworkVisualServoing,
         Condition::FrameworkDsVisualServoing,
         Condition::FrameworkSemiAutomated,
+        Condition::FrameworkAutomatedTrajectory,
     ];
 
     /// The condition's name in configurations and tables (`prob-multi-modal`, …).
@@ -106,6 +116,7 @@ impl Condition {
             Condition::FrameworkVisualServoing => "framework-visual-servoing",
             Condition::FrameworkDsVisualServoing => "framework-ds-visual-servoing",
             Condition::FrameworkSemiAutomated => "framework-semi-automated",
+            Condition::FrameworkAutomatedTrajectory => "framework-automated-trajectory",
         }
     }
 
@@ -123,6 +134,7 @@ impl Condition {
             Condition::FrameworkVisualServoing => 9,
             Condition::FrameworkDsVisualServoing => 10,
             Condition::FrameworkSemiAutomated => 11,
+            Condition::FrameworkAutomatedTrajectory => 12,
         }
     }
 
@@ -131,7 +143,7 @@ impl Condition {
     pub fn trajectory_target(&self) -> Option<char> {
         match self {
             Condition::ProbMultiModal | Condition::FrameworkSemiAutomated => Some('E'),
-            Condition::MultiModal => Some('F'),
+            Condition::MultiModal | Condition::FrameworkAutomatedTrajectory => Some('F'),
             Condition::FrameworkVisualServoing | Condition::FrameworkDsVisualServoing => None,
             Condition::ProbVisualServoing
             | Condition::NoFixture
@@ -193,6 +205,14 @@ impl Condition {
                 };
                 tracked(Box::new(Framework::new(gating, &params.paper, velocity_field, trajectory)?))
             }
+            Condition::FrameworkAutomatedTrajectory => Design {
+                detector: DetectorParams::default(),
+                vision: Vision::Unused,
+                fixture: Box::new(AutomatedTrajectory::new(
+                    trajectory.ok_or(DesignError::MissingTrajectory { condition: *self, target: 'F' })?,
+                    &params.automated_trajectory,
+                )?),
+            },
             // Nothing of a trial without a fixture reads CAM1 (the simulated person has eyes
             // of their own, `operator/`): the camera is neither rendered nor run.
             Condition::NoFixture => Design { detector: DetectorParams::default(), vision: Vision::Unused, fixture: Box::new(NoFixture) },
@@ -251,6 +271,9 @@ pub enum DesignError {
     /// The controller refused the design's parameters.
     #[error(transparent)]
     Controller(#[from] ControllerError),
+    /// A design's parameter is out of its range.
+    #[error(transparent)]
+    Params(#[from] crate::ranges::ConfigError),
 }
 
 /// What a condition does with the detections.

@@ -423,6 +423,12 @@ impl<'f> Episode<'f> {
         }
     }
 
+    /// The expected target of (18), the board centre at insertion height, that
+    /// [`TickView::tool_from_board_m`](crate::steering::TickView) is relative to.
+    pub fn expected_target(&self) -> Pose {
+        self.task.x_expected
+    }
+
     /// The connector to insert into now (a timed switch changes it).
     pub fn target(&self) -> char {
         self.task.target

@@ -176,6 +176,15 @@ pub const MEMORY_S: Range = Range::closed("trial.designs.likelihood_library.memo
 /// ref. [2]'s fade distance.
 pub const FADE_M: Range = Range::closed("trial.designs.likelihood_library.fade_m", 0.2, "m");
 
+/// The follow-up's automation speed ẋ_aut (36): up to a fast hand's.
+pub const AUTOMATION_SPEED_M_PER_S: Range = Range::open("trial.designs.automated_trajectory.speed_m_per_s", 0.5, "m/s");
+/// … and its velocity controller's damping D (32).
+pub const AUTOMATION_DAMPING_N_S_PER_M: Range = Range::open("trial.designs.automated_trajectory.damping_n_s_per_m", 1e3, "N·s/m");
+
+/// The designs with a spring of their own (`trial.designs.NAME`), each checked by [`stiffness_ranges`].
+pub const DESIGNS_WITH_SPRINGS: [&str; 5] =
+    ["constant_stiffness", "hard_switch", "likelihood_library", "scaled_sum", "automated_trajectory"];
+
 /// The spring constants of the design `design` (`trial.designs.NAME`).
 pub fn stiffness_ranges(design: &'static str) -> Option<[Range; 2]> {
     let (t, r) = match design {
@@ -187,6 +196,9 @@ pub fn stiffness_ranges(design: &'static str) -> Option<[Range; 2]> {
             ("trial.designs.likelihood_library.k_translation_n_per_m", "trial.designs.likelihood_library.k_rotation_nm_per_rad")
         }
         "scaled_sum" => ("trial.designs.scaled_sum.k_translation_n_per_m", "trial.designs.scaled_sum.k_rotation_nm_per_rad"),
+        "automated_trajectory" => {
+            ("trial.designs.automated_trajectory.k_translation_n_per_m", "trial.designs.automated_trajectory.k_rotation_nm_per_rad")
+        }
         _ => return None,
     };
     Some([Range::open(t, K_TRANSLATION_N_PER_M, "N/m"), Range::open(r, K_ROTATION_NM_PER_RAD, "N·m/rad")])
@@ -217,6 +229,8 @@ pub const RANGES: &[Range] = &[
     HYSTERESIS_M,
     MEMORY_S,
     FADE_M,
+    AUTOMATION_SPEED_M_PER_S,
+    AUTOMATION_DAMPING_N_S_PER_M,
 ];
 
 /// The numeric settings that are off (none) by default, with the range of their value when set.
@@ -226,13 +240,12 @@ pub const OPTIONAL: &[Range] = &[UNSEEN_TARGET_WEIGHT];
 /// table has one.
 pub fn of(path: &str) -> Option<Range> {
     let base = path.split_once('[').map_or(path, |(b, _)| b);
-    RANGES.iter().chain(OPTIONAL).copied().find(|r| r.path == base).or_else(|| {
-        ["constant_stiffness", "hard_switch", "likelihood_library", "scaled_sum"]
-            .into_iter()
-            .filter_map(stiffness_ranges)
-            .flatten()
-            .find(|r| r.path == base)
-    })
+    RANGES
+        .iter()
+        .chain(OPTIONAL)
+        .copied()
+        .find(|r| r.path == base)
+        .or_else(|| DESIGNS_WITH_SPRINGS.into_iter().filter_map(stiffness_ranges).flatten().find(|r| r.path == base))
 }
 
 #[cfg(test)]
@@ -255,7 +268,7 @@ mod tests {
         // The default trial settings as a study configuration's `trial` (serde, not this table).
         let trial = serde_json::to_value(crate::TrialSettings::default()).unwrap();
         let mut paths: Vec<Range> = RANGES.to_vec();
-        for d in ["constant_stiffness", "hard_switch", "likelihood_library", "scaled_sum"] {
+        for d in DESIGNS_WITH_SPRINGS {
             paths.extend(stiffness_ranges(d).unwrap());
         }
         for r in paths {

@@ -93,3 +93,63 @@ fn with_the_hand_off_the_dynamical_system_fixture_completes_the_approach() {
         assert!(!r.success && r.reason == "timeout", "seed {seed}: the coupled MoE alone {}", r.reason);
     }
 }
+
+/// A straight descent made here: 15 cm from the standard start (20 cm above the board centre)
+/// down to 5 cm above it, in 31 samples with the start's orientation.
+fn straight_descent() -> vfbench_controller::trajectory::TrajectoryFixture {
+    use vfbench_controller::manifold::{Cov6, Pose, Quat};
+    let (b, top) = (vfbench_sim::models::cubesat::BACKPLANE_POS_M, vfbench_sim::models::cubesat::BOARD_TOP_Z_M);
+    let down = nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::z_axis(), std::f64::consts::FRAC_PI_2)
+        * nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), std::f64::consts::PI);
+    let q = down.quaternion();
+    let rotation = Quat::new(q.w, q.i, q.j, q.k);
+    let samples = (0..31)
+        .map(|i| {
+            let z = top + 0.2 - 0.005 * f64::from(i);
+            vfbench_controller::Gaussian::new(Pose::new(nalgebra::Vector3::new(b[0], b[1], z), rotation), Cov6::identity() * 1e-4)
+        })
+        .collect();
+    vfbench_controller::trajectory::TrajectoryFixture::from_samples(samples).unwrap()
+}
+
+/// The automated trajectory fixture (35)–(36) on that line, nobody's hand on the device: the
+/// robot goes down the line and stops at its end. The references are computed here, not by the
+/// design: a body pushed by D (ẋ_aut − ẋ) covers the 0.15 m at ẋ_aut after a lag of the order
+/// of its mass over D (the arm's and the coupled device's few kilograms over 150 N·s/m: a
+/// tenth of a second or so), so it arrives after L / ẋ_aut plus less than half a second, twice as
+/// soon at twice the speed; a straight line has no curvature to cut, so the plug stays within a
+/// millimetre of it; at the end the spring (3000 N/m) holds it within a millimetre.
+#[test]
+fn with_the_hand_off_the_automated_trajectory_fixture_follows_a_line_at_its_speed() {
+    let fixtures = Fixtures { towards_f: Some(straight_descent()), ..Fixtures::default() };
+    let line = fixtures.towards_f.as_ref().unwrap();
+    let end = line.samples().last().unwrap().mean.position;
+    let arrival = |speed: f64| {
+        let mut config = config(Condition::FrameworkAutomatedTrajectory, 1);
+        config.settings.time_limit_s = 12.0;
+        config.settings.start_spread_m = 0.0;
+        config.settings.designs.automated_trajectory.speed_m_per_s = speed;
+        let mut episode = Episode::new(&config, &fixtures, &Outputs::default()).unwrap();
+        episode.release_handle();
+        let board = episode.expected_target().position;
+        let (mut arrived, mut worst_m) = (None, 0.0f64);
+        for _ in 0..episode.ticks_allowed() {
+            assert!(episode.tick().unwrap().is_none(), "the plug touched nothing");
+            let v = episode.view();
+            let p = board + nalgebra::Vector3::from(v.tool_from_board_m);
+            worst_m = worst_m.max((p.xy() - end.xy()).norm());
+            if arrived.is_none() && p.z <= end.z + 1e-4 {
+                arrived = Some(v.t_s);
+            }
+            if arrived.is_some_and(|t| v.t_s > t + 1.0) {
+                assert!((p - end).norm() < 1e-3, "at {speed} m/s the plug rests {:.2} mm from the end", (p - end).norm() * 1e3);
+                break;
+            }
+        }
+        assert!(worst_m < 1e-3, "at {speed} m/s the plug left the line by {:.2} mm", worst_m * 1e3);
+        arrived.unwrap_or_else(|| panic!("at {speed} m/s the plug never reached the end"))
+    };
+    let (slow, fast) = (arrival(0.025), arrival(0.05));
+    assert!(slow > 0.15 / 0.025 && slow < 0.15 / 0.025 + 0.5, "at 0.025 m/s: {slow} s");
+    assert!(fast > 0.15 / 0.05 && fast < 0.15 / 0.05 + 0.5, "at 0.05 m/s: {fast} s");
+}

@@ -16,9 +16,11 @@
 //! | `vfbench tune` | [`tune::execute`] | tune.{md,json}, history.csv, every evaluation's study |
 //! | `vfbench people` | [`people::execute`] | people.{md,json}: people's trials beside a simulated study (nothing run) |
 //! | `vfbench track-oc` | [`track_oc::execute`] | track_oc.{md,json} (synthetic streams, no trial) |
+//! | `vfbench automation` | [`automation::execute`] | automation.{md,json}: the automated trajectory fixture, hands off (VIII-D) |
 //! | `vfbench trial` | [`trial::execute`] | nothing: the trial's record with its provenance |
 //! | `vfbench bench`, `bench-loop`, `eval-detector` | [`measure`] | the benchmark's {md,json} |
 
+pub mod automation;
 pub mod calibrate;
 pub mod designs;
 pub mod flexibility;

@@ -22,6 +22,7 @@
 //! | a product page whose JSON names the pass that wrote it (`provenance`) came from a clean tree and binary, or its folder is listed with why in ROOT/provenance-exceptions.md | `provenance` |
 //! | ROOT/passes.md, where there is one, is what `vfbench passes ROOT` gives | `derived` |
 //! | every `track_oc.md`'s tables are what its seeded streams give again | `derived` |
+//! | every `automation.md`'s tables are what the runs its JSON keeps give | `derived` |
 //! | every figure a README.md quotes as a link to its source (`[41/45](summary.csv "= P2/inserted")`, [`crate::quoted`]) is what that source gives, to the decimals shown | `quoted` |
 //!
 //! A README's figures written as plain text are not checked: the READMEs converted to quoted
@@ -144,6 +145,7 @@ fn check_product_pages(root: &Path, base: &Path, scratch: &Path, findings: &mut 
             Some("tune.json") => check_tune(&page, scratch),
             Some("flexibility.json") => check_flexibility(&page),
             Some("track_oc.json") => check_track_oc(&page),
+            Some("automation.json") => check_automation(&page),
             other => anyhow::bail!("{}: no check for {other:?}", page.display()),
         };
         match found {
@@ -192,7 +194,7 @@ fn check_product_provenance(
 }
 
 /// The product pages' JSON files, each written beside its page (the page's name with .md).
-const PRODUCT_PAGES: [&str; 9] = [
+const PRODUCT_PAGES: [&str; 10] = [
     "sensitivity.json",
     "link.json",
     "flexibility.json",
@@ -202,6 +204,7 @@ const PRODUCT_PAGES: [&str; 9] = [
     "calibration.json",
     "tune.json",
     "track_oc.json",
+    "automation.json",
 ];
 
 /// track_oc.md computed again (its streams are seeded: the same tables to the digit), up to its
@@ -215,6 +218,20 @@ fn check_track_oc(json_path: &Path) -> Result<Option<String>> {
     let committed = read(&json_path.with_file_name("track_oc.md"))?;
     let tables = committed.split("\nComputed by").next().unwrap_or_default();
     Ok(first_differing_line(tables.trim_end(), derived.trim_end(), "the streams give"))
+}
+
+/// automation.md written again from the runs automation.json keeps, up to its provenance line
+/// (the runs themselves: `experiments/tests/automation.rs` runs one again).
+fn check_automation(json_path: &Path) -> Result<Option<String>> {
+    let json = read_json(json_path)?;
+    let command = json_str(&json, "command", json_path)?;
+    let runs: Vec<crate::automation::AutomationRun> =
+        serde_json::from_value(json.get("runs").cloned().with_context(|| format!("{}: no runs", json_path.display()))?)
+            .with_context(|| format!("{}: runs", json_path.display()))?;
+    let derived = crate::automation::markdown(&runs, command);
+    let committed = read(&json_path.with_file_name("automation.md"))?;
+    let tables = committed.split("\nComputed by").next().unwrap_or_default();
+    Ok(first_differing_line(tables.trim_end(), derived.trim_end(), "its runs give"))
 }
 
 /// sensitivity.md written again from the population folders sensitivity.json names.

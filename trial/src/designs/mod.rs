@@ -11,6 +11,7 @@
 //! | `likelihood-library` | ref. [2] (Raiola et al. 2018): a library of GMM guiding fixtures weighted by the pose's likelihood | [`likelihood_library`] |
 //! | `scaled-sum` | ref. [15] (Abi-Farraj et al. 2020): every detection's fixture at once, each scaled by a hand-set factor | [`scaled_sum`] |
 //! | `framework-visual-servoing`, `framework-ds-visual-servoing`, `framework-semi-automated` | the follow-up (arXiv 2506.10239): coupled stiffness (17)–(24), DS fixture (25)–(32), (34), PoE (16) | [`framework`] |
+//! | `framework-automated-trajectory` | the follow-up: the trajectory fixture automated by (35)–(36), for full automation | [`automated_trajectory`] |
 //! | `no-fixture` | – | this file |
 //!
 //! **Adding a design** (trial/README.md has a worked example): write `designs/NAME.rs` with
@@ -19,6 +20,7 @@
 //! perception: tracked connectors, ref. [3]'s programmed target, or none, which spares the
 //! camera) and one arm in `Condition::design` that builds it.
 
+pub mod automated_trajectory;
 pub mod framework;
 pub mod hand_designed;
 pub mod hard_switch;
@@ -100,6 +102,8 @@ pub struct DesignParams {
     pub hard_switch: hard_switch::HardSwitchParams,
     /// ref. [15]'s.
     pub scaled_sum: scaled_sum::ScaledSumParams,
+    /// The follow-up's automated trajectory fixture's (VI-D).
+    pub automated_trajectory: automated_trajectory::AutomatedTrajectoryParams,
 }
 
 impl DesignParams {
@@ -109,6 +113,7 @@ impl DesignParams {
         self.constant_stiffness.validate()?;
         self.hard_switch.validate()?;
         self.scaled_sum.validate()?;
+        self.automated_trajectory.validate()?;
         self.likelihood_library.validate()
     }
 }
