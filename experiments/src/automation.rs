@@ -33,6 +33,18 @@ pub const SPEEDS_M_PER_S: [f64; 3] = [0.025, 0.05, 0.1];
 pub const SETS: [u32; 6] = [0, 1, 2, 3, 4, 5];
 /// After its end is reached a run goes on this long (s), for where the plug comes to rest.
 pub const SETTLE_S: f64 = 1.0;
+/// The runs' file beside the page, one JSON record per line.
+pub const RUNS_FILE: &str = "runs.jsonl";
+/// The runs a page's folder holds, in their order.
+pub fn read_runs(folder: &std::path::Path) -> Result<Vec<AutomationRun>> {
+    let path = folder.join(RUNS_FILE);
+    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    text.lines()
+        .enumerate()
+        .map(|(i, line)| serde_json::from_str(line).with_context(|| format!("{} line {}", path.display(), i + 1)))
+        .collect()
+}
+
 /// The paper's standard deviations (m), VIII-D: "(0.002, 0.002, 0.001) m both during flight as
 /// well as on ground at a constant stiffness of 3000 N/m".
 pub const PAPER_SD_M: [f64; 3] = [0.002, 0.002, 0.001];

@@ -6,7 +6,7 @@
 //! | part | spelling | e.g. |
 //! |---|---|---|
 //! | a filter | `PATH=VALUE`, `PATH!=VALUE`, or a number's `PATH<V`, `PATH<=V`, `PATH>V`, `PATH>=V`; comma-separated, a record kept when all hold; none keeps every record | `condition=no-fixture,metrics.jams<=2` |
-//! | a path | the record's fields, nested ones joined by `.` (the plan's fields are at the top) | `metrics.jams`, `participant` |
+//! | a path | the record's fields, nested ones joined by `.` (the plan's fields are at the top), an array's entries by their index | `metrics.jams`, `participant`, `deviation.sd_mm.2` |
 //! | a value | a string without its quotes, a number or `true`/`false` as JSON writes it, `null` | `prob-multi-modal`, `3`, `null` |
 //! | the aggregate | `count`; `min`, `max`, `mean`, `median`, `sum` of FIELD over the kept records where FIELD is a number | `max metrics.jams` |
 //!
@@ -18,9 +18,13 @@
 use anyhow::{bail, Context, Result};
 use serde_json::Value;
 
-/// The value at a dotted `path` of `record` (None where a step is missing).
+/// The value at a dotted `path` of `record` (None where a step is missing); a step into an
+/// array is its index.
 fn at<'a>(record: &'a Value, path: &str) -> Option<&'a Value> {
-    path.split('.').try_fold(record, |v, key| v.get(key))
+    path.split('.').try_fold(record, |v, key| match (v, key.parse::<usize>()) {
+        (Value::Array(items), Ok(i)) => items.get(i),
+        _ => v.get(key),
+    })
 }
 
 /// Whether `value` is what a filter spells as `wanted`.
@@ -147,6 +151,11 @@ mod tests {
         assert_eq!(v("metrics.jams<12 | max metrics.jams"), 1.0);
         assert_eq!(v("metrics.jams>1,metrics.jams>=16 | count"), 1.0);
         assert_eq!(v("metrics.t>5 | min metrics.t"), 7.5, "a null is no number: not kept");
+        // An array's entry by its index, and an index past its end is no value.
+        let arrays = "{\"sd\":[1.0,2.0,3.0]}\n{\"sd\":[4.0,5.0,0.5]}\n";
+        assert_eq!(records_value(arrays, " | max sd.2").unwrap(), 3.0);
+        assert_eq!(records_value(arrays, "sd.0>2 | min sd.1").unwrap(), 5.0);
+        assert!(records_value(arrays, " | max sd.3").is_err());
     }
 
     #[test]

@@ -1,11 +1,13 @@
 //! `vfbench automation`: the follow-up's automated trajectory fixture, hands off, on every
-//! fixture set at each speed ([`crate::automation`]); writes OUT/automation.{md,json}.
+//! fixture set at each speed ([`crate::automation`]); writes OUT/runs.jsonl (one run per line,
+//! what the page and a README's quoted figures read) and OUT/automation.{md,json} (the page, its
+//! command and the pass's provenance).
 
 use std::path::Path;
 
 use anyhow::Result;
 
-use crate::automation::{markdown, run, AutomationRun, SETS, SPEEDS_M_PER_S};
+use crate::automation::{markdown, run, AutomationRun, RUNS_FILE, SETS, SPEEDS_M_PER_S};
 
 /// Runs every set at every speed (one after the other, each deterministic) and writes the page
 /// and its JSON (the runs and the pass's provenance); returns the page.
@@ -38,7 +40,9 @@ pub fn execute(out: &Path, command: &str) -> Result<String> {
         provenance.date_utc
     );
     vfbench_trial::files::write_whole(&out.join("automation.md"), &md)?;
-    let json = serde_json::json!({ "command": command, "provenance": provenance, "runs": runs });
+    let lines: Vec<String> = runs.iter().map(serde_json::to_string).collect::<Result<_, _>>()?;
+    vfbench_trial::files::write_whole(&out.join(RUNS_FILE), lines.join("\n") + "\n")?;
+    let json = serde_json::json!({ "command": command, "provenance": provenance, "runs": RUNS_FILE });
     vfbench_trial::files::write_whole(&out.join("automation.json"), serde_json::to_string_pretty(&json)? + "\n")?;
-    Ok(format!("{md}\nwrote {}/automation.{{md,json}}\n", out.display()))
+    Ok(format!("{md}\nwrote {}/{{{RUNS_FILE},automation.md,automation.json}}\n", out.display()))
 }

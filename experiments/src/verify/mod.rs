@@ -22,7 +22,7 @@
 //! | a product page whose JSON names the pass that wrote it (`provenance`) came from a clean tree and binary, or its folder is listed with why in ROOT/provenance-exceptions.md | `provenance` |
 //! | ROOT/passes.md, where there is one, is what `vfbench passes ROOT` gives | `derived` |
 //! | every `track_oc.md`'s tables are what its seeded streams give again | `derived` |
-//! | every `automation.md`'s tables are what the runs its JSON keeps give | `derived` |
+//! | every `automation.md`'s tables are what the runs beside it (`runs.jsonl`) give | `derived` |
 //! | every figure a README.md quotes as a link to its source (`[41/45](summary.csv "= P2/inserted")`, [`crate::quoted`]) is what that source gives, to the decimals shown | `quoted` |
 //!
 //! A README's figures written as plain text are not checked: the READMEs converted to quoted
@@ -220,14 +220,12 @@ fn check_track_oc(json_path: &Path) -> Result<Option<String>> {
     Ok(first_differing_line(tables.trim_end(), derived.trim_end(), "the streams give"))
 }
 
-/// automation.md written again from the runs automation.json keeps, up to its provenance line
-/// (the runs themselves: `experiments/tests/automation.rs` runs one again).
+/// automation.md written again from the runs beside it (runs.jsonl), up to its provenance line
+/// (the runs themselves: `experiments/tests/automation.rs` runs two again).
 fn check_automation(json_path: &Path) -> Result<Option<String>> {
     let json = read_json(json_path)?;
     let command = json_str(&json, "command", json_path)?;
-    let runs: Vec<crate::automation::AutomationRun> =
-        serde_json::from_value(json.get("runs").cloned().with_context(|| format!("{}: no runs", json_path.display()))?)
-            .with_context(|| format!("{}: runs", json_path.display()))?;
+    let runs = crate::automation::read_runs(json_path.parent().unwrap_or(json_path))?;
     let derived = crate::automation::markdown(&runs, command);
     let committed = read(&json_path.with_file_name("automation.md"))?;
     let tables = committed.split("\nComputed by").next().unwrap_or_default();
