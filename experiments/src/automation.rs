@@ -95,6 +95,9 @@ pub struct AutomationRun {
     pub k_translation_n_per_m: f64,
     /// The fixture's length along its samples (m).
     pub path_length_m: f64,
+    /// Where its last sample is from F's insertion pose (mm, world x, y, z): the demonstrations'
+    /// end, above the socket.
+    pub end_from_insertion_mm: [f64; 3],
     /// Whether (35) ran out of direction (the fixture's end) before the time limit.
     pub reached_end: bool,
     /// When it did (s).
@@ -120,6 +123,8 @@ pub fn run(root: &std::path::Path, set: u32, speed_m_per_s: f64) -> Result<Autom
     let samples = trajectory.samples();
     let (first, last) = (samples[0].mean.position, samples[samples.len() - 1].mean.position);
     let path_length_m: f64 = samples.windows(2).map(|w| (w[1].mean.position - w[0].mean.position).norm()).sum();
+    let socket = cubesat::socket('F').context("no socket F on the board")?;
+    let end_from_insertion = (last - vfbench_trial::geometry::socket_insertion_pose(&socket).position) * 1e3;
     let mut config = TrialConfig::new(Condition::FrameworkAutomatedTrajectory, 1);
     let board = cubesat::BACKPLANE_POS_M;
     config.settings.start_spread_m = 0.0;
@@ -166,6 +171,7 @@ pub fn run(root: &std::path::Path, set: u32, speed_m_per_s: f64) -> Result<Autom
         speed_m_per_s,
         k_translation_n_per_m,
         path_length_m,
+        end_from_insertion_mm: [end_from_insertion.x, end_from_insertion.y, end_from_insertion.z],
         reached_end: end_s.is_some(),
         end_s,
         first_contact_s,
@@ -188,15 +194,18 @@ pub fn markdown(runs: &[AutomationRun], command: &str) -> String {
     md += "Nobody holds the device; each run starts at its fixture's first sample and the trajectory fixture towards F \
            (3000 N/m) with the push (35)–(36) moves the robot alone (`experiments/src/automation.rs`). Deviations are the \
            end effector's from the fixture's attractor, each tick until the fixture's end or the first contact.\n\n";
-    md += "| set | ẋ_aut m/s | path m | end reached s | first contact s | SD x mm | SD y mm | SD z mm | mean x mm | mean y mm | mean z mm | RMS mm | max mm | max at s | rest from end mm | peak contact N | peak fixture N |\n";
-    md += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    md += "| set | ẋ_aut m/s | path m | its end from F's insertion pose mm | end reached s | first contact s | SD x mm | SD y mm | SD z mm | mean x mm | mean y mm | mean z mm | RMS mm | max mm | max at s | rest from end mm | peak contact N | peak fixture N |\n";
+    md += "|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for r in runs {
         let d = &r.deviation;
         md += &format!(
-            "| {} | {} | {:.3} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.0} | {:.1} |\n",
+            "| {} | {} | {:.3} | ({:.1}, {:.1}, {:.1}) | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.0} | {:.1} |\n",
             r.set,
             r.speed_m_per_s,
             r.path_length_m,
+            r.end_from_insertion_mm[0],
+            r.end_from_insertion_mm[1],
+            r.end_from_insertion_mm[2],
             opt(r.end_s, 2),
             opt(r.first_contact_s, 2),
             d.sd_mm[0],
