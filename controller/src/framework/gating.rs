@@ -13,6 +13,11 @@
 //! A length of 0 in l_dead leaves that DoF out of the dead zone (66) and out of r; a length of
 //! 0 in l (39) or l_add (40) is refused by giving that DoF no weight (its term is skipped), a
 //! documented safe reading of an infinite precision that the printed equations leave open.
+//!
+//! On M1 these are the RA-L paper's MoE gating (8) with its dead zone (17) and its
+//! initialization expert (18) (`crate::moe`), with l_dead = (1, 1, 0, 0, 0, 0) m and
+//! r_dead = 5 mm, and l_add = λ^−½ on the positions behind a dead zone on all three:
+//! `controller/tests/geometric_gating.rs` shows it on random poses.
 
 use nalgebra::Vector6;
 
