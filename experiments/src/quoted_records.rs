@@ -8,7 +8,7 @@
 //! | a filter | `PATH=VALUE`, `PATH!=VALUE`, or a number's `PATH<V`, `PATH<=V`, `PATH>V`, `PATH>=V`; comma-separated, a record kept when all hold; none keeps every record | `condition=no-fixture,metrics.jams<=2` |
 //! | a path | the record's fields, nested ones joined by `.` (the plan's fields are at the top), an array's entries by their index | `metrics.jams`, `participant`, `deviation.sd_mm.2` |
 //! | a value | a string without its quotes, a number or `true`/`false` as JSON writes it, `null` | `prob-multi-modal`, `3`, `null` |
-//! | the aggregate | `count`; `min`, `max`, `mean`, `median`, `sum` of FIELD over the kept records where FIELD is a number | `max metrics.jams` |
+//! | the aggregate | `count`; `min`, `max`, `mean`, `median`, `sum` of FIELD over the kept records where FIELD is a number; `share`, `wilson_low`, `wilson_high` of FIELD over the kept records where FIELD is true or false: the share that is true and its Wilson 95 % interval (`vfbench_report::stats::proportion::wilson_interval`, as Table I's) | `max metrics.jams`, `wilson_low metrics.success` |
 //!
 //! ```text
 //! [8](study/trials.jsonl "= condition=no-fixture,metrics.success=false | count")
@@ -108,6 +108,9 @@ pub fn records_value(text: &str, selector: &str) -> Result<f64> {
         return Ok(records.len() as f64);
     }
     let field = words.next().with_context(|| format!("`{how}` needs a FIELD"))?;
+    if let Some(bound) = ["share", "wilson_low", "wilson_high"].iter().position(|a| *a == how) {
+        return share(&records, field, bound);
+    }
     let mut values: Vec<f64> = records.iter().filter_map(|r| at(r, field).and_then(Value::as_f64)).collect();
     if values.is_empty() {
         bail!("no kept record has a number at `{field}` ({} kept)", records.len());
@@ -121,8 +124,25 @@ pub fn records_value(text: &str, selector: &str) -> Result<f64> {
         "mean" => values.iter().sum::<f64>() / n as f64,
         "median" if n % 2 == 1 => values[n / 2],
         "median" => (values[n / 2 - 1] + values[n / 2]) / 2.0,
-        other => bail!("`{other}`: the aggregate is count, min, max, mean, median or sum"),
+        other => bail!("`{other}`: the aggregate is count, min, max, mean, median, sum, share, wilson_low or wilson_high"),
     })
+}
+
+/// The share of `records` whose `field` is true (`bound` 0), or its Wilson 95 % interval's
+/// lower (1) or upper (2) bound; every kept record must have true or false there.
+fn share(records: &[Value], field: &str, bound: usize) -> Result<f64> {
+    let flags: Vec<bool> = records.iter().filter_map(|r| at(r, field).and_then(Value::as_bool)).collect();
+    if flags.len() != records.len() || flags.is_empty() {
+        bail!(
+            "`{field}`: {} of the {} kept records have true or false there (a share needs all, and at least one)",
+            flags.len(),
+            records.len()
+        );
+    }
+    let (k, n) = (flags.iter().filter(|f| **f).count(), flags.len());
+    let (low, high) = vfbench_report::stats::proportion::wilson_interval(k, n, vfbench_report::stats::proportion::Z_95)
+        .context("a share of no records")?;
+    Ok([k as f64 / n as f64, low, high][bound])
 }
 
 #[cfg(test)]
@@ -156,6 +176,15 @@ mod tests {
         assert_eq!(records_value(arrays, " | max sd.2").unwrap(), 3.0);
         assert_eq!(records_value(arrays, "sd.0>2 | min sd.1").unwrap(), 5.0);
         assert!(records_value(arrays, " | max sd.3").is_err());
+        // Shares of a boolean and their Wilson bounds: 2 of the 4 records succeeded; 2 of 4 by
+        // hand with z = 1.96: centre 0.5, half-width 1.96 √(1/16 + 0.9604/64) / 1.9604 ≈ 0.3503.
+        assert_eq!(v(" | share metrics.success"), 0.5);
+        let half = vfbench_report::stats::proportion::Z_95 * (1.0 / 16.0 + vfbench_report::stats::proportion::Z_95.powi(2) / 64.0).sqrt()
+            / (1.0 + vfbench_report::stats::proportion::Z_95.powi(2) / 4.0);
+        assert!((v(" | wilson_low metrics.success") - (0.5 - half)).abs() < 1e-12 && (half - 0.3503).abs() < 1e-3);
+        assert!((v(" | wilson_high metrics.success") - (0.5 + half)).abs() < 1e-12);
+        // A field that is not true or false in every kept record is refused.
+        assert!(records_value(RECORDS, " | share metrics.jams").is_err());
     }
 
     #[test]
