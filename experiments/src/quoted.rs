@@ -15,6 +15,7 @@
 //! | `.csv` | `ROW/COLUMN`: the first row whose first cells are ROW's `&`-separated keys | the cell |
 //! | `.json` | a JSON pointer, `/inferences/0/anova/0/p_gg` | the number there |
 //! | `.jsonl` (trial records) | `FILTERS \| AGGREGATE [FIELD]`: a count, min, max, mean, median or sum over the records the filters keep ([`crate::quoted_records`]) | the aggregate |
+//! | several `.jsonl` joined by `+` (`a/trials.jsonl+b/trials.jsonl`) | as one `.jsonl`: the records of all pooled | the aggregate over them |
 //! | any | the selector then ` * K` | the value times K (a fraction as a percentage: `* 100`) |
 //!
 //! The figure is the first number in the link's text (its minus `-` or `−`); it must equal the
@@ -107,12 +108,36 @@ pub fn first_number(text: &str) -> Option<(f64, usize)> {
     Some((if negative { -value } else { value }, decimals))
 }
 
-/// The value a selector picks from the file at `source`.
-pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
-    let (selector, scale) = match selector.split_once(" * ") {
+/// A selector without its scale ` * K`, and K (1 without one).
+fn scaled(selector: &str) -> Result<(&str, f64)> {
+    Ok(match selector.split_once(" * ") {
         Some((s, k)) => (s.trim(), k.trim().parse::<f64>().with_context(|| format!("` * {k}`: not a number"))?),
         None => (selector, 1.0),
-    };
+    })
+}
+
+/// The value a selector picks from `target` relative to `folder`: one file, or several
+/// `.jsonl` joined by `+`, whose records are pooled.
+pub fn value_in(folder: &Path, target: &str, selector: &str) -> Result<f64> {
+    if !target.contains('+') {
+        return value_of(&folder.join(target), selector);
+    }
+    let (selector, scale) = scaled(selector)?;
+    let mut pooled = String::new();
+    for part in target.split('+') {
+        let source = folder.join(part);
+        if source.extension().and_then(|e| e.to_str()) != Some("jsonl") {
+            bail!("`{part}`: only .jsonl sources can be pooled with `+`");
+        }
+        pooled += &std::fs::read_to_string(&source).with_context(|| format!("reading {}", source.display()))?;
+        pooled.push('\n');
+    }
+    Ok(crate::quoted_records::records_value(&pooled, selector)? * scale)
+}
+
+/// The value a selector picks from the file at `source`.
+pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
+    let (selector, scale) = scaled(selector)?;
     let text = std::fs::read_to_string(source).with_context(|| format!("reading {}", source.display()))?;
     let value = match source.extension().and_then(|e| e.to_str()) {
         Some("csv") => csv_value(&text, selector)?,
@@ -154,7 +179,7 @@ pub fn check(page: &Path) -> Result<Vec<String>> {
             problems.push(format!("{at} shows no number"));
             continue;
         };
-        match value_of(&folder.join(&q.target), &q.selector) {
+        match value_in(folder, &q.target, &q.selector) {
             Err(e) => problems.push(format!("{at}: {e:#}")),
             Ok(value) => {
                 // The value as the figure would show it (−0.0 equals 0.0).
@@ -221,6 +246,14 @@ mod tests {
         // The sign counts.
         write("[0.10](s.csv \"= P2&2/time_mean_s\")");
         assert_eq!(check(&page).unwrap().len(), 1);
+        // Records pooled over two files: 3 of 4 succeeded, 75 %; a CSV cannot be pooled.
+        std::fs::write(dir.join("a.jsonl"), "{\"ok\":true}\n{\"ok\":false}\n").unwrap();
+        std::fs::write(dir.join("b.jsonl"), "{\"ok\":true}\n{\"ok\":true}").unwrap();
+        write("[4](a.jsonl+b.jsonl \"= | count\") [75 %](a.jsonl+b.jsonl \"= | share ok * 100\")");
+        assert_eq!(check(&page).unwrap(), Vec::<String>::new());
+        write("[2](a.jsonl \"= | count\") [4](a.jsonl+s.csv \"= | count\")");
+        let problems = check(&page).unwrap();
+        assert!(problems.len() == 1 && problems[0].contains("only .jsonl"), "{problems:?}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
