@@ -5,7 +5,8 @@ prints the README's tables (all four by default).
 
 Every count and time is written as a figure quoted from its file (a link that `vfbench verify`
 checks, results/README.md); the row sums over the tracked designs are plain sums of the quoted
-cells of their row. A study that is not there (yet) is a dash."""
+cells of their row, quoted from the trial records of the row's study (every tracked design's
+insertions counted). A study that is not there (yet) is a dash."""
 import csv
 import functools
 import os
@@ -93,6 +94,16 @@ def impulse(condition, variant, design):
     return f'[{float(row["false_fixture_impulse_mean_n_s"]):.1f}]({source} "= {design}/false_fixture_impulse_mean_n_s")'
 
 
+def records(condition, variant):
+    """The trial records file of a row's study, relative to this folder."""
+    _, sweep, point, prefix = condition
+    if variant[1] is None:
+        key, value = point.split("=", 1)
+        value = value.replace("[", "_").replace("]", "_").replace(",", "_")
+        return f"../sweeps/{sweep}/{key.rsplit('.', 1)[-1]}={value}/trials.jsonl"
+    return f"{prefix}-{variant[1]}/trials.jsonl"
+
+
 def inserted_table():
     print("| condition | rule | " + " | ".join(NAMES[d] for d in DESIGNS) + " | tracked designs, of 25 |")
     print("|---|---|" + "---:|" * (len(DESIGNS) + 1))
@@ -102,7 +113,12 @@ def inserted_table():
             if all(value is None for _, value in cells):
                 continue
             tracked = [value for (_, value), d in zip(cells, DESIGNS) if d in TRACKED]
-            total = "–" if any(t is None for t in tracked) else str(sum(tracked))
+            kept = ",".join(f"condition!={d}" for d in DESIGNS if d not in TRACKED)
+            total = (
+                "–"
+                if any(t is None for t in tracked)
+                else f'[{sum(tracked)}]({records(c, v)} "= {kept},metrics.success=true \\| count")'
+            )
             print(f"| {c[0]} | {v[0]} | " + " | ".join(text for text, _ in cells) + f" | {total} |")
 
 
