@@ -113,6 +113,11 @@ pub struct TrialSettings {
     /// that keeps it stable.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub link: Option<crate::link::LinkSettings>,
+    /// Nobody holds the input device for the whole trial (the follow-up's full automation,
+    /// `Episode::release_handle` from the first tick): the operator's wrench is zero, the
+    /// fixtures move the remote robot alone. Default false (the operator holds it).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub hands_off: bool,
 }
 
 /// When a tracked connector counts as one and gets a fixture, as a setting. The paper's rule is
@@ -189,6 +194,7 @@ impl Default for TrialSettings {
             track_confirmation: TrackConfirmation::FirstDetection,
             track_gate_chi2: None,
             link: None,
+            hands_off: false,
         }
     }
 }

@@ -160,7 +160,7 @@ impl<'f> Episode<'f> {
         if let Some(l) = link.as_ref().filter(|l| l.fixture_side() != crate::link::FixtureSide::Remote) {
             perception.delay_by(l.one_way_down_s());
         }
-        Ok(Episode {
+        let mut episode = Episode {
             steps: (settings.time_limit_s / dt_s).round() as u64,
             ticks_run: 0,
             dt_s,
@@ -187,7 +187,9 @@ impl<'f> Episode<'f> {
             forces: Vec::new(),
             wall,
             steer: crate::steering::Steer::default(),
-        })
+        };
+        episode.steer.hands_off = settings.hands_off;
+        Ok(episode)
     }
 
     /// Ticks until the trial ends or runs out of time.

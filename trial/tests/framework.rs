@@ -88,6 +88,13 @@ fn with_the_hand_off_the_dynamical_system_fixture_completes_the_approach() {
             let r = hands_off(condition, seed);
             assert!(r.success && r.sim_time_s < 6.0, "{condition:?} seed {seed}: {} after {} s", r.reason, r.sim_time_s);
             assert_eq!(r.effort_n_s, 0.0, "{condition:?} seed {seed}: nobody's hand, no effort");
+            // The study's setting `trial.hands_off` is the same trial.
+            let mut c = config(condition, seed);
+            c.settings.time_limit_s = 10.0;
+            c.settings.hands_off = true;
+            let set = run_trial(&c, &fixtures, &Outputs::default()).unwrap().metrics;
+            assert_eq!((set.success, set.sim_time_s, set.effort_n_s), (r.success, r.sim_time_s, r.effort_n_s));
+            assert_eq!(set.final_position_error_mm, r.final_position_error_mm);
         }
         let r = hands_off(Condition::FrameworkVisualServoing, seed);
         assert!(!r.success && r.reason == "timeout", "seed {seed}: the coupled MoE alone {}", r.reason);
