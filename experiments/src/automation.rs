@@ -33,6 +33,10 @@ pub const SPEEDS_M_PER_S: [f64; 3] = [0.025, 0.05, 0.1];
 pub const SETS: [u32; 6] = [0, 1, 2, 3, 4, 5];
 /// After its end is reached a run goes on this long (s), for where the plug comes to rest.
 pub const SETTLE_S: f64 = 1.0;
+/// The paper's standard deviations (m), VIII-D: "(0.002, 0.002, 0.001) m both during flight as
+/// well as on ground at a constant stiffness of 3000 N/m".
+pub const PAPER_SD_M: [f64; 3] = [0.002, 0.002, 0.001];
+
 /// The runs' file beside the page, one JSON record per line.
 pub const RUNS_FILE: &str = "runs.jsonl";
 /// The runs a page's folder holds, in their order.
@@ -44,10 +48,6 @@ pub fn read_runs(folder: &std::path::Path) -> Result<Vec<AutomationRun>> {
         .map(|(i, line)| serde_json::from_str(line).with_context(|| format!("{} line {}", path.display(), i + 1)))
         .collect()
 }
-
-/// The paper's standard deviations (m), VIII-D: "(0.002, 0.002, 0.001) m both during flight as
-/// well as on ground at a constant stiffness of 3000 N/m".
-pub const PAPER_SD_M: [f64; 3] = [0.002, 0.002, 0.001];
 
 /// The deviations of a run's path from its attractors.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -110,9 +110,9 @@ pub struct AutomationRun {
     pub max_at_s: f64,
     /// At the run's last tick, the plug's distance from the fixture's last sample (mm).
     pub final_from_end_mm: f64,
-    /// The largest contact force (N) and fixture force (N) of the run.
+    /// The largest contact force of the run (N).
     pub peak_contact_n: f64,
-    /// … the fixture force (N), bounded by the designs' 15 N.
+    /// The largest fixture force of the run (N), bounded by the designs' 15 N.
     pub peak_fixture_n: f64,
 }
 

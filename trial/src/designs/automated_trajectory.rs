@@ -7,8 +7,8 @@
 //! It is the fixture alone, as the follow-up evaluates it in VIII-D ("again only controlling the
 //! position", there at a constant 3000 N/m): no visual expert, so no camera is run. It is a design
 //! for full automation of the approach (`Episode::release_handle`): the demonstrations end
-//! 5–14 mm above F's insertion pose (models/fixtures/README.md), so the automation stops there
-//! and the spring holds the plug above the socket. With an operator's hand it is not a design of
+//! millimetres above F's insertion pose (each set's end: results/framework/automation/), so the
+//! automation stops there and the spring holds the plug above the socket. With an operator's hand it is not a design of
 //! the studies (`Condition::AUTOMATION`): nothing aligns the plug to the socket for the last
 //! millimetres. `vfbench automation` measures how closely the plug follows the fixture's
 //! attractor (results/framework/automation/).
