@@ -183,6 +183,34 @@ fn committed_trials_run_again_give_their_records() {
     }
 }
 
+/// The hands-off study (results/framework/hands-off, `trial.hands_off`): its shortest inserted
+/// trial under the DS and the coupled MoE, run again with its participant's fixture set, gives
+/// its committed record.
+#[test]
+fn a_committed_hands_off_trial_runs_again_to_its_record() {
+    let root = vfbench_sim::repo_root();
+    let folder = root.join("results/framework/hands-off");
+    let m = manifest_of(&folder);
+    assert!(m.config.trial.hands_off, "the hands-off study's configuration takes the hand off");
+    let records = vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap();
+    let time = |p: &vfbench_study::study::PlannedTrial| {
+        records.get(&p.id).and_then(|r| r.metrics.as_ref()).and_then(|m| m.manipulation_time_s).unwrap_or(f64::INFINITY)
+    };
+    let plan = m
+        .config
+        .plan()
+        .into_iter()
+        .filter(|p| p.condition == Condition::FrameworkDsVisualServoing && time(p).is_finite())
+        .min_by(|a, b| time(a).total_cmp(&time(b)))
+        .unwrap();
+    let config = m.config.trial_config(&plan);
+    let set = vfbench_trial::demos::set_dir(&root, config.settings.trajectory_fixture_set);
+    let fixtures = vfbench_trial::demos::load_fixtures_from(&set).unwrap();
+    let again = vfbench_trial::run_trial(&config, &fixtures, &Outputs::default()).unwrap().metrics;
+    assert_eq!(again.effort_n_s, 0.0, "nobody's hand");
+    assert_eq!(again, records[&plan.id].metrics.clone().expect("committed metrics"), "{} differs from its record", plan.id);
+}
+
 fn manifest_of(folder: &std::path::Path) -> vfbench_study::study::StudyManifest {
     vfbench_study::study::StudyManifest::read(&folder.join("study.json")).unwrap_or_else(|e| panic!("{e:#}"))
 }
