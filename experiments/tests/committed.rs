@@ -165,16 +165,8 @@ fn committed_trials_run_again_give_their_records() {
         // The folder's shortest inserted trial of the condition (P = 1 has no trajectory fixture;
         // in the designs study, one of the literature's designs, run there rather than reused):
         // any trial checks that the code still computes the record, the shortest costs least.
-        let inserted_time = |p: &vfbench_study::study::PlannedTrial| {
-            records.get(&p.id).and_then(|r| r.metrics.as_ref()).and_then(|m| m.manipulation_time_s).unwrap_or(f64::INFINITY)
-        };
-        let plan = m
-            .config
-            .plan()
-            .into_iter()
-            .filter(|p| p.condition == condition && inserted_time(p).is_finite())
-            .min_by(|a, b| inserted_time(a).total_cmp(&inserted_time(b)))
-            .unwrap();
+        let plan =
+            shortest_inserted(&m, condition, |id| records.get(id).and_then(|r| r.metrics.as_ref()).and_then(|m| m.manipulation_time_s));
         let committed = records[&plan.id].metrics.clone().expect("committed metrics");
         let mut again = vfbench_trial::run_trial(&m.config.trial_config(&plan), &fixtures, &Outputs::default()).unwrap().metrics;
         // Measured since 2026-12-24: a record made before has none.
@@ -193,22 +185,32 @@ fn a_committed_hands_off_trial_runs_again_to_its_record() {
     let m = manifest_of(&folder);
     assert!(m.config.trial.hands_off, "the hands-off study's configuration takes the hand off");
     let records = vfbench_study::study::read_records(&folder.join("trials.jsonl")).unwrap();
-    let time = |p: &vfbench_study::study::PlannedTrial| {
-        records.get(&p.id).and_then(|r| r.metrics.as_ref()).and_then(|m| m.manipulation_time_s).unwrap_or(f64::INFINITY)
-    };
-    let plan = m
-        .config
-        .plan()
-        .into_iter()
-        .filter(|p| p.condition == Condition::FrameworkDsVisualServoing && time(p).is_finite())
-        .min_by(|a, b| time(a).total_cmp(&time(b)))
-        .unwrap();
+    let plan = shortest_inserted(&m, Condition::FrameworkDsVisualServoing, |id| {
+        records.get(id).and_then(|r| r.metrics.as_ref()).and_then(|m| m.manipulation_time_s)
+    });
     let config = m.config.trial_config(&plan);
     let set = vfbench_trial::demos::set_dir(&root, config.settings.trajectory_fixture_set);
     let fixtures = vfbench_trial::demos::load_fixtures_from(&set).unwrap();
     let again = vfbench_trial::run_trial(&config, &fixtures, &Outputs::default()).unwrap().metrics;
     assert_eq!(again.effort_n_s, 0.0, "nobody's hand");
     assert_eq!(again, records[&plan.id].metrics.clone().expect("committed metrics"), "{} differs from its record", plan.id);
+}
+
+/// The study's inserted trial of `condition` with the shortest manipulation time (any trial
+/// checks that the code still computes its record; the shortest costs least).
+/// `manipulation_time` reads a trial's committed time by its id (None: not inserted).
+fn shortest_inserted(
+    m: &vfbench_study::study::StudyManifest,
+    condition: Condition,
+    manipulation_time: impl Fn(&str) -> Option<f64>,
+) -> vfbench_study::study::PlannedTrial {
+    let time = |p: &vfbench_study::study::PlannedTrial| manipulation_time(&p.id).unwrap_or(f64::INFINITY);
+    m.config
+        .plan()
+        .into_iter()
+        .filter(|p| p.condition == condition && time(p).is_finite())
+        .min_by(|a, b| time(a).total_cmp(&time(b)))
+        .unwrap()
 }
 
 fn manifest_of(folder: &std::path::Path) -> vfbench_study::study::StudyManifest {
