@@ -59,4 +59,8 @@ pub enum ControllerError {
     /// EM could not fit the trajectory fixture's GMM (the reason).
     #[error("GMM fit failed: {0}")]
     GmmFit(String),
+    /// A map that has no inverse at the given point (a manifold Jacobian on the axis of M2 or
+    /// at the centre of M3, where the angles are undefined).
+    #[error("singular at this point: {0}")]
+    Singular(&'static str),
 }

@@ -139,3 +139,22 @@ fn the_frameworks_tick_pieces_allocate_nothing_after_learning() {
     assert_eq!(allocations(), before, "the DS wrench, the coupled stiffness, its damping and the automation wrench allocated");
     assert!(w.iter().chain(d.iter()).chain(automation.iter()).all(|v| v.is_finite()));
 }
+
+#[test]
+fn the_cylindrical_fixture_and_the_arbitration_allocate_nothing_after_learning() {
+    use vfbench_controller::framework::{arbitrate, CylindricalChart, CylindricalTrajectory};
+    use vfbench_controller::stiffness::StiffnessParams;
+    let chart = CylindricalChart::new(Pose::new(Vector3::new(0.5, 0.0, 0.0), Quat::IDENTITY), 0.0);
+    // A radial approach in the chart: angle 0, r from 0.3 to 0.1 m, 10 cm up.
+    let samples = (0..20)
+        .map(|i| Gaussian::new(Pose::new(Vector3::new(0.0, 0.3 - 0.01 * f64::from(i), 0.1), Quat::IDENTITY), Cov6::identity() * 1e-4))
+        .collect();
+    let m2 = CylindricalTrajectory::new(chart, TrajectoryFixture::from_samples(samples).unwrap()).unwrap();
+    let x = Pose::new(Vector3::new(0.7, 0.05, 0.11), Quat::from_axis_angle(&Vector3::z(), 0.2));
+    let stiffness = StiffnessParams::default();
+    let before = allocations();
+    let expert = m2.expert(&x, &stiffness, 1e-14).unwrap();
+    let fused = arbitrate(&[expert, expert], 1e-14).unwrap();
+    assert_eq!(allocations(), before, "the cylindrical fixture's expert or the arbitration allocated");
+    assert!(fused.is_some_and(|f| f.wrench.iter().all(|v| v.is_finite())));
+}

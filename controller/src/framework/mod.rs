@@ -15,19 +15,26 @@
 //! | distance-based covariance adaptation of a trajectory fixture | (34) | `covariance_adaptation.rs` |
 //! | the dynamical-system fixture: learned fields, stabilizing policy, product, wrench | (25)–(32) | `dynamical_system.rs` |
 //! | automating a trajectory fixture: the demonstrated direction and its velocity controller | (35)–(36) | `automation.rs` |
+//! | arbitration across manifolds: wrench and covariance carried to the end effector's tangent space, then fused | (11)–(16) | `arbitration.rs` |
+//! | a trajectory fixture learnt and run on the cylindrical manifold M2 of a FIXTURE frame | VI-A, (5)–(6), (68)–(69) | `cylindrical_trajectory.rs` |
 
+mod arbitration;
 mod attractor;
 mod automation;
 mod circle;
 mod coordinates;
 mod coupled_stiffness;
 mod covariance_adaptation;
+mod cylindrical_trajectory;
 mod damping;
 mod dynamical_system;
 mod gating;
 mod joint_gmm;
 mod kmp;
 
+pub use arbitration::{
+    arbitrate, covariance_to_cartesian, covariance_to_world, half_angle_jacobian, wrench_to_cartesian, wrench_to_world, ManifoldExpert,
+};
 pub use attractor::interpolated_attractor;
 pub use automation::{automation_direction, automation_wrench};
 pub use circle::{sphere_exp, sphere_log, Circle};
@@ -39,6 +46,7 @@ pub use coupled_stiffness::{
     split_precision, CoupledStiffness, CoupledStiffnessParams, NominalStiffness, TranslationalNominal,
 };
 pub use covariance_adaptation::{adapted_precision_scale, mahalanobis_distance};
+pub use cylindrical_trajectory::{CylindricalChart, CylindricalTrajectory, MAX_CHART_ANGLE_RAD};
 pub use damping::{double_diagonalisation_damping, manifold_mass, DAMPING_RATIO};
 pub use dynamical_system::{
     closest_reference, product_of_velocity_experts, velocity_wrench, DsFixture, StabilizingPolicy, VelocityExpert, MAX_DS_FIELDS,
