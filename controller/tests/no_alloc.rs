@@ -141,7 +141,7 @@ fn the_frameworks_tick_pieces_allocate_nothing_after_learning() {
 }
 
 #[test]
-fn the_cylindrical_fixture_and_the_arbitration_allocate_nothing_after_learning() {
+fn the_cylindrical_fixtures_and_the_arbitration_allocate_nothing_after_learning() {
     use vfbench_controller::framework::{arbitrate, CylindricalChart, CylindricalTrajectory};
     use vfbench_controller::stiffness::StiffnessParams;
     let chart = CylindricalChart::new(Pose::new(Vector3::new(0.5, 0.0, 0.0), Quat::IDENTITY), 0.0);
@@ -152,9 +152,21 @@ fn the_cylindrical_fixture_and_the_arbitration_allocate_nothing_after_learning()
     let m2 = CylindricalTrajectory::new(chart, TrajectoryFixture::from_samples(samples).unwrap()).unwrap();
     let x = Pose::new(Vector3::new(0.7, 0.05, 0.11), Quat::from_axis_angle(&Vector3::z(), 0.2));
     let stiffness = StiffnessParams::default();
+    let vs = vfbench_controller::framework::CylindricalVisualServoing {
+        world_from_fixture: chart.world_from_fixture,
+        gating: vfbench_controller::framework::GeometricGatingParams::test_tube_holder(),
+        stiffness,
+    };
+    let slots: Vec<Gaussian> = (0..8)
+        .map(|k| {
+            let a = f64::from(k) * 0.785;
+            Gaussian::new(Pose::new(Vector3::new(0.5 + 0.08 * a.cos(), 0.08 * a.sin(), 0.0), Quat::IDENTITY), Cov6::identity() * 1e-8)
+        })
+        .collect();
     let before = allocations();
     let expert = m2.expert(&x, &stiffness, 1e-14).unwrap();
-    let fused = arbitrate(&[expert, expert], 1e-14).unwrap();
-    assert_eq!(allocations(), before, "the cylindrical fixture's expert or the arbitration allocated");
+    let visual = vs.expert(&x, &slots, None).unwrap().unwrap();
+    let fused = arbitrate(&[expert, visual], 1e-14).unwrap();
+    assert_eq!(allocations(), before, "the cylindrical fixtures' experts or the arbitration allocated");
     assert!(fused.is_some_and(|f| f.wrench.iter().all(|v| v.is_finite())));
 }

@@ -17,6 +17,7 @@
 //! | automating a trajectory fixture: the demonstrated direction and its velocity controller | (35)–(36) | `automation.rs` |
 //! | arbitration across manifolds: wrench and covariance carried to the end effector's tangent space, then fused | (11)–(16) | `arbitration.rs` |
 //! | a trajectory fixture learnt and run on the cylindrical manifold M2 of a FIXTURE frame | VI-A, (5)–(6), (68)–(69) | `cylindrical_trajectory.rs` |
+//! | the geometric visual-servoing fixture on M2: detections carried onto M2, gated, moment-matched, insertion DoF free | (38)–(40), VII-B | `geometric_visual_servoing.rs` |
 
 mod arbitration;
 mod attractor;
@@ -29,6 +30,7 @@ mod cylindrical_trajectory;
 mod damping;
 mod dynamical_system;
 mod gating;
+mod geometric_visual_servoing;
 mod joint_gmm;
 mod kmp;
 
@@ -52,5 +54,8 @@ pub use dynamical_system::{
     closest_reference, product_of_velocity_experts, velocity_wrench, DsFixture, StabilizingPolicy, VelocityExpert, MAX_DS_FIELDS,
 };
 pub use gating::{additional_expert_gate, dead_zone_log, gate};
+pub use geometric_visual_servoing::{
+    detection_on_cylinder, geometric_moe, AdditionalExpertParams, CylindricalVisualServoing, GeometricGatingParams, GeometricMoeOutput,
+};
 pub use joint_gmm::{JointComponent, JointGmm};
 pub use kmp::{rbf_kernel, KernelInput, Kmp, KmpParams, KmpReference};
