@@ -175,3 +175,53 @@ fn the_end_effectors_angle_is_read_on_the_branch_nearest_the_attractor() {
     let tangent = object().rotation.rotate(&Vector3::new(-(-2.9f64).sin(), (-2.9f64).cos(), 0.0));
     assert!((b.fixed_rows::<3>(0).dot(&tangent) - 870.0).abs() < 20.0, "{b}");
 }
+
+/// Integrates a 10 kg point (a few times an arm's effective mass at the tool) under the
+/// fixture's forces for `seconds` (semi-implicit Euler at 1 ms), its orientation held; returns
+/// the final pose. On M2 the damping along the angle is D per rad/s, D/r² N·s/m tangentially
+/// (3750 at 0.2 m): a lighter point would need a shorter step.
+fn hands_off(start: &Pose, seconds: f64, force: &dyn Fn(&Pose, &Vector3<f64>) -> Vector3<f64>) -> Pose {
+    let (mut x, mut v, dt) = (*start, Vector3::zeros(), 1e-3);
+    for _ in 0..(seconds / dt) as usize {
+        v += force(&x, &v) * (dt / 10.0);
+        x.position += v * dt;
+    }
+    x
+}
+
+#[test]
+fn automated_on_m2_the_fixture_completes_the_approach_from_a_new_angle_and_keeps_it() {
+    let (m2, m1) = learnt();
+    let (speed, damping) = (0.05, 150.0);
+    let start = at(0.3, 0.29, 0.10);
+    let on_m2 = |x: &Pose, v: &Vector3<f64>| {
+        let twist = Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0);
+        let w = cylindrical_wrench(&m2, x) + m2.automation_wrench(x, &twist, speed, damping).unwrap();
+        w.fixed_rows::<3>(0).into_owned()
+    };
+    let on_m1 = |x: &Pose, v: &Vector3<f64>| {
+        let w = cartesian_wrench(&m1, x);
+        w.fixed_rows::<3>(0) + vfbench_controller::framework::automation_wrench(&m1, x, v, speed, damping).unwrap()
+    };
+    let polar = |x: &Pose| {
+        let c = CylindricalChart::new(object(), 0.0).chart_pose(x).position;
+        (c.x, c.y)
+    };
+    // 0.17 m at 0.05 m/s: 3.4 s, then at rest at the end.
+    let (theta, r) = polar(&hands_off(&start, 5.0, &on_m2));
+    assert!((r - 0.12).abs() < 2e-3 && (theta - 0.3).abs() < 0.02, "M2 ends at θ = {theta}, r = {r}");
+    // M1 pushes along its mean approach, the θ = 0 line's direction: the angle is not kept.
+    let (theta, r) = polar(&hands_off(&start, 5.0, &on_m1));
+    assert!((theta - 0.3).abs() > 0.1, "M1 ends at θ = {theta}, r = {r}");
+}
+
+#[test]
+fn the_adapted_expert_is_the_expert_near_the_path_and_nothing_far_from_it() {
+    let (m2, _) = learnt();
+    let params = stiffness(Some(60.0));
+    let near = at(0.3, 0.2, 0.10);
+    let adapted = m2.adapted_expert(&near, &params, 1e-14, 3.0, 30.0).unwrap().unwrap();
+    assert_eq!(adapted, m2.expert(&near, &params, 1e-14).unwrap());
+    // 10 cm above the path: thousands of standard deviations, beyond d_max.
+    assert!(m2.adapted_expert(&at(0.3, 0.2, 0.20), &params, 1e-14, 3.0, 30.0).unwrap().is_none());
+}

@@ -6,7 +6,9 @@
 //! |---|---|
 //! | x ↦ (θ, r, z, q_M2) in the FIXTURE frame (68)–(69), θ read from a chart origin | [`CylindricalChart::chart_pose`] |
 //! | the GMM (5) of (t, x_M2) and its GMR samples (6) | [`CylindricalTrajectory::fit`] |
-//! | the attractor and covariance on M2, the variable stiffness, the wrench (3) on M2 | [`CylindricalTrajectory::expert`] |
+//! | the attractor by (60)–(61) and the covariance on M2, the variable stiffness, the wrench (3) on M2 | [`CylindricalTrajectory::expert`] |
+//! | the distance-based adaptation (34) | [`CylindricalTrajectory::adapted_expert`] |
+//! | automation (35)–(36) on M2: the demonstrated chart direction, D (ẋ_aut δ̃ − ẋ_M2) | [`CylindricalTrajectory::direction`], [`CylindricalTrajectory::automation_wrench`] |
 //! | carried to the controller's tangent space by (11)–(14) | [`super::ManifoldExpert::to_world`] |
 //!
 //! **The chart.** An M2 pose is held as a [`Pose`] whose position is (θ − θ₀, r, z), θ taken
@@ -23,21 +25,25 @@
 //! mean angle would pick its samples by the angle's noise (a hundredth of a radian outweighs a
 //! centimetre of radius). Here the distance is the Mahalanobis distance Δᵀ P_i Δ with P_i the
 //! inverse of sample i's position covariance (Δ the chart difference, its angle by S¹'s
-//! logarithm), and the projection onto the segment between the two nearest uses the first's
-//! P. A DoF the demonstrations disagree on then counts little in which sample is nearest, as
+//! logarithm); the attractor between the two nearest is (60)–(61), the follow-up's own
+//! projection under the first's full precision. A DoF the demonstrations disagree on then counts little in which sample is nearest, as
 //! it counts little in the stiffness.
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::arbitration::ManifoldExpert;
+use super::arbitration::{wrench_to_cartesian, wrench_to_world, ManifoldExpert};
+use super::attractor::interpolated_attractor;
 use super::circle::Circle;
 use super::coordinates::{cylindrical_jacobian, CylindricalPose};
+use super::covariance_adaptation::{adapted_precision_scale, mahalanobis_distance};
+use super::dynamical_system::velocity_wrench;
 use crate::error::ControllerError;
 use crate::fixture::fixture_wrench_tangent;
 use crate::gaussian::Gaussian;
 use crate::gmm::{EmReport, EmSettings, Gmm, TimedPose};
-use crate::manifold::{interpolate, transport_cov, Pose};
+use crate::manifold::{transport_cov, Cov6, Pose};
 use crate::mixture::MeanSettings;
+use crate::poe::{regularized_precision, POE_EPSILON};
 use crate::stiffness::{variable_stiffness, StiffnessParams};
 use crate::trajectory::TrajectoryFixture;
 
@@ -85,6 +91,8 @@ pub struct CylindricalTrajectory {
     fixture: TrajectoryFixture,
     /// P_i: each sample's position precision, for the search (the module's note).
     position_precisions: Vec<Matrix3<f64>>,
+    /// Σ_i⁻¹: each sample's precision, for (60)–(61).
+    precisions: Vec<Cov6>,
 }
 
 impl CylindricalTrajectory {
@@ -99,7 +107,12 @@ impl CylindricalTrajectory {
                 block.cholesky().map(|c| c.inverse()).ok_or(ControllerError::NotPositiveDefinite("a sample's position covariance"))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(CylindricalTrajectory { chart, fixture, position_precisions })
+        let precisions = fixture
+            .samples()
+            .iter()
+            .map(|g| regularized_precision(&g.cov, POE_EPSILON).ok_or(ControllerError::NotPositiveDefinite("a sample's covariance")))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(CylindricalTrajectory { chart, fixture, position_precisions, precisions })
     }
 
     /// Learns the fixture on M2 from time-normalised world poses: each pose put in the chart,
@@ -154,18 +167,12 @@ impl CylindricalTrajectory {
         Vector3::new(Circle::from_angle(m.x).log(&Circle::from_angle(c.x)), c.y - m.y, c.z - m.z)
     }
 
-    /// The two samples nearest to the chart pose in their own metric, ordered along the
-    /// trajectory, and the projection s ∈ [0, 1] between them (the module's note); then the
-    /// expert of `TrajectoryFixture::expert`: mean Exp_a(s Log_a(b)), covariance
-    /// (1 − s) Σ_a∥ + s Σ_b∥. No allocation.
-    pub fn chart_expert(&self, x_chart: &Pose) -> Result<Gaussian, ControllerError> {
-        if !x_chart.is_finite() {
-            return Err(ControllerError::NonFinite("end-effector pose"));
-        }
-        let c = x_chart.position;
+    /// The two samples nearest to the chart position `c` in their own metric (the module's
+    /// note), in the order of the trajectory.
+    fn bracketing(&self, c: &Vector3<f64>) -> (usize, usize) {
         let (mut i1, mut d1, mut i2, mut d2) = (0usize, f64::INFINITY, 0usize, f64::INFINITY);
         for (i, p) in self.position_precisions.iter().enumerate() {
-            let delta = self.difference(i, &c);
+            let delta = self.difference(i, c);
             let d = delta.dot(&(p * delta));
             if d < d1 {
                 (i2, d2) = (i1, d1);
@@ -174,16 +181,109 @@ impl CylindricalTrajectory {
                 (i2, d2) = (i, d);
             }
         }
-        let (ia, ib) = if i1 < i2 { (i1, i2) } else { (i2, i1) };
+        if i1 < i2 {
+            (i1, i2)
+        } else {
+            (i2, i1)
+        }
+    }
+
+    /// The chart pose with its angle on the branch nearest `angle_rad`.
+    fn on_branch(x_chart: &Pose, angle_rad: f64) -> Pose {
+        let mut x = *x_chart;
+        x.position.x = angle_rad + Circle::from_angle(angle_rad).log(&Circle::from_angle(x.position.x));
+        x
+    }
+
+    /// The expert at the chart pose: between the two nearest samples μ_j, μ_{j+1}
+    /// ([`CylindricalTrajectory::bracketing`]), the attractor of (60)–(61) under Σ_j⁻¹
+    /// (`framework::interpolated_attractor`), and the covariance (1 − ν) Σ_j∥ + ν Σ_{j+1}∥ at
+    /// it; with ν. No allocation.
+    pub fn chart_expert(&self, x_chart: &Pose) -> Result<(Gaussian, f64), ControllerError> {
+        if !x_chart.is_finite() {
+            return Err(ControllerError::NonFinite("end-effector pose"));
+        }
+        let (ia, ib) = self.bracketing(&x_chart.position);
         let samples = self.fixture.samples();
         let (a, b) = (&samples[ia], &samples[ib]);
-        let p = &self.position_precisions[ia];
-        let ab = self.difference(ia, &b.mean.position);
-        let len2 = ab.dot(&(p * ab));
-        let s = if len2 > 0.0 { (self.difference(ia, &c).dot(&(p * ab)) / len2).clamp(0.0, 1.0) } else { 0.0 };
-        let mean = interpolate(&a.mean, &b.mean, s);
-        let cov = (1.0 - s) * transport_cov(&a.mean, &mean, &a.cov) + s * transport_cov(&b.mean, &mean, &b.cov);
-        Ok(Gaussian { mean, cov })
+        let x = Self::on_branch(x_chart, a.mean.position.x);
+        let (mean, nu) = interpolated_attractor(&a.mean, &b.mean, &self.precisions[ia], &x);
+        let cov = (1.0 - nu) * transport_cov(&a.mean, &mean, &a.cov) + nu * transport_cov(&b.mean, &mean, &b.cov);
+        Ok((Gaussian { mean, cov }, nu))
+    }
+
+    /// (35) on M2: the unit chart direction δ̃ = (μ_{j+1} − μ_j)/‖·‖ (its angle by S¹'s Log)
+    /// at the chart pose, None at the trajectory's end or on a segment of zero length.
+    pub fn direction(&self, x_chart: &Pose) -> Result<Option<Vector3<f64>>, ControllerError> {
+        let (ia, ib) = self.bracketing(&x_chart.position);
+        let (_, nu) = self.chart_expert(x_chart)?;
+        if ib + 1 == self.fixture.samples().len() && nu >= 1.0 - 1e-9 {
+            return Ok(None);
+        }
+        let delta = self.difference(ia, &self.fixture.samples()[ib].mean.position);
+        let norm = delta.norm();
+        Ok((norm > 1e-12).then(|| delta / norm))
+    }
+
+    /// (36)'s automation term on M2, carried to the world by (11) and (13): the force
+    /// D (ẋ_aut δ̃ − ẋ_M2) on (θ, r, z), with ẋ_M2 = J_M2 [ṗ; ω] the end effector's M2 velocity.
+    /// `ee_twist` is [ṗ (world, m/s); ω (body, rad/s)]; the speed is in chart units per second
+    /// (rad and m mixed, as δ̃ is), D in N·s per chart unit. Zero where (35) gives no direction.
+    pub fn automation_wrench(
+        &self,
+        x_ee: &Pose,
+        ee_twist: &nalgebra::Vector6<f64>,
+        speed: f64,
+        damping: f64,
+    ) -> Result<nalgebra::Vector6<f64>, ControllerError> {
+        let x_fixture = self.checked_fixture_pose(x_ee)?;
+        let Some(direction) = self.direction(&self.chart.chart_pose(x_ee))? else {
+            return Ok(nalgebra::Vector6::zeros());
+        };
+        let r = self.chart.world_from_fixture.rotation;
+        let v = r.inv().rotate(&Vector3::new(ee_twist[0], ee_twist[1], ee_twist[2]));
+        let j = cylindrical_jacobian(&x_fixture);
+        let m2_velocity = j * nalgebra::Vector6::new(v.x, v.y, v.z, ee_twist[3], ee_twist[4], ee_twist[5]);
+        let force = velocity_wrench(damping, &(speed * direction), &m2_velocity.fixed_rows::<3>(0).into_owned());
+        let on_m2 = nalgebra::Vector6::new(force.x, force.y, force.z, 0.0, 0.0, 0.0);
+        Ok(wrench_to_world(&r, &wrench_to_cartesian(&j, &on_m2)))
+    }
+
+    /// x_ee in FIXTURE coordinates, refused if not finite or on the axis.
+    fn checked_fixture_pose(&self, x_ee: &Pose) -> Result<Pose, ControllerError> {
+        if !x_ee.is_finite() {
+            return Err(ControllerError::NonFinite("end-effector pose"));
+        }
+        let x_fixture = self.chart.fixture_from_world(x_ee);
+        if x_fixture.position.x.hypot(x_fixture.position.y) <= 0.0 {
+            return Err(ControllerError::Singular("the cylindrical chart on its axis"));
+        }
+        Ok(x_fixture)
+    }
+
+    /// [`CylindricalTrajectory::expert`] with the distance-based adaptation (34): its wrench
+    /// scaled by s and its covariance divided by s, s from the Mahalanobis distance of
+    /// Log(x_ee, attractor) under the expert's precision; None where s = 0 (beyond d_max).
+    pub fn adapted_expert(
+        &self,
+        x_ee: &Pose,
+        stiffness: &StiffnessParams,
+        epsilon: f64,
+        d_min: f64,
+        d_max: f64,
+    ) -> Result<Option<ManifoldExpert>, ControllerError> {
+        let mut e = self.expert(x_ee, stiffness, epsilon)?;
+        let x_chart = self.chart.chart_pose(x_ee);
+        let (g, _) = self.chart_expert(&x_chart)?;
+        let x_chart = Self::on_branch(&x_chart, g.mean.position.x);
+        let precision = regularized_precision(&e.cov, epsilon).ok_or(ControllerError::NotPositiveDefinite("the M2 expert's covariance"))?;
+        let scale = adapted_precision_scale(mahalanobis_distance(&x_chart.log(&g.mean), &precision), d_min, d_max);
+        if scale <= 0.0 {
+            return Ok(None);
+        }
+        e.wrench *= scale;
+        e.cov /= scale;
+        Ok(Some(e))
     }
 
     /// The fixture's output on M2 at the world pose x_ee: the expert of the two nearest samples
@@ -193,18 +293,10 @@ impl CylindricalTrajectory {
     /// On the axis the angle is undefined and the Jacobian singular: refused there. No
     /// allocation.
     pub fn expert(&self, x_ee: &Pose, stiffness: &StiffnessParams, epsilon: f64) -> Result<ManifoldExpert, ControllerError> {
-        if !x_ee.is_finite() {
-            return Err(ControllerError::NonFinite("end-effector pose"));
-        }
-        let x_fixture = self.chart.fixture_from_world(x_ee);
-        if x_fixture.position.x.hypot(x_fixture.position.y) <= 0.0 {
-            return Err(ControllerError::Singular("the cylindrical chart on its axis"));
-        }
-        let mut x_chart = self.chart.chart_pose(x_ee);
-        let g = self.chart_expert(&x_chart)?;
+        let x_fixture = self.checked_fixture_pose(x_ee)?;
+        let (g, _) = self.chart_expert(&self.chart.chart_pose(x_ee))?;
         // The end effector's angle on the branch nearest the attractor: Log is then S¹'s.
-        let attractor_angle = Circle::from_angle(g.mean.position.x);
-        x_chart.position.x = g.mean.position.x + attractor_angle.log(&Circle::from_angle(x_chart.position.x));
+        let x_chart = Self::on_branch(&self.chart.chart_pose(x_ee), g.mean.position.x);
         let cov = transport_cov(&g.mean, &x_chart, &g.cov);
         let k = variable_stiffness(&cov, stiffness, epsilon)?;
         Ok(ManifoldExpert {
