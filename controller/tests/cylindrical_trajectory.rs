@@ -225,3 +225,34 @@ fn the_adapted_expert_is_the_expert_near_the_path_and_nothing_far_from_it() {
     // 10 cm above the path: thousands of standard deviations, beyond d_max.
     assert!(m2.adapted_expert(&at(0.3, 0.2, 0.20), &params, 1e-14, 3.0, 30.0).unwrap().is_none());
 }
+
+/// [`learnt`]'s M2 fixture, fitted once for the property test's cases.
+fn learnt_once() -> &'static CylindricalTrajectory {
+    static M2: std::sync::OnceLock<CylindricalTrajectory> = std::sync::OnceLock::new();
+    M2.get_or_init(|| learnt().0)
+}
+
+proptest::proptest! {
+    /// Fig. 3's TASK frame: the same fixture below a TASK frame moved by any rigid motion g gives,
+    /// at g x, the wrench it gave at x turned by g (forces by g's rotation; body torques the same).
+    #[test]
+    fn moving_the_task_frame_moves_the_fixture_with_it(
+        t in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), axis in (-1.0f64..1.0, -1.0f64..1.0, 0.1f64..1.0), angle in -3.0f64..3.0,
+        theta in -0.5f64..0.5, r in 0.13f64..0.28, z in 0.08f64..0.12,
+    ) {
+        let m2 = learnt_once();
+        let g = Pose::new(Vector3::new(t.0, t.1, t.2), Quat::from_axis_angle(&Vector3::new(axis.0, axis.1, axis.2).normalize(), angle));
+        let task = Pose::new(Vector3::new(0.1, -0.2, 0.0), Quat::from_axis_angle(&Vector3::z(), -0.4));
+        let task_from_fixture = task.inverse().compose(&object());
+        let placed = |world_from_task: &Pose| {
+            let chart = CylindricalChart::below_task(world_from_task, &task_from_fixture, 0.0);
+            CylindricalTrajectory::new(chart, m2.fixture().clone()).unwrap()
+        };
+        let x = at(theta, r, z);
+        let here = placed(&task).expert(&x, &stiffness(Some(60.0)), 1e-14).unwrap().to_world().unwrap().wrench;
+        let moved = placed(&g.compose(&task)).expert(&g.compose(&x), &stiffness(Some(60.0)), 1e-14).unwrap().to_world().unwrap().wrench;
+        let force = g.rotation.rotate(&Vector3::new(here[0], here[1], here[2]));
+        let expected = Vector6::new(force.x, force.y, force.z, here[3], here[4], here[5]);
+        proptest::prop_assert!((moved - expected).norm() < 1e-6 * (1.0 + here.norm()), "{moved}\nagainst {expected}");
+    }
+}

@@ -65,6 +65,12 @@ impl CylindricalChart {
         CylindricalChart { world_from_fixture, angle_origin: Circle::from_angle(angle_origin_rad) }
     }
 
+    /// The chart of a FIXTURE frame placed in a TASK frame (the follow-up's Fig. 3): moving the
+    /// TASK frame (another placement of the object) moves the fixture with it.
+    pub fn below_task(world_from_task: &Pose, task_from_fixture: &Pose, angle_origin_rad: f64) -> CylindricalChart {
+        CylindricalChart::new(world_from_task.compose(task_from_fixture), angle_origin_rad)
+    }
+
     /// x in FIXTURE coordinates.
     pub fn fixture_from_world(&self, x_world: &Pose) -> Pose {
         self.world_from_fixture.inverse().compose(x_world)
