@@ -160,3 +160,43 @@ fn with_the_hand_off_the_automated_trajectory_fixture_follows_a_line_at_its_spee
     assert!(slow > 0.15 / 0.025 && slow < 0.15 / 0.025 + 0.5, "at 0.025 m/s: {slow} s");
     assert!(fast > 0.15 / 0.05 && fast < 0.15 / 0.05 + 0.5, "at 0.05 m/s: {fast} s");
 }
+
+/// The follow-up's levels switched within one trial: the operator drives the semi-automated
+/// design for the first second, then lets go (full automation) and the fixtures finish the
+/// insertion. Letting go removes the hand's force at once, so the tool's acceleration steps,
+/// but its velocity does not jump: its largest change in one tick after the switch is no
+/// larger than the largest the operator's own hand made before it.
+#[test]
+fn letting_go_mid_approach_hands_the_trial_to_the_fixtures_without_a_jump() {
+    let fixtures = load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let mut c = config(Condition::FrameworkSemiAutomated, 2);
+    c.settings.time_limit_s = 10.0;
+    let mut episode = Episode::new(&c, &fixtures, &Outputs::default()).unwrap();
+    let (mut last_v, mut before, mut after, mut switched) = (None::<nalgebra::Vector3<f64>>, 0.0f64, 0.0f64, None);
+    let mut end = None;
+    for _ in 0..episode.ticks_allowed() {
+        if let Some(e) = episode.tick().unwrap() {
+            end = Some(e);
+            break;
+        }
+        let view = episode.view();
+        let v = nalgebra::Vector3::from(view.tool_velocity_m_per_s);
+        if let Some(last) = last_v {
+            let step = (v - last).norm();
+            match switched {
+                None => before = before.max(step),
+                Some(t) if view.t_s < t + 0.05 => after = after.max(step),
+                Some(_) => {}
+            }
+        }
+        last_v = Some(v);
+        if switched.is_none() && view.t_s >= 1.0 {
+            assert!(nalgebra::Vector3::from(view.hand_force_n).norm() > 0.1, "the operator was not driving at the switch");
+            episode.release_handle();
+            switched = Some(view.t_s);
+        }
+    }
+    let r = episode.finish(end.expect("the trial ended before its time limit")).unwrap().metrics;
+    assert!(r.success, "after letting go: {}", r.reason);
+    assert!(after <= before, "velocity change per tick after letting go {after} m/s, the hand's own up to {before} m/s");
+}
