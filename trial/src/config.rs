@@ -118,6 +118,11 @@ pub struct TrialSettings {
     /// fixtures move the remote robot alone. Default false (the operator holds it).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub hands_off: bool,
+    /// Over a link, the operators lower their on-line correction's gain to keep its phase
+    /// margin (McRuer and Jex's crossover model; `operator/hand.rs`). Default false (the gain
+    /// the participant has without a link, whatever the delay).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub operator_delay_adaptation: bool,
 }
 
 /// When a tracked connector counts as one and gets a fixture, as a setting. The paper's rule is
@@ -195,6 +200,7 @@ impl Default for TrialSettings {
             track_gate_chi2: None,
             link: None,
             hands_off: false,
+            operator_delay_adaptation: false,
         }
     }
 }

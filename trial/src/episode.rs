@@ -578,7 +578,10 @@ fn operator_of(
         look_dwell_s: settings.calibration.look_dwell_s,
         ..Participant::sample(&mut seeds::rng(config.participant_seed(), Stream::Participant), &fitts, &settings.population)
     };
-    let operator = Operator::new(participant, frames.remote_from_input.inverse(), seeds::stream_seed(config.seed, Stream::Operator));
+    let mut operator = Operator::new(participant, frames.remote_from_input.inverse(), seeds::stream_seed(config.seed, Stream::Operator));
+    if settings.operator_delay_adaptation {
+        operator = operator.with_delay_adaptation(console_lag_s - round_trip_s, round_trip_s);
+    }
     Ok(match settings.operator_perception {
         PerceptionMode::ErrorModel => (operator, None),
         PerceptionMode::ConsoleViews => {

@@ -166,3 +166,26 @@ fn a_predictive_display_takes_effect_and_is_named_only_where_it_is_on() {
     let metrics = serde_json::to_string(plain.link.as_ref().unwrap()).unwrap();
     assert!(!metrics.contains("predictive_display"), "{metrics}");
 }
+
+/// `trial.operator_delay_adaptation` (`operator/hand.rs`): without a link it changes nothing, to
+/// the last digit (the round trip is zero, the gain the participant's); over a 1 s round trip
+/// it is another trial; with the predictive display the person sees no delay and does not adapt.
+/// Off, it is not written.
+#[test]
+fn the_operators_delay_adaptation_acts_only_on_a_delayed_loop() {
+    let fixtures = load_fixtures(&vfbench_sim::repo_root()).unwrap();
+    let run = |adapted: bool, link: Option<LinkSettings>| {
+        let mut c = TrialConfig::new(Condition::ProbMultiModal, 3);
+        c.settings.time_limit_s = 20.0;
+        c.settings.link = link;
+        c.settings.operator_delay_adaptation = adapted;
+        run_trial(&c, &fixtures, &Outputs::default()).unwrap().metrics
+    };
+    assert_eq!(run(true, None), run(false, None));
+    let delayed = || Some(link(r#"{"round_trip_s": 1.0, "coupling": "wave"}"#));
+    assert_ne!(run(true, delayed()), run(false, delayed()), "the adaptation changed nothing over 1 s");
+    let predicted = || Some(link(r#"{"round_trip_s": 1.0, "coupling": "wave", "predictive_display": true}"#));
+    assert_eq!(run(true, predicted()), run(false, predicted()));
+    let off = serde_json::to_string(&vfbench_trial::TrialSettings::default()).unwrap();
+    assert!(!off.contains("operator_delay_adaptation"), "{off}");
+}

@@ -62,6 +62,7 @@ use vfbench_controller::manifold::Pose;
 
 use crate::geometry::to_isometry;
 use belief::AlignmentBelief;
+pub use hand::crossover_gain_scale;
 use min_jerk::MinJerk;
 pub use motor::{FittsLaw, MotorModel};
 pub use participant::{Calibration, Participant, DEFAULT_FITTS_B_S_PER_BIT};
@@ -243,6 +244,9 @@ pub struct Operator {
     approach_goal: Option<Pose>,
     /// While inserting through the views: no correction before this time (move and wait).
     next_descent_correction_s: f64,
+    /// The on-line correction's gain relative to the participant's (`hand.rs`): 1, or lowered
+    /// for a delayed loop by [`Operator::with_delay_adaptation`].
+    visual_gain_scale: f64,
 }
 
 fn above(p: &Pose, h: f64) -> Pose {
@@ -290,6 +294,7 @@ impl Operator {
             searching_until_s: None,
             approach_goal: None,
             next_descent_correction_s: 0.0,
+            visual_gain_scale: 1.0,
         }
     }
 
