@@ -5,8 +5,9 @@
 //! of the seen error with gain k, closed through the person's own delay τ₀ (their visual delay
 //! and the console's lag): near its crossover the loop is k e^(−sτ₀)/s, McRuer and Jex's
 //! crossover model (1967), with crossover frequency k and phase margin π/2 − kτ₀. A link adds
-//! its round trip T to the delay. Kept at k, the margin falls to π/2 − k(τ₀ + T): below zero for
-//! the study's k of 1–2 /s beyond a round trip of about a second, and the correction oscillates.
+//! its round trip T to the delay. Kept at k, the margin falls to π/2 − k(τ₀ + T), below zero
+//! beyond T = π/(2k) − τ₀: with the default population's τ₀ of about 0.23 s (a 0.2 s visual
+//! delay and the camera's latency), from 0.55 s at k = 2 /s and from 1.3 s at k = 1 /s.
 //! The crossover model's adjustment rule is that people lower their crossover frequency as the
 //! effective delay grows, keeping a margin. [`crossover_gain_scale`] keeps the undelayed
 //! margin: k' = k τ₀/(τ₀ + T). That the margin is held exactly, and for round trips of seconds,
