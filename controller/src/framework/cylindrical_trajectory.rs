@@ -26,8 +26,8 @@
 //! centimetre of radius). Here the distance is the Mahalanobis distance Δᵀ P_i Δ with P_i the
 //! inverse of sample i's position covariance (Δ the chart difference, its angle by S¹'s
 //! logarithm); the attractor between the two nearest is (60)–(61), the follow-up's own
-//! projection under the first's full precision. A DoF the demonstrations disagree on then counts little in which sample is nearest, as
-//! it counts little in the stiffness.
+//! projection under the first's full precision. A DoF the demonstrations disagree on then
+//! counts little in which sample is nearest, as it counts little in the stiffness.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -300,9 +300,10 @@ impl CylindricalTrajectory {
     /// allocation.
     pub fn expert(&self, x_ee: &Pose, stiffness: &StiffnessParams, epsilon: f64) -> Result<ManifoldExpert, ControllerError> {
         let x_fixture = self.checked_fixture_pose(x_ee)?;
-        let (g, _) = self.chart_expert(&self.chart.chart_pose(x_ee))?;
+        let x_chart = self.chart.chart_pose(x_ee);
+        let (g, _) = self.chart_expert(&x_chart)?;
         // The end effector's angle on the branch nearest the attractor: Log is then S¹'s.
-        let x_chart = Self::on_branch(&self.chart.chart_pose(x_ee), g.mean.position.x);
+        let x_chart = Self::on_branch(&x_chart, g.mean.position.x);
         let cov = transport_cov(&g.mean, &x_chart, &g.cov);
         let k = variable_stiffness(&cov, stiffness, epsilon)?;
         Ok(ManifoldExpert {
