@@ -8,6 +8,7 @@
 //! | a filter | `PATH=VALUE`, `PATH!=VALUE`, or a number's `PATH<V`, `PATH<=V`, `PATH>V`, `PATH>=V`; comma-separated, a record kept when all hold; none keeps every record | `condition=no-fixture,metrics.jams<=2` |
 //! | a path | the record's fields, nested ones joined by `.` (the plan's fields are at the top), an array's entries by their index | `metrics.jams`, `participant`, `deviation.sd_mm.2` |
 //! | a value | a string without its quotes, a number or `true`/`false` as JSON writes it, `null` | `prob-multi-modal`, `3`, `null` |
+//! | any of several values | `PATH=V1;V2;…` keeps a record whose value is one of them, `PATH!=V1;V2;…` one whose value is none | `participant=1;6;11` |
 //! | the aggregate | `count`; `min`, `max`, `mean`, `median`, `sum` of FIELD over the kept records where FIELD is a number; `share`, `wilson_low`, `wilson_high` of FIELD over the kept records where FIELD is true or false: the share that is true and its Wilson 95 % interval (`vfbench_report::stats::proportion::wilson_interval`, as Table I's) | `max metrics.jams`, `wilson_low metrics.success` |
 //!
 //! ```text
@@ -77,8 +78,8 @@ fn parse_filter(filter: &str) -> Result<(&str, Compare, &str)> {
 fn passes(value: Option<&Value>, how: Compare, wanted: &str) -> bool {
     let number = || value.and_then(Value::as_f64).zip(wanted.parse::<f64>().ok());
     match how {
-        Compare::Equal => matches(value, wanted),
-        Compare::Differ => !matches(value, wanted),
+        Compare::Equal => wanted.split(';').any(|w| matches(value, w)),
+        Compare::Differ => !wanted.split(';').any(|w| matches(value, w)),
         Compare::Below => number().is_some_and(|(v, w)| v < w),
         Compare::AtMost => number().is_some_and(|(v, w)| v <= w),
         Compare::Above => number().is_some_and(|(v, w)| v > w),
@@ -170,6 +171,11 @@ mod tests {
         assert_eq!(v("metrics.jams<=12 | count"), 3.0);
         assert_eq!(v("metrics.jams<12 | max metrics.jams"), 1.0);
         assert_eq!(v("metrics.jams>1,metrics.jams>=16 | count"), 1.0);
+        // Any of several values, or none of them.
+        assert_eq!(v("participant=1;3 | count"), 3.0);
+        assert_eq!(v("participant=1;3,condition=no-fixture | sum metrics.jams"), 13.0);
+        assert_eq!(v("participant!=1;3 | count"), 1.0);
+        assert_eq!(v("condition=prob-multi-modal;nothing | count"), 1.0);
         assert_eq!(v("metrics.t>5 | min metrics.t"), 7.5, "a null is no number: not kept");
         // An array's entry by its index, and an index past its end is no value.
         let arrays = "{\"sd\":[1.0,2.0,3.0]}\n{\"sd\":[4.0,5.0,0.5]}\n";
