@@ -9,7 +9,7 @@
 //! | a path | the record's fields, nested ones joined by `.` (the plan's fields are at the top), an array's entries by their index | `metrics.jams`, `participant`, `deviation.sd_mm.2` |
 //! | a value | a string without its quotes, a number or `true`/`false` as JSON writes it, `null` | `prob-multi-modal`, `3`, `null` |
 //! | any of several values | `PATH=V1;V2;…` keeps a record whose value is one of them, `PATH!=V1;V2;…` one whose value is none | `participant=1;6;11` |
-//! | the aggregate | `count`; `min`, `max`, `mean`, `median`, `sum` of FIELD over the kept records where FIELD is a number; `share`, `wilson_low`, `wilson_high` of FIELD over the kept records where FIELD is true or false: the share that is true and its Wilson 95 % interval (`vfbench_report::stats::proportion::wilson_interval`, as Table I's) | `max metrics.jams`, `wilson_low metrics.success` |
+//! | the aggregate | `count`; `min`, `max`, `mean`, `median`, `sum` of FIELD over the kept records where FIELD is a number (a path, or `A - B`, the difference of two paths' numbers); `share`, `wilson_low`, `wilson_high` of FIELD over the kept records where FIELD is true or false: the share that is true and its Wilson 95 % interval (`vfbench_report::stats::proportion::wilson_interval`, as Table I's) | `max metrics.jams`, `wilson_low metrics.success` |
 //!
 //! ```text
 //! [8](study/trials.jsonl "= condition=no-fixture,metrics.success=false | count")
@@ -103,16 +103,22 @@ pub fn records_value(text: &str, selector: &str) -> Result<f64> {
             records.push(record);
         }
     }
-    let mut words = aggregate.split_whitespace();
-    let how = words.next().with_context(|| format!("`{selector}`: no aggregate after `|`"))?;
+    let aggregate = aggregate.trim();
+    let (how, field) = aggregate.split_once(char::is_whitespace).unwrap_or((aggregate, ""));
+    if how.is_empty() {
+        bail!("`{selector}`: no aggregate after `|`");
+    }
     if how == "count" {
         return Ok(records.len() as f64);
     }
-    let field = words.next().with_context(|| format!("`{how}` needs a FIELD"))?;
+    let field = field.trim();
+    if field.is_empty() {
+        bail!("`{how}` needs a FIELD");
+    }
     if let Some(bound) = ["share", "wilson_low", "wilson_high"].iter().position(|a| *a == how) {
         return share(&records, field, bound);
     }
-    let mut values: Vec<f64> = records.iter().filter_map(|r| at(r, field).and_then(Value::as_f64)).collect();
+    let mut values: Vec<f64> = records.iter().filter_map(|r| number_at(r, field)).collect();
     if values.is_empty() {
         bail!("no kept record has a number at `{field}` ({} kept)", records.len());
     }
@@ -127,6 +133,15 @@ pub fn records_value(text: &str, selector: &str) -> Result<f64> {
         "median" => (values[n / 2 - 1] + values[n / 2]) / 2.0,
         other => bail!("`{other}`: the aggregate is count, min, max, mean, median, sum, share, wilson_low or wilson_high"),
     })
+}
+
+/// The number at `field` of `record`: a path, or the difference `A - B` of the numbers at two
+/// paths (None where either is missing or not a number).
+fn number_at(record: &Value, field: &str) -> Option<f64> {
+    match field.split_once(" - ") {
+        Some((a, b)) => Some(at(record, a.trim())?.as_f64()? - at(record, b.trim())?.as_f64()?),
+        None => at(record, field).and_then(Value::as_f64),
+    }
 }
 
 /// The share of `records` whose `field` is true (`bound` 0), or its Wilson 95 % interval's
@@ -171,6 +186,9 @@ mod tests {
         assert_eq!(v("metrics.jams<=12 | count"), 3.0);
         assert_eq!(v("metrics.jams<12 | max metrics.jams"), 1.0);
         assert_eq!(v("metrics.jams>1,metrics.jams>=16 | count"), 1.0);
+        // A difference of two fields: t − jams where t is a number (records c and d).
+        assert_eq!(v("metrics.success=true | mean metrics.t - metrics.jams"), (6.5 + 4.5) / 2.0);
+        assert_eq!(v(" | max metrics.t - participant"), 4.5, "records whose t is null are left out");
         // Any of several values, or none of them.
         assert_eq!(v("participant=1;3 | count"), 3.0);
         assert_eq!(v("participant=1;3,condition=no-fixture | sum metrics.jams"), 13.0);
