@@ -149,6 +149,9 @@ fn demonstrations_beyond_the_charts_half_circle_and_poses_on_the_axis_are_refuse
     data.push(TimedPose { t: 0.5, pose: at(1.7, 0.2, 0.1) });
     let err = CylindricalTrajectory::fit(chart, &data, 2, &EmSettings::default(), 100).unwrap_err();
     assert!(matches!(err, ControllerError::InvalidParameter { name: "demonstration angle", .. }), "{err}");
+    // The message names the parameter, the bound and the angle found.
+    let message = err.to_string();
+    assert!(message.contains("demonstration angle") && message.contains("±π/2") && message.contains("1.700 rad"), "{message}");
     let (m2, _) = learnt();
     let on_axis = Pose::new(object().position + Vector3::new(0.0, 0.0, 0.1), pointing(0.0));
     assert_eq!(
