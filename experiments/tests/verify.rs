@@ -55,6 +55,11 @@ fn an_edited_copy_is_refused_naming_the_file() {
     // reuses a record of the first.
     copy_dir(&repo.join("results/study"), &root.join("study"));
     copy_dir(&repo.join("results/study"), &root.join("reuser"));
+    // The studies its README quotes from beside it (`../operator-v3/…`), so that its quotes
+    // resolve in the copy as in results/.
+    for quoted_beside in ["calibrated-sets", "sets/seed-2", "sets/seed-3", "sets/seed-4", "sets/seed-5"] {
+        copy_dir(&repo.join("results/operator-v3").join(quoted_beside), &root.join("operator-v3").join(quoted_beside));
+    }
     assert_eq!(verify(&root, &base).unwrap(), Vec::new(), "an untouched copy verifies");
     // The root's passes.md is what `vfbench passes` gives: written so, it verifies; edited, it is named.
     let passes_page = root.join("passes.md");
