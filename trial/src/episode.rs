@@ -572,7 +572,8 @@ fn operator_of(
         }
         None => 0.0,
     };
-    let console_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s) + round_trip_s;
+    let camera_lag_s = crate::operator::motor::console_lag_s(settings.camera_latency_s);
+    let console_lag_s = camera_lag_s + round_trip_s;
     let fitts = settings.operator_motor.law(settings.calibration.fitts_b_s_per_bit, console_lag_s);
     let participant = Participant {
         look_dwell_s: settings.calibration.look_dwell_s,
@@ -580,7 +581,7 @@ fn operator_of(
     };
     let mut operator = Operator::new(participant, frames.remote_from_input.inverse(), seeds::stream_seed(config.seed, Stream::Operator));
     if settings.operator_delay_adaptation {
-        operator = operator.with_delay_adaptation(console_lag_s - round_trip_s, round_trip_s);
+        operator = operator.with_delay_adaptation(camera_lag_s, round_trip_s);
     }
     Ok(match settings.operator_perception {
         PerceptionMode::ErrorModel => (operator, None),

@@ -82,6 +82,19 @@ impl CylindricalChart {
         Pose::new(Vector3::new(self.angle_origin.log(&m2.angle), m2.radius_m, m2.z_m), m2.rotation)
     }
 
+    /// x in FIXTURE coordinates, refused if not finite or on the axis (where there is no
+    /// angle and the manifold Jacobian is singular).
+    pub fn checked_fixture_pose(&self, x_world: &Pose) -> Result<Pose, ControllerError> {
+        if !x_world.is_finite() {
+            return Err(ControllerError::NonFinite("end-effector pose"));
+        }
+        let x_fixture = self.fixture_from_world(x_world);
+        if x_fixture.position.x.hypot(x_fixture.position.y) <= 0.0 {
+            return Err(ControllerError::Singular("the cylindrical chart on its axis"));
+        }
+        Ok(x_fixture)
+    }
+
     /// The world pose of a chart pose (the inverse of [`CylindricalChart::chart_pose`]).
     pub fn world_pose(&self, chart: &Pose) -> Pose {
         let p = chart.position;
@@ -210,19 +223,27 @@ impl CylindricalTrajectory {
             return Err(ControllerError::NonFinite("end-effector pose"));
         }
         let (ia, ib) = self.bracketing(&x_chart.position);
+        Ok(self.expert_between(ia, ib, x_chart))
+    }
+
+    /// The expert of (60)–(61) between samples `ia` < `ib` at the chart pose, with ν.
+    fn expert_between(&self, ia: usize, ib: usize, x_chart: &Pose) -> (Gaussian, f64) {
         let samples = self.fixture.samples();
         let (a, b) = (&samples[ia], &samples[ib]);
         let x = Self::on_branch(x_chart, a.mean.position.x);
         let (mean, nu) = interpolated_attractor(&a.mean, &b.mean, &self.precisions[ia], &x);
         let cov = (1.0 - nu) * transport_cov(&a.mean, &mean, &a.cov) + nu * transport_cov(&b.mean, &mean, &b.cov);
-        Ok((Gaussian { mean, cov }, nu))
+        (Gaussian { mean, cov }, nu)
     }
 
     /// (35) on M2: the unit chart direction δ̃ = (μ_{j+1} − μ_j)/‖·‖ (its angle by S¹'s Log)
     /// at the chart pose, None at the trajectory's end or on a segment of zero length.
     pub fn direction(&self, x_chart: &Pose) -> Result<Option<Vector3<f64>>, ControllerError> {
+        if !x_chart.is_finite() {
+            return Err(ControllerError::NonFinite("end-effector pose"));
+        }
         let (ia, ib) = self.bracketing(&x_chart.position);
-        let (_, nu) = self.chart_expert(x_chart)?;
+        let (_, nu) = self.expert_between(ia, ib, x_chart);
         if ib + 1 == self.fixture.samples().len() && nu >= 1.0 - 1e-9 {
             return Ok(None);
         }
@@ -242,7 +263,7 @@ impl CylindricalTrajectory {
         speed: f64,
         damping: f64,
     ) -> Result<nalgebra::Vector6<f64>, ControllerError> {
-        let x_fixture = self.checked_fixture_pose(x_ee)?;
+        let x_fixture = self.chart.checked_fixture_pose(x_ee)?;
         let Some(direction) = self.direction(&self.chart.chart_pose(x_ee))? else {
             return Ok(nalgebra::Vector6::zeros());
         };
@@ -253,18 +274,6 @@ impl CylindricalTrajectory {
         let force = velocity_wrench(damping, &(speed * direction), &m2_velocity.fixed_rows::<3>(0).into_owned());
         let on_m2 = nalgebra::Vector6::new(force.x, force.y, force.z, 0.0, 0.0, 0.0);
         Ok(wrench_to_world(&r, &wrench_to_cartesian(&j, &on_m2)))
-    }
-
-    /// x_ee in FIXTURE coordinates, refused if not finite or on the axis.
-    fn checked_fixture_pose(&self, x_ee: &Pose) -> Result<Pose, ControllerError> {
-        if !x_ee.is_finite() {
-            return Err(ControllerError::NonFinite("end-effector pose"));
-        }
-        let x_fixture = self.chart.fixture_from_world(x_ee);
-        if x_fixture.position.x.hypot(x_fixture.position.y) <= 0.0 {
-            return Err(ControllerError::Singular("the cylindrical chart on its axis"));
-        }
-        Ok(x_fixture)
     }
 
     /// [`CylindricalTrajectory::expert`] with the distance-based adaptation (34): its wrench
@@ -278,10 +287,7 @@ impl CylindricalTrajectory {
         d_min: f64,
         d_max: f64,
     ) -> Result<Option<ManifoldExpert>, ControllerError> {
-        let mut e = self.expert(x_ee, stiffness, epsilon)?;
-        let x_chart = self.chart.chart_pose(x_ee);
-        let (g, _) = self.chart_expert(&x_chart)?;
-        let x_chart = Self::on_branch(&x_chart, g.mean.position.x);
+        let (mut e, g, x_chart) = self.expert_at(x_ee, stiffness, epsilon)?;
         let precision = regularized_precision(&e.cov, epsilon).ok_or(ControllerError::NotPositiveDefinite("the M2 expert's covariance"))?;
         let scale = adapted_precision_scale(mahalanobis_distance(&x_chart.log(&g.mean), &precision), d_min, d_max);
         if scale <= 0.0 {
@@ -299,19 +305,31 @@ impl CylindricalTrajectory {
     /// On the axis the angle is undefined and the Jacobian singular: refused there. No
     /// allocation.
     pub fn expert(&self, x_ee: &Pose, stiffness: &StiffnessParams, epsilon: f64) -> Result<ManifoldExpert, ControllerError> {
-        let x_fixture = self.checked_fixture_pose(x_ee)?;
+        Ok(self.expert_at(x_ee, stiffness, epsilon)?.0)
+    }
+
+    /// [`CylindricalTrajectory::expert`] with the attractor's Gaussian and the end effector's
+    /// chart pose (its angle on the attractor's branch) it was made from.
+    fn expert_at(
+        &self,
+        x_ee: &Pose,
+        stiffness: &StiffnessParams,
+        epsilon: f64,
+    ) -> Result<(ManifoldExpert, Gaussian, Pose), ControllerError> {
+        let x_fixture = self.chart.checked_fixture_pose(x_ee)?;
         let x_chart = self.chart.chart_pose(x_ee);
         let (g, _) = self.chart_expert(&x_chart)?;
         // The end effector's angle on the branch nearest the attractor: Log is then S¹'s.
         let x_chart = Self::on_branch(&x_chart, g.mean.position.x);
         let cov = transport_cov(&g.mean, &x_chart, &g.cov);
         let k = variable_stiffness(&cov, stiffness, epsilon)?;
-        Ok(ManifoldExpert {
+        let expert = ManifoldExpert {
             wrench: fixture_wrench_tangent(&x_chart, &g.mean, &k),
             cov,
             jacobian: cylindrical_jacobian(&x_fixture),
             world_from_fixture: self.chart.world_from_fixture.rotation,
-        })
+        };
+        Ok((expert, g, x_chart))
     }
 }
 

@@ -17,7 +17,7 @@
 
 use nalgebra::Vector6;
 
-use super::arbitration::{half_angle_jacobian, ManifoldExpert};
+use super::arbitration::{covariance_to_world, half_angle_jacobian, ManifoldExpert};
 use super::coordinates::cylindrical_jacobian;
 use super::cylindrical_trajectory::CylindricalChart;
 use super::gating::{additional_expert_gate, dead_zone_log, gate};
@@ -151,11 +151,10 @@ pub fn detection_on_cylinder(chart: &CylindricalChart, detection: &Gaussian) -> 
     if local.position.x.hypot(local.position.y) <= 0.0 || !detection.is_finite() {
         return None;
     }
-    let r = chart.world_from_fixture.rotation.to_rotation_matrix();
-    let mut turn = nalgebra::Matrix6::identity();
-    turn.fixed_view_mut::<3, 3>(0, 0).copy_from(&r.transpose());
-    let j = half_angle_jacobian(&cylindrical_jacobian(&local)) * turn;
-    let cov = j * detection.cov * j.transpose();
+    // The inverse of (14) is (14) with the inverse rotation.
+    let in_fixture = covariance_to_world(&chart.world_from_fixture.rotation.inv(), &detection.cov);
+    let j = half_angle_jacobian(&cylindrical_jacobian(&local));
+    let cov = j * in_fixture * j.transpose();
     Some(Gaussian { mean: chart.chart_pose(&detection.mean), cov: 0.5 * (cov + cov.transpose()) })
 }
 
@@ -177,16 +176,10 @@ impl CylindricalVisualServoing {
     /// expected target for (40) if any; None without weight. On the axis: refused. No
     /// allocation.
     pub fn expert(&self, x_ee: &Pose, detections: &[Gaussian], x_target: Option<&Pose>) -> Result<Option<ManifoldExpert>, ControllerError> {
-        if !x_ee.is_finite() {
-            return Err(ControllerError::NonFinite("end-effector pose"));
-        }
         if detections.len() > MAX_EXPERTS {
             return Err(ControllerError::TooManyExperts { got: detections.len(), capacity: MAX_EXPERTS });
         }
-        let x_fixture = self.world_from_fixture.inverse().compose(x_ee);
-        if x_fixture.position.x.hypot(x_fixture.position.y) <= 0.0 {
-            return Err(ControllerError::Singular("the cylindrical chart on its axis"));
-        }
+        let x_fixture = CylindricalChart::new(self.world_from_fixture, 0.0).checked_fixture_pose(x_ee)?;
         let chart = CylindricalChart::new(self.world_from_fixture, x_fixture.position.y.atan2(x_fixture.position.x));
         let x_chart = chart.chart_pose(x_ee);
         let unusable = Gaussian { mean: Pose::new(nalgebra::Vector3::repeat(f64::NAN), x_chart.rotation), cov: Cov6::identity() };
@@ -202,12 +195,10 @@ impl CylindricalVisualServoing {
         };
         let g = moe.gaussian;
         let cov = transport_cov(&g.mean, &x_chart, &g.cov);
+        // variable_stiffness clears the insertion DoF's row; VII-B 1 asks for its column too.
         let mut k = variable_stiffness(&cov, &self.stiffness, crate::poe::POE_EPSILON)?;
         if let Some(r) = self.stiffness.zero_row.filter(|r| *r < 6) {
-            for j in 0..6 {
-                k[(r, j)] = 0.0;
-                k[(j, r)] = 0.0;
-            }
+            k.column_mut(r).fill(0.0);
         }
         Ok(Some(ManifoldExpert {
             wrench: fixture_wrench_tangent(&x_chart, &g.mean, &k),
