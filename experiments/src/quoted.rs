@@ -96,13 +96,17 @@ fn without_code_spans(line: &str) -> String {
         .collect()
 }
 
-/// The first number in `text` and its decimals: `"11.1 [9.9] s"` → (11.1, 1), `"−0.1"` → (−0.1, 1).
+/// The first number in `text` and its decimals: `"11.1 [9.9] s"` → (11.1, 1), `"−0.1"` → (−0.1, 1),
+/// and a p value without its leading zero, as APA style writes it: `"p = .13"` → (0.13, 2).
 pub fn first_number(text: &str) -> Option<(f64, usize)> {
     let text = text.replace('−', "-");
-    let start = text.find(|c: char| c.is_ascii_digit())?;
+    let first_digit = text.find(|c: char| c.is_ascii_digit())?;
+    let bare_fraction = text[..first_digit].ends_with('.');
+    let start = if bare_fraction { first_digit - 1 } else { first_digit };
     let negative = text[..start].ends_with('-');
     let digits: String = text[start..].chars().take_while(|c| c.is_ascii_digit() || *c == '.').collect();
     let digits = digits.trim_end_matches('.');
+    let digits = if bare_fraction { format!("0{digits}") } else { digits.to_string() };
     let decimals = digits.split_once('.').map_or(0, |(_, d)| d.len());
     let value: f64 = digits.parse().ok()?;
     Some((if negative { -value } else { value }, decimals))
@@ -219,6 +223,8 @@ mod tests {
         assert_eq!(first_number("11.1 [9.9] s"), Some((11.1, 1)));
         assert_eq!(first_number("−0.10 ± 0.18"), Some((-0.1, 2)));
         assert_eq!(first_number("p = 0.322."), Some((0.322, 3)));
+        assert_eq!(first_number("p = .13"), Some((0.13, 2)));
+        assert_eq!(first_number("GG p = .015,"), Some((0.015, 3)));
         assert_eq!(first_number("none"), None);
     }
 
