@@ -16,6 +16,7 @@
 //! | `.json` | a JSON pointer, `/inferences/0/anova/0/p_gg` | the number there |
 //! | `.jsonl` (trial records) | `FILTERS \| AGGREGATE [FIELD]`: a count, min, max, mean, median or sum over the records the filters keep ([`crate::quoted_records`]) | the aggregate |
 //! | several `.jsonl` joined by `+` (`a/trials.jsonl+b/trials.jsonl`) | as one `.jsonl`: the records of all pooled | the aggregate over them |
+//! | `.txt`, `.md` (tool output, a generated page) | `after TEXT`: TEXT occurs once in the file | the first number after it |
 //! | any | the selector then ` * K` | the value times K (a fraction as a percentage: `* 100`) |
 //!
 //! The figure is the first number in the link's text (its minus `-` or `−`); it must equal the
@@ -151,9 +152,23 @@ pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
             at.as_f64().with_context(|| format!("`{selector}` is {at}, not a number"))?
         }
         Some("jsonl") => crate::quoted_records::records_value(&text, selector)?,
-        other => bail!("a source must be .csv, .json or .jsonl, not {other:?}"),
+        Some("txt" | "md") => text_value(&text, selector)?,
+        other => bail!("a source must be .csv, .json, .jsonl, .txt or .md, not {other:?}"),
     };
     Ok(value * scale)
+}
+
+/// `after TEXT`: the first number after TEXT, which must occur exactly once in `text` (so the
+/// figure it names cannot be another's).
+fn text_value(text: &str, selector: &str) -> Result<f64> {
+    let anchor = selector.strip_prefix("after ").with_context(|| format!("`{selector}`: a text selector is `after TEXT`"))?;
+    let occurrences = text.matches(anchor).count();
+    if occurrences != 1 {
+        bail!("`{anchor}` occurs {occurrences} times, not once");
+    }
+    let start = text.find(anchor).map_or(0, |at| at + anchor.len());
+    let (value, _) = first_number(&text[start..]).with_context(|| format!("no number after `{anchor}`"))?;
+    Ok(value)
 }
 
 fn csv_value(text: &str, selector: &str) -> Result<f64> {
@@ -215,6 +230,19 @@ mod tests {
         assert_eq!(q[2].line, 2);
         // Syntax shown as code is no quote.
         assert!(quotes("write `[41/45](summary.csv \"= a/b\")` for a figure\n```\n[1](x.csv \"= a/b\")\n```").is_empty());
+    }
+
+    #[test]
+    fn a_text_source_gives_the_number_after_its_anchor() {
+        let text = "565 units; wall 471 s; CPU 892 s; CPU / wall 1.89\nstart  316.8    85.9 s  opencv\n";
+        assert_eq!(text_value(text, "after units; wall").unwrap(), 471.0);
+        assert_eq!(text_value(text, "after CPU / wall").unwrap(), 1.89);
+        assert_eq!(text_value(text, "after 316.8").unwrap(), 85.9);
+        // An anchor found twice or not at all names no figure.
+        assert!(text_value(text, "after CPU").unwrap_err().to_string().contains("2 times"));
+        assert!(text_value(text, "after GPU").unwrap_err().to_string().contains("0 times"));
+        assert!(text_value(text, "wall").is_err());
+        assert!(text_value(text, "after opencv").is_err());
     }
 
     #[test]
