@@ -17,6 +17,7 @@
 //! | `.jsonl` (trial records) | `FILTERS \| AGGREGATE [FIELD]`: a count, min, max, mean, median or sum over the records the filters keep ([`crate::quoted_records`]) | the aggregate |
 //! | several `.jsonl` joined by `+` (`a/trials.jsonl+b/trials.jsonl`) | as one `.jsonl`: the records of all pooled | the aggregate over them |
 //! | `.txt`, `.md` (tool output, a generated page) | `after TEXT`: TEXT occurs once in the file | the first number after it |
+//! | `.txt`, `.md` | `line TEXT #K`: one line of the file contains TEXT | that line's K-th number (from 1) |
 //! | any | the selector then ` * K` | the value times K (a fraction as a percentage: `* 100`) |
 //!
 //! The figure is the first number in the link's text (its minus `-` or `−`); it must equal the
@@ -159,9 +160,20 @@ pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
 }
 
 /// `after TEXT`: the first number after TEXT, which must occur exactly once in `text` (so the
-/// figure it names cannot be another's).
+/// figure it names cannot be another's); `line TEXT #K`: the K-th number of the one line that
+/// contains TEXT.
 fn text_value(text: &str, selector: &str) -> Result<f64> {
-    let anchor = selector.strip_prefix("after ").with_context(|| format!("`{selector}`: a text selector is `after TEXT`"))?;
+    if let Some(rest) = selector.strip_prefix("line ") {
+        let (anchor, k) = rest.rsplit_once(" #").with_context(|| format!("`{selector}`: a line selector is `line TEXT #K`"))?;
+        let k: usize = k.parse().ok().filter(|k| *k >= 1).with_context(|| format!("`#{k}`: K counts from 1"))?;
+        let lines: Vec<&str> = text.lines().filter(|l| l.contains(anchor)).collect();
+        let [line] = lines[..] else {
+            bail!("`{anchor}` is on {} lines, not one", lines.len());
+        };
+        let numbers = numbers_in(line);
+        return numbers.get(k - 1).copied().with_context(|| format!("the line of `{anchor}` has {} numbers, not {k}", numbers.len()));
+    }
+    let anchor = selector.strip_prefix("after ").with_context(|| format!("`{selector}`: a text selector is `after TEXT` or `line TEXT #K`"))?;
     let occurrences = text.matches(anchor).count();
     if occurrences != 1 {
         bail!("`{anchor}` occurs {occurrences} times, not once");
@@ -169,6 +181,22 @@ fn text_value(text: &str, selector: &str) -> Result<f64> {
     let start = text.find(anchor).map_or(0, |at| at + anchor.len());
     let (value, _) = first_number(&text[start..]).with_context(|| format!("no number after `{anchor}`"))?;
     Ok(value)
+}
+
+/// Every number in `line`, in order (as [`first_number`] reads one).
+fn numbers_in(line: &str) -> Vec<f64> {
+    let mut numbers = Vec::new();
+    let mut rest = line;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        let end = rest[start..].find(|c: char| !(c.is_ascii_digit() || c == '.')).map_or(rest.len(), |n| start + n);
+        // The sign and a bare leading '.' sit just before the digits: read from one character back.
+        let from = rest[..start].char_indices().next_back().map_or(start, |(i, _)| i);
+        if let Some((value, _)) = first_number(&rest[from..end]) {
+            numbers.push(value);
+        }
+        rest = &rest[end..];
+    }
+    numbers
 }
 
 fn csv_value(text: &str, selector: &str) -> Result<f64> {
@@ -243,6 +271,14 @@ mod tests {
         assert!(text_value(text, "after GPU").unwrap_err().to_string().contains("0 times"));
         assert!(text_value(text, "wall").is_err());
         assert!(text_value(text, "after opencv").is_err());
+        let families = "     618  37.9 %  other\n     411  25.2 %  rerun SDK (re_*)\n";
+        assert_eq!(text_value(families, "line rerun SDK #1").unwrap(), 411.0);
+        assert_eq!(text_value(families, "line rerun SDK #2").unwrap(), 25.2);
+        assert_eq!(text_value(text, "line units; wall #4").unwrap(), 1.89);
+        assert!(text_value(families, "line %  #1").unwrap_err().to_string().contains("2 lines"));
+        assert!(text_value(families, "line other #3").unwrap_err().to_string().contains("2 numbers"));
+        assert!(text_value(families, "line other #0").is_err());
+        assert_eq!(numbers_in("2 × 471 −892 = .5"), vec![2.0, 471.0, -892.0, 0.5]);
     }
 
     #[test]
