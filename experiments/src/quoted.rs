@@ -63,17 +63,25 @@ pub fn quotes(markdown: &str) -> Vec<Quote> {
                 rest = after;
                 continue;
             };
-            let Some(end) = after.find(')') else { break };
+            let Some(mut end) = after.find(')') else { break };
+            // A selector's title may hold parentheses of its own (`line opencv (lib) #1`): the
+            // link then ends at the `")` that closes the title.
+            if let Some(title) = after[..end].find(" \"= ") {
+                if let Some(close) = after[title..].find("\")") {
+                    end = title + close + 1;
+                }
+            }
             let inside = &after[..end];
             if let Some((target, title)) = inside.split_once(" \"= ") {
-                if let Some(selector) = title.strip_suffix('"') {
-                    found.push(Quote {
-                        text: before[open + 1..].to_string(),
-                        target: target.trim().to_string(),
-                        selector: selector.trim().to_string(),
-                        line: i + 1,
-                    });
-                }
+                // A title that does not close where the link does is kept as it is, so that
+                // the check names it instead of passing over a figure that looks quoted.
+                let selector = title.strip_suffix('"').unwrap_or(title);
+                found.push(Quote {
+                    text: before[open + 1..].to_string(),
+                    target: target.trim().to_string(),
+                    selector: selector.trim().to_string(),
+                    line: i + 1,
+                });
             }
             rest = &after[end + 1..];
         }
@@ -256,6 +264,12 @@ mod tests {
         );
         assert_eq!(q[2].selector, "/inferences/0/anova/0/p_gg");
         assert_eq!(q[2].line, 2);
+        // A title with parentheses of its own ends at the `")` that closes it.
+        let md = "the library ([43 s](t.txt \"= line vfbench 0.1.0 (lib) #1\")) and [2](s.csv \"= a/b\")";
+        let found = quotes(md);
+        assert_eq!(found.len(), 2, "{found:?}");
+        assert_eq!((found[0].text.as_str(), found[0].selector.as_str()), ("43 s", "line vfbench 0.1.0 (lib) #1"));
+        assert_eq!(found[1].selector, "a/b");
         // Syntax shown as code is no quote.
         assert!(quotes("write `[41/45](summary.csv \"= a/b\")` for a figure\n```\n[1](x.csv \"= a/b\")\n```").is_empty());
     }
@@ -315,6 +329,9 @@ mod tests {
         assert!(problems[3].contains("the source gives -0.104"), "{}", problems[3]);
         // The sign counts.
         write("[0.10](s.csv \"= P2&2/time_mean_s\")");
+        assert_eq!(check(&page).unwrap().len(), 1);
+        // A title that never closes is still checked, not passed over.
+        write("[7](s.csv \"= P2/rate)");
         assert_eq!(check(&page).unwrap().len(), 1);
         // Records pooled over two files: 3 of 4 succeeded, 75 %; a CSV cannot be pooled.
         std::fs::write(dir.join("a.jsonl"), "{\"ok\":true}\n{\"ok\":false}\n").unwrap();
