@@ -35,6 +35,20 @@ fn fresh_base(test: &str) -> PathBuf {
     base
 }
 
+/// The folders, relative to results/, of the files a README in results/study quotes from
+/// outside its own folder (`../operator-v3/sets/seed-2/summary.csv` → `operator-v3/sets/seed-2`).
+fn folders_quoted_beside(readme: &Path) -> Vec<PathBuf> {
+    let markdown = std::fs::read_to_string(readme).unwrap();
+    let mut folders: Vec<PathBuf> = vfbench_experiments::quoted::quotes(&markdown)
+        .iter()
+        .flat_map(|q| q.target.split('+').map(str::to_string).collect::<Vec<_>>())
+        .filter_map(|target| target.strip_prefix("../").map(|t| Path::new(t).parent().unwrap().to_path_buf()))
+        .collect();
+    folders.sort();
+    folders.dedup();
+    folders
+}
+
 fn checks(findings: &[Finding]) -> Vec<(String, &'static str)> {
     findings.iter().map(|f| (f.file.clone(), f.check)).collect()
 }
@@ -55,10 +69,10 @@ fn an_edited_copy_is_refused_naming_the_file() {
     // reuses a record of the first.
     copy_dir(&repo.join("results/study"), &root.join("study"));
     copy_dir(&repo.join("results/study"), &root.join("reuser"));
-    // The studies its README quotes from beside it (`../operator-v3/…`), so that its quotes
-    // resolve in the copy as in results/.
-    for quoted_beside in ["calibrated-sets", "sets/seed-2", "sets/seed-3", "sets/seed-4", "sets/seed-5"] {
-        copy_dir(&repo.join("results/operator-v3").join(quoted_beside), &root.join("operator-v3").join(quoted_beside));
+    // The folders its README quotes from beside it (`../operator-v3/…`), each whole, so that its
+    // quotes resolve in the copy as in results/.
+    for beside in folders_quoted_beside(&repo.join("results/study/README.md")) {
+        copy_dir(&repo.join("results").join(&beside), &root.join(&beside));
     }
     assert_eq!(verify(&root, &base).unwrap(), Vec::new(), "an untouched copy verifies");
     // The root's passes.md is what `vfbench passes` gives: written so, it verifies; edited, it is named.
