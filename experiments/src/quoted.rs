@@ -13,7 +13,9 @@
 //! | source | selector | the value |
 //! |---|---|---|
 //! | `.csv` | `ROW/COLUMN`: the first row whose first cells are ROW's `&`-separated keys | the cell |
+//! | `.csv` | `FILTERS \| AGGREGATE [FIELD]` over its rows, each a record of its columns (a cell that reads as a number or `true`/`false` is one) | the aggregate |
 //! | `.json` | a JSON pointer, `/inferences/0/anova/0/p_gg` | the number there |
+//! | `.json` | a pointer to an array, then `FILTERS \| AGGREGATE [FIELD]` over its entries: `/history inserted=8 \| count` | the aggregate |
 //! | `.jsonl` (trial records) | `FILTERS \| AGGREGATE [FIELD]`: a count, min, max, mean, median or sum over the records the filters keep ([`crate::quoted_records`]) | the aggregate |
 //! | several `.jsonl` joined by `+` (`a/trials.jsonl+b/trials.jsonl`) | as one `.jsonl`: the records of all pooled | the aggregate over them |
 //! | `.txt`, `.md` (tool output, a generated page) | `after TEXT`: TEXT occurs once in the file | the first number after it |
@@ -154,11 +156,20 @@ pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
     let (selector, scale) = scaled(selector)?;
     let text = std::fs::read_to_string(source).with_context(|| format!("reading {}", source.display()))?;
     let value = match source.extension().and_then(|e| e.to_str()) {
+        Some("csv") if selector.contains('|') => crate::quoted_records::aggregate(csv_records(&text)?, selector)?,
         Some("csv") => csv_value(&text, selector)?,
         Some("json") => {
             let json: serde_json::Value = serde_json::from_str(&text).with_context(|| format!("{}: not JSON", source.display()))?;
-            let at = json.pointer(selector).with_context(|| format!("no `{selector}` in it"))?;
-            at.as_f64().with_context(|| format!("`{selector}` is {at}, not a number"))?
+            if selector.contains('|') {
+                // `POINTER FILTERS | AGGREGATE`: the records are the array's entries.
+                let end = selector.find([' ', '|']).unwrap_or(selector.len());
+                let (pointer, rest) = selector.split_at(end);
+                let array = json.pointer(pointer).and_then(|v| v.as_array()).with_context(|| format!("`{pointer}` is no array in it"))?;
+                crate::quoted_records::aggregate(array.clone(), rest)?
+            } else {
+                let at = json.pointer(selector).with_context(|| format!("no `{selector}` in it"))?;
+                at.as_f64().with_context(|| format!("`{selector}` is {at}, not a number"))?
+            }
         }
         Some("jsonl") => crate::quoted_records::records_value(&text, selector)?,
         Some("txt" | "md") => text_value(&text, selector)?,
@@ -205,6 +216,35 @@ fn numbers_in(line: &str) -> Vec<f64> {
         rest = &rest[end..];
     }
     numbers
+}
+
+/// A CSV's rows as records keyed by its header: a cell that reads as an integer, a number or
+/// `true`/`false` is that JSON value, any other a string.
+fn csv_records(text: &str) -> Result<Vec<serde_json::Value>> {
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers()?.clone();
+    let mut records = Vec::new();
+    for row in reader.records() {
+        let row = row?;
+        let record: serde_json::Map<String, serde_json::Value> = header
+            .iter()
+            .zip(row.iter())
+            .map(|(column, cell)| {
+                let value = if let Ok(i) = cell.parse::<i64>() {
+                    serde_json::Value::from(i)
+                } else if let Some(x) = cell.parse::<f64>().ok().and_then(serde_json::Number::from_f64) {
+                    serde_json::Value::Number(x)
+                } else if let Ok(b) = cell.parse::<bool>() {
+                    serde_json::Value::Bool(b)
+                } else {
+                    serde_json::Value::String(cell.to_string())
+                };
+                (column.to_string(), value)
+            })
+            .collect();
+        records.push(serde_json::Value::Object(record));
+    }
+    Ok(records)
 }
 
 fn csv_value(text: &str, selector: &str) -> Result<f64> {
@@ -293,6 +333,25 @@ mod tests {
         assert!(text_value(families, "line other #3").unwrap_err().to_string().contains("2 numbers"));
         assert!(text_value(families, "line other #0").is_err());
         assert_eq!(numbers_in("2 × 471 −892 = .5"), vec![2.0, 471.0, -892.0, 0.5]);
+    }
+
+    #[test]
+    fn rows_of_a_csv_and_entries_of_a_json_array_are_records() {
+        let dir = std::env::temp_dir().join(format!("vfbench-quoted-rows-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv = dir.join("h.csv");
+        std::fs::write(&csv, "index,inserted,time_mean_s,ok\n0,7,22.7,false\n1,8,22.2,true\n2,8,22.4,true\n3,0,,false\n").unwrap();
+        assert_eq!(value_of(&csv, "inserted=8 | count").unwrap(), 2.0);
+        assert_eq!(value_of(&csv, "inserted>=7 | max time_mean_s").unwrap(), 22.7);
+        assert_eq!(value_of(&csv, "| share ok").unwrap(), 0.5);
+        // ROW/COLUMN still reads one cell.
+        assert_eq!(value_of(&csv, "2/time_mean_s").unwrap(), 22.4);
+        let json = dir.join("t.json");
+        std::fs::write(&json, r#"{"history": [{"inserted": 7}, {"inserted": 8}, {"inserted": 8}], "n": 3}"#).unwrap();
+        assert_eq!(value_of(&json, "/history inserted=8 | count").unwrap(), 2.0);
+        assert_eq!(value_of(&json, "/history | min inserted").unwrap(), 7.0);
+        assert!(value_of(&json, "/n | count").unwrap_err().to_string().contains("no array"));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

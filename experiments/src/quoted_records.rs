@@ -90,19 +90,24 @@ fn passes(value: Option<&Value>, how: Compare, wanted: &str) -> bool {
 /// The figure a records selector picks from the JSON lines `text` (`\|` stands for `|`, as a
 /// Markdown table cell must write it).
 pub fn records_value(text: &str, selector: &str) -> Result<f64> {
+    let mut records = Vec::new();
+    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        records.push(serde_json::from_str(line).with_context(|| format!("line {}: not a JSON record", i + 1))?);
+    }
+    aggregate(records, selector)
+}
+
+/// The figure a records selector picks from `records`, however they were read: the lines of a
+/// `.jsonl`, the rows of a CSV, the entries of a JSON array ([`crate::quoted`]).
+pub fn aggregate(records: Vec<Value>, selector: &str) -> Result<f64> {
     let selector = selector.replace("\\|", "|");
     let selector = selector.as_str();
     let (filters, aggregate) =
         selector.split_once('|').with_context(|| format!("`{selector}`: a records selector is FILTERS | AGGREGATE [FIELD]"))?;
     let filters: Vec<(&str, Compare, &str)> =
         filters.split(',').map(str::trim).filter(|f| !f.is_empty()).map(parse_filter).collect::<Result<_>>()?;
-    let mut records = Vec::new();
-    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let record: Value = serde_json::from_str(line).with_context(|| format!("line {}: not a JSON record", i + 1))?;
-        if filters.iter().all(|(path, how, value)| passes(at(&record, path), *how, value)) {
-            records.push(record);
-        }
-    }
+    let records: Vec<Value> =
+        records.into_iter().filter(|record| filters.iter().all(|(path, how, value)| passes(at(record, path), *how, value))).collect();
     let aggregate = aggregate.trim();
     let (how, field) = aggregate.split_once(char::is_whitespace).unwrap_or((aggregate, ""));
     if how.is_empty() {
