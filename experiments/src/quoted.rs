@@ -192,7 +192,8 @@ fn text_value(text: &str, selector: &str) -> Result<f64> {
         let numbers = numbers_in(line);
         return numbers.get(k - 1).copied().with_context(|| format!("the line of `{anchor}` has {} numbers, not {k}", numbers.len()));
     }
-    let anchor = selector.strip_prefix("after ").with_context(|| format!("`{selector}`: a text selector is `after TEXT` or `line TEXT #K`"))?;
+    let anchor =
+        selector.strip_prefix("after ").with_context(|| format!("`{selector}`: a text selector is `after TEXT` or `line TEXT #K`"))?;
     let occurrences = text.matches(anchor).count();
     if occurrences != 1 {
         bail!("`{anchor}` occurs {occurrences} times, not once");
