@@ -65,6 +65,7 @@ pub mod operator;
 pub mod perception;
 pub mod person;
 pub mod placement;
+pub mod predictor;
 pub mod ranges;
 pub mod rasteriser;
 pub mod recording;

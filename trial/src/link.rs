@@ -19,7 +19,9 @@
 //! (wave variables at `wave_impedance_n_s_per_m`, a tick without a fresh wave filled by
 //! `wave_reconstruction`: `energy-hold`, the default, or `zero`); `predictive_display` (the
 //! console shows the remote tool where the hand's command puts it, ROTEX's predictive display,
-//! and the person does not wait for the round trip; false by default).
+//! and the person does not wait for the round trip; false by default); `predictive_contact`
+//! (with it, the shown tool stops where the board would stop it, `predictor.rs`; false by
+//! default).
 
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
@@ -30,6 +32,7 @@ use vfbench_controller::link::{
 use vfbench_controller::manifold::Pose;
 use vfbench_controller::teleop::{CouplingWrenches, FrameMap, TeleopParams};
 
+use crate::predictor::ContactPredictor;
 use crate::ranges::ConfigError;
 
 /// The rotational wave impedance per translational one (m²): 0.6 / 40, the coupling's dampers.
@@ -110,6 +113,12 @@ pub struct LinkSettings {
     /// it is off, whatever the settings' default (the studies made before it have none).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub predictive_display: bool,
+    /// With `predictive_display`, a display that knows contact (ROTEX's simulated the contacts
+    /// too): the tool is shown at the command, stopped where the board's housings, sockets and
+    /// top would stop it (`predictor.rs`), so the person sees a jam when the command runs into
+    /// the board. Written only when on.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub predictive_contact: bool,
 }
 
 impl Default for LinkSettings {
@@ -127,6 +136,7 @@ impl Default for LinkSettings {
             wave_reconstruction: WaveReconstructionSetting::default(),
             fixture_side: FixtureSide::default(),
             predictive_display: false,
+            predictive_contact: false,
         }
     }
 }
@@ -187,6 +197,12 @@ impl LinkSettings {
 
     /// Every setting in its range.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.predictive_contact && !self.predictive_display {
+            return Err(ConfigError::invalid(
+                "trial.link.predictive_contact",
+                "a display that knows contact is a predictive display: set predictive_display too".to_string(),
+            ));
+        }
         self.channel().map(|_| ())
     }
 }
@@ -205,6 +221,9 @@ pub struct LinkMetrics {
     /// Whether the console was a predictive display.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub predictive_display: bool,
+    /// … and whether it knew contact.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub predictive_contact: bool,
     /// The energy that entered the network at the remote port and left it there (J).
     pub remote_port_in_j: f64,
     /// … left it at the remote port (J).
@@ -236,6 +255,7 @@ pub struct TrialLink {
     coupling: CouplingSetting,
     fixture_side: FixtureSide,
     predictive_display: bool,
+    predictor: Option<ContactPredictor>,
     one_way_down_s: f64,
     shown_remote: Pose,
     shown_twist: Vector6<f64>,
@@ -248,6 +268,7 @@ impl TrialLink {
     /// The link of `settings`, its draws seeded by `seed`; the operator's views start at
     /// `remote_start` until the first telemetry arrives.
     pub fn new(settings: &LinkSettings, seed: u64, remote_start: Pose) -> Result<TrialLink, ConfigError> {
+        settings.validate()?;
         let channel = settings.channel()?;
         let coupling = match settings.coupling {
             CouplingSetting::Plain => LinkCoupling::Plain,
@@ -269,6 +290,7 @@ impl TrialLink {
             coupling: settings.coupling,
             fixture_side: settings.fixture_side,
             predictive_display: settings.predictive_display,
+            predictor: settings.predictive_contact.then(ContactPredictor::new),
             one_way_down_s: channel.delay_s,
             shown_remote: remote_start,
             shown_twist: Vector6::zeros(),
@@ -313,10 +335,13 @@ impl TrialLink {
     /// with a predictive display where the hand's command `x_in` (the input device's pose) puts
     /// it now.
     pub fn console_remote(&self, frames: &FrameMap, x_in: &Pose) -> Pose {
-        if self.predictive_display {
-            frames.input_pose_in_remote(x_in)
-        } else {
-            self.shown_remote
+        if !self.predictive_display {
+            return self.shown_remote;
+        }
+        let command = frames.input_pose_in_remote(x_in);
+        match &self.predictor {
+            Some(predictor) => predictor.shown(&command),
+            None => command,
         }
     }
 
@@ -351,6 +376,7 @@ impl TrialLink {
             coupling: self.coupling,
             fixture_side: self.fixture_side,
             predictive_display: self.predictive_display,
+            predictive_contact: self.predictor.is_some(),
             remote_port_in_j: tally.remote_port.in_j,
             remote_port_out_j: tally.remote_port.out_j,
             input_port_in_j: tally.input_port.in_j,
