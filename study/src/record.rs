@@ -404,9 +404,10 @@ pub fn write_trials_csv(records: &[TrialRecord], path: &Path) -> Result<()> {
             m.false_fixture_impulse_n_s = Some(0.0);
         }
         if has(|m| m.link.is_some()) {
-            // The predictive display's column only where a trial had one (it is written only then).
+            // The predictive display's columns only where a trial had one (they are written only then).
             let predictive_display = has(|m| m.link.as_ref().is_some_and(|l| l.predictive_display));
-            m.link = Some(vfbench_trial::link::LinkMetrics { predictive_display, ..Default::default() });
+            let predictive_contact = has(|m| m.link.as_ref().is_some_and(|l| l.predictive_contact));
+            m.link = Some(vfbench_trial::link::LinkMetrics { predictive_display, predictive_contact, ..Default::default() });
         }
     }
     if records.iter().any(|r| r.reused_from.is_some()) {
@@ -519,18 +520,22 @@ mod tests {
     fn trials_csv_has_the_predictive_display_column_where_a_trial_had_one() {
         let dir = std::env::temp_dir().join(format!("vfbench-record-csv-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let record = |predictive_display: bool| {
+        let record = |predictive_display: bool, predictive_contact: bool| {
             let mut r = TrialRecord::template();
             if let Some(m) = r.metrics.as_mut() {
-                m.link = Some(vfbench_trial::link::LinkMetrics { predictive_display, ..Default::default() });
+                m.link = Some(vfbench_trial::link::LinkMetrics { predictive_display, predictive_contact, ..Default::default() });
             }
             r
         };
         let path = dir.join("trials.csv");
-        write_trials_csv(&[record(false), record(true)], &path).unwrap();
+        write_trials_csv(&[record(false, false), record(true, false)], &path).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.lines().next().unwrap().contains("link_predictive_display"), "{text}");
-        write_trials_csv(&[record(false)], &path).unwrap();
+        assert!(!text.contains("link_predictive_contact"), "{text}");
+        write_trials_csv(&[record(true, false), record(true, true)], &path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.lines().next().unwrap().contains("link_predictive_contact"), "{text}");
+        write_trials_csv(&[record(false, false)], &path).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(!text.contains("link_predictive_display"), "{text}");
         std::fs::remove_dir_all(&dir).unwrap();
