@@ -25,6 +25,8 @@ POINTS = [
     ("rotex-wave", "7.0 s (ROTEX)", "wave"),
     ("rotex-tdpa-predictive", "7.0 s (ROTEX), predictive display", "TDPA"),
     ("rotex-wave-predictive", "7.0 s (ROTEX), predictive display", "wave"),
+    ("rotex-tdpa-predictive-contact", "7.0 s (ROTEX), predictive display knowing contact", "TDPA"),
+    ("rotex-wave-predictive-contact", "7.0 s (ROTEX), predictive display knowing contact", "wave"),
 ]
 CONDITIONS = ["prob-multi-modal", "prob-visual-servoing", "multi-modal"]
 _cache = {}
