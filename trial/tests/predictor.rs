@@ -2,7 +2,7 @@
 //! a socket's floor when it is captured, on a housing's rim when its footprint overlaps one, on the
 //! board's top elsewhere, and is the command wherever the command is above that. The expected
 //! heights are the model's constants summed by hand (board top, cavity floor, cavity depth), not
-//! the predictor's own arithmetic.
+//! the predictor's own arithmetic; the link shows the lifted command only with such a display.
 
 // A test or benchmark: its failure is its panic.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
@@ -96,4 +96,27 @@ proptest! {
             prop_assert_eq!(shown, command);
         }
     }
+}
+
+#[test]
+fn the_link_shows_the_lifted_command_only_with_a_display_that_knows_contact() {
+    use vfbench_controller::teleop::FrameMap;
+    use vfbench_trial::link::TrialLink;
+    let frames = FrameMap { remote_from_input: Pose::new(Vector3::zeros(), Quat::new(1.0, 0.0, 0.0, 0.0)) };
+    // The hand commands the plug 3 mm beside F's axis and 5 mm below its floor: into the housing.
+    let command = near_f(0.003, 0.0, -0.005);
+    let start = near_f(0.0, 0.0, 0.2);
+    let settings = |json: &str| -> LinkSettings { serde_json::from_str(json).unwrap() };
+    let delayed = TrialLink::new(&settings(r#"{"round_trip_s": 7.0}"#), 1, start).unwrap();
+    let kinematic = TrialLink::new(&settings(r#"{"round_trip_s": 7.0, "predictive_display": true}"#), 1, start).unwrap();
+    let contact =
+        TrialLink::new(&settings(r#"{"round_trip_s": 7.0, "predictive_display": true, "predictive_contact": true}"#), 1, start).unwrap();
+    // Without a predictive display the console shows the remote as the downlink last did.
+    assert_eq!(delayed.console_remote(&frames, &command), start);
+    // The kinematic display shows the command, inside the housing; the other stops it on the rim.
+    assert_eq!(kinematic.console_remote(&frames, &command), command);
+    let (_, rim, _) = heights();
+    let shown = contact.console_remote(&frames, &command);
+    assert!((shown.position.z - rim).abs() < 1e-12 && shown.position.xy() == command.position.xy());
+    assert!(contact.metrics().predictive_contact && !kinematic.metrics().predictive_contact);
 }
