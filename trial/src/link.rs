@@ -197,13 +197,21 @@ impl LinkSettings {
 
     /// Every setting in its range.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if self.predictive_contact && !self.predictive_display {
-            return Err(ConfigError::invalid(
+        self.display()?;
+        self.channel().map(|_| ())
+    }
+
+    /// The console's display: the predictor that knows contact where one is asked for (it is a
+    /// predictive display's, so it needs `predictive_display`).
+    fn display(&self) -> Result<Option<ContactPredictor>, ConfigError> {
+        match (self.predictive_display, self.predictive_contact) {
+            (_, false) => Ok(None),
+            (true, true) => Ok(Some(ContactPredictor::new())),
+            (false, true) => Err(ConfigError::invalid(
                 "trial.link.predictive_contact",
                 "a display that knows contact is a predictive display: set predictive_display too".to_string(),
-            ));
+            )),
         }
-        self.channel().map(|_| ())
     }
 }
 
@@ -268,7 +276,7 @@ impl TrialLink {
     /// The link of `settings`, its draws seeded by `seed`; the operator's views start at
     /// `remote_start` until the first telemetry arrives.
     pub fn new(settings: &LinkSettings, seed: u64, remote_start: Pose) -> Result<TrialLink, ConfigError> {
-        settings.validate()?;
+        let predictor = settings.display()?;
         let channel = settings.channel()?;
         let coupling = match settings.coupling {
             CouplingSetting::Plain => LinkCoupling::Plain,
@@ -290,7 +298,7 @@ impl TrialLink {
             coupling: settings.coupling,
             fixture_side: settings.fixture_side,
             predictive_display: settings.predictive_display,
-            predictor: settings.predictive_contact.then(ContactPredictor::new),
+            predictor,
             one_way_down_s: channel.delay_s,
             shown_remote: remote_start,
             shown_twist: Vector6::zeros(),

@@ -15,9 +15,9 @@
 //!
 //! The shown tool keeps the command's orientation and horizontal position: the model has no
 //! friction, no compliance and no fixtures (the fixtures act on the robot's side, through the
-//! link). Footprints are compared as axis-aligned boxes in the world's x–y plane (the sockets lie
-//! at 0° or 180° about z with ±90° yaws, so a housing's box is exact; a plug's is exact when it is
-//! aligned with the board and slightly larger when turned).
+//! link). Footprints are compared as axis-aligned boxes in the world's x–y plane: a housing's
+//! box is exact (every socket's yaw is ±90°), a plug's is exact when the plug is turned like the
+//! sockets and slightly larger when it is turned otherwise.
 
 use nalgebra::{Vector2, Vector3};
 use vfbench_controller::manifold::Pose;
