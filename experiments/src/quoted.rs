@@ -20,6 +20,7 @@
 //! | several `.jsonl` joined by `+` (`a/trials.jsonl+b/trials.jsonl`) | as one `.jsonl`: the records of all pooled | the aggregate over them |
 //! | `.txt`, `.md` (tool output, a generated page) | `after TEXT`: TEXT occurs once in the file | the first number after it |
 //! | `.txt`, `.md` | `line TEXT #K`: one line of the file contains TEXT | that line's K-th number (from 1) |
+//! | `.gmm` (a trajectory fixture, models/fixtures/) | `last mean K` or `last sd K`: the component whose mean time is latest | its mean's K-th entry (t, x, y, z, qw, qx, qy, qz), or the square root of its covariance's K-th diagonal entry (t, x, y, z, then the rotation's tangent) |
 //! | any | the selector then ` * K` | the value times K (a fraction as a percentage: `* 100`) |
 //!
 //! The figure is the first number in the link's text (its minus `-` or `−`); it must equal the
@@ -173,7 +174,8 @@ pub fn value_of(source: &Path, selector: &str) -> Result<f64> {
         }
         Some("jsonl") => crate::quoted_records::records_value(&text, selector)?,
         Some("txt" | "md") => text_value(&text, selector)?,
-        other => bail!("a source must be .csv, .json, .jsonl, .txt or .md, not {other:?}"),
+        Some("gmm") => gmm_value(&text, selector)?,
+        other => bail!("a source must be .csv, .json, .jsonl, .txt, .md or .gmm, not {other:?}"),
     };
     Ok(value * scale)
 }
@@ -201,6 +203,39 @@ fn text_value(text: &str, selector: &str) -> Result<f64> {
     let start = text.find(anchor).map_or(0, |at| at + anchor.len());
     let (value, _) = first_number(&text[start..]).with_context(|| format!("no number after `{anchor}`"))?;
     Ok(value)
+}
+
+/// `last mean K` or `last sd K` of a GMM file (`# ` comment lines, then a line per component:
+/// prior, the mean's 8 entries, the 7 × 7 covariance row-major): of the component whose mean time
+/// (the mean's first entry) is latest.
+fn gmm_value(text: &str, selector: &str) -> Result<f64> {
+    const MEAN: usize = 8;
+    const TANGENT: usize = 7;
+    let mut last: Option<Vec<f64>> = None;
+    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#')) {
+        let numbers: Vec<f64> = line
+            .split_whitespace()
+            .map(str::parse)
+            .collect::<std::result::Result<_, _>>()
+            .with_context(|| format!("line {}: not numbers", i + 1))?;
+        if numbers.len() != 1 + MEAN + TANGENT * TANGENT {
+            bail!("line {}: {} numbers, a component has {}", i + 1, numbers.len(), 1 + MEAN + TANGENT * TANGENT);
+        }
+        if last.as_ref().is_none_or(|l| numbers[1] > l[1]) {
+            last = Some(numbers);
+        }
+    }
+    let component = last.context("no component in it")?;
+    let parts: Vec<&str> = selector.split_whitespace().collect();
+    let (what, k) = match parts[..] {
+        ["last", what, k] => (what, k.parse::<usize>().with_context(|| format!("`{k}`: not an index"))?),
+        _ => bail!("`{selector}`: a GMM selector is `last mean K` or `last sd K`"),
+    };
+    match what {
+        "mean" if k < MEAN => Ok(component[1 + k]),
+        "sd" if k < TANGENT => Ok(component[1 + MEAN + k * TANGENT + k].sqrt()),
+        _ => bail!("`{selector}`: K is below {MEAN} for a mean, below {TANGENT} for an SD"),
+    }
 }
 
 /// Every number in `line`, in order (as [`first_number`] reads one).
@@ -352,6 +387,28 @@ mod tests {
         assert_eq!(value_of(&json, "/history inserted=8 | count").unwrap(), 2.0);
         assert_eq!(value_of(&json, "/history | min inserted").unwrap(), 7.0);
         assert!(value_of(&json, "/n | count").unwrap_err().to_string().contains("no array"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_gmm_gives_its_latest_components_mean_and_sd() {
+        let dir = std::env::temp_dir().join(format!("vfbench-quoted-gmm-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // Two components: the second is later (t = 0.9); its covariance's z entry is 4e-4 (SD 0.02).
+        let component = |t: f64, y: f64, zz: f64| {
+            let mut cov = vec![0.0; 49];
+            cov[3 * 7 + 3] = zz;
+            let numbers: Vec<String> = [0.5, t, 0.1, y, 0.3, 1.0, 0.0, 0.0, 0.0].iter().chain(&cov).map(|x| format!("{x:e}")).collect();
+            numbers.join(" ")
+        };
+        let gmm = dir.join("f.gmm");
+        std::fs::write(&gmm, format!("# a comment\n{}\n{}\n", component(0.9, -0.022, 4e-4), component(0.2, 0.5, 1.0))).unwrap();
+        assert_eq!(value_of(&gmm, "last mean 2").unwrap(), -0.022);
+        assert!((value_of(&gmm, "last sd 3 * 1000").unwrap() - 20.0).abs() < 1e-9);
+        assert!(value_of(&gmm, "last sd 7").is_err());
+        assert!(value_of(&gmm, "first mean 0").is_err());
+        std::fs::write(&gmm, "1 2 3\n").unwrap();
+        assert!(value_of(&gmm, "last mean 0").unwrap_err().to_string().contains("3 numbers"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
