@@ -205,35 +205,23 @@ fn text_value(text: &str, selector: &str) -> Result<f64> {
     Ok(value)
 }
 
-/// `last mean K` or `last sd K` of a GMM file (`# ` comment lines, then a line per component:
-/// prior, the mean's 8 entries, the 7 × 7 covariance row-major): of the component whose mean time
-/// (the mean's first entry) is latest.
+/// `last mean K` or `last sd K` of a GMM file, read by the controller's own reader
+/// (`Gmm::from_text`): of the component whose mean time is latest.
 fn gmm_value(text: &str, selector: &str) -> Result<f64> {
     const MEAN: usize = 8;
     const TANGENT: usize = 7;
-    let mut last: Option<Vec<f64>> = None;
-    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#')) {
-        let numbers: Vec<f64> = line
-            .split_whitespace()
-            .map(str::parse)
-            .collect::<std::result::Result<_, _>>()
-            .with_context(|| format!("line {}: not numbers", i + 1))?;
-        if numbers.len() != 1 + MEAN + TANGENT * TANGENT {
-            bail!("line {}: {} numbers, a component has {}", i + 1, numbers.len(), 1 + MEAN + TANGENT * TANGENT);
-        }
-        if last.as_ref().is_none_or(|l| numbers[1] > l[1]) {
-            last = Some(numbers);
-        }
-    }
-    let component = last.context("no component in it")?;
+    let gmm = vfbench_controller::gmm::Gmm::from_text(text)?;
+    let last = gmm.components.iter().max_by(|a, b| a.t.total_cmp(&b.t)).context("no component in it")?;
     let parts: Vec<&str> = selector.split_whitespace().collect();
     let (what, k) = match parts[..] {
         ["last", what, k] => (what, k.parse::<usize>().with_context(|| format!("`{k}`: not an index"))?),
         _ => bail!("`{selector}`: a GMM selector is `last mean K` or `last sd K`"),
     };
+    let (p, q) = (last.pose.position, last.pose.rotation);
+    let mean = [last.t, p.x, p.y, p.z, q.w, q.x, q.y, q.z];
     match what {
-        "mean" if k < MEAN => Ok(component[1 + k]),
-        "sd" if k < TANGENT => Ok(component[1 + MEAN + k * TANGENT + k].sqrt()),
+        "mean" if k < MEAN => Ok(mean[k]),
+        "sd" if k < TANGENT => Ok(last.cov[(k, k)].sqrt()),
         _ => bail!("`{selector}`: K is below {MEAN} for a mean, below {TANGENT} for an SD"),
     }
 }
@@ -394,9 +382,14 @@ mod tests {
     fn a_gmm_gives_its_latest_components_mean_and_sd() {
         let dir = std::env::temp_dir().join(format!("vfbench-quoted-gmm-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        // Two components: the second is later (t = 0.9); its covariance's z entry is 4e-4 (SD 0.02).
+        // Two components: the first is later (t = 0.9); its covariance's z entry is 4e-4 (SD 0.02).
         let component = |t: f64, y: f64, zz: f64| {
+            // A valid covariance (the reader refuses one that is not positive definite): 1e-4 on
+            // the diagonal, zz for z.
             let mut cov = vec![0.0; 49];
+            for i in 0..7 {
+                cov[i * 7 + i] = 1e-4;
+            }
             cov[3 * 7 + 3] = zz;
             let numbers: Vec<String> = [0.5, t, 0.1, y, 0.3, 1.0, 0.0, 0.0, 0.0].iter().chain(&cov).map(|x| format!("{x:e}")).collect();
             numbers.join(" ")
@@ -408,7 +401,7 @@ mod tests {
         assert!(value_of(&gmm, "last sd 7").is_err());
         assert!(value_of(&gmm, "first mean 0").is_err());
         std::fs::write(&gmm, "1 2 3\n").unwrap();
-        assert!(value_of(&gmm, "last mean 0").unwrap_err().to_string().contains("3 numbers"));
+        assert!(value_of(&gmm, "last mean 0").unwrap_err().to_string().contains("found 3"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
